@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(Glint VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Parametric stylized highlights for character animation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(GLINT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GLINT_BUILD_TESTS "Build the test suite" ON)
+option(GLINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GlintDependencies)
+include(GlintWarnings)
+
+if(GLINT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where built programs find the bundled resources (presets, generated sample mesh).
+set(GLINT_RESOURCE_BUILD_DIR "${CMAKE_BINARY_DIR}/resources")
+
+add_subdirectory(core)
+add_subdirectory(ui)
+add_subdirectory(resources)
+add_subdirectory(app)
+
+if(GLINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

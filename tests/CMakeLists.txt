@@ -1,0 +1,23 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest program for core (links no Qt), one test case per file in unit/.
+file(GLOB GLINT_UNIT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
+target_link_libraries(glint_unit_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+target_compile_definitions(glint_unit_tests PRIVATE
+  GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+  GLINT_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+  GLINT_CLI_PATH="$<TARGET_FILE:glint>")
+add_dependencies(glint_unit_tests glint glint_resources)
+glint_set_warnings(glint_unit_tests)
+gtest_discover_tests(glint_unit_tests
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
+
+if(GLINT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
