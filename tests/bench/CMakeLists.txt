@@ -1,0 +1,7 @@
+find_package(benchmark CONFIG REQUIRED)
+file(GLOB GLINT_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+if(GLINT_BENCH_SOURCES)
+  add_executable(glint_bench ${GLINT_BENCH_SOURCES})
+  target_link_libraries(glint_bench PRIVATE Glint::core benchmark::benchmark)
+  glint_set_warnings(glint_bench)
+endif()

@@ -1,0 +1,38 @@
+#pragma once
+// Helpers shared by the unit tests: paths to test data and the design's reference values.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+namespace glint::test {
+
+inline std::filesystem::path dataDir() { return GLINT_TEST_DATA_DIR; }
+inline std::filesystem::path resourceDir() { return GLINT_RESOURCE_DIR; }
+inline std::filesystem::path sourceResourceDir() { return GLINT_SOURCE_RESOURCE_DIR; }
+
+// The reference values of DESIGN.md sections 1 and 2 (a copy of shared/test-vectors.json).
+inline const nlohmann::json& designVectors() {
+    static const nlohmann::json j = [] {
+        std::ifstream in(dataDir() / "design-test-vectors.json");
+        return nlohmann::json::parse(in);
+    }();
+    return j;
+}
+
+inline glm::dvec3 vec3(const nlohmann::json& a) {
+    return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};
+}
+
+// A fresh, empty folder under the build tree's test folder.
+inline std::filesystem::path scratchDir(const std::string& name) {
+    auto p = std::filesystem::current_path() / "scratch" / name;
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+}
+
+}  // namespace glint::test
