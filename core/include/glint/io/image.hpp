@@ -1,0 +1,75 @@
+#pragma once
+// Writing and reading images through OpenImageIO, with Glint's conventions:
+// in memory, RGBA floats, premultiplied by alpha, linear.
+//   PNG / TIFF: 8 or 16 bits, colour channels un-premultiplied (PNG's convention) and
+//               encoded with the sRGB transfer function by default;
+//   OpenEXR:    half or float, premultiplied, linear (EXR's convention).
+// Every file is written under a temporary name in its destination folder and renamed
+// into place, so a reader never sees a truncated image.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace glint {
+
+enum class ImageFormat { Png, Exr, Tiff };
+enum class ColorEncoding { Linear, Srgb };
+// Bits per channel: 8 and 16 are integer, Half and Float are floating point.
+enum class SampleDepth { U8, U16, Half, Float };
+
+std::string_view formatName(ImageFormat f);          // "png", "exr", "tif"
+std::optional<ImageFormat> formatFromName(std::string_view name);   // png, exr, tif, tiff
+std::optional<ImageFormat> formatFromExtension(const std::filesystem::path& p);
+std::string_view depthName(SampleDepth d);           // "8", "16", "half", "float"
+std::optional<SampleDepth> depthFromName(std::string_view name);
+std::string_view encodingName(ColorEncoding e);      // "linear", "srgb"
+std::optional<ColorEncoding> encodingFromName(std::string_view name);
+
+struct ImageWriteOptions {
+    ImageFormat format = ImageFormat::Png;
+    SampleDepth depth = SampleDepth::U8;
+    ColorEncoding encoding = ColorEncoding::Srgb;
+    std::vector<std::pair<std::string, std::string>> attributes;   // extra string metadata
+
+    // The defaults for a format: PNG/TIFF 8-bit sRGB, EXR half linear.
+    static ImageWriteOptions defaultsFor(ImageFormat f);
+    // Empty when the combination is fine, else what is wrong (e.g. "EXR holds half or float").
+    std::string problem() const;
+};
+
+// Writes width x height RGBA premultiplied linear floats. Throws RuntimeFailure naming
+// the path when the write fails; nothing is left behind under the final name or a
+// temporary one.
+void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
+                const ImageWriteOptions& options);
+
+// sRGB transfer functions (IEC 61966-2-1).
+double srgbEncode(double linear);
+double srgbDecode(double encoded);
+
+// Reads an image back as RGBA floats exactly as stored in the file: integer samples
+// scaled to [0, 1], no colour decoding, no alpha conversion (for tests and tools).
+struct StoredImage {
+    int width = 0;
+    int height = 0;
+    int channels = 0;
+    std::vector<float> pixels;   // width * height * channels
+    std::string colorSpace;      // the file's "oiio:ColorSpace", if any
+    float at(int x, int y, int c) const {
+        return pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
+                          static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)];
+    }
+};
+StoredImage readStoredImage(const std::filesystem::path& path);
+
+// A temporary path beside `finalPath`, unique to this process and call ("dir/.name.tmp-PID-N.ext").
+std::filesystem::path temporarySibling(const std::filesystem::path& finalPath);
+
+// Moves `tmp` onto `finalPath` (atomic on one file system); removes tmp and throws
+// RuntimeFailure on failure.
+void commitTemporary(const std::filesystem::path& tmp, const std::filesystem::path& finalPath);
+
+}  // namespace glint

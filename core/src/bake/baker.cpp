@@ -1,0 +1,215 @@
+#include "glint/bake/baker.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+#include "glint/math/angles.hpp"
+
+namespace glint {
+
+// [SECTION] images
+
+glm::vec4 RgbaImage::pixel(int x, int y) const {
+    const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+    return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
+}
+
+glm::vec4 CubeMapImage::texel(CubeFace f, int column, int row) const {
+    const auto n = static_cast<std::size_t>(size);
+    const std::size_t i = ((static_cast<std::size_t>(f) * n + static_cast<std::size_t>(row)) * n + static_cast<std::size_t>(column)) * 4;
+    return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
+}
+
+RgbaImage CubeMapImage::face(CubeFace f) const {
+    const auto n = static_cast<std::size_t>(size);
+    RgbaImage img{size, size, {}};
+    const auto first = rgba.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f) * n * n * 4);
+    img.rgba.assign(first, first + static_cast<std::ptrdiff_t>(n * n * 4));
+    return img;
+}
+
+float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, const Offset& offset) {
+    return shifted ? mask.sample(uv.x - offset.du, uv.y - offset.dv) : mask.sample(uv.x, uv.y);
+}
+
+// [SECTION] baker
+
+namespace {
+
+struct CachedMask {
+    Shape shape;          // the shape that was rasterized (displaced when weights differ from 1)
+    double softness = -1.0;
+    int height = 0;
+    MaskRaster mask;
+};
+
+// One layer as the inner loop sees it.
+struct LayerWork {
+    const MaskRaster* mask = nullptr;
+    double du = 0.0, dv = 0.0;   // sampling shift (0 when the mask was rasterized displaced)
+    float r = 0, g = 0, b = 0;   // colour * intensity
+    BlendMode blend = BlendMode::Add;
+    std::vector<char> tiles;     // which tiles the shifted mask can reach
+};
+
+void markTiles(LayerWork& w, double uLo, double uHi, double vLo, double vHi) {
+    constexpr int TU = DirectionTable::kTilesU, TV = DirectionTable::kTilesV;
+    w.tiles.assign(static_cast<std::size_t>(TU) * TV, 0);
+    vLo = std::max(vLo, 0.0);
+    vHi = std::min(vHi, 1.0);
+    if (vHi < vLo) return;
+    const int tv0 = std::clamp(static_cast<int>(std::floor(vLo * TV)), 0, TV - 1);
+    const int tv1 = std::clamp(static_cast<int>(std::floor(vHi * TV)), 0, TV - 1);
+    const bool allU = uHi - uLo >= 1.0;
+    const int tu0 = allU ? 0 : static_cast<int>(std::floor(uLo * TU));
+    const int tu1 = allU ? TU - 1 : static_cast<int>(std::floor(uHi * TU));
+    for (int tv = tv0; tv <= tv1; ++tv)
+        for (int tu = tu0; tu <= tu1; ++tu) {
+            const int wrapped = ((tu % TU) + TU) % TU;
+            w.tiles[static_cast<std::size_t>(tv * TU + wrapped)] = 1;
+        }
+}
+
+void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t begin, std::uint32_t end, float* out) {
+    const std::uint32_t* pix = table.pixel();
+    const float* us = table.u();
+    const float* vs = table.v();
+    for (std::uint32_t k = begin; k < end; ++k) {
+        const float m = w.mask->sample(static_cast<double>(us[k]) - w.du, static_cast<double>(vs[k]) - w.dv);
+        if (!(m > 0.0f)) continue;
+        float* o = out + static_cast<std::size_t>(pix[k]) * 4;
+        switch (w.blend) {
+            case BlendMode::Add:
+                o[0] += w.r * m;
+                o[1] += w.g * m;
+                o[2] += w.b * m;
+                break;
+            case BlendMode::Screen:
+                o[0] = 1.0f - (1.0f - o[0]) * (1.0f - w.r * m);
+                o[1] = 1.0f - (1.0f - o[1]) * (1.0f - w.g * m);
+                o[2] = 1.0f - (1.0f - o[2]) * (1.0f - w.b * m);
+                break;
+            case BlendMode::Over:
+                o[0] += (w.r - o[0]) * m;
+                o[1] += (w.g - o[1]) * m;
+                o[2] += (w.b - o[2]) * m;
+                break;
+        }
+        o[3] = o[3] + m - o[3] * m;
+    }
+}
+
+}  // namespace
+
+struct Baker::Impl {
+    BakeOptions options;
+    std::vector<CachedMask> cache;   // one slot per layer position
+
+    const MaskRaster& maskFor(std::size_t slot, const Shape& shape, double softness, int height) {
+        if (cache.size() <= slot) cache.resize(slot + 1);
+        CachedMask& c = cache[slot];
+        if (c.height != height || c.softness != softness || !(c.shape == shape)) {
+            MaskOptions mo;
+            mo.height = height;
+            mo.width = 2 * height;
+            mo.softness = softness;
+            c.mask = rasterizeMask(shape, mo);
+            c.shape = shape;
+            c.softness = softness;
+            c.height = height;
+        }
+        return c.mask;
+    }
+};
+
+Baker::Baker(BakeOptions options) : impl_(std::make_unique<Impl>()) {
+    if (options.threads < 0) throw std::invalid_argument("thread count must be >= 0");
+    if (options.maskHeight < 0) throw std::invalid_argument("mask height must be >= 0");
+    impl_->options = options;
+}
+
+Baker::~Baker() = default;
+
+int Baker::threadCount() const {
+    if (impl_->options.threads > 0) return impl_->options.threads;
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSpec& sphere,
+                     const SceneSpec& scene, float* out) {
+    std::memset(out, 0, static_cast<std::size_t>(table.pixelCount()) * 4 * sizeof(float));
+
+    std::vector<LayerWork> work;
+    work.reserve(sphere.layers.size());
+    for (std::size_t i = 0; i < sphere.layers.size(); ++i) {
+        const LayerSpec& layer = sphere.layers[i];
+        const Offset off = computeOffset(layer.motion, scene.eye, scene.light, sphere.origin);
+        LayerWork w;
+        if (layer.shape.allWeightsOne()) {
+            w.mask = &impl_->maskFor(i, layer.shape, layer.softness, maskHeight);
+            w.du = off.du;
+            w.dv = off.dv;
+        } else {
+            w.mask = &impl_->maskFor(i, displaceShape(layer.shape, {off.du, off.dv}), layer.softness, maskHeight);
+        }
+        if (w.mask->empty()) continue;
+        const glm::dvec3 c = layer.color * layer.intensity;
+        w.r = static_cast<float>(c.x);
+        w.g = static_cast<float>(c.y);
+        w.b = static_cast<float>(c.z);
+        w.blend = layer.blend;
+        // One mask texel of margin: bilinear sampling reaches that far past the extent.
+        const double mu = 1.0 / w.mask->width, mv = 1.0 / w.mask->height;
+        markTiles(w, w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu,
+                  w.mask->vMin + w.dv - mv, w.mask->vMax + w.dv + mv);
+        work.push_back(std::move(w));
+    }
+    if (work.empty()) return;
+
+    constexpr int tileCount = DirectionTable::kTilesU * DirectionTable::kTilesV;
+    std::atomic<int> next{0};
+    const auto worker = [&] {
+        for (;;) {
+            const int t = next.fetch_add(1, std::memory_order_relaxed);
+            if (t >= tileCount) return;
+            const std::uint32_t b = table.tileBegin(t), e = table.tileBegin(t + 1);
+            if (b == e) continue;
+            for (const LayerWork& w : work)
+                if (w.tiles[static_cast<std::size_t>(t)]) composeRun(w, table, b, e, out);
+        }
+    };
+    const int threads = std::min(threadCount(), 64);
+    if (threads == 1) {
+        worker();
+        return;
+    }
+    std::vector<std::jthread> pool;
+    pool.reserve(static_cast<std::size_t>(threads - 1));
+    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+    worker();
+}
+
+CubeMapImage Baker::bakeCube(const SphereSpec& sphere, const SceneSpec& scene, int faceSize) {
+    const auto table = DirectionTable::cube(faceSize);
+    CubeMapImage img;
+    img.size = faceSize;
+    img.rgba.resize(static_cast<std::size_t>(table->pixelCount()) * 4);
+    const int mh = impl_->options.maskHeight > 0 ? impl_->options.maskHeight : 2 * faceSize;
+    bakeInto(*table, mh, sphere, scene, img.rgba.data());
+    return img;
+}
+
+RgbaImage Baker::bakeLatLong(const SphereSpec& sphere, const SceneSpec& scene, int width, int height) {
+    const auto table = DirectionTable::latLong(width, height);
+    RgbaImage img{width, height, {}};
+    img.rgba.resize(static_cast<std::size_t>(table->pixelCount()) * 4);
+    const int mh = impl_->options.maskHeight > 0 ? impl_->options.maskHeight : height;
+    bakeInto(*table, mh, sphere, scene, img.rgba.data());
+    return img;
+}
+
+}  // namespace glint
