@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Sets up, builds (warnings as errors) and runs every test with CTest; then the same
+# suite again under AddressSanitizer + UndefinedBehaviorSanitizer (skip that second
+# pass with GLINT_SKIP_SANITIZE=1).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="$(nproc)"
+
+bash "$root/scripts/build.sh" "$root/build" -DGLINT_WERROR=ON
+ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
+
+if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
+  echo "== the same suite under ASan + UBSan =="
+  bash "$root/scripts/build.sh" "$root/build-sanitize" -DGLINT_WERROR=ON -DGLINT_SANITIZE=ON \
+       -DGLINT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$jobs"
+fi

@@ -1,0 +1,110 @@
+// Bake throughput against the memset floor (issue: "Performance (a benchmark, not a
+// timed test)"). Run: build/tests/bench/glint_bench --benchmark_min_time=0.5
+//
+//   BM_MemsetFloor/N            memset of the 6 * N * N RGBA float output buffer
+//   BM_BakeFrame/N/layers/thr   one frame of a sequence: camera moves, masks cached
+//   BM_BakeFirstFrame/...       a fresh baker: mask rasterization included
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "glint/bake/baker.hpp"
+
+using namespace glint;
+
+namespace {
+
+// The bundled angel ring's extent (resources/presets/angel_ring.json): a band around the
+// front above the equator, smooth upper edge, zigzag lower edge.
+Shape angelRingLike(double uShift) {
+    Outline o;
+    const double u0 = 0.22 + uShift, u1 = 0.78 + uShift;
+    for (int i = 0; i <= 6; ++i) {
+        const double t = i / 6.0;
+        o.points.push_back({{u0 + (u1 - u0) * t, 0.66 + 0.02 * std::sin(3.14159265 * t)}, 1.0, true});
+    }
+    for (int i = 0; i <= 20; ++i) {
+        const double t = i / 20.0;
+        o.points.push_back({{u1 - (u1 - u0) * t, i % 2 == 0 ? 0.615 : 0.595}, 1.0, false});
+    }
+    return Shape{{o}};
+}
+
+SphereSpec sphere(int layers) {
+    SphereSpec s;
+    s.origin = {0, 1.6, -0.05};
+    for (int i = 0; i < layers; ++i) {
+        LayerSpec l;
+        l.shape = angelRingLike(0.07 * i);
+        l.motion = {1.0, 0.1 * i, 1.0, 0.0, -0.25, 0.25};
+        l.softness = 0.004;
+        l.color = {1.0, 0.96, 0.88};
+        s.layers.push_back(l);
+    }
+    return s;
+}
+
+SceneSpec sceneFor(std::int64_t frame) {
+    const double a = 0.05 * static_cast<double>(frame % 120);
+    SceneSpec sc;
+    sc.eye = {4.0 * std::sin(a), 1.9, 4.0 * std::cos(a)};
+    sc.light = Light::directional({-0.3, -0.6, -0.7});
+    return sc;
+}
+
+void BM_MemsetFloor(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    std::vector<float> buffer(6 * n * n * 4);
+    for (auto _ : state) {
+        std::memset(buffer.data(), 0, buffer.size() * sizeof(float));
+        benchmark::DoNotOptimize(buffer.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(buffer.size() * sizeof(float)) * state.iterations());
+}
+
+void BM_BakeFrame(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    const SphereSpec s = sphere(static_cast<int>(state.range(1)));
+    Baker baker({static_cast<int>(state.range(2)), 0});
+    const auto table = DirectionTable::cube(n);
+    std::vector<float> out(static_cast<std::size_t>(table->pixelCount()) * 4);
+    baker.bakeInto(*table, 2 * n, s, sceneFor(0), out.data());   // warm the mask cache
+    std::int64_t frame = 1;
+    for (auto _ : state) {
+        baker.bakeInto(*table, 2 * n, s, sceneFor(frame++), out.data());
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(out.size() * sizeof(float)) * state.iterations());
+}
+
+void BM_BakeFirstFrame(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    const SphereSpec s = sphere(static_cast<int>(state.range(1)));
+    const auto table = DirectionTable::cube(n);
+    std::vector<float> out(static_cast<std::size_t>(table->pixelCount()) * 4);
+    for (auto _ : state) {
+        Baker baker({static_cast<int>(state.range(2)), 0});
+        baker.bakeInto(*table, 2 * n, s, sceneFor(3), out.data());
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+}
+
+void bakeArgs(benchmark::internal::Benchmark* b) {
+    for (const int n : {256, 512, 1024})
+        for (const int layers : {1, 4})
+            for (const int threads : {1, 2}) b->Args({n, layers, threads});
+    b->ArgNames({"face", "layers", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+}  // namespace
+
+BENCHMARK(BM_MemsetFloor)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BakeFrame)->Apply(bakeArgs);
+BENCHMARK(BM_BakeFirstFrame)->Args({512, 4, 2})->ArgNames({"face", "layers", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
