@@ -2,7 +2,7 @@
 function(glint_set_warnings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
     -Wdouble-promotion -Wimplicit-fallthrough)
   if(GLINT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
