@@ -1,0 +1,194 @@
+// The `glint` executable end to end: exit codes, files written, nothing written on bad
+// input, bit-identical output whatever --threads.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "glint/io/image.hpp"
+#include "glint/math/cube.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace glint;
+
+namespace {
+
+struct Run {
+    int code = -1;
+    std::string output;   // stdout and stderr together
+};
+
+Run glint(const std::string& args) {
+    const std::string cmd = std::string(GLINT_CLI_PATH) + " " + args + " 2>&1";
+    Run r;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+    const int status = ::pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+std::string angelRing() { return (test::resourceDir() / "angel_ring.json").string(); }
+std::string minimal() { return (test::dataDir() / "presets" / "minimal.json").string(); }
+
+std::string readBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+bool emptyOrMissing(const fs::path& dir) { return !fs::exists(dir) || fs::is_empty(dir); }
+
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+    const Run help = glint("--help");
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.output.find("bake"), std::string::npos);
+    EXPECT_NE(help.output.find("validate"), std::string::npos);
+    const Run bakeHelp = glint("bake --help");
+    EXPECT_EQ(bakeHelp.code, 0);
+    EXPECT_NE(bakeHelp.output.find("--threads"), std::string::npos);
+    EXPECT_EQ(glint("--version").code, 0);
+    EXPECT_EQ(glint("").code, 2);
+    EXPECT_EQ(glint("frobnicate").code, 2);
+}
+
+TEST(Cli, BakesSixFacesOfTheSample) {
+    const fs::path dir = test::scratchDir("cli_bake");
+    const Run r = glint("bake " + angelRing() + " --size 32 --frame 7 --out " + (dir / "ring_{face}.####.png").string() +
+                        " --latlong " + (dir / "ring_latlong.exr").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const CubeFace f : kCubeFaces) {
+        const fs::path p = dir / ("ring_" + std::string(faceToken(f)) + ".0007.png");
+        ASSERT_TRUE(fs::exists(p)) << p;
+        const StoredImage img = readStoredImage(p);
+        EXPECT_EQ(img.width, 32);
+        EXPECT_EQ(img.height, 32);
+        EXPECT_NE(r.output.find(p.string()), std::string::npos);
+    }
+    const StoredImage lat = readStoredImage(dir / "ring_latlong.exr");
+    EXPECT_EQ(lat.width, 128);
+    EXPECT_EQ(lat.height, 64);
+    // The camera is in front and the ring follows the view: +Z holds highlight, -Z none.
+    const StoredImage pz = readStoredImage(dir / "ring_pz.0007.png");
+    const StoredImage nz = readStoredImage(dir / "ring_nz.0007.png");
+    float pzSum = 0, nzSum = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            pzSum += pz.at(x, y, 3);
+            nzSum += nz.at(x, y, 3);
+        }
+    EXPECT_GT(pzSum, 10.0f);
+    EXPECT_EQ(nzSum, 0.0f);
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 7u) << "temporary files left behind";
+}
+
+TEST(Cli, OutputIsBitIdenticalWhateverThreads) {
+    const fs::path dir = test::scratchDir("cli_threads");
+    for (const int t : {1, 2, 5}) {
+        const Run r = glint("bake " + angelRing() + " --size 48 --camera 2,2.5,3 --light 1,4,2 --threads " +
+                            std::to_string(t) + " --out " + (dir / ("t" + std::to_string(t) + "_{face}.exr")).string());
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    for (const CubeFace f : kCubeFaces) {
+        const std::string face(faceToken(f));
+        const std::string one = readBytes(dir / ("t1_" + face + ".exr"));
+        EXPECT_FALSE(one.empty());
+        EXPECT_EQ(one, readBytes(dir / ("t2_" + face + ".exr"))) << face;
+        EXPECT_EQ(one, readBytes(dir / ("t5_" + face + ".exr"))) << face;
+    }
+}
+
+TEST(Cli, CameraOverrideMovesTheHighlight) {
+    const fs::path dir = test::scratchDir("cli_camera");
+    ASSERT_EQ(glint("bake " + angelRing() + " --size 16 --camera 5,1.6,0 -q --out " + (dir / "{face}.png").string()).code, 0);
+    const StoredImage px = readStoredImage(dir / "px.png");
+    const StoredImage nx = readStoredImage(dir / "nx.png");
+    float pxSum = 0, nxSum = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            pxSum += px.at(x, y, 3);
+            nxSum += nx.at(x, y, 3);
+        }
+    EXPECT_GT(pxSum, 2.0f);   // camera at +X: the ring faces +X
+    EXPECT_EQ(nxSum, 0.0f);
+}
+
+TEST(Cli, MinimalPresetFromTheReadmeBakes) {
+    const fs::path dir = test::scratchDir("cli_minimal");
+    const Run r = glint("bake " + minimal() + " --size 16 --out " + (dir / "m_{face}.tif").string() + " --depth 16");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "m_pz.tif"));
+}
+
+TEST(Cli, BadUsageExitsTwoAndWritesNothing) {
+    const fs::path dir = test::scratchDir("cli_bad");
+    const std::string out = " --out " + (dir / "o" / "x_{face}.png").string();
+    struct Case {
+        std::string args;
+        std::string mentions;
+    };
+    const Case cases[] = {
+        {"bake " + angelRing() + " --size 16 --out " + (dir / "o" / "x.png").string(), "{face}"},
+        {"bake " + angelRing() + " --size 0" + out, "--size"},
+        {"bake " + angelRing() + " --size 16 --camera 1,2" + out, "--camera"},
+        {"bake " + angelRing() + " --size 16 --camera 1,2,x" + out, "--camera"},
+        {"bake " + angelRing() + " --size 16 --format jpg" + out, "jpg"},
+        {"bake " + angelRing() + " --size 16 --format exr" + out, "--format"},
+        {"bake " + angelRing() + " --size 16 --depth 8 --out " + (dir / "o" / "x_{face}.exr").string(), "OpenEXR"},
+        {"bake " + angelRing() + " --size 16 --out " + (dir / "o" / "x_{face}_##_##.png").string(), "frame"},
+        {"bake " + angelRing() + " --size 16 --out " + (dir / "o" / "x_{face}").string(), "format"},
+        {"bake " + (dir / "missing.json").string() + " --size 16" + out, "missing.json"},
+        {"bake " + angelRing() + " --size 16 --node nope" + out, "nope"},
+        {"bake " + angelRing() + " --size 16 --threads 0" + out, "--threads"},
+        {"bake " + angelRing() + " --size 16 --out /proc/glint_{face}.png", "/proc"},
+    };
+    for (const Case& c : cases) {
+        const Run r = glint(c.args);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.mentions), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_TRUE(emptyOrMissing(dir / "o")) << c.args;
+    }
+}
+
+TEST(Cli, BadPresetNamesFileAndJsonPath) {
+    const fs::path dir = test::scratchDir("cli_bad_preset");
+    const fs::path bad = dir / "bad.json";
+    std::ofstream(bad) << R"({"format": "glint-preset", "version": 1, "nodes": [
+      {"id": "h", "type": "highlight", "params": {"alpha_view": "one", "shape": [{"points": [[0.1, 0.2], [0.3], [0.4, 0.5]]}]}},
+      {"id": "s", "type": "guide_sphere", "params": {"center": [0, 0, 0]}, "inputs": {"layers": ["h"]}}]})";
+    const Run r = glint("bake " + bad.string() + " --size 8 --out " + (dir / "o" / "{face}.png").string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("nodes[0].params.alpha_view"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("nodes[0].params.shape[0].points[1]"), std::string::npos) << r.output;
+    EXPECT_TRUE(emptyOrMissing(dir / "o"));
+
+    const Run v = glint("validate " + bad.string());
+    EXPECT_EQ(v.code, 2);
+    EXPECT_NE(v.output.find("nodes[0].params.alpha_view"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("points[1]"), std::string::npos) << v.output;
+    const Run ok = glint("validate " + angelRing() + " " + minimal());
+    EXPECT_EQ(ok.code, 0) << ok.output;
+    EXPECT_NE(ok.output.find("ok"), std::string::npos);
+}
+
+TEST(Cli, NodesListsTheRegistry) {
+    const Run r = glint("nodes");
+    EXPECT_EQ(r.code, 0);
+    for (const char* t : {"highlight", "guide_sphere", "toon_shading", "alpha_view", "gamma"})
+        EXPECT_NE(r.output.find(t), std::string::npos) << t;
+    const Run j = glint("nodes --json");
+    EXPECT_EQ(j.code, 0);
+    EXPECT_NO_THROW((void)nlohmann::json::parse(j.output));
+}
