@@ -1,8 +1,7 @@
 // glint bake: the six cube faces of one frame (and optionally a lat-long preview).
-#include <unistd.h>
-
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -83,8 +82,12 @@ void prepareFolder(const fs::path& file, const std::string& option) {
     fs::create_directories(dir, ec);
     if (ec) throw usage(option, "cannot create the output folder '" + dir.string() + "': " + ec.message());
     if (!fs::is_directory(dir)) throw usage(option, "'" + dir.string() + "' is not a folder");
-    if (::access(dir.c_str(), W_OK | X_OK) != 0)
-        throw usage(option, "the output folder '" + dir.string() + "' is not writable");
+    // Root passes access() checks everywhere, so really try to make a file there.
+    const fs::path probe = temporarySibling(dir / ".glint-write-probe");
+    std::FILE* f = std::fopen(probe.c_str(), "wb");
+    if (!f) throw usage(option, "the output folder '" + dir.string() + "' is not writable");
+    std::fclose(f);
+    fs::remove(probe, ec);
 }
 
 // The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
