@@ -1,0 +1,50 @@
+#pragma once
+// Evaluating a document into the plain values the baker and renderer take
+// (glint/bake/spec.hpp).
+//
+// Which node: the document's `output` if set (a toon_shading or guide_sphere node), else
+// its only toon_shading node, else its only guide_sphere node. A toon_shading node
+// takes the guide sphere connected to its `environment` input; a guide_sphere node
+// gives default shading. Layers come in the order of the sphere's `layers` input.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "glint/bake/spec.hpp"
+#include "glint/error.hpp"
+#include "glint/graph/document.hpp"
+
+namespace glint {
+
+struct EvalContext {
+    // O for a guide_sphere whose `center` isn't set: the bounding-box centre of the
+    // preset's mesh, which the caller loads. Without it such a sphere can't evaluate.
+    std::optional<glm::dvec3> defaultOrigin;
+    // Named in diagnostics (the preset's path, as the user gave it).
+    std::string file;
+};
+
+struct Evaluated {
+    std::string sphereNode;                  // id of the guide_sphere evaluated
+    std::optional<std::string> shadingNode;  // id of the toon_shading, if one was used
+    SphereSpec sphere;
+    ShadingSpec shading;
+    SceneSpec scene;
+};
+
+// Throws InputError naming the node (where = "nodes[i]", message "type 'id': why").
+Evaluated evaluate(const Document& doc, const EvalContext& ctx = {});
+
+// One guide_sphere node by id, with its layers.
+SphereSpec evaluateSphere(const Document& doc, std::string_view sphereId,
+                          const EvalContext& ctx = {});
+
+// Every problem that would stop evaluate() or the evaluation of any guide_sphere node,
+// each once; empty when the document evaluates.
+std::vector<Diagnostic> checkEvaluable(const Document& doc, const EvalContext& ctx = {});
+
+}  // namespace glint

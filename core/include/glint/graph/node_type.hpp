@@ -1,0 +1,153 @@
+#pragma once
+// Node types of the document graph: typed ports, parameter specs and the one registry
+// that loading, the CLI (`glint nodes`) and the editor's palette all read.
+//
+// The built-in types are the method's three steps (DESIGN.md section 1):
+//   highlight     (Highlight) one layer: shape, motion weights, colour  -> layer
+//   guide_sphere  (Sphere)    layers composed on the guide sphere (II)  -> cubemap
+//   toon_shading  (Shading)   pseudonormal blend and cel shading (III)  -> shading
+//
+// Parameters are plain typed values addressed by name, so that keyframe tracks can
+// later be attached to every numeric one by (node id, parameter name[, component]).
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "glint/shape/shape.hpp"
+
+namespace glint {
+
+// Hard limits, checked when loading a preset and when a parameter is set.
+namespace limits {
+inline constexpr std::size_t kMaxNodes = 256;
+inline constexpr std::size_t kMaxConnections = 4096;
+inline constexpr std::size_t kMaxIdLength = 64;
+inline constexpr std::size_t kMaxStringLength = 4096;        // name, mesh path, choices
+inline constexpr std::size_t kMinPointsPerOutline = 3;
+inline constexpr std::size_t kMaxPointsPerOutline = 10000;
+inline constexpr std::size_t kMaxOutlinesPerShape = 256;
+inline constexpr double kMaxShapeCoordinate = 10.0;          // |u|, |v| of a control point
+inline constexpr double kMaxPointWeight = 100.0;             // |w| of a control point
+inline constexpr std::size_t kMaxPresetFileBytes = 64u << 20; // 64 MiB
+}  // namespace limits
+
+// ---------------------------------------------------------------------------------------
+// Ports
+
+enum class PortType {
+    Layer,     // one highlight layer (a LayerSpec)
+    Cubemap,   // a guide sphere with its layers composed (step II)
+    Shading,   // the step III result
+};
+std::string_view portTypeName(PortType type);   // "layer", "cubemap", "shading"
+
+struct PortSpec {
+    std::string name;
+    PortType type = PortType::Layer;
+    bool multi = false;         // inputs only: accepts several connections, in order
+    std::string description;
+};
+
+// ---------------------------------------------------------------------------------------
+// Parameters
+
+enum class ParamKind {
+    Number,   // double
+    Vec3,     // glm::dvec3, a position
+    Color,    // glm::dvec3, linear RGB
+    Choice,   // std::string, one of ParamSpec::choices
+    Shape,    // glint::Shape
+};
+std::string_view paramKindName(ParamKind kind);   // "number", "vec3", "color", "choice", "shape"
+
+// The value of one parameter; the alternative in use follows ParamSpec::kind
+// (Vec3 and Color both hold a dvec3).
+using ParamValue = std::variant<double, glm::dvec3, std::string, Shape>;
+
+struct ParamSpec {
+    std::string name;
+    ParamKind kind = ParamKind::Number;
+    // Value used when the node doesn't set the parameter. Absent: the parameter is
+    // optional and its consumer supplies a default (guide_sphere's centre).
+    std::optional<ParamValue> defaultValue;
+    std::optional<double> min;   // inclusive; Number and every component of Vec3/Color
+    std::optional<double> max;
+    std::vector<std::string> choices;   // Choice only
+    std::string description;
+};
+
+// One reason a value doesn't fit its spec. `where` continues the parameter's path in
+// preset terms: "" (the value), "[1]" (a component), "[0].points[3]" (a shape point).
+struct ParamProblem {
+    std::string where;
+    std::string message;
+};
+
+// Every reason `value` isn't acceptable for `spec` (wrong alternative, non-finite, out of
+// range, unknown choice, shape limits); empty when it is.
+std::vector<ParamProblem> checkParamValue(const ParamSpec& spec, const ParamValue& value);
+
+// The shortest decimal text that reads back as exactly `x`; integral values without a
+// fraction ("1", not "1.0"), except -0 ("-0.0"). Not for non-finite values.
+std::string formatNumber(double x);
+
+// A short text form of a value for listings: 0.004, [1, 0.96, 0.88], add, "2 outlines".
+std::string formatParamValue(const ParamValue& value);
+
+// ---------------------------------------------------------------------------------------
+// Node types
+
+struct NodeType {
+    std::string name;          // registry key and the "type" written in presets
+    std::string displayName;
+    std::string category;
+    std::string description;
+    std::vector<PortSpec> inputs;
+    std::vector<PortSpec> outputs;
+    std::vector<ParamSpec> params;
+    // Pairs (a, b) of Number parameters that must satisfy a <= b (dv_min <= dv_max).
+    std::vector<std::pair<std::string, std::string>> orderedParams;
+
+    const ParamSpec* param(std::string_view n) const;
+    const PortSpec* input(std::string_view n) const;
+    const PortSpec* output(std::string_view n) const;
+};
+
+// String-keyed, in registration order. References returned by find() stay valid while
+// the registry lives (registering more types doesn't move them). Not thread-safe for
+// registration; register at start-up.
+class NodeTypeRegistry {
+public:
+    // Adds a type; throws std::invalid_argument if the name is empty, taken, or the type
+    // is malformed (duplicate port/param names, a default that fails its own spec).
+    const NodeType& registerType(NodeType type);
+
+    const NodeType* find(std::string_view name) const;
+    const std::deque<NodeType>& types() const { return types_; }
+    std::vector<std::string> names() const;
+
+private:
+    std::deque<NodeType> types_;
+};
+
+// The process-wide registry holding the built-in types; registerType() on it adds more.
+NodeTypeRegistry& builtinNodeTypes();
+
+// A fresh registry with only the built-in types (for tests and isolated documents).
+NodeTypeRegistry makeBuiltinRegistry();
+
+// Names of the built-in types.
+namespace node_types {
+inline constexpr std::string_view kHighlight = "highlight";
+inline constexpr std::string_view kGuideSphere = "guide_sphere";
+inline constexpr std::string_view kToonShading = "toon_shading";
+}  // namespace node_types
+
+}  // namespace glint

@@ -1,0 +1,62 @@
+#pragma once
+// The preset: a document as hand-writable JSON (docs/presets.md, docs/preset.schema.json).
+//
+//   { "format": "glint-preset", "version": 1, "name": ..., "mesh": ..., "scene": {...},
+//     "frame": 1, "output": "shade", "nodes": [ { "id", "type", "params", "inputs",
+//     "position" }, ... ] }
+//
+// Loading is strict and collects every problem it finds, each a Diagnostic naming the
+// file and the JSON path (`nodes[0].params.shape[0].points[3]`), and throws them
+// together as one InputError. Writing is pretty (2-space indent, short arrays and points
+// on one line), round-trips doubles exactly, and replaces the file atomically.
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "glint/error.hpp"
+#include "glint/graph/document.hpp"
+#include "glint/graph/evaluate.hpp"
+
+namespace glint {
+
+inline constexpr std::string_view kPresetFormat = "glint-preset";
+inline constexpr int kPresetVersion = 1;             // the version written
+inline constexpr int kSupportedPresetVersions[] = {1};
+
+// Field names the loader accepts (the schema test holds docs/preset.schema.json to them).
+std::span<const std::string_view> presetTopLevelFields();
+std::span<const std::string_view> presetNodeFields();
+
+// Reads and validates a preset file; diagnostics name the path as given. Throws
+// InputError with every problem found. The mesh is not read.
+Document loadPreset(const std::filesystem::path& path,
+                    const NodeTypeRegistry& registry = builtinNodeTypes());
+
+// The same from text in memory; `fileLabel` is named in diagnostics.
+Document presetFromJson(std::string_view text, const std::string& fileLabel = {},
+                        const NodeTypeRegistry& registry = builtinNodeTypes());
+
+// Everything wrong with a preset file, for `glint validate`: the loading problems, or,
+// if it loads, the evaluation problems (checkEvaluable). A guide_sphere without a
+// centre counts as fine when the preset names a mesh (its bbox centre is the default;
+// the mesh itself isn't read here). Empty = valid. Never throws InputError.
+std::vector<Diagnostic> validatePreset(const std::filesystem::path& path,
+                                       const NodeTypeRegistry& registry = builtinNodeTypes());
+
+// The document as preset JSON text (ends with a newline).
+std::string presetToJson(const Document& doc);
+
+// Writes presetToJson(doc) to `path` atomically: a temporary file in the same folder,
+// flushed, then renamed over `path`. On failure the temporary file is removed and
+// RuntimeFailure (naming `path`) is thrown; an existing file at `path` is left as it was.
+void savePreset(const Document& doc, const std::filesystem::path& path);
+
+// The document's mesh path resolved against the folder of the preset file; empty when
+// the document names no mesh. Absolute mesh paths come back unchanged.
+std::filesystem::path resolveMeshPath(const Document& doc,
+                                      const std::filesystem::path& presetPath);
+
+}  // namespace glint

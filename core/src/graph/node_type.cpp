@@ -1,0 +1,335 @@
+// Node types, parameter checks and the built-in registry.
+//
+// [SECTION] names and formatting
+// [SECTION] parameter checks
+// [SECTION] NodeType and NodeTypeRegistry
+// [SECTION] built-in types
+#include "glint/graph/node_type.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "glint/math/shading.hpp"
+#include "glint/math/angles.hpp"
+
+namespace glint {
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] names and formatting
+
+std::string_view portTypeName(PortType type) {
+    switch (type) {
+        case PortType::Layer: return "layer";
+        case PortType::Cubemap: return "cubemap";
+        case PortType::Shading: return "shading";
+    }
+    return "?";
+}
+
+std::string_view paramKindName(ParamKind kind) {
+    switch (kind) {
+        case ParamKind::Number: return "number";
+        case ParamKind::Vec3: return "vec3";
+        case ParamKind::Color: return "color";
+        case ParamKind::Choice: return "choice";
+        case ParamKind::Shape: return "shape";
+    }
+    return "?";
+}
+
+std::string formatNumber(double x) {
+    if (x == 0.0) return std::signbit(x) ? "-0.0" : "0";
+    if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < 1e15) {
+        return std::to_string(static_cast<long long>(x));
+    }
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, x);   // shortest round trip
+    return std::string(buf, res.ptr);
+}
+
+namespace {
+std::string formatVec(const glm::dvec3& v) {
+    return "[" + formatNumber(v.x) + ", " + formatNumber(v.y) + ", " + formatNumber(v.z) + "]";
+}
+}  // namespace
+
+std::string formatParamValue(const ParamValue& value) {
+    if (const auto* d = std::get_if<double>(&value)) return formatNumber(*d);
+    if (const auto* v = std::get_if<glm::dvec3>(&value)) return formatVec(*v);
+    if (const auto* s = std::get_if<std::string>(&value)) return *s;
+    const auto& shape = std::get<Shape>(value);
+    const std::size_t n = shape.outlines.size();
+    return n == 0 ? "empty" : std::to_string(n) + (n == 1 ? " outline" : " outlines");
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] parameter checks
+
+namespace {
+
+std::string_view alternativeName(const ParamValue& v) {
+    switch (v.index()) {
+        case 0: return "number";
+        case 1: return "vector";
+        case 2: return "string";
+        default: return "shape";
+    }
+}
+
+std::string rangeText(const ParamSpec& spec) {
+    if (spec.min && spec.max) return "in [" + formatNumber(*spec.min) + ", " + formatNumber(*spec.max) + "]";
+    if (spec.min) return ">= " + formatNumber(*spec.min);
+    if (spec.max) return "<= " + formatNumber(*spec.max);
+    return {};
+}
+
+std::optional<std::string> checkNumber(const ParamSpec& spec, double x) {
+    if (!std::isfinite(x)) return std::string("expected a finite number");
+    if ((spec.min && x < *spec.min) || (spec.max && x > *spec.max)) {
+        return "must be " + rangeText(spec) + ", got " + formatNumber(x);
+    }
+    return std::nullopt;
+}
+
+void checkShape(const Shape& shape, std::vector<ParamProblem>& out) {
+    using namespace limits;
+    if (shape.outlines.size() > kMaxOutlinesPerShape) {
+        out.push_back({"", "too many outlines: " + std::to_string(shape.outlines.size()) +
+                               " (at most " + std::to_string(kMaxOutlinesPerShape) + " per layer)"});
+    }
+    for (std::size_t i = 0; i < shape.outlines.size(); ++i) {
+        const auto& pts = shape.outlines[i].points;
+        const std::string at = "[" + std::to_string(i) + "].points";
+        if (pts.size() < kMinPointsPerOutline) {
+            out.push_back({at, "an outline needs at least " + std::to_string(kMinPointsPerOutline) +
+                                   " points, got " + std::to_string(pts.size())});
+        } else if (pts.size() > kMaxPointsPerOutline) {
+            out.push_back({at, "too many points: " + std::to_string(pts.size()) + " (at most " +
+                                   std::to_string(kMaxPointsPerOutline) + " per outline)"});
+        }
+        for (std::size_t j = 0; j < pts.size(); ++j) {
+            const auto& p = pts[j];
+            const std::string pat = at + "[" + std::to_string(j) + "]";
+            const std::pair<const char*, double> coords[] = {{"u", p.uv.x}, {"v", p.uv.y}};
+            for (const auto& [name, c] : coords) {
+                if (!std::isfinite(c)) {
+                    out.push_back({pat, std::string(name) + " must be a finite number"});
+                } else if (std::fabs(c) > kMaxShapeCoordinate) {
+                    out.push_back({pat, std::string(name) + " must be in [-" + formatNumber(kMaxShapeCoordinate) +
+                                            ", " + formatNumber(kMaxShapeCoordinate) + "], got " + formatNumber(c)});
+                }
+            }
+            if (!std::isfinite(p.weight) || std::fabs(p.weight) > kMaxPointWeight) {
+                out.push_back({pat, "weight must be a finite number in [-" + formatNumber(kMaxPointWeight) + ", " +
+                                        formatNumber(kMaxPointWeight) + "]"});
+            }
+        }
+    }
+}
+
+}  // namespace
+
+std::vector<ParamProblem> checkParamValue(const ParamSpec& spec, const ParamValue& value) {
+    std::vector<ParamProblem> out;
+    auto wrong = [&](std::string_view expected) {
+        out.push_back({"", "expected a " + std::string(expected) + ", got a " + std::string(alternativeName(value))});
+    };
+    switch (spec.kind) {
+        case ParamKind::Number: {
+            const auto* x = std::get_if<double>(&value);
+            if (!x) { wrong("number"); break; }
+            if (auto m = checkNumber(spec, *x)) out.push_back({"", *m});
+            break;
+        }
+        case ParamKind::Vec3:
+        case ParamKind::Color: {
+            const auto* v = std::get_if<glm::dvec3>(&value);
+            if (!v) { wrong(spec.kind == ParamKind::Color ? "colour" : "vector"); break; }
+            for (int k = 0; k < 3; ++k) {
+                if (auto m = checkNumber(spec, (*v)[k])) out.push_back({"[" + std::to_string(k) + "]", *m});
+            }
+            break;
+        }
+        case ParamKind::Choice: {
+            const auto* s = std::get_if<std::string>(&value);
+            if (!s) { wrong("string"); break; }
+            bool known = false;
+            std::string list;
+            for (const auto& c : spec.choices) {
+                known = known || c == *s;
+                list += (list.empty() ? "" : ", ") + c;
+            }
+            if (!known) out.push_back({"", "unknown " + spec.name + " '" + *s + "' (expected one of: " + list + ")"});
+            break;
+        }
+        case ParamKind::Shape: {
+            const auto* sh = std::get_if<Shape>(&value);
+            if (!sh) { wrong("shape"); break; }
+            checkShape(*sh, out);
+            break;
+        }
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] NodeType and NodeTypeRegistry
+
+namespace {
+template <class T>
+const T* findByName(const std::vector<T>& items, std::string_view n) {
+    for (const auto& item : items) {
+        if (item.name == n) return &item;
+    }
+    return nullptr;
+}
+}  // namespace
+
+const ParamSpec* NodeType::param(std::string_view n) const { return findByName(params, n); }
+const PortSpec* NodeType::input(std::string_view n) const { return findByName(inputs, n); }
+const PortSpec* NodeType::output(std::string_view n) const { return findByName(outputs, n); }
+
+const NodeType& NodeTypeRegistry::registerType(NodeType type) {
+    auto fail = [&](const std::string& why) {
+        throw std::invalid_argument("node type '" + type.name + "': " + why);
+    };
+    if (type.name.empty()) fail("empty name");
+    if (find(type.name)) fail("already registered");
+    auto uniqueNames = [&](const auto& items, const char* what) {
+        std::set<std::string> seen;
+        for (const auto& item : items) {
+            if (item.name.empty() || !seen.insert(item.name).second) {
+                fail(std::string("empty or duplicate ") + what + " name '" + item.name + "'");
+            }
+        }
+    };
+    uniqueNames(type.inputs, "input");
+    uniqueNames(type.outputs, "output");
+    uniqueNames(type.params, "parameter");
+    for (const auto& p : type.params) {
+        if (p.defaultValue && !checkParamValue(p, *p.defaultValue).empty()) {
+            fail("default of parameter '" + p.name + "' fails its own spec");
+        }
+    }
+    for (const auto& [a, b] : type.orderedParams) {
+        const auto* pa = type.param(a);
+        const auto* pb = type.param(b);
+        if (!pa || !pb || pa->kind != ParamKind::Number || pb->kind != ParamKind::Number) {
+            fail("ordered pair '" + a + "' <= '" + b + "' must name two number parameters");
+        }
+    }
+    types_.push_back(std::move(type));
+    return types_.back();
+}
+
+const NodeType* NodeTypeRegistry::find(std::string_view n) const {
+    for (const auto& t : types_) {
+        if (t.name == n) return &t;
+    }
+    return nullptr;
+}
+
+std::vector<std::string> NodeTypeRegistry::names() const {
+    std::vector<std::string> out;
+    out.reserve(types_.size());
+    for (const auto& t : types_) out.push_back(t.name);
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] built-in types
+
+namespace {
+
+ParamSpec number(std::string name, double def, std::optional<double> lo, std::optional<double> hi,
+                 std::string description) {
+    return {std::move(name), ParamKind::Number, ParamValue{def}, lo, hi, {}, std::move(description)};
+}
+
+ParamSpec color(std::string name, glm::dvec3 def, std::string description) {
+    return {std::move(name), ParamKind::Color, ParamValue{def}, 0.0, std::nullopt, {}, std::move(description)};
+}
+
+NodeType highlightType() {
+    NodeType t;
+    t.name = std::string(node_types::kHighlight);
+    t.displayName = "Highlight";
+    t.category = "Highlight";
+    t.description = "One highlight layer: a shape drawn on the guide sphere's UV canvas and how it "
+                    "follows the camera and the light (step I).";
+    t.outputs = {{"layer", PortType::Layer, false, "the highlight layer"}};
+    t.params = {
+        {"shape", ParamKind::Shape, ParamValue{Shape{}}, std::nullopt, std::nullopt, {},
+         "closed outlines of control points (u, v) in texture space, filled with the non-zero rule"},
+        number("alpha_view", 0.0, std::nullopt, std::nullopt, "alpha_v: how much du follows the camera's azimuth"),
+        number("alpha_light", 0.0, std::nullopt, std::nullopt, "alpha_l: how much du follows the light's azimuth"),
+        number("beta_view", 0.0, std::nullopt, std::nullopt, "beta_v: how much dv follows the camera's elevation"),
+        number("beta_light", 0.0, std::nullopt, std::nullopt, "beta_l: how much dv follows the light's elevation"),
+        number("dv_min", -1.0, std::nullopt, std::nullopt, "lower limit of the vertical offset dv"),
+        number("dv_max", 1.0, std::nullopt, std::nullopt, "upper limit of the vertical offset dv"),
+        color("color", {1.0, 1.0, 1.0}, "highlight colour, linear RGB, each >= 0"),
+        number("intensity", 1.0, 0.0, std::nullopt, "multiplies the colour"),
+        number("softness", 0.004, 0.0, 0.5, "feather width of the mask edge, in v units"),
+        {"blend", ParamKind::Choice, ParamValue{std::string(blendModeName(BlendMode::Add))}, std::nullopt,
+         std::nullopt,
+         {std::string(blendModeName(BlendMode::Add)), std::string(blendModeName(BlendMode::Screen)),
+          std::string(blendModeName(BlendMode::Over))},
+         "how the layer goes on top of what is below it"},
+    };
+    t.orderedParams = {{"dv_min", "dv_max"}};
+    return t;
+}
+
+NodeType guideSphereType() {
+    NodeType t;
+    t.name = std::string(node_types::kGuideSphere);
+    t.displayName = "Guide Sphere";
+    t.category = "Sphere";
+    t.description = "The guide sphere at centre O with its highlight layers composed in order, "
+                    "as a cube environment map (step II).";
+    t.inputs = {{"layers", PortType::Layer, true, "highlight layers, bottom first"}};
+    t.outputs = {{"cubemap", PortType::Cubemap, false, "the composed cube map"}};
+    t.params = {{"center", ParamKind::Vec3, std::nullopt, std::nullopt, std::nullopt, {},
+                 "O, model-local; default: the bounding-box centre of the preset's mesh"}};
+    return t;
+}
+
+NodeType toonShadingType() {
+    const ToonParams toon;
+    NodeType t;
+    t.name = std::string(node_types::kToonShading);
+    t.displayName = "Toon Shading";
+    t.category = "Shading";
+    t.description = "Looks the cube map up with the pseudonormal blend and puts it on a cel-shaded "
+                    "diffuse term (step III).";
+    t.inputs = {{"environment", PortType::Cubemap, false, "the guide sphere's cube map"}};
+    t.outputs = {{"shading", PortType::Shading, false, "the shaded result"}};
+    t.params = {
+        number("gamma", 1.0, 0.0, 1.0, "1: sphere-like pseudonormal, 0: the true normals"),
+        color("lit_color", toon.litColor, "diffuse colour on the lit side"),
+        color("shadow_color", toon.shadowColor, "diffuse colour on the shadow side"),
+        number("threshold", toon.threshold, -1.0, 1.0, "dot(n, l) where shadow turns to lit"),
+        number("softness", toon.softness, 0.0, 1.0, "half width of the shadow/lit transition"),
+        color("base_color", {1.0, 1.0, 1.0}, "albedo multiplying the diffuse term"),
+    };
+    return t;
+}
+
+}  // namespace
+
+NodeTypeRegistry makeBuiltinRegistry() {
+    NodeTypeRegistry r;
+    r.registerType(highlightType());
+    r.registerType(guideSphereType());
+    r.registerType(toonShadingType());
+    return r;
+}
+
+NodeTypeRegistry& builtinNodeTypes() {
+    static NodeTypeRegistry registry = makeBuiltinRegistry();
+    return registry;
+}
+
+}  // namespace glint

@@ -1,0 +1,853 @@
+// Reading presets: JSON text -> Document, collecting every problem.
+//
+// [SECTION] JSON parsing (SAX builder: paths, duplicate keys, line/column)
+// [SECTION] reader helpers (types, fields, suggestions)
+// [SECTION] parameters and shapes
+// [SECTION] scene
+// [SECTION] nodes and connections
+// [SECTION] entry points
+#include "glint/graph/preset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+namespace glint {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr std::string_view kTopLevelFields[] = {"$schema", "format", "version", "name",  "mesh",
+                                                "scene",   "frame",  "output",  "nodes"};
+constexpr std::string_view kNodeFields[] = {"id", "type", "params", "inputs", "position"};
+constexpr std::string_view kSceneFields[] = {"camera", "light"};
+constexpr std::string_view kCameraFields[] = {"eye", "target", "up"};
+constexpr std::string_view kLightFields[] = {"type", "position", "direction"};
+constexpr std::string_view kOutlineFields[] = {"points"};
+constexpr std::string_view kPointFields[] = {"u", "v", "smooth", "weight"};
+
+std::string key(const std::string& path, std::string_view k) {
+    return path.empty() ? std::string(k) : path + "." + std::string(k);
+}
+std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] JSON parsing
+
+// Builds the DOM like nlohmann's own parser, and also knows the JSON path of the value
+// being read, so that duplicate keys and numbers too large for a double get a path.
+class SaxBuilder {
+public:
+    using number_integer_t = Json::number_integer_t;
+    using number_unsigned_t = Json::number_unsigned_t;
+    using number_float_t = Json::number_float_t;
+    using string_t = Json::string_t;
+    using binary_t = Json::binary_t;
+
+    Json root;
+    std::vector<std::string> duplicates;   // JSON paths of repeated keys
+    struct Error {
+        std::size_t position = 0;
+        std::string lastToken;
+        int id = 0;
+        std::string what;
+        std::string path;
+    };
+    std::optional<Error> error;
+
+    bool null() { return add(nullptr); }
+    bool boolean(bool v) { return add(v); }
+    bool number_integer(number_integer_t v) { return add(v); }
+    bool number_unsigned(number_unsigned_t v) { return add(v); }
+    bool number_float(number_float_t v, const string_t&) { return add(v); }
+    bool string(string_t& v) { return add(v); }
+    bool binary(binary_t&) { return add(nullptr); }
+    bool start_object(std::size_t) { return open(Json::object()); }
+    bool start_array(std::size_t) { return open(Json::array()); }
+    bool end_object() { return close(); }
+    bool end_array() { return close(); }
+    bool key(string_t& k) {
+        Frame& top = frames_.back();
+        top.key = k;
+        if (!top.keys.insert(k).second) duplicates.push_back(nextPath());
+        return true;
+    }
+    bool parse_error(std::size_t position, const std::string& lastToken, const Json::exception& ex) {
+        error = Error{position, lastToken, ex.id, ex.what(), nextPath()};
+        return false;
+    }
+
+private:
+    struct Frame {
+        Json* value;
+        std::string key;
+        std::set<std::string> keys;
+    };
+    std::vector<Frame> frames_;
+
+    // Path of the value about to be added (or of the key just read).
+    std::string nextPath() const {
+        std::string p;
+        for (std::size_t i = 0; i < frames_.size(); ++i) {
+            const Frame& f = frames_[i];
+            if (f.value->is_array()) {
+                const std::size_t n = f.value->size();
+                p = index(p, i + 1 < frames_.size() ? n - 1 : n);
+            } else {
+                p = glint::key(p, f.key);
+            }
+        }
+        return p;
+    }
+
+    Json* place(Json v) {
+        if (frames_.empty()) {
+            root = std::move(v);
+            return &root;
+        }
+        Json& top = *frames_.back().value;
+        if (top.is_array()) {
+            top.push_back(std::move(v));
+            return &top.back();
+        }
+        Json& slot = top[frames_.back().key];
+        slot = std::move(v);
+        return &slot;
+    }
+    bool add(Json v) {
+        place(std::move(v));
+        return true;
+    }
+    bool open(Json v) {
+        frames_.push_back({place(std::move(v)), {}, {}});
+        return true;
+    }
+    bool close() {
+        frames_.pop_back();
+        return true;
+    }
+};
+
+struct LineColumn {
+    std::size_t line = 1;
+    std::size_t column = 1;
+};
+
+// `position` is nlohmann's count of bytes read: the 1-based index of the last one.
+LineColumn lineColumnOf(std::string_view text, std::size_t position) {
+    const std::size_t idx = std::min(position == 0 ? 0 : position - 1, text.size());
+    LineColumn lc;
+    std::size_t lineStart = 0;
+    for (std::size_t i = 0; i < idx; ++i) {
+        if (text[i] == '\n') {
+            ++lc.line;
+            lineStart = i + 1;
+        }
+    }
+    lc.column = idx - lineStart + 1;
+    return lc;
+}
+
+// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..."
+// -> "syntax error ..."
+std::string cleanParseMessage(const std::string& what) {
+    std::string m = what;
+    if (auto b = m.find("] "); b != std::string::npos) m = m.substr(b + 2);
+    if (m.rfind("parse error", 0) == 0) {
+        if (auto c = m.find(": "); c != std::string::npos) m = m.substr(c + 2);
+    }
+    return m;
+}
+
+std::optional<Json> parseJson(std::string_view text, const std::string& file, std::vector<Diagnostic>& diags) {
+    SaxBuilder b;
+    const bool ok = Json::sax_parse(text.begin(), text.end(), &b);
+    if (!ok || b.error) {
+        const SaxBuilder::Error e = b.error.value_or(SaxBuilder::Error{});
+        const LineColumn lc = lineColumnOf(text, e.position);
+        const std::string at = "line " + std::to_string(lc.line) + ", column " + std::to_string(lc.column);
+        if (e.id == 406) {   // out_of_range: number overflow, e.g. 1e999
+            diags.push_back({file, e.path.empty() ? at : e.path,
+                             "number " + e.lastToken + " is out of range (not a finite double), at " + at});
+            return std::nullopt;
+        }
+        std::string message = "invalid JSON: " + cleanParseMessage(e.what);
+        // A trailing comma is the commonest slip in hand-written JSON.
+        if (e.position > 0 && e.position <= text.size()) {
+            const char last = text[e.position - 1];
+            std::size_t i = e.position - 1;
+            while (i > 0 && std::isspace(static_cast<unsigned char>(text[i - 1]))) --i;
+            if ((last == '}' || last == ']') && i > 0 && text[i - 1] == ',') message += " (trailing comma?)";
+        }
+        diags.push_back({file, at, message});
+        return std::nullopt;
+    }
+    for (const auto& p : b.duplicates) {
+        diags.push_back({file, p, "duplicate field (each field may appear once)"});
+    }
+    return std::move(b.root);
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] reader helpers
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// " (did you mean 'x'?)" when a known name is close to `word`, else "".
+template <class Names>
+std::string suggestion(std::string_view word, const Names& known) {
+    const std::size_t limit = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : 3;
+    std::string best;
+    std::size_t bestD = limit + 1;
+    for (const auto& k : known) {
+        const std::string_view kv(k);
+        const std::size_t d = editDistance(word, kv);
+        if (d < bestD && d < kv.size()) {
+            bestD = d;
+            best = std::string(kv);
+        }
+    }
+    return best.empty() ? std::string() : " (did you mean " + ticked(best) + "?)";
+}
+
+std::string typeName(const Json& j) {
+    switch (j.type()) {
+        case Json::value_t::null: return "null";
+        case Json::value_t::boolean: return "boolean";
+        case Json::value_t::number_integer:
+        case Json::value_t::number_unsigned:
+        case Json::value_t::number_float: return "number";
+        case Json::value_t::string: return "string";
+        case Json::value_t::array: return "array";
+        case Json::value_t::object: return "object";
+        default: return "binary";
+    }
+}
+
+struct Reader {
+    std::string file;
+    const NodeTypeRegistry& registry;
+    std::vector<Diagnostic> diags;
+
+    void error(const std::string& where, std::string message) { diags.push_back({file, where, std::move(message)}); }
+
+    void expected(const std::string& where, std::string_view what, const Json& got) {
+        error(where, "expected " + std::string(what) + ", got " + typeName(got));
+    }
+
+    template <class Names>
+    void checkFields(const Json& obj, const std::string& path, const Names& known) {
+        for (const auto& [k, v] : obj.items()) {
+            if (std::find(std::begin(known), std::end(known), k) == std::end(known)) {
+                error(key(path, k), "unknown field " + ticked(k) + suggestion(k, known));
+            }
+        }
+    }
+
+    const Json* field(const Json& obj, std::string_view k) {
+        auto it = obj.find(k);
+        return it == obj.end() ? nullptr : &*it;
+    }
+
+    std::optional<double> number(const Json& j, const std::string& path) {
+        if (!j.is_number()) {
+            expected(path, "a number", j);
+            return std::nullopt;
+        }
+        const double x = j.get<double>();
+        if (!std::isfinite(x)) {
+            error(path, "expected a finite number");
+            return std::nullopt;
+        }
+        return x;
+    }
+
+    std::optional<std::string> string(const Json& j, const std::string& path, bool nonEmpty = false) {
+        if (!j.is_string()) {
+            expected(path, "a string", j);
+            return std::nullopt;
+        }
+        auto s = j.get<std::string>();
+        if (s.size() > limits::kMaxStringLength) {
+            error(path, "string too long (at most " + std::to_string(limits::kMaxStringLength) + " bytes)");
+            return std::nullopt;
+        }
+        if (nonEmpty && s.empty()) {
+            error(path, "must not be empty");
+            return std::nullopt;
+        }
+        return s;
+    }
+
+    std::optional<long long> integer(const Json& j, const std::string& path) {
+        if (j.is_number_integer() || j.is_number_unsigned()) {
+            if (j.is_number_unsigned() && j.get<std::uint64_t>() > std::uint64_t{1} << 62) {
+                error(path, "integer out of range");
+                return std::nullopt;
+            }
+            return j.get<long long>();
+        }
+        if (j.is_number_float()) {
+            const double x = j.get<double>();
+            if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < 9e15) return static_cast<long long>(x);
+        }
+        expected(path, "an integer", j);
+        return std::nullopt;
+    }
+
+    // An array of exactly `n` finite numbers.
+    template <std::size_t N>
+    std::optional<std::array<double, N>> numbers(const Json& j, const std::string& path, std::string_view form) {
+        if (!j.is_array() || j.size() != N) {
+            error(path, "expected " + std::string(form) + ", got " +
+                            (j.is_array() ? "an array of " + std::to_string(j.size()) + " elements" : typeName(j)));
+            return std::nullopt;
+        }
+        std::array<double, N> out{};
+        bool ok = true;
+        for (std::size_t k = 0; k < N; ++k) {
+            auto x = number(j[k], index(path, k));
+            ok = ok && x.has_value();
+            if (x) out[k] = *x;
+        }
+        return ok ? std::optional(out) : std::nullopt;
+    }
+
+    std::optional<glm::dvec3> vec3(const Json& j, const std::string& path, std::string_view form = "[x, y, z]") {
+        auto a = numbers<3>(j, path, form);
+        if (!a) return std::nullopt;
+        return glm::dvec3((*a)[0], (*a)[1], (*a)[2]);
+    }
+
+    // -----------------------------------------------------------------------------------
+    // [SECTION] parameters and shapes
+
+    // The JSON form of one point; a placeholder on error so later counts stay right.
+    ControlPoint point(const Json& j, const std::string& path, bool& ok) {
+        ControlPoint p;
+        const std::string form = R"(expected [u, v] or {"u": ..., "v": ...})";
+        if (j.is_array()) {
+            if (j.size() != 2) {
+                error(path, form + ", got an array of " + std::to_string(j.size()) + " elements");
+                ok = false;
+                return p;
+            }
+            auto u = number(j[0], index(path, 0));
+            auto v = number(j[1], index(path, 1));
+            if (!u || !v) {
+                ok = false;
+                return p;
+            }
+            p.uv = {*u, *v};
+            return p;
+        }
+        if (!j.is_object()) {
+            error(path, form + ", got " + typeName(j));
+            ok = false;
+            return p;
+        }
+        checkFields(j, path, kPointFields);
+        const std::size_t before = diags.size();
+        for (const char* c : {"u", "v"}) {
+            const Json* f = field(j, c);
+            if (!f) {
+                error(path, "missing field " + ticked(c) + " (" + form + ")");
+                continue;
+            }
+            if (auto x = number(*f, key(path, c))) p.uv[c[0] == 'u' ? 0 : 1] = *x;
+        }
+        if (const Json* f = field(j, "smooth")) {
+            if (f->is_boolean()) p.smooth = f->get<bool>();
+            else expected(key(path, "smooth"), "true or false", *f);
+        }
+        if (const Json* f = field(j, "weight")) {
+            if (auto w = number(*f, key(path, "weight"))) p.weight = *w;
+        }
+        if (diags.size() != before) ok = false;
+        return p;
+    }
+
+    std::optional<Shape> shape(const Json& j, const std::string& path) {
+        if (!j.is_array()) {
+            error(path, R"(expected a list of outlines [{"points": [...]}, ...], got )" + typeName(j));
+            return std::nullopt;
+        }
+        Shape s;
+        bool ok = true;
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            const std::string op = index(path, i);
+            const Json& o = j[i];
+            if (!o.is_object()) {
+                expected(op, R"(an outline {"points": [...]})", o);
+                ok = false;
+                continue;
+            }
+            checkFields(o, op, kOutlineFields);
+            const Json* pts = field(o, "points");
+            if (!pts) {
+                error(op, "missing field 'points'");
+                ok = false;
+                continue;
+            }
+            if (!pts->is_array()) {
+                expected(key(op, "points"), "a list of points", *pts);
+                ok = false;
+                continue;
+            }
+            Outline outline;
+            outline.points.reserve(pts->size());
+            for (std::size_t k = 0; k < pts->size(); ++k) {
+                outline.points.push_back(point((*pts)[k], index(key(op, "points"), k), ok));
+            }
+            s.outlines.push_back(std::move(outline));
+        }
+        // Counts and ranges are checked even when some point was malformed.
+        const std::size_t before = diags.size();
+        ParamSpec spec;
+        spec.kind = ParamKind::Shape;
+        for (const auto& p : checkParamValue(spec, s)) error(path + p.where, p.message);
+        if (!ok || diags.size() != before) return std::nullopt;
+        return s;
+    }
+
+    std::optional<ParamValue> paramValue(const ParamSpec& spec, const Json& j, const std::string& path) {
+        std::optional<ParamValue> v;
+        switch (spec.kind) {
+            case ParamKind::Number:
+                if (auto x = number(j, path)) v = *x;
+                break;
+            case ParamKind::Vec3:
+                if (auto x = vec3(j, path)) v = *x;
+                break;
+            case ParamKind::Color:
+                if (auto x = vec3(j, path, "[r, g, b]")) v = *x;
+                break;
+            case ParamKind::Choice:
+                if (auto x = string(j, path)) v = *x;
+                break;
+            case ParamKind::Shape:
+                return shape(j, path);   // fully checked already
+        }
+        if (!v) return std::nullopt;
+        const auto problems = checkParamValue(spec, *v);
+        for (const auto& p : problems) error(path + p.where, p.message);
+        return problems.empty() ? v : std::nullopt;
+    }
+
+    using Params = std::map<std::string, ParamValue, std::less<>>;
+
+    Params params(const NodeType& type, const Json& j, const std::string& path) {
+        Params out;
+        if (!j.is_object()) {
+            expected(path, "an object of parameters", j);
+            return out;
+        }
+        std::vector<std::string> names;
+        for (const auto& p : type.params) names.push_back(p.name);
+        for (const auto& [k, v] : j.items()) {
+            const ParamSpec* spec = type.param(k);
+            if (!spec) {
+                const std::string hint = suggestion(k, names);
+                error(key(path, k), "unknown field " + ticked(k) +
+                                        (hint.empty() ? " (" + type.name + " parameters: " + join(names) + ")" : hint));
+                continue;
+            }
+            if (auto value = paramValue(*spec, v, key(path, k))) out.emplace(k, std::move(*value));
+        }
+        for (const auto& [lo, hi] : type.orderedParams) {
+            auto valueOf = [&](const std::string& n) -> std::optional<double> {
+                if (auto it = out.find(n); it != out.end()) return std::get<double>(it->second);
+                if (j.contains(n)) return std::nullopt;   // given but bad: already reported
+                const auto& def = type.param(n)->defaultValue;
+                return def ? std::optional(std::get<double>(*def)) : std::nullopt;
+            };
+            const auto a = valueOf(lo);
+            const auto b = valueOf(hi);
+            if (a && b && *a > *b) {
+                error(key(path, j.contains(lo) ? lo : hi), lo + " (" + formatNumber(*a) + ") must not be greater than " +
+                                                               hi + " (" + formatNumber(*b) + ")");
+                out.erase(lo);
+                out.erase(hi);
+            }
+        }
+        return out;
+    }
+
+    static std::string join(const std::vector<std::string>& names) {
+        std::string s;
+        for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+        return s;
+    }
+
+    // -----------------------------------------------------------------------------------
+    // [SECTION] scene
+
+    void camera(const Json& j, const std::string& path, Camera& cam) {
+        if (!j.is_object()) return expected(path, "an object", j);
+        checkFields(j, path, kCameraFields);
+        if (const Json* e = field(j, "eye")) {
+            if (auto v = vec3(*e, key(path, "eye"))) cam.eye = *v;
+        } else {
+            error(path, "missing field 'eye'");
+        }
+        if (const Json* t = field(j, "target")) {
+            if (auto v = vec3(*t, key(path, "target"))) {
+                cam.target = *v;
+                if (*v == cam.eye) error(key(path, "target"), "target must differ from eye");
+            }
+        }
+        if (const Json* u = field(j, "up")) {
+            if (auto v = vec3(*u, key(path, "up"))) {
+                cam.up = *v;
+                if (*v == glm::dvec3(0.0)) error(key(path, "up"), "up must not be [0, 0, 0]");
+            }
+        }
+    }
+
+    void light(const Json& j, const std::string& path, Light& l) {
+        if (!j.is_object()) return expected(path, "an object", j);
+        checkFields(j, path, kLightFields);
+        const Json* t = field(j, "type");
+        if (!t) return error(path, R"(missing field 'type' ("point" or "directional"))");
+        auto type = string(*t, key(path, "type"));
+        if (!type) return;
+        const bool point = *type == "point";
+        if (!point && *type != "directional") {
+            return error(key(path, "type"), "unknown light type " + ticked(*type) + R"( (expected "point" or "directional"))");
+        }
+        const char* needed = point ? "position" : "direction";
+        const char* other = point ? "direction" : "position";
+        if (field(j, other)) {
+            error(key(path, other), std::string("a ") + *type + " light has '" + needed + "', not '" + other + "'");
+        }
+        const Json* v = field(j, needed);
+        if (!v) return error(path, std::string("missing field '") + needed + "' (a " + *type + " light needs it)");
+        auto x = vec3(*v, key(path, needed));
+        if (!x) return;
+        if (point) {
+            l = Light::point(*x);
+        } else {
+            if (*x == glm::dvec3(0.0)) return error(key(path, needed), "direction must not be [0, 0, 0]");
+            l = Light::directional(*x);
+        }
+    }
+
+    void scene(const Json& j, const std::string& path, Scene& s) {
+        if (!j.is_object()) return expected(path, "an object", j);
+        checkFields(j, path, kSceneFields);
+        if (const Json* c = field(j, "camera")) camera(*c, key(path, "camera"), s.camera);
+        if (const Json* l = field(j, "light")) light(*l, key(path, "light"), s.light);
+    }
+
+    // -----------------------------------------------------------------------------------
+    // [SECTION] nodes and connections
+
+    struct PendingInputs {
+        std::string nodeId;
+        std::string path;
+        const Json* inputs;
+    };
+
+    void node(const Json& j, const std::string& path, Document& doc, std::vector<PendingInputs>& pending,
+              std::map<std::string, std::string>& firstSeen, std::set<std::string>& broken) {
+        if (!j.is_object()) return expected(path, "a node object {\"id\": ..., \"type\": ...}", j);
+        checkFields(j, path, kNodeFields);
+        std::optional<std::string> id;
+        if (const Json* f = field(j, "id")) {
+            id = string(*f, key(path, "id"));
+            if (id && !isValidNodeId(*id)) {
+                error(key(path, "id"), "invalid node id " + ticked(*id) +
+                                           ": use letters, digits and '_', not starting with a digit, at most " +
+                                           std::to_string(limits::kMaxIdLength) + " characters");
+                id.reset();
+            }
+            if (id) {
+                if (auto it = firstSeen.find(*id); it != firstSeen.end()) {
+                    error(key(path, "id"), "duplicate node id " + ticked(*id) + " (first used at " + it->second + ")");
+                    return;   // the first one keeps the id
+                }
+                firstSeen.emplace(*id, path);
+            }
+        } else {
+            error(path, "missing field 'id'");
+        }
+        const NodeType* type = nullptr;
+        if (const Json* f = field(j, "type")) {
+            if (auto t = string(*f, key(path, "type"))) {
+                type = registry.find(*t);
+                if (!type) {
+                    error(key(path, "type"), "unknown node type " + ticked(*t) + suggestion(*t, registry.names()) +
+                                                 " (known types: " + join(registry.names()) + ")");
+                }
+            }
+        } else {
+            error(path, "missing field 'type'");
+        }
+        std::optional<glm::dvec2> position;
+        if (const Json* f = field(j, "position")) {
+            if (auto p = numbers<2>(*f, key(path, "position"), "[x, y]")) position = glm::dvec2((*p)[0], (*p)[1]);
+        }
+        Params values;
+        if (type) {
+            if (const Json* f = field(j, "params")) values = params(*type, *f, key(path, "params"));
+        }
+        if (!id || !type) {
+            if (id) broken.insert(*id);   // connections to it would only repeat the problem
+            return;
+        }
+        if (doc.nodes().size() >= limits::kMaxNodes) {
+            broken.insert(*id);
+            return;   // reported once for the whole list
+        }
+        doc.addNode(*id, type->name, position);
+        try {
+            doc.setParams(*id, values);
+        } catch (const InputError& e) {   // not expected: every value was checked above
+            for (const auto& d : e.diagnostics()) error(key(path, "params"), d.message);
+        }
+        if (const Json* f = field(j, "inputs")) pending.push_back({*id, key(path, "inputs"), f});
+    }
+
+    void inputs(const PendingInputs& p, Document& doc, const std::set<std::string>& broken) {
+        const Json& j = *p.inputs;
+        const NodeType& type = *doc.typeOf(p.nodeId);
+        if (!j.is_object()) return expected(p.path, R"(an object {"port": ["node", ...]})", j);
+        std::vector<std::string> ports;
+        for (const auto& in : type.inputs) ports.push_back(in.name);
+        // In the type's port order, so that documents compare equal however it was written.
+        for (const auto& [k, v] : j.items()) {
+            if (!type.input(k)) {
+                const std::string hint = suggestion(k, ports);
+                error(key(p.path, k), "unknown field " + ticked(k) +
+                                          (hint.empty() ? " (" + type.name + " inputs: " +
+                                                              (ports.empty() ? std::string("none") : join(ports)) + ")"
+                                                        : hint));
+            }
+        }
+        for (const auto& in : type.inputs) {
+            const Json* f = field(j, in.name);
+            if (!f) continue;
+            const std::string path = key(p.path, in.name);
+            std::vector<std::pair<const Json*, std::string>> entries;
+            if (f->is_string()) {
+                entries.emplace_back(f, path);
+            } else if (f->is_array()) {
+                for (std::size_t i = 0; i < f->size(); ++i) entries.emplace_back(&(*f)[i], index(path, i));
+            } else {
+                expected(path, R"(a list of sources ["node" or "node.port", ...])", *f);
+                continue;
+            }
+            if (!in.multi && entries.size() > 1) {
+                error(path, "input " + ticked(in.name) + " takes one connection, got " + std::to_string(entries.size()));
+                continue;
+            }
+            for (const auto& [e, at] : entries) source(*e, at, p.nodeId, in.name, doc, broken);
+        }
+    }
+
+    void source(const Json& j, const std::string& path, const std::string& toNode, const std::string& toPort,
+                Document& doc, const std::set<std::string>& broken) {
+        auto text = string(j, path);
+        if (!text) return;
+        const auto dot = text->find('.');
+        const std::string from = text->substr(0, dot);
+        if (broken.count(from)) return;
+        const NodeType* type = doc.typeOf(from);
+        if (!type) {
+            std::vector<std::string> ids;
+            for (const auto& n : doc.nodes()) ids.push_back(n.id);
+            return error(path, "unknown node " + ticked(from) + suggestion(from, ids));
+        }
+        std::string port;
+        if (dot != std::string::npos) {
+            port = text->substr(dot + 1);
+        } else if (type->outputs.size() == 1) {
+            port = type->outputs.front().name;
+        } else if (type->outputs.empty()) {
+            return error(path, "node " + ticked(from) + " (" + type->name + ") has no outputs");
+        } else {
+            std::vector<std::string> outs;
+            for (const auto& o : type->outputs) outs.push_back(o.name);
+            return error(path, "node " + ticked(from) + " has several outputs (" + join(outs) + "): write " +
+                                   ticked(from + "." + outs.front()) + " or another");
+        }
+        const Connection c{from, port, toNode, toPort};
+        if (auto why = doc.checkConnection(c)) return error(path, *why);
+        doc.connect(c);
+    }
+
+    // -----------------------------------------------------------------------------------
+
+    std::optional<Document> document(const Json& root) {
+        if (!root.is_object()) {
+            error("", "expected a JSON object at the top level, got " + typeName(root));
+            return std::nullopt;
+        }
+        // format and version first: without them nothing else can be read.
+        const Json* format = field(root, "format");
+        if (!format) {
+            error("format", "missing field 'format' (a Glint preset starts with \"format\": \"" +
+                                std::string(kPresetFormat) + "\")");
+            return std::nullopt;
+        }
+        auto f = string(*format, "format");
+        if (!f) return std::nullopt;
+        if (*f != kPresetFormat) {
+            error("format", "not a Glint preset: format is " + ticked(*f) + ", expected '" + std::string(kPresetFormat) + "'");
+            return std::nullopt;
+        }
+        std::string supported;
+        for (int v : kSupportedPresetVersions) supported += (supported.empty() ? "" : ", ") + std::to_string(v);
+        const Json* version = field(root, "version");
+        if (!version) {
+            error("version", "missing field 'version' (supported versions: " + supported + ")");
+            return std::nullopt;
+        }
+        auto v = integer(*version, "version");
+        if (!v) return std::nullopt;
+        if (std::find(std::begin(kSupportedPresetVersions), std::end(kSupportedPresetVersions), *v) ==
+            std::end(kSupportedPresetVersions)) {
+            error("version", "unsupported version " + std::to_string(*v) + " (supported versions: " + supported + ")");
+            return std::nullopt;
+        }
+
+        Document doc(registry);
+        checkFields(root, "", kTopLevelFields);
+        if (const Json* s = field(root, "$schema")) (void)string(*s, "$schema");
+        if (const Json* n = field(root, "name")) {
+            if (auto s = string(*n, "name")) doc.name = *s;
+        }
+        if (const Json* m = field(root, "mesh")) {
+            if (auto s = string(*m, "mesh", true)) doc.mesh = *s;
+        }
+        if (const Json* fr = field(root, "frame")) {
+            if (auto x = integer(*fr, "frame")) {
+                if (*x < -1000000000 || *x > 1000000000) error("frame", "frame out of range");
+                else doc.frame = static_cast<int>(*x);
+            }
+        }
+        if (const Json* s = field(root, "scene")) scene(*s, "scene", doc.scene);
+
+        const Json* nodes = field(root, "nodes");
+        std::vector<PendingInputs> pending;
+        std::set<std::string> broken;
+        if (!nodes) {
+            error("nodes", "missing field 'nodes' (a list of nodes)");
+        } else if (!nodes->is_array()) {
+            expected("nodes", "a list of nodes", *nodes);
+        } else {
+            if (nodes->size() > limits::kMaxNodes) {
+                error("nodes", "too many nodes: " + std::to_string(nodes->size()) + " (at most " +
+                                   std::to_string(limits::kMaxNodes) + ")");
+            }
+            std::map<std::string, std::string> firstSeen;
+            for (std::size_t i = 0; i < nodes->size(); ++i) {
+                node((*nodes)[i], index("nodes", i), doc, pending, firstSeen, broken);
+            }
+            for (const auto& p : pending) inputs(p, doc, broken);
+        }
+
+        if (const Json* o = field(root, "output")) {
+            if (auto s = string(*o, "output")) {
+                const Node* n = doc.findNode(*s);
+                if (!n) {
+                    if (!broken.count(*s)) {
+                        std::vector<std::string> ids;
+                        for (const auto& nd : doc.nodes()) ids.push_back(nd.id);
+                        error("output", "unknown node " + ticked(*s) + suggestion(*s, ids));
+                    }
+                } else if (n->type != node_types::kToonShading && n->type != node_types::kGuideSphere) {
+                    error("output", "node " + ticked(*s) + " is a " + n->type +
+                                        " node; the output must be a toon_shading or guide_sphere node");
+                } else {
+                    doc.output = *s;
+                }
+            }
+        }
+        return doc;
+    }
+};
+
+std::string readFile(const std::filesystem::path& path, const std::string& label) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) {
+        throw InputError(Diagnostic{label, "", "cannot read preset: no such file"});
+    }
+    if (std::filesystem::is_directory(status)) {
+        throw InputError(Diagnostic{label, "", "cannot read preset: it is a folder"});
+    }
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > limits::kMaxPresetFileBytes) {
+        throw InputError(Diagnostic{label, "", "file too large: " + std::to_string(size) + " bytes (at most " +
+                                                   std::to_string(limits::kMaxPresetFileBytes) + ")"});
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(Diagnostic{label, "", "cannot read preset: cannot open the file"});
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw InputError(Diagnostic{label, "", "cannot read preset: read error"});
+    return std::move(ss).str();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] entry points
+
+std::span<const std::string_view> presetTopLevelFields() { return kTopLevelFields; }
+std::span<const std::string_view> presetNodeFields() { return kNodeFields; }
+
+Document presetFromJson(std::string_view text, const std::string& fileLabel, const NodeTypeRegistry& registry) {
+    Reader r{fileLabel, registry, {}};
+    std::optional<Document> doc;
+    if (auto root = parseJson(text, fileLabel, r.diags)) doc = r.document(*root);
+    if (!r.diags.empty() || !doc) throw InputError(std::move(r.diags));
+    return std::move(*doc);
+}
+
+Document loadPreset(const std::filesystem::path& path, const NodeTypeRegistry& registry) {
+    const std::string label = path.string();
+    return presetFromJson(readFile(path, label), label, registry);
+}
+
+std::vector<Diagnostic> validatePreset(const std::filesystem::path& path, const NodeTypeRegistry& registry) {
+    try {
+        const Document doc = loadPreset(path, registry);
+        EvalContext ctx;
+        ctx.file = path.string();
+        if (doc.mesh) ctx.defaultOrigin = glm::dvec3(0.0);   // stands in for the mesh's bbox centre
+        return checkEvaluable(doc, ctx);
+    } catch (const InputError& e) {
+        return e.diagnostics();
+    }
+}
+
+std::filesystem::path resolveMeshPath(const Document& doc, const std::filesystem::path& presetPath) {
+    if (!doc.mesh) return {};
+    const std::filesystem::path mesh(*doc.mesh);
+    if (mesh.is_absolute()) return mesh;
+    return presetPath.parent_path() / mesh;
+}
+
+}  // namespace glint

@@ -1,0 +1,231 @@
+// Writing presets: Document -> pretty JSON text, and the atomic save.
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "glint/graph/preset.hpp"
+
+#if __has_include(<unistd.h>)
+#include <unistd.h>
+#define GLINT_HAVE_FSYNC 1
+#endif
+
+namespace glint {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json vec(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+Json shapeJson(const Shape& shape) {
+    Json outlines = Json::array();
+    for (const auto& o : shape.outlines) {
+        Json pts = Json::array();
+        for (const auto& p : o.points) {
+            if (!p.smooth && p.weight == 1.0) {
+                pts.push_back(Json::array({p.uv.x, p.uv.y}));
+                continue;
+            }
+            Json obj = Json::object();
+            obj["u"] = p.uv.x;
+            obj["v"] = p.uv.y;
+            if (p.smooth) obj["smooth"] = true;
+            if (p.weight != 1.0) obj["weight"] = p.weight;
+            pts.push_back(std::move(obj));
+        }
+        outlines.push_back(Json{{"points", std::move(pts)}});
+    }
+    return outlines;
+}
+
+Json paramJson(const ParamValue& v) {
+    if (const auto* d = std::get_if<double>(&v)) return *d;
+    if (const auto* x = std::get_if<glm::dvec3>(&v)) return vec(*x);
+    if (const auto* s = std::get_if<std::string>(&v)) return *s;
+    return shapeJson(std::get<Shape>(v));
+}
+
+Json documentJson(const Document& doc) {
+    Json root = Json::object();
+    root["format"] = std::string(kPresetFormat);
+    root["version"] = kPresetVersion;
+    root["name"] = doc.name;
+    if (doc.mesh) root["mesh"] = *doc.mesh;
+
+    Json camera = Json::object();
+    camera["eye"] = vec(doc.scene.camera.eye);
+    if (doc.scene.camera.target) camera["target"] = vec(*doc.scene.camera.target);
+    if (doc.scene.camera.up) camera["up"] = vec(*doc.scene.camera.up);
+    Json light = Json::object();
+    if (doc.scene.light.kind == Light::Kind::Point) {
+        light["type"] = "point";
+        light["position"] = vec(doc.scene.light.position);
+    } else {
+        light["type"] = "directional";
+        light["direction"] = vec(doc.scene.light.direction);
+    }
+    root["scene"] = Json{{"camera", std::move(camera)}, {"light", std::move(light)}};
+    if (doc.frame != 1) root["frame"] = doc.frame;
+    if (doc.output) root["output"] = *doc.output;
+
+    Json nodes = Json::array();
+    for (const auto& n : doc.nodes()) {
+        const NodeType* type = doc.registry().find(n.type);
+        Json node = Json::object();
+        node["id"] = n.id;
+        node["type"] = n.type;
+        if (n.position) node["position"] = Json::array({n.position->x, n.position->y});
+        Json params = Json::object();
+        if (type) {
+            for (const auto& spec : type->params) {   // in the spec's order
+                if (auto it = n.params.find(spec.name); it != n.params.end()) params[spec.name] = paramJson(it->second);
+            }
+        }
+        if (!params.empty()) node["params"] = std::move(params);
+        Json inputs = Json::object();
+        if (type) {
+            for (const auto& in : type->inputs) {
+                Json sources = Json::array();
+                for (const auto& c : doc.inputsOf(n.id, in.name)) {
+                    const NodeType* from = doc.typeOf(c.fromNode);
+                    const bool single = from && from->outputs.size() == 1;
+                    sources.push_back(single ? c.fromNode : c.fromNode + "." + c.fromPort);
+                }
+                if (!sources.empty()) inputs[in.name] = std::move(sources);
+            }
+        }
+        if (!inputs.empty()) node["inputs"] = std::move(inputs);
+        nodes.push_back(std::move(node));
+    }
+    root["nodes"] = std::move(nodes);
+    return root;
+}
+
+// Pretty printer: 2-space indent; a container whose children are all scalars goes on
+// one line when it fits (points, colours, short parameter lists).
+class Printer {
+public:
+    std::string out;
+
+    void value(const Json& j, std::size_t indent) {
+        if (!j.is_structured()) return scalar(j);
+        if (j.empty()) {
+            out += j.is_array() ? "[]" : "{}";
+            return;
+        }
+        if (fitsOnOneLine(j, indent)) return inline_(j);
+        const bool array = j.is_array();
+        out += array ? "[\n" : "{\n";
+        std::size_t i = 0;
+        for (const auto& [k, v] : j.items()) {
+            out.append(indent + 2, ' ');
+            if (!array) {
+                out += quote(k);
+                out += ": ";
+            }
+            value(v, indent + 2);
+            out += ++i < j.size() ? ",\n" : "\n";
+        }
+        out.append(indent, ' ');
+        out += array ? "]" : "}";
+    }
+
+private:
+    static constexpr std::size_t kLineWidth = 100;
+
+    static std::string quote(const std::string& s) {
+        return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+
+    void scalar(const Json& j) {
+        if (j.is_number_float()) {
+            out += formatNumber(j.get<double>());
+        } else if (j.is_string()) {
+            out += quote(j.get<std::string>());
+        } else {
+            out += j.dump();
+        }
+    }
+
+    void inline_(const Json& j) {
+        const bool array = j.is_array();
+        out += array ? "[" : "{";
+        std::size_t i = 0;
+        for (const auto& [k, v] : j.items()) {
+            if (i++) out += ", ";
+            if (!array) {
+                out += quote(k);
+                out += ": ";
+            }
+            scalar(v);
+        }
+        out += array ? "]" : "}";
+    }
+
+    bool fitsOnOneLine(const Json& j, std::size_t indent) const {
+        for (const auto& v : j) {
+            if (v.is_structured()) return false;
+        }
+        Printer p;
+        p.inline_(j);
+        return indent + p.out.size() + 24 <= kLineWidth;   // room for the key in front
+    }
+};
+
+}  // namespace
+
+std::string presetToJson(const Document& doc) {
+    Printer p;
+    p.value(documentJson(doc), 0);
+    p.out += '\n';
+    return std::move(p.out);
+}
+
+void savePreset(const Document& doc, const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    const std::string text = presetToJson(doc);
+    auto failure = [&](const std::string& why) {
+        return RuntimeFailure("cannot save preset '" + path.string() + "': " + why);
+    };
+
+    // A unique temporary name next to the target, so that the rename stays on one file system.
+    static std::atomic<unsigned> counter{0};
+    std::random_device rd;
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    const fs::path temp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(rd()) + "-" +
+                                 std::to_string(counter.fetch_add(1)));
+
+    std::FILE* f = std::fopen(temp.c_str(), "wbx");
+    if (!f) throw failure(std::strerror(errno));
+    bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    int err = ok ? 0 : errno;
+    ok = ok && std::fflush(f) == 0;
+    if (!ok && err == 0) err = errno;
+#ifdef GLINT_HAVE_FSYNC
+    ok = ok && ::fsync(::fileno(f)) == 0;
+    if (!ok && err == 0) err = errno;
+#endif
+    if (std::fclose(f) != 0 && ok) {
+        ok = false;
+        err = errno;
+    }
+    std::error_code ec;
+    if (!ok) {
+        fs::remove(temp, ec);
+        throw failure(err ? std::strerror(err) : "write failed");
+    }
+    fs::rename(temp, path, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove(temp, ignored);
+        throw failure(ec.message());
+    }
+}
+
+}  // namespace glint
