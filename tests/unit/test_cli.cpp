@@ -18,14 +18,14 @@ using namespace glint;
 
 namespace {
 
-struct Run {
+struct CliRun {
     int code = -1;
     std::string output;   // stdout and stderr together
 };
 
-Run glint(const std::string& args) {
+CliRun runGlint(const std::string& args) {
     const std::string cmd = std::string(GLINT_CLI_PATH) + " " + args + " 2>&1";
-    Run r;
+    CliRun r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return r;
     char buf[4096];
@@ -49,21 +49,21 @@ bool emptyOrMissing(const fs::path& dir) { return !fs::exists(dir) || fs::is_emp
 }  // namespace
 
 TEST(Cli, HelpAndVersion) {
-    const Run help = glint("--help");
+    const CliRun help = runGlint("--help");
     EXPECT_EQ(help.code, 0);
     EXPECT_NE(help.output.find("bake"), std::string::npos);
     EXPECT_NE(help.output.find("validate"), std::string::npos);
-    const Run bakeHelp = glint("bake --help");
+    const CliRun bakeHelp = runGlint("bake --help");
     EXPECT_EQ(bakeHelp.code, 0);
     EXPECT_NE(bakeHelp.output.find("--threads"), std::string::npos);
-    EXPECT_EQ(glint("--version").code, 0);
-    EXPECT_EQ(glint("").code, 2);
-    EXPECT_EQ(glint("frobnicate").code, 2);
+    EXPECT_EQ(runGlint("--version").code, 0);
+    EXPECT_EQ(runGlint("").code, 2);
+    EXPECT_EQ(runGlint("frobnicate").code, 2);
 }
 
 TEST(Cli, BakesSixFacesOfTheSample) {
     const fs::path dir = test::scratchDir("cli_bake");
-    const Run r = glint("bake " + angelRing() + " --size 32 --frame 7 --out " + (dir / "ring_{face}.####.png").string() +
+    const CliRun r = runGlint("bake " + angelRing() + " --size 32 --frame 7 --out " + (dir / "ring_{face}.####.png").string() +
                         " --latlong " + (dir / "ring_latlong.exr").string());
     ASSERT_EQ(r.code, 0) << r.output;
     for (const CubeFace f : kCubeFaces) {
@@ -96,7 +96,7 @@ TEST(Cli, BakesSixFacesOfTheSample) {
 TEST(Cli, OutputIsBitIdenticalWhateverThreads) {
     const fs::path dir = test::scratchDir("cli_threads");
     for (const int t : {1, 2, 5}) {
-        const Run r = glint("bake " + angelRing() + " --size 48 --camera 2,2.5,3 --light 1,4,2 --threads " +
+        const CliRun r = runGlint("bake " + angelRing() + " --size 48 --camera 2,2.5,3 --light 1,4,2 --threads " +
                             std::to_string(t) + " --out " + (dir / ("t" + std::to_string(t) + "_{face}.exr")).string());
         ASSERT_EQ(r.code, 0) << r.output;
     }
@@ -111,7 +111,7 @@ TEST(Cli, OutputIsBitIdenticalWhateverThreads) {
 
 TEST(Cli, CameraOverrideMovesTheHighlight) {
     const fs::path dir = test::scratchDir("cli_camera");
-    ASSERT_EQ(glint("bake " + angelRing() + " --size 16 --camera 5,1.6,0 -q --out " + (dir / "{face}.png").string()).code, 0);
+    ASSERT_EQ(runGlint("bake " + angelRing() + " --size 16 --camera 5,1.6,0 -q --out " + (dir / "{face}.png").string()).code, 0);
     const StoredImage px = readStoredImage(dir / "px.png");
     const StoredImage nx = readStoredImage(dir / "nx.png");
     float pxSum = 0, nxSum = 0;
@@ -126,7 +126,7 @@ TEST(Cli, CameraOverrideMovesTheHighlight) {
 
 TEST(Cli, MinimalPresetFromTheReadmeBakes) {
     const fs::path dir = test::scratchDir("cli_minimal");
-    const Run r = glint("bake " + minimal() + " --size 16 --out " + (dir / "m_{face}.tif").string() + " --depth 16");
+    const CliRun r = runGlint("bake " + minimal() + " --size 16 --out " + (dir / "m_{face}.tif").string() + " --depth 16");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_TRUE(fs::exists(dir / "m_pz.tif"));
 }
@@ -154,7 +154,7 @@ TEST(Cli, BadUsageExitsTwoAndWritesNothing) {
         {"bake " + angelRing() + " --size 16 --out /proc/glint_{face}.png", "/proc"},
     };
     for (const Case& c : cases) {
-        const Run r = glint(c.args);
+        const CliRun r = runGlint(c.args);
         EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
         EXPECT_NE(r.output.find(c.mentions), std::string::npos) << c.args << "\n" << r.output;
         EXPECT_TRUE(emptyOrMissing(dir / "o")) << c.args;
@@ -167,28 +167,30 @@ TEST(Cli, BadPresetNamesFileAndJsonPath) {
     std::ofstream(bad) << R"({"format": "glint-preset", "version": 1, "nodes": [
       {"id": "h", "type": "highlight", "params": {"alpha_view": "one", "shape": [{"points": [[0.1, 0.2], [0.3], [0.4, 0.5]]}]}},
       {"id": "s", "type": "guide_sphere", "params": {"center": [0, 0, 0]}, "inputs": {"layers": ["h"]}}]})";
-    const Run r = glint("bake " + bad.string() + " --size 8 --out " + (dir / "o" / "{face}.png").string());
+    const CliRun r = runGlint("bake " + bad.string() + " --size 8 --out " + (dir / "o" / "{face}.png").string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("nodes[0].params.alpha_view"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("nodes[0].params.shape[0].points[1]"), std::string::npos) << r.output;
     EXPECT_TRUE(emptyOrMissing(dir / "o"));
 
-    const Run v = glint("validate " + bad.string());
+    const CliRun v = runGlint("validate " + bad.string());
     EXPECT_EQ(v.code, 2);
     EXPECT_NE(v.output.find("nodes[0].params.alpha_view"), std::string::npos) << v.output;
     EXPECT_NE(v.output.find("points[1]"), std::string::npos) << v.output;
-    const Run ok = glint("validate " + angelRing() + " " + minimal());
+    const CliRun ok = runGlint("validate " + angelRing() + " " + minimal());
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("ok"), std::string::npos);
 }
 
 TEST(Cli, NodesListsTheRegistry) {
-    const Run r = glint("nodes");
+    const CliRun r = runGlint("nodes");
     EXPECT_EQ(r.code, 0);
     for (const char* t : {"highlight", "guide_sphere", "toon_shading", "alpha_view", "gamma"})
         EXPECT_NE(r.output.find(t), std::string::npos) << t;
-    const Run j = glint("nodes --json");
+    const CliRun j = runGlint("nodes --json");
     EXPECT_EQ(j.code, 0);
-    EXPECT_NO_THROW((void)nlohmann::json::parse(j.output));
+    const auto types = nlohmann::json::parse(j.output);
+    ASSERT_TRUE(types.is_array());
+    EXPECT_EQ(types.size(), 3u);
 }

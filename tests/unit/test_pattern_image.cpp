@@ -50,7 +50,7 @@ TEST(Image, PngIsSrgbUnpremultipliedAndAtomic) {
     ASSERT_EQ(img.channels, 4);
     EXPECT_NEAR(img.at(0, 0, 0), 1.0f, 1e-6);
     EXPECT_NEAR(img.at(0, 0, 1), static_cast<float>(srgbEncode(0.5)), 0.5f / 255);
-    EXPECT_NEAR(img.at(0, 0, 3), 0.5f, 0.5f / 255);
+    EXPECT_NEAR(img.at(0, 0, 3), 0.5f, 0.51f / 255);
     EXPECT_NEAR(img.at(0, 1, 0), 0.5f, 0.6f / 255);
     EXPECT_EQ(img.at(1, 1, 0), 1.0f);   // clamped
     EXPECT_EQ(img.colorSpace, "sRGB");

@@ -160,6 +160,9 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
     spec.alpha_channel = 3;
     spec.attribute("oiio:ColorSpace", o.encoding == ColorEncoding::Srgb ? "sRGB" : "Linear");
     spec.attribute("Software", "Glint");
+    // No timestamp (OpenImageIO stamps EXR and TIFF otherwise): the same bake gives the
+    // same bytes, so farm chunks can be compared with whole runs.
+    spec.attribute("DateTime", "");
     if (o.format != ImageFormat::Exr) spec.attribute("oiio:UnassociatedAlpha", 1);   // already un-premultiplied
     if (o.format == ImageFormat::Exr) spec.attribute("compression", "zip");
     if (o.format == ImageFormat::Tiff) spec.attribute("compression", "zip");
