@@ -8,6 +8,7 @@ bash "$root/scripts/build.sh" "$root/build" -DGLINT_BUILD_TESTS=OFF
 glint="$root/build/app/glint"
 preset="$root/build/resources/angel_ring.json"
 mkdir -p "$out"
-"$glint" bake "$preset" --size 256 --out "$out/angel_ring_{face}.png" --latlong "$out/angel_ring_latlong.png"
+"$glint" bake "$preset" --size 256 --out "$out/angel_ring_{face}.png" \
+  --latlong "$out/angel_ring_latlong.png" --preview "$out/angel_ring_preview.png"
 echo "Baked the angel-ring sample into $out:"
 ls -1 "$out"

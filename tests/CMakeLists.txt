@@ -10,7 +10,8 @@ target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
   GLINT_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
-  GLINT_CLI_PATH="$<TARGET_FILE:glint>")
+  GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+  GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(glint_unit_tests glint glint_resources)
 glint_set_warnings(glint_unit_tests)
 gtest_discover_tests(glint_unit_tests

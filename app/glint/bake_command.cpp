@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "glint/bake/baker.hpp"
 #include "glint/bake/pattern.hpp"
+#include "glint/bake/preview.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
@@ -126,7 +127,9 @@ void addBakeCommand(CLI::App& app, BakeArgs& a) {
     c->add_option("--depth", a.depth, "8 or 16 (PNG, TIFF), half or float (EXR, TIFF)");
     c->add_option("--color", a.color, "srgb (default for PNG/TIFF) or linear (EXR is always linear)");
     c->add_option("--latlong", a.latlong,
-                  "Also write a 4N x 2N lat-long preview (OpenEXR orientation) to this file");
+                  "Also write the bake as a 4N x 2N lat-long image (RGBA, OpenEXR orientation) to this file");
+    c->add_option("--preview", a.preview,
+                  "Also write an opaque 4N x 2N lat-long picture over a dark grid, for looking at");
     c->add_option("--node", a.node, "The guide_sphere node to bake (default: the preset's output)");
     c->add_option("--mask-height", a.maskHeight, "Mask raster height H (width 2H; default 2N)")
         ->check(CLI::Range(8, 16384));
@@ -141,6 +144,8 @@ int runBake(const BakeArgs& a) {
     const ImageWriteOptions faceOptions = writeOptionsFor(pattern.expand(1, CubeFace::PX), a, "--out", true);
     std::optional<ImageWriteOptions> latOptions;
     if (!a.latlong.empty()) latOptions = writeOptionsFor(a.latlong, a, "--latlong", false);
+    std::optional<ImageWriteOptions> previewOptions;
+    if (!a.preview.empty()) previewOptions = writeOptionsFor(a.preview, a, "--preview", false);
     std::optional<glm::dvec3> eye, lightPos, lightDir;
     if (!a.camera.empty()) eye = parseVec3(a.camera, "--camera");
     if (!a.light.empty()) lightPos = parseVec3(a.light, "--light");
@@ -171,6 +176,7 @@ int runBake(const BakeArgs& a) {
         if (folders.insert(fs::path(pattern.expand(frame, f)).parent_path()).second)
             prepareFolder(pattern.expand(frame, f), "--out");
     if (!a.latlong.empty()) prepareFolder(a.latlong, "--latlong");
+    if (!a.preview.empty()) prepareFolder(a.preview, "--preview");
 
     Baker baker({a.threads, a.maskHeight});
     const CubeMapImage cube = baker.bakeCube(ev.sphere, ev.scene, a.size);
@@ -186,12 +192,23 @@ int runBake(const BakeArgs& a) {
         writeImage(file, img.width, img.height, img.rgba.data(), o);
         if (!a.quiet) std::cout << file << "\n";
     }
-    if (latOptions) {
+    if (latOptions || previewOptions) {
         const RgbaImage lat = baker.bakeLatLong(ev.sphere, ev.scene, 4 * a.size, 2 * a.size);
-        ImageWriteOptions o = *latOptions;
-        o.attributes = {{"glint:layout", "latlong"}, {"glint:frame", std::to_string(frame)}};
-        writeImage(a.latlong, lat.width, lat.height, lat.rgba.data(), o);
-        if (!a.quiet) std::cout << a.latlong << "\n";
+        const std::vector<std::pair<std::string, std::string>> meta{{"glint:layout", "latlong"},
+                                                                    {"glint:frame", std::to_string(frame)}};
+        if (latOptions) {
+            ImageWriteOptions o = *latOptions;
+            o.attributes = meta;
+            writeImage(a.latlong, lat.width, lat.height, lat.rgba.data(), o);
+            if (!a.quiet) std::cout << a.latlong << "\n";
+        }
+        if (previewOptions) {
+            ImageWriteOptions o = *previewOptions;
+            o.attributes = meta;
+            const RgbaImage pic = latLongPreview(lat);
+            writeImage(a.preview, pic.width, pic.height, pic.rgba.data(), o);
+            if (!a.quiet) std::cout << a.preview << "\n";
+        }
     }
     return kExitOk;
 }

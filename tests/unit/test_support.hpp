@@ -29,7 +29,7 @@ inline glm::dvec3 vec3(const nlohmann::json& a) {
 
 // A fresh, empty folder under the build tree's test folder.
 inline std::filesystem::path scratchDir(const std::string& name) {
-    auto p = std::filesystem::current_path() / "scratch" / name;
+    auto p = std::filesystem::path(GLINT_SCRATCH_DIR) / name;
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;
