@@ -9,6 +9,8 @@
 // reaches off the sphere, so that a vertical offset can bring those parts in.
 // Columns wrap: every stored row holds all W columns with the copies (u + k) folded in.
 
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "glint/shape/shape.hpp"
@@ -32,9 +34,49 @@ struct MaskRaster {
     float at(int column, int row) const;
 
     // Bilinear sample at (u, v) with texel centres at ((i + 0.5)/W, (j + 0.5)/H);
-    // wraps in u, 0 beyond the stored rows.
+    // wraps in u, 0 beyond the stored rows. Inline: it is the baker's inner loop.
     float sample(double u, double v) const;
 };
+
+inline float MaskRaster::sample(double u, double v) const {
+    if (rowCount <= 0) return 0.0f;
+    // Texel centres at (i + 0.5) / W: x = u * W - 0.5 lies between columns i0 and i0 + 1.
+    double x = u * static_cast<double>(width) - 0.5;
+    const double y = v * static_cast<double>(height) - 0.5;
+    if (!(y > -2147483000.0 && y < 2147483000.0)) return 0.0f;   // NaN, far off
+    if (!(x > -1e15 && x < 1e15)) {
+        if (!std::isfinite(u)) return 0.0f;
+        x = (u - std::floor(u)) * static_cast<double>(width) - 0.5;   // rare: reduce first
+    }
+    const double xf = std::floor(x);
+    const double yf = std::floor(y);
+    const float fx = static_cast<float>(x - xf);
+    const float fy = static_cast<float>(y - yf);
+
+    const long long w = width;
+    long long c0 = static_cast<long long>(xf);
+    if (c0 < 0 || c0 >= w) {   // only outside u in [0, 1) does it take a division
+        c0 %= w;
+        if (c0 < 0) c0 += w;
+    }
+    long long c1 = c0 + 1;
+    if (c1 == w) c1 = 0;
+
+    const long long r0 = static_cast<long long>(yf) - rowBegin;   // stored index, lower row
+    const long long r1 = r0 + 1;
+    const std::size_t stride = static_cast<std::size_t>(width);
+    float lower = 0.0f, upper = 0.0f;
+    if (r0 >= 0 && r0 < rowCount) {
+        const float* p = values.data() + static_cast<std::size_t>(r0) * stride;
+        lower = p[c0] + fx * (p[c1] - p[c0]);
+    }
+    if (r1 >= 0 && r1 < rowCount) {
+        const float* p = values.data() + static_cast<std::size_t>(r1) * stride;
+        upper = p[c0] + fx * (p[c1] - p[c0]);
+    }
+    return lower + fy * (upper - lower);
+}
+
 
 struct MaskOptions {
     int width = 1024;
