@@ -1,0 +1,84 @@
+#pragma once
+// Triangle meshes from files, as plain data (no OpenMesh types in this header).
+//
+// loadMesh reads OBJ, OFF, PLY (ASCII and binary), STL (ASCII and binary) and OpenMesh's
+// OM format. Everything is in the file's own frame, which Glint takes as the model-local
+// frame of DESIGN.md (+Y up, the character faces +Z). Bad input throws glint::InputError
+// naming the file, and the line for the text formats where the problem is found there.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace glint {
+
+// Axis-aligned bounding box. A default-constructed box is empty (min > max).
+struct Aabb {
+    glm::dvec3 min{std::numeric_limits<double>::infinity()};
+    glm::dvec3 max{-std::numeric_limits<double>::infinity()};
+
+    bool empty() const { return !(min.x <= max.x && min.y <= max.y && min.z <= max.z); }
+    glm::dvec3 centre() const { return 0.5 * (min + max); }
+    glm::dvec3 size() const { return max - min; }
+    void extend(const glm::dvec3& p);
+};
+
+// A named part of a mesh: the triangles [firstTriangle, firstTriangle + triangleCount)
+// of MeshData::triangles. Sub-meshes are contiguous, in order and cover every triangle.
+// Their triangles may use any vertex (sub-meshes of one file may share vertices).
+struct SubMesh {
+    std::string name;
+    std::size_t firstTriangle = 0;
+    std::size_t triangleCount = 0;
+};
+
+struct MeshData {
+    std::vector<glm::vec3> positions;    // model-local
+    std::vector<glm::vec3> normals;      // one per position, unit length
+    std::vector<glm::vec2> uvs;          // empty, or one per position
+    std::vector<glm::uvec3> triangles;   // indices into positions, counter-clockwise = front
+    std::vector<SubMesh> subMeshes;      // at least one when triangles is not empty
+
+    bool hasUvs() const { return !uvs.empty() && uvs.size() == positions.size(); }
+    std::size_t vertexCount() const { return positions.size(); }
+    std::size_t triangleCount() const { return triangles.size(); }
+};
+
+// Which extensions loadMesh accepts (lower case, with the dot): ".obj", ".off", ...
+const std::vector<std::string>& supportedMeshExtensions();
+
+// Reads a mesh file; the format comes from the extension (case-insensitive). Polygons
+// are fan-triangulated. Normals are the file's where it has them, otherwise (and for
+// any vertex whose stored normal is zero or not finite) area-and-angle weighted vertex
+// normals. OpenMesh files give a single sub-mesh named after the file stem.
+// Throws InputError: missing or unreadable file, unknown extension, truncated or
+// malformed content, no faces, non-finite coordinates, face indices out of range.
+MeshData loadMesh(const std::filesystem::path& file);
+
+// Writes positions, normals and (when present) UVs; the format comes from the extension
+// (".obj", ".off", ".ply", ".stl", ".om"; PLY, STL and OM are written binary).
+// Throws InputError for an unknown extension or an inconsistent mesh (indices out of
+// range, normal/uv count not matching the positions), RuntimeFailure when writing fails.
+void saveMesh(const MeshData& mesh, const std::filesystem::path& file);
+
+// Area-and-angle weighted vertex normals: each triangle adds its unit normal, weighted
+// by its area times its corner angle at the vertex, to each of its three vertices.
+// (With that weight a quad split into two triangles counts the same at every corner.)
+// Vertices without a non-degenerate triangle get the direction from the bounding-box
+// centre, or +Y.
+std::vector<glm::vec3> computeVertexNormals(const std::vector<glm::vec3>& positions,
+                                            const std::vector<glm::uvec3>& triangles);
+
+// Bounding box of the vertices used by triangles (all positions when there are none).
+// Its centre is the default guide-sphere centre O (DESIGN.md section 1).
+Aabb boundingBox(const MeshData& mesh);
+// Bounding box of one sub-mesh's triangles.
+Aabb boundingBox(const MeshData& mesh, std::size_t subMesh);
+
+}  // namespace glint
