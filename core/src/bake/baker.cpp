@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -53,35 +54,32 @@ struct LayerWork {
     double du = 0.0, dv = 0.0;   // sampling shift (0 when the mask was rasterized displaced)
     float r = 0, g = 0, b = 0;   // colour * intensity
     BlendMode blend = BlendMode::Add;
-    std::vector<char> tiles;     // which tiles the shifted mask can reach
 };
 
-void markTiles(LayerWork& w, double uLo, double uHi, double vLo, double vHi) {
+// Calls fn(tile) for every tile of the canvas that the extent [uLo, uHi] x [vLo, vHi]
+// overlaps (u unwrapped: it may lie outside [0, 1)).
+template <class Fn>
+void forEachTile(double uLo, double uHi, double vLo, double vHi, Fn&& fn) {
     constexpr int TU = DirectionTable::kTilesU, TV = DirectionTable::kTilesV;
-    w.tiles.assign(static_cast<std::size_t>(TU) * TV, 0);
     vLo = std::max(vLo, 0.0);
     vHi = std::min(vHi, 1.0);
-    if (vHi < vLo) return;
+    if (!(vHi >= vLo)) return;
     const int tv0 = std::clamp(static_cast<int>(std::floor(vLo * TV)), 0, TV - 1);
     const int tv1 = std::clamp(static_cast<int>(std::floor(vHi * TV)), 0, TV - 1);
-    const bool allU = uHi - uLo >= 1.0;
+    const bool allU = !(uHi - uLo < 1.0);
     const int tu0 = allU ? 0 : static_cast<int>(std::floor(uLo * TU));
-    const int tu1 = allU ? TU - 1 : static_cast<int>(std::floor(uHi * TU));
+    const int tu1 = allU ? TU - 1 : std::min(static_cast<int>(std::floor(uHi * TU)), tu0 + TU - 1);
     for (int tv = tv0; tv <= tv1; ++tv)
-        for (int tu = tu0; tu <= tu1; ++tu) {
-            const int wrapped = ((tu % TU) + TU) % TU;
-            w.tiles[static_cast<std::size_t>(tv * TU + wrapped)] = 1;
-        }
+        for (int tu = tu0; tu <= tu1; ++tu) fn(tv * TU + ((tu % TU) + TU) % TU);
 }
 
 void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t begin, std::uint32_t end, float* out) {
-    const std::uint32_t* pix = table.pixel();
     const float* us = table.u();
     const float* vs = table.v();
     for (std::uint32_t k = begin; k < end; ++k) {
         const float m = w.mask->sample(static_cast<double>(us[k]) - w.du, static_cast<double>(vs[k]) - w.dv);
         if (!(m > 0.0f)) continue;
-        float* o = out + static_cast<std::size_t>(pix[k]) * 4;
+        float* o = out + static_cast<std::size_t>(k) * 4;
         switch (w.blend) {
             case BlendMode::Add:
                 o[0] += w.r * m;
@@ -108,6 +106,9 @@ void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t b
 struct Baker::Impl {
     BakeOptions options;
     std::vector<CachedMask> cache;   // one slot per layer position
+    // Per layer, a bitmap of the chunks its shifted mask can reach; reused between frames.
+    std::vector<std::vector<std::uint64_t>> chunkBits;
+    std::vector<std::uint32_t> visit;   // chunks any layer reaches, ascending
 
     const MaskRaster& maskFor(std::size_t slot, const Shape& shape, double softness, int height) {
         if (cache.size() <= slot) cache.resize(slot + 1);
@@ -162,28 +163,56 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
         w.g = static_cast<float>(c.y);
         w.b = static_cast<float>(c.z);
         w.blend = layer.blend;
-        // One mask texel of margin: bilinear sampling reaches that far past the extent.
-        const double mu = 1.0 / w.mask->width, mv = 1.0 / w.mask->height;
-        markTiles(w, w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu,
-                  w.mask->vMin + w.dv - mv, w.mask->vMax + w.dv + mv);
-        work.push_back(std::move(w));
+        work.push_back(w);
     }
     if (work.empty()) return;
 
-    constexpr int tileCount = DirectionTable::kTilesU * DirectionTable::kTilesV;
-    std::atomic<int> next{0};
+    // Which chunks each layer reaches: the chunks of the tiles its extent overlaps, with
+    // one mask texel of margin (bilinear sampling reaches that far past the extent).
+    const std::size_t words = (static_cast<std::size_t>(table.chunkCount()) + 63) / 64;
+    impl_->chunkBits.resize(work.size());
+    for (std::size_t li = 0; li < work.size(); ++li) {
+        const LayerWork& w = work[li];
+        std::vector<std::uint64_t>& bits = impl_->chunkBits[li];
+        bits.assign(words, 0);
+        const double mu = 1.0 / w.mask->width, mv = 1.0 / w.mask->height;
+        forEachTile(w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu, w.mask->vMin + w.dv - mv,
+                    w.mask->vMax + w.dv + mv, [&](int tile) {
+                        for (const std::uint32_t c : table.chunksInTile(tile)) bits[c >> 6] |= std::uint64_t{1} << (c & 63);
+                    });
+    }
+    std::vector<std::uint32_t>& visit = impl_->visit;
+    visit.clear();
+    for (std::size_t wi = 0; wi < words; ++wi) {
+        std::uint64_t any = 0;
+        for (std::size_t li = 0; li < work.size(); ++li) any |= impl_->chunkBits[li][wi];
+        while (any) {
+            const int bit = std::countr_zero(any);
+            visit.push_back(static_cast<std::uint32_t>(wi * 64 + static_cast<std::size_t>(bit)));
+            any &= any - 1;
+        }
+    }
+
+    // Chunks are handed out in blocks, in memory order; each pixel belongs to one chunk,
+    // and its layers are composed in order, so the thread count can't change the result.
+    constexpr std::size_t kBlock = 16;
+    const std::size_t blocks = (visit.size() + kBlock - 1) / kBlock;
+    std::atomic<std::size_t> next{0};
     const auto worker = [&] {
         for (;;) {
-            const int t = next.fetch_add(1, std::memory_order_relaxed);
-            if (t >= tileCount) return;
-            const std::uint32_t b = table.tileBegin(t), e = table.tileBegin(t + 1);
-            if (b == e) continue;
-            for (const LayerWork& w : work)
-                if (w.tiles[static_cast<std::size_t>(t)]) composeRun(w, table, b, e, out);
+            const std::size_t blk = next.fetch_add(1, std::memory_order_relaxed);
+            if (blk >= blocks) return;
+            const std::size_t end = std::min(visit.size(), (blk + 1) * kBlock);
+            for (std::size_t i = blk * kBlock; i < end; ++i) {
+                const std::uint32_t c = visit[i];
+                const std::uint32_t b = table.chunkBegin(static_cast<int>(c)), e = table.chunkBegin(static_cast<int>(c) + 1);
+                for (std::size_t li = 0; li < work.size(); ++li)
+                    if ((impl_->chunkBits[li][c >> 6] >> (c & 63)) & 1u) composeRun(work[li], table, b, e, out);
+            }
         }
     };
-    const int threads = std::min(threadCount(), 64);
-    if (threads == 1) {
+    const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::min(threadCount(), 64)), blocks));
+    if (threads <= 1) {
         worker();
         return;
     }

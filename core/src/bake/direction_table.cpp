@@ -1,5 +1,6 @@
 #include "glint/bake/direction_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -42,28 +43,35 @@ void checkSize(int value, const char* what) {
 
 }  // namespace
 
-DirectionTable::DirectionTable(int pixelCount, const std::vector<double>& u, const std::vector<double>& v)
-    : pixelCount_(pixelCount) {
-    const auto n = static_cast<std::size_t>(pixelCount);
-    if (u.size() != n || v.size() != n) throw std::invalid_argument("DirectionTable: u/v size mismatch");
+DirectionTable::DirectionTable(int rowLength, const std::vector<double>& u, const std::vector<double>& v) {
+    const std::size_t n = u.size();
+    if (v.size() != n || rowLength <= 0 || n % static_cast<std::size_t>(rowLength) != 0)
+        throw std::invalid_argument("DirectionTable: u/v sizes do not make whole rows");
+    u_.assign(u.begin(), u.end());
+    v_.assign(v.begin(), v.end());
+
+    const auto row = static_cast<std::size_t>(rowLength);
+    for (std::size_t rowStart = 0; rowStart < n; rowStart += row)
+        for (std::size_t c = rowStart; c < rowStart + row; c += kChunk)
+            chunkStart_.push_back(static_cast<std::uint32_t>(c));
+    chunkStart_.push_back(static_cast<std::uint32_t>(n));
+
+    // Tiles per chunk, then a bucket list of chunks per tile (ascending chunk order).
     constexpr std::size_t tiles = static_cast<std::size_t>(kTilesU) * kTilesV;
-    std::vector<int> tileOf(n);
+    std::vector<std::vector<std::uint32_t>> buckets(tiles);
+    std::vector<int> seen;
+    for (int c = 0; c < chunkCount(); ++c) {
+        seen.clear();
+        for (std::uint32_t i = chunkBegin(c); i < chunkBegin(c + 1); ++i) seen.push_back(tileIndex(u[i], v[i]));
+        std::sort(seen.begin(), seen.end());
+        seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+        for (const int t : seen) buckets[static_cast<std::size_t>(t)].push_back(static_cast<std::uint32_t>(c));
+    }
     tileStart_.assign(tiles + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        tileOf[i] = tileIndex(u[i], v[i]);
-        ++tileStart_[static_cast<std::size_t>(tileOf[i]) + 1];
-    }
-    for (std::size_t t = 0; t < tiles; ++t) tileStart_[t + 1] += tileStart_[t];
-    std::vector<std::uint32_t> cursor(tileStart_.begin(), tileStart_.end() - 1);
-    pixel_.resize(n);
-    u_.resize(n);
-    v_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t at = cursor[static_cast<std::size_t>(tileOf[i])]++;
-        pixel_[at] = static_cast<std::uint32_t>(i);
-        u_[at] = static_cast<float>(u[i]);
-        v_[at] = static_cast<float>(v[i]);
-    }
+    for (std::size_t t = 0; t < tiles; ++t)
+        tileStart_[t + 1] = tileStart_[t] + static_cast<std::uint32_t>(buckets[t].size());
+    tileChunks_.reserve(tileStart_.back());
+    for (const auto& b : buckets) tileChunks_.insert(tileChunks_.end(), b.begin(), b.end());
 }
 
 std::shared_ptr<const DirectionTable> DirectionTable::cube(int faceSize) {
@@ -79,7 +87,7 @@ std::shared_ptr<const DirectionTable> DirectionTable::cube(int faceSize) {
                     u[i] = wrapU(uv.x);
                     v[i] = uv.y;
                 }
-        return std::make_shared<const DirectionTable>(static_cast<int>(6 * n * n), u, v);
+        return std::make_shared<const DirectionTable>(faceSize, u, v);
     });
 }
 
@@ -101,7 +109,7 @@ std::shared_ptr<const DirectionTable> DirectionTable::latLong(int width, int hei
                 u[i] = wrapU(uv.x);
                 v[i] = uv.y;
             }
-        return std::make_shared<const DirectionTable>(static_cast<int>(n), u, v);
+        return std::make_shared<const DirectionTable>(width, u, v);
     });
 }
 

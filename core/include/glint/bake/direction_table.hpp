@@ -2,12 +2,15 @@
 // The output pixels of a bake as directions, with each pixel's texture-space (u, v)
 // computed once per resolution and reused for every frame (DESIGN.md section 1, step II).
 //
-// Pixels are binned into a grid of tiles over the canvas so that a highlight layer only
-// visits the pixels its shifted mask can reach: the cost of a frame grows with the
+// Pixels are grouped into chunks of up to kChunk consecutive pixels of one image row,
+// and each chunk is listed under every tile of a 128 x 64 grid over the canvas that
+// its pixels' (u, v) fall in. A highlight layer visits only the chunks of the tiles its
+// shifted mask can reach, in memory order: the cost of a frame grows with the
 // highlights' area, not with the sphere's.
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace glint {
@@ -16,6 +19,7 @@ class DirectionTable {
 public:
     static constexpr int kTilesU = 128;
     static constexpr int kTilesV = 64;
+    static constexpr int kChunk = 32;
 
     // The 6 faces of an N x N cube map in OpenGL order and orientation; pixel index
     // = face * N * N + row * N + column (rows from the top of each face).
@@ -27,23 +31,28 @@ public:
     // pi * (1 - 2x / (W - 1)) and latitude pi * (0.5 - y / (H - 1)). Cached likewise.
     static std::shared_ptr<const DirectionTable> latLong(int width, int height);
 
-    int pixelCount() const { return pixelCount_; }
+    // From (u, v) per pixel, the image made of rows of `rowLength` pixels (u in [0, 1)).
+    DirectionTable(int rowLength, const std::vector<double>& u, const std::vector<double>& v);
 
-    // Pixels of tile (tu, tv), tu in [0, kTilesU), tv in [0, kTilesV) (tv = 0 at v = 0):
-    // entries [tileBegin(t), tileBegin(t + 1)) of pixel(), u() and v(), t = tv * kTilesU + tu.
-    std::uint32_t tileBegin(int tile) const { return tileStart_[static_cast<std::size_t>(tile)]; }
-    const std::uint32_t* pixel() const { return pixel_.data(); }
+    int pixelCount() const { return static_cast<int>(u_.size()); }
     const float* u() const { return u_.data(); }
     const float* v() const { return v_.data(); }
 
-    // Builds a table from (u, v) per pixel; used by the factories above and by tests.
-    DirectionTable(int pixelCount, const std::vector<double>& u, const std::vector<double>& v);
+    int chunkCount() const { return static_cast<int>(chunkStart_.size()) - 1; }
+    // Pixels [chunkBegin(c), chunkBegin(c + 1)).
+    std::uint32_t chunkBegin(int chunk) const { return chunkStart_[static_cast<std::size_t>(chunk)]; }
+
+    // The chunks with a pixel in tile t = tv * kTilesU + tu (tv = 0 at v = 0), ascending.
+    std::span<const std::uint32_t> chunksInTile(int tile) const {
+        const auto t = static_cast<std::size_t>(tile);
+        return {tileChunks_.data() + tileStart_[t], tileStart_[t + 1] - tileStart_[t]};
+    }
 
 private:
-    int pixelCount_ = 0;
-    std::vector<std::uint32_t> tileStart_;   // kTilesU * kTilesV + 1 offsets
-    std::vector<std::uint32_t> pixel_;
     std::vector<float> u_, v_;
+    std::vector<std::uint32_t> chunkStart_;   // chunkCount + 1 offsets into pixels
+    std::vector<std::uint32_t> tileStart_;    // kTilesU * kTilesV + 1 offsets into tileChunks_
+    std::vector<std::uint32_t> tileChunks_;
 };
 
 }  // namespace glint
