@@ -77,6 +77,16 @@ TEST(Cli, BakesSixFacesOfTheSample) {
     const StoredImage lat = readStoredImage(dir / "ring_latlong.exr");
     EXPECT_EQ(lat.width, 128);
     EXPECT_EQ(lat.height, 64);
+    const CliRun p = runGlint("bake " + angelRing() + " --size 32 -q --out " + (dir / "q_{face}.png").string() +
+                              " --preview " + (dir / "preview.png").string());
+    ASSERT_EQ(p.code, 0) << p.output;
+    EXPECT_TRUE(p.output.empty()) << p.output;
+    const StoredImage pic = readStoredImage(dir / "preview.png");
+    ASSERT_EQ(pic.channels, 4);
+    for (int y = 0; y < pic.height; y += 7)
+        for (int x = 0; x < pic.width; x += 5) ASSERT_EQ(pic.at(x, y, 3), 1.0f);
+    for (const CubeFace f : kCubeFaces) fs::remove(dir / ("q_" + std::string(faceToken(f)) + ".png"));
+    fs::remove(dir / "preview.png");
     // The camera is in front and the ring follows the view: +Z holds highlight, -Z none.
     const StoredImage pz = readStoredImage(dir / "ring_pz.0007.png");
     const StoredImage nz = readStoredImage(dir / "ring_nz.0007.png");
@@ -181,6 +191,17 @@ TEST(Cli, BadPresetNamesFileAndJsonPath) {
     const CliRun ok = runGlint("validate " + angelRing() + " " + minimal());
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("ok"), std::string::npos);
+}
+
+TEST(Cli, MissingMeshForTheDefaultCentreIsBadInput) {
+    const fs::path dir = test::scratchDir("cli_no_mesh");
+    std::ifstream in(angelRing());
+    std::string text{std::istreambuf_iterator<char>(in), {}};
+    std::ofstream(dir / "ring.json") << text;   // its hair_sample.obj is not beside it here
+    const CliRun r = runGlint("bake " + (dir / "ring.json").string() + " --size 8 --out " + (dir / "o" / "{face}.png").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("hair_sample.obj"), std::string::npos) << r.output;
+    EXPECT_TRUE(emptyOrMissing(dir / "o"));
 }
 
 TEST(Cli, NodesListsTheRegistry) {

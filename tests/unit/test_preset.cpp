@@ -12,6 +12,7 @@
 
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/io/mesh.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
@@ -131,8 +132,15 @@ TEST(PresetAngelRing, LoadsAndEvaluates) {
     const Document doc = loadPreset(path);
     EXPECT_EQ(doc.name, "angel ring");
     EXPECT_EQ(resolveMeshPath(doc, path), test::sourceResourceDir() / "presets" / "hair_sample.obj");
-    const Evaluated e = evaluate(doc);
-    EXPECT_EQ(e.sphere.origin, glm::dvec3(0, 1.6, -0.05));
+    // No explicit centre: O is the bounding-box centre of the generated hair mesh.
+    EXPECT_FALSE(doc.findNode("sphere")->params.contains("center"));
+    EXPECT_THROW((void)evaluate(doc), InputError);
+    const fs::path built = test::resourceDir() / "angel_ring.json";
+    EvalContext ctx;
+    ctx.defaultOrigin = boundingBox(loadMesh(resolveMeshPath(loadPreset(built), built))).centre();
+    EXPECT_NEAR(ctx.defaultOrigin->y, 1.6, 0.1);
+    const Evaluated e = evaluate(doc, ctx);
+    EXPECT_EQ(e.sphere.origin, *ctx.defaultOrigin);
     ASSERT_EQ(e.sphere.layers.size(), 1u);
     const LayerSpec& l = e.sphere.layers[0];
     EXPECT_EQ(l.motion.alphaView, 1.0);
