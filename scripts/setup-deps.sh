@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools
+  libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools libassimp-dev openexr
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -1,0 +1,48 @@
+#pragma once
+// The shot's 3D scene data, imported from a glTF 2.0 / GLB file (Blender, Maya) with
+// Assimp and sampled per frame: a camera, a light, and the world transform of one node
+// (the character's root or head bone), all in WORLD space. The document turns these
+// into its scene tracks; evaluation brings camera and light into the model-local frame
+// through the inverse of the node's transform (DESIGN.md section 1).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "glint/math/angles.hpp"
+
+namespace glint {
+
+struct SceneImportOptions {
+    std::string camera;      // camera name; empty = the first camera in the file
+    std::string light;       // light name; empty = the first light (none is fine)
+    std::string node;        // node whose world transform is the model frame; empty = identity
+    int firstFrame = 1;      // frames to sample, inclusive
+    int lastFrame = 1;
+    double fps = 24.0;       // frame f is sampled at time (f - firstFrame) / fps seconds
+                             // after the start of the file's animation
+};
+
+struct SceneSample {
+    int frame = 1;
+    glm::dvec3 eye{0.0, 0.0, 5.0};      // camera position, world
+    glm::dvec3 target{0.0, 0.0, 0.0};   // a point the camera looks at (eye + view direction), world
+    glm::dvec3 up{0.0, 1.0, 0.0};       // camera up, world
+    std::optional<Light> light;         // world; absent when the file has none
+    glm::dmat4 model{1.0};              // the chosen node's world transform (model-local -> world)
+};
+
+struct ImportedScene {
+    std::string cameraName, lightName, nodeName;   // what was picked (names as in the file)
+    std::vector<SceneSample> samples;              // one per frame, firstFrame..lastFrame
+};
+
+// Throws InputError naming the file and what is wrong (unreadable file, no camera,
+// unknown camera/light/node name — listing the names the file has).
+ImportedScene importScene(const std::filesystem::path& file, const SceneImportOptions& options);
+
+}  // namespace glint
