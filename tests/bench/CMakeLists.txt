@@ -1,7 +1,11 @@
 find_package(benchmark CONFIG REQUIRED)
-file(GLOB GLINT_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-if(GLINT_BENCH_SOURCES)
-  add_executable(glint_bench ${GLINT_BENCH_SOURCES})
-  target_link_libraries(glint_bench PRIVATE Glint::core benchmark::benchmark)
-  glint_set_warnings(glint_bench)
-endif()
+# Google Benchmark programs: bench_*.cpp.
+file(GLOB GLINT_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+add_executable(glint_bench ${GLINT_BENCH_SOURCES})
+target_link_libraries(glint_bench PRIVATE Glint::core benchmark::benchmark)
+glint_set_warnings(glint_bench)
+
+# The OpenImageIO-only encoding floor that scripts/bench-sequence.sh compares against.
+add_executable(glint_encode_floor encode_floor.cpp)
+target_link_libraries(glint_encode_floor PRIVATE OpenImageIO::OpenImageIO Threads::Threads)
+glint_set_warnings(glint_encode_floor)
