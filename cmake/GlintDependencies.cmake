@@ -5,6 +5,7 @@ find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)
 
 # Debian 12's OpenImageIO package lists /usr/include/opencv4 in its imported target's
 # include directories although OpenCV is not a dependency; CMake then refuses to

@@ -10,6 +10,7 @@ target_compile_features(glint_core PUBLIC cxx_std_20)
 # GLM appears in public headers; the file-format libraries stay private.
 target_link_libraries(glint_core
   PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO OpenMeshCore)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO OpenMeshCore
+          assimp::assimp)
 target_compile_definitions(glint_core PUBLIC GLM_FORCE_XYZW_ONLY)
 glint_set_warnings(glint_core)

@@ -25,6 +25,11 @@ struct SceneImportOptions {
     int lastFrame = 1;
     double fps = 24.0;       // frame f is sampled at time (f - firstFrame) / fps seconds
                              // after the start of the file's animation
+    std::string animation;   // only this glTF animation; empty = for each node, the first
+                             // animation in the file that animates it
+    std::optional<double> startTime;  // seconds in the file's timeline that firstFrame maps
+                                      // to; unset = the start of the animation (its earliest
+                                      // key among the channels used)
 };
 
 struct SceneSample {
@@ -39,6 +44,10 @@ struct SceneSample {
 struct ImportedScene {
     std::string cameraName, lightName, nodeName;   // what was picked (names as in the file)
     std::vector<SceneSample> samples;              // one per frame, firstFrame..lastFrame
+    std::vector<std::string> animations;           // the animations whose channels were used
+    double animationStart = 0.0;                   // seconds: earliest / latest key of the
+    double animationEnd = 0.0;                     // channels used (0, 0 when static)
+    double startTime = 0.0;                        // seconds that firstFrame was sampled at
 };
 
 // Throws InputError naming the file and what is wrong (unreadable file, no camera,
