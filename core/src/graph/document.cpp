@@ -2,7 +2,12 @@
 #include "glint/graph/document.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <tuple>
+
+#include "graph/channels.hpp"
 
 namespace glint {
 
@@ -24,7 +29,9 @@ std::string portList(const std::vector<PortSpec>& ports) {
 }  // namespace
 
 bool Scene::operator==(const Scene& o) const {
-    if (!(camera == o.camera) || light.kind != o.light.kind) return false;
+    if (!(camera == o.camera) || light.kind != o.light.kind || !(model == o.model) || animation != o.animation) {
+        return false;
+    }
     return light.kind == Light::Kind::Point ? light.position == o.light.position
                                             : light.direction == o.light.direction;
 }
@@ -98,7 +105,7 @@ std::optional<std::string> Document::checkAddNode(std::string_view id, std::stri
 
 const Node& Document::addNode(std::string id, std::string type, std::optional<glm::dvec2> position) {
     if (auto why = checkAddNode(id, type)) refuse(id, *why);
-    nodes_.push_back(Node{std::move(id), std::move(type), {}, position});
+    nodes_.push_back(Node{std::move(id), std::move(type), {}, position, {}});
     return nodes_.back();
 }
 
@@ -158,6 +165,7 @@ void Document::setParam(std::string_view nodeId, std::string_view paramName, Par
     if (auto why = checkParam(nodeId, paramName, value)) {
         refuse(std::string(nodeId) + "." + std::string(paramName), *why);
     }
+    if (std::holds_alternative<Shape>(value)) checkShapeCurves(nodeRef(nodeId), value);
     auto& params = nodeRef(nodeId).params;
     if (auto it = params.find(paramName); it != params.end()) {
         it->second = std::move(value);
@@ -180,6 +188,7 @@ void Document::setParams(std::string_view nodeId,
         if (auto why = trial.checkParam(nodeId, paramName, value)) {
             refuse(std::string(nodeId) + "." + paramName, *why);
         }
+        if (std::holds_alternative<Shape>(value)) checkShapeCurves(node, value);
     }
     *this = std::move(trial);
 }
@@ -188,8 +197,213 @@ bool Document::resetParam(std::string_view nodeId, std::string_view paramName) {
     auto& params = nodeRef(nodeId).params;
     auto it = params.find(paramName);
     if (it == params.end()) return false;
+    if (std::holds_alternative<Shape>(it->second)) {
+        const ParamSpec* spec = typeOf(nodeId) ? typeOf(nodeId)->param(paramName) : nullptr;
+        if (spec && spec->defaultValue) checkShapeCurves(nodeRef(nodeId), *spec->defaultValue);
+    }
     params.erase(it);
     return true;
+}
+
+void Document::checkShapeCurves(const Node& node, const ParamValue& shape) const {
+    const NodeType* t = registry_->find(node.type);
+    const Shape* s = std::get_if<Shape>(&shape);
+    if (!t || !s) return;
+    for (const auto& [channel, c] : node.animation) {
+        std::string why;
+        if (!detail::resolveNodeChannel(*t, node, s, channel, &why)) {
+            refuse(node.id + ".shape", "the new shape has no point for the animated channel '" + channel +
+                                           "' (" + why + "); remove or move its curve first");
+        }
+    }
+}
+
+// --- time ------------------------------------------------------------------------------
+
+void Document::setFps(double value) {
+    if (!std::isfinite(value) || value <= 0.0 || value > 1000.0) {
+        refuse("fps", "fps must be a finite number in (0, 1000], got " +
+                          (std::isfinite(value) ? formatNumber(value) : std::string("a non-finite number")));
+    }
+    fps_ = value;
+}
+
+void Document::setFrameRange(std::optional<FrameRange> range) {
+    if (range) {
+        if (range->start > range->end) {
+            refuse("frame_range", "the start (" + std::to_string(range->start) + ") is after the end (" +
+                                      std::to_string(range->end) + ")");
+        }
+        if (range->start < -1000000000 || range->end > 1000000000) refuse("frame_range", "frame out of range (+-1e9)");
+    }
+    frameRange_ = range;
+}
+
+bool Document::isAnimated() const {
+    if (!scene.animation.empty()) return true;
+    return std::any_of(nodes_.begin(), nodes_.end(), [](const Node& n) { return !n.animation.empty(); });
+}
+
+FrameRange Document::frameRange() const {
+    if (frameRange_) return *frameRange_;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    auto extend = [&](const std::map<std::string, Curve, std::less<>>& curves) {
+        for (const auto& [channel, c] : curves) {
+            if (c.empty()) continue;
+            lo = std::min(lo, c.keys().front().time);
+            hi = std::max(hi, c.keys().back().time);
+        }
+    };
+    extend(scene.animation);
+    for (const auto& n : nodes_) extend(n.animation);
+    if (!(lo <= hi)) return {frame, frame};
+    auto toInt = [](double x) { return static_cast<int>(std::clamp(x, -1e9, 1e9)); };
+    return {toInt(std::floor(lo)), toInt(std::ceil(hi))};
+}
+
+// --- animation channels ----------------------------------------------------------------
+
+namespace {
+std::string channelWhere(std::string_view owner, std::string_view channel) {
+    return (owner.empty() ? std::string("scene") : std::string(owner)) + "." + std::string(channel);
+}
+}  // namespace
+
+std::vector<std::string> Document::channels(std::string_view owner) const {
+    if (owner.empty()) return detail::sceneChannelNames(scene);
+    const Node* n = findNode(owner);
+    if (!n) refuse(std::string(owner), "no node " + ticked(owner));
+    const NodeType* t = registry_->find(n->type);
+    return t ? detail::nodeChannelNames(*t, detail::currentShape(*t, *n)) : std::vector<std::string>{};
+}
+
+std::optional<std::string> Document::checkChannel(std::string_view owner, std::string_view channel) const {
+    if (owner.empty()) {
+        Scene copy = scene;
+        if (!detail::sceneSlot(copy, channel)) return detail::sceneChannelProblem(scene, channel);
+        return std::nullopt;
+    }
+    const Node* n = findNode(owner);
+    if (!n) return "no node " + ticked(owner);
+    const NodeType* t = registry_->find(n->type);
+    if (!t) return "unknown node type " + ticked(n->type);
+    std::string why;
+    if (!detail::resolveNodeChannel(*t, *n, detail::currentShape(*t, *n), channel, &why)) return why;
+    return std::nullopt;
+}
+
+const std::map<std::string, Curve, std::less<>>& Document::curves(std::string_view owner) const {
+    if (owner.empty()) return scene.animation;
+    const Node* n = findNode(owner);
+    if (!n) refuse(std::string(owner), "no node " + ticked(owner));
+    return n->animation;
+}
+
+std::map<std::string, Curve, std::less<>>& Document::curvesRef(std::string_view owner) {
+    return owner.empty() ? scene.animation : nodeRef(owner).animation;
+}
+
+const Curve* Document::curve(std::string_view owner, std::string_view channel) const {
+    if (auto why = checkChannel(owner, channel)) refuse(channelWhere(owner, channel), *why);
+    const auto& all = curves(owner);
+    auto it = all.find(channel);
+    return it == all.end() ? nullptr : &it->second;
+}
+
+std::optional<std::string> detail::checkChannelValue(const Document& doc, std::string_view owner,
+                                                     std::string_view channel, double value) {
+    if (owner.empty()) return checkSceneValue(channel, value);
+    const Node* n = doc.findNode(owner);
+    const NodeType* t = n ? doc.registry().find(n->type) : nullptr;
+    if (!t) return std::nullopt;
+    const auto ch = resolveNodeChannel(*t, *n, currentShape(*t, *n), channel, nullptr);
+    if (!ch) return std::nullopt;
+    ParamValue v = doc.param(owner, ch->spec->name).value_or(ParamValue{glm::dvec3(0.0)});
+    double* x = slot(v, *ch);
+    if (!x) return std::nullopt;
+    *x = value;
+    const auto problems = checkParamValue(*ch->spec, v);
+    if (problems.empty()) return std::nullopt;
+    const auto& p = problems.front();
+    return ch->spec->name + p.where + ": " + p.message;
+}
+
+void Document::checkCurveValues(std::string_view owner, std::string_view channel, const Curve& c) const {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (auto why = detail::checkChannelValue(*this, owner, channel, c.key(i).value)) {
+            refuse(channelWhere(owner, channel),
+                   "key " + std::to_string(i) + " (frame " + formatNumber(c.key(i).time) + "): " + *why);
+        }
+    }
+}
+
+void Document::setCurve(std::string_view owner, std::string_view channel, Curve c) {
+    if (auto why = checkChannel(owner, channel)) refuse(channelWhere(owner, channel), *why);
+    if (c.empty()) {
+        (void)removeCurve(owner, channel);
+        return;
+    }
+    checkCurveValues(owner, channel, c);
+    c.setDefaultValue(0.0);
+    curvesRef(owner).insert_or_assign(std::string(channel), std::move(c));
+}
+
+bool Document::removeCurve(std::string_view owner, std::string_view channel) {
+    auto& all = curvesRef(owner);
+    auto it = all.find(channel);
+    if (it == all.end()) return false;
+    all.erase(it);
+    return true;
+}
+
+double Document::staticValue(std::string_view owner, std::string_view channel) const {
+    const std::string where = channelWhere(owner, channel);
+    if (auto why = checkChannel(owner, channel)) refuse(where, *why);
+    if (owner.empty()) {
+        Scene copy = scene;
+        return *detail::sceneSlot(copy, channel);
+    }
+    const Node& n = *findNode(owner);
+    const NodeType& t = *registry_->find(n.type);
+    const auto ch = detail::resolveNodeChannel(t, n, detail::currentShape(t, n), channel, nullptr);
+    auto value = param(owner, ch->spec->name);
+    if (!value) refuse(where, ch->spec->name + " is not set, so it has no static value (it comes from the mesh)");
+    return *detail::slot(*value, *ch);
+}
+
+double Document::channelValue(std::string_view owner, std::string_view channel, double at) const {
+    if (const Curve* c = curve(owner, channel)) return c->evaluate(at);
+    return staticValue(owner, channel);
+}
+
+std::size_t Document::setKey(std::string_view owner, std::string_view channel, double at, double value) {
+    const std::string where = channelWhere(owner, channel);
+    if (auto why = checkChannel(owner, channel)) refuse(where, *why);
+    if (!std::isfinite(at) || !std::isfinite(value)) refuse(where, "a key needs a finite frame and value");
+    const Curve* existing = curve(owner, channel);
+    Curve c = existing ? *existing : Curve();
+    std::size_t index = 0;
+    try {
+        if (auto k = c.findKey(at)) {
+            index = c.setKeyValue(*k, value);
+        } else {
+            Key key;
+            key.time = at;
+            key.value = value;
+            index = c.insertKey(key);
+        }
+    } catch (const std::exception& e) {
+        refuse(where, e.what());
+    }
+    checkCurveValues(owner, channel, c);
+    c.setDefaultValue(0.0);
+    curvesRef(owner).insert_or_assign(std::string(channel), std::move(c));
+    return index;
+}
+
+std::size_t Document::keyAtFrame(std::string_view owner, std::string_view channel, double at) {
+    return setKey(owner, channel, at, channelValue(owner, channel, at));
 }
 
 // --- connections -----------------------------------------------------------------------
@@ -287,8 +501,9 @@ std::vector<Connection> Document::outputsOf(std::string_view nodeId) const {
 }
 
 bool Document::operator==(const Document& other) const {
-    if (std::tie(name, mesh, scene, frame, output, nodes_) !=
-        std::tie(other.name, other.mesh, other.scene, other.frame, other.output, other.nodes_)) {
+    if (std::tie(name, mesh, scene, frame, output, nodes_, fps_, frameRange_) !=
+        std::tie(other.name, other.mesh, other.scene, other.frame, other.output, other.nodes_, other.fps_,
+                 other.frameRange_)) {
         return false;
     }
     // Connections grouped by input, keeping each input's order.

@@ -17,17 +17,25 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graph/channels.hpp"
+
 namespace glint {
 
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr std::string_view kTopLevelFields[] = {"$schema", "format", "version", "name",  "mesh",
-                                                "scene",   "frame",  "output",  "nodes"};
-constexpr std::string_view kNodeFields[] = {"id", "type", "params", "inputs", "position"};
-constexpr std::string_view kSceneFields[] = {"camera", "light"};
-constexpr std::string_view kCameraFields[] = {"eye", "target", "up"};
+// Every field of the newest version; kNewIn2 lists those a version 1 file may not have.
+constexpr std::string_view kTopLevelFields[] = {"$schema", "format", "version", "name",   "mesh",        "fps",
+                                                "frame_range", "scene", "frame", "output", "nodes"};
+constexpr std::string_view kNodeFields[] = {"id", "type", "params", "animation", "inputs", "position"};
+constexpr std::string_view kSceneFields[] = {"camera", "light", "model", "animation"};
+constexpr std::string_view kCameraFields[] = {"eye", "target", "up", "orbit"};
+constexpr std::string_view kOrbitFields[] = {"azimuth", "elevation", "distance"};
+constexpr std::string_view kModelFields[] = {"translation", "rotation", "scale"};
+constexpr std::string_view kCurveFields[] = {"keys", "before", "after"};
+constexpr std::string_view kKeyFields[] = {"time", "value", "interpolation", "tangent", "left", "right"};
+constexpr std::string_view kNewIn2[] = {"fps", "frame_range", "animation", "model", "orbit"};
 constexpr std::string_view kLightFields[] = {"type", "position", "direction"};
 constexpr std::string_view kOutlineFields[] = {"points"};
 constexpr std::string_view kPointFields[] = {"u", "v", "smooth", "weight"};
@@ -255,13 +263,22 @@ struct Reader {
         error(where, "expected " + std::string(what) + ", got " + typeName(got));
     }
 
+    int version = kPresetVersion;
+
     template <class Names>
     void checkFields(const Json& obj, const std::string& path, const Names& known) {
         for (const auto& [k, v] : obj.items()) {
-            if (std::find(std::begin(known), std::end(known), k) == std::end(known)) {
+            const bool newer = version < 2 && std::find(std::begin(kNewIn2), std::end(kNewIn2), k) != std::end(kNewIn2);
+            if (newer) {
+                error(key(path, k), "unknown field " + ticked(k) + " in a version 1 preset (it is new in version 2: "
+                                                                    "write \"version\": 2)");
+            } else if (std::find(std::begin(known), std::end(known), k) == std::end(known)) {
                 error(key(path, k), "unknown field " + ticked(k) + suggestion(k, known));
             }
         }
+    }
+    bool has(const Json& obj, std::string_view k) const {
+        return obj.contains(k) && !(version < 2 && std::find(std::begin(kNewIn2), std::end(kNewIn2), k) != std::end(kNewIn2));
     }
 
     const Json* field(const Json& obj, std::string_view k) {
@@ -505,21 +522,204 @@ struct Reader {
     void camera(const Json& j, const std::string& path, Camera& cam) {
         if (!j.is_object()) return expected(path, "an object", j);
         checkFields(j, path, kCameraFields);
+        const bool orbit = has(j, "orbit");
         if (const Json* e = field(j, "eye")) {
-            if (auto v = vec3(*e, key(path, "eye"))) cam.eye = *v;
-        } else {
+            if (orbit) error(key(path, "eye"), "an orbit camera has no 'eye' (it comes from target and orbit)");
+            else if (auto v = vec3(*e, key(path, "eye"))) cam.eye = *v;
+        } else if (!orbit) {
             error(path, "missing field 'eye'");
         }
         if (const Json* t = field(j, "target")) {
             if (auto v = vec3(*t, key(path, "target"))) {
                 cam.target = *v;
-                if (*v == cam.eye) error(key(path, "target"), "target must differ from eye");
+                if (!orbit && *v == cam.eye) error(key(path, "target"), "target must differ from eye");
             }
+        } else if (orbit) {
+            error(path, "missing field 'target' (an orbit camera turns around it)");
         }
         if (const Json* u = field(j, "up")) {
             if (auto v = vec3(*u, key(path, "up"))) {
                 cam.up = *v;
                 if (*v == glm::dvec3(0.0)) error(key(path, "up"), "up must not be [0, 0, 0]");
+            }
+        }
+        if (orbit) {
+            const Json& o = j["orbit"];
+            const std::string op = key(path, "orbit");
+            if (!o.is_object()) return expected(op, R"(an object {"azimuth": ..., "elevation": ..., "distance": ...})", o);
+            checkFields(o, op, kOrbitFields);
+            Orbit orb;
+            if (const Json* f = field(o, "azimuth")) orb.azimuth = number(*f, key(op, "azimuth")).value_or(0.0);
+            if (const Json* f = field(o, "elevation")) orb.elevation = number(*f, key(op, "elevation")).value_or(0.0);
+            if (const Json* f = field(o, "distance")) {
+                if (auto d = number(*f, key(op, "distance"))) {
+                    if (*d > 0.0) orb.distance = *d;
+                    else error(key(op, "distance"), "the orbit distance must be > 0, got " + formatNumber(*d));
+                }
+            }
+            cam.orbit = orb;
+        }
+    }
+
+    void model(const Json& j, const std::string& path, ModelTransform& m) {
+        if (!j.is_object()) return expected(path, R"(an object {"translation", "rotation", "scale"})", j);
+        checkFields(j, path, kModelFields);
+        if (const Json* f = field(j, "translation")) m.translation = vec3(*f, key(path, "translation")).value_or(m.translation);
+        if (const Json* f = field(j, "rotation")) m.rotation = vec3(*f, key(path, "rotation")).value_or(m.rotation);
+        if (const Json* f = field(j, "scale")) {
+            if (auto v = vec3(*f, key(path, "scale"))) {
+                for (int k = 0; k < 3; ++k) {
+                    if ((*v)[k] == 0.0) error(index(key(path, "scale"), static_cast<std::size_t>(k)), "a scale must not be 0");
+                }
+                m.scale = *v;
+            }
+        }
+    }
+
+    // -----------------------------------------------------------------------------------
+    // [SECTION] curves
+
+    template <class T>
+    std::optional<T> named(const Json& j, const std::string& path, std::string_view what,
+                           std::optional<T> (*fromName)(std::string_view), std::initializer_list<std::string_view> names) {
+        auto text = string(j, path);
+        if (!text) return std::nullopt;
+        if (auto v = fromName(*text)) return v;
+        std::string list;
+        for (auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+        error(path, "unknown " + std::string(what) + " " + ticked(*text) + suggestion(*text, names) +
+                        " (expected one of: " + list + ")");
+        return std::nullopt;
+    }
+
+    std::optional<Handle> handle(const Json& j, const std::string& path) {
+        auto a = numbers<2>(j, path, "[dt, dv]");
+        if (!a) return std::nullopt;
+        return Handle{(*a)[0], (*a)[1]};
+    }
+
+    // One channel's curve: {"keys": [[t, v] or {...}, ...], "before": ..., "after": ...}.
+    // `owner` / `channel` name the channel, whose key values are range-checked.
+    std::optional<Curve> curve(const Json& j, const std::string& path, const Document& doc, std::string_view owner,
+                               std::string_view channel) {
+        if (!j.is_object()) {
+            expected(path, R"(a curve {"keys": [[time, value], ...]})", j);
+            return std::nullopt;
+        }
+        checkFields(j, path, kCurveFields);
+        const std::size_t before = diags.size();
+        Extrapolation ex[2] = {Extrapolation::Constant, Extrapolation::Constant};
+        const char* ends[2] = {"before", "after"};
+        for (int e = 0; e < 2; ++e) {
+            if (const Json* f = field(j, ends[e])) {
+                if (auto x = named<Extrapolation>(*f, key(path, ends[e]), "extrapolation", &extrapolationFromName,
+                                                  {"constant", "linear", "cycle", "cycle_with_offset"})) {
+                    ex[e] = *x;
+                }
+            }
+        }
+        const Json* ks = field(j, "keys");
+        if (!ks) {
+            error(path, "missing field 'keys'");
+            return std::nullopt;
+        }
+        const std::string kp = key(path, "keys");
+        if (!ks->is_array()) {
+            expected(kp, "a list of keys", *ks);
+            return std::nullopt;
+        }
+        if (ks->empty()) {
+            error(kp, "a curve needs at least one key (leave the channel out to keep it static)");
+            return std::nullopt;
+        }
+        struct Paths {
+            std::string key, time, value, left, right;
+        };
+        std::vector<Key> keys;
+        std::vector<Paths> paths;
+        for (std::size_t i = 0; i < ks->size(); ++i) {
+            const Json& kj = (*ks)[i];
+            const std::string at = index(kp, i);
+            Key k;
+            const std::size_t mark = diags.size();
+            if (kj.is_array()) {
+                paths.push_back({at, index(at, 0), index(at, 1), at, at});
+                if (auto a = numbers<2>(kj, at, R"([time, value] or {"time": ..., "value": ...})")) {
+                    k.time = (*a)[0];
+                    k.value = (*a)[1];
+                }
+            } else if (kj.is_object()) {
+                paths.push_back({at, key(at, "time"), key(at, "value"), key(at, "left"), key(at, "right")});
+                checkFields(kj, at, kKeyFields);
+                for (const char* f : {"time", "value"}) {
+                    const Json* x = field(kj, f);
+                    if (!x) {
+                        error(at, "missing field " + ticked(f));
+                        continue;
+                    }
+                    if (auto v = number(*x, key(at, f))) (f[0] == 't' ? k.time : k.value) = *v;
+                }
+                if (const Json* f = field(kj, "interpolation")) {
+                    if (auto v = named<Interpolation>(*f, key(at, "interpolation"), "interpolation",
+                                                      &interpolationFromName, {"constant", "linear", "bezier"})) {
+                        k.interpolation = *v;
+                    }
+                }
+                if (const Json* f = field(kj, "tangent")) {
+                    if (auto v = named<TangentMode>(*f, key(at, "tangent"), "tangent", &tangentModeFromName,
+                                                    {"auto", "free", "broken"})) {
+                        k.tangentMode = *v;
+                    }
+                }
+                for (const char* side : {"left", "right"}) {
+                    const Json* f = field(kj, side);
+                    if (!f) continue;
+                    if (k.tangentMode == TangentMode::Auto) {
+                        error(key(at, side), R"(an auto key's handles are computed: set "tangent" to "free" or "broken" to give them)");
+                        continue;
+                    }
+                    if (auto h = handle(*f, key(at, side))) (side[0] == 'l' ? k.left : k.right) = *h;
+                }
+            } else {
+                paths.push_back({at, at, at, at, at});
+                error(at, R"(expected [time, value] or {"time": ..., "value": ...}, got )" + typeName(kj));
+            }
+            if (diags.size() == mark) {
+                if (auto why = detail::checkChannelValue(doc, owner, channel, k.value)) error(paths.back().value, *why);
+            }
+            keys.push_back(k);
+        }
+        if (diags.size() != before) return std::nullopt;
+        for (const auto& p : validateKeys(keys)) {
+            const Paths& kp2 = paths[p.index];
+            if (p.field == "time" && p.index > 0 && keys[p.index].time == keys[p.index - 1].time) {
+                error(kp2.key, "two keys at time " + formatNumber(keys[p.index].time) + " (keys[" +
+                                   std::to_string(p.index - 1) + "] and keys[" + std::to_string(p.index) + "])");
+            } else {
+                error(p.field == "left" ? kp2.left : p.field == "right" ? kp2.right : p.field == "value" ? kp2.value
+                                                                                                       : kp2.time,
+                      p.message);
+            }
+        }
+        if (diags.size() != before) return std::nullopt;
+        return Curve::fromKeys(std::move(keys), ex[0], ex[1]);
+    }
+
+    // The "animation" object of a node or the scene: channel name -> curve.
+    void animation(const Json& j, const std::string& path, Document& doc, std::string_view owner) {
+        if (!j.is_object()) return expected(path, R"(an object {"channel": {"keys": [...]}, ...})", j);
+        for (const auto& [name, cj] : j.items()) {
+            const std::string cp = key(path, name);
+            if (auto why = doc.checkChannel(owner, name)) {
+                error(cp, *why);
+                continue;
+            }
+            if (auto c = curve(cj, cp, doc, owner, name)) {
+                try {
+                    doc.setCurve(owner, name, std::move(*c));
+                } catch (const InputError& e) {   // not expected: checked above
+                    for (const auto& d : e.diagnostics()) error(cp, d.message);
+                }
             }
         }
     }
@@ -557,6 +757,7 @@ struct Reader {
         checkFields(j, path, kSceneFields);
         if (const Json* c = field(j, "camera")) camera(*c, key(path, "camera"), s.camera);
         if (const Json* l = field(j, "light")) light(*l, key(path, "light"), s.light);
+        if (has(j, "model")) model(j["model"], key(path, "model"), s.model);
     }
 
     // -----------------------------------------------------------------------------------
@@ -625,6 +826,7 @@ struct Reader {
         } catch (const InputError& e) {   // not expected: every value was checked above
             for (const auto& d : e.diagnostics()) error(key(path, "params"), d.message);
         }
+        if (has(j, "animation")) animation(j["animation"], key(path, "animation"), doc, *id);
         if (const Json* f = field(j, "inputs")) pending.push_back({*id, key(path, "inputs"), f});
     }
 
@@ -718,12 +920,12 @@ struct Reader {
         }
         std::string supported;
         for (int v : kSupportedPresetVersions) supported += (supported.empty() ? "" : ", ") + std::to_string(v);
-        const Json* version = field(root, "version");
-        if (!version) {
+        const Json* versionField = field(root, "version");
+        if (!versionField) {
             error("version", "missing field 'version' (supported versions: " + supported + ")");
             return std::nullopt;
         }
-        auto v = integer(*version, "version");
+        auto v = integer(*versionField, "version");
         if (!v) return std::nullopt;
         if (std::find(std::begin(kSupportedPresetVersions), std::end(kSupportedPresetVersions), *v) ==
             std::end(kSupportedPresetVersions)) {
@@ -731,8 +933,35 @@ struct Reader {
             return std::nullopt;
         }
 
+        version = static_cast<int>(*v);
         Document doc(registry);
         checkFields(root, "", kTopLevelFields);
+        if (has(root, "fps")) {
+            if (auto x = number(root["fps"], "fps")) {
+                if (*x > 0.0 && *x <= 1000.0) doc.setFps(*x);
+                else error("fps", "fps must be > 0 (and at most 1000), got " + formatNumber(*x));
+            }
+        }
+        if (has(root, "frame_range")) {
+            const Json& r = root["frame_range"];
+            if (!r.is_array() || r.size() != 2) {
+                error("frame_range", "expected [start, end], got " +
+                                         (r.is_array() ? "an array of " + std::to_string(r.size()) + " elements" : typeName(r)));
+            } else {
+                auto a = integer(r[0], "frame_range[0]");
+                auto b = integer(r[1], "frame_range[1]");
+                if (a && b) {
+                    if (*a < -1000000000 || *b > 1000000000 || *a > 1000000000 || *b < -1000000000) {
+                        error("frame_range", "frame out of range");
+                    } else if (*a > *b) {
+                        error("frame_range", "the range is reversed: start " + std::to_string(*a) + " is after end " +
+                                                 std::to_string(*b));
+                    } else {
+                        doc.setFrameRange(FrameRange{static_cast<int>(*a), static_cast<int>(*b)});
+                    }
+                }
+            }
+        }
         if (const Json* s = field(root, "$schema")) (void)string(*s, "$schema");
         if (const Json* n = field(root, "name")) {
             if (auto s = string(*n, "name")) doc.name = *s;
@@ -746,7 +975,10 @@ struct Reader {
                 else doc.frame = static_cast<int>(*x);
             }
         }
-        if (const Json* s = field(root, "scene")) scene(*s, "scene", doc.scene);
+        if (const Json* s = field(root, "scene")) {
+            scene(*s, "scene", doc.scene);
+            if (s->is_object() && has(*s, "animation")) animation((*s)["animation"], "scene.animation", doc, kSceneOwner);
+        }
 
         const Json* nodes = field(root, "nodes");
         std::vector<PendingInputs> pending;
@@ -837,7 +1069,19 @@ std::vector<Diagnostic> validatePreset(const std::filesystem::path& path, const 
         EvalContext ctx;
         ctx.file = path.string();
         if (doc.mesh) ctx.defaultOrigin = glm::dvec3(0.0);   // stands in for the mesh's bbox centre
-        return checkEvaluable(doc, ctx);
+        std::vector<Diagnostic> out = checkEvaluable(doc, ctx);
+        if (!doc.isAnimated()) return out;
+        // Animated values are checked at every frame of the range (the first problem per place).
+        const FrameRange range = doc.frameRange();
+        const long long last = std::min<long long>(range.end, static_cast<long long>(range.start) + 100000);
+        for (long long f = range.start; f <= last; ++f) {
+            ctx.frame = static_cast<double>(f);
+            for (auto& d : checkEvaluable(doc, ctx)) {
+                const bool seen = std::any_of(out.begin(), out.end(), [&](const Diagnostic& o) { return o.where == d.where; });
+                if (!seen) out.push_back(std::move(d));
+            }
+        }
+        return out;
     } catch (const InputError& e) {
         return e.diagnostics();
     }

@@ -51,17 +51,63 @@ Json paramJson(const ParamValue& v) {
     return shapeJson(std::get<Shape>(v));
 }
 
+Json keyJson(const Key& k) {
+    if (k.interpolation == Interpolation::Bezier && k.tangentMode == TangentMode::Auto) {
+        return Json::array({k.time, k.value});
+    }
+    Json o = Json::object();
+    o["time"] = k.time;
+    o["value"] = k.value;
+    if (k.interpolation != Interpolation::Bezier) o["interpolation"] = std::string(nameOf(k.interpolation));
+    if (k.tangentMode != TangentMode::Auto) {
+        o["tangent"] = std::string(nameOf(k.tangentMode));
+        o["left"] = Json::array({k.left.dt, k.left.dv});
+        o["right"] = Json::array({k.right.dt, k.right.dv});
+    }
+    return o;
+}
+
+Json curveJson(const Curve& c) {
+    Json keys = Json::array();
+    for (const Key& k : c.keys()) keys.push_back(keyJson(k));
+    Json o = Json::object();
+    o["keys"] = std::move(keys);
+    if (c.extrapolationBefore() != Extrapolation::Constant) o["before"] = std::string(nameOf(c.extrapolationBefore()));
+    if (c.extrapolationAfter() != Extrapolation::Constant) o["after"] = std::string(nameOf(c.extrapolationAfter()));
+    return o;
+}
+
+// Curves in the order of `order` (the owner's channel list), any others after them.
+Json animationJson(const std::map<std::string, Curve, std::less<>>& curves, const std::vector<std::string>& order) {
+    Json o = Json::object();
+    for (const auto& name : order) {
+        if (auto it = curves.find(name); it != curves.end()) o[name] = curveJson(it->second);
+    }
+    for (const auto& [name, c] : curves) {
+        if (!o.contains(name)) o[name] = curveJson(c);
+    }
+    return o;
+}
+
 Json documentJson(const Document& doc) {
+    const int version = presetVersionFor(doc);
     Json root = Json::object();
     root["format"] = std::string(kPresetFormat);
-    root["version"] = kPresetVersion;
+    root["version"] = version;
     root["name"] = doc.name;
     if (doc.mesh) root["mesh"] = *doc.mesh;
+    if (version >= 2) {
+        root["fps"] = doc.fps();
+        if (const auto& r = doc.explicitFrameRange()) root["frame_range"] = Json::array({r->start, r->end});
+    }
 
     Json camera = Json::object();
-    camera["eye"] = vec(doc.scene.camera.eye);
+    if (!doc.scene.camera.orbit) camera["eye"] = vec(doc.scene.camera.eye);
     if (doc.scene.camera.target) camera["target"] = vec(*doc.scene.camera.target);
     if (doc.scene.camera.up) camera["up"] = vec(*doc.scene.camera.up);
+    if (const auto& o = doc.scene.camera.orbit) {
+        camera["orbit"] = Json{{"azimuth", o->azimuth}, {"elevation", o->elevation}, {"distance", o->distance}};
+    }
     Json light = Json::object();
     if (doc.scene.light.kind == Light::Kind::Point) {
         light["type"] = "point";
@@ -70,7 +116,13 @@ Json documentJson(const Document& doc) {
         light["type"] = "directional";
         light["direction"] = vec(doc.scene.light.direction);
     }
-    root["scene"] = Json{{"camera", std::move(camera)}, {"light", std::move(light)}};
+    Json scene = Json{{"camera", std::move(camera)}, {"light", std::move(light)}};
+    if (!(doc.scene.model == ModelTransform{})) {
+        const ModelTransform& m = doc.scene.model;
+        scene["model"] = Json{{"translation", vec(m.translation)}, {"rotation", vec(m.rotation)}, {"scale", vec(m.scale)}};
+    }
+    if (!doc.scene.animation.empty()) scene["animation"] = animationJson(doc.scene.animation, doc.channels(kSceneOwner));
+    root["scene"] = std::move(scene);
     if (doc.frame != 1) root["frame"] = doc.frame;
     if (doc.output) root["output"] = *doc.output;
 
@@ -88,6 +140,7 @@ Json documentJson(const Document& doc) {
             }
         }
         if (!params.empty()) node["params"] = std::move(params);
+        if (!n.animation.empty()) node["animation"] = animationJson(n.animation, doc.channels(n.id));
         Json inputs = Json::object();
         if (type) {
             for (const auto& in : type->inputs) {
@@ -179,6 +232,12 @@ private:
 };
 
 }  // namespace
+
+int presetVersionFor(const Document& doc) {
+    const bool v1 = !doc.isAnimated() && doc.fps() == 24.0 && !doc.explicitFrameRange() &&
+                    doc.scene.model == ModelTransform{} && !doc.scene.camera.orbit;
+    return v1 ? 1 : 2;
+}
 
 std::string presetToJson(const Document& doc) {
     Printer p;

@@ -5,6 +5,13 @@
 // it valid: known types, unique ids, type-checked acyclic connections, parameters
 // that pass their specs.
 //
+// Animation (docs/animation.md): every numeric scalar of a node or of the scene is a
+// *channel* with a name ("alpha_view", "color.r", "center.x", "shape[0].points[3].u",
+// "camera.orbit.azimuth", "model.rotation.y"); an animated channel has one glint::Curve,
+// stored by its owner (Node::animation, Scene::animation) under that name. Unanimated
+// channels keep their static value. Channel operations take an *owner*: a node id, or
+// kSceneOwner (the empty string, never a node id) for the scene tracks.
+//
 // Refused edits throw glint::InputError with one Diagnostic whose `where` names the node
 // (or node.port / node.param); check*() variants answer the same question without
 // throwing, for live feedback while dragging.
@@ -19,6 +26,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "glint/anim/curve.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/node_type.hpp"
 #include "glint/math/angles.hpp"
@@ -32,6 +40,8 @@ struct Node {
     // (see Document::param). Keeps saved presets as short as their authors wrote them.
     std::map<std::string, ParamValue, std::less<>> params;
     std::optional<glm::dvec2> position;   // editor canvas position; absent = auto layout
+    // Curves of the animated channels, by channel name (see Document::channels).
+    std::map<std::string, Curve, std::less<>> animation;
 
     bool operator==(const Node&) const = default;
 };
@@ -47,21 +57,58 @@ struct Connection {
     bool operator==(const Connection&) const = default;
 };
 
+// An orbit around Camera::target: eye = target + distance * (cos(el) sin(az), sin(el),
+// cos(el) cos(az)); azimuth 0 is in front (+Z), 90 the +X side; elevation +90 above.
+struct Orbit {
+    double azimuth = 0.0;     // degrees
+    double elevation = 0.0;   // degrees
+    double distance = 5.0;    // > 0
+
+    bool operator==(const Orbit&) const = default;
+};
+
 struct Camera {
-    glm::dvec3 eye{0.0, 0.0, 5.0};
-    std::optional<glm::dvec3> target;   // absent: looks at the guide sphere's centre
+    glm::dvec3 eye{0.0, 0.0, 5.0};      // unused when `orbit` is set
+    std::optional<glm::dvec3> target;   // absent: looks at the guide sphere's centre (required for an orbit)
     std::optional<glm::dvec3> up;       // absent: +Y
+    std::optional<Orbit> orbit;         // set: the eye orbits `target`
 
     bool operator==(const Camera&) const = default;
 };
 
-// Camera and light in the model-local frame (DESIGN.md section 1).
+// The model (head bone) transform, model-local -> world: M = T * R * S with
+// R = Rz * Ry * Rx (Euler XYZ in degrees: about X first, then Y, then Z; Blender's "XYZ").
+struct ModelTransform {
+    glm::dvec3 translation{0.0};
+    glm::dvec3 rotation{0.0};   // degrees
+    glm::dvec3 scale{1.0};      // per axis; no component may be 0
+
+    bool operator==(const ModelTransform&) const = default;
+};
+
+// Camera and light in WORLD space and the model transform that places the character in
+// it (DESIGN.md section 1). With the identity model transform (version 1 presets) world
+// and model-local are the same. evaluateScene (glint/graph/scene.hpp) gives them at a frame.
 struct Scene {
     Camera camera;
     Light light = Light::directional({0.0, -1.0, -1.0});
+    ModelTransform model;
+    // Curves of the animated scene channels ("camera.eye.x", "light.direction.y", ...).
+    std::map<std::string, Curve, std::less<>> animation;
 
     bool operator==(const Scene& o) const;
 };
+
+// Inclusive range of whole frames of the shot.
+struct FrameRange {
+    int start = 1;
+    int end = 1;
+
+    bool operator==(const FrameRange&) const = default;
+};
+
+// The owner id of the scene's channels in Document's channel operations.
+inline constexpr std::string_view kSceneOwner = "";
 
 // True when `id` matches [A-Za-z_][A-Za-z0-9_]* and is at most limits::kMaxIdLength long.
 bool isValidNodeId(std::string_view id);
@@ -73,7 +120,7 @@ public:
     std::string name;
     std::optional<std::string> mesh;     // path relative to the preset file, as written
     Scene scene;
-    int frame = 1;
+    int frame = 1;                       // the current frame; evaluate()'s default time
     std::optional<std::string> output;   // the node evaluate() starts from; see evaluate()
 
     const NodeTypeRegistry& registry() const { return *registry_; }
@@ -109,6 +156,52 @@ public:
     // Back to the default (removes the explicit value). False if it wasn't set.
     bool resetParam(std::string_view nodeId, std::string_view paramName);
 
+    // --- time ----------------------------------------------------------------------------
+    // Frames per second; default 24. setFps refuses a non-finite value or one <= 0 (or > 1000).
+    double fps() const { return fps_; }
+    void setFps(double fps);
+    // The range as set (absent: not set).
+    const std::optional<FrameRange>& explicitFrameRange() const { return frameRange_; }
+    // Refuses start > end and frames beyond +-1e9.
+    void setFrameRange(std::optional<FrameRange> range);
+    // The shot's frames: the explicit range if set; else the keys' extent over every curve
+    // (first key time rounded down, last rounded up); else [frame, frame].
+    FrameRange frameRange() const;
+    // True when any node or the scene has a curve.
+    bool isAnimated() const;
+
+    // --- animation channels (owner: node id or kSceneOwner) ------------------------------
+    // Every channel the owner has now, in parameter order: numbers, components of
+    // vectors/colours ("color.r", "center.x"), shape points ("shape[0].points[3].u|v|weight",
+    // for the points of the node's current shape); scene: camera, light, model channels of
+    // the current camera mode and light type.
+    std::vector<std::string> channels(std::string_view owner) const;
+    // Why `channel` is not a channel of `owner` (unknown owner, unknown or non-numeric
+    // parameter, bad component, a shape point that doesn't exist), with the closest name.
+    std::optional<std::string> checkChannel(std::string_view owner, std::string_view channel) const;
+    // The owner's animated channels.
+    const std::map<std::string, Curve, std::less<>>& curves(std::string_view owner) const;
+    // The curve of a channel; null when the channel isn't animated. Throws InputError for a
+    // channel that doesn't exist.
+    const Curve* curve(std::string_view owner, std::string_view channel) const;
+    // Sets (replaces) a channel's curve; an empty curve removes it. Refuses a channel that
+    // doesn't exist and a key value outside the parameter's range. The curve's default
+    // value is not kept (set to 0): an animated channel always has keys.
+    void setCurve(std::string_view owner, std::string_view channel, Curve curve);
+    // Removes the curve (the static value applies again). False if it wasn't animated.
+    bool removeCurve(std::string_view owner, std::string_view channel);
+    // The static value (the parameter's value or default, or the scene's static field).
+    // Throws InputError for a bad channel, and for the components of an unset guide_sphere
+    // centre (its value comes from the mesh).
+    double staticValue(std::string_view owner, std::string_view channel) const;
+    // The value at `frame`: the curve's if animated, else the static value.
+    double channelValue(std::string_view owner, std::string_view channel, double frame) const;
+    // Adds a key (Bezier, auto tangent) at `frame` with `value`, or replaces the key there,
+    // creating the curve if needed. Returns the key's index. Range-checked like setCurve.
+    std::size_t setKey(std::string_view owner, std::string_view channel, double frame, double value);
+    // setKey with the channel's current value at `frame` ("key this value").
+    std::size_t keyAtFrame(std::string_view owner, std::string_view channel, double frame);
+
     // --- connections -------------------------------------------------------------------
     // Refuses unknown nodes or ports, an output-to-output or type-mismatched pair, a
     // second connection into a non-multi input, a duplicate, and cycles.
@@ -128,8 +221,14 @@ public:
 private:
     Node& nodeRef(std::string_view id);
     bool reaches(std::string_view from, std::string_view to) const;
+    std::map<std::string, Curve, std::less<>>& curvesRef(std::string_view owner);
+    void checkCurveValues(std::string_view owner, std::string_view channel, const Curve& c) const;
+    // Refuses a new shape value that would leave point curves of the node without a point.
+    void checkShapeCurves(const Node& node, const ParamValue& shape) const;
 
     const NodeTypeRegistry* registry_;
+    double fps_ = 24.0;
+    std::optional<FrameRange> frameRange_;
     std::vector<Node> nodes_;
     std::vector<Connection> connections_;
 };

@@ -6,6 +6,14 @@
 // its only toon_shading node, else its only guide_sphere node. A toon_shading node
 // takes the guide sphere connected to its `environment` input; a guide_sphere node
 // gives default shading. Layers come in the order of the sphere's `layers` input.
+//
+// Time: every parameter is evaluated at EvalContext::frame (fractional frames are fine):
+// its static value where it isn't animated, else with its channels' curves applied
+// (docs/animation.md). A value that fails its parameter's spec at that frame (gamma
+// outside [0, 1], dv_min > dv_max, a negative colour component, ...) is rejected with an
+// InputError naming the node, the channel and the frame
+// (where = "nodes[i].animation.<channel>"). The scene tracks are evaluated at the same
+// frame and brought into the model-local frame (glint/graph/scene.hpp).
 
 #include <optional>
 #include <string>
@@ -17,6 +25,7 @@
 #include "glint/bake/spec.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/document.hpp"
+#include "glint/graph/scene.hpp"
 
 namespace glint {
 
@@ -26,6 +35,8 @@ struct EvalContext {
     std::optional<glm::dvec3> defaultOrigin;
     // Named in diagnostics (the preset's path, as the user gave it).
     std::string file;
+    // The time to evaluate at, in frames (fractional allowed); absent: the document's frame.
+    std::optional<double> frame;
 };
 
 struct Evaluated {
@@ -33,7 +44,9 @@ struct Evaluated {
     std::optional<std::string> shadingNode;  // id of the toon_shading, if one was used
     SphereSpec sphere;
     ShadingSpec shading;
-    SceneSpec scene;
+    SceneSpec scene;          // eye and light, model-local, at `frame`
+    double frame = 1.0;       // the time evaluated
+    SceneState sceneState;    // the whole scene at `frame`: world and model-local
 };
 
 // Throws InputError naming the node (where = "nodes[i]", message "type 'id': why").

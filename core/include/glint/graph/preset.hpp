@@ -23,8 +23,15 @@
 namespace glint {
 
 inline constexpr std::string_view kPresetFormat = "glint-preset";
-inline constexpr int kPresetVersion = 1;             // the version written
-inline constexpr int kSupportedPresetVersions[] = {1};
+// Version 2 adds animation: "fps", "frame_range", per node and scene "animation", the
+// scene's "model" transform and orbit cameras (docs/presets.md, docs/animation.md).
+inline constexpr int kPresetVersion = 2;             // the newest version
+inline constexpr int kSupportedPresetVersions[] = {1, 2};
+
+// The version presetToJson writes for `doc`: 1 when the document uses nothing of version 2
+// (no curves, fps 24, no explicit frame range, identity model transform, no orbit camera),
+// so that unanimated presets stay readable by older Glint; else 2.
+int presetVersionFor(const Document& doc);
 
 // Field names the loader accepts (the schema test holds docs/preset.schema.json to them).
 std::span<const std::string_view> presetTopLevelFields();
@@ -42,7 +49,9 @@ Document presetFromJson(std::string_view text, const std::string& fileLabel = {}
 // Everything wrong with a preset file, for `glint validate`: the loading problems, or,
 // if it loads, the evaluation problems (checkEvaluable). A guide_sphere without a
 // centre counts as fine when the preset names a mesh (its bbox centre is the default;
-// the mesh itself isn't read here). Empty = valid. Never throws InputError.
+// the mesh itself isn't read here). An animated preset is evaluated at every frame of its
+// frame range (the first problem at each place is reported). Empty = valid. Never throws
+// InputError.
 std::vector<Diagnostic> validatePreset(const std::filesystem::path& path,
                                        const NodeTypeRegistry& registry = builtinNodeTypes());
 
