@@ -2,6 +2,7 @@
 // bundled and fixture presets, writing (round trips, atomic save) and the JSON Schema.
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -689,5 +690,51 @@ TEST(PresetSchema, GoodPresetsUseOnlyListedFields) {
             }
         }
         EXPECT_NO_THROW((void)loadPreset(f));
+    }
+}
+
+TEST(PresetSchema, CoversVersionTwo) {
+    const Json schema = Json::parse(readText(docsDir() / "preset.schema.json"));
+    const Json& defs = schema.at("$defs");
+    auto keys = [](const Json& obj) {
+        std::set<std::string> out;
+        for (const auto& [k, v] : obj.items()) out.insert(k);
+        return out;
+    };
+    EXPECT_EQ(schema.at("properties").at("version").at("enum").get<std::vector<int>>(),
+              std::vector<int>(std::begin(kSupportedPresetVersions), std::end(kSupportedPresetVersions)));
+    EXPECT_EQ(keys(defs.at("scene").at("properties")), (std::set<std::string>{"camera", "light", "model", "animation"}));
+    EXPECT_EQ(keys(defs.at("camera").at("properties")), (std::set<std::string>{"eye", "target", "up", "orbit"}));
+    EXPECT_EQ(keys(defs.at("orbit").at("properties")), (std::set<std::string>{"azimuth", "elevation", "distance"}));
+    EXPECT_EQ(keys(defs.at("model").at("properties")), (std::set<std::string>{"translation", "rotation", "scale"}));
+    EXPECT_EQ(keys(defs.at("curve").at("properties")), (std::set<std::string>{"keys", "before", "after"}));
+    EXPECT_EQ(keys(defs.at("key").at("oneOf").at(1).at("properties")),
+              (std::set<std::string>{"time", "value", "interpolation", "tangent", "left", "right"}));
+    const Json& key = defs.at("key").at("oneOf").at(1).at("properties");
+    auto listed = [](const Json& e, std::string_view name) {
+        const auto v = e.get<std::vector<std::string>>();
+        return std::find(v.begin(), v.end(), name) != v.end();
+    };
+    for (auto i : {Interpolation::Constant, Interpolation::Linear, Interpolation::Bezier}) {
+        EXPECT_TRUE(listed(key.at("interpolation").at("enum"), nameOf(i)));
+    }
+    for (auto m : {TangentMode::Auto, TangentMode::Free, TangentMode::Broken}) {
+        EXPECT_TRUE(listed(key.at("tangent").at("enum"), nameOf(m)));
+    }
+    for (auto e : {Extrapolation::Constant, Extrapolation::Linear, Extrapolation::Cycle, Extrapolation::CycleWithOffset}) {
+        EXPECT_TRUE(listed(defs.at("extrapolation").at("enum"), nameOf(e)));
+    }
+    // Every channel name the document offers matches the schema's patterns.
+    const std::regex scenePattern(defs.at("scene_animation").at("patternProperties").items().begin().key());
+    const std::regex nodePattern(defs.at("animation").at("propertyNames").at("pattern").get<std::string>());
+    Document d = loadPreset(test::sourceResourceDir() / "presets" / "angel_ring_animated.json");
+    std::vector<std::string> sceneChannels = d.channels(kSceneOwner);
+    d.scene.camera.orbit.reset();
+    d.scene.camera.up = glm::dvec3(0, 1, 0);
+    d.scene.light = Light::point({1, 2, 3});
+    for (const auto& c : d.channels(kSceneOwner)) sceneChannels.push_back(c);
+    for (const auto& c : sceneChannels) EXPECT_TRUE(std::regex_match(c, scenePattern)) << c;
+    for (const auto& n : d.nodes()) {
+        for (const auto& c : d.channels(n.id)) EXPECT_TRUE(std::regex_match(c, nodePattern)) << c;
     }
 }
