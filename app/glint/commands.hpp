@@ -2,6 +2,7 @@
 // The subcommands of the `glint` CLI: option structs, CLI11 wiring and their runners.
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // the input was fine, the work failed
 inline constexpr int kExitUsage = 2;     // bad usage or bad input
 
+// Ctrl-C or SIGTERM stopped a bake between two images.
+struct Interrupted : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 struct BakeArgs {
     std::string preset;
     int size = 256;
@@ -23,6 +29,12 @@ struct BakeArgs {
     std::string light;      // "X,Y,Z", model-local point light position
     std::string lightDir;   // "X,Y,Z", direction a directional light travels
     std::optional<int> frame;
+    std::string frames;     // OIIO-style range: 1-240, 1-240x2, 1,5,10-20
+    std::string layout;     // faces | exr-cube | hcross | vcross | row | latlong
+    bool resume = false;    // skip frames whose files all exist
+    std::string progress = "text";   // text | json | none
+    std::string scene;      // glTF/GLB with the shot's camera, light and head node
+    std::string sceneCamera, sceneLight, sceneNode;
     int threads = 0;
     std::string format;     // png | exr | tif; default from the pattern's extension
     std::string depth;      // 8 | 16 | half | float
@@ -32,6 +44,14 @@ struct BakeArgs {
     std::string node;       // guide_sphere node to bake
     int maskHeight = 0;
     bool quiet = false;
+};
+
+struct ImportSceneArgs {
+    std::string preset;
+    std::string scene;
+    std::string out;
+    std::string camera, light, node;
+    std::string frames;    // default: the file's animation at the preset's fps
 };
 
 struct ValidateArgs {
@@ -44,10 +64,12 @@ struct NodesArgs {
 
 void addBakeCommand(CLI::App& app, BakeArgs& args);
 void addValidateCommand(CLI::App& app, ValidateArgs& args);
+void addImportSceneCommand(CLI::App& app, ImportSceneArgs& args);
 void addNodesCommand(CLI::App& app, NodesArgs& args);
 
 int runBake(const BakeArgs& args);
 int runValidate(const ValidateArgs& args);
+int runImportScene(const ImportSceneArgs& args);
 int runNodes(const NodesArgs& args);
 
 }  // namespace glint::cli

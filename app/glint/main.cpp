@@ -20,9 +20,11 @@ int main(int argc, char** argv) {
     glint::cli::BakeArgs bake;
     glint::cli::ValidateArgs validate;
     glint::cli::NodesArgs nodes;
+    glint::cli::ImportSceneArgs importScene;
     glint::cli::addBakeCommand(app, bake);
     glint::cli::addValidateCommand(app, validate);
     glint::cli::addNodesCommand(app, nodes);
+    glint::cli::addImportSceneCommand(app, importScene);
 
     try {
         app.parse(argc, argv);
@@ -37,9 +39,13 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("bake")) return glint::cli::runBake(bake);
         if (app.got_subcommand("validate")) return glint::cli::runValidate(validate);
         if (app.got_subcommand("nodes")) return glint::cli::runNodes(nodes);
+        if (app.got_subcommand("import-scene")) return glint::cli::runImportScene(importScene);
     } catch (const glint::InputError& e) {
         for (const auto& d : e.diagnostics()) std::cerr << "glint: " << d.format() << "\n";
         return glint::cli::kExitUsage;
+    } catch (const glint::cli::Interrupted& e) {
+        std::cerr << "glint: " << e.what() << "\n";
+        return glint::cli::kExitFailure;
     } catch (const glint::RuntimeFailure& e) {
         std::cerr << "glint: " << e.what() << "\n";
         return glint::cli::kExitFailure;

@@ -1,6 +1,11 @@
 // The `glint` executable end to end: exit codes, files written, nothing written on bad
 // input, bit-identical output whatever --threads.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <vector>
 
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "glint/bake/pattern.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
 #include "test_support.hpp"
@@ -214,4 +220,170 @@ TEST(Cli, NodesListsTheRegistry) {
     const auto types = nlohmann::json::parse(j.output);
     ASSERT_TRUE(types.is_array());
     EXPECT_EQ(types.size(), 3u);
+}
+
+
+// [SECTION] sequences
+
+namespace {
+
+std::string animated() { return (test::resourceDir() / "angel_ring_animated.json").string(); }
+
+std::vector<std::string> namesIn(const fs::path& dir) {
+    std::vector<std::string> out;
+    if (!fs::exists(dir)) return out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+void expectSameFiles(const fs::path& a, const fs::path& b) {
+    const auto names = namesIn(a);
+    ASSERT_FALSE(names.empty());
+    ASSERT_EQ(names, namesIn(b));
+    for (const auto& n : names) EXPECT_EQ(readBytes(a / n), readBytes(b / n)) << n;
+}
+
+}  // namespace
+
+TEST(CliSequence, ChunksAreByteIdenticalToAWholeRun) {
+    const fs::path dir = test::scratchDir("cli_chunks");
+    const std::string common = " --size 24 -q --progress none";
+    for (const std::string layout : {"faces", "exr-cube"}) {
+        const std::string pat = layout == "faces" ? "r_{face}.####.png" : "r.####.exr";
+        ASSERT_EQ(runGlint("bake " + animated() + " --frames 1001-1006 --layout " + layout + common + " --out " +
+                           (dir / layout / "whole" / pat).string()).code, 0);
+        for (const std::string chunk : {"1001-1002", "1003-1005", "1006"})
+            ASSERT_EQ(runGlint("bake " + animated() + " --frames " + chunk + " --threads 1 --layout " + layout + common +
+                               " --out " + (dir / layout / "chunks" / pat).string()).code, 0);
+        expectSameFiles(dir / layout / "whole", dir / layout / "chunks");
+    }
+    EXPECT_EQ(namesIn(dir / "faces" / "whole").size(), 36u);
+}
+
+TEST(CliSequence, FramesFollowTheAnimation) {
+    const fs::path dir = test::scratchDir("cli_anim");
+    ASSERT_EQ(runGlint("bake " + animated() + " --frames 1,25 --size 16 -q --out " + (dir / "{face}.####.png").string()).code, 0);
+    // The camera orbits from -X (frame 1) to the front (frame 25): the ring faces it.
+    const auto coverage = [&](const std::string& face, int frame) {
+        const StoredImage img = readStoredImage(dir / (face + "." + padFrame(frame, 4) + ".png"));
+        float sum = 0;
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x) sum += img.at(x, y, 3);
+        return sum;
+    };
+    EXPECT_GT(coverage("nx", 1), coverage("pz", 1));
+    EXPECT_GT(coverage("pz", 25), coverage("nx", 25));
+}
+
+TEST(CliSequence, EveryLayoutHasItsSizeAndEnvmapAttribute) {
+    const fs::path dir = test::scratchDir("cli_layouts");
+    struct L {
+        std::string name, ext;
+        int w, h;
+    };
+    for (const L& l : {L{"exr-cube", "exr", 16, 96}, L{"hcross", "png", 64, 48}, L{"vcross", "png", 48, 64},
+                       L{"row", "png", 96, 16}, L{"latlong", "exr", 64, 32}}) {
+        const fs::path out = dir / (l.name + ".0007." + l.ext);
+        const CliRun r = runGlint("bake " + angelRing() + " --size 16 --frame 7 -q --layout " + l.name + " --out " +
+                                  (dir / (l.name + ".####." + l.ext)).string());
+        ASSERT_EQ(r.code, 0) << l.name << r.output;
+        const StoredImage img = readStoredImage(out);
+        EXPECT_EQ(img.width, l.w) << l.name;
+        EXPECT_EQ(img.height, l.h) << l.name;
+    }
+    const std::string cube = readBytes(dir / "exr-cube.0007.exr");
+    EXPECT_NE(cube.find("envmap"), std::string::npos);
+}
+
+TEST(CliSequence, ProgressJsonIsOneObjectPerLine) {
+    const fs::path dir = test::scratchDir("cli_progress");
+    const std::string cmd = std::string(GLINT_CLI_PATH) + " bake " + animated() + " --frames 1-4 --size 8 --progress json --out " +
+                            (dir / "{face}.####.png").string() + " 2>&1 >/dev/null";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    ASSERT_TRUE(pipe);
+    char line[8192];
+    int frames = 0, done = 0;
+    while (std::fgets(line, sizeof line, pipe)) {
+        const auto j = nlohmann::json::parse(line);
+        if (j.at("event") == "frame") {
+            ++frames;
+            EXPECT_EQ(j.at("count"), 4);
+            EXPECT_EQ(j.at("files").size(), 6u);
+            EXPECT_TRUE(j.contains("eta_s"));
+        }
+        if (j.at("event") == "done") ++done;
+    }
+    EXPECT_EQ(::pclose(pipe), 0);
+    EXPECT_EQ(frames, 4);
+    EXPECT_EQ(done, 1);
+}
+
+TEST(CliSequence, ResumeCompletesAKilledRun) {
+    const fs::path dir = test::scratchDir("cli_resume");
+    const std::string args = " --frames 1-40 --size 96 --threads 1 -q --progress none --layout faces --out ";
+    ASSERT_EQ(runGlint("bake " + animated() + args + (dir / "ref" / "{face}.####.exr").string()).code, 0);
+    // Start the same bake and kill it hard once some frames are done.
+    const fs::path out = dir / "run";
+    const std::string bg = std::string(GLINT_CLI_PATH) + " bake " + animated() + args + (out / "{face}.####.exr").string() +
+                           " >/dev/null 2>&1 & echo $!";
+    FILE* pipe = ::popen(bg.c_str(), "r");
+    ASSERT_TRUE(pipe);
+    int pid = 0;
+    ASSERT_EQ(std::fscanf(pipe, "%d", &pid), 1);
+    ::pclose(pipe);
+    for (int i = 0; i < 2000 && namesIn(out).size() < 30; ++i) ::usleep(5000);
+    ::kill(pid, SIGKILL);
+    for (int i = 0; i < 200 && ::kill(pid, 0) == 0; ++i) ::usleep(10000);
+    const auto partial = namesIn(out);
+    EXPECT_LT(partial.size(), 240u) << "the bake finished before it could be killed";
+    // Every file under its final name is complete (readable, right size).
+    for (const auto& n : partial) {
+        if (n[0] == '.') continue;
+        EXPECT_EQ(readStoredImage(out / n).width, 96) << n;
+    }
+    const CliRun r = runGlint("bake " + animated() + " --resume" + args + (out / "{face}.####.exr").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameFiles(dir / "ref", out);   // no stale temporaries either
+}
+
+TEST(CliSequence, InterruptStopsCleanlyAndSaysHowToResume) {
+    const fs::path dir = test::scratchDir("cli_sigint");
+    const std::string cmd = std::string(GLINT_CLI_PATH) + " bake " + animated() +
+                            " --frames 1-2000 --size 64 --threads 1 -q --progress none --out " +
+                            (dir / "{face}.####.png").string() + " 2>" + (dir / "err.txt").string() + " & pid=$!; " +
+                            "while [ $(ls " + dir.string() + " | wc -l) -lt 20 ]; do sleep 0.05; done; kill -INT $pid; " +
+                            "wait $pid; echo $?";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    ASSERT_TRUE(pipe);
+    int code = -1;
+    ASSERT_EQ(std::fscanf(pipe, "%d", &code), 1);
+    ::pclose(pipe);
+    EXPECT_EQ(code, 1);
+    EXPECT_NE(readBytes(dir / "err.txt").find("--resume"), std::string::npos) << readBytes(dir / "err.txt");
+    for (const auto& n : namesIn(dir)) EXPECT_NE(n[0], '.') << "temporary left: " << n;
+}
+
+TEST(CliSequence, BadSequenceUsageExitsTwoAndWritesNothing) {
+    const fs::path dir = test::scratchDir("cli_seq_bad");
+    const std::string out = (dir / "o" / "{face}.####.png").string();
+    struct Case {
+        std::string args, mentions;
+    };
+    const Case cases[] = {
+        {"--frames 10-1 --out " + out, "descending"},
+        {"--frames 1-10x0 --out " + out, "--frames"},
+        {"--frames abc --out " + out, "--frames"},
+        {"--frames 1-3 --out " + (dir / "o" / "{face}.png").string(), "frame number"},
+        {"--layout cubemap --out " + out, "--layout"},
+        {"--layout exr-cube --out " + (dir / "o" / "{face}.####.exr").string(), "{face}"},
+        {"--progress loud --out " + out, "--progress"},
+        {"--frames 1-3 --latlong " + (dir / "o" / "lat.exr").string() + " --out " + out, "--latlong"},
+    };
+    for (const Case& c : cases) {
+        const CliRun r = runGlint("bake " + animated() + " --size 8 " + c.args);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.mentions), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_TRUE(emptyOrMissing(dir / "o")) << c.args;
+    }
 }
