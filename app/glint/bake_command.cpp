@@ -480,6 +480,13 @@ int runImportScene(const ImportSceneArgs& a) {
     const ImportedScene imported = importScene(a.scene, so);
     applyImportedScene(doc, imported);
     prepareFolder(a.out, "--out");
+    // The mesh path is relative to the preset's folder: keep it pointing at the same file.
+    if (doc.mesh && fs::path(*doc.mesh).is_relative()) {
+        const fs::path mesh = fs::absolute(resolveMeshPath(doc, a.preset));
+        std::error_code ec;
+        const fs::path rel = fs::relative(mesh, fs::absolute(fs::path(a.out)).parent_path(), ec);
+        doc.mesh = (ec || rel.empty() ? mesh : rel).string();
+    }
     savePreset(doc, a.out);
     std::cout << a.out << ": camera '" << imported.cameraName << "'"
               << (imported.lightName.empty() ? "" : ", light '" + imported.lightName + "'")

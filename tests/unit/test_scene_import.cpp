@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -550,3 +551,35 @@ TEST_F(SceneImport, BadFrameOptionsAreInputErrors) {
 }
 
 }  // namespace
+
+// The CLI end to end: `glint bake --scene` samples the shot at the baked frames, and
+// `glint import-scene` writes a preset that bakes to the same bytes without the shot.
+TEST_F(SceneImport, CliBakeWithSceneEqualsImportedPreset) {
+    const fs::path shot = writeShotGltf(dir);
+    const std::string glint = GLINT_CLI_PATH;
+    const std::string preset = (glint::test::resourceDir() / "angel_ring.json").string();
+    const std::string pick = " --scene-camera CamMoving --scene-node Head";
+    const auto run = [](const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); };
+    ASSERT_EQ(run(glint + " bake " + preset + " --scene " + shot.string() + pick + " --frames 1-12x11 --size 16 -q --out " +
+                  (dir / "direct" / "{face}.####.exr").string()), 0);
+    ASSERT_EQ(run(glint + " import-scene " + preset + " --scene " + shot.string() +
+                  " --camera CamMoving --node Head --frames 1-12 --out " + (dir / "imported" / "shot.json").string()), 0);
+    ASSERT_EQ(run(glint + " bake " + (dir / "imported" / "shot.json").string() + " --frames 1-12x11 --size 16 -q --out " +
+                  (dir / "via_preset" / "{face}.####.exr").string()), 0);
+    int compared = 0;
+    for (const auto& e : fs::directory_iterator(dir / "direct")) {
+        const fs::path other = dir / "via_preset" / e.path().filename();
+        ASSERT_TRUE(fs::exists(other)) << other;
+        std::ifstream a(e.path(), std::ios::binary), b(other, std::ios::binary);
+        const std::string ta{std::istreambuf_iterator<char>(a), {}}, tb{std::istreambuf_iterator<char>(b), {}};
+        EXPECT_EQ(ta, tb) << e.path().filename();
+        ++compared;
+    }
+    EXPECT_EQ(compared, 12);   // frames 1 and 12, six faces each
+    // The head turns between the two frames, so the highlight lands elsewhere.
+    std::ifstream f1(dir / "direct" / "pz.0001.exr", std::ios::binary), f12(dir / "direct" / "pz.0012.exr", std::ios::binary);
+    EXPECT_NE(std::string(std::istreambuf_iterator<char>(f1), {}), std::string(std::istreambuf_iterator<char>(f12), {}));
+    EXPECT_EQ(run(glint + " bake " + preset + " --scene " + shot.string() + " --scene-node Nope --size 8 -q --out " +
+                  (dir / "bad" / "{face}.png").string()) >> 8, 2);
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+}
