@@ -111,8 +111,7 @@ struct Baker::Impl {
     std::vector<std::uint32_t> visit;   // chunks any layer reaches, ascending
 
     const MaskRaster& maskFor(std::size_t slot, const Shape& shape, double softness, int height) {
-        if (cache.size() <= slot) cache.resize(slot + 1);
-        CachedMask& c = cache[slot];
+        CachedMask& c = cache.at(slot);
         if (c.height != height || c.softness != softness || !(c.shape == shape)) {
             MaskOptions mo;
             mo.height = height;
@@ -144,6 +143,9 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
                      const SceneSpec& scene, float* out) {
     std::memset(out, 0, static_cast<std::size_t>(table.pixelCount()) * 4 * sizeof(float));
 
+    // One cache slot per layer, made before any mask pointer is taken: growing the
+    // cache later would move the masks the pointers point at.
+    if (impl_->cache.size() < sphere.layers.size()) impl_->cache.resize(sphere.layers.size());
     std::vector<LayerWork> work;
     work.reserve(sphere.layers.size());
     for (std::size_t i = 0; i < sphere.layers.size(); ++i) {
