@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include "glint/bake/baker.hpp"
+#include "glint/math/texture_space.hpp"
 
 using namespace glint;
 
@@ -94,6 +95,42 @@ void BM_BakeFirstFrame(benchmark::State& state) {
     }
 }
 
+// The straightforward reference: every layer sampled at every texel, the direction and
+// its (u, v) computed on the fly, one thread. For scale only.
+void BM_NaiveLoop(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    const SphereSpec s = sphere(static_cast<int>(state.range(1)));
+    std::vector<MaskRaster> masks;
+    for (const LayerSpec& l : s.layers) {
+        MaskOptions mo;
+        mo.height = 2 * n;
+        mo.width = 4 * n;
+        mo.softness = l.softness;
+        masks.push_back(rasterizeMask(l.shape, mo));
+    }
+    std::vector<float> out(6 * static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
+    std::int64_t frame = 1;
+    for (auto _ : state) {
+        const SceneSpec sc = sceneFor(frame++);
+        std::vector<Offset> offsets;
+        for (const LayerSpec& l : s.layers) offsets.push_back(computeOffset(l.motion, sc.eye, sc.light, s.origin));
+        std::size_t i = 0;
+        for (const CubeFace f : kCubeFaces)
+            for (int r = 0; r < n; ++r)
+                for (int c = 0; c < n; ++c, i += 4) {
+                    const glm::dvec2 uv = uvFromDirection(texelDirection(f, n, c, r));
+                    float a = 0.0f;
+                    for (std::size_t li = 0; li < masks.size(); ++li) {
+                        const float m = masks[li].sample(uv.x - offsets[li].du, uv.y - offsets[li].dv);
+                        a = a + m - a * m;
+                    }
+                    out[i + 3] = a;
+                }
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+}
+
 void bakeArgs(benchmark::internal::Benchmark* b) {
     for (const int n : {256, 512, 1024})
         for (const int layers : {1, 4})
@@ -105,6 +142,7 @@ void bakeArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_MemsetFloor)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BakeFrame)->Apply(bakeArgs);
+BENCHMARK(BM_NaiveLoop)->Args({512, 4})->ArgNames({"face", "layers"})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BakeFirstFrame)->Args({512, 4, 2})->ArgNames({"face", "layers", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
