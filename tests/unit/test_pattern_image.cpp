@@ -1,5 +1,8 @@
 // Output patterns and image files: names, padding, colour encoding, atomic writes.
+#include <cmath>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -83,4 +86,31 @@ TEST(Image, FailedWritesLeaveNothing) {
     EXPECT_TRUE(fs::is_empty(dir));
     EXPECT_EQ(formatFromExtension("x/y.TIFF"), ImageFormat::Tiff);
     EXPECT_FALSE(formatFromExtension("x/y.jpg"));
+}
+
+TEST(Image, IntegerCodesAreTheRoundedSrgbEncoding) {
+    const fs::path dir = test::scratchDir("image_ramp");
+    constexpr int kW = 4096;
+    std::vector<float> ramp(kW * 4);
+    for (int i = 0; i < kW; ++i) {
+        const float v = static_cast<float>(i) / (kW - 1);
+        ramp[static_cast<std::size_t>(i) * 4 + 0] = v;          // opaque: colour as is
+        ramp[static_cast<std::size_t>(i) * 4 + 1] = v * 0.5f;   // half as bright
+        ramp[static_cast<std::size_t>(i) * 4 + 2] = 0.0f;
+        ramp[static_cast<std::size_t>(i) * 4 + 3] = 1.0f;
+    }
+    for (const auto& [depth, maxCode] : {std::pair{SampleDepth::U8, 255.0}, std::pair{SampleDepth::U16, 65535.0}}) {
+        writeImage(dir / "ramp.png", kW, 1, ramp.data(), {ImageFormat::Png, depth, ColorEncoding::Srgb, {}});
+        const StoredImage img = readStoredImage(dir / "ramp.png");
+        int off = 0;
+        for (int i = 0; i < kW; ++i)
+            for (int c = 0; c < 2; ++c) {
+                const double v = ramp[static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(c)];
+                const double want = std::round(srgbEncode(v) * maxCode);
+                const double got = std::round(static_cast<double>(img.at(i, 0, c)) * maxCode);
+                ASSERT_LE(std::abs(got - want), 1.0) << i;
+                off += got != want;
+            }
+        EXPECT_LE(off, 2) << "codes off by one (ties at exact half steps only)";
+    }
 }

@@ -119,23 +119,96 @@ void commitTemporary(const std::filesystem::path& tmp, const std::filesystem::pa
 
 namespace {
 
-// Converts premultiplied linear RGBA into what the file stores.
-std::vector<float> encodeForFile(int width, int height, const float* rgba, const ImageWriteOptions& o) {
-    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    std::vector<float> out(rgba, rgba + n * 4);
-    if (o.format == ImageFormat::Exr) return out;   // premultiplied linear, as EXR expects
-    for (std::size_t i = 0; i < n; ++i) {
-        float* p = &out[i * 4];
-        const float a = std::clamp(p[3], 0.0f, 1.0f);
-        for (int c = 0; c < 3; ++c) {
-            double v = a > 0.0f ? static_cast<double>(p[c]) / static_cast<double>(a) : 0.0;   // un-premultiply
-            v = std::clamp(v, 0.0, 1.0);
-            if (o.encoding == ColorEncoding::Srgb) v = srgbEncode(v);
-            p[c] = static_cast<float>(v);
-        }
-        p[3] = a;
+// The samples a file stores, in the type it stores them in.
+struct Encoded {
+    OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+    std::vector<float> floats;
+    std::vector<std::uint8_t> u8;
+    std::vector<std::uint16_t> u16;
+    const void* data() const {
+        return type == OIIO::TypeDesc::UINT8 ? static_cast<const void*>(u8.data())
+               : type == OIIO::TypeDesc::UINT16 ? static_cast<const void*>(u16.data())
+                                                : static_cast<const void*>(floats.data());
     }
-    return out;
+};
+
+// Integer code of a value in [0, 1] for `levels` - 1 steps: for sRGB, the linear
+// thresholds where the encoded value crosses each half step, so that the code is
+// round(srgbEncode(v) * max) found by binary search instead of a pow() per sample.
+class Quantizer {
+public:
+    Quantizer(int maxCode, bool srgb) : max_(maxCode), srgb_(srgb) {
+        if (!srgb) return;
+        thresholds_.resize(static_cast<std::size_t>(maxCode));
+        for (int k = 0; k < maxCode; ++k)
+            thresholds_[static_cast<std::size_t>(k)] = srgbDecode((k + 0.5) / maxCode);
+    }
+    unsigned code(float v) const {   // v already in [0, 1]
+        if (!srgb_) return static_cast<unsigned>(static_cast<double>(v) * max_ + 0.5);
+        const double x = static_cast<double>(v);
+        return static_cast<unsigned>(std::upper_bound(thresholds_.begin(), thresholds_.end(), x) - thresholds_.begin());
+    }
+
+private:
+    int max_;
+    bool srgb_;
+    std::vector<double> thresholds_;
+};
+
+const Quantizer& quantizerFor(SampleDepth d, ColorEncoding e) {
+    static const Quantizer q8lin(255, false), q8srgb(255, true), q16lin(65535, false), q16srgb(65535, true);
+    const bool srgb = e == ColorEncoding::Srgb;
+    if (d == SampleDepth::U8) return srgb ? q8srgb : q8lin;
+    return srgb ? q16srgb : q16lin;
+}
+
+// Converts premultiplied linear RGBA into what the file stores: EXR keeps it as it is;
+// PNG and TIFF get colour un-premultiplied (their convention), clamped, and encoded.
+Encoded encodeForFile(int width, int height, const float* rgba, const ImageWriteOptions& o) {
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    Encoded e;
+    if (o.format == ImageFormat::Exr) {
+        e.floats.assign(rgba, rgba + n * 4);
+        return e;
+    }
+    const auto straight = [&](std::size_t i, float out[4]) {
+        const float* p = rgba + i * 4;
+        const float a = std::clamp(p[3], 0.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) out[c] = a > 0.0f ? std::clamp(p[c] / a, 0.0f, 1.0f) : 0.0f;
+        out[3] = a;
+    };
+    const bool integer = o.depth == SampleDepth::U8 || o.depth == SampleDepth::U16;
+    if (!integer) {
+        e.floats.resize(n * 4);
+        for (std::size_t i = 0; i < n; ++i) {
+            float* q = &e.floats[i * 4];
+            straight(i, q);
+            if (o.encoding == ColorEncoding::Srgb)
+                for (int c = 0; c < 3; ++c) q[c] = static_cast<float>(srgbEncode(static_cast<double>(q[c])));
+        }
+        return e;
+    }
+    const Quantizer& colour = quantizerFor(o.depth, o.encoding);
+    const Quantizer& alpha = quantizerFor(o.depth, ColorEncoding::Linear);
+    const auto fill = [&](auto& buffer) {
+        buffer.assign(n * 4, 0);
+        using T = typename std::decay_t<decltype(buffer)>::value_type;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!(rgba[i * 4 + 3] > 0.0f)) continue;   // transparent: all zero
+            float s4[4];
+            straight(i, s4);
+            for (int c = 0; c < 3; ++c) buffer[i * 4 + static_cast<std::size_t>(c)] = static_cast<T>(colour.code(s4[c]));
+            buffer[i * 4 + 3] = static_cast<T>(alpha.code(s4[3]));
+        }
+    };
+    if (o.depth == SampleDepth::U8) {
+        e.type = OIIO::TypeDesc::UINT8;
+        fill(e.u8);
+    } else {
+        e.type = OIIO::TypeDesc::UINT16;
+        fill(e.u16);
+    }
+    return e;
 }
 
 OIIO::TypeDesc sampleType(SampleDepth d) {
@@ -153,7 +226,7 @@ OIIO::TypeDesc sampleType(SampleDepth d) {
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& o) {
     if (const std::string p = o.problem(); !p.empty()) throw RuntimeFailure(path.string() + ": " + p);
-    const std::vector<float> data = encodeForFile(width, height, rgba, o);
+    const Encoded data = encodeForFile(width, height, rgba, o);
 
     OIIO::ImageSpec spec(width, height, 4, sampleType(o.depth));
     spec.channelnames = {"R", "G", "B", "A"};
@@ -178,7 +251,7 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
     auto out = OIIO::ImageOutput::create(std::string(formatName(o.format)));
     if (!out) fail("no " + std::string(formatName(o.format)) + " writer: " + OIIO::geterror());
     if (!out->open(tmp.string(), spec)) fail(out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data())) {
+    if (!out->write_image(data.type, data.data())) {
         const std::string why = out->geterror();
         out->close();
         fail(why);
