@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "glint/math/angles.hpp"
@@ -59,12 +60,13 @@ DirectionTable::DirectionTable(int rowLength, const std::vector<double>& u, cons
     // Tiles per chunk, then a bucket list of chunks per tile (ascending chunk order).
     constexpr std::size_t tiles = static_cast<std::size_t>(kTilesU) * kTilesV;
     std::vector<std::vector<std::uint32_t>> buckets(tiles);
-    std::vector<int> seen;
+    std::vector<int> seen;   // the few distinct tiles of one chunk
     for (int c = 0; c < chunkCount(); ++c) {
         seen.clear();
-        for (std::uint32_t i = chunkBegin(c); i < chunkBegin(c + 1); ++i) seen.push_back(tileIndex(u[i], v[i]));
-        std::sort(seen.begin(), seen.end());
-        seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+        for (std::uint32_t i = chunkBegin(c); i < chunkBegin(c + 1); ++i) {
+            const int t = tileIndex(u[i], v[i]);
+            if (std::find(seen.begin(), seen.end(), t) == seen.end()) seen.push_back(t);
+        }
         for (const int t : seen) buckets[static_cast<std::size_t>(t)].push_back(static_cast<std::uint32_t>(c));
     }
     tileStart_.assign(tiles + 1, 0);
@@ -79,14 +81,22 @@ std::shared_ptr<const DirectionTable> DirectionTable::cube(int faceSize) {
     return cached(faceSize, [faceSize] {
         const auto n = static_cast<std::size_t>(faceSize);
         std::vector<double> u(6 * n * n), v(6 * n * n);
-        std::size_t i = 0;
-        for (const CubeFace face : kCubeFaces)
+        // One face per task: the trigonometry of 6 N^2 texels is most of the build time.
+        const auto fillFace = [&](int f) {
+            std::size_t i = static_cast<std::size_t>(f) * n * n;
             for (int row = 0; row < faceSize; ++row)
                 for (int col = 0; col < faceSize; ++col, ++i) {
-                    const glm::dvec2 uv = uvFromDirection(texelDirection(face, faceSize, col, row));
+                    const glm::dvec2 uv = uvFromDirection(texelDirection(static_cast<CubeFace>(f), faceSize, col, row));
                     u[i] = wrapU(uv.x);
                     v[i] = uv.y;
                 }
+        };
+        if (faceSize < 64) {
+            for (int f = 0; f < kCubeFaceCount; ++f) fillFace(f);
+        } else {
+            std::vector<std::jthread> tasks;
+            for (int f = 0; f < kCubeFaceCount; ++f) tasks.emplace_back(fillFace, f);
+        }
         return std::make_shared<const DirectionTable>(faceSize, u, v);
     });
 }
