@@ -13,6 +13,8 @@ constexpr const char* kXyz[] = {"x", "y", "z"};
 constexpr const char* kRgb[] = {"r", "g", "b"};
 constexpr const char* kPointFields[] = {"u", "v", "weight"};
 
+}  // namespace
+
 std::size_t editDistance(std::string_view a, std::string_view b) {
     std::vector<std::size_t> row(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -44,19 +46,8 @@ std::optional<std::size_t> readIndex(std::string_view& s) {
     return value;
 }
 
-}  // namespace
-
 std::string closestName(std::string_view word, const std::vector<std::string>& known) {
-    const std::size_t limit = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : 3;
-    std::string best;
-    std::size_t bestD = limit + 1;
-    for (const auto& k : known) {
-        const std::size_t d = editDistance(word, k);
-        if (d < bestD && d < k.size()) {
-            bestD = d;
-            best = k;
-        }
-    }
+    const std::string best = nearestName(word, known);
     return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 

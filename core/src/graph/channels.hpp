@@ -11,6 +11,26 @@
 
 namespace glint::detail {
 
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t editDistance(std::string_view a, std::string_view b);
+
+// The known name closest to `word` (a few edits at most, fewer for short words), or "".
+template <class Names>
+std::string nearestName(std::string_view word, const Names& known) {
+    const std::size_t limit = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : 3;
+    std::string best;
+    std::size_t bestD = limit + 1;
+    for (const auto& k : known) {
+        const std::string_view kv(k);
+        const std::size_t d = editDistance(word, kv);
+        if (d < bestD && d < kv.size()) {
+            bestD = d;
+            best = std::string(kv);
+        }
+    }
+    return best;
+}
+
 // A node channel resolved against its type: which parameter and which scalar of it.
 struct NodeChannel {
     const ParamSpec* spec = nullptr;

@@ -206,35 +206,10 @@ std::optional<Json> parseJson(std::string_view text, const std::string& file, st
 // ---------------------------------------------------------------------------------------
 // [SECTION] reader helpers
 
-std::size_t editDistance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
-
 // " (did you mean 'x'?)" when a known name is close to `word`, else "".
 template <class Names>
 std::string suggestion(std::string_view word, const Names& known) {
-    const std::size_t limit = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : 3;
-    std::string best;
-    std::size_t bestD = limit + 1;
-    for (const auto& k : known) {
-        const std::string_view kv(k);
-        const std::size_t d = editDistance(word, kv);
-        if (d < bestD && d < kv.size()) {
-            bestD = d;
-            best = std::string(kv);
-        }
-    }
+    const std::string best = detail::nearestName(word, known);
     return best.empty() ? std::string() : " (did you mean " + ticked(best) + "?)";
 }
 
