@@ -387,3 +387,21 @@ TEST(CliSequence, BadSequenceUsageExitsTwoAndWritesNothing) {
         EXPECT_TRUE(emptyOrMissing(dir / "o")) << c.args;
     }
 }
+
+TEST(CliSequence, BadCurvesExitTwoNamingTheKeyAndWriteNothing) {
+    const fs::path dir = test::scratchDir("cli_bad_curve");
+    std::ifstream in(animated());
+    nlohmann::json j = nlohmann::json::parse(in);
+    std::size_t ring = 0;
+    for (std::size_t i = 0; i < j["nodes"].size(); ++i)
+        if (j["nodes"][i]["type"] == "highlight") ring = i;
+    j["nodes"][ring]["animation"]["intensity"] = {{"keys", {{1, 1.0}, {10, 0.5}, {10, 0.7}}}};
+    j["mesh"] = (test::resourceDir() / "hair_sample.obj").string();
+    std::ofstream(dir / "curves.json") << j.dump(2);
+    const CliRun r = runGlint("bake " + (dir / "curves.json").string() + " --frames 1-3 --size 8 --out " +
+                              (dir / "o" / "{face}.####.png").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("curves.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("nodes[" + std::to_string(ring) + "].animation.intensity.keys[2]"), std::string::npos) << r.output;
+    EXPECT_TRUE(emptyOrMissing(dir / "o"));
+}
