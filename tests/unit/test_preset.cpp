@@ -126,6 +126,9 @@ TEST(PresetMinimal, DocsShowTheSameText) {
     const std::string minimal = readText(presetData() / "minimal.json");
     EXPECT_NE(docs.find("```json\n" + minimal + "```"), std::string::npos)
         << "docs/presets.md must hold tests/data/presets/minimal.json verbatim in a ```json block";
+    const std::string readme = readText(docsDir().parent_path() / "README.md");
+    EXPECT_NE(readme.find("```json\n" + minimal + "```"), std::string::npos)
+        << "README.md must hold tests/data/presets/minimal.json verbatim in a ```json block";
 }
 
 TEST(PresetAngelRing, LoadsAndEvaluates) {
