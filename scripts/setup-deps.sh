@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools libassimp-dev openexr
   nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels
 )
 
 missing=()

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -30,6 +31,11 @@
 #include "glint/error.hpp"
 
 namespace glint {
+
+namespace detail {
+// mesh_assimp.cpp: glTF 2.0, FBX, Collada, DirectX .x, MD2, PMX.
+MeshData loadMeshWithAssimp(const std::filesystem::path& file);
+}  // namespace detail
 
 void Aabb::extend(const glm::dvec3& p) {
     min = glm::min(min, p);
@@ -741,7 +747,7 @@ MeshData fromOpenMesh(const fs::path& file, OmPolyMesh& om, const OpenMesh::IO::
     } else {
         m.normals = computeVertexNormals(m.positions, m.triangles);
     }
-    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size()});
+    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size(), {}, {}});
     return m;
 }
 
@@ -756,8 +762,22 @@ const char* formatName(const std::string& ext) {
 }  // namespace
 
 const std::vector<std::string>& supportedMeshExtensions() {
-    static const std::vector<std::string> exts{".obj", ".off", ".ply", ".stl", ".om"};
+    static const std::vector<std::string> exts{".obj",  ".off", ".ply", ".stl", ".om",  ".gltf",
+                                               ".glb", ".fbx", ".dae", ".x",   ".md2", ".pmx"};
     return exts;
+}
+
+namespace {
+bool isAssimpMeshExtension(const std::string& ext) {
+    static const std::vector<std::string> exts{".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx"};
+    return std::find(exts.begin(), exts.end(), ext) != exts.end();
+}
+}  // namespace
+
+std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view name) {
+    for (std::size_t i = 0; i < mesh.subMeshes.size(); ++i)
+        if (mesh.subMeshes[i].name == name) return i;
+    return std::nullopt;
 }
 
 MeshData loadMesh(const std::filesystem::path& file) {
@@ -776,6 +796,7 @@ MeshData loadMesh(const std::filesystem::path& file) {
     const std::uintmax_t size = fs::file_size(file, ec);
     if (ec) fail(file, "", "cannot read the file size: " + ec.message());
     if (size == 0) fail(file, "", "the file is empty");
+    if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file);
 
     bool offText = false;
     if (ext == ".obj") prescanObj(file);
@@ -822,7 +843,7 @@ MeshData loadMesh(const std::filesystem::path& file) {
 
 void saveMesh(const MeshData& mesh, const std::filesystem::path& file) {
     const std::string ext = lowerExtension(file);
-    const auto& exts = supportedMeshExtensions();
+    static const std::vector<std::string> exts{".obj", ".off", ".ply", ".stl", ".om"};
     if (std::find(exts.begin(), exts.end(), ext) == exts.end())
         fail(file, "", "cannot write mesh format " + shown(ext) + " (supported: .obj .off .ply .stl .om)");
     const std::size_t nv = mesh.positions.size();

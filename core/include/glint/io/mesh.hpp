@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -36,6 +38,9 @@ struct SubMesh {
     std::string name;
     std::size_t firstTriangle = 0;
     std::size_t triangleCount = 0;
+    std::string material;           // the file's material name for it; empty when none
+    std::string baseColorTexture;   // base colour / diffuse texture file, resolved against the
+                                    // mesh file's folder; empty when none or embedded
 };
 
 struct MeshData {
@@ -53,8 +58,13 @@ struct MeshData {
 // Which extensions loadMesh accepts (lower case, with the dot): ".obj", ".off", ...
 const std::vector<std::string>& supportedMeshExtensions();
 
-// Reads a mesh file; the format comes from the extension (case-insensitive). Polygons
-// are fan-triangulated. Normals are the file's where it has them, otherwise (and for
+// Reads a mesh file; the format comes from the extension (case-insensitive). OBJ, OFF,
+// PLY, STL and OM go through OpenMesh; glTF 2.0 (.gltf/.glb), FBX, Collada (.dae),
+// DirectX (.x), MD2 and MMD's PMX through Assimp (docs/meshes.md): there every mesh of
+// the file becomes a named sub-mesh (mesh name, else node name, else "mesh_N"; made
+// unique), with its node's transform applied so positions are in the file's model frame,
+// and its material name and base colour texture kept. Polygons
+// are triangulated. Normals are the file's where it has them, otherwise (and for
 // any vertex whose stored normal is zero or not finite) area-and-angle weighted vertex
 // normals. OpenMesh files give a single sub-mesh named after the file stem.
 // Throws InputError: missing or unreadable file, unknown extension, truncated or
@@ -78,7 +88,12 @@ std::vector<glm::vec3> computeVertexNormals(const std::vector<glm::vec3>& positi
 // Bounding box of the vertices used by triangles (all positions when there are none).
 // Its centre is the default guide-sphere centre O (DESIGN.md section 1).
 Aabb boundingBox(const MeshData& mesh);
-// Bounding box of one sub-mesh's triangles.
+// Bounding box of one sub-mesh's triangles (empty for an index out of range). For the
+// hair sub-mesh its centre is the default guide-sphere centre when the highlight is
+// applied to that sub-mesh only.
 Aabb boundingBox(const MeshData& mesh, std::size_t subMesh);
+
+// The index of the first sub-mesh called `name` (exact match), if any.
+std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view name);
 
 }  // namespace glint

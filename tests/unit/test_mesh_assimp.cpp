@@ -1,0 +1,352 @@
+// core/io/mesh through Assimp: real sample files from Debian's assimp-testmodels package
+// (/usr/share/assimp/models) for glTF 2.0, FBX, Collada, DirectX .x and MD2, sub-mesh
+// look-up, and broken files (truncated, garbage, empty) of every Assimp format.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "glint/error.hpp"
+#include "glint/io/mesh.hpp"
+#include "test_support.hpp"
+
+using namespace glint;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kModels = "/usr/share/assimp/models";
+
+// The sample, or an empty path (the test then skips) when the package lacks it.
+fs::path model(const std::string& relative) {
+    const fs::path p = kModels / relative;
+    return fs::is_regular_file(p) ? p : fs::path();
+}
+
+#define GLINT_REQUIRE_MODEL(var, relative)                                                          \
+    const fs::path var = model(relative);                                                           \
+    if (var.empty()) GTEST_SKIP() << (kModels / (relative)).string()                                \
+                                  << " is missing (install Debian's assimp-testmodels package)"
+
+std::vector<unsigned char> readBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const fs::path& p, const std::vector<unsigned char>& bytes, std::size_t count) {
+    std::ofstream out(p, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(std::min(count, bytes.size())));
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Everything loadMesh promises about a MeshData; returns it for further checks.
+MeshData loadChecked(const fs::path& file) {
+    testing::internal::CaptureStderr();
+    MeshData m;
+    try {
+        m = loadMesh(file);
+    } catch (const std::exception& e) {
+        testing::internal::GetCapturedStderr();
+        ADD_FAILURE() << file << ": " << e.what();
+        return m;
+    }
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << "stderr output while loading " << file;
+
+    EXPECT_GT(m.triangleCount(), 0u) << file;
+    EXPECT_EQ(m.normals.size(), m.positions.size()) << file;
+    EXPECT_TRUE(m.uvs.empty() || m.uvs.size() == m.positions.size()) << file;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        EXPECT_TRUE(finite(m.positions[i])) << file << " vertex " << i;
+        if (i < m.normals.size()) {
+            EXPECT_NEAR(glm::length(m.normals[i]), 1.0f, 1e-4f) << file << " vertex " << i;
+        }
+        if (::testing::Test::HasFailure()) break;
+    }
+    const bool inRange = std::all_of(m.triangles.begin(), m.triangles.end(), [&](const glm::uvec3& t) {
+        return t.x < m.vertexCount() && t.y < m.vertexCount() && t.z < m.vertexCount();
+    });
+    EXPECT_TRUE(inRange) << file;
+    if (!inRange) return m;
+
+    // Sub-meshes: contiguous, in order, covering every triangle, uniquely named.
+    EXPECT_FALSE(m.subMeshes.empty()) << file;
+    std::size_t next = 0;
+    std::set<std::string> names;
+    const Aabb all = boundingBox(m);
+    for (std::size_t s = 0; s < m.subMeshes.size(); ++s) {
+        const SubMesh& sub = m.subMeshes[s];
+        EXPECT_EQ(sub.firstTriangle, next) << file << " sub-mesh " << s;
+        EXPECT_GT(sub.triangleCount, 0u) << file << " sub-mesh " << s;
+        next = sub.firstTriangle + sub.triangleCount;
+        EXPECT_FALSE(sub.name.empty()) << file << " sub-mesh " << s;
+        EXPECT_TRUE(names.insert(sub.name).second) << file << ": duplicate sub-mesh name " << sub.name;
+        const auto found = findSubMesh(m, sub.name);
+        EXPECT_TRUE(found.has_value() && *found == s) << sub.name;
+        const Aabb box = boundingBox(m, s);
+        EXPECT_FALSE(box.empty()) << file << " sub-mesh " << s;
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(box.min[a], all.min[a]);
+            EXPECT_LE(box.max[a], all.max[a]);
+        }
+    }
+    EXPECT_EQ(next, m.triangleCount()) << file;
+
+    // A sensible box: finite, not flat in every direction.
+    EXPECT_FALSE(all.empty()) << file;
+    EXPECT_TRUE(std::isfinite(all.min.x) && std::isfinite(all.max.x)) << file;
+    const glm::dvec3 size = all.size();
+    EXPECT_GT(std::max({size.x, size.y, size.z}), 0.0) << file;
+    EXPECT_GT(size.x + size.y + size.z - std::min({size.x, size.y, size.z}), 0.0) << file;
+    return m;
+}
+
+// Loads `file` expecting InputError naming it and nothing on stderr; returns the message.
+std::string loadError(const fs::path& file) {
+    testing::internal::CaptureStderr();
+    std::string message;
+    try {
+        (void)loadMesh(file);
+        ADD_FAILURE() << "no InputError for " << file;
+    } catch (const InputError& e) {
+        message = e.what();
+        EXPECT_FALSE(e.diagnostics().empty());
+        if (!e.diagnostics().empty()) {
+            EXPECT_EQ(e.diagnostics().front().file, file.string());
+        }
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "wrong exception type for " << file << ": " << e.what();
+    }
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err, "") << "stderr output while loading " << file;
+    EXPECT_NE(message.find(file.filename().string()), std::string::npos) << message;
+    return message;
+}
+
+// One real sample of each Assimp format.
+const std::vector<std::string>& samples() {
+    static const std::vector<std::string> s{
+        "glTF2/BoxTextured-glTF/BoxTextured.gltf", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
+        "FBX/spider.fbx",                          "Collada/teapots.DAE",
+        "X/Testwuson.X",                           "MD2/faerie.md2",
+    };
+    return s;
+}
+
+}  // namespace
+
+// ---- Extensions --------------------------------------------------------------------------
+
+TEST(MeshAssimp, ExtensionsAreListed) {
+    const auto& exts = supportedMeshExtensions();
+    for (const char* e : {".obj", ".off", ".ply", ".stl", ".om", ".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx"})
+        EXPECT_NE(std::find(exts.begin(), exts.end(), e), exts.end()) << e;
+    // Assimp 5.2 has no PMD reader.
+    EXPECT_EQ(std::find(exts.begin(), exts.end(), ".pmd"), exts.end());
+}
+
+// ---- Real files of each format -----------------------------------------------------------
+
+TEST(MeshAssimp, GltfWithTexture) {
+    GLINT_REQUIRE_MODEL(file, "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    const MeshData m = loadChecked(file);
+    EXPECT_EQ(m.triangleCount(), 12u);
+    EXPECT_EQ(m.vertexCount(), 24u);
+    EXPECT_TRUE(m.hasUvs());
+    ASSERT_EQ(m.subMeshes.size(), 1u);
+    EXPECT_EQ(m.subMeshes[0].material, "Texture");
+    EXPECT_EQ(m.subMeshes[0].baseColorTexture, (file.parent_path() / "CesiumLogoFlat.png").string());
+    // The unit cube, whatever the node transform turns it into, stays a unit cube.
+    const glm::dvec3 size = boundingBox(m).size();
+    EXPECT_NEAR(size.x, 1.0, 1e-5);
+    EXPECT_NEAR(size.y, 1.0, 1e-5);
+    EXPECT_NEAR(size.z, 1.0, 1e-5);
+    // File normals are the cube's face normals.
+    for (const auto& n : m.normals)
+        EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0f, 1e-5f);
+}
+
+TEST(MeshAssimp, GlbMatchesGltf) {
+    GLINT_REQUIRE_MODEL(gltf, "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    GLINT_REQUIRE_MODEL(glb, "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    const MeshData a = loadChecked(gltf), b = loadChecked(glb);
+    ASSERT_EQ(a.vertexCount(), b.vertexCount());
+    ASSERT_EQ(a.triangleCount(), b.triangleCount());
+    for (std::size_t i = 0; i < a.vertexCount(); ++i)
+        EXPECT_LT(glm::length(a.positions[i] - b.positions[i]), 1e-6f);
+}
+
+TEST(MeshAssimp, GltfManyNodesAndTransforms) {
+    GLINT_REQUIRE_MODEL(file, "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+    const MeshData m = loadChecked(file);
+    EXPECT_GT(m.subMeshes.size(), 20u);
+    EXPECT_GT(m.triangleCount(), 10000u);
+}
+
+TEST(MeshAssimp, GltfNonFiniteIsAnError) {
+    GLINT_REQUIRE_MODEL(file, "glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb");
+    const std::string msg = loadError(file);
+    EXPECT_NE(msg.find("finite"), std::string::npos) << msg;
+}
+
+TEST(MeshAssimp, Fbx) {
+    GLINT_REQUIRE_MODEL(file, "FBX/spider.fbx");
+    const MeshData m = loadChecked(file);
+    EXPECT_GT(m.triangleCount(), 100u);
+    EXPECT_GT(m.subMeshes.size(), 1u);
+    for (const auto& s : m.subMeshes) EXPECT_FALSE(s.material.empty()) << s.name;
+}
+
+TEST(MeshAssimp, FbxNamedCubes) {
+    GLINT_REQUIRE_MODEL(file, "FBX/cubes_with_names.fbx");
+    const MeshData m = loadChecked(file);
+    EXPECT_GE(m.subMeshes.size(), 2u);
+    for (const char* name : {"Cube2", "Cube3"}) {
+        const auto i = findSubMesh(m, name);
+        ASSERT_TRUE(i.has_value()) << name;
+        EXPECT_EQ(m.subMeshes[*i].triangleCount, 12u) << name;
+        EXPECT_FALSE(m.subMeshes[*i].material.empty()) << name;
+    }
+}
+
+TEST(MeshAssimp, FbxWithoutNamesGetsUniqueNames) {
+    GLINT_REQUIRE_MODEL(file, "FBX/cubes_nonames.fbx");
+    const MeshData m = loadChecked(file);   // names also checked non-empty and unique there
+    ASSERT_FALSE(m.subMeshes.empty());
+    EXPECT_EQ(m.subMeshes[0].name.rfind("mesh_", 0), 0u) << m.subMeshes[0].name;
+}
+
+TEST(MeshAssimp, Collada) {
+    GLINT_REQUIRE_MODEL(file, "Collada/teapots.DAE");
+    const MeshData m = loadChecked(file);
+    EXPECT_GT(m.triangleCount(), 1000u);
+    EXPECT_GE(m.subMeshes.size(), 2u);
+}
+
+TEST(MeshAssimp, ColladaInstancesArePlacedByTheirNodes) {
+    GLINT_REQUIRE_MODEL(file, "Collada/teapot_instancenodes.DAE");
+    const MeshData m = loadChecked(file);
+    ASSERT_GE(m.subMeshes.size(), 2u);
+    // Instances of one mesh: same triangle count, different places.
+    const Aabb a = boundingBox(m, 0), b = boundingBox(m, 1);
+    EXPECT_GT(glm::length(a.centre() - b.centre()), 1e-3);
+}
+
+TEST(MeshAssimp, ColladaTexture) {
+    GLINT_REQUIRE_MODEL(file, "Collada/duck.dae");
+    const MeshData m = loadChecked(file);
+    EXPECT_TRUE(m.hasUvs());
+    ASSERT_FALSE(m.subMeshes.empty());
+    EXPECT_EQ(m.subMeshes[0].baseColorTexture, (file.parent_path() / "duckCM.tga").string());
+}
+
+TEST(MeshAssimp, DirectX) {
+    GLINT_REQUIRE_MODEL(file, "X/Testwuson.X");
+    const MeshData m = loadChecked(file);
+    EXPECT_GT(m.triangleCount(), 100u);
+}
+
+TEST(MeshAssimp, DirectXAnimTest) {
+    GLINT_REQUIRE_MODEL(file, "X/anim_test.x");
+    (void)loadChecked(file);
+}
+
+TEST(MeshAssimp, Md2) {
+    for (const char* name : {"MD2/faerie.md2", "MD2/sydney.md2"}) {
+        GLINT_REQUIRE_MODEL(file, name);
+        const MeshData m = loadChecked(file);
+        EXPECT_GT(m.triangleCount(), 100u) << name;
+        EXPECT_TRUE(m.hasUvs()) << name;
+        ASSERT_EQ(m.subMeshes.size(), 1u) << name;
+    }
+}
+
+TEST(MeshAssimp, Pmx) {
+    GTEST_SKIP() << "assimp-testmodels 5.2.5 has no PMX/PMD sample (no MMD folder); "
+                    ".pmx goes through Assimp's MMD importer untested by a real file";
+}
+
+// ---- Sub-mesh selection ------------------------------------------------------------------
+
+TEST(MeshAssimp, FindSubMeshAndItsBox) {
+    GLINT_REQUIRE_MODEL(file, "Collada/teapots.DAE");
+    const MeshData m = loadChecked(file);
+    ASSERT_GE(m.subMeshes.size(), 2u);
+    const std::string last = m.subMeshes.back().name;
+    const auto i = findSubMesh(m, last);
+    ASSERT_TRUE(i.has_value());
+    EXPECT_EQ(*i, m.subMeshes.size() - 1);
+    EXPECT_FALSE(findSubMesh(m, "no such sub-mesh").has_value());
+    EXPECT_FALSE(findSubMesh(m, "").has_value());
+    // The sub-mesh's box holds exactly its own triangles' corners.
+    const SubMesh& s = m.subMeshes[*i];
+    Aabb expect;
+    for (std::size_t t = s.firstTriangle; t < s.firstTriangle + s.triangleCount; ++t)
+        for (unsigned v : {m.triangles[t].x, m.triangles[t].y, m.triangles[t].z}) expect.extend(glm::dvec3(m.positions[v]));
+    const Aabb box = boundingBox(m, *i);
+    EXPECT_EQ(box.min, expect.min);
+    EXPECT_EQ(box.max, expect.max);
+    EXPECT_TRUE(boundingBox(m, m.subMeshes.size()).empty());
+}
+
+// ---- Broken files ------------------------------------------------------------------------
+
+TEST(MeshAssimpBroken, MissingFile) {
+    const fs::path dir = test::scratchDir("mesh_assimp_missing");
+    for (const char* ext : {".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx"}) {
+        const std::string msg = loadError(dir / (std::string("nothing") + ext));
+        EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
+    }
+}
+
+TEST(MeshAssimpBroken, EmptyFiles) {
+    const fs::path dir = test::scratchDir("mesh_assimp_empty");
+    for (const char* ext : {".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx", ".GLB"}) {
+        const fs::path p = dir / (std::string("empty") + ext);
+        writeBytes(p, {}, 0);
+        const std::string msg = loadError(p);
+        EXPECT_NE(msg.find("empty"), std::string::npos) << msg;
+    }
+}
+
+TEST(MeshAssimpBroken, GarbageBytes) {
+    const fs::path dir = test::scratchDir("mesh_assimp_garbage");
+    std::vector<unsigned char> bytes(4096);
+    std::uint32_t state = 12345u;
+    for (auto& b : bytes) {
+        state = state * 1664525u + 1013904223u;
+        b = static_cast<unsigned char>(state >> 24);
+    }
+    for (const char* ext : {".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx"}) {
+        for (std::size_t n : {std::size_t{3}, std::size_t{64}, bytes.size()}) {
+            const fs::path p = dir / ("garbage" + std::to_string(n) + ext);
+            writeBytes(p, bytes, n);
+            const std::string msg = loadError(p);
+            EXPECT_NE(msg.find("Assimp"), std::string::npos) << msg;
+        }
+    }
+}
+
+TEST(MeshAssimpBroken, TruncatedRealFiles) {
+    const fs::path dir = test::scratchDir("mesh_assimp_truncated");
+    std::size_t tried = 0;
+    for (const std::string& rel : samples()) {
+        const fs::path src = model(rel);
+        if (src.empty()) continue;
+        const auto bytes = readBytes(src);
+        for (const double fraction : {0.02, 0.3, 0.6}) {
+            const auto n = static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()));
+            const fs::path p = dir / ("cut" + std::to_string(tried++) + "_" + src.filename().string());
+            writeBytes(p, bytes, n);
+            (void)loadError(p);
+        }
+    }
+    if (tried == 0) GTEST_SKIP() << "no assimp-testmodels samples installed";
+}
