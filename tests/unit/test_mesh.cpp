@@ -12,10 +12,13 @@
 
 #include "glint/error.hpp"
 #include "glint/io/mesh.hpp"
+#include "mesh_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
 namespace fs = std::filesystem;
+
+using glint::test::loadError;
 
 namespace {
 
@@ -38,28 +41,6 @@ std::vector<unsigned char> readBytes(const fs::path& p) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Loads `file` expecting InputError; returns its message, and checks that nothing else
-// (OpenMesh's own complaints) reached stderr.
-std::string loadError(const fs::path& file) {
-    testing::internal::CaptureStderr();
-    std::string message;
-    try {
-        (void)loadMesh(file);
-        ADD_FAILURE() << "no InputError for " << file;
-    } catch (const InputError& e) {
-        message = e.what();
-        EXPECT_FALSE(e.diagnostics().empty());
-        if (!e.diagnostics().empty()) {
-            EXPECT_EQ(e.diagnostics().front().file, file.string());
-        }
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "wrong exception type for " << file << ": " << e.what();
-    }
-    const std::string err = testing::internal::GetCapturedStderr();
-    EXPECT_EQ(err, "") << "stderr output while loading " << file;
-    EXPECT_NE(message.find(file.filename().string()), std::string::npos) << message;
-    return message;
-}
 
 double angleDeg(const glm::dvec3& a, const glm::dvec3& b) {
     return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180.0 / kPi;

@@ -15,10 +15,13 @@
 
 #include "glint/error.hpp"
 #include "glint/io/mesh.hpp"
+#include "mesh_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
 namespace fs = std::filesystem;
+
+using glint::test::loadError;
 
 namespace {
 
@@ -108,27 +111,6 @@ MeshData loadChecked(const fs::path& file) {
     return m;
 }
 
-// Loads `file` expecting InputError naming it and nothing on stderr; returns the message.
-std::string loadError(const fs::path& file) {
-    testing::internal::CaptureStderr();
-    std::string message;
-    try {
-        (void)loadMesh(file);
-        ADD_FAILURE() << "no InputError for " << file;
-    } catch (const InputError& e) {
-        message = e.what();
-        EXPECT_FALSE(e.diagnostics().empty());
-        if (!e.diagnostics().empty()) {
-            EXPECT_EQ(e.diagnostics().front().file, file.string());
-        }
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "wrong exception type for " << file << ": " << e.what();
-    }
-    const std::string err = testing::internal::GetCapturedStderr();
-    EXPECT_EQ(err, "") << "stderr output while loading " << file;
-    EXPECT_NE(message.find(file.filename().string()), std::string::npos) << message;
-    return message;
-}
 
 // One real sample of each Assimp format.
 const std::vector<std::string>& samples() {
