@@ -18,6 +18,7 @@
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
+#include "graph_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
@@ -100,13 +101,7 @@ Curve curveOf(std::initializer_list<std::pair<double, double>> keys, Interpolati
 
 // highlight "a" -> guide_sphere "sphere" -> toon_shading "shade".
 Document chain() {
-    Document d;
-    d.addNode("a", "highlight");
-    d.addNode("sphere", "guide_sphere");
-    d.addNode("shade", "toon_shading");
-    d.connect({"a", "layer", "sphere", "layers"});
-    d.connect({"sphere", "cubemap", "shade", "environment"});
-    d.setParam("sphere", "center", glm::dvec3(0.0, 1.5, 0.0));
+    Document d = test::chainDocument();
     d.setParam("a", "shape", square(0.4, 0.6, 0.1));
     return d;
 }

@@ -9,6 +9,7 @@
 #include "glint/graph/document.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/node_type.hpp"
+#include "graph_test_support.hpp"
 
 using namespace glint;
 using ::testing::HasSubstr;
@@ -32,17 +33,7 @@ Shape square(double u0, double v0, double size) {
     return s;
 }
 
-// highlight "a" -> guide_sphere "sphere" -> toon_shading "shade".
-Document chain() {
-    Document d;
-    d.addNode("a", "highlight");
-    d.addNode("sphere", "guide_sphere");
-    d.addNode("shade", "toon_shading");
-    d.connect({"a", "layer", "sphere", "layers"});
-    d.connect({"sphere", "cubemap", "shade", "environment"});
-    d.setParam("sphere", "center", glm::dvec3(0.0, 1.5, 0.0));
-    return d;
-}
+Document chain() { return test::chainDocument(); }
 
 }  // namespace
 
@@ -206,12 +197,7 @@ TEST(GraphDocument, ConnectChecksTypesAndArity) {
 }
 
 TEST(GraphDocument, RefusesCycles) {
-    NodeTypeRegistry r = makeBuiltinRegistry();
-    NodeType pass;
-    pass.name = "pass";
-    pass.inputs = {{"in", PortType::Layer, true, ""}};
-    pass.outputs = {{"out", PortType::Layer, false, ""}};
-    r.registerType(pass);
+    NodeTypeRegistry r = test::registryWithPassNode();
     Document d(r);
     d.addNode("p", "pass");
     d.addNode("q", "pass");

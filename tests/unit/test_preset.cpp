@@ -14,6 +14,7 @@
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/io/mesh.hpp"
+#include "graph_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
@@ -547,12 +548,7 @@ TEST(PresetErrors, BadConnections) {
 }
 
 TEST(PresetErrors, Cycles) {
-    NodeTypeRegistry r = makeBuiltinRegistry();
-    NodeType pass;
-    pass.name = "pass";
-    pass.inputs = {{"in", PortType::Layer, true, ""}};
-    pass.outputs = {{"out", PortType::Layer, false, ""}};
-    r.registerType(pass);
+    NodeTypeRegistry r = test::registryWithPassNode();
     const std::string text = R"({"format": "glint-preset", "version": 1, "nodes": [
         {"id": "a", "type": "pass", "inputs": {"in": ["c"]}},
         {"id": "b", "type": "pass", "inputs": {"in": ["a"]}},
