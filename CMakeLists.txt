@@ -14,6 +14,8 @@ option(GLINT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLINT_BUILD_TESTS "Build the test suite" ON)
 option(GLINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GLINT_BUILD_STUDIO "Build glint-studio and the Qt widgets (needs Qt 6)" ON)
+option(GLINT_BUILD_PLAYER "Build glint-player (needs GLFW 3)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GlintDependencies)

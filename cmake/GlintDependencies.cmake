@@ -7,6 +7,17 @@ find_package(OpenImageIO CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 
+# The renderer (core/render): OpenGL through libepoxy, headless contexts through EGL.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+if(GLINT_BUILD_PLAYER)
+  find_package(glfw3 3.3 CONFIG REQUIRED)
+endif()
+if(GLINT_BUILD_STUDIO)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+endif()
+
 # Debian 12's OpenImageIO package lists /usr/include/opencv4 in its imported target's
 # include directories although OpenCV is not a dependency; CMake then refuses to
 # configure when that folder does not exist. Keep only the directories that exist.

@@ -11,6 +11,6 @@ target_compile_features(glint_core PUBLIC cxx_std_20)
 target_link_libraries(glint_core
   PUBLIC glm::glm Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO OpenMeshCore
-          assimp::assimp)
+          assimp::assimp PkgConfig::EPOXY PkgConfig::EGL)
 target_compile_definitions(glint_core PUBLIC GLM_FORCE_XYZW_ONLY)
 glint_set_warnings(glint_core)

@@ -7,7 +7,9 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools libassimp-dev openexr
   nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels
+  libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels libcgal-demo
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libglfw3-dev
+  qt6-base-dev libqt6opengl6-dev fonts-dejavu-core xvfb xauth
 )
 
 missing=()

@@ -19,6 +19,11 @@ gtest_discover_tests(glint_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
 
+# Qt Test programs for the Studio, run under xvfb-run (label gui).
+if(GLINT_BUILD_STUDIO)
+  add_subdirectory(gui)
+endif()
+
 if(GLINT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

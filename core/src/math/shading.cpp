@@ -64,4 +64,14 @@ glm::dvec4 composeLayer(BlendMode mode, const glm::dvec4& below, const glm::dvec
     return {rgb, below.w + h - below.w * h};
 }
 
+glm::dvec3 applyHighlightMap(BlendMode mode, const glm::dvec3& below, const glm::dvec4& map) {
+    const glm::dvec3 rgb(map);
+    switch (mode) {
+        case BlendMode::Add: return below + rgb;
+        case BlendMode::Screen: return glm::dvec3(1.0) - (glm::dvec3(1.0) - below) * (glm::dvec3(1.0) - rgb);
+        case BlendMode::Over: break;
+    }
+    return below * (1.0 - map.w) + rgb;
+}
+
 }  // namespace glint

@@ -29,6 +29,14 @@ struct SphereSpec {
     std::vector<LayerSpec> layers;
 };
 
+// The mode the sphere's composed map is put on the surface with (applyHighlightMap).
+inline BlendMode mapBlendMode(const SphereSpec& sphere) {
+    std::vector<BlendMode> modes;
+    modes.reserve(sphere.layers.size());
+    for (const LayerSpec& l : sphere.layers) modes.push_back(l.blend);
+    return mapBlendMode(modes);
+}
+
 // Camera eye and light in the model-local frame.
 struct SceneSpec {
     glm::dvec3 eye{0.0, 0.0, 5.0};

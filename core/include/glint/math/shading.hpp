@@ -48,4 +48,30 @@ glm::dvec3 blendHighlight(BlendMode mode, const glm::dvec3& below, const glm::dv
 glm::dvec4 composeLayer(BlendMode mode, const glm::dvec4& below, const glm::dvec3& color,
                         double intensity, double h);
 
+// Puts a composed highlight map value `map` (premultiplied RGBA: composeLayer applied
+// from transparent black, as the baker writes it) on top of the surface colour:
+//   add:    below + map.rgb
+//   screen: 1 - (1 - below) * (1 - map.rgb)
+//   over:   below * (1 - map.a) + map.rgb
+// For a stack whose layers all use `mode` this equals applying the layers one by one
+// with blendHighlight. Mixed stacks use Over (see mapBlendMode).
+glm::dvec3 applyHighlightMap(BlendMode mode, const glm::dvec3& below, const glm::dvec4& map);
+
+// The mode a composed map of layers with these modes is applied with: their common mode,
+// or Over when they differ (or there are none).
+template <class Range>
+BlendMode mapBlendMode(const Range& modes) {
+    bool first = true;
+    BlendMode common = BlendMode::Over;
+    for (const BlendMode m : modes) {
+        if (first) {
+            common = m;
+            first = false;
+        } else if (m != common) {
+            return BlendMode::Over;
+        }
+    }
+    return common;
+}
+
 }  // namespace glint

@@ -1,0 +1,149 @@
+#pragma once
+// The real-time renderer (step II on the GPU and step III): cel-shaded diffuse plus the
+// parametric highlight looked up with the blended pseudonormal, on a caller's mesh.
+//
+// OpenGL 4.1 core. The GL function loader is private to core/render: no GL header or GL
+// type appears here, so Qt, GLFW and the CLI can each bring their own context. The caller
+// creates the context, makes it current before every call (constructor and destructor
+// included) and names the framebuffer to draw into (RenderTarget). Everything is drawn in
+// the model-local frame of DESIGN.md: the caller passes the evaluated, model-local scene.
+//
+// Colour: shading runs in linear RGB in a multisampled half-float buffer; the last pass
+// writes sRGB-encoded 8-bit values into the target framebuffer (whatever its format),
+// so the picture is the same in a Qt FBO, a GLFW window and an offscreen target.
+//
+// The highlight on the surface (docs/rendering.md): the layers are composed into one
+// premultiplied RGBA map C(d) exactly as the CPU baker does (the map equals the bake),
+// and the map is put on top of the toon diffuse with applyHighlightMap
+// (glint/math/shading.hpp). The direct-lookup mode composes the same layers from the
+// shifted masks at (u(b), v(b)) without the cube map.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "glint/bake/baker.hpp"
+#include "glint/bake/spec.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/io/mesh.hpp"
+
+namespace glint::render {
+
+enum class HighlightLookup { CubeMap, Direct };
+std::string_view lookupName(HighlightLookup lookup);            // "cube", "direct"
+std::optional<HighlightLookup> lookupFromName(std::string_view name);
+
+enum class DebugView {
+    Final,            // toon diffuse with the highlight
+    HighlightOnly,    // the highlight map's colour on black
+    DiffuseOnly,      // toon diffuse without the highlight
+    TrueNormals,      // n * 0.5 + 0.5
+    PseudoNormals,    // normalize(p - O) * 0.5 + 0.5
+    BlendedNormals,   // b * 0.5 + 0.5
+};
+std::string_view debugViewName(DebugView view);   // "final", "highlight", "diffuse", "normals", "pseudonormals", "blended"
+std::optional<DebugView> debugViewFromName(std::string_view name);
+const std::vector<DebugView>& allDebugViews();
+
+// A pinhole camera in the model-local frame.
+struct ViewCamera {
+    glm::dvec3 eye{0.0, 0.0, 5.0};
+    glm::dvec3 target{0.0, 0.0, 0.0};
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double fovYDegrees = 30.0;
+    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds
+    double farPlane = 0.0;    // 0: fitted to the mesh's bounds
+};
+
+// What changes from frame to frame. Everything model-local.
+struct FrameInputs {
+    SphereSpec sphere;      // O and the highlight layers
+    ShadingSpec shading;    // gamma, toon colours, base colour
+    SceneSpec scene;        // eye and light that drive du, dv and the diffuse light
+    ViewCamera camera;      // the view drawn (usually its eye is scene.eye)
+};
+
+// The inputs of an evaluated document: the camera looks from the scene's eye at its
+// target (or at O when the scene has none), with the scene's up vector.
+FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees = 30.0);
+
+struct RenderSettings {
+    HighlightLookup lookup = HighlightLookup::CubeMap;
+    DebugView view = DebugView::Final;
+    int cubeSize = 512;      // N of the guide sphere's cube map faces
+    int maskHeight = 0;      // mask raster height H (W = 2H); 0: 2 * cubeSize, as the baker
+    int samples = 4;         // MSAA samples; 1 = off (clamped to what the GL offers)
+    bool outline = true;     // inverted-hull outline
+    double outlineWidth = 0.006;                 // as a fraction of the mesh's bounding-box diagonal
+    glm::dvec3 outlineColor{0.09, 0.07, 0.10};   // linear RGB
+    bool guideSphere = false;                    // guide sphere wireframe
+    glm::dvec3 background{0.20, 0.21, 0.24};     // linear RGB
+    // Apply the highlight to this sub-mesh only (the hair); absent: to every sub-mesh.
+    std::optional<std::size_t> highlightSubMesh;
+};
+
+// The framebuffer to draw into (0 = the window's default framebuffer) and its size in
+// pixels. The renderer leaves it bound when it returns.
+struct RenderTarget {
+    unsigned framebuffer = 0;
+    int width = 0;
+    int height = 0;
+};
+
+struct FrameStats {
+    bool cubeRebuilt = false;   // the cube map was rebuilt this frame
+    int masksUploaded = 0;      // layer masks rasterized and uploaded this frame
+};
+
+class Renderer {
+public:
+    // Needs a current OpenGL 4.1 (or newer) core context. Throws RuntimeFailure saying
+    // what is missing (version, extension) or which shader failed to build.
+    Renderer();
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // "renderer / version" of the current context, for status bars and logs.
+    static std::string contextDescription();
+
+    // Uploads the mesh (positions, normals, UVs, sub-meshes) and its sub-meshes'
+    // base-colour textures (OpenImageIO). A texture that can't be read is skipped and
+    // reported in warnings(). Replaces the previous mesh.
+    void setMesh(const MeshData& mesh);
+    bool hasMesh() const;
+    const Aabb& meshBounds() const;
+    // Problems that didn't stop the renderer (an unreadable texture, ...), from setMesh.
+    const std::vector<std::string>& warnings() const;
+
+    // Draws one frame into the target. Layer masks are rasterized and uploaded only when
+    // a layer's shape, softness or the mask size changed; the cube map is rebuilt on the
+    // GPU only in cube-map lookup mode and when a mask, an offset or a colour changed.
+    void render(const FrameInputs& frame, const RenderSettings& settings, const RenderTarget& target);
+
+    // Step II alone: rebuilds the cube map for the sphere and scene on the GPU and reads
+    // it back (premultiplied linear RGBA, faces in OpenGL order, rows from the top), to
+    // hold it to the CPU bake.
+    CubeMapImage bakeCubeOnGpu(const SphereSpec& sphere, const SceneSpec& scene, int faceSize,
+                               int maskHeight = 0);
+
+    const FrameStats& lastFrameStats() const;
+
+    // The matrices render() uses for a camera, the mesh's bounds and an aspect ratio
+    // (width / height): clip = projection * view * model-local position.
+    glm::dmat4 viewMatrix(const ViewCamera& camera) const;
+    glm::dmat4 projectionMatrix(const ViewCamera& camera, double aspect) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace glint::render

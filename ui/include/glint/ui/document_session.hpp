@@ -1,0 +1,95 @@
+#pragma once
+// The open document as the Studio edits it: the core Document, the mesh it applies to,
+// the file it came from and its undo stack. Every edit of every panel (UV canvas,
+// inspector, node editor, timeline, curve editor) goes through edit(): the change is
+// made on a copy, checked by the core operations, and pushed as one undo command that
+// stores the document before and after (documents are small: restoring a snapshot is
+// exact and cheap). Drags pass an interaction id so that all the moves of one drag
+// merge into one command.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+
+#include "glint/graph/document.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/io/mesh.hpp"
+
+namespace glint::ui {
+
+class DocumentSession : public QObject {
+    Q_OBJECT
+public:
+    explicit DocumentSession(QObject* parent = nullptr);
+    ~DocumentSession() override;
+
+    const Document& document() const { return document_; }
+    QUndoStack* undoStack() { return &undo_; }
+
+    // Applies `fn` to a copy of the document and, if it returns without throwing and
+    // changed something, pushes one undo command named `text` and emits
+    // documentChanged(). A glint::InputError from `fn` leaves the document untouched and
+    // is rethrown. `interaction` != 0: consecutive edits with the same id merge into one
+    // command (one drag = one undo step); get a fresh id from newInteraction().
+    void edit(const QString& text, const std::function<void(Document&)>& fn,
+              std::uint64_t interaction = 0);
+    std::uint64_t newInteraction() { return ++lastInteraction_; }
+
+    // New / Open: replaces the document, clears the undo stack, marks it clean.
+    void reset(Document doc, const QString& filePath);
+    QString filePath() const { return filePath_; }
+    void setFilePath(const QString& path);   // after Save As
+    bool isModified() const { return !undo_.isClean(); }
+    void markSaved() { undo_.setClean(); }
+
+    // The mesh the highlight is shown on (absent: none loaded) and the file it came from.
+    const MeshData* mesh() const { return mesh_ ? &*mesh_ : nullptr; }
+    QString meshPath() const { return meshPath_; }
+    void setMesh(std::optional<MeshData> mesh, const QString& path);
+    // The sub-mesh the highlight applies to (absent: all); its bounding-box centre is the
+    // default guide-sphere centre.
+    std::optional<std::size_t> highlightSubMesh() const { return highlightSubMesh_; }
+    void setHighlightSubMesh(std::optional<std::size_t> index);
+
+    // The evaluation context: default O from the mesh (or sub-mesh), this file, the
+    // current time.
+    EvalContext evalContext() const;
+    // Evaluates at the current time; the InputError's diagnostics say why it can't.
+    Evaluated evaluateNow() const;
+
+    // The time shown (fractional while playing); not part of the undo history.
+    double currentFrame() const { return currentFrame_; }
+    void setCurrentFrame(double frame);
+
+    // The node the panels show (inspector, UV canvas); empty for none.
+    QString currentNode() const { return currentNode_; }
+    void setCurrentNode(const QString& id);
+
+signals:
+    void documentChanged();   // after every edit, undo, redo and reset
+    void meshChanged();
+    void currentFrameChanged(double frame);
+    void currentNodeChanged(const QString& id);
+    void filePathChanged(const QString& path);
+
+private:
+    friend class SnapshotCommand;
+    void restore(const Document& doc);
+
+    Document document_;
+    QUndoStack undo_;
+    QString filePath_;
+    std::optional<MeshData> mesh_;
+    QString meshPath_;
+    std::optional<std::size_t> highlightSubMesh_;
+    double currentFrame_ = 1.0;
+    QString currentNode_;
+    std::uint64_t lastInteraction_ = 0;
+};
+
+}  // namespace glint::ui

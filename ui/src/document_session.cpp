@@ -1,0 +1,113 @@
+#include "glint/ui/document_session.hpp"
+
+#include <QUndoCommand>
+
+namespace glint::ui {
+
+// One undoable edit: the document before and after.
+class SnapshotCommand : public QUndoCommand {
+public:
+    SnapshotCommand(DocumentSession* session, const QString& text, Document before, Document after,
+                    std::uint64_t interaction)
+        : QUndoCommand(text), session_(session), before_(std::move(before)), after_(std::move(after)),
+          interaction_(interaction) {}
+
+    void undo() override { session_->restore(before_); }
+    void redo() override { session_->restore(after_); }
+    // Qt merges commands whose id() is equal and not -1; the interaction decides.
+    int id() const override { return interaction_ == 0 ? -1 : 1; }
+    bool mergeWith(const QUndoCommand* other) override {
+        const auto* o = dynamic_cast<const SnapshotCommand*>(other);
+        if (o == nullptr || o->interaction_ != interaction_ || interaction_ == 0) return false;
+        after_ = o->after_;
+        return true;
+    }
+
+private:
+    DocumentSession* session_;
+    Document before_;
+    Document after_;
+    std::uint64_t interaction_;
+};
+
+DocumentSession::DocumentSession(QObject* parent) : QObject(parent) {}
+DocumentSession::~DocumentSession() {
+    undo_.clear();   // the commands point back at this session
+}
+
+void DocumentSession::edit(const QString& text, const std::function<void(Document&)>& fn,
+                           std::uint64_t interaction) {
+    Document copy = document_;
+    fn(copy);   // throws: nothing changed
+    if (copy == document_) return;
+    undo_.push(new SnapshotCommand(this, text, document_, std::move(copy), interaction));
+}
+
+void DocumentSession::restore(const Document& doc) {
+    document_ = doc;
+    if (!currentNode_.isEmpty() && document_.findNode(currentNode_.toStdString()) == nullptr) {
+        currentNode_.clear();
+        emit currentNodeChanged(currentNode_);
+    }
+    emit documentChanged();
+}
+
+void DocumentSession::reset(Document doc, const QString& filePath) {
+    undo_.clear();
+    document_ = std::move(doc);
+    currentFrame_ = document_.frame;
+    setFilePath(filePath);
+    currentNode_.clear();
+    undo_.setClean();
+    emit currentNodeChanged(currentNode_);
+    emit currentFrameChanged(currentFrame_);
+    emit documentChanged();
+}
+
+void DocumentSession::setFilePath(const QString& path) {
+    if (path == filePath_) return;
+    filePath_ = path;
+    emit filePathChanged(path);
+}
+
+void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path) {
+    mesh_ = std::move(mesh);
+    meshPath_ = path;
+    highlightSubMesh_.reset();
+    emit meshChanged();
+    emit documentChanged();   // the default O may have moved
+}
+
+void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
+    if (index && (!mesh_ || *index >= mesh_->subMeshes.size())) index.reset();
+    highlightSubMesh_ = index;
+    emit meshChanged();
+    emit documentChanged();
+}
+
+EvalContext DocumentSession::evalContext() const {
+    EvalContext ctx;
+    if (mesh_) {
+        const Aabb box = highlightSubMesh_ ? boundingBox(*mesh_, *highlightSubMesh_) : boundingBox(*mesh_);
+        if (!box.empty()) ctx.defaultOrigin = box.centre();
+    }
+    ctx.file = filePath_.toStdString();
+    ctx.frame = currentFrame_;
+    return ctx;
+}
+
+Evaluated DocumentSession::evaluateNow() const { return evaluate(document_, evalContext()); }
+
+void DocumentSession::setCurrentFrame(double frame) {
+    if (frame == currentFrame_) return;
+    currentFrame_ = frame;
+    emit currentFrameChanged(frame);
+}
+
+void DocumentSession::setCurrentNode(const QString& id) {
+    if (id == currentNode_) return;
+    currentNode_ = id;
+    emit currentNodeChanged(id);
+}
+
+}  // namespace glint::ui
