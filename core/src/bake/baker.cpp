@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "glint/bake/layer_masks.hpp"
 #include "glint/math/angles.hpp"
 
 namespace glint {
@@ -40,13 +41,6 @@ float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, co
 // [SECTION] baker
 
 namespace {
-
-struct CachedMask {
-    Shape shape;          // the shape that was rasterized (displaced when weights differ from 1)
-    double softness = -1.0;
-    int height = 0;
-    MaskRaster mask;
-};
 
 // One layer as the inner loop sees it.
 struct LayerWork {
@@ -105,25 +99,10 @@ void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t b
 
 struct Baker::Impl {
     BakeOptions options;
-    std::vector<CachedMask> cache;   // one slot per layer position
+    LayerMaskCache masks;
     // Per layer, a bitmap of the chunks its shifted mask can reach; reused between frames.
     std::vector<std::vector<std::uint64_t>> chunkBits;
     std::vector<std::uint32_t> visit;   // chunks any layer reaches, ascending
-
-    const MaskRaster& maskFor(std::size_t slot, const Shape& shape, double softness, int height) {
-        CachedMask& c = cache.at(slot);
-        if (c.height != height || c.softness != softness || !(c.shape == shape)) {
-            MaskOptions mo;
-            mo.height = height;
-            mo.width = 2 * height;
-            mo.softness = softness;
-            c.mask = rasterizeMask(shape, mo);
-            c.shape = shape;
-            c.softness = softness;
-            c.height = height;
-        }
-        return c.mask;
-    }
 };
 
 Baker::Baker(BakeOptions options) : impl_(std::make_unique<Impl>()) {
@@ -143,28 +122,18 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
                      const SceneSpec& scene, float* out) {
     std::memset(out, 0, static_cast<std::size_t>(table.pixelCount()) * 4 * sizeof(float));
 
-    // One cache slot per layer, made before any mask pointer is taken: growing the
-    // cache later would move the masks the pointers point at.
-    if (impl_->cache.size() < sphere.layers.size()) impl_->cache.resize(sphere.layers.size());
     std::vector<LayerWork> work;
-    work.reserve(sphere.layers.size());
-    for (std::size_t i = 0; i < sphere.layers.size(); ++i) {
-        const LayerSpec& layer = sphere.layers[i];
-        const Offset off = computeOffset(layer.motion, scene.eye, scene.light, sphere.origin);
+    for (const PreparedLayer& p : impl_->masks.prepare(sphere, scene, maskHeight)) {
         LayerWork w;
-        if (layer.shape.allWeightsOne()) {
-            w.mask = &impl_->maskFor(i, layer.shape, layer.softness, maskHeight);
-            w.du = off.du;
-            w.dv = off.dv;
-        } else {
-            w.mask = &impl_->maskFor(i, displaceShape(layer.shape, {off.du, off.dv}), layer.softness, maskHeight);
+        w.mask = p.mask;
+        if (p.shifted) {
+            w.du = p.offset.du;
+            w.dv = p.offset.dv;
         }
-        if (w.mask->empty()) continue;
-        const glm::dvec3 c = layer.color * layer.intensity;
-        w.r = static_cast<float>(c.x);
-        w.g = static_cast<float>(c.y);
-        w.b = static_cast<float>(c.z);
-        w.blend = layer.blend;
+        w.r = static_cast<float>(p.color.x);
+        w.g = static_cast<float>(p.color.y);
+        w.b = static_cast<float>(p.color.z);
+        w.blend = p.blend;
         work.push_back(w);
     }
     if (work.empty()) return;
