@@ -52,6 +52,12 @@ std::string_view debugViewName(DebugView view);   // "final", "highlight", "diff
 std::optional<DebugView> debugViewFromName(std::string_view name);
 const std::vector<DebugView>& allDebugViews();
 
+// What the model pass computes. Glint is the method; the other two are the baselines its
+// cost is measured against (tests/bench): a plain toon shader, and the toon shader plus a
+// matcap lookup (a 2D texture indexed by the view-space normal), the way popular toon
+// shaders draw hair highlights.
+enum class ShadingModel { Glint, PlainToon, Matcap };
+
 // A pinhole camera in the model-local frame.
 struct ViewCamera {
     glm::dvec3 eye{0.0, 0.0, 5.0};
@@ -84,6 +90,8 @@ struct RenderSettings {
     double outlineWidth = 0.006;                 // as a fraction of the mesh's bounding-box diagonal
     glm::dvec3 outlineColor{0.09, 0.07, 0.10};   // linear RGB
     bool guideSphere = false;                    // guide sphere wireframe
+    double guideSphereRadius = 0.0;              // 0: half the mesh's largest extent
+    ShadingModel shading = ShadingModel::Glint;
     glm::dvec3 background{0.20, 0.21, 0.24};     // linear RGB
     // Apply the highlight to this sub-mesh only (the hair); absent: to every sub-mesh.
     std::optional<std::size_t> highlightSubMesh;

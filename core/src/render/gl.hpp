@@ -1,0 +1,17 @@
+#pragma once
+// The GL function loader, private to core/render: libepoxy resolves the functions of
+// whatever context is current (GLX, EGL). No header outside core/src/render includes it.
+#include <epoxy/gl.h>
+
+#include <string>
+
+namespace glint::render::detail {
+
+// Throws RuntimeFailure "what: GL error 0x...." when glGetError reports one.
+void checkGl(const char* what);
+
+// Compiles and links a program from vertex and fragment sources; throws RuntimeFailure
+// with the info log naming `name` on failure.
+GLuint buildProgram(const char* name, const std::string& vertex, const std::string& fragment);
+
+}  // namespace glint::render::detail

@@ -1,0 +1,755 @@
+#include "glint/render/renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "glint/bake/layer_masks.hpp"
+#include "glint/error.hpp"
+#include "glint/io/image.hpp"
+#include "gl.hpp"
+#include "shaders.hpp"
+
+namespace glint::render {
+
+// [SECTION] names
+
+std::string_view lookupName(HighlightLookup lookup) {
+    return lookup == HighlightLookup::CubeMap ? "cube" : "direct";
+}
+
+std::optional<HighlightLookup> lookupFromName(std::string_view name) {
+    if (name == "cube") return HighlightLookup::CubeMap;
+    if (name == "direct") return HighlightLookup::Direct;
+    return std::nullopt;
+}
+
+const std::vector<DebugView>& allDebugViews() {
+    static const std::vector<DebugView> views{DebugView::Final,       DebugView::HighlightOnly,
+                                              DebugView::DiffuseOnly, DebugView::TrueNormals,
+                                              DebugView::PseudoNormals, DebugView::BlendedNormals};
+    return views;
+}
+
+std::string_view debugViewName(DebugView view) {
+    switch (view) {
+        case DebugView::Final: return "final";
+        case DebugView::HighlightOnly: return "highlight";
+        case DebugView::DiffuseOnly: return "diffuse";
+        case DebugView::TrueNormals: return "normals";
+        case DebugView::PseudoNormals: return "pseudonormals";
+        case DebugView::BlendedNormals: return "blended";
+    }
+    return "final";
+}
+
+std::optional<DebugView> debugViewFromName(std::string_view name) {
+    for (const DebugView v : allDebugViews())
+        if (debugViewName(v) == name) return v;
+    return std::nullopt;
+}
+
+FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees) {
+    FrameInputs f;
+    f.sphere = evaluated.sphere;
+    f.shading = evaluated.shading;
+    f.scene = evaluated.scene;
+    f.camera.eye = evaluated.sceneState.eye;
+    f.camera.target = evaluated.sceneState.target.value_or(evaluated.sphere.origin);
+    f.camera.up = evaluated.sceneState.up;
+    f.camera.fovYDegrees = fovYDegrees;
+    return f;
+}
+
+// [SECTION] GL helpers
+
+namespace detail {
+
+void checkGl(const char* what) {
+    const GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "0x%04x", static_cast<unsigned>(e));
+        throw RuntimeFailure(std::string(what) + ": OpenGL error " + buf);
+    }
+}
+
+namespace {
+
+GLuint compile(const char* name, GLenum stage, const std::string& source) {
+    const GLuint s = glCreateShader(stage);
+    const std::string full = "#version 410 core\n" + source;
+    const char* text = full.c_str();
+    glShaderSource(s, 1, &text, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        GLint len = 0;
+        glGetShaderiv(s, GL_INFO_LOG_LENGTH, &len);
+        std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
+        glGetShaderInfoLog(s, len, nullptr, log.data());
+        glDeleteShader(s);
+        throw RuntimeFailure(std::string("shader '") + name + (stage == GL_VERTEX_SHADER ? "' (vertex)" : "' (fragment)") +
+                             " failed to compile: " + log);
+    }
+    return s;
+}
+
+}  // namespace
+
+GLuint buildProgram(const char* name, const std::string& vertex, const std::string& fragment) {
+    const GLuint vs = compile(name, GL_VERTEX_SHADER, vertex);
+    const GLuint fs = compile(name, GL_FRAGMENT_SHADER, fragment);
+    const GLuint p = glCreateProgram();
+    glAttachShader(p, vs);
+    glAttachShader(p, fs);
+    glLinkProgram(p);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        GLint len = 0;
+        glGetProgramiv(p, GL_INFO_LOG_LENGTH, &len);
+        std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
+        glGetProgramInfoLog(p, len, nullptr, log.data());
+        glDeleteProgram(p);
+        throw RuntimeFailure(std::string("shader program '") + name + "' failed to link: " + log);
+    }
+    return p;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::checkGl;
+
+GLint loc(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+void setMat4(GLuint p, const char* name, const glm::dmat4& m) {
+    const glm::mat4 f(m);
+    glUniformMatrix4fv(loc(p, name), 1, GL_FALSE, glm::value_ptr(f));
+}
+
+void setVec3(GLuint p, const char* name, const glm::dvec3& v) {
+    glUniform3f(loc(p, name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+}
+
+int blendCode(BlendMode m) {
+    switch (m) {
+        case BlendMode::Add: return 0;
+        case BlendMode::Screen: return 1;
+        case BlendMode::Over: return 2;
+    }
+    return 0;
+}
+
+// A colour (+ depth) framebuffer, multisampled or not.
+struct ColorBuffer {
+    GLuint fbo = 0, color = 0, depth = 0, texture = 0;
+    int width = 0, height = 0, samples = 0;
+
+    void release() {
+        if (fbo) glDeleteFramebuffers(1, &fbo);
+        if (color) glDeleteRenderbuffers(1, &color);
+        if (depth) glDeleteRenderbuffers(1, &depth);
+        if (texture) glDeleteTextures(1, &texture);
+        *this = {};
+    }
+
+    // samples > 1: multisampled renderbuffers; else a texture (sampled by the encode pass).
+    void ensure(int w, int h, int s) {
+        if (fbo && w == width && h == height && s == samples) return;
+        release();
+        width = w;
+        height = h;
+        samples = s;
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glGenRenderbuffers(1, &depth);
+        glBindRenderbuffer(GL_RENDERBUFFER, depth);
+        if (s > 1) {
+            glGenRenderbuffers(1, &color);
+            glBindRenderbuffer(GL_RENDERBUFFER, color);
+            glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA16F, w, h);
+            glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+            glBindRenderbuffer(GL_RENDERBUFFER, depth);
+            glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, w, h);
+        } else {
+            glGenTextures(1, &texture);
+            glBindTexture(GL_TEXTURE_2D, texture);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+            glBindRenderbuffer(GL_RENDERBUFFER, depth);
+            glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+        }
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw RuntimeFailure("renderer: the colour buffer framebuffer is incomplete");
+    }
+};
+
+struct DrawRange {
+    std::size_t firstIndex = 0;
+    std::size_t count = 0;
+    GLuint texture = 0;   // base colour, linear RGBA16F; 0 = none
+};
+
+// What the cube map was last built from; the map is rebuilt when this changes.
+struct CubeKey {
+    struct Layer {
+        std::uint64_t revision;
+        float du, dv, r, g, b;
+        int blend;
+        bool operator==(const Layer&) const = default;
+    };
+    int faceSize = 0;
+    int maskHeight = 0;
+    std::vector<Layer> layers;
+    bool operator==(const CubeKey&) const = default;
+};
+
+}  // namespace
+
+// [SECTION] renderer
+
+struct Renderer::Impl {
+    GLuint cubeProgram = 0, modelProgram = 0, lineProgram = 0, encodeProgram = 0;
+    GLuint emptyVao = 0;
+    GLuint meshVao = 0, meshVbo = 0, meshEbo = 0;
+    GLuint sphereVao = 0, sphereVbo = 0;
+    GLsizei sphereVertices = 0;
+    GLuint maskTexture = 0;
+    int maskTextureWidth = 0, maskTextureRows = 0;
+    GLuint cubeTexture = 0, cubeFbo = 0;
+    int cubeTextureSize = 0;
+    GLuint matcapTexture = 0;
+    GLuint whiteTexture = 0;
+    int maxSamples = 1;
+    int maxTextureSize = 0;
+    ColorBuffer msaa, resolved;
+
+    std::vector<DrawRange> ranges;
+    std::vector<GLuint> textures;
+    Aabb bounds;
+    bool hasMesh = false;
+    std::vector<std::string> warnings;
+
+    LayerMaskCache masks;
+    std::vector<std::uint64_t> uploadedRevisions;   // per prepared layer, what the atlas holds
+    std::optional<CubeKey> cubeKey;
+    FrameStats stats;
+
+    // Uploads the prepared layers' masks (only when one changed) and sets the layer
+    // uniforms of `program`.
+    void bindLayers(GLuint program, const std::vector<PreparedLayer>& layers, int maskHeight) {
+        if (layers.size() > static_cast<std::size_t>(detail::kMaxLayers))
+            throw RuntimeFailure("renderer: " + std::to_string(layers.size()) + " highlight layers on one guide sphere; the GPU path takes at most " +
+                                 std::to_string(detail::kMaxLayers));
+        std::vector<std::uint64_t> revisions;
+        int rows = 0;
+        for (const PreparedLayer& l : layers) {
+            revisions.push_back(l.revision);
+            rows += l.mask->rowCount;
+        }
+        const int width = 2 * maskHeight;
+        if (revisions != uploadedRevisions || width != maskTextureWidth) {
+            if (rows > maxTextureSize || width > maxTextureSize)
+                throw RuntimeFailure("renderer: the layers' masks need a " + std::to_string(width) + "x" + std::to_string(rows) +
+                                     " texture, more than this GL's limit of " + std::to_string(maxTextureSize) +
+                                     "; lower the mask height or the number of layers");
+            std::vector<float> atlas(static_cast<std::size_t>(std::max(rows, 1)) * static_cast<std::size_t>(width), 0.0f);
+            std::size_t at = 0;
+            for (const PreparedLayer& l : layers) {
+                std::copy(l.mask->values.begin(), l.mask->values.end(), atlas.begin() + static_cast<std::ptrdiff_t>(at));
+                at += l.mask->values.size();
+            }
+            glBindTexture(GL_TEXTURE_2D, maskTexture);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, std::max(rows, 1), 0, GL_RED, GL_FLOAT, atlas.data());
+            maskTextureWidth = width;
+            maskTextureRows = rows;
+            uploadedRevisions = revisions;
+            stats.masksUploaded = static_cast<int>(layers.size());
+        }
+        glUseProgram(program);
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, maskTexture);
+        glUniform1i(loc(program, "uMasks"), 0);
+        glUniform1i(loc(program, "uLayerCount"), static_cast<GLint>(layers.size()));
+        glUniform1i(loc(program, "uMaskWidth"), width);
+        glUniform1i(loc(program, "uMaskHeight"), maskHeight);
+        int offset = 0;
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            const PreparedLayer& l = layers[i];
+            const std::string idx = "[" + std::to_string(i) + "]";
+            glUniform1i(loc(program, ("uRowOffset" + idx).c_str()), offset);
+            glUniform1i(loc(program, ("uRowBegin" + idx).c_str()), l.mask->rowBegin);
+            glUniform1i(loc(program, ("uRowCount" + idx).c_str()), l.mask->rowCount);
+            const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
+            const double dv = l.shifted ? l.offset.dv : 0.0;
+            glUniform2f(loc(program, ("uShift" + idx).c_str()), static_cast<float>(du), static_cast<float>(dv));
+            setVec3(program, ("uColor" + idx).c_str(), l.color);
+            glUniform1i(loc(program, ("uBlend" + idx).c_str()), blendCode(l.blend));
+            offset += l.mask->rowCount;
+        }
+    }
+
+    CubeKey keyOf(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) const {
+        CubeKey k;
+        k.faceSize = faceSize;
+        k.maskHeight = maskHeight;
+        for (const PreparedLayer& l : layers) {
+            const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
+            const double dv = l.shifted ? l.offset.dv : 0.0;
+            k.layers.push_back({l.revision, static_cast<float>(du), static_cast<float>(dv), static_cast<float>(l.color.x),
+                                static_cast<float>(l.color.y), static_cast<float>(l.color.z), blendCode(l.blend)});
+        }
+        return k;
+    }
+
+    // Step II on the GPU into cubeTexture.
+    void rebuildCube(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) {
+        if (faceSize <= 0 || faceSize > maxTextureSize)
+            throw RuntimeFailure("renderer: cube face size " + std::to_string(faceSize) + " is outside 1.." + std::to_string(maxTextureSize));
+        if (cubeTextureSize != faceSize) {
+            glBindTexture(GL_TEXTURE_CUBE_MAP, cubeTexture);
+            for (int f = 0; f < 6; ++f)
+                glTexImage2D(static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGBA16F, faceSize, faceSize, 0,
+                             GL_RGBA, GL_FLOAT, nullptr);
+            glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+            glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+            cubeTextureSize = faceSize;
+        }
+        bindLayers(cubeProgram, layers, maskHeight);
+        glUniform1i(loc(cubeProgram, "uFaceSize"), faceSize);
+        glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
+        glViewport(0, 0, faceSize, faceSize);
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_BLEND);
+        glDisable(GL_CULL_FACE);
+        glBindVertexArray(emptyVao);
+        for (int f = 0; f < 6; ++f) {
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f),
+                                   cubeTexture, 0);
+            glUniform1i(loc(cubeProgram, "uFace"), f);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+        }
+        checkGl("rebuilding the cube map");
+        cubeKey = keyOf(layers, faceSize, maskHeight);
+        stats.cubeRebuilt = true;
+    }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+    if (epoxy_gl_version() < 41 || epoxy_is_desktop_gl() == 0)
+        throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
+    Impl& m = *impl_;
+    using detail::buildProgram;
+    m.cubeProgram = buildProgram("cube", detail::kFullscreenVertex, std::string(detail::kHighlightGlsl) + detail::kCubeFragment);
+    m.modelProgram = buildProgram("model", detail::kModelVertex, std::string(detail::kHighlightGlsl) + detail::kModelFragment);
+    m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
+    m.encodeProgram = buildProgram("encode", detail::kFullscreenVertex, detail::kEncodeFragment);
+    glGenVertexArrays(1, &m.emptyVao);
+    glGenTextures(1, &m.maskTexture);
+    glBindTexture(GL_TEXTURE_2D, m.maskTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    const float zero = 0.0f;
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT, &zero);
+    glGenTextures(1, &m.cubeTexture);
+    glGenFramebuffers(1, &m.cubeFbo);
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    GLint samples = 1, texSize = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &samples);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &texSize);
+    m.maxSamples = std::max(1, samples);
+    m.maxTextureSize = texSize;
+
+    // A 1x1 white base texture for sub-meshes without one.
+    glGenTextures(1, &m.whiteTexture);
+    glBindTexture(GL_TEXTURE_2D, m.whiteTexture);
+    const float white[4] = {1, 1, 1, 1};
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, 1, 1, 0, GL_RGBA, GL_FLOAT, white);
+
+    // The matcap of the baseline shader: a soft horizontal ring band in view space, the
+    // way toon shaders' hair highlights are commonly drawn.
+    constexpr int kMatcap = 256;
+    std::vector<float> matcap(static_cast<std::size_t>(kMatcap * kMatcap));
+    for (int y = 0; y < kMatcap; ++y)
+        for (int x = 0; x < kMatcap; ++x) {
+            const double nx = (x + 0.5) / kMatcap * 2.0 - 1.0, ny = (y + 0.5) / kMatcap * 2.0 - 1.0;
+            const double band = std::exp(-std::pow((ny - 0.45) / 0.08, 2.0)) * (nx * nx + ny * ny < 1.0 ? 1.0 : 0.0);
+            matcap[static_cast<std::size_t>(y * kMatcap + x)] = static_cast<float>(band);
+        }
+    glGenTextures(1, &m.matcapTexture);
+    glBindTexture(GL_TEXTURE_2D, m.matcapTexture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, kMatcap, kMatcap, 0, GL_RED, GL_FLOAT, matcap.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
+    // Guide sphere wireframe: 12 meridians and 7 parallels of the unit sphere.
+    std::vector<glm::vec3> lines;
+    constexpr int kSeg = 64;
+    const double pi = 3.14159265358979323846;
+    for (int mer = 0; mer < 12; ++mer) {
+        const double lon = mer * pi / 6.0;
+        for (int s = 0; s < kSeg; ++s)
+            for (int e = 0; e < 2; ++e) {
+                const double lat = -pi / 2 + (s + e) * pi / kSeg;
+                lines.emplace_back(std::cos(lat) * std::sin(lon), std::sin(lat), std::cos(lat) * std::cos(lon));
+            }
+    }
+    for (int par = 1; par < 8; ++par) {
+        const double lat = -pi / 2 + par * pi / 8.0;
+        for (int s = 0; s < kSeg; ++s)
+            for (int e = 0; e < 2; ++e) {
+                const double lon = (s + e) * 2.0 * pi / kSeg;
+                lines.emplace_back(std::cos(lat) * std::sin(lon), std::sin(lat), std::cos(lat) * std::cos(lon));
+            }
+    }
+    m.sphereVertices = static_cast<GLsizei>(lines.size());
+    glGenVertexArrays(1, &m.sphereVao);
+    glGenBuffers(1, &m.sphereVbo);
+    glBindVertexArray(m.sphereVao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.sphereVbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines.size() * sizeof(glm::vec3)), lines.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    glBindVertexArray(0);
+    checkGl("creating the renderer");
+}
+
+Renderer::~Renderer() {
+    Impl& m = *impl_;
+    glDeleteProgram(m.cubeProgram);
+    glDeleteProgram(m.modelProgram);
+    glDeleteProgram(m.lineProgram);
+    glDeleteProgram(m.encodeProgram);
+    glDeleteVertexArrays(1, &m.emptyVao);
+    glDeleteVertexArrays(1, &m.meshVao);
+    glDeleteBuffers(1, &m.meshVbo);
+    glDeleteBuffers(1, &m.meshEbo);
+    glDeleteVertexArrays(1, &m.sphereVao);
+    glDeleteBuffers(1, &m.sphereVbo);
+    glDeleteTextures(1, &m.maskTexture);
+    glDeleteTextures(1, &m.cubeTexture);
+    glDeleteFramebuffers(1, &m.cubeFbo);
+    glDeleteTextures(1, &m.matcapTexture);
+    glDeleteTextures(1, &m.whiteTexture);
+    if (!m.textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.textures.size()), m.textures.data());
+    m.msaa.release();
+    m.resolved.release();
+}
+
+std::string Renderer::contextDescription() {
+    const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const auto* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    return std::string(r ? r : "(no renderer)") + " / OpenGL " + (v ? v : "(no version)");
+}
+
+void Renderer::setMesh(const MeshData& mesh) {
+    Impl& m = *impl_;
+    m.warnings.clear();
+    if (!m.textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.textures.size()), m.textures.data());
+    m.textures.clear();
+    m.ranges.clear();
+    if (!m.meshVao) {
+        glGenVertexArrays(1, &m.meshVao);
+        glGenBuffers(1, &m.meshVbo);
+        glGenBuffers(1, &m.meshEbo);
+    }
+    // Interleaved position, normal, uv.
+    const std::size_t n = mesh.positions.size();
+    std::vector<float> vertices(n * 8, 0.0f);
+    const bool uvs = mesh.hasUvs();
+    for (std::size_t i = 0; i < n; ++i) {
+        float* v = vertices.data() + i * 8;
+        v[0] = mesh.positions[i].x;
+        v[1] = mesh.positions[i].y;
+        v[2] = mesh.positions[i].z;
+        if (i < mesh.normals.size()) {
+            v[3] = mesh.normals[i].x;
+            v[4] = mesh.normals[i].y;
+            v[5] = mesh.normals[i].z;
+        }
+        if (uvs) {
+            v[6] = mesh.uvs[i].x;
+            v[7] = mesh.uvs[i].y;
+        }
+    }
+    glBindVertexArray(m.meshVao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.meshVbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.meshEbo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.triangles.size() * sizeof(glm::uvec3)),
+                 mesh.triangles.data(), GL_STATIC_DRAW);
+    const GLsizei stride = 8 * sizeof(float);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(6 * sizeof(float)));
+    glBindVertexArray(0);
+
+    std::vector<SubMesh> subs = mesh.subMeshes;
+    if (subs.empty() && !mesh.triangles.empty()) subs.push_back(SubMesh{"mesh", 0, mesh.triangles.size(), {}, {}});
+    for (const SubMesh& s : subs) {
+        DrawRange r;
+        r.firstIndex = s.firstTriangle * 3;
+        r.count = s.triangleCount * 3;
+        if (!s.baseColorTexture.empty() && uvs) {
+            try {
+                const StoredImage img = readStoredImage(s.baseColorTexture);
+                const bool decode = img.colorSpace.empty() || img.colorSpace == "sRGB" || img.colorSpace == "srgb_rec709_scene";
+                std::vector<float> rgba(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4, 1.0f);
+                // Rows from the top in the file; GL's first row is v = 0 (the bottom).
+                for (int y = 0; y < img.height; ++y)
+                    for (int x = 0; x < img.width; ++x)
+                        for (int c = 0; c < 4; ++c) {
+                            float value = 1.0f;
+                            if (c < img.channels && c < 3) {
+                                value = img.at(x, y, img.channels >= 3 ? c : 0);
+                                if (decode) value = static_cast<float>(srgbDecode(value));
+                            } else if (c < 3 && img.channels < 3) {
+                                value = img.at(x, y, 0);
+                                if (decode) value = static_cast<float>(srgbDecode(value));
+                            }
+                            rgba[((static_cast<std::size_t>(img.height - 1 - y) * static_cast<std::size_t>(img.width)) + static_cast<std::size_t>(x)) * 4 +
+                                 static_cast<std::size_t>(c)] = value;
+                        }
+                GLuint t = 0;
+                glGenTextures(1, &t);
+                glBindTexture(GL_TEXTURE_2D, t);
+                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+                glGenerateMipmap(GL_TEXTURE_2D);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+                m.textures.push_back(t);
+                r.texture = t;
+            } catch (const std::exception& e) {
+                m.warnings.push_back("sub-mesh '" + s.name + "': base colour texture not loaded: " + e.what());
+            }
+        }
+        m.ranges.push_back(r);
+    }
+    m.bounds = boundingBox(mesh);
+    m.hasMesh = !mesh.triangles.empty();
+    checkGl("uploading the mesh");
+}
+
+bool Renderer::hasMesh() const { return impl_->hasMesh; }
+const Aabb& Renderer::meshBounds() const { return impl_->bounds; }
+const std::vector<std::string>& Renderer::warnings() const { return impl_->warnings; }
+const FrameStats& Renderer::lastFrameStats() const { return impl_->stats; }
+
+glm::dmat4 Renderer::viewMatrix(const ViewCamera& camera) const {
+    glm::dvec3 up = camera.up;
+    const glm::dvec3 forward = camera.target - camera.eye;
+    if (glm::length(glm::cross(forward, up)) < 1e-9 * glm::length(forward)) up = {0.0, 0.0, forward.y > 0 ? 1.0 : -1.0};
+    return glm::lookAt(camera.eye, camera.target, up);
+}
+
+glm::dmat4 Renderer::projectionMatrix(const ViewCamera& camera, double aspect) const {
+    double nearPlane = camera.nearPlane, farPlane = camera.farPlane;
+    if (nearPlane <= 0.0 || farPlane <= nearPlane) {
+        const Aabb& b = impl_->bounds;
+        const glm::dvec3 centre = b.empty() ? camera.target : b.centre();
+        const double radius = b.empty() ? 1.0 : std::max(0.5 * glm::length(b.size()), 1e-6);
+        const double d = glm::length(centre - camera.eye);
+        farPlane = d + 2.0 * radius;
+        nearPlane = std::max({d - 2.0 * radius, farPlane * 1e-3, 1e-6});
+    }
+    const double fov = glm::radians(std::clamp(camera.fovYDegrees, 1.0, 170.0));
+    return glm::perspective(fov, std::max(aspect, 1e-6), nearPlane, farPlane);
+}
+
+CubeMapImage Renderer::bakeCubeOnGpu(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight) {
+    Impl& m = *impl_;
+    m.stats = {};
+    const int mh = maskHeight > 0 ? maskHeight : 2 * faceSize;
+    const std::vector<PreparedLayer> layers = m.masks.prepare(sphere, scene, mh);
+    m.rebuildCube(layers, faceSize, mh);
+    CubeMapImage img;
+    img.size = faceSize;
+    const std::size_t faceFloats = static_cast<std::size_t>(faceSize) * static_cast<std::size_t>(faceSize) * 4;
+    img.rgba.resize(6 * faceFloats);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, m.cubeTexture);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    for (int f = 0; f < 6; ++f)
+        glGetTexImage(static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGBA, GL_FLOAT,
+                      img.rgba.data() + static_cast<std::size_t>(f) * faceFloats);
+    checkGl("reading the cube map back");
+    return img;
+}
+
+void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, const RenderTarget& target) {
+    Impl& m = *impl_;
+    m.stats = {};
+    if (target.width <= 0 || target.height <= 0) return;
+    const int samples = std::clamp(settings.samples, 1, m.maxSamples);
+    const int mh = settings.maskHeight > 0 ? settings.maskHeight : 2 * settings.cubeSize;
+
+    // Step II (or its inputs for the direct lookup).
+    const std::vector<PreparedLayer> layers = m.masks.prepare(frame.sphere, frame.scene, mh);
+    const bool cube = settings.lookup == HighlightLookup::CubeMap;
+    if (cube) {
+        if (!m.cubeKey || !(*m.cubeKey == m.keyOf(layers, settings.cubeSize, mh)))
+            m.rebuildCube(layers, settings.cubeSize, mh);
+    }
+
+    // Step III into the (multisampled) linear colour buffer.
+    ColorBuffer& draw = samples > 1 ? m.msaa : m.resolved;
+    draw.ensure(target.width, target.height, samples);
+    m.resolved.ensure(target.width, target.height, 1);
+    glBindFramebuffer(GL_FRAMEBUFFER, draw.fbo);
+    glViewport(0, 0, target.width, target.height);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    if (samples > 1) glEnable(GL_MULTISAMPLE);
+    const float bg[4] = {static_cast<float>(settings.background.x), static_cast<float>(settings.background.y),
+                         static_cast<float>(settings.background.z), 1.0f};
+    glClearBufferfv(GL_COLOR, 0, bg);
+    glClear(GL_DEPTH_BUFFER_BIT);
+
+    const double aspect = static_cast<double>(target.width) / target.height;
+    const glm::dmat4 view = viewMatrix(frame.camera);
+    const glm::dmat4 mvp = projectionMatrix(frame.camera, aspect) * view;
+
+    if (m.hasMesh) {
+        const GLuint p = m.modelProgram;
+        if (!cube) m.bindLayers(p, layers, mh);   // the direct lookup samples the masks
+        glUseProgram(p);
+        setMat4(p, "uMvp", mvp);
+        setVec3(p, "uOrigin", frame.sphere.origin);
+        glUniform1f(loc(p, "uGamma"), static_cast<float>(frame.shading.gamma));
+        const Light& light = frame.scene.light;
+        if (light.kind == Light::Kind::Directional) {
+            glUniform1i(loc(p, "uLightType"), 0);
+            setVec3(p, "uLight", -glm::normalize(light.direction));
+        } else {
+            glUniform1i(loc(p, "uLightType"), 1);
+            setVec3(p, "uLight", light.position);
+        }
+        const ToonParams& toon = frame.shading.toon;
+        setVec3(p, "uLit", toon.litColor);
+        setVec3(p, "uShadow", toon.shadowColor);
+        glUniform1f(loc(p, "uThreshold"), static_cast<float>(toon.threshold));
+        glUniform1f(loc(p, "uSoftness"), static_cast<float>(toon.softness));
+        setVec3(p, "uBase", frame.shading.baseColor);
+        glUniform1i(loc(p, "uLookup"), cube ? 0 : 1);
+        glUniform1i(loc(p, "uMapMode"), blendCode(mapBlendMode(frame.sphere)));
+        glUniform1i(loc(p, "uView"), static_cast<int>(settings.view));
+        glUniform1i(loc(p, "uShading"), static_cast<int>(settings.shading));
+        const glm::mat3 viewRot = glm::mat3(glm::dmat3(view));
+        glUniformMatrix3fv(loc(p, "uViewRotation"), 1, GL_FALSE, glm::value_ptr(viewRot));
+        glm::dvec3 matcapColor{1.0};
+        if (!frame.sphere.layers.empty()) matcapColor = frame.sphere.layers.front().color * frame.sphere.layers.front().intensity;
+        setVec3(p, "uMatcapColor", matcapColor);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, m.cubeTexture);
+        glUniform1i(loc(p, "uEnvironment"), 1);
+        glActiveTexture(GL_TEXTURE3);
+        glBindTexture(GL_TEXTURE_2D, m.matcapTexture);
+        glUniform1i(loc(p, "uMatcap"), 3);
+        glUniform1i(loc(p, "uBaseTexture"), 2);
+        glBindVertexArray(m.meshVao);
+
+        // Inverted hull: the mesh pushed out along its normals, only its back faces drawn.
+        if (settings.outline && settings.outlineWidth > 0.0 && settings.view == DebugView::Final) {
+            const double diag = m.bounds.empty() ? 1.0 : glm::length(m.bounds.size());
+            glUniform1i(loc(p, "uFlat"), 1);
+            setVec3(p, "uFlatColor", settings.outlineColor);
+            glUniform1f(loc(p, "uInflate"), static_cast<float>(settings.outlineWidth * diag));
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_FRONT);
+            glFrontFace(GL_CCW);
+            for (const DrawRange& r : m.ranges)
+                glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(r.count), GL_UNSIGNED_INT,
+                               reinterpret_cast<const void*>(r.firstIndex * sizeof(unsigned)));
+            glDisable(GL_CULL_FACE);
+        }
+        glUniform1i(loc(p, "uFlat"), 0);
+        glUniform1f(loc(p, "uInflate"), 0.0f);
+        for (std::size_t i = 0; i < m.ranges.size(); ++i) {
+            const DrawRange& r = m.ranges[i];
+            const bool highlight = !settings.highlightSubMesh || *settings.highlightSubMesh == i;
+            glUniform1i(loc(p, "uHighlight"), highlight ? 1 : 0);
+            glUniform1i(loc(p, "uHasTexture"), r.texture ? 1 : 0);
+            glActiveTexture(GL_TEXTURE2);
+            glBindTexture(GL_TEXTURE_2D, r.texture ? r.texture : m.whiteTexture);
+            glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(r.count), GL_UNSIGNED_INT,
+                           reinterpret_cast<const void*>(r.firstIndex * sizeof(unsigned)));
+        }
+        glBindVertexArray(0);
+    }
+
+    if (settings.guideSphere) {
+        const Aabb& b = m.bounds;
+        double radius = settings.guideSphereRadius;
+        if (radius <= 0.0) radius = b.empty() ? 1.0 : 0.5 * std::max({b.size().x, b.size().y, b.size().z});
+        const glm::dmat4 model = glm::scale(glm::translate(glm::dmat4(1.0), frame.sphere.origin), glm::dvec3(radius));
+        glUseProgram(m.lineProgram);
+        setMat4(m.lineProgram, "uMvp", mvp * model);
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        glBindVertexArray(m.sphereVao);
+        // Hidden parts faint, visible parts bright.
+        glDepthFunc(GL_GREATER);
+        glDepthMask(GL_FALSE);
+        glUniform4f(loc(m.lineProgram, "uColor"), 0.35f, 0.75f, 1.0f, 0.18f);
+        glDrawArrays(GL_LINES, 0, m.sphereVertices);
+        glDepthFunc(GL_LEQUAL);
+        glUniform4f(loc(m.lineProgram, "uColor"), 0.35f, 0.75f, 1.0f, 0.85f);
+        glDrawArrays(GL_LINES, 0, m.sphereVertices);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_BLEND);
+        glBindVertexArray(0);
+    }
+
+    // Resolve the samples, then encode to sRGB into the caller's framebuffer.
+    if (samples > 1) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa.fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolved.fbo);
+        glBlitFramebuffer(0, 0, target.width, target.height, 0, 0, target.width, target.height, GL_COLOR_BUFFER_BIT,
+                          GL_NEAREST);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+    glViewport(0, 0, target.width, target.height);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glUseProgram(m.encodeProgram);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, m.resolved.texture);
+    glUniform1i(loc(m.encodeProgram, "uColorBuffer"), 0);
+    glBindVertexArray(m.emptyVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glEnable(GL_DEPTH_TEST);
+    checkGl("rendering a frame");
+}
+
+}  // namespace glint::render
