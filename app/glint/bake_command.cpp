@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <signal.h>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "glint/bake/baker.hpp"
 #include "glint/bake/frame_range.hpp"
@@ -34,28 +35,6 @@ namespace fs = std::filesystem;
 
 namespace glint::cli {
 namespace {
-
-InputError usage(const std::string& option, const std::string& message) {
-    return InputError(Diagnostic{"", option, message});
-}
-
-glm::dvec3 parseVec3(const std::string& text, const std::string& option) {
-    glm::dvec3 v{};
-    std::size_t at = 0;
-    for (int i = 0; i < 3; ++i) {
-        const std::size_t comma = text.find(',', at);
-        const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-        double x = 0.0;
-        const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
-        if (ec != std::errc() || end != part.data() + part.size() || part.empty() || !std::isfinite(x))
-            throw usage(option, "expected three finite numbers X,Y,Z, got '" + text + "'");
-        v[i] = x;
-        if (i < 2 && comma == std::string::npos) throw usage(option, "expected three numbers X,Y,Z, got '" + text + "'");
-        at = comma + 1;
-        if (i == 2 && comma != std::string::npos) throw usage(option, "expected three numbers X,Y,Z, got '" + text + "'");
-    }
-    return v;
-}
 
 ImageWriteOptions writeOptionsFor(const fs::path& file, const BakeArgs& a, const std::string& option,
                                   bool fromArgs) {
@@ -86,22 +65,6 @@ ImageWriteOptions writeOptionsFor(const fs::path& file, const BakeArgs& a, const
     return o;
 }
 
-// Creates the folder if needed and checks that files can be made in it.
-void prepareFolder(const fs::path& file, const std::string& option) {
-    fs::path dir = file.parent_path();
-    if (dir.empty()) dir = ".";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw usage(option, "cannot create the output folder '" + dir.string() + "': " + ec.message());
-    if (!fs::is_directory(dir)) throw usage(option, "'" + dir.string() + "' is not a folder");
-    // Root passes access() checks everywhere, so really try to make a file there.
-    const fs::path probe = temporarySibling(dir / ".glint-write-probe");
-    std::FILE* f = std::fopen(probe.c_str(), "wb");
-    if (!f) throw usage(option, "the output folder '" + dir.string() + "' is not writable");
-    std::fclose(f);
-    fs::remove(probe, ec);
-}
-
 // The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
 // only when some guide_sphere leaves its centre unset.
 EvalContext contextFor(const Document& doc, const fs::path& presetPath) {
@@ -118,30 +81,6 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath) {
 }
 
 // [SECTION] sequences
-
-// Set by SIGINT / SIGTERM; the bake stops before its next image.
-std::atomic<bool> gStopRequested{false};
-extern "C" void onStopSignal(int) { gStopRequested.store(true); }
-
-class StopSignals {
-public:
-    StopSignals() {
-        struct sigaction sa {};
-        sa.sa_handler = onStopSignal;
-        sigemptyset(&sa.sa_mask);
-        ::sigaction(SIGINT, &sa, &oldInt_);
-        ::sigaction(SIGTERM, &sa, &oldTerm_);
-    }
-    ~StopSignals() {
-        ::sigaction(SIGINT, &oldInt_, nullptr);
-        ::sigaction(SIGTERM, &oldTerm_, nullptr);
-    }
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-
-private:
-    struct sigaction oldInt_ {}, oldTerm_ {};
-};
 
 // Hidden temporaries (".NAME.tmp-PID-N.ext") left by a killed bake: their process is gone.
 void removeStaleTemporaries(const std::set<fs::path>& folders) {
