@@ -46,6 +46,31 @@ struct BakeArgs {
     bool quiet = false;
 };
 
+struct RenderArgs {
+    std::string preset;
+    std::string out;
+    std::string mesh;       // default: the preset's mesh
+    std::string submesh;    // highlight on this sub-mesh only
+    std::string size;       // WxH
+    std::optional<int> frame;
+    std::string frames;
+    bool turntable = false;
+    std::string orbit;      // AZ,EL[,DIST]
+    std::string camera, light, lightDir;
+    std::optional<double> gamma;
+    std::string scene, sceneCamera, sceneLight, sceneNode;
+    std::string lookup;     // cube | direct
+    std::string view;       // final | highlight | diffuse | normals | pseudonormals | blended
+    int cubeSize = 512;
+    int samples = 4;
+    double fov = 30.0;
+    bool noOutline = false;
+    bool guideSphere = false;
+    bool resume = false;
+    std::string progress = "text";
+    bool quiet = false;
+};
+
 struct ImportSceneArgs {
     std::string preset;
     std::string scene;
@@ -64,11 +89,13 @@ struct NodesArgs {
 
 void addBakeCommand(CLI::App& app, BakeArgs& args);
 void addValidateCommand(CLI::App& app, ValidateArgs& args);
+void addRenderCommand(CLI::App& app, RenderArgs& args);
 void addImportSceneCommand(CLI::App& app, ImportSceneArgs& args);
 void addNodesCommand(CLI::App& app, NodesArgs& args);
 
 int runBake(const BakeArgs& args);
 int runValidate(const ValidateArgs& args);
+int runRender(const RenderArgs& args);
 int runImportScene(const ImportSceneArgs& args);
 int runNodes(const NodesArgs& args);
 

@@ -21,10 +21,12 @@ int main(int argc, char** argv) {
     glint::cli::ValidateArgs validate;
     glint::cli::NodesArgs nodes;
     glint::cli::ImportSceneArgs importScene;
+    glint::cli::RenderArgs render;
     glint::cli::addBakeCommand(app, bake);
     glint::cli::addValidateCommand(app, validate);
     glint::cli::addNodesCommand(app, nodes);
     glint::cli::addImportSceneCommand(app, importScene);
+    glint::cli::addRenderCommand(app, render);
 
     try {
         app.parse(argc, argv);
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("validate")) return glint::cli::runValidate(validate);
         if (app.got_subcommand("nodes")) return glint::cli::runNodes(nodes);
         if (app.got_subcommand("import-scene")) return glint::cli::runImportScene(importScene);
+        if (app.got_subcommand("render")) return glint::cli::runRender(render);
     } catch (const glint::InputError& e) {
         for (const auto& d : e.diagnostics()) std::cerr << "glint: " << d.format() << "\n";
         return glint::cli::kExitUsage;

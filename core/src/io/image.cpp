@@ -223,6 +223,33 @@ OIIO::TypeDesc sampleType(SampleDepth d) {
 
 }  // namespace
 
+namespace {
+
+// Writes under a temporary name beside `path`, then renames it into place; on failure
+// nothing is left behind.
+void writeThroughTemporary(const std::filesystem::path& path, ImageFormat format, const OIIO::ImageSpec& spec,
+                           OIIO::TypeDesc type, const void* data) {
+    const std::filesystem::path tmp = temporarySibling(path);
+    const auto fail = [&](const std::string& why) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw RuntimeFailure("cannot write " + path.string() + ": " + why);
+    };
+    auto out = OIIO::ImageOutput::create(std::string(formatName(format)));
+    if (!out) fail("no " + std::string(formatName(format)) + " writer: " + OIIO::geterror());
+    if (!out->open(tmp.string(), spec)) fail(out->geterror());
+    if (!out->write_image(type, data)) {
+        const std::string why = out->geterror();
+        out->close();
+        fail(why);
+    }
+    if (!out->close()) fail(out->geterror());
+    out.reset();
+    commitTemporary(tmp, path);
+}
+
+}  // namespace
+
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& o) {
     if (const std::string p = o.problem(); !p.empty()) throw RuntimeFailure(path.string() + ": " + p);
@@ -242,23 +269,25 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
     if (o.format == ImageFormat::Png) spec.attribute("png:compressionLevel", 6);
     for (const auto& [k, v] : o.attributes) spec.attribute(k, v);
 
-    const std::filesystem::path tmp = temporarySibling(path);
-    const auto fail = [&](const std::string& why) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw RuntimeFailure("cannot write " + path.string() + ": " + why);
-    };
-    auto out = OIIO::ImageOutput::create(std::string(formatName(o.format)));
-    if (!out) fail("no " + std::string(formatName(o.format)) + " writer: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail(out->geterror());
-    if (!out->write_image(data.type, data.data())) {
-        const std::string why = out->geterror();
-        out->close();
-        fail(why);
-    }
-    if (!out->close()) fail(out->geterror());
-    out.reset();
-    commitTemporary(tmp, path);
+    writeThroughTemporary(path, o.format, spec, data.type, data.data());
+}
+
+void writeDisplayImage(const std::filesystem::path& path, int width, int height, const std::uint8_t* rgba,
+                       const std::vector<std::pair<std::string, std::string>>& attributes) {
+    const std::optional<ImageFormat> format = formatFromExtension(path);
+    if (!format || *format == ImageFormat::Exr)
+        throw RuntimeFailure("cannot write " + path.string() + ": pictures are written as .png or .tif");
+    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+    spec.channelnames = {"R", "G", "B", "A"};
+    spec.alpha_channel = 3;
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("Software", "Glint");
+    spec.attribute("DateTime", "");
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (*format == ImageFormat::Tiff) spec.attribute("compression", "zip");
+    if (*format == ImageFormat::Png) spec.attribute("png:compressionLevel", 6);
+    for (const auto& [k, v] : attributes) spec.attribute(k, v);
+    writeThroughTemporary(path, *format, spec, OIIO::TypeDesc::UINT8, rgba);
 }
 
 // [SECTION] reading

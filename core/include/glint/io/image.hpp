@@ -7,6 +7,7 @@
 // Every file is written under a temporary name in its destination folder and renamed
 // into place, so a reader never sees a truncated image.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -45,6 +46,12 @@ struct ImageWriteOptions {
 // temporary one.
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& options);
+
+// Writes a picture for people: width x height RGBA 8-bit values already sRGB-encoded
+// (a rendered frame), rows from the top, to .png or .tif (from the extension), through a
+// temporary file like writeImage. Throws RuntimeFailure naming the path.
+void writeDisplayImage(const std::filesystem::path& path, int width, int height, const std::uint8_t* rgba,
+                       const std::vector<std::pair<std::string, std::string>>& attributes = {});
 
 // sRGB transfer functions (IEC 61966-2-1).
 double srgbEncode(double linear);

@@ -1,0 +1,261 @@
+// glint render: frames of the character shaded with the highlight, rendered offscreen
+// through EGL's surfaceless platform (no display, no GPU needed: Mesa's llvmpipe).
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include <CLI/CLI.hpp>
+#include <glm/trigonometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "glint/bake/frame_range.hpp"
+#include "glint/bake/pattern.hpp"
+#include "glint/error.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/graph/preset.hpp"
+#include "glint/graph/scene.hpp"
+#include "glint/io/image.hpp"
+#include "glint/io/mesh.hpp"
+#include "glint/io/scene_import.hpp"
+#include "glint/render/headless.hpp"
+#include "glint/render/renderer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace glint::cli {
+namespace {
+
+std::pair<int, int> parseSize(const std::string& text) {
+    const std::size_t x = text.find_first_of("xX");
+    int w = 0, h = 0;
+    const auto num = [](std::string_view s, int& out) {
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+        return ec == std::errc() && end == s.data() + s.size() && !s.empty();
+    };
+    if (x == std::string::npos || !num(std::string_view(text).substr(0, x), w) || !num(std::string_view(text).substr(x + 1), h))
+        throw usage("--size", "expected WIDTHxHEIGHT, e.g. 960x540, got '" + text + "'");
+    if (w < 1 || h < 1 || w > 16384 || h > 16384) throw usage("--size", "width and height must be between 1 and 16384, got '" + text + "'");
+    return {w, h};
+}
+
+// "AZ,EL" or "AZ,EL,DIST" in degrees (Orbit's convention, glint/graph/document.hpp).
+std::pair<Orbit, bool> parseOrbit(const std::string& text) {
+    std::vector<double> v;
+    std::size_t at = 0;
+    while (at <= text.size()) {
+        const std::size_t comma = text.find(',', at);
+        const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+        double x = 0.0;
+        const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
+        if (ec != std::errc() || end != part.data() + part.size() || part.empty() || !std::isfinite(x))
+            throw usage("--orbit", "expected AZIMUTH,ELEVATION[,DISTANCE] in degrees, got '" + text + "'");
+        v.push_back(x);
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+    }
+    if (v.size() < 2 || v.size() > 3) throw usage("--orbit", "expected AZIMUTH,ELEVATION[,DISTANCE], got '" + text + "'");
+    if (v.size() == 3 && !(v[2] > 0.0)) throw usage("--orbit", "the distance must be > 0");
+    Orbit o;
+    o.azimuth = v[0];
+    o.elevation = v[1];
+    if (v.size() == 3) o.distance = v[2];
+    return {o, v.size() == 3};
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, RenderArgs& a) {
+    CLI::App* c = app.add_subcommand("render", "Render frames of the mesh with toon shading and the highlight, offscreen (EGL)");
+    c->add_option("preset", a.preset, "Preset file (JSON)")->required();
+    c->add_option("--out", a.out, "Output pattern: frames/hair.####.png (.png or .tif; #### = frame number)")->required();
+    c->add_option("--mesh", a.mesh, "Mesh to render (default: the preset's mesh)");
+    c->add_option("--submesh", a.submesh, "Apply the highlight to this sub-mesh only; its bounding-box centre is the default O");
+    c->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default 960x540)");
+    c->add_option("--frames", a.frames, "Frames: 1-240, 1-240x2, 1,5,10-20 (default: the preset's frame)");
+    c->add_option("--frame", a.frame, "One frame (same as --frames F)")->excludes("--frames");
+    c->add_flag("--turntable", a.turntable, "Orbit the camera once around its target over the frames (keeps distance and elevation)");
+    c->add_option("--orbit", a.orbit, "Camera at AZIMUTH,ELEVATION[,DISTANCE] (degrees) around its target, for every frame");
+    c->add_option("--camera", a.camera, "Camera eye X,Y,Z, model-local, for every frame");
+    c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame");
+    c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z, for every frame")->excludes("--light");
+    c->add_option("--gamma", a.gamma, "Pseudonormal blend gamma in [0, 1] (overrides the preset)")->check(CLI::Range(0.0, 1.0));
+    c->add_option("--scene", a.scene, "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)");
+    c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)");
+    c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)");
+    c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame");
+    c->add_option("--lookup", a.lookup, "cube (default: the guide sphere's cube map) or direct (the shifted masks at u(b), v(b))");
+    c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended");
+    c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192));
+    c->add_option("--samples", a.samples, "MSAA samples (default 4; 1 = off)")->check(CLI::Range(1, 32));
+    c->add_option("--fov", a.fov, "Vertical field of view in degrees (default 30)")->check(CLI::Range(1.0, 170.0));
+    c->add_flag("--no-outline", a.noOutline, "No inverted-hull outline");
+    c->add_flag("--guide-sphere", a.guideSphere, "Draw the guide sphere as a wireframe");
+    c->add_flag("--resume", a.resume, "Skip frames whose file exists");
+    c->add_option("--progress", a.progress, "text (default), json or none; on stderr");
+    c->add_flag("-q,--quiet", a.quiet, "Print nothing on success");
+}
+
+int runRender(const RenderArgs& a) {
+    // Usage first, before anything is read or written.
+    const auto [width, height] = a.size.empty() ? std::pair<int, int>{960, 540} : parseSize(a.size);
+    const std::optional<render::HighlightLookup> lookup = a.lookup.empty() ? render::HighlightLookup::CubeMap
+                                                                             : render::lookupFromName(a.lookup);
+    if (!lookup) throw usage("--lookup", "unknown lookup '" + a.lookup + "' (known: cube, direct)");
+    const std::optional<render::DebugView> view = a.view.empty() ? render::DebugView::Final : render::debugViewFromName(a.view);
+    if (!view) throw usage("--view", "unknown view '" + a.view + "' (known: final, highlight, diffuse, normals, pseudonormals, blended)");
+    if (a.progress != "text" && a.progress != "json" && a.progress != "none")
+        throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
+    if (a.turntable && (!a.orbit.empty() || !a.camera.empty()))
+        throw usage("--turntable", "--turntable moves the camera itself: leave out --orbit and --camera");
+    if (!a.orbit.empty() && !a.camera.empty()) throw usage("--orbit", "give --orbit or --camera, not both");
+    const OutputPattern pattern = OutputPattern::parse(a.out, "--out");
+    if (pattern.hasFace()) throw usage("--out", "a render is one image per frame: remove {face} from the pattern");
+    {
+        const std::optional<ImageFormat> f = formatFromExtension(pattern.expand(1));
+        if (!f || *f == ImageFormat::Exr) throw usage("--out", "rendered frames are written as .png or .tif, got '" + a.out + "'");
+    }
+    std::optional<glm::dvec3> eye, lightPos, lightDir;
+    if (!a.camera.empty()) eye = parseVec3(a.camera, "--camera");
+    if (!a.light.empty()) lightPos = parseVec3(a.light, "--light");
+    if (!a.lightDir.empty()) {
+        lightDir = parseVec3(a.lightDir, "--light-dir");
+        if (*lightDir == glm::dvec3(0.0)) throw usage("--light-dir", "the direction must not be zero");
+    }
+    std::optional<std::pair<Orbit, bool>> orbit;
+    if (!a.orbit.empty()) orbit = parseOrbit(a.orbit);
+    std::vector<int> frames;
+    if (!a.frames.empty()) frames = parseFrameRange(a.frames, "--frames");
+
+    const fs::path presetPath = a.preset;
+    Document doc = loadPreset(presetPath);
+    if (frames.empty()) frames = {a.frame.value_or(doc.frame)};
+    if (frames.size() > 1 && !pattern.hasFrame())
+        throw usage("--out", "several frames need a frame number token (#### or %04d) in '" + pattern.text() + "'");
+
+    fs::path meshPath;
+    if (!a.mesh.empty()) meshPath = a.mesh;
+    else if (doc.mesh) meshPath = resolveMeshPath(doc, presetPath);
+    else throw usage("--mesh", a.preset + " names no mesh: pass --mesh FILE");
+    const MeshData mesh = loadMesh(meshPath);
+    std::optional<std::size_t> sub;
+    if (!a.submesh.empty()) {
+        sub = findSubMesh(mesh, a.submesh);
+        if (!sub) {
+            std::string names;
+            for (const SubMesh& s : mesh.subMeshes) names += (names.empty() ? "" : ", ") + s.name;
+            throw usage("--submesh", "'" + a.submesh + "' is not a sub-mesh of " + meshPath.string() + " (it has: " + names + ")");
+        }
+    }
+    if (!a.scene.empty()) {
+        SceneImportOptions so;
+        so.camera = a.sceneCamera;
+        so.light = a.sceneLight;
+        so.node = a.sceneNode;
+        so.fps = doc.fps();
+        so.firstFrame = *std::min_element(frames.begin(), frames.end());
+        so.lastFrame = *std::max_element(frames.begin(), frames.end());
+        applyImportedScene(doc, importScene(a.scene, so));
+    }
+    EvalContext baseCtx;
+    baseCtx.file = presetPath.string();
+    baseCtx.defaultOrigin = (sub ? boundingBox(mesh, *sub) : boundingBox(mesh)).centre();
+
+    // Every frame's inputs up front: a bad curve value at frame 200 is bad input, found
+    // before the first file is written.
+    const auto inputsAt = [&](std::size_t index) {
+        EvalContext ctx = baseCtx;
+        ctx.frame = frames[index];
+        render::FrameInputs in = render::frameInputs(evaluate(doc, ctx), a.fov);
+        if (a.gamma) in.shading.gamma = *a.gamma;
+        if (lightPos) in.scene.light = Light::point(*lightPos);
+        if (lightDir) in.scene.light = Light::directional(*lightDir);
+        const glm::dvec3 target = in.camera.target;
+        std::optional<glm::dvec3> newEye = eye;
+        if (orbit) {
+            Orbit o = orbit->first;
+            if (!orbit->second) o.distance = std::max(glm::length(in.camera.eye - target), 1e-6);
+            newEye = orbitEye(target, o);
+        }
+        if (a.turntable) {
+            // Same distance and elevation, azimuth advanced by a full turn over the frames.
+            const glm::dvec3 r = in.camera.eye - target;
+            Orbit o;
+            o.distance = std::max(glm::length(r), 1e-6);
+            o.elevation = glm::degrees(std::asin(std::clamp(r.y / o.distance, -1.0, 1.0)));
+            o.azimuth = glm::degrees(std::atan2(r.x, r.z)) + 360.0 * static_cast<double>(index) / static_cast<double>(frames.size());
+            newEye = orbitEye(target, o);
+        }
+        if (newEye) {
+            in.camera.eye = *newEye;
+            in.scene.eye = *newEye;
+        }
+        return in;
+    };
+    std::vector<render::FrameInputs> inputs;
+    inputs.reserve(frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) inputs.push_back(inputsAt(i));
+
+    std::set<fs::path> folders;
+    for (const int f : frames)
+        if (folders.insert(fs::path(pattern.expand(f)).parent_path()).second) prepareFolder(pattern.expand(f), "--out");
+
+    render::HeadlessContext context;
+    render::Renderer renderer;
+    renderer.setMesh(mesh);
+    for (const std::string& w : renderer.warnings()) std::cerr << "glint: warning: " << meshPath.string() << ": " << w << "\n";
+    render::OffscreenTarget target(width, height);
+    render::RenderSettings settings;
+    settings.lookup = *lookup;
+    settings.view = *view;
+    settings.cubeSize = a.cubeSize;
+    settings.samples = a.samples;
+    settings.outline = !a.noOutline;
+    settings.guideSphere = a.guideSphere;
+    settings.highlightSubMesh = sub;
+
+    const StopSignals signals;
+    gStopRequested.store(false);
+    const auto start = std::chrono::steady_clock::now();
+    std::size_t done = 0, skipped = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        if (gStopRequested.load())
+            throw Interrupted("interrupted: finished frames are in place; rerun with --resume to complete the render");
+        const std::string file = pattern.expand(frames[i]);
+        if (a.resume && fs::exists(file)) {
+            ++skipped;
+            continue;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.render(inputs[i], settings, target.target());
+        const render::Rgba8Image img = target.read();
+        writeDisplayImage(file, img.width, img.height, img.rgba.data(),
+                          {{"glint:frame", std::to_string(frames[i])}, {"glint:preset", doc.name},
+                           {"glint:view", std::string(render::debugViewName(*view))},
+                           {"glint:lookup", std::string(render::lookupName(*lookup))}});
+        ++done;
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!a.quiet) std::cout << file << std::endl;
+        if (a.progress == "json" && !a.quiet)
+            std::cerr << nlohmann::json{{"event", "frame"}, {"frame", frames[i]}, {"index", i + 1}, {"count", frames.size()},
+                                        {"files", {file}}, {"seconds", seconds}}
+                             .dump()
+                      << std::endl;
+        else if (a.progress == "text" && !a.quiet && frames.size() > 1)
+            std::cerr << "frame " << frames[i] << " (" << i + 1 << "/" << frames.size() << ") " << seconds << " s" << std::endl;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!a.quiet && a.progress == "text" && frames.size() > 1)
+        std::cerr << "rendered " << done << " frames (" << skipped << " skipped) in " << elapsed << " s on "
+                  << render::Renderer::contextDescription() << std::endl;
+    if (!a.quiet && a.progress == "json")
+        std::cerr << nlohmann::json{{"event", "done"}, {"frames", done}, {"skipped", skipped}, {"seconds", elapsed}}.dump() << std::endl;
+    return kExitOk;
+}
+
+}  // namespace glint::cli
