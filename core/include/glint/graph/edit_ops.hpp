@@ -1,0 +1,41 @@
+#pragma once
+// Document edits that are made of several core operations: renaming a node (its id is
+// referenced by connections and the output), and copying a set of nodes out of one
+// document into another (the node editor's copy, paste and duplicate).
+//
+// Like Document's own operations they are all or nothing: a refused edit throws
+// glint::InputError and leaves the document as it was.
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "glint/graph/document.hpp"
+
+namespace glint {
+
+// Why `from` can't be renamed to `to` (no such node, invalid or taken id); empty when it
+// can. Renaming a node to its own id is fine (and changes nothing).
+std::optional<std::string> checkRenameNode(const Document& doc, std::string_view from, std::string_view to);
+
+// Renames node `from` to `to`: its connections and the document's output follow, its
+// place in the node order, parameters, position and curves are kept.
+void renameNode(Document& doc, std::string_view from, std::string_view to);
+
+// A document holding only the nodes `ids` of `doc` (in doc's node order; unknown ids are
+// skipped) and the connections between them; time settings (fps, frame range) are copied,
+// the scene, mesh and output are not.
+Document extractNodes(const Document& doc, std::span<const std::string> ids);
+
+// Adds every node of `source` to `target` with the connections between them: each keeps
+// its id when free in `target`, else gets target.uniqueNodeId(id); positions are moved by
+// `offset` (nodes without a position stay without). Returns the new ids in source's order.
+// Both documents must use node types `target`'s registry knows.
+std::vector<std::string> mergeNodes(Document& target, const Document& source,
+                                    glm::dvec2 offset = glm::dvec2(0.0));
+
+}  // namespace glint

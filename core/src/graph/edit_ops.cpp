@@ -1,0 +1,95 @@
+#include "glint/graph/edit_ops.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace glint {
+
+namespace {
+
+[[noreturn]] void refuseEdit(std::string where, std::string message) {
+    throw InputError(Diagnostic{{}, std::move(where), std::move(message)});
+}
+
+std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+// Adds a copy of `node` (params, curves, position) to `doc` under `id`.
+void addCopy(Document& doc, const Node& node, const std::string& id, std::optional<glm::dvec2> position) {
+    doc.addNode(id, node.type, position);
+    if (!node.params.empty()) doc.setParams(id, node.params);
+    for (const auto& [channel, curve] : node.animation) doc.setCurve(id, channel, curve);
+}
+
+}  // namespace
+
+std::optional<std::string> checkRenameNode(const Document& doc, std::string_view from, std::string_view to) {
+    if (!doc.findNode(from)) return "no node " + ticked(from);
+    if (from == to) return std::nullopt;
+    if (!isValidNodeId(to)) {
+        return "invalid node id " + ticked(to) + ": use letters, digits and '_', not starting with a digit, at most " +
+               std::to_string(limits::kMaxIdLength) + " characters";
+    }
+    if (doc.findNode(to)) return "there already is a node " + ticked(to);
+    return std::nullopt;
+}
+
+void renameNode(Document& doc, std::string_view from, std::string_view to) {
+    if (auto why = checkRenameNode(doc, from, to)) refuseEdit(std::string(from), *why);
+    if (from == to) return;
+    const std::string newId(to);
+    auto mapped = [&](const std::string& id) { return id == from ? newId : id; };
+
+    Document out(doc.registry());
+    out.name = doc.name;
+    out.mesh = doc.mesh;
+    out.scene = doc.scene;
+    out.frame = doc.frame;
+    if (doc.output) out.output = mapped(*doc.output);
+    out.setFps(doc.fps());
+    out.setFrameRange(doc.explicitFrameRange());
+    for (const Node& n : doc.nodes()) addCopy(out, n, mapped(n.id), n.position);
+    for (const Connection& c : doc.connections()) {
+        out.connect({mapped(c.fromNode), c.fromPort, mapped(c.toNode), c.toPort});
+    }
+    doc = std::move(out);
+}
+
+Document extractNodes(const Document& doc, std::span<const std::string> ids) {
+    auto wanted = [&](std::string_view id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
+    Document out(doc.registry());
+    out.name = doc.name;
+    out.setFps(doc.fps());
+    out.setFrameRange(doc.explicitFrameRange());
+    for (const Node& n : doc.nodes()) {
+        if (wanted(n.id)) addCopy(out, n, n.id, n.position);
+    }
+    for (const Connection& c : doc.connections()) {
+        if (wanted(c.fromNode) && wanted(c.toNode)) out.connect(c);
+    }
+    return out;
+}
+
+std::vector<std::string> mergeNodes(Document& target, const Document& source, glm::dvec2 offset) {
+    Document out = target;   // all or nothing
+    std::map<std::string, std::string, std::less<>> idOf;
+    std::vector<std::string> added;
+    for (const Node& n : source.nodes()) {
+        if (!out.registry().find(n.type)) refuseEdit(n.id, "unknown node type " + ticked(n.type));
+        const std::string id = out.uniqueNodeId(n.id);
+        std::optional<glm::dvec2> position;
+        if (n.position) position = *n.position + offset;
+        addCopy(out, n, id, position);
+        idOf[n.id] = id;
+        added.push_back(id);
+    }
+    for (const Connection& c : source.connections()) {
+        auto from = idOf.find(c.fromNode);
+        auto to = idOf.find(c.toNode);
+        if (from == idOf.end() || to == idOf.end()) continue;
+        out.connect({from->second, c.fromPort, to->second, c.toPort});
+    }
+    target = std::move(out);
+    return added;
+}
+
+}  // namespace glint
