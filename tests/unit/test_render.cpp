@@ -1,13 +1,18 @@
 // The GPU renderer against the CPU reference: the cube map of step II against the bake,
-// and rendered frames at chosen pixels against the shading functions of step III.
-// Runs on a headless EGL context (Mesa's llvmpipe on machines without a GPU).
+// and rendered frames at chosen pixels against the shading functions of step III, on
+// the bundled sample and on real meshes from Debian's assimp-testmodels and
+// libcgal-demo. Runs on a headless EGL context (Mesa's llvmpipe without a GPU).
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "glint/bake/baker.hpp"
+#include "glint/bake/layer_masks.hpp"
+#include "glint/io/image.hpp"
+#include "glint/math/texture_space.hpp"
 #include "render_test_support.hpp"
 #include "test_support.hpp"
 
@@ -16,10 +21,13 @@ namespace {
 
 using test::glContext;
 
+// [SECTION] cube map parity
+
 struct CubeDiff {
     double maxAll = 0.0;
     double maxAwayFromEdges = 0.0;
     std::size_t overTolerance = 0;   // texels away from edges with a difference > 1/255
+    std::size_t covered = 0;         // texels with some highlight
 };
 
 // A texel is on a shape edge when the CPU alpha in its 3x3 neighbourhood (same face)
@@ -32,6 +40,7 @@ CubeDiff compareCubes(const CubeMapImage& cpu, const CubeMapImage& gpu) {
             for (int c = 0; c < n; ++c) {
                 const auto face = static_cast<CubeFace>(f);
                 const glm::vec4 a = cpu.texel(face, c, r), b = gpu.texel(face, c, r);
+                if (a.w > 0.0f) ++d.covered;
                 double diff = 0.0;
                 for (int k = 0; k < 4; ++k) diff = std::max(diff, static_cast<double>(std::abs(a[k] - b[k])));
                 d.maxAll = std::max(d.maxAll, diff);
@@ -48,18 +57,357 @@ CubeDiff compareCubes(const CubeMapImage& cpu, const CubeMapImage& gpu) {
     return d;
 }
 
-TEST(GpuCube, AngelRingMatchesCpuBake) {
+struct CubeCase {
+    const char* name;
+    std::filesystem::path preset;
+    std::optional<double> frame;
+    std::optional<glm::dvec3> eye;
+    std::optional<Light> light;
+    int size;
+};
+
+TEST(GpuCube, MatchesCpuBakeForPresetsCamerasAndLights) {
     glContext();
-    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
-    const Evaluated ev = evaluate(preset.doc, preset.ctx);
     render::Renderer renderer;
     Baker baker({.threads = 2, .maskHeight = 0});
-    const CubeMapImage cpu = baker.bakeCube(ev.sphere, ev.scene, 64);
-    const CubeMapImage gpu = renderer.bakeCubeOnGpu(ev.sphere, ev.scene, 64);
-    const CubeDiff d = compareCubes(cpu, gpu);
-    EXPECT_LE(d.maxAwayFromEdges, 1.0 / 255.0);
-    EXPECT_EQ(d.overTolerance, 0u);
-    std::printf("max diff %.6f (all texels), %.6f away from edges\n", d.maxAll, d.maxAwayFromEdges);
+    const std::filesystem::path ring = test::resourceDir() / "angel_ring.json";
+    const std::filesystem::path animated = test::resourceDir() / "angel_ring_animated.json";
+    const std::filesystem::path two = test::dataDir() / "presets" / "two_layers.json";
+    const std::filesystem::path minimal = test::dataDir() / "presets" / "minimal.json";
+    const std::vector<CubeCase> cases{
+        {"ring, front", ring, std::nullopt, std::nullopt, std::nullopt, 64},
+        {"ring, from the left and above", ring, std::nullopt, glm::dvec3(-3, 2.5, 1), Light::point({1, 3, 2}), 96},
+        {"ring, from behind", ring, std::nullopt, glm::dvec3(0.5, 1.0, -4), std::nullopt, 64},
+        {"animated, frame 1", animated, 1.0, std::nullopt, std::nullopt, 64},
+        {"animated, frame 17.5", animated, 17.5, std::nullopt, std::nullopt, 64},
+        {"animated, frame 40", animated, 40.0, std::nullopt, std::nullopt, 80},
+        {"two layers (screen over, weights)", two, std::nullopt, std::nullopt, std::nullopt, 64},
+        {"two layers, light below", two, std::nullopt, glm::dvec3(2, -1, 3), Light::directional({0.2, 1, -0.3}), 64},
+        {"minimal", minimal, std::nullopt, glm::dvec3(1, 0.2, 4), std::nullopt, 48},
+    };
+    for (const CubeCase& c : cases) {
+        SCOPED_TRACE(c.name);
+        const Document doc = loadPreset(c.preset);
+        EvalContext ctx;
+        ctx.defaultOrigin = glm::dvec3(0.0, 1.5, 0.0);
+        ctx.frame = c.frame;
+        Evaluated ev = evaluate(doc, ctx);
+        if (c.eye) ev.scene.eye = *c.eye;
+        if (c.light) ev.scene.light = *c.light;
+        const CubeMapImage cpu = baker.bakeCube(ev.sphere, ev.scene, c.size);
+        const CubeMapImage gpu = renderer.bakeCubeOnGpu(ev.sphere, ev.scene, c.size);
+        ASSERT_EQ(gpu.rgba.size(), cpu.rgba.size());
+        const CubeDiff d = compareCubes(cpu, gpu);
+        EXPECT_GT(d.covered, 0u) << "the case shows no highlight at all";
+        EXPECT_LE(d.maxAwayFromEdges, 1.0 / 255.0);
+        EXPECT_EQ(d.overTolerance, 0u);
+        // On edges the two differ only by float vs double sampling positions.
+        EXPECT_LE(d.maxAll, 0.1);
+    }
+}
+
+TEST(GpuCube, RebuildsOnlyWhenInputsChange) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    render::Renderer renderer;
+    renderer.setMesh(preset.mesh);
+    render::OffscreenTarget target(32, 24);
+    render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    render::RenderSettings s;
+    s.cubeSize = 32;
+    s.samples = 1;
+    renderer.render(in, s, target.target());
+    EXPECT_TRUE(renderer.lastFrameStats().cubeRebuilt);
+    EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
+    renderer.render(in, s, target.target());
+    EXPECT_FALSE(renderer.lastFrameStats().cubeRebuilt);
+    EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 0);
+    in.scene.eye += glm::dvec3(0.5, 0.0, 0.0);   // new offsets: new cube, same mask
+    renderer.render(in, s, target.target());
+    EXPECT_TRUE(renderer.lastFrameStats().cubeRebuilt);
+    EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 0);
+    in.sphere.layers[0].shape.outlines[0].points[0].uv.y += 0.01;   // new shape: new mask
+    renderer.render(in, s, target.target());
+    EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
+}
+
+// [SECTION] frames against the CPU shading functions
+
+// The CPU reference colour at one surface point (sRGB-encoded, 0..255 per channel).
+glm::dvec3 referenceColor(const render::FrameInputs& in, LayerMaskCache& masks, int maskHeight, const glm::dvec3& p,
+                          const glm::dvec3& n) {
+    const Light& light = in.scene.light;
+    const glm::dvec3 l = light.kind == Light::Kind::Directional ? -glm::normalize(light.direction)
+                                                                 : glm::normalize(light.position - p);
+    const glm::dvec3 toon = toonDiffuse(in.shading.baseColor, n, l, in.shading.toon);
+    const glm::dvec3 b = blendedNormal(p, n, in.sphere.origin, in.shading.gamma);
+    const glm::dvec2 uv = uvFromDirection(b);
+    glm::dvec4 map{0.0};
+    for (const PreparedLayer& pl : masks.prepare(in.sphere, in.scene, maskHeight)) {
+        const double h = sampleLayer(*pl.mask, pl.shifted, uv, pl.offset);
+        if (h > 0.0) map = composeLayer(pl.blend, map, pl.color, 1.0, h);
+    }
+    const glm::dvec3 c = applyHighlightMap(mapBlendMode(in.sphere), toon, map);
+    glm::dvec3 out;
+    for (int k = 0; k < 3; ++k) out[k] = 255.0 * srgbEncode(std::clamp(c[k], 0.0, 1.0));
+    return out;
+}
+
+struct PixelReport {
+    int compared = 0;
+    int highlighted = 0;   // compared pixels with some highlight
+    double maxDiff = 0.0;  // in 8-bit levels
+};
+
+// Renders a frame and compares the pixels of a grid against the reference. Pixels whose
+// reference changes by more than 1.5 levels within +-0.35 px (silhouettes, shadow
+// terminators, highlight edges) are left out: there the comparison would measure
+// rasterization, not shading.
+PixelReport comparePixels(const MeshData& mesh, const render::FrameInputs& in, render::HighlightLookup lookup, int w,
+                          int h, int step) {
+    render::Renderer renderer;
+    renderer.setMesh(mesh);
+    render::OffscreenTarget target(w, h);
+    render::RenderSettings s;
+    s.lookup = lookup;
+    s.cubeSize = 256;
+    s.samples = 1;
+    s.outline = false;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image img = target.read();
+    const glm::dmat4 view = renderer.viewMatrix(in.camera);
+    const glm::dmat4 proj = renderer.projectionMatrix(in.camera, static_cast<double>(w) / h);
+    LayerMaskCache masks;
+    const int mh = 2 * s.cubeSize;
+    PixelReport rep;
+    for (int y = step / 2; y < h; y += step)
+        for (int x = step / 2; x < w; x += step) {
+            const auto hit = test::castPixel(mesh, proj, view, w, h, x, y);
+            if (!hit) continue;
+            const glm::dvec3 ref = referenceColor(in, masks, mh, hit->p, hit->n);
+            bool smooth = true;
+            for (const auto& [ox, oy] : {std::pair{-0.35, -0.35}, {0.35, -0.35}, {-0.35, 0.35}, {0.35, 0.35}}) {
+                const auto sub = test::castPixel(mesh, proj, view, w, h, x + ox, y + oy);
+                if (!sub) {
+                    smooth = false;
+                    break;
+                }
+                const glm::dvec3 r2 = referenceColor(in, masks, mh, sub->p, sub->n);
+                for (int k = 0; k < 3; ++k)
+                    if (std::abs(r2[k] - ref[k]) > 1.5) smooth = false;
+            }
+            if (!smooth) continue;
+            const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4;
+            double diff = 0.0;
+            for (int k = 0; k < 3; ++k) diff = std::max(diff, std::abs(img.rgba[i + static_cast<std::size_t>(k)] - ref[k]));
+            rep.maxDiff = std::max(rep.maxDiff, diff);
+            ++rep.compared;
+            LayerMaskCache probe;
+            const glm::dvec3 b = blendedNormal(hit->p, hit->n, in.sphere.origin, in.shading.gamma);
+            for (const PreparedLayer& pl : probe.prepare(in.sphere, in.scene, mh))
+                if (sampleLayer(*pl.mask, pl.shifted, uvFromDirection(b), pl.offset) > 0.5f) {
+                    ++rep.highlighted;
+                    break;
+                }
+        }
+    return rep;
+}
+
+// A view of a mesh with the angel ring's layers around its bounding-box centre.
+render::FrameInputs ringOn(const MeshData& mesh, const glm::dvec3& viewDir, double gamma) {
+    const Document doc = loadPreset(test::resourceDir() / "angel_ring.json");
+    const Aabb box = boundingBox(mesh);
+    EvalContext ctx;
+    ctx.defaultOrigin = box.centre();
+    render::FrameInputs in = render::frameInputs(evaluate(doc, ctx));
+    const double radius = 0.5 * glm::length(box.size());
+    in.camera.target = box.centre();
+    in.camera.eye = box.centre() + glm::normalize(viewDir) * radius * 3.2;
+    in.camera.up = {0.0, 1.0, 0.0};
+    in.scene.eye = in.camera.eye;
+    in.shading.gamma = gamma;
+    return in;
+}
+
+void expectFrameMatches(const MeshData& mesh, const render::FrameInputs& in, const char* what) {
+    for (const auto lookup : {render::HighlightLookup::Direct, render::HighlightLookup::CubeMap}) {
+        SCOPED_TRACE(std::string(what) + ", " + std::string(render::lookupName(lookup)));
+        const PixelReport r = comparePixels(mesh, in, lookup, 160, 120, 4);
+        EXPECT_GE(r.compared, 100) << "too few pixels compared";
+        EXPECT_GE(r.highlighted, 5) << "the view shows too little highlight to test it";
+        // Direct: float vs double and 8-bit rounding. Cube map: plus the map's filtering.
+        EXPECT_LE(r.maxDiff, lookup == render::HighlightLookup::Direct ? 2.0 : 3.0);
+    }
+}
+
+TEST(GpuFrame, HairSampleMatchesShadingFunctions) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    const render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    expectFrameMatches(preset.mesh, in, "hair sample, preset view");
+    expectFrameMatches(preset.mesh, ringOn(preset.mesh, {1.0, 0.6, 0.8}, 0.6), "hair sample, gamma 0.6 from the side");
+}
+
+TEST(GpuFrame, CgalHeadMatchesShadingFunctions) {
+    glContext();
+    const std::filesystem::path tarball = "/usr/share/doc/libcgal-dev/data.tar.gz";
+    if (!std::filesystem::exists(tarball)) GTEST_FAIL() << tarball << " missing: run scripts/setup-deps.sh (libcgal-demo)";
+    const auto dir = test::scratchDir("render_cgal");
+    const std::string cmd = "tar -xzf " + tarball.string() + " -C " + dir.string() + " data/meshes/head.off data/meshes/bunny00.off";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const MeshData head = loadMesh(dir / "data/meshes/head.off");
+    expectFrameMatches(head, ringOn(head, {0.3, 0.4, 1.0}, 1.0), "CGAL head.off");
+    const MeshData bunny = loadMesh(dir / "data/meshes/bunny00.off");
+    expectFrameMatches(bunny, ringOn(bunny, {-0.5, 0.5, 1.0}, 0.8), "CGAL bunny00.off");
+}
+
+TEST(GpuFrame, AssimpModelsMatchShadingFunctions) {
+    glContext();
+    for (const char* name : {"X/Testwuson.X", "Collada/duck.dae", "MD2/faerie.md2"}) {
+        const std::filesystem::path file = std::filesystem::path("/usr/share/assimp/models") / name;
+        ASSERT_TRUE(std::filesystem::exists(file)) << file << " missing: run scripts/setup-deps.sh (assimp-testmodels)";
+        MeshData mesh = loadMesh(file);
+        for (SubMesh& s : mesh.subMeshes) s.baseColorTexture.clear();   // the reference has no texture sampler
+        expectFrameMatches(mesh, ringOn(mesh, {0.2, 0.5, 1.0}, 0.9), name);
+    }
+}
+
+// [SECTION] modes, debug views, goldens
+
+TEST(GpuFrame, DirectLookupEqualsCubeMapWithinFiltering) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    const render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    render::Renderer renderer;
+    renderer.setMesh(preset.mesh);
+    render::OffscreenTarget target(200, 150);
+    render::RenderSettings s;
+    s.cubeSize = 512;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image cube = target.read();
+    s.lookup = render::HighlightLookup::Direct;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image direct = target.read();
+    int over = 0;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < cube.rgba.size(); ++i) {
+        const int d = std::abs(int(cube.rgba[i]) - int(direct.rgba[i]));
+        sum += d;
+        if (d > 3) ++over;
+    }
+    EXPECT_LT(sum / static_cast<double>(cube.rgba.size()), 0.05);
+    // Only pixels on highlight edges differ by more than 3 levels.
+    EXPECT_LT(over, static_cast<int>(cube.rgba.size() / 4 / 200));
+}
+
+TEST(GpuFrame, DebugViewsShowTheirVectors) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    const render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    render::Renderer renderer;
+    renderer.setMesh(preset.mesh);
+    const int w = 96, h = 72;
+    render::OffscreenTarget target(w, h);
+    render::RenderSettings s;
+    s.samples = 1;
+    s.outline = false;
+    s.cubeSize = 64;
+    const glm::dmat4 view = renderer.viewMatrix(in.camera);
+    const glm::dmat4 proj = renderer.projectionMatrix(in.camera, static_cast<double>(w) / h);
+    for (const render::DebugView v : {render::DebugView::TrueNormals, render::DebugView::PseudoNormals, render::DebugView::BlendedNormals}) {
+        SCOPED_TRACE(std::string(render::debugViewName(v)));
+        s.view = v;
+        renderer.render(in, s, target.target());
+        const render::Rgba8Image img = target.read();
+        int compared = 0;
+        for (int y = 4; y < h; y += 8)
+            for (int x = 4; x < w; x += 8) {
+                const auto hit = test::castPixel(preset.mesh, proj, view, w, h, x, y);
+                if (!hit) continue;
+                glm::dvec3 vec = hit->n;
+                if (v == render::DebugView::PseudoNormals) vec = glm::normalize(hit->p - in.sphere.origin);
+                if (v == render::DebugView::BlendedNormals) vec = blendedNormal(hit->p, hit->n, in.sphere.origin, in.shading.gamma);
+                const auto sub = test::castPixel(preset.mesh, proj, view, w, h, x + 0.3, y + 0.3);
+                if (!sub || glm::dot(sub->n, hit->n) < 0.99) continue;   // near a crease or silhouette
+                const std::size_t i = (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 4;
+                for (int k = 0; k < 3; ++k) {
+                    const double want = 255.0 * srgbEncode(vec[k] * 0.5 + 0.5);
+                    EXPECT_NEAR(img.rgba[i + static_cast<std::size_t>(k)], want, 6.0) << "pixel " << x << "," << y;
+                }
+                ++compared;
+            }
+        EXPECT_GT(compared, 20);
+    }
+}
+
+TEST(GpuFrame, HighlightOnlyOnTheChosenSubMesh) {
+    glContext();
+    // Two sub-meshes of the sample: the same mesh twice, side by side.
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    MeshData two = preset.mesh;
+    const std::size_t n = two.positions.size(), t = two.triangles.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        two.positions.push_back(preset.mesh.positions[i] + glm::vec3(3.0f, 0.0f, 0.0f));
+        two.normals.push_back(preset.mesh.normals[i]);
+    }
+    if (two.hasUvs() || !preset.mesh.uvs.empty()) two.uvs.insert(two.uvs.end(), preset.mesh.uvs.begin(), preset.mesh.uvs.end());
+    for (std::size_t i = 0; i < t; ++i) two.triangles.push_back(preset.mesh.triangles[i] + glm::uvec3(static_cast<unsigned>(n)));
+    two.subMeshes = {SubMesh{"left", 0, t, {}, {}}, SubMesh{"right", t, t, {}, {}}};
+    render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    in.camera.target = boundingBox(two).centre();
+    in.camera.eye = in.camera.target + glm::dvec3(0.0, 1.5, 9.0);
+    in.scene.eye = in.camera.eye;
+    in.sphere.origin = boundingBox(two, 1).centre();   // the default O of a highlight on "right"
+    render::Renderer renderer;
+    renderer.setMesh(two);
+    render::OffscreenTarget target(160, 80);
+    render::RenderSettings s;
+    s.view = render::DebugView::HighlightOnly;
+    s.highlightSubMesh = 1;
+    s.cubeSize = 64;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image img = target.read();
+    int left = 0, right = 0;
+    for (int y = 0; y < 80; ++y)
+        for (int x = 0; x < 160; ++x)
+            if (img.rgba[(static_cast<std::size_t>(y) * 160 + static_cast<std::size_t>(x)) * 4] > 128u) (x < 80 ? left : right)++;
+    EXPECT_EQ(left, 0);
+    EXPECT_GT(right, 20);
+}
+
+// Golden image of the bundled sample (cube map, MSAA, outline) against a PNG rendered
+// by this renderer on Mesa llvmpipe. GLINT_UPDATE_GOLDEN=1 rewrites it.
+TEST(GpuFrame, HairSampleGoldenImage) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    const render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    render::Renderer renderer;
+    renderer.setMesh(preset.mesh);
+    render::OffscreenTarget target(240, 180);
+    render::RenderSettings s;
+    s.cubeSize = 256;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image img = target.read();
+    const std::filesystem::path golden = test::dataDir() / "golden" / "hair_sample_front.png";
+    if (std::getenv("GLINT_UPDATE_GOLDEN")) {
+        std::filesystem::create_directories(golden.parent_path());
+        writeDisplayImage(golden, img.width, img.height, img.rgba.data());
+    }
+    const StoredImage want = readStoredImage(golden);
+    ASSERT_EQ(want.width, img.width);
+    ASSERT_EQ(want.height, img.height);
+    int off = 0;
+    double sum = 0.0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double a = img.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)];
+                const double d = std::abs(a - 255.0 * static_cast<double>(want.at(x, y, c)));
+                sum += d;
+                if (d > 12.0) ++off;
+            }
+    EXPECT_LT(sum / (img.width * img.height * 3), 1.0);
+    EXPECT_LT(off, img.width * img.height / 100);   // anti-aliased edges may move on another GL
 }
 
 }  // namespace
