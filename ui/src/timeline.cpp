@@ -11,6 +11,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QSpinBox>
+#include <QStyle>
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -229,9 +230,14 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     auto* bar = new QHBoxLayout;
     bar->setContentsMargins(4, 2, 4, 2);
     bar->setSpacing(2);
-    auto button = [&](const QString& text, const QString& tip, const QKeySequence& key, auto slot) {
+    auto button = [&](QStyle::StandardPixmap icon, const QString& text, const QString& tip, const QKeySequence& key,
+                      auto slot) {
         auto* b = new QToolButton(this);
         b->setText(text);
+        if (icon != QStyle::SP_CustomBase) {
+            b->setIcon(style()->standardIcon(icon));
+            b->setToolButtonStyle(Qt::ToolButtonIconOnly);
+        }
         b->setToolTip(key.isEmpty() ? tip : QStringLiteral("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
         b->setAutoRaise(true);
         connect(b, &QToolButton::clicked, this, slot);
@@ -245,13 +251,13 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
         }
         return b;
     };
-    button(QStringLiteral("\u23EE"), tr("Jump to start"), QKeySequence(Qt::SHIFT | Qt::Key_Left), [this] { jumpToStart(); });
-    button(QStringLiteral("\u25C0"), tr("Step back one frame"), QKeySequence(Qt::Key_Comma), [this] { stepBackward(); });
-    playButton_ = button(QStringLiteral("\u25B6"), tr("Play / pause"), QKeySequence(Qt::Key_Space), [this] { togglePlay(); });
+    button(QStyle::SP_MediaSkipBackward, tr("Start"), tr("Jump to start"), QKeySequence(Qt::SHIFT | Qt::Key_Left), [this] { jumpToStart(); });
+    button(QStyle::SP_MediaSeekBackward, tr("Back"), tr("Step back one frame"), QKeySequence(Qt::Key_Comma), [this] { stepBackward(); });
+    playButton_ = button(QStyle::SP_MediaPlay, tr("Play"), tr("Play / pause"), QKeySequence(Qt::Key_Space), [this] { togglePlay(); });
     playButton_->setObjectName(QStringLiteral("timelinePlay"));
-    button(QStringLiteral("\u25B6|"), tr("Step forward one frame"), QKeySequence(Qt::Key_Period), [this] { stepForward(); });
-    button(QStringLiteral("\u23ED"), tr("Jump to end"), QKeySequence(Qt::SHIFT | Qt::Key_Right), [this] { jumpToEnd(); });
-    loopButton_ = button(QStringLiteral("\u21BB"), tr("Loop playback"), QKeySequence(), [this] { setLoop(loopButton_->isChecked()); });
+    button(QStyle::SP_MediaSeekForward, tr("Forward"), tr("Step forward one frame"), QKeySequence(Qt::Key_Period), [this] { stepForward(); });
+    button(QStyle::SP_MediaSkipForward, tr("End"), tr("Jump to end"), QKeySequence(Qt::SHIFT | Qt::Key_Right), [this] { jumpToEnd(); });
+    loopButton_ = button(QStyle::SP_CustomBase, tr("Loop"), tr("Loop playback"), QKeySequence(), [this] { setLoop(loopButton_->isChecked()); });
     loopButton_->setCheckable(true);
     loopButton_->setChecked(loop_);
 
@@ -285,8 +291,8 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     fpsSpin_->setKeyboardTracking(false);
     bar->addWidget(fpsSpin_);
     bar->addSpacing(8);
-    button(tr("Key"), tr("Set keys at the current frame"), QKeySequence(Qt::Key_I), [this] { setKey(); });
-    button(tr("Delete key"), tr("Delete the selected keys (or those at the current frame); Delete in the ruler"),
+    button(QStyle::SP_CustomBase, tr("Key"), tr("Set keys at the current frame"), QKeySequence(Qt::Key_I), [this] { setKey(); });
+    button(QStyle::SP_CustomBase, tr("Delete key"), tr("Delete the selected keys (or those at the current frame); Delete in the ruler"),
            QKeySequence(), [this] { deleteKeys(); });
     statusLabel_ = new QLabel(this);
     statusLabel_->setObjectName(QStringLiteral("timelineStatus"));
@@ -357,7 +363,7 @@ void Timeline::play() {
     clock_.start();
     lastTick_ = 0;
     timer_->start();
-    playButton_->setText(QStringLiteral("\u275A\u275A"));
+    playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPause));
     emit playingChanged(true);
 }
 
@@ -365,7 +371,7 @@ void Timeline::pause() {
     if (!playing_) return;
     playing_ = false;
     timer_->stop();
-    playButton_->setText(QStringLiteral("\u25B6"));
+    playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
     session_.setCurrentFrame(std::round(session_.currentFrame()));
     emit playingChanged(false);
 }
