@@ -19,6 +19,25 @@ gtest_discover_tests(glint_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
 
+# glint-player under Xvfb (label player). Xvfb instances started at once race for a
+# display number: the xvfb lock serialises them with the GUI tests.
+if(GLINT_BUILD_PLAYER)
+  add_executable(glint_player_tests player/test_player.cpp)
+  target_link_libraries(glint_player_tests PRIVATE Glint::core GTest::gtest_main)
+  target_compile_definitions(glint_player_tests PRIVATE
+    GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+    GLINT_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+    GLINT_PLAYER_PATH="$<TARGET_FILE:glint-player>"
+    GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+  add_dependencies(glint_player_tests glint-player glint_resources)
+  glint_set_warnings(glint_player_tests)
+  gtest_discover_tests(glint_player_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS player RESOURCE_LOCK xvfb
+    DISCOVERY_TIMEOUT 60)
+endif()
+
 # Qt Test programs for the Studio, run under xvfb-run (label gui).
 if(GLINT_BUILD_STUDIO)
   add_subdirectory(gui)

@@ -24,23 +24,9 @@ using namespace glint;
 
 namespace {
 
-struct CliRun {
-    int code = -1;
-    std::string output;   // stdout and stderr together
-};
+using test::CliRun;
 
-CliRun runGlint(const std::string& args) {
-    const std::string cmd = std::string(GLINT_CLI_PATH) + " " + args + " 2>&1";
-    CliRun r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+CliRun runGlint(const std::string& args) { return test::runCommand(std::string(GLINT_CLI_PATH) + " " + args); }
 
 std::string angelRing() { return (test::resourceDir() / "angel_ring.json").string(); }
 std::string minimal() { return (test::dataDir() / "presets" / "minimal.json").string(); }

@@ -1,6 +1,9 @@
 #pragma once
 // Helpers shared by the unit tests: paths to test data and the design's reference values.
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -33,6 +36,25 @@ inline std::filesystem::path scratchDir(const std::string& name) {
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;
+}
+
+struct CliRun {
+    int code = -1;
+    std::string output;   // stdout and stderr together
+};
+
+// Runs a shell command line; its exit code (-1 if it didn't exit) and its output.
+inline CliRun runCommand(const std::string& commandLine) {
+    const std::string cmd = commandLine + " 2>&1";
+    CliRun r;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+    const int status = ::pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
 }
 
 }  // namespace glint::test

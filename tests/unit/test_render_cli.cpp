@@ -1,0 +1,107 @@
+// `glint render` end to end: sequences, the turntable, bad input (exit 2, nothing
+// written), --resume.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "glint/io/image.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace glint;
+
+namespace {
+
+test::CliRun runGlint(const std::string& args) { return test::runCommand(std::string(GLINT_CLI_PATH) + " " + args); }
+
+std::string angelRing() { return (test::resourceDir() / "angel_ring.json").string(); }
+
+// Pixels of the white ring: bright and unsaturated.
+int ringPixels(const StoredImage& img) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            if (img.at(x, y, 0) > 0.95f && img.at(x, y, 1) > 0.95f && img.at(x, y, 2) > 0.95f) ++n;
+    return n;
+}
+
+// The ring's mean row and column.
+std::pair<double, double> ringCentre(const StoredImage& img) {
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            if (img.at(x, y, 0) > 0.95f && img.at(x, y, 1) > 0.95f && img.at(x, y, 2) > 0.95f) {
+                sx += x;
+                sy += y;
+                ++n;
+            }
+    return {n ? sx / n : -1.0, n ? sy / n : -1.0};
+}
+
+TEST(RenderCli, TurntableKeepsTheRingFacingTheCamera) {
+    const fs::path dir = test::scratchDir("render_turntable");
+    const auto r = runGlint("render " + angelRing() + " --size 160x120 --cube-size 128 --frames 1-4 --turntable --out " +
+                            (dir / "tt.####.png").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::vector<StoredImage> frames;
+    for (int f = 1; f <= 4; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "tt.%04d.png", f);
+        ASSERT_TRUE(fs::exists(dir / name)) << r.output;
+        frames.push_back(readStoredImage(dir / name));
+        EXPECT_EQ(frames.back().width, 160);
+        EXPECT_EQ(frames.back().height, 120);
+        EXPECT_EQ(frames.back().colorSpace, "sRGB");
+    }
+    // (alpha_v, beta_v) = (1, 1): the ring moves with the camera, so from every side of
+    // the turntable it is in view, centred left-right in the upper half of the frame,
+    // while the hair under it changes (front, side, back, side).
+    for (const StoredImage& img : frames) {
+        EXPECT_GT(ringPixels(img), 200);
+        const auto [cx, cy] = ringCentre(img);
+        EXPECT_NEAR(cx, 80.0, 12.0);
+        EXPECT_LT(cy, 60.0);
+    }
+    EXPECT_NE(frames[0].pixels, frames[2].pixels);
+}
+
+TEST(RenderCli, BadInputWritesNothing) {
+    const fs::path dir = test::scratchDir("render_bad");
+    const std::string out = " --out " + (dir / "f.####.png").string();
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {"render " + angelRing() + " --size 12by4" + out, "--size"},
+        {"render " + angelRing() + " --size 0x10" + out, "--size"},
+        {"render " + angelRing() + " --lookup sphere" + out, "--lookup"},
+        {"render " + angelRing() + " --view shiny" + out, "--view"},
+        {"render " + angelRing() + " --submesh nope" + out, "--submesh"},
+        {"render " + angelRing() + " --out " + (dir / "f.####.exr").string(), "--out"},
+        {"render " + angelRing() + " --frames 1-3 --out " + (dir / "f.png").string(), "frame number"},
+        {"render " + angelRing() + " --turntable --orbit 10,10" + out, "--turntable"},
+        {"render " + angelRing() + " --orbit 10" + out, "--orbit"},
+        {"render " + angelRing() + " --mesh " + (test::dataDir() / "meshes" / "missing.obj").string() + out, "missing.obj"},
+        {"render " + (test::dataDir() / "presets" / "bad_version.json").string() + out, "bad_version.json"},
+    };
+    for (const auto& [args, mention] : cases) {
+        const auto r = runGlint(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(mention), std::string::npos) << args << "\n" << r.output;
+    }
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(RenderCli, ResumeSkipsFinishedFramesAndSubMeshIsChecked) {
+    const fs::path dir = test::scratchDir("render_resume");
+    const std::string base = "render " + angelRing() + " --size 64x48 --cube-size 32 --samples 1 --out " + (dir / "r.####.png").string();
+    ASSERT_EQ(runGlint(base + " --frames 1-2").code, 0);
+    const auto before = fs::last_write_time(dir / "r.0001.png");
+    const auto r = runGlint(base + " --frames 1-3 --resume");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(fs::last_write_time(dir / "r.0001.png"), before);
+    EXPECT_TRUE(fs::exists(dir / "r.0003.png"));
+    const auto views = runGlint("render " + angelRing() + " --size 64x48 --cube-size 32 --view highlight --lookup direct --out " +
+                                (dir / "h.png").string());
+    EXPECT_EQ(views.code, 0) << views.output;
+}
+
+}  // namespace
