@@ -114,6 +114,7 @@ void TestNodeEditor::addsNodesFromTheSearchPopup() {
 void TestNodeEditor::addsNodesFromTheRightClickPopup() {
     Fixture f{Document{}};
     const QPoint at(300, 200);
+    const QPointF scene = f.editor.view()->mapToScene(at);
     QContextMenuEvent menu(QContextMenuEvent::Mouse, at, f.viewport()->mapToGlobal(at));
     QApplication::sendEvent(f.viewport(), &menu);
     ui::NodeSearchPopup* popup = f.editor.searchPopup();
@@ -122,8 +123,8 @@ void TestNodeEditor::addsNodesFromTheRightClickPopup() {
     QCOMPARE(popup->visibleTypes(), QStringList{"toon_shading"});
     QTest::keyClick(popup->searchField(), Qt::Key_Return);
     QCOMPARE(f.session.document().nodes().size(), std::size_t{1});
-    // Placed under the click.
-    const QPointF scene = f.editor.view()->mapToScene(at);
+    // Placed under the click, and the view didn't move.
+    QCOMPARE(f.editor.view()->mapToScene(at), scene);
     const glm::dvec2 pos = *f.session.document().nodes()[0].position;
     QVERIFY(std::abs(pos.x + 90.0 - scene.x()) <= 20.0);
     QVERIFY(std::abs(pos.y + 13.0 - scene.y()) <= 20.0);

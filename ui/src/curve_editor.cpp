@@ -6,6 +6,7 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
@@ -98,14 +99,26 @@ void CurveView::frameRect(double t0, double t1, double v0, double v1) {
         v0 = c - half;
         v1 = c + half;
     }
+    framed_ = QRectF(QPointF(t0, v0), QPointF(t1, v1));
+    applyFrame();
+}
+
+void CurveView::applyFrame() {
+    if (!framed_) return;
+    const double t0 = framed_->left(), v0 = framed_->top();
+    const double dt = framed_->width(), dv = framed_->height();
     const double w = std::max(50, width() - kLabelWidth);
     const double h = std::max(50, height() - kRulerHeight - kBottomMargin);
-    const double dt = t1 - t0, dv = v1 - v0;
     sx_ = w / (dt * 1.12);
     sy_ = h / (dv * 1.24);
     t0_ = t0 - dt * 0.06;
     v0_ = v0 - dv * 0.12;
     update();
+}
+
+void CurveView::resizeEvent(QResizeEvent* event) {
+    QWidget::resizeEvent(event);
+    applyFrame();
 }
 
 bool CurveView::event(QEvent* event) {
@@ -309,6 +322,7 @@ void CurveView::mouseMoveEvent(QMouseEvent* event) {
     switch (drag_) {
         case Drag::None: return;
         case Drag::Pan: {
+            framed_.reset();
             const QPointF d = pos - lastScreen_;
             t0_ -= d.x() / sx_;
             v0_ += d.y() / sy_;
@@ -355,6 +369,7 @@ void CurveView::wheelEvent(QWheelEvent* event) {
     const double steps = event->angleDelta().y() / 120.0;
     if (steps == 0.0) return;
     const double f = std::pow(1.2, steps);
+    framed_.reset();
     const QPointF anchor = toData(event->position());
     const bool timeOnly = event->modifiers() & Qt::ShiftModifier;
     const bool valueOnly = event->modifiers() & Qt::ControlModifier;
@@ -408,34 +423,47 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     snapBox_->setChecked(snap_);
     connect(snapBox_, &QCheckBox::toggled, this, &CurveEditor::setSnapToFrames);
     bar->addWidget(snapBox_);
-    bar->addSpacing(8);
-    bar->addWidget(new QLabel(tr("Time"), this));
-    timeField_ = new QDoubleSpinBox(this);
+    bar->addStretch(1);
+
+    // Left column: the legend, then the selected key's time and value.
+    auto* side = new QWidget(this);
+    auto* sideLayout = new QGridLayout(side);
+    sideLayout->setContentsMargins(2, 2, 2, 2);
+    sideLayout->setSpacing(2);
+    timeField_ = new QDoubleSpinBox(side);
     timeField_->setObjectName(QStringLiteral("curveKeyTime"));
     timeField_->setRange(-1e6, 1e6);
     timeField_->setDecimals(3);
     timeField_->setKeyboardTracking(false);
-    bar->addWidget(timeField_);
-    bar->addWidget(new QLabel(tr("Value"), this));
-    valueField_ = new QDoubleSpinBox(this);
+    timeField_->setToolTip(tr("Time of the selected key, in frames"));
+    valueField_ = new QDoubleSpinBox(side);
     valueField_->setObjectName(QStringLiteral("curveKeyValue"));
     valueField_->setRange(-1e6, 1e6);
     valueField_->setDecimals(4);
     valueField_->setSingleStep(0.01);
     valueField_->setKeyboardTracking(false);
-    bar->addWidget(valueField_);
-    statusLabel_ = new QLabel(this);
+    valueField_->setToolTip(tr("Value of the selected keys"));
+    statusLabel_ = new QLabel(side);
     statusLabel_->setObjectName(QStringLiteral("curveStatus"));
-    bar->addWidget(statusLabel_, 1);
-
+    statusLabel_->setWordWrap(true);
     legend_->setObjectName(QStringLiteral("curveLegend"));
     legend_->setToolTip(tr("Tick a channel to show its curve"));
+    legend_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    legend_->setTextElideMode(Qt::ElideMiddle);
+    sideLayout->addWidget(legend_, 0, 0, 1, 2);
+    sideLayout->addWidget(new QLabel(tr("Time"), side), 1, 0);
+    sideLayout->addWidget(timeField_, 1, 1);
+    sideLayout->addWidget(new QLabel(tr("Value"), side), 2, 0);
+    sideLayout->addWidget(valueField_, 2, 1);
+    sideLayout->addWidget(statusLabel_, 3, 0, 1, 2);
+    sideLayout->setRowStretch(0, 1);
+
     auto* splitter = new QSplitter(Qt::Horizontal, this);
-    splitter->addWidget(legend_);
+    splitter->addWidget(side);
     splitter->addWidget(view_);
     splitter->setStretchFactor(0, 0);
     splitter->setStretchFactor(1, 1);
-    splitter->setSizes({170, 600});
+    splitter->setSizes({170, 10000});
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);

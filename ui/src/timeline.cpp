@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
@@ -11,7 +12,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QSpinBox>
-#include <QStyle>
+#include <QPixmap>
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -33,6 +34,35 @@ double tickStep(double pxPerFrame, double minPx) {
     for (double s : steps)
         if (s * pxPerFrame >= minPx) return s;
     return 10000.0;
+}
+
+enum class Glyph { Start, Back, Play, Pause, Forward, End };
+
+// Transport icons drawn in the widget's text colour (so they read on light and dark themes).
+QIcon transportIcon(Glyph g, const QColor& color) {
+    QPixmap pm(32, 32);
+    pm.fill(Qt::transparent);
+    QPainter p(&pm);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.setPen(Qt::NoPen);
+    p.setBrush(color);
+    auto triangle = [&](double x0, double x1) {   // pointing from x0 to x1
+        QPainterPath t;
+        t.moveTo(x0, 7);
+        t.lineTo(x1, 16);
+        t.lineTo(x0, 25);
+        t.closeSubpath();
+        p.drawPath(t);
+    };
+    switch (g) {
+        case Glyph::Start: p.drawRect(QRectF(7, 7, 3, 18)); triangle(25, 11); break;
+        case Glyph::Back: triangle(23, 9); break;
+        case Glyph::Play: triangle(9, 25); break;
+        case Glyph::Pause: p.drawRect(QRectF(9, 7, 5, 18)); p.drawRect(QRectF(18, 7, 5, 18)); break;
+        case Glyph::Forward: triangle(9, 23); break;
+        case Glyph::End: triangle(7, 21); p.drawRect(QRectF(22, 7, 3, 18)); break;
+    }
+    return QIcon(pm);
 }
 
 }  // namespace
@@ -230,12 +260,13 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     auto* bar = new QHBoxLayout;
     bar->setContentsMargins(4, 2, 4, 2);
     bar->setSpacing(2);
-    auto button = [&](QStyle::StandardPixmap icon, const QString& text, const QString& tip, const QKeySequence& key,
+    const QColor ink = palette().color(QPalette::ButtonText);
+    auto button = [&](std::optional<Glyph> icon, const QString& text, const QString& tip, const QKeySequence& key,
                       auto slot) {
         auto* b = new QToolButton(this);
         b->setText(text);
-        if (icon != QStyle::SP_CustomBase) {
-            b->setIcon(style()->standardIcon(icon));
+        if (icon) {
+            b->setIcon(transportIcon(*icon, ink));
             b->setToolButtonStyle(Qt::ToolButtonIconOnly);
         }
         b->setToolTip(key.isEmpty() ? tip : QStringLiteral("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
@@ -251,13 +282,13 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
         }
         return b;
     };
-    button(QStyle::SP_MediaSkipBackward, tr("Start"), tr("Jump to start"), QKeySequence(Qt::SHIFT | Qt::Key_Left), [this] { jumpToStart(); });
-    button(QStyle::SP_MediaSeekBackward, tr("Back"), tr("Step back one frame"), QKeySequence(Qt::Key_Comma), [this] { stepBackward(); });
-    playButton_ = button(QStyle::SP_MediaPlay, tr("Play"), tr("Play / pause"), QKeySequence(Qt::Key_Space), [this] { togglePlay(); });
+    button(Glyph::Start, tr("Start"), tr("Jump to start"), QKeySequence(Qt::SHIFT | Qt::Key_Left), [this] { jumpToStart(); });
+    button(Glyph::Back, tr("Back"), tr("Step back one frame"), QKeySequence(Qt::Key_Comma), [this] { stepBackward(); });
+    playButton_ = button(Glyph::Play, tr("Play"), tr("Play / pause"), QKeySequence(Qt::Key_Space), [this] { togglePlay(); });
     playButton_->setObjectName(QStringLiteral("timelinePlay"));
-    button(QStyle::SP_MediaSeekForward, tr("Forward"), tr("Step forward one frame"), QKeySequence(Qt::Key_Period), [this] { stepForward(); });
-    button(QStyle::SP_MediaSkipForward, tr("End"), tr("Jump to end"), QKeySequence(Qt::SHIFT | Qt::Key_Right), [this] { jumpToEnd(); });
-    loopButton_ = button(QStyle::SP_CustomBase, tr("Loop"), tr("Loop playback"), QKeySequence(), [this] { setLoop(loopButton_->isChecked()); });
+    button(Glyph::Forward, tr("Forward"), tr("Step forward one frame"), QKeySequence(Qt::Key_Period), [this] { stepForward(); });
+    button(Glyph::End, tr("End"), tr("Jump to end"), QKeySequence(Qt::SHIFT | Qt::Key_Right), [this] { jumpToEnd(); });
+    loopButton_ = button(std::nullopt, tr("Loop"), tr("Loop playback"), QKeySequence(), [this] { setLoop(loopButton_->isChecked()); });
     loopButton_->setCheckable(true);
     loopButton_->setChecked(loop_);
 
@@ -291,8 +322,8 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     fpsSpin_->setKeyboardTracking(false);
     bar->addWidget(fpsSpin_);
     bar->addSpacing(8);
-    button(QStyle::SP_CustomBase, tr("Key"), tr("Set keys at the current frame"), QKeySequence(Qt::Key_I), [this] { setKey(); });
-    button(QStyle::SP_CustomBase, tr("Delete key"), tr("Delete the selected keys (or those at the current frame); Delete in the ruler"),
+    button(std::nullopt, tr("Key"), tr("Set keys at the current frame"), QKeySequence(Qt::Key_I), [this] { setKey(); });
+    button(std::nullopt, tr("Delete key"), tr("Delete the selected keys (or those at the current frame); Delete in the ruler"),
            QKeySequence(), [this] { deleteKeys(); });
     statusLabel_ = new QLabel(this);
     statusLabel_->setObjectName(QStringLiteral("timelineStatus"));
@@ -363,7 +394,7 @@ void Timeline::play() {
     clock_.start();
     lastTick_ = 0;
     timer_->start();
-    playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPause));
+    playButton_->setIcon(transportIcon(Glyph::Pause, palette().color(QPalette::ButtonText)));
     emit playingChanged(true);
 }
 
@@ -371,7 +402,7 @@ void Timeline::pause() {
     if (!playing_) return;
     playing_ = false;
     timer_->stop();
-    playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+    playButton_->setIcon(transportIcon(Glyph::Play, palette().color(QPalette::ButtonText)));
     session_.setCurrentFrame(std::round(session_.currentFrame()));
     emit playingChanged(false);
 }

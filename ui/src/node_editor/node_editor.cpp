@@ -315,11 +315,12 @@ NodeEditor::NodeEditor(DocumentSession& session, QWidget* parent)
 
     statusLabel_ = new QLabel(this);
     statusLabel_->setObjectName(QStringLiteral("nodeEditorStatus"));
-    statusLabel_->setWordWrap(true);
-    problemLabel_ = new QLabel(this);
+    statusLabel_->setMinimumHeight(statusLabel_->fontMetrics().height() + 4);
+    problemLabel_ = new QLabel(view_->viewport());   // drawn over the canvas: no layout jumps
     problemLabel_->setObjectName(QStringLiteral("nodeEditorProblems"));
     problemLabel_->setWordWrap(true);
-    problemLabel_->setStyleSheet(QStringLiteral("QLabel { background: #4a2222; color: #ffd0d0; padding: 3px; }"));
+    problemLabel_->setStyleSheet(
+        QStringLiteral("QLabel { background: rgba(90, 30, 30, 220); color: #ffd8d8; padding: 3px; border-radius: 3px; }"));
     problemLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     problemLabel_->hide();
 
@@ -328,14 +329,13 @@ NodeEditor::NodeEditor(DocumentSession& session, QWidget* parent)
     splitter->addWidget(view_);
     splitter->setStretchFactor(0, 0);
     splitter->setStretchFactor(1, 1);
-    splitter->setSizes({130, 600});
+    splitter->setSizes({110, 10000});
 
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
     layout->addLayout(toolbar);
     layout->addWidget(splitter, 1);
-    layout->addWidget(problemLabel_);
     layout->addWidget(statusLabel_);
 
     connect(scene_, &QGraphicsScene::selectionChanged, this, &NodeEditor::onSceneSelectionChanged);
@@ -419,7 +419,9 @@ void NodeEditor::rebuild() {
     const Document& doc = session_.document();
     const auto layout = autoLayout(doc);
 
+    const bool hadNodes = !nodes_.empty();
     std::vector<NodeItem*> kept;
+    bool anyKept = false;
     for (const Node& n : doc.nodes()) {
         const QString id = qs(n.id);
         NodeItem* item = itemOf(id);
@@ -428,6 +430,7 @@ void NodeEditor::rebuild() {
             scene_->addItem(item);
         } else {
             item->setNode(n, doc.typeOf(n.id));
+            anyKept = true;
         }
         const QPointF p = n.position ? QPointF(n.position->x, n.position->y) : layout.at(n.id);
         item->onMoved = nullptr;
@@ -469,6 +472,13 @@ void NodeEditor::rebuild() {
     }
     syncing_ = false;
     updateProblems();
+    // Another document (nothing in common with the one shown; not just a first node
+    // added to an empty one): show all of it.
+    if (!anyKept && (hadNodes || nodes_.size() > 1)) view_->autoFrame = true;
+    if (view_->autoFrame) {
+        frameAll();
+        view_->autoFrame = true;
+    }
 }
 
 void NodeEditor::updateWireEnds() {
@@ -500,9 +510,17 @@ void NodeEditor::updateProblems() {
     lines.removeDuplicates();
     problemLabel_->setText(lines.join(QLatin1Char('\n')));
     problemLabel_->setVisible(!lines.isEmpty());
+    placeProblemLabel();
 }
 
-QString NodeEditor::problemText() const { return problemLabel_->isVisible() ? problemLabel_->text() : QString(); }
+void NodeEditor::placeProblemLabel() {
+    const QRect area = view_->viewport()->rect();
+    problemLabel_->setMaximumWidth(std::max(80, area.width() - 8));
+    problemLabel_->adjustSize();
+    problemLabel_->move(4, area.height() - problemLabel_->height() - 4);
+}
+
+QString NodeEditor::problemText() const { return problemLabel_->isHidden() ? QString() : problemLabel_->text(); }
 
 void NodeEditor::showLoadProblems(const std::vector<Diagnostic>& problems) {
     loadProblems_.clear();
@@ -566,6 +584,7 @@ QPoint NodeEditor::portViewPos(const QString& node, const QString& port, bool ou
 // --- actions -------------------------------------------------------------------------
 
 void NodeEditor::openSearch(const QPoint& viewPos) {
+    view_->autoFrame = false;   // the user is placing things: keep the view still
     if (popup_) popup_->close();
     popupScenePos_ = view_->mapToScene(viewPos);
     popup_ = new NodeSearchPopup(session_.document().registry(), this);

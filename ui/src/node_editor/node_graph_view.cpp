@@ -100,19 +100,31 @@ void NodeGraphView::drawBackground(QPainter* painter, const QRectF& rect) {
     drawGrid(kGrid * 5.0, QColor(0x36, 0x38, 0x3c));
 }
 
+void NodeGraphView::resizeEvent(QResizeEvent* event) {
+    QGraphicsView::resizeEvent(event);
+    editor_.placeProblemLabel();
+    if (autoFrame) {
+        editor_.frameAll();
+        autoFrame = true;
+    }
+}
+
 void NodeGraphView::wheelEvent(QWheelEvent* event) {
     const double steps = event->angleDelta().y() / 120.0;
     if (steps == 0.0) return;
+    autoFrame = false;
     setZoom(zoom() * std::pow(1.15, steps), mapToScene(event->position().toPoint()));
     event->accept();
 }
 
 void NodeGraphView::mousePressEvent(QMouseEvent* event) {
     setFocus(Qt::MouseFocusReason);
+    autoFrame = false;
     const QPointF scenePos = mapToScene(event->position().toPoint());
     if (event->button() == Qt::MiddleButton ||
         (event->button() == Qt::LeftButton && (event->modifiers() & Qt::AltModifier))) {
         panning_ = true;
+        autoFrame = false;
         panLast_ = event->position().toPoint();
         setCursor(Qt::ClosedHandCursor);
         event->accept();

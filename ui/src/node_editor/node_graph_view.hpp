@@ -22,6 +22,7 @@ protected:
     bool event(QEvent* event) override;
     void drawBackground(QPainter* painter, const QRectF& rect) override;
     void wheelEvent(QWheelEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
@@ -34,6 +35,11 @@ protected:
 
 private:
     NodeEditor& editor_;
+public:
+    // True until the user zooms or pans: the view keeps framing every node (new
+    // documents, resizes).
+    bool autoFrame = true;
+private:
     bool panning_ = false;
     QPoint panLast_;
     bool moving_ = false;

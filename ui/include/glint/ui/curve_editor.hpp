@@ -82,10 +82,14 @@ protected:
     void mouseReleaseEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
     bool event(QEvent* event) override;
 
 private:
     friend class CurveEditor;
+    void applyFrame();
+    // The data rectangle last framed; kept framed on resizes until the user pans or zooms.
+    std::optional<QRectF> framed_;
     enum class Drag { None, Scrub, Keys, Handle, Box, Pan };
 
     CurveEditor& editor_;
@@ -140,6 +144,7 @@ public:
     bool snapToFrames() const { return snap_; }
 
     QString statusMessage() const { return status_; }
+    QSize sizeHint() const override { return {640, 320}; }
 
 private:
     friend class CurveView;

@@ -130,6 +130,7 @@ public:
     // next document is opened); each names the node by its JSON path and id.
     void showLoadProblems(const std::vector<Diagnostic>& problems);
     QString problemText() const;
+    QSize sizeHint() const override { return {640, 320}; }
 
 signals:
     void statusMessageChanged(const QString& message);
@@ -140,6 +141,7 @@ private:
 
     void rebuild();
     void updateProblems();
+    void placeProblemLabel();
     void onSceneSelectionChanged();
     void onCurrentNodeChanged(const QString& id);
     void setStatus(const QString& message);
