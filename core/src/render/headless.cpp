@@ -107,6 +107,8 @@ RenderTarget OffscreenTarget::target() const { return {fbo_, width_, height_}; }
 
 Rgba8Image OffscreenTarget::read() const { return readTarget(target()); }
 
+void finishGpuWork() { glFinish(); }
+
 Rgba8Image readTarget(const RenderTarget& target) {
     Rgba8Image img;
     img.width = target.width;

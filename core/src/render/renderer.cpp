@@ -12,6 +12,8 @@
 #include "glint/bake/layer_masks.hpp"
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
+#include "glint/math/cube.hpp"
+#include "glint/math/texture_space.hpp"
 #include "gl.hpp"
 #include "shaders.hpp"
 
@@ -204,6 +206,82 @@ struct DrawRange {
     GLuint texture = 0;   // base colour, linear RGBA16F; 0 = none
 };
 
+// A square block of texels of one cube face and the part of texture space it sees:
+// u within uCentre +- uHalf (unwrapped), v in [vMin, vMax]; allU for blocks at a pole.
+struct FaceTile {
+    int face = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;   // texel columns [x0, x1), rows [y0, y1)
+    double uCentre = 0.0, uHalf = 0.0, vMin = 0.0, vMax = 0.0;
+    bool allU = false;
+};
+
+// The tiles of every face of an N x N cube map. Their texture-space bounds come from the
+// texel directions along each tile's border (u and v have no extremum inside a tile
+// except at the poles, which get allU), widened by a margin of a few texels.
+std::vector<FaceTile> faceTiles(int n) {
+    const int perSide = std::clamp(n / 16, 1, 32);
+    std::vector<FaceTile> tiles;
+    tiles.reserve(static_cast<std::size_t>(6 * perSide * perSide));
+    const double margin = 3.0 / n;
+    for (int f = 0; f < 6; ++f)
+        for (int ty = 0; ty < perSide; ++ty)
+            for (int tx = 0; tx < perSide; ++tx) {
+                FaceTile t;
+                t.face = f;
+                t.x0 = tx * n / perSide;
+                t.x1 = (tx + 1) * n / perSide;
+                t.y0 = ty * n / perSide;
+                t.y1 = (ty + 1) * n / perSide;
+                const auto face = static_cast<CubeFace>(f);
+                const glm::dvec2 c = uvFromDirection(
+                    texelDirection(face, n, std::min((t.x0 + t.x1) / 2, n - 1), std::min((t.y0 + t.y1) / 2, n - 1)));
+                t.uCentre = c.x;
+                t.vMin = c.y;
+                t.vMax = c.y;
+                const auto visit = [&](int col, int row) {
+                    const glm::dvec2 uv = uvFromDirection(texelDirection(face, n, col, row));
+                    double du = uv.x - t.uCentre;
+                    du -= std::round(du);
+                    t.uHalf = std::max(t.uHalf, std::abs(du));
+                    t.vMin = std::min(t.vMin, uv.y);
+                    t.vMax = std::max(t.vMax, uv.y);
+                };
+                constexpr int kSteps = 8;
+                for (int k = 0; k <= kSteps; ++k) {
+                    const int col = std::min(t.x0 + (t.x1 - t.x0) * k / kSteps, n - 1);
+                    const int row = std::min(t.y0 + (t.y1 - t.y0) * k / kSteps, n - 1);
+                    visit(col, t.y0);
+                    visit(col, t.y1 - 1);
+                    visit(t.x0, row);
+                    visit(t.x1 - 1, row);
+                }
+                const bool pole = (f == 2 || f == 3) && 2 * t.x0 <= n && 2 * t.x1 >= n && 2 * t.y0 <= n && 2 * t.y1 >= n;
+                t.allU = pole || t.uHalf + margin >= 0.5;
+                t.uHalf += margin;
+                t.vMin -= margin;
+                t.vMax += margin;
+                if (pole) {
+                    if (f == 2) t.vMax = 1.0 + margin;
+                    else t.vMin = -margin;
+                }
+                tiles.push_back(t);
+            }
+    return tiles;
+}
+
+// Whether a layer, sampled at (u - shift.x, v - shift.y), can be non-zero in the tile.
+bool layerReaches(const PreparedLayer& l, const FaceTile& t) {
+    const double du = l.shifted ? l.offset.du : 0.0, dv = l.shifted ? l.offset.dv : 0.0;
+    const double mu = 2.0 / l.mask->width, mv = 2.0 / l.mask->height;   // bilinear reach, and then some
+    if (l.mask->vMax + dv + mv < t.vMin || l.mask->vMin + dv - mv > t.vMax) return false;
+    if (t.allU) return true;
+    const double half = 0.5 * (l.mask->uMax - l.mask->uMin) + mu;
+    if (half >= 0.5) return true;
+    double d = 0.5 * (l.mask->uMin + l.mask->uMax) + du - t.uCentre;
+    d -= std::round(d);
+    return std::abs(d) <= half + t.uHalf;
+}
+
 // What the cube map was last built from; the map is rebuilt when this changes.
 struct CubeKey {
     struct Layer {
@@ -232,6 +310,9 @@ struct Renderer::Impl {
     int maskTextureWidth = 0, maskTextureRows = 0;
     GLuint cubeTexture = 0, cubeFbo = 0;
     int cubeTextureSize = 0;
+    GLuint tileVao = 0, tileVbo = 0;
+    std::vector<FaceTile> tiles;   // of tileSize
+    int tileSize = 0;
     GLuint matcapTexture = 0;
     GLuint whiteTexture = 0;
     int maxSamples = 1;
@@ -333,6 +414,10 @@ struct Renderer::Impl {
             glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
             cubeTextureSize = faceSize;
         }
+        if (tileSize != faceSize) {
+            tiles = faceTiles(faceSize);
+            tileSize = faceSize;
+        }
         bindLayers(cubeProgram, layers, maskHeight);
         glUniform1i(loc(cubeProgram, "uFaceSize"), faceSize);
         glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
@@ -340,13 +425,30 @@ struct Renderer::Impl {
         glDisable(GL_DEPTH_TEST);
         glDisable(GL_BLEND);
         glDisable(GL_CULL_FACE);
-        glBindVertexArray(emptyVao);
+        glDisable(GL_SCISSOR_TEST);
+        glBindVertexArray(tileVao);
+        glBindBuffer(GL_ARRAY_BUFFER, tileVbo);
+        const float zero[4] = {0, 0, 0, 0};
+        std::vector<float> quads;
         for (int f = 0; f < 6; ++f) {
             glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f),
                                    cubeTexture, 0);
+            glClearBufferfv(GL_COLOR, 0, zero);
+            // Two triangles per tile some layer reaches; the rest of the face stays 0.
+            quads.clear();
+            for (const FaceTile& t : tiles) {
+                if (t.face != f) continue;
+                if (std::none_of(layers.begin(), layers.end(), [&](const PreparedLayer& l) { return layerReaches(l, t); })) continue;
+                const auto ndc = [&](int texels) { return static_cast<float>(2.0 * texels / faceSize - 1.0); };
+                const float x0 = ndc(t.x0), x1 = ndc(t.x1), y0 = ndc(t.y0), y1 = ndc(t.y1);
+                for (const float v : {x0, y0, x1, y0, x1, y1, x0, y0, x1, y1, x0, y1}) quads.push_back(v);
+            }
+            if (quads.empty()) continue;
+            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
             glUniform1i(loc(cubeProgram, "uFace"), f);
-            glDrawArrays(GL_TRIANGLES, 0, 3);
+            glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 2));
         }
+        glBindVertexArray(0);
         checkGl("rebuilding the cube map");
         cubeKey = keyOf(layers, faceSize, maskHeight);
         stats.cubeRebuilt = true;
@@ -358,7 +460,14 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    m.cubeProgram = buildProgram("cube", detail::kFullscreenVertex, std::string(detail::kHighlightGlsl) + detail::kCubeFragment);
+    m.cubeProgram = buildProgram("cube", detail::kTileVertex, std::string(detail::kHighlightGlsl) + detail::kCubeFragment);
+    glGenVertexArrays(1, &m.tileVao);
+    glGenBuffers(1, &m.tileVbo);
+    glBindVertexArray(m.tileVao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.tileVbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glBindVertexArray(0);
     m.modelProgram = buildProgram("model", detail::kModelVertex, std::string(detail::kHighlightGlsl) + detail::kModelFragment);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
     m.encodeProgram = buildProgram("encode", detail::kFullscreenVertex, detail::kEncodeFragment);
@@ -441,6 +550,8 @@ Renderer::~Renderer() {
     glDeleteProgram(m.lineProgram);
     glDeleteProgram(m.encodeProgram);
     glDeleteVertexArrays(1, &m.emptyVao);
+    glDeleteVertexArrays(1, &m.tileVao);
+    glDeleteBuffers(1, &m.tileVbo);
     glDeleteVertexArrays(1, &m.meshVao);
     glDeleteBuffers(1, &m.meshVbo);
     glDeleteBuffers(1, &m.meshEbo);
@@ -581,12 +692,16 @@ glm::dmat4 Renderer::projectionMatrix(const ViewCamera& camera, double aspect) c
     return glm::perspective(fov, std::max(aspect, 1e-6), nearPlane, farPlane);
 }
 
-CubeMapImage Renderer::bakeCubeOnGpu(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight) {
+void Renderer::rebuildCubeMap(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight) {
     Impl& m = *impl_;
     m.stats = {};
     const int mh = maskHeight > 0 ? maskHeight : 2 * faceSize;
-    const std::vector<PreparedLayer> layers = m.masks.prepare(sphere, scene, mh);
-    m.rebuildCube(layers, faceSize, mh);
+    m.rebuildCube(m.masks.prepare(sphere, scene, mh), faceSize, mh);
+}
+
+CubeMapImage Renderer::bakeCubeOnGpu(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight) {
+    Impl& m = *impl_;
+    rebuildCubeMap(sphere, scene, faceSize, maskHeight);
     CubeMapImage img;
     img.size = faceSize;
     const std::size_t faceFloats = static_cast<std::size_t>(faceSize) * static_cast<std::size_t>(faceSize) * 4;

@@ -87,6 +87,13 @@ void main() {
 }
 )GLSL";
 
+// The cube pass draws only the tiles of a face that some layer can reach: quads in
+// normalized device coordinates.
+inline constexpr const char* kTileVertex = R"GLSL(
+layout(location = 0) in vec2 aPos;
+void main() { gl_Position = vec4(aPos, 0.0, 1.0); }
+)GLSL";
+
 // Step II: one cube face per draw. Texel (column, row) of face uFace has its centre at
 // s = (column + 0.5) / N, t = (row + 0.5) / N; row 0 is the first row in memory (the top
 // of the face image, DESIGN.md section 2).

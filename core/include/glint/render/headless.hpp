@@ -52,6 +52,9 @@ private:
     int width_ = 0, height_ = 0;
 };
 
+// Waits until the current context has finished all its GL work (for benchmarks).
+void finishGpuWork();
+
 // Reads the bound framebuffer's pixels of a target (rows from the top); for windows.
 Rgba8Image readTarget(const RenderTarget& target);
 

@@ -136,6 +136,10 @@ public:
     // GPU only in cube-map lookup mode and when a mask, an offset or a colour changed.
     void render(const FrameInputs& frame, const RenderSettings& settings, const RenderTarget& target);
 
+    // Step II alone: rebuilds the renderer's cube map (the one render() samples in
+    // cube-map mode) for the sphere and scene, without reading it back.
+    void rebuildCubeMap(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight = 0);
+
     // Step II alone: rebuilds the cube map for the sphere and scene on the GPU and reads
     // it back (premultiplied linear RGBA, faces in OpenGL order, rows from the top), to
     // hold it to the CPU bake.
