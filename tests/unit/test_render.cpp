@@ -106,6 +106,44 @@ TEST(GpuCube, MatchesCpuBakeForPresetsCamerasAndLights) {
     }
 }
 
+// Shapes that stress the tile culling of the GPU rebuild: a cap over the top pole, a
+// full band around u, a dot a few texels wide, a shape across the u seam, a big offset.
+TEST(GpuCube, MatchesCpuBakeForShapesAtPolesSeamsAndTinyDots) {
+    glContext();
+    render::Renderer renderer;
+    Baker baker({.threads = 2, .maskHeight = 0});
+    const auto rect = [](double u0, double v0, double u1, double v1) {
+        Outline o;
+        o.points = {{{u0, v0}, 1.0, false}, {{u1, v0}, 1.0, false}, {{u1, v1}, 1.0, false}, {{u0, v1}, 1.0, false}};
+        return o;
+    };
+    SphereSpec sphere;
+    sphere.origin = {0.0, 0.0, 0.0};
+    const auto layer = [&](Shape shape, BlendMode mode, double alphaView) {
+        LayerSpec l;
+        l.shape = std::move(shape);
+        l.blend = mode;
+        l.motion.alphaView = alphaView;
+        l.motion.betaView = alphaView;
+        l.color = {0.9, 0.7, 0.5};
+        sphere.layers.push_back(l);
+    };
+    layer(Shape{{rect(0.0, 0.93, 1.0, 1.05)}}, BlendMode::Add, 0.0);           // top cap
+    layer(Shape{{rect(-0.2, 0.02, 1.2, 0.06)}}, BlendMode::Screen, 0.0);       // band near the bottom pole
+    layer(Shape{{rect(0.3101, 0.4801, 0.3141, 0.4851)}}, BlendMode::Over, 0.0);   // a dot
+    layer(Shape{{rect(0.97, 0.55, 1.04, 0.6)}}, BlendMode::Add, 1.0);          // across the seam, follows the view
+    SceneSpec scene;
+    scene.eye = {-3.0, 2.0, -2.5};   // du far from 0
+    for (const int n : {64, 100}) {
+        SCOPED_TRACE(n);
+        const CubeDiff d = compareCubes(baker.bakeCube(sphere, scene, n), renderer.bakeCubeOnGpu(sphere, scene, n));
+        EXPECT_GT(d.covered, 0u);
+        EXPECT_LE(d.maxAwayFromEdges, 1.0 / 255.0);
+        EXPECT_EQ(d.overTolerance, 0u);
+        EXPECT_LE(d.maxAll, 0.1);
+    }
+}
+
 TEST(GpuCube, RebuildsOnlyWhenInputsChange) {
     glContext();
     const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
