@@ -3,7 +3,11 @@
 // gives the same bake as the glint CLI at that frame.
 #include <filesystem>
 
+#include <QContextMenuEvent>
 #include <QDir>
+#include <QFileInfo>
+#include <QGraphicsView>
+#include <QLineEdit>
 #include <QDoubleSpinBox>
 #include <QProcess>
 #include <QSpinBox>
@@ -14,6 +18,8 @@
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/ui/document_session.hpp"
+#include "glint/ui/curve_editor.hpp"
+#include "glint/ui/node_editor.hpp"
 #include "glint/ui/timeline.hpp"
 #include "test_node_editor_support.hpp"
 
@@ -63,6 +69,7 @@ private slots:
     void playsLoopsStepsAndJumps();
     void frameRateAndRangeAreUndoableEdits();
     void scrubbedFrameBakesLikeTheCli();
+    void buildsAnimatesPlaysAndBakesATwoLayerGraph();
 };
 
 void TestTimeline::setKeyCreatesCurveKeys() {
@@ -261,6 +268,133 @@ void TestTimeline::scrubbedFrameBakesLikeTheCli() {
     f.timeline.scrubTo(2.0);
     const Evaluated ev2 = f.session.evaluateNow();
     QVERIFY(baker.bakeCube(ev2.sphere, ev2.scene, size).rgba != cube.rgba);
+}
+
+// The "done when", with the three panels: a two-layer graph built in the node
+// editor, gamma and alpha_view keyed over 48 frames with the timeline and the curve
+// editor, scrubbed, played, saved and baked by the CLI.
+void TestTimeline::buildsAnimatesPlaysAndBakesATwoLayerGraph() {
+    DocumentSession session;
+    QWidget window;
+    window.resize(1200, 900);
+    auto* nodes = new ui::NodeEditor(session, &window);
+    auto* timeline = new Timeline(session, &window);
+    auto* curves = new ui::CurveEditor(session, &window);
+    nodes->setGeometry(0, 0, 1200, 380);
+    timeline->setGeometry(0, 380, 1200, 90);
+    curves->setGeometry(0, 470, 1200, 430);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QWidget* canvas = nodes->view()->viewport();
+
+    // Four nodes from the search popup, placed across the canvas.
+    auto add = [&](const char* search, QPoint at) {
+        QContextMenuEvent menu(QContextMenuEvent::Mouse, at, canvas->mapToGlobal(at));
+        QApplication::sendEvent(canvas, &menu);
+        QTest::keyClicks(nodes->searchPopup()->searchField(), QString::fromLatin1(search));
+        QTest::keyClick(nodes->searchPopup()->searchField(), Qt::Key_Return);
+        return session.currentNode();
+    };
+    const QString ring = add("highlight", QPoint(200, 100));
+    const QString rim = add("highlight", QPoint(200, 260));
+    const QString sphere = add("sphere", QPoint(520, 180));
+    const QString shade = add("toon", QPoint(820, 180));
+    QCOMPARE(session.document().nodes().size(), std::size_t{4});
+    // Wires, drawn with the mouse.
+    auto wire = [&](const QString& from, const char* out, const QString& to, const char* in) {
+        test::drag(canvas, nodes->portViewPos(from, QString::fromLatin1(out), true),
+                   nodes->portViewPos(to, QString::fromLatin1(in), false));
+    };
+    wire(ring, "layer", sphere, "layers");
+    wire(rim, "layer", sphere, "layers");
+    wire(sphere, "cubemap", shade, "environment");
+    QCOMPARE(session.document().connections().size(), std::size_t{3});
+    // Shapes and the sphere's centre (the UV canvas and inspector do this in the Studio).
+    session.edit("shapes", [&](Document& d) {
+        d.setParam(ring.toStdString(), "shape", test::rectShape(0.40, 0.56, 0.60, 0.64));
+        d.setParam(ring.toStdString(), "beta_view", 1.0);
+        d.setParam(rim.toStdString(), "shape", test::rectShape(0.47, 0.42, 0.53, 0.47));
+        d.setParam(sphere.toStdString(), "center", glm::dvec3(0.0));
+        d.scene.camera.eye = glm::dvec3(2.0, 0.5, 4.0);
+    });
+    QVERIFY(nodes->problemText().isEmpty());
+    QVERIFY(timeline->setFrameRange(1, 48));
+
+    // gamma: key 1 at frame 1, then 0.3 at frame 48 (typed into the curve editor).
+    nodes->selectNodes({shade});
+    QCOMPARE(session.currentNode(), shade);
+    timeline->jumpToStart();
+    QVERIFY(timeline->setKey() > 0);
+    timeline->jumpToEnd();
+    QVERIFY(timeline->setKey() > 0);
+    curves->setSelectedKeys({{shade.toStdString(), "gamma", 1}});
+    curves->findChild<QDoubleSpinBox*>(QStringLiteral("curveKeyValue"))->setValue(0.3);
+    QCOMPARE(session.document().channelValue(shade.toStdString(), "gamma", 48.0), 0.3);
+    // alpha_view of the ring: 0 at frame 1, dragged up to 1 at frame 48 in the curve editor.
+    nodes->selectNodes({ring});
+    timeline->jumpToStart();
+    timeline->setKey();
+    timeline->jumpToEnd();
+    timeline->setKey();
+    // Only alpha_view stays animated on the ring.
+    session.edit("keep alpha_view", [&](Document& d) {
+        for (const std::string& c : d.channels(ring.toStdString()))
+            if (c != "alpha_view") d.removeCurve(ring.toStdString(), c);
+    });
+    curves->setSelectedKeys({{ring.toStdString(), "alpha_view", 1}});
+    curves->frameAll();
+    const QPointF key = curves->keyPos({ring.toStdString(), "alpha_view", 1});
+    const QPointF target = curves->view()->toScreen(48.0, 1.0);
+    test::drag(curves->view(), key.toPoint(), target.toPoint());
+    const double alpha48 = session.document().channelValue(ring.toStdString(), "alpha_view", 48.0);
+    QVERIFY2(std::abs(alpha48 - 1.0) < 0.05, qPrintable(QString::number(alpha48)));
+    QCOMPARE(session.document().curve(ring.toStdString(), "alpha_view")->key(1).time, 48.0);
+
+    // Scrub and play.
+    test::drag(timeline->ruler(), QPoint(static_cast<int>(timeline->ruler()->xOfFrame(1.0)), 20),
+               QPoint(static_cast<int>(timeline->ruler()->xOfFrame(24.0)), 20));
+    QCOMPARE(session.currentFrame(), 24.0);
+    timeline->setLoop(false);
+    timeline->play();
+    timeline->advance(0.5);
+    QCOMPARE(session.currentFrame(), 36.0);
+    timeline->advance(1.0);
+    QVERIFY(!timeline->isPlaying());
+    QCOMPARE(session.currentFrame(), 48.0);
+    if (!qEnvironmentVariableIsEmpty("GLINT_SHOT_DIR")) {
+        timeline->scrubTo(30.0);
+        nodes->frameAll();
+        curves->frameAll();
+        window.grab().save(qEnvironmentVariable("GLINT_SHOT_DIR") + QStringLiteral("/workflow.png"));
+    }
+
+    // Save and bake frames 1-48 with the CLI; frame 30 equals the in-process bake.
+    const QString dir = QStringLiteral(GLINT_GUI_SCRATCH_DIR) + QStringLiteral("/workflow");
+    QDir(dir).removeRecursively();
+    QVERIFY(QDir().mkpath(dir));
+    const std::string preset = (dir + QStringLiteral("/two_layers.json")).toStdString();
+    savePreset(session.document(), preset);
+    QProcess cli;
+    cli.setProcessChannelMode(QProcess::MergedChannels);
+    cli.start(QStringLiteral(GLINT_CLI_PATH),
+              {QStringLiteral("bake"), QString::fromStdString(preset), QStringLiteral("--size"), QStringLiteral("16"),
+               QStringLiteral("--frames"), QStringLiteral("1-48"), QStringLiteral("--layout"), QStringLiteral("latlong"),
+               QStringLiteral("--format"), QStringLiteral("exr"), QStringLiteral("--depth"), QStringLiteral("float"),
+               QStringLiteral("--out"), dir + QStringLiteral("/ring.####.exr")});
+    QVERIFY(cli.waitForFinished(-1));
+    QVERIFY2(cli.exitCode() == 0, cli.readAll().constData());
+    QVERIFY(QFileInfo::exists(dir + QStringLiteral("/ring.0001.exr")));
+    QVERIFY(QFileInfo::exists(dir + QStringLiteral("/ring.0048.exr")));
+    timeline->scrubTo(30.0);
+    const Evaluated ev = session.evaluateNow();
+    QCOMPARE(ev.sphere.layers.size(), std::size_t{2});
+    Baker baker(BakeOptions{1, 0});
+    const RgbaImage mine = baker.bakeLatLong(ev.sphere, ev.scene, 64, 32);
+    const StoredImage theirs = readStoredImage(dir.toStdString() + "/ring.0030.exr");
+    QCOMPARE(theirs.width, 64);
+    QVERIFY(theirs.pixels == mine.rgba);
+    const StoredImage first = readStoredImage(dir.toStdString() + "/ring.0001.exr");
+    QVERIFY(first.pixels != theirs.pixels);   // the animation shows
 }
 
 QTEST_MAIN(TestTimeline)

@@ -46,6 +46,7 @@ double niceStep(double pxPerUnit, double minPx) {
 }
 
 QString numberLabel(double v, double step) {
+    if (std::abs(v) < step * 1e-6) v = 0.0;   // no "-0.0"
     const int decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(step))), 0, 6);
     return QString::number(v, 'f', decimals);
 }

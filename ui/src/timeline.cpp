@@ -179,8 +179,8 @@ void TimelineRuler::mousePressEvent(QMouseEvent* event) {
     bool found = false;
     for (double t : timeline_.keyTimes()) {
         const QPointF c = keyMarkerPos(t);
-        const double d = std::max(std::abs(c.x() - pos.x()), std::abs(c.y() - pos.y()) * 0.5);
-        if (d <= best) {
+        const double d = std::abs(c.x() - pos.x());
+        if (d <= best && std::abs(c.y() - pos.y()) <= 9.0) {
             best = d;
             hit = t;
             found = true;

@@ -167,15 +167,19 @@ void NodeItem::paint(QPainter* painter, const QStyleOptionGraphicsItem* /*option
     painter->setFont(titleFont);
     painter->setPen(Qt::white);
     const QRectF titleText(8.0, 0.0, kNodeWidth - 16.0, kTitleHeight);
-    painter->drawText(titleText, Qt::AlignVCenter | Qt::AlignLeft,
-                      QFontMetricsF(titleFont).elidedText(id_, Qt::ElideRight, kNodeWidth * 0.55));
+    const QString idText = QFontMetricsF(titleFont).elidedText(id_, Qt::ElideRight, titleText.width());
+    painter->drawText(titleText, Qt::AlignVCenter | Qt::AlignLeft, idText);
     QFont small = titleFont;
     small.setBold(false);
     small.setPointSizeF(8.0);
     painter->setFont(small);
     painter->setPen(QColor(0xe8, 0xe8, 0xe8, 200));
-    painter->drawText(titleText, Qt::AlignVCenter | Qt::AlignRight,
-                      QFontMetricsF(small).elidedText(displayName_, Qt::ElideRight, kNodeWidth * 0.42));
+    // The type on the right, in the room the id leaves (left out when there is none).
+    const double room = titleText.width() - QFontMetricsF(titleFont).horizontalAdvance(idText) - 10.0;
+    if (room > 30.0) {
+        painter->drawText(titleText, Qt::AlignVCenter | Qt::AlignRight,
+                          QFontMetricsF(small).elidedText(displayName_, Qt::ElideRight, room));
+    }
 
     // Problem badge.
     if (failing) {
