@@ -250,9 +250,99 @@ TEST(MeshAssimp, Md2) {
     }
 }
 
+// A PMX 2.0 file written field by field after the published format description (UTF-8
+// text, 4-byte indices): a unit quad of two triangles in two materials ("hair" and
+// "face"), one bone. Debian's assimp-testmodels has no MMD sample, so this is the file.
+std::vector<unsigned char> minimalPmx() {
+    std::vector<unsigned char> b;
+    const auto raw = [&](const void* p, std::size_t n) {
+        const auto* c = static_cast<const unsigned char*>(p);
+        b.insert(b.end(), c, c + n);
+    };
+    const auto i32 = [&](std::int32_t v) { raw(&v, 4); };
+    const auto f32 = [&](float v) { raw(&v, 4); };
+    const auto u8 = [&](unsigned char v) { b.push_back(v); };
+    const auto text = [&](const std::string& t) {
+        i32(static_cast<std::int32_t>(t.size()));
+        raw(t.data(), t.size());
+    };
+    raw("PMX ", 4);
+    f32(2.0f);
+    u8(8);
+    for (const int g : {1, 0, 4, 4, 4, 4, 4, 4}) u8(static_cast<unsigned char>(g));   // UTF-8, no extra vec4, index sizes 4
+    text("quad");
+    text("quad");
+    text("");
+    text("");
+    const float verts[4][8] = {{0, 0, 0, 0, 0, 1, 0, 1}, {1, 0, 0, 0, 0, 1, 1, 1}, {1, 1, 0, 0, 0, 1, 1, 0}, {0, 1, 0, 0, 0, 1, 0, 0}};
+    i32(4);
+    for (const auto& v : verts) {
+        for (const float x : v) f32(x);
+        u8(0);      // BDEF1
+        i32(0);     // bone 0
+        f32(1.0f);  // edge scale
+    }
+    i32(6);
+    for (const std::int32_t i : {0, 1, 2, 0, 2, 3}) i32(i);
+    i32(0);   // textures
+    i32(2);   // materials
+    for (const char* name : {"hair", "face"}) {
+        text(name);
+        text(name);
+        for (int k = 0; k < 4; ++k) f32(0.8f);   // diffuse
+        for (int k = 0; k < 3; ++k) f32(0.0f);   // specular
+        f32(5.0f);
+        for (int k = 0; k < 3; ++k) f32(0.2f);   // ambient
+        u8(0);                                   // flags
+        for (int k = 0; k < 4; ++k) f32(0.0f);   // edge colour
+        f32(1.0f);                               // edge size
+        i32(-1);                                 // texture
+        i32(-1);                                 // sphere texture
+        u8(0);                                   // sphere mode
+        u8(1);                                   // shared toon
+        u8(0);                                   // toon 0
+        text("");                                // memo
+        i32(3);                                  // indices of this material
+    }
+    i32(1);   // bones
+    text("root");
+    text("root");
+    for (int k = 0; k < 3; ++k) f32(0.0f);
+    i32(-1);                          // no parent
+    i32(0);                           // layer
+    std::int16_t flags = 0;
+    raw(&flags, 2);
+    for (int k = 0; k < 3; ++k) f32(0.0f);   // tail offset
+    i32(0);   // morphs
+    i32(0);   // display frames
+    i32(0);   // rigid bodies
+    i32(0);   // joints
+    return b;
+}
+
 TEST(MeshAssimp, Pmx) {
-    GTEST_SKIP() << "assimp-testmodels 5.2.5 has no PMX/PMD sample (no MMD folder); "
-                    ".pmx goes through Assimp's MMD importer untested by a real file";
+    const fs::path dir = test::scratchDir("pmx");
+    const fs::path file = dir / "quad.pmx";
+    const std::vector<unsigned char> bytes = minimalPmx();
+    {
+        std::ofstream out(file, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    }
+    const MeshData m = loadMesh(file);
+    EXPECT_EQ(m.triangleCount(), 2u);
+    EXPECT_TRUE(m.hasUvs());
+    ASSERT_EQ(m.subMeshes.size(), 2u);
+    EXPECT_EQ(m.subMeshes[0].triangleCount, 1u);
+    EXPECT_EQ(m.subMeshes[1].triangleCount, 1u);
+    const Aabb box = boundingBox(m);
+    EXPECT_NEAR(glm::length(box.size()), std::sqrt(2.0), 1e-5);
+    // A truncated PMX is refused with the file named.
+    const fs::path cut = dir / "cut.pmx";
+    {
+        std::ofstream out(cut, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size() / 2));
+    }
+    EXPECT_NE(loadError(cut).find("cut.pmx"), std::string::npos);
 }
 
 // ---- Sub-mesh selection ------------------------------------------------------------------
