@@ -1,8 +1,11 @@
-# Qt Test programs for Glint Studio, one per area (test_*.cpp), each run under Xvfb
-# with CTest label `gui`. xvfb-run -a instances race for display numbers when started
+# Qt Test programs for Glint Studio, one per area, each run under Xvfb with CTest label
+# `gui`. xvfb-run -a instances race for display numbers when started
 # together, hence the shared RESOURCE_LOCK.
 find_program(GLINT_XVFB_RUN xvfb-run)
-file(GLOB GLINT_GUI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+set(GLINT_GUI_TEST_SOURCES)
+foreach(_area IN ITEMS uv_canvas inspector files export preview)
+  list(APPEND GLINT_GUI_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_${_area}.cpp")
+endforeach()
 set(GLINT_GUI_ENV
   "QT_QPA_PLATFORM=xcb"
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
@@ -38,3 +41,8 @@ set_tests_properties(gui_studio_screenshot PROPERTIES LABELS gui RESOURCE_LOCK x
 
 # Edit-to-frame latency (docs/PERFORMANCE.md); a program to run by hand, not a test.
 glint_gui_program(glint_studio_latency bench_edit_latency.cpp)
+
+# The node editor, timeline and curve editor tests (issue 6) register themselves.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists_animation.cmake")
+  include("${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists_animation.cmake")
+endif()

@@ -20,6 +20,7 @@ public:
         const auto* o = dynamic_cast<const SnapshotCommand*>(other);
         if (o == nullptr || o->interaction_ != interaction_ || interaction_ == 0) return false;
         after_ = o->after_;
+        setObsolete(after_ == before_);   // a drag that ends where it began leaves no step
         return true;
     }
 
@@ -45,6 +46,10 @@ void DocumentSession::edit(const QString& text, const std::function<void(Documen
 
 void DocumentSession::restore(const Document& doc) {
     document_ = doc;
+    if (!pending_.empty()) {
+        pending_.clear();
+        emit pendingChanged();
+    }
     if (!currentNode_.isEmpty() && document_.findNode(currentNode_.toStdString()) == nullptr) {
         currentNode_.clear();
         emit currentNodeChanged(currentNode_);
@@ -54,6 +59,7 @@ void DocumentSession::restore(const Document& doc) {
 
 void DocumentSession::reset(Document doc, const QString& filePath) {
     undo_.clear();
+    pending_.clear();
     document_ = std::move(doc);
     currentFrame_ = document_.frame;
     setFilePath(filePath);
@@ -101,7 +107,59 @@ Evaluated DocumentSession::evaluateNow() const { return evaluate(document_, eval
 void DocumentSession::setCurrentFrame(double frame) {
     if (frame == currentFrame_) return;
     currentFrame_ = frame;
+    if (!pending_.empty()) {
+        pending_.clear();
+        emit pendingChanged();
+    }
     emit currentFrameChanged(frame);
+}
+
+void DocumentSession::setViewEye(std::optional<glm::dvec3> eye) {
+    if (eye == viewEye_) return;
+    viewEye_ = eye;
+    emit viewEyeChanged();
+}
+
+void DocumentSession::setPendingValue(const std::string& owner, const std::string& channel, double value) {
+    pending_[{owner, channel}] = value;
+    emit pendingChanged();
+}
+
+void DocumentSession::clearPending() {
+    if (pending_.empty()) return;
+    pending_.clear();
+    emit pendingChanged();
+}
+
+bool DocumentSession::commitPending(const std::string& owner, const std::string& channel) {
+    const auto it = pending_.find({owner, channel});
+    if (it == pending_.end()) return false;
+    const double value = it->second;
+    const double frame = currentFrame_;
+    pending_.erase(it);
+    emit pendingChanged();
+    edit(QStringLiteral("Set key %1").arg(QString::fromStdString(channel)),
+         [&](Document& d) { d.setKey(owner, channel, frame, value); });
+    return true;
+}
+
+Document DocumentSession::displayedDocument() const {
+    if (pending_.empty()) return document_;
+    Document d = document_;
+    for (const auto& [key, value] : pending_) {
+        try {
+            d.setKey(key.first, key.second, currentFrame_, value);
+        } catch (const InputError&) {
+            // a value the channel refuses is not shown
+        }
+    }
+    return d;
+}
+
+Evaluated DocumentSession::evaluateDisplayed() const {
+    Evaluated ev = pending_.empty() ? evaluate(document_, evalContext()) : evaluate(displayedDocument(), evalContext());
+    if (viewEye_) ev.scene.eye = *viewEye_;
+    return ev;
 }
 
 void DocumentSession::setCurrentNode(const QString& id) {

@@ -9,8 +9,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <utility>
+
+#include <glm/vec3.hpp>
 
 #include <QObject>
 #include <QString>
@@ -70,7 +75,31 @@ public:
     QString currentNode() const { return currentNode_; }
     void setCurrentNode(const QString& id);
 
+    // --- added for the Studio's preview, canvas and inspector -----------------------------
+    // The eye of the 3D preview's free camera, model-local. When set (the preview's
+    // "highlight follows the view" mode), displayed() drives du, dv with it instead of the
+    // scene camera; absent: the scene camera.
+    std::optional<glm::dvec3> viewEye() const { return viewEye_; }
+    void setViewEye(std::optional<glm::dvec3> eye);
+
+    // Values typed into an animated channel at the current frame but not keyed yet (the
+    // inspector's "changed, not keyed" state). They show in displayed() until the frame
+    // changes, the document changes under them, or commitPending() keys them.
+    using ChannelKey = std::pair<std::string, std::string>;   // (owner, channel)
+    const std::map<ChannelKey, double>& pendingValues() const { return pending_; }
+    void setPendingValue(const std::string& owner, const std::string& channel, double value);
+    void clearPending();
+    // Keys the pending value of a channel at the current frame (one undo step). False if none.
+    bool commitPending(const std::string& owner, const std::string& channel);
+
+    // The document with the pending values keyed in (what the panels show).
+    Document displayedDocument() const;
+    // displayedDocument() evaluated at the current frame, with the view eye applied.
+    Evaluated evaluateDisplayed() const;
+
 signals:
+    void viewEyeChanged();
+    void pendingChanged();
     void documentChanged();   // after every edit, undo, redo and reset
     void meshChanged();
     void currentFrameChanged(double frame);
@@ -90,6 +119,8 @@ private:
     double currentFrame_ = 1.0;
     QString currentNode_;
     std::uint64_t lastInteraction_ = 0;
+    std::optional<glm::dvec3> viewEye_;
+    std::map<ChannelKey, double> pending_;
 };
 
 }  // namespace glint::ui

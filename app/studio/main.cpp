@@ -1,0 +1,91 @@
+// glint-studio: the Qt authoring app (docs/studio.md).
+//
+//   glint-studio [FILE]                    FILE: a preset (.json) or a mesh to import
+//   glint-studio [FILE] --screenshot OUT.png [--size WxH]
+//                                          renders the window once everything is drawn,
+//                                          saves it as PNG and exits (0 ok, 1 failure)
+// With no FILE, the bundled hair sample opens with its angel-ring preset.
+#include <cstdio>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QSurfaceFormat>
+#include <QTimer>
+
+#include "glint/ui/main_window.hpp"
+#include "glint/ui/style.hpp"
+
+namespace {
+
+// The bundled resources: beside the build tree's executable (build/app/studio ->
+// build/resources), else where the build put them.
+QString resourceDir() {
+    const QString beside = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral(GLINT_STUDIO_RESOURCE_RELDIR));
+    if (QFileInfo::exists(QDir(beside).filePath(QStringLiteral("angel_ring.json")))) return QDir::cleanPath(beside);
+    return QStringLiteral(GLINT_STUDIO_RESOURCE_DIR);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // The renderer needs OpenGL 4.1 core; every context of the app shares this format.
+    QSurfaceFormat format;
+    format.setVersion(4, 1);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    format.setDepthBufferSize(24);
+    format.setStencilBufferSize(8);
+    QSurfaceFormat::setDefaultFormat(format);
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("Glint Studio"));
+    QApplication::setOrganizationName(QStringLiteral("Glint"));
+    QApplication::setApplicationVersion(QStringLiteral(GLINT_VERSION));
+    glint::ui::applyStudioStyle(app);
+
+    QCommandLineParser cli;
+    cli.setApplicationDescription(QStringLiteral("Glint Studio: draw stylized hair highlights and bake them."));
+    cli.addHelpOption();
+    cli.addVersionOption();
+    cli.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A preset (.json) or a mesh to open"), QStringLiteral("[FILE]"));
+    const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG and exit"),
+                                  QStringLiteral("OUT.png"));
+    const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1480x900)"),
+                                  QStringLiteral("WxH"));
+    cli.addOption(shot);
+    cli.addOption(size);
+    cli.process(app);
+
+    const bool screenshot = cli.isSet(shot);
+    glint::ui::MainWindow::Options options;
+    options.resourceDir = resourceDir();
+    options.persistLayout = !screenshot;
+    options.autosave = !screenshot;
+    glint::ui::MainWindow window(options);
+
+    const QStringList files = cli.positionalArguments();
+    bool opened = true;
+    if (!files.isEmpty()) opened = window.openFile(files.front());
+    else window.loadSample();
+
+    if (screenshot) {
+        if (cli.isSet(size)) {
+            const QStringList wh = cli.value(size).split(QLatin1Char('x'));
+            if (wh.size() == 2) window.resize(wh[0].toInt(), wh[1].toInt());
+        }
+        window.show();
+        QDir().mkpath(QFileInfo(cli.value(shot)).absolutePath());
+        if (!window.saveScreenshot(cli.value(shot))) {
+            std::fprintf(stderr, "glint-studio: cannot write %s\n", qPrintable(cli.value(shot)));
+            return 1;
+        }
+        if (!opened) std::fprintf(stderr, "glint-studio: %s\n", qPrintable(window.lastError()));
+        return opened ? 0 : 1;
+    }
+
+    window.show();
+    QTimer::singleShot(0, &window, [&window] { window.offerRecovery(); });
+    return app.exec();
+}

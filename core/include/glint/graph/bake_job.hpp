@@ -1,0 +1,98 @@
+#pragma once
+// A bake of one frame or a sequence of a document to image files, as `glint bake` does it
+// (docs/cli.md), for callers that hold the document in memory (Glint Studio's export
+// dialog): the same evaluation, the same baker, layouts, write options and metadata, so
+// the files are byte-identical to the CLI's for the same settings.
+//
+// Everything that can be wrong with the settings or the document is found before the
+// first file is written (prepareBakeJob); runBakeJob then bakes the frames on worker
+// threads and reports each finished frame. A cancel flag stops it between two images;
+// finished images stay in place (each is written under a temporary name and renamed).
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "glint/bake/layout.hpp"
+#include "glint/graph/document.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/io/image.hpp"
+
+namespace glint {
+
+// The settings of one bake; the fields mirror `glint bake`'s options (named in brackets,
+// and in the `where` of the diagnostics).
+struct BakeJob {
+    int size = 256;                          // [--size] N, 1 .. 8192
+    std::string out;                         // [--out] pattern with #### and {face}
+    std::vector<int> frames;                 // [--frames] empty: the document's frame
+    CubeLayout layout = CubeLayout::Faces;   // [--layout]
+    std::optional<ImageFormat> format;       // [--format] absent: from --out's extension
+    std::optional<SampleDepth> depth;        // [--depth] absent: the format's default
+    std::optional<ColorEncoding> color;      // [--color] absent: the format's default
+    std::string latlong;                     // [--latlong] optional pattern
+    std::string preview;                     // [--preview] optional pattern
+    std::optional<glm::dvec3> eye;           // [--camera] model-local eye for every frame
+    std::optional<glm::dvec3> lightPosition; // [--light]
+    std::optional<glm::dvec3> lightDirection;// [--light-dir]
+    std::string node;                        // [--node] guide_sphere to bake; empty: the output
+    int maskHeight = 0;                      // [--mask-height] 0: 2N
+    int threads = 0;                         // [--threads] 0: one per hardware thread
+    bool resume = false;                     // [--resume] skip frames whose files all exist
+};
+
+// One file of a frame.
+struct BakeJobFile {
+    std::string path;
+    std::optional<CubeFace> face;
+    enum class Kind { Layout, LatLong, Preview } kind = Kind::Layout;
+};
+
+// A checked job: the frames, and every file each frame writes.
+struct PreparedBakeJob {
+    BakeJob job;
+    std::vector<int> frames;
+    ImageWriteOptions layoutOptions;
+    std::optional<ImageWriteOptions> latlongOptions, previewOptions;
+    std::vector<std::vector<BakeJobFile>> files;   // per frame, in writing order
+    std::size_t fileCount() const;
+};
+
+struct BakeJobProgress {
+    int frame = 0;
+    std::size_t finished = 0;   // frames done or skipped so far, this one included
+    std::size_t count = 0;      // frames in the job
+    bool skipped = false;       // --resume: the frame's files all existed
+    std::vector<std::string> files;   // written for this frame
+    double seconds = 0.0;
+};
+
+struct BakeJobResult {
+    std::size_t baked = 0;
+    std::size_t skipped = 0;
+    bool cancelled = false;
+    std::vector<std::string> files;   // every file written, in the order they finished
+};
+
+// Checks the settings and evaluates the document at every frame; creates the output
+// folders and checks they are writable. Throws InputError naming the option (where =
+// "--out", "--frames", ...) or the document's node and channel.
+PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, const BakeJob& job);
+
+// Bakes a prepared job. `onFrame` is called from worker threads (one call at a time)
+// after each frame. `cancel` (may be null) is polled before each image: when set, the
+// workers stop and the result says cancelled. Throws RuntimeFailure when a write fails
+// (images finished before stay).
+BakeJobResult runBakeJob(const Document& doc, const EvalContext& context, const PreparedBakeJob& job,
+                         const std::function<void(const BakeJobProgress&)>& onFrame = {},
+                         const std::atomic<bool>* cancel = nullptr);
+
+// Hidden temporaries (".NAME.tmp-PID-N.ext") that a killed bake left in `folder`.
+void removeStaleBakeTemporaries(const std::string& folder);
+
+}  // namespace glint

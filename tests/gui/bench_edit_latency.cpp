@@ -1,0 +1,101 @@
+// Edit-to-frame latency of Glint Studio (docs/PERFORMANCE.md): from moving a control point
+// in the UV canvas to the preview's frame being finished (glFinish after the repaint), with
+// four highlight layers and 512 x 512 cube faces. Run under xvfb-run (llvmpipe here).
+//
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/tests/gui/glint_studio_latency [ITERATIONS]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+
+#include "glint/ui/document_helpers.hpp"
+#include "glint/ui/document_session.hpp"
+#include "glint/ui/preview_widget.hpp"
+#include "glint/ui/uv_canvas.hpp"
+#include "gui_test_support.hpp"
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+void report(const char* what, std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+    std::printf("%-34s median %7.2f ms   p90 %7.2f ms   max %7.2f ms\n", what, at(0.5), at(0.9), v.back());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    glint::test::setUpGuiTestProcess();
+    QApplication app(argc, argv);
+    const int iterations = argc > 1 ? std::max(5, std::atoi(argv[1])) : 60;
+    auto window = glint::test::makeWindow();
+    window->resize(1280, 800);
+    window->show();
+    if (!QTest::qWaitForWindowExposed(window.get())) return 1;
+    if (!window->loadSample()) return 1;
+    auto* session = window->session();
+    auto* preview = window->preview();
+    auto* canvas = window->uvCanvas();
+
+    // Four layers: the ring and three copies of its shape, each following view and light
+    // differently.
+    const glint::Shape ring = std::get<glint::Shape>(*session->document().param("ring", "shape"));
+    session->edit(QStringLiteral("layers"), [&](glint::Document& d) {
+        for (int i = 1; i <= 3; ++i) {
+            const std::string id = glint::ui::addHighlightLayer(d, "layer");
+            glint::Shape s = ring;
+            for (auto& o : s.outlines)
+                for (auto& p : o.points) p.uv += glm::dvec2(0.0, -0.12 * i);
+            d.setParams(id, {{"shape", s}, {"alpha_view", 0.5 * i}, {"alpha_light", 0.2}, {"beta_view", 0.7}, {"softness", 0.01}});
+        }
+    });
+    preview->settings().cubeSize = 512;
+    preview->settings().lookup = glint::render::HighlightLookup::CubeMap;
+    preview->setOrbit({preview->orbit().target, 35.0, 15.0, preview->orbit().distance, 30.0});
+    session->setCurrentNode(QStringLiteral("ring"));
+    canvas->selectAll();
+
+    QOpenGLFunctions* gl = nullptr;
+    const auto frame = [&] {
+        preview->repaint();
+        preview->makeCurrent();
+        if (!gl) gl = preview->context()->functions();
+        gl->glFinish();
+        preview->doneCurrent();
+    };
+    for (int i = 0; i < 5; ++i) frame();   // warm up: mesh upload, shaders, masks
+    if (!preview->hasRenderer()) {
+        std::fprintf(stderr, "no renderer: %s\n", qPrintable(preview->rendererError()));
+        return 1;
+    }
+
+    std::vector<double> editMs, frameMs, totalMs, paintMs;
+    const std::uint64_t drag = session->newInteraction();
+    for (int i = 0; i < iterations; ++i) {
+        const auto t0 = Clock::now();
+        canvas->moveSelection({(i % 2 == 0 ? 1.0 : -1.0) / 512.0, 0.0}, drag);   // one drag step
+        const auto t1 = Clock::now();
+        frame();
+        const auto t2 = Clock::now();
+        editMs.push_back(ms(t1 - t0));
+        frameMs.push_back(ms(t2 - t1));
+        totalMs.push_back(ms(t2 - t0));
+        paintMs.push_back(preview->lastFrameMilliseconds());
+        QApplication::processEvents();
+    }
+    std::printf("Glint Studio edit-to-frame latency: %d iterations, 4 layers, %d^2 cube faces, window %dx%d\n", iterations,
+                preview->settings().cubeSize, preview->width(), preview->height());
+    std::printf("GL: %s\n", qPrintable(preview->contextDescription()));
+    report("edit (document + undo step)", editMs);
+    report("paintGL (renderer calls)", paintMs);
+    report("repaint + glFinish", frameMs);
+    report("edit -> frame finished", totalMs);
+    return 0;
+}

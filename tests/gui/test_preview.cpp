@@ -1,0 +1,124 @@
+// 3D preview: renders the sample through core/render, changing α_v in the inspector
+// changes the picture (and undo brings the same picture back), the debug views render,
+// the read-out shows du and dv, and dragging the guide sphere's centre O moves it.
+#include <QDoubleSpinBox>
+#include <QtTest>
+
+#include "glint/ui/document_session.hpp"
+#include "glint/ui/inspector.hpp"
+#include "glint/ui/preview_widget.hpp"
+#include "gui_test_support.hpp"
+
+namespace {
+
+int differingPixels(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return -1;
+    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
+    int n = 0;
+    for (int r = 0; r < x.height(); ++r) {
+        const uchar* p = x.constScanLine(r);
+        const uchar* q = y.constScanLine(r);
+        for (int c = 0; c < x.width() * 4; c += 4)
+            if (std::abs(p[c] - q[c]) + std::abs(p[c + 1] - q[c + 1]) + std::abs(p[c + 2] - q[c + 2]) > 6) ++n;
+    }
+    return n;
+}
+
+int distinctColours(const QImage& img) {
+    QSet<QRgb> colours;
+    for (int y = 0; y < img.height(); y += 4)
+        for (int x = 0; x < img.width(); x += 4) colours.insert(img.pixel(x, y));
+    return static_cast<int>(colours.size());
+}
+
+}  // namespace
+
+class PreviewTest : public QObject {
+    Q_OBJECT
+
+    std::unique_ptr<glint::ui::MainWindow> window_;
+    glint::ui::PreviewWidget* preview() { return window_->preview(); }
+
+private slots:
+    void init() {
+        window_ = glint::test::makeWindow();
+        window_->resize(900, 600);
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QVERIFY(window_->loadSample());
+        preview()->settings().cubeSize = 128;
+        preview()->settings().samples = 1;
+        QTRY_VERIFY(preview()->hasRenderer() || !preview()->rendererError().isEmpty());
+        QVERIFY2(preview()->hasRenderer(), qPrintable(preview()->rendererError()));
+        window_->session()->setCurrentNode(QStringLiteral("ring"));
+        auto o = preview()->orbit();
+        o.azimuth = 40.0;   // off the front: du = alpha_v * theta(e) / 2pi is not 0
+        preview()->setOrbit(o);
+    }
+    void cleanup() { window_.reset(); }
+
+    void alphaViewChangesThePreview() {
+        const QImage before = preview()->grabFramebuffer();
+        QVERIFY(!before.isNull());
+        QVERIFY(distinctColours(before) > 20);
+        QVERIFY(preview()->readout().contains(QStringLiteral("du")));
+        QVERIFY2(preview()->readout().contains(QStringLiteral("ring  du  0.11")), qPrintable(preview()->readout()));   // ~40 / 360
+
+        window_->inspector()->findChild<QDoubleSpinBox*>(QStringLiteral("spin_ring.alpha_view"))->setValue(0.0);
+        const QImage after = preview()->grabFramebuffer();
+        QVERIFY(preview()->readout().contains(QStringLiteral("ring  du  0.0000")));
+        const int changed = differingPixels(before, after);
+        QVERIFY2(changed > 200, qPrintable(QStringLiteral("%1 pixels changed").arg(changed)));
+
+        window_->session()->undoStack()->undo();
+        const QImage again = preview()->grabFramebuffer();
+        QCOMPARE(differingPixels(before, again), 0);
+    }
+
+    void highlightFollowsTheView() {
+        preview()->settings().view = glint::render::DebugView::HighlightOnly;
+        const QImage a = preview()->grabFramebuffer();
+        auto o = preview()->orbit();
+        o.azimuth = -30.0;
+        preview()->setOrbit(o);
+        const QImage b = preview()->grabFramebuffer();
+        QVERIFY(differingPixels(a, b) > 200);
+        // With "follows view" off the scene camera drives du: the readout says 0 (front).
+        preview()->setFollowsView(false);
+        preview()->grabFramebuffer();
+        QVERIFY(preview()->readout().contains(QStringLiteral("ring  du  0.0000")));
+    }
+
+    void debugViewsRender() {
+        for (const glint::render::DebugView v : glint::render::allDebugViews()) {
+            preview()->settings().view = v;
+            const QImage img = preview()->grabFramebuffer();
+            QVERIFY2(distinctColours(img) > 3, glint::render::debugViewName(v).data());
+        }
+    }
+
+    void draggingTheCentreMovesO() {
+        preview()->grabFramebuffer();
+        const auto o = preview()->originOnScreen();
+        QVERIFY(o.has_value());
+        const glm::dvec3 start = window_->session()->evalContext().defaultOrigin.value();
+        QVERIFY(!window_->session()->document().param("sphere", "center").has_value());
+        const int index = window_->session()->undoStack()->index();
+        const QPoint p = o->toPoint();
+        QTest::mousePress(preview(), Qt::LeftButton, {}, p);
+        QTest::mouseMove(preview(), p + QPoint(10, 0));
+        QTest::mouseMove(preview(), p + QPoint(30, -20));
+        QTest::mouseRelease(preview(), Qt::LeftButton, {}, p + QPoint(30, -20));
+        const auto centre = window_->session()->document().param("sphere", "center");
+        QVERIFY(centre.has_value());
+        const glm::dvec3 c = std::get<glm::dvec3>(*centre);
+        QVERIFY(c != start);
+        QVERIFY(c.y > start.y);   // dragged up
+        QCOMPARE(window_->session()->undoStack()->index(), index + 1);
+        window_->session()->undoStack()->undo();
+        QVERIFY(!window_->session()->document().param("sphere", "center").has_value());
+    }
+};
+
+GLINT_GUI_TEST_MAIN(PreviewTest)
+#include "test_preview.moc"

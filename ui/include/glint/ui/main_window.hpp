@@ -1,0 +1,135 @@
+#pragma once
+// Glint Studio's main window: dockable panels (3D preview, UV canvas, inspector, history,
+// and the panels other parts of the Studio add through addPanel), menus and shortcuts,
+// the status bar, files (new, open, recent, save, save as, import mesh, drag and drop),
+// autosave with crash recovery, and the export dialog. docs/studio.md is the user guide.
+
+#include <optional>
+
+#include <QMainWindow>
+#include <QString>
+#include <QStringList>
+
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QTimer;
+class QUndoView;
+class QUrl;
+
+namespace glint::ui {
+
+class DocumentSession;
+class ExportDialog;
+class Inspector;
+class PreviewWidget;
+class PreviewPanel;
+class UvCanvas;
+class UvCanvasPanel;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    struct Options {
+        // Folder with the bundled presets and the sample mesh (build/resources).
+        QString resourceDir;
+        // Restore the saved window layout and write it back on close.
+        bool persistLayout = true;
+        // Write a recovery file every autosaveSeconds while there are unsaved changes.
+        bool autosave = true;
+        int autosaveSeconds = 30;
+        // Folder for the recovery files; empty: the user's application data folder.
+        QString recoveryDir;
+    };
+
+    explicit MainWindow(Options options, QWidget* parent = nullptr);
+    MainWindow() : MainWindow(Options{}) {}
+    ~MainWindow() override;
+
+    DocumentSession* session() { return session_; }
+
+    // Adds a dockable panel, lists it in the View menu and includes it in the saved layout.
+    void addPanel(QWidget* panel, const QString& title, const QString& objectName, Qt::DockWidgetArea area);
+
+    // --- files (each shows an error dialog and returns false on failure; the open
+    // document is then untouched) ---------------------------------------------------------
+    void newDocument();
+    bool openFile(const QString& path);     // a preset, or a mesh (imported)
+    bool openPreset(const QString& path);
+    // Imports a mesh; with several sub-meshes, `subMesh` picks the hair (absent: ask;
+    // empty string: all of them).
+    bool importMesh(const QString& path, std::optional<QString> subMesh = std::nullopt);
+    bool loadSample();                       // the bundled hair with its angel-ring preset
+    // What a drop of files does: meshes are imported, presets opened. False if none was.
+    bool openDropped(const QList<QUrl>& urls);
+    bool save();
+    bool saveAs();
+    bool saveTo(const QString& path);
+    // Asks to save unsaved changes; false when the user cancels.
+    bool maybeSave();
+    QStringList recentFiles() const;
+
+    // --- recovery -----------------------------------------------------------------------
+    QString autosavePath() const;
+    bool writeAutosave();
+    // Recovery files left by Studio processes that are gone.
+    QStringList findRecoveryFiles() const;
+    // Offers to recover (asks the user); returns true if a document was recovered.
+    bool offerRecovery();
+    bool recoverFrom(const QString& recoveryFile);
+
+    void showExportDialog();
+    ExportDialog* exportDialog() const { return export_; }
+
+    // The window as a PNG once everything is drawn (for --screenshot).
+    bool saveScreenshot(const QString& path);
+
+    PreviewWidget* preview() const;
+    UvCanvas* uvCanvas() const;
+    Inspector* inspector() const { return inspector_; }
+    QMenu* viewMenu() const { return viewMenu_; }
+    // The text of the last error dialog (for tests and logs).
+    QString lastError() const { return lastError_; }
+
+signals:
+    void errorShown(const QString& text);
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
+
+private:
+    void buildMenus();
+    void showError(const QString& title, const QString& text);
+    void addRecent(const QString& path);
+    void refreshRecentMenu();
+    void updateTitle();
+    void showPreferences();
+    void restoreLayout();
+    QDockWidget* makeDock(QWidget* panel, const QString& title, const QString& objectName, Qt::DockWidgetArea area);
+
+    Options options_;
+    DocumentSession* session_;
+    PreviewPanel* previewPanel_ = nullptr;
+    UvCanvasPanel* canvasPanel_ = nullptr;
+    Inspector* inspector_ = nullptr;
+    QUndoView* history_ = nullptr;
+    QDockWidget* historyDock_ = nullptr;
+    ExportDialog* export_ = nullptr;
+    QMenu* fileMenu_ = nullptr;
+    QMenu* recentMenu_ = nullptr;
+    QMenu* viewMenu_ = nullptr;
+    QLabel* frameTime_ = nullptr;
+    QLabel* glInfo_ = nullptr;
+    QTimer* autosaveTimer_ = nullptr;
+    QString lastError_;
+    QByteArray defaultState_;
+    bool layoutRestored_ = false;
+    bool sample_ = false;   // the document is the bundled sample (Save goes to Save As)
+};
+
+// The message of an InputError for a dialog: one line per problem, file and place first.
+QString formatProblems(const std::exception& e);
+
+}  // namespace glint::ui

@@ -1,0 +1,175 @@
+#pragma once
+// The UV canvas: the guide sphere's 2:1 texture space (DESIGN.md, "Texture space"), where
+// the artist draws and edits the outlines of the highlight layers.
+//
+// Shows a grid with the front/back/left/right/top/bottom labels, every layer's mask
+// underneath in its colour, the outlines of the edited layer with their control points,
+// ghost copies one turn to the left and right (the mask wraps in u), and, dashed, each
+// layer's outline shifted by its current (du, dv) — where the highlight is right now for
+// the preview's camera and light.
+//
+// Edits go through DocumentSession::edit; a drag is one undo step. The edited layer is
+// the session's current node when it is a highlight, else the document's first highlight.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <QImage>
+#include <QWidget>
+
+#include <glm/vec2.hpp>
+
+#include "glint/graph/document.hpp"
+#include "glint/ui/document_helpers.hpp"
+#include "glint/shape/shape.hpp"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QToolBar;
+class QAction;
+
+namespace glint::ui {
+
+class DocumentSession;
+
+class UvCanvas : public QWidget {
+    Q_OBJECT
+public:
+    enum class Tool { Select, Draw };
+    // (outline index, point index) in the edited layer's shape.
+    using PointRef = std::pair<int, int>;
+
+    explicit UvCanvas(DocumentSession* session, QWidget* parent = nullptr);
+    ~UvCanvas() override;
+
+    Tool tool() const { return tool_; }
+    void setTool(Tool tool);
+    bool snapToGrid() const { return snap_; }
+    void setSnapToGrid(bool on);
+    // Grid step for snapping and drawing: 1/32 of the canvas height (v), 1/64 in u.
+    static constexpr double kGridV = 1.0 / 32.0;
+    static constexpr double kGridU = 1.0 / 64.0;
+
+    // Canvas <-> widget coordinates (v up; u across twice the height).
+    QPointF toWidget(const glm::dvec2& uv) const;
+    glm::dvec2 toUv(const QPointF& p) const;
+    void frameAll();           // fit [0, 1] x [0, 1] with a margin
+    void zoomBy(double factor, const QPointF& about);
+
+    // The highlight node edited (empty: none in the document).
+    QString layerId() const;
+    // Its static shape (what is edited), empty when there is no layer.
+    Shape layerShape() const;
+
+    const std::set<PointRef>& selection() const { return selection_; }
+    void setSelection(std::set<PointRef> selection);
+    void selectAll();
+    void clearSelection();
+    // Edits of the selection; each is one undo step unless `interaction` is given.
+    void deleteSelection();
+    void toggleSmooth();
+    void setSelectionWeight(double weight);
+    void moveSelection(const glm::dvec2& delta, std::uint64_t interaction = 0);
+    void rotateSelection(double degrees, std::uint64_t interaction = 0);
+    void scaleSelection(double factor, std::uint64_t interaction = 0);
+    // The outline being drawn (Draw tool), in canvas coordinates.
+    const std::vector<glm::dvec2>& pendingOutline() const { return drawing_; }
+    bool closePendingOutline();   // adds it as an outline (needs 3 points); false if it can't
+    void cancelPendingOutline();
+    // Inserts a point on edge (point, point + 1) of an outline at `uv`.
+    void insertPoint(int outline, int afterPoint, const glm::dvec2& uv);
+
+signals:
+    void selectionChanged();
+    void toolChanged(glint::ui::UvCanvas::Tool tool);
+    void statusMessage(const QString& text);
+
+protected:
+    void paintEvent(QPaintEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+
+private:
+    enum class Drag { None, Points, Box, Pan, Modal };
+    enum class Modal { None, Grab, Rotate, Scale };
+    struct LayerView;
+
+    std::vector<LayerView> layers() const;
+    glm::dvec2 snapped(const glm::dvec2& uv) const;
+    std::optional<PointRef> pointAt(const QPointF& p, const Shape& shape) const;
+    std::optional<std::pair<int, int>> edgeAt(const QPointF& p, const Shape& shape) const;
+    std::optional<std::pair<QString, PointRef>> otherLayerPointAt(const QPointF& p) const;
+    glm::dvec2 selectionCentre(const Shape& shape) const;
+    // Replaces the edited layer's shape (creating a layer when there is none).
+    void editShape(const QString& text, const std::function<void(Shape&)>& fn, std::uint64_t interaction = 0);
+    void applyTransform(const QString& text, const std::function<glm::dvec2(const glm::dvec2&)>& map,
+                        std::uint64_t interaction);
+    void pruneSelection();
+    void startModal(Modal modal);
+    void updateModal(const QPointF& mouse);
+    void endModal(bool accept);
+    const QImage& maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const;
+
+    DocumentSession* session_;
+    Tool tool_ = Tool::Select;
+    bool snap_ = false;
+    double scale_ = 200.0;   // pixels per unit of v
+    QPointF origin_;         // widget position of (u, v) = (0, 0)
+    bool framed_ = false;
+
+    std::set<PointRef> selection_;
+    std::vector<glm::dvec2> drawing_;
+    QPointF mouse_;
+    Drag drag_ = Drag::None;
+    QPointF pressPos_;
+    glm::dvec2 pressUv_{0.0};
+    std::optional<PointRef> dragAnchor_;
+    Shape dragStartShape_;
+    std::uint64_t interaction_ = 0;
+    std::set<PointRef> boxStartSelection_;
+    Modal modal_ = Modal::None;
+
+    struct MaskCache {
+        Shape shape;
+        double softness = -1.0;
+        QRgb colour = 0;
+        QImage image;
+    };
+    mutable std::map<QString, MaskCache> masks_;
+};
+
+// The canvas with its tool bar: tools, snapping, layer picker, new layer, corner/smooth,
+// the selection's motion weight, and frame.
+class UvCanvasPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit UvCanvasPanel(DocumentSession* session, QWidget* parent = nullptr);
+    UvCanvas* canvas() const { return canvas_; }
+    QToolBar* toolBar() const { return toolBar_; }
+
+private:
+    void refreshLayers();
+    void refreshWeight();
+
+    DocumentSession* session_;
+    UvCanvas* canvas_;
+    QToolBar* toolBar_;
+    QComboBox* layerBox_;
+    QDoubleSpinBox* weightBox_;
+    QAction* selectAction_;
+    QAction* drawAction_;
+    bool updating_ = false;
+};
+
+}  // namespace glint::ui

@@ -1,0 +1,438 @@
+// The export dialog (glint/ui/export_dialog.hpp).
+#include "glint/ui/export_dialog.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QRegularExpression>
+#include <QCoreApplication>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+#include "glint/bake/frame_range.hpp"
+#include "glint/error.hpp"
+#include "glint/graph/preset.hpp"
+#include "glint/ui/document_session.hpp"
+
+namespace glint::ui {
+
+namespace {
+
+std::optional<glm::dvec3> parseVec(const QString& text, const std::string& option) {
+    const QString t = text.trimmed();
+    if (t.isEmpty()) return std::nullopt;
+    const QStringList parts = t.split(QLatin1Char(','));
+    glm::dvec3 v(0.0);
+    bool good = parts.size() == 3;
+    for (int i = 0; good && i < 3; ++i) {
+        bool ok = false;
+        v[i] = parts[i].trimmed().toDouble(&ok);
+        good = ok && std::isfinite(v[i]);
+    }
+    if (!good) throw InputError(Diagnostic{"", option, "expected three finite numbers X,Y,Z, got '" + t.toStdString() + "'"});
+    return v;
+}
+
+QString q(std::string_view s) { return QString::fromUtf8(s.data(), static_cast<qsizetype>(s.size())); }
+
+QString shellQuote(const QString& s) {
+    if (!s.isEmpty() && s.indexOf(QRegularExpression(QStringLiteral("[^A-Za-z0-9_./,:=+-]"))) < 0) return s;
+    QString out = s;
+    out.replace(QLatin1Char('\''), QStringLiteral("'\\''"));
+    return QLatin1Char('\'') + out + QLatin1Char('\'');
+}
+
+}  // namespace
+
+ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(parent), session_(session) {
+    setObjectName(QStringLiteral("exportDialog"));
+    setWindowTitle(tr("Export"));
+    auto* top = new QVBoxLayout(this);
+
+    auto* what = new QGroupBox(tr("Cube maps"), this);
+    auto* form = new QFormLayout(what);
+    frames_ = new QLineEdit(what);
+    frames_->setObjectName(QStringLiteral("frames"));
+    frames_->setPlaceholderText(tr("1-48, 1-240x2, 1,5,10-20 (empty: the current frame)"));
+    auto* framesRow = new QHBoxLayout;
+    framesRow->addWidget(frames_, 1);
+    auto* current = new QPushButton(tr("Current"), what);
+    auto* shot = new QPushButton(tr("Shot"), what);
+    framesRow->addWidget(current);
+    framesRow->addWidget(shot);
+    connect(current, &QPushButton::clicked, this, [this] {
+        frames_->setText(QString::number(static_cast<int>(std::lround(session_->currentFrame()))));
+    });
+    connect(shot, &QPushButton::clicked, this, [this] {
+        const FrameRange r = session_->document().frameRange();
+        frames_->setText(r.start == r.end ? QString::number(r.start) : QStringLiteral("%1-%2").arg(r.start).arg(r.end));
+    });
+    form->addRow(tr("Frames"), framesRow);
+    size_ = new QSpinBox(what);
+    size_->setObjectName(QStringLiteral("size"));
+    size_->setRange(1, 8192);
+    size_->setValue(256);
+    size_->setSuffix(tr(" px faces"));
+    form->addRow(tr("Size N"), size_);
+    layout_ = new QComboBox(what);
+    layout_->setObjectName(QStringLiteral("layout"));
+    for (const CubeLayout l : kCubeLayouts) layout_->addItem(q(layoutName(l)), static_cast<int>(l));
+    form->addRow(tr("Layout"), layout_);
+    format_ = new QComboBox(what);
+    format_->setObjectName(QStringLiteral("format"));
+    format_->addItem(tr("from the pattern's extension"), QString());
+    for (const char* f : {"png", "exr", "tif"}) format_->addItem(QString::fromLatin1(f), QString::fromLatin1(f));
+    form->addRow(tr("Format"), format_);
+    depth_ = new QComboBox(what);
+    depth_->setObjectName(QStringLiteral("depth"));
+    depth_->addItem(tr("default (8 for PNG/TIFF, half for EXR)"), QString());
+    for (const char* d : {"8", "16", "half", "float"}) depth_->addItem(QString::fromLatin1(d), QString::fromLatin1(d));
+    form->addRow(tr("Depth"), depth_);
+    color_ = new QComboBox(what);
+    color_->setObjectName(QStringLiteral("color"));
+    color_->addItem(tr("default (sRGB for PNG/TIFF, linear for EXR)"), QString());
+    color_->addItem(QStringLiteral("srgb"), QStringLiteral("srgb"));
+    color_->addItem(QStringLiteral("linear"), QStringLiteral("linear"));
+    form->addRow(tr("Colour"), color_);
+    folder_ = new QLineEdit(what);
+    folder_->setObjectName(QStringLiteral("folder"));
+    auto* folderRow = new QHBoxLayout;
+    folderRow->addWidget(folder_, 1);
+    auto* browse = new QPushButton(tr("Browse…"), what);
+    folderRow->addWidget(browse);
+    connect(browse, &QPushButton::clicked, this, [this] {
+        const QString d = QFileDialog::getExistingDirectory(this, tr("Output folder"), folder_->text());
+        if (!d.isEmpty()) folder_->setText(d);
+    });
+    form->addRow(tr("Folder"), folderRow);
+    pattern_ = new QLineEdit(what);
+    pattern_->setObjectName(QStringLiteral("pattern"));
+    pattern_->setToolTip(tr("#### is the zero-padded frame number, {face} the face token (px nx py ny pz nz)"));
+    connect(pattern_, &QLineEdit::textEdited, this, [this] { patternEdited_ = true; });
+    form->addRow(tr("File pattern"), pattern_);
+    latlong_ = new QLineEdit(what);
+    latlong_->setObjectName(QStringLiteral("latlong"));
+    latlong_->setPlaceholderText(tr("optional: also a 4N x 2N lat-long image, e.g. ring_latlong.####.exr"));
+    form->addRow(tr("Lat-long"), latlong_);
+    preview_ = new QLineEdit(what);
+    preview_->setObjectName(QStringLiteral("previewPattern"));
+    preview_->setPlaceholderText(tr("optional: an opaque picture for people, e.g. ring_preview.####.png"));
+    form->addRow(tr("Preview"), preview_);
+    camera_ = new QLineEdit(what);
+    camera_->setObjectName(QStringLiteral("camera"));
+    camera_->setPlaceholderText(tr("optional X,Y,Z: the eye for every frame (else the scene's)"));
+    form->addRow(tr("Camera"), camera_);
+    auto* lightRow = new QHBoxLayout;
+    lightKind_ = new QComboBox(what);
+    lightKind_->setObjectName(QStringLiteral("lightKind"));
+    lightKind_->addItem(tr("point at"));
+    lightKind_->addItem(tr("direction"));
+    light_ = new QLineEdit(what);
+    light_->setObjectName(QStringLiteral("light"));
+    light_->setPlaceholderText(tr("optional X,Y,Z (else the scene's light)"));
+    lightRow->addWidget(lightKind_);
+    lightRow->addWidget(light_, 1);
+    form->addRow(tr("Light"), lightRow);
+    node_ = new QComboBox(what);
+    node_->setObjectName(QStringLiteral("node"));
+    form->addRow(tr("Guide sphere"), node_);
+    maskHeight_ = new QSpinBox(what);
+    maskHeight_->setObjectName(QStringLiteral("maskHeight"));
+    maskHeight_->setRange(0, 16384);
+    maskHeight_->setSpecialValueText(tr("auto (2N)"));
+    form->addRow(tr("Mask height"), maskHeight_);
+    threads_ = new QSpinBox(what);
+    threads_->setObjectName(QStringLiteral("threads"));
+    threads_->setRange(0, 256);
+    threads_->setSpecialValueText(tr("auto"));
+    form->addRow(tr("Threads"), threads_);
+    resume_ = new QCheckBox(tr("skip frames whose files all exist"), what);
+    resume_->setObjectName(QStringLiteral("resume"));
+    form->addRow(tr("Resume"), resume_);
+    top->addWidget(what);
+
+    command_ = new QLabel(this);
+    command_->setObjectName(QStringLiteral("commandLine"));
+    command_->setWordWrap(true);
+    command_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    command_->setStyleSheet(QStringLiteral("font-family: monospace; color: #aab;"));
+    top->addWidget(command_);
+    progress_ = new QProgressBar(this);
+    progress_->setObjectName(QStringLiteral("progress"));
+    progress_->setRange(0, 1);
+    progress_->setValue(0);
+    top->addWidget(progress_);
+    status_ = new QLabel(this);
+    status_->setObjectName(QStringLiteral("status"));
+    status_->setWordWrap(true);
+    top->addWidget(status_);
+
+    auto* buttons = new QDialogButtonBox(this);
+    exportButton_ = buttons->addButton(tr("Bake"), QDialogButtonBox::AcceptRole);
+    exportButton_->setObjectName(QStringLiteral("bakeButton"));
+    auto* presetButton = buttons->addButton(tr("Export Preset…"), QDialogButtonBox::ActionRole);
+    cancelButton_ = buttons->addButton(tr("Cancel Bake"), QDialogButtonBox::RejectRole);
+    cancelButton_->setObjectName(QStringLiteral("cancelButton"));
+    cancelButton_->setEnabled(false);
+    auto* close = buttons->addButton(QDialogButtonBox::Close);
+    top->addWidget(buttons);
+    connect(exportButton_, &QPushButton::clicked, this, [this] { start(); });
+    connect(cancelButton_, &QPushButton::clicked, this, &ExportDialog::cancel);
+    connect(close, &QPushButton::clicked, this, &QDialog::hide);
+    connect(presetButton, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export preset"), folder_->text(), tr("Glint presets (*.json)"));
+        if (!path.isEmpty()) exportPreset(path);
+    });
+
+    const auto updateCommand = [this] { command_->setText(commandLine()); };
+    for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_})
+        connect(e, &QLineEdit::textChanged, this, updateCommand);
+    for (QComboBox* c : {layout_, format_, depth_, color_, lightKind_, node_})
+        connect(c, &QComboBox::currentIndexChanged, this, updateCommand);
+    for (QSpinBox* s : {size_, maskHeight_, threads_}) connect(s, &QSpinBox::valueChanged, this, updateCommand);
+    connect(resume_, &QCheckBox::toggled, this, updateCommand);
+    connect(layout_, &QComboBox::currentIndexChanged, this, [this] { refreshDefaults(); });
+    connect(session_, &DocumentSession::documentChanged, this, [this] { refreshDefaults(); });
+    connect(session_, &DocumentSession::filePathChanged, this, [this] { refreshDefaults(); });
+    folder_->setText(QDir::current().filePath(QStringLiteral("out/export")));
+    refreshDefaults();
+}
+
+ExportDialog::~ExportDialog() {
+    cancel_.store(true);
+    if (worker_.joinable()) worker_.join();
+}
+
+void ExportDialog::refreshDefaults() {
+    const Document& doc = session_->document();
+    if (!patternEdited_) {
+        QString base = QString::fromStdString(doc.name).trimmed();
+        base.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9_-]+")), QStringLiteral("_"));
+        if (base.isEmpty()) base = QStringLiteral("highlight");
+        const auto layout = static_cast<CubeLayout>(layout_->currentData().toInt());
+        pattern_->setText(layout == CubeLayout::Faces       ? base + QStringLiteral("_{face}.####.png")
+                          : layout == CubeLayout::ExrCube   ? base + QStringLiteral(".####.exr")
+                                                            : base + QStringLiteral("_") + q(layoutName(layout)) +
+                                                                  QStringLiteral(".####.png"));
+    }
+    const QString keep = node_->currentData().toString();
+    node_->blockSignals(true);
+    node_->clear();
+    node_->addItem(tr("the output's"), QString());
+    for (const Node& n : doc.nodes())
+        if (n.type == node_types::kGuideSphere) node_->addItem(QString::fromStdString(n.id), QString::fromStdString(n.id));
+    node_->setCurrentIndex(std::max(0, node_->findData(keep)));
+    node_->blockSignals(false);
+    command_->setText(commandLine());
+}
+
+void ExportDialog::setFolder(const QString& folder) { folder_->setText(folder); }
+void ExportDialog::setPattern(const QString& pattern) {
+    pattern_->setText(pattern);
+    patternEdited_ = true;
+}
+void ExportDialog::setFrames(const QString& frames) { frames_->setText(frames); }
+
+void ExportDialog::setJob(const BakeJob& job, const QString& folder, const QString& pattern) {
+    frames_->setText(QString::fromStdString(formatFrameRange(job.frames)));
+    size_->setValue(job.size);
+    layout_->setCurrentIndex(layout_->findData(static_cast<int>(job.layout)));
+    format_->setCurrentIndex(job.format ? format_->findData(q(formatName(*job.format))) : 0);
+    depth_->setCurrentIndex(job.depth ? depth_->findData(q(depthName(*job.depth))) : 0);
+    color_->setCurrentIndex(job.color ? color_->findData(q(encodingName(*job.color))) : 0);
+    setFolder(folder);
+    setPattern(pattern);
+    latlong_->setText(QString::fromStdString(job.latlong));
+    preview_->setText(QString::fromStdString(job.preview));
+    const auto vec = [](const glm::dvec3& v) {
+        return QStringLiteral("%1,%2,%3").arg(v.x, 0, 'g', 17).arg(v.y, 0, 'g', 17).arg(v.z, 0, 'g', 17);
+    };
+    camera_->setText(job.eye ? vec(*job.eye) : QString());
+    if (job.lightPosition) {
+        lightKind_->setCurrentIndex(0);
+        light_->setText(vec(*job.lightPosition));
+    } else if (job.lightDirection) {
+        lightKind_->setCurrentIndex(1);
+        light_->setText(vec(*job.lightDirection));
+    } else {
+        light_->clear();
+    }
+    node_->setCurrentIndex(std::max(0, node_->findData(QString::fromStdString(job.node))));
+    maskHeight_->setValue(job.maskHeight);
+    threads_->setValue(job.threads);
+    resume_->setChecked(job.resume);
+}
+
+BakeJob ExportDialog::job() const {
+    BakeJob j;
+    const QString frames = frames_->text().trimmed();
+    if (!frames.isEmpty()) j.frames = parseFrameRange(frames.toStdString(), "--frames");
+    j.size = size_->value();
+    j.layout = static_cast<CubeLayout>(layout_->currentData().toInt());
+    if (const QString f = format_->currentData().toString(); !f.isEmpty()) j.format = formatFromName(f.toStdString());
+    if (const QString d = depth_->currentData().toString(); !d.isEmpty()) j.depth = depthFromName(d.toStdString());
+    if (const QString c = color_->currentData().toString(); !c.isEmpty()) j.color = encodingFromName(c.toStdString());
+    const QDir folder(folder_->text().trimmed().isEmpty() ? QStringLiteral(".") : folder_->text().trimmed());
+    const auto inFolder = [&](const QString& p) { return p.trimmed().isEmpty() ? std::string() : folder.filePath(p.trimmed()).toStdString(); };
+    j.out = inFolder(pattern_->text());
+    j.latlong = inFolder(latlong_->text());
+    j.preview = inFolder(preview_->text());
+    j.eye = parseVec(camera_->text(), "--camera");
+    if (lightKind_->currentIndex() == 0) j.lightPosition = parseVec(light_->text(), "--light");
+    else j.lightDirection = parseVec(light_->text(), "--light-dir");
+    j.node = node_->currentData().toString().toStdString();
+    j.maskHeight = maskHeight_->value();
+    j.threads = threads_->value();
+    j.resume = resume_->isChecked();
+    return j;
+}
+
+QString ExportDialog::commandLine() const {
+    const QString preset = session_->filePath().isEmpty() ? QStringLiteral("PRESET.json") : session_->filePath();
+    QStringList a{QStringLiteral("glint"), QStringLiteral("bake"), shellQuote(preset)};
+    const auto add = [&](const QString& opt, const QString& value) {
+        if (!value.trimmed().isEmpty()) a << opt << shellQuote(value.trimmed());
+    };
+    const QDir folder(folder_->text().trimmed().isEmpty() ? QStringLiteral(".") : folder_->text().trimmed());
+    add(QStringLiteral("--frames"), frames_->text());
+    a << QStringLiteral("--size") << QString::number(size_->value());
+    if (layout_->currentIndex() != 0) add(QStringLiteral("--layout"), layout_->currentText());
+    add(QStringLiteral("--format"), format_->currentData().toString());
+    add(QStringLiteral("--depth"), depth_->currentData().toString());
+    add(QStringLiteral("--color"), color_->currentData().toString());
+    add(QStringLiteral("--out"), folder.filePath(pattern_->text().trimmed()));
+    if (!latlong_->text().trimmed().isEmpty()) add(QStringLiteral("--latlong"), folder.filePath(latlong_->text().trimmed()));
+    if (!preview_->text().trimmed().isEmpty()) add(QStringLiteral("--preview"), folder.filePath(preview_->text().trimmed()));
+    add(QStringLiteral("--camera"), camera_->text());
+    add(lightKind_->currentIndex() == 0 ? QStringLiteral("--light") : QStringLiteral("--light-dir"), light_->text());
+    add(QStringLiteral("--node"), node_->currentData().toString());
+    if (maskHeight_->value() > 0) a << QStringLiteral("--mask-height") << QString::number(maskHeight_->value());
+    if (threads_->value() > 0) a << QStringLiteral("--threads") << QString::number(threads_->value());
+    if (resume_->isChecked()) a << QStringLiteral("--resume");
+    return a.join(QLatin1Char(' '));
+}
+
+void ExportDialog::setRunning(bool on) {
+    running_ = on;
+    exportButton_->setEnabled(!on);
+    cancelButton_->setEnabled(on);
+}
+
+bool ExportDialog::start() {
+    if (running_) return false;
+    if (worker_.joinable()) worker_.join();
+    lastError_.clear();
+    written_.clear();
+    const Document doc = session_->document();
+    EvalContext ctx = session_->evalContext();
+    ctx.frame.reset();
+    PreparedBakeJob prepared;
+    try {
+        prepared = prepareBakeJob(doc, ctx, job());
+    } catch (const InputError& e) {
+        QStringList lines;
+        for (const Diagnostic& d : e.diagnostics()) lines << QString::fromStdString(d.format());
+        lastError_ = lines.join(QLatin1Char('\n'));
+        status_->setText(tr("Nothing was written:\n%1").arg(lastError_));
+        emit bakeFinished(false, false);
+        return false;
+    } catch (const std::exception& e) {
+        lastError_ = QString::fromUtf8(e.what());
+        status_->setText(tr("Nothing was written:\n%1").arg(lastError_));
+        emit bakeFinished(false, false);
+        return false;
+    }
+    const int count = static_cast<int>(prepared.frames.size());
+    progress_->setRange(0, count);
+    progress_->setValue(0);
+    status_->setText(tr("Baking %n frame(s)…", nullptr, count));
+    cancel_.store(false);
+    setRunning(true);
+    worker_ = std::thread([this, doc, ctx, prepared, count] {
+        bool ok = true, cancelled = false;
+        QString error;
+        QStringList files;
+        try {
+            const BakeJobResult r = runBakeJob(
+                doc, ctx, prepared,
+                [this, count](const BakeJobProgress& p) {
+                    const int done = static_cast<int>(p.finished);
+                    QMetaObject::invokeMethod(
+                        this, [this, done, count] {
+                            progress_->setValue(done);
+                            emit progressed(done, count);
+                        },
+                        Qt::QueuedConnection);
+                },
+                &cancel_);
+            cancelled = r.cancelled;
+            for (const std::string& f : r.files) files << QString::fromStdString(f);
+        } catch (const std::exception& e) {
+            ok = false;
+            error = QString::fromUtf8(e.what());
+        }
+        QMetaObject::invokeMethod(
+            this, [this, ok, cancelled, error, files] { finish(ok, cancelled, error, files); }, Qt::QueuedConnection);
+    });
+    return true;
+}
+
+void ExportDialog::finish(bool ok, bool cancelled, const QString& error, const QStringList& files) {
+    if (worker_.joinable()) worker_.join();
+    setRunning(false);
+    written_ = files;
+    lastError_ = error;
+    if (!ok) status_->setText(tr("The bake failed: %1\n(images finished before stay in place)").arg(error));
+    else if (cancelled) status_->setText(tr("Cancelled: %n file(s) written; tick Resume to complete later.", nullptr, static_cast<int>(files.size())));
+    else status_->setText(tr("Done: %n file(s) written.", nullptr, static_cast<int>(files.size())));
+    emit bakeFinished(ok, cancelled);
+}
+
+void ExportDialog::cancel() { cancel_.store(true); }
+
+void ExportDialog::wait() {
+    while (running_) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    }
+}
+
+bool ExportDialog::exportPreset(const QString& path) {
+    Document doc = session_->document();
+    // Keep the mesh path pointing at the same file from the new folder.
+    if (doc.mesh && !session_->meshPath().isEmpty()) {
+        const std::filesystem::path mesh = std::filesystem::absolute(session_->meshPath().toStdString());
+        std::error_code ec;
+        const auto rel = std::filesystem::relative(mesh, std::filesystem::absolute(path.toStdString()).parent_path(), ec);
+        doc.mesh = (ec || rel.empty() ? mesh : rel).string();
+    }
+    try {
+        savePreset(doc, path.toStdString());
+    } catch (const std::exception& e) {
+        lastError_ = QString::fromUtf8(e.what());
+        status_->setText(tr("The preset was not written: %1").arg(lastError_));
+        return false;
+    }
+    status_->setText(tr("Preset written: %1").arg(path));
+    return true;
+}
+
+void ExportDialog::closeEvent(QCloseEvent* event) {
+    // Closing hides; a running bake goes on and reports in the status bar.
+    QDialog::closeEvent(event);
+}
+
+}  // namespace glint::ui

@@ -1,0 +1,980 @@
+// The UV canvas (glint/ui/uv_canvas.hpp).
+#include "glint/ui/uv_canvas.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QAction>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+
+#include "glint/error.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/math/angles.hpp"
+#include "glint/shape/mask.hpp"
+#include "glint/ui/document_session.hpp"
+#include "glint/ui/style.hpp"
+
+namespace glint::ui {
+
+namespace {
+
+double pointDistance(const QPointF& a, const QPointF& b) {
+    const QPointF d = a - b;
+    return std::sqrt(d.x() * d.x() + d.y() * d.y());
+}
+
+double segmentDistance(const QPointF& p, const QPointF& a, const QPointF& b) {
+    const QPointF ab = b - a;
+    const double len2 = ab.x() * ab.x() + ab.y() * ab.y();
+    double t = len2 > 0.0 ? ((p.x() - a.x()) * ab.x() + (p.y() - a.y()) * ab.y()) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return pointDistance(p, a + t * ab);
+}
+
+constexpr double kPointRadius = 5.0;
+constexpr double kPickRadius = 8.0;
+
+}  // namespace
+
+struct UvCanvas::LayerView {
+    QString id;
+    QColor colour;
+    std::optional<LayerSpec> spec;   // evaluated at the current frame (when it evaluates)
+    std::optional<Offset> offset;    // its current (du, dv)
+    Shape drawn;                     // the static shape
+};
+
+// ---------------------------------------------------------------------------------------
+// UvCanvas
+
+UvCanvas::UvCanvas(DocumentSession* session, QWidget* parent) : QWidget(parent), session_(session) {
+    setObjectName(QStringLiteral("uvCanvas"));
+    setFocusPolicy(Qt::StrongFocus);
+    setMouseTracking(true);
+    setMinimumSize(320, 180);
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    connect(session_, &DocumentSession::documentChanged, this, [this] {
+        pruneSelection();
+        update();
+    });
+    connect(session_, &DocumentSession::currentNodeChanged, this, [this] {
+        selection_.clear();
+        emit selectionChanged();
+        update();
+    });
+    connect(session_, &DocumentSession::currentFrameChanged, this, [this] { update(); });
+    connect(session_, &DocumentSession::viewEyeChanged, this, [this] { update(); });
+    connect(session_, &DocumentSession::pendingChanged, this, [this] { update(); });
+    connect(session_, &DocumentSession::meshChanged, this, [this] { update(); });
+}
+
+UvCanvas::~UvCanvas() = default;
+
+void UvCanvas::setTool(Tool tool) {
+    if (tool == tool_) return;
+    if (tool_ == Tool::Draw) drawing_.clear();
+    tool_ = tool;
+    setCursor(tool == Tool::Draw ? Qt::CrossCursor : Qt::ArrowCursor);
+    emit toolChanged(tool);
+    emit statusMessage(tool == Tool::Draw ? tr("Draw: click to add points; click the first point or press Enter to close, Esc to cancel")
+                                          : tr("Select: click or box-drag points; G move, R rotate, S scale, C corner/smooth"));
+    update();
+}
+
+void UvCanvas::setSnapToGrid(bool on) {
+    snap_ = on;
+    update();
+}
+
+QPointF UvCanvas::toWidget(const glm::dvec2& uv) const {
+    return {origin_.x() + uv.x * 2.0 * scale_, origin_.y() - uv.y * scale_};
+}
+
+glm::dvec2 UvCanvas::toUv(const QPointF& p) const {
+    return {(p.x() - origin_.x()) / (2.0 * scale_), (origin_.y() - p.y()) / scale_};
+}
+
+void UvCanvas::frameAll() {
+    const double margin = 0.06;
+    const double w = std::max(1, width());
+    const double h = std::max(1, height());
+    scale_ = std::min(w / (2.0 * (1.0 + 2.0 * margin)), h / (1.0 + 2.0 * margin));
+    origin_ = QPointF(0.5 * w - scale_, 0.5 * h + 0.5 * scale_);
+    framed_ = true;
+    update();
+}
+
+void UvCanvas::zoomBy(double factor, const QPointF& about) {
+    const glm::dvec2 uv = toUv(about);
+    scale_ = std::clamp(scale_ * factor, 20.0, 40000.0);
+    const QPointF moved = toWidget(uv);
+    origin_ += about - moved;
+    update();
+}
+
+void UvCanvas::resizeEvent(QResizeEvent* event) {
+    QWidget::resizeEvent(event);
+    frameAll();
+}
+
+QString UvCanvas::layerId() const {
+    const Document& doc = session_->document();
+    const QString current = session_->currentNode();
+    if (!current.isEmpty()) {
+        const Node* n = doc.findNode(current.toStdString());
+        if (n && n->type == node_types::kHighlight) return current;
+    }
+    const auto layers = highlightLayers(doc);
+    return layers.empty() ? QString() : QString::fromStdString(layers.front());
+}
+
+Shape UvCanvas::layerShape() const {
+    const QString id = layerId();
+    if (id.isEmpty()) return {};
+    const auto v = session_->document().param(id.toStdString(), "shape");
+    return v ? std::get<Shape>(*v) : Shape{};
+}
+
+std::vector<UvCanvas::LayerView> UvCanvas::layers() const {
+    std::vector<LayerView> out;
+    const Document& doc = session_->document();
+    std::optional<Evaluated> ev;
+    try {
+        ev = session_->evaluateDisplayed();
+    } catch (const std::exception&) {
+    }
+    const auto ids = highlightLayers(doc);
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        LayerView lv;
+        lv.id = QString::fromStdString(ids[i]);
+        lv.colour = layerColour(static_cast<int>(i));
+        lv.drawn = std::get<Shape>(*doc.param(ids[i], "shape"));
+        if (ev) {
+            for (const LayerSpec& l : ev->sphere.layers)
+                if (l.name == ids[i]) {
+                    lv.spec = l;
+                    lv.offset = computeOffset(l.motion, ev->scene.eye, ev->scene.light, ev->sphere.origin);
+                }
+        }
+        out.push_back(std::move(lv));
+    }
+    return out;
+}
+
+glm::dvec2 UvCanvas::snapped(const glm::dvec2& uv) const {
+    if (!snap_) return uv;
+    return {std::round(uv.x / kGridU) * kGridU, std::round(uv.y / kGridV) * kGridV};
+}
+
+std::optional<UvCanvas::PointRef> UvCanvas::pointAt(const QPointF& p, const Shape& shape) const {
+    std::optional<PointRef> best;
+    double bestD = kPickRadius;
+    for (std::size_t o = 0; o < shape.outlines.size(); ++o)
+        for (std::size_t i = 0; i < shape.outlines[o].points.size(); ++i) {
+            const double d = pointDistance(p, toWidget(shape.outlines[o].points[i].uv));
+            if (d <= bestD) {
+                bestD = d;
+                best = PointRef{static_cast<int>(o), static_cast<int>(i)};
+            }
+        }
+    return best;
+}
+
+std::optional<std::pair<int, int>> UvCanvas::edgeAt(const QPointF& p, const Shape& shape) const {
+    std::optional<std::pair<int, int>> best;
+    double bestD = kPickRadius;
+    for (std::size_t o = 0; o < shape.outlines.size(); ++o) {
+        const auto& pts = shape.outlines[o].points;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const QPointF a = toWidget(pts[i].uv);
+            const QPointF b = toWidget(pts[(i + 1) % pts.size()].uv);
+            const double d = segmentDistance(p, a, b);
+            if (d <= bestD) {
+                bestD = d;
+                best = std::pair{static_cast<int>(o), static_cast<int>(i)};
+            }
+        }
+    }
+    return best;
+}
+
+std::optional<std::pair<QString, UvCanvas::PointRef>> UvCanvas::otherLayerPointAt(const QPointF& p) const {
+    const QString mine = layerId();
+    const Document& doc = session_->document();
+    for (const std::string& id : highlightLayers(doc)) {
+        if (QString::fromStdString(id) == mine) continue;
+        const Shape s = std::get<Shape>(*doc.param(id, "shape"));
+        if (auto hit = pointAt(p, s)) return std::pair{QString::fromStdString(id), *hit};
+    }
+    return std::nullopt;
+}
+
+void UvCanvas::setSelection(std::set<PointRef> selection) {
+    selection_ = std::move(selection);
+    pruneSelection();
+    emit selectionChanged();
+    update();
+}
+
+void UvCanvas::selectAll() {
+    std::set<PointRef> all;
+    const Shape s = layerShape();
+    for (std::size_t o = 0; o < s.outlines.size(); ++o)
+        for (std::size_t i = 0; i < s.outlines[o].points.size(); ++i)
+            all.insert({static_cast<int>(o), static_cast<int>(i)});
+    setSelection(std::move(all));
+}
+
+void UvCanvas::clearSelection() { setSelection({}); }
+
+void UvCanvas::pruneSelection() {
+    const Shape s = layerShape();
+    bool changed = false;
+    for (auto it = selection_.begin(); it != selection_.end();) {
+        const bool ok = it->first >= 0 && static_cast<std::size_t>(it->first) < s.outlines.size() && it->second >= 0 &&
+                        static_cast<std::size_t>(it->second) < s.outlines[static_cast<std::size_t>(it->first)].points.size();
+        if (ok) {
+            ++it;
+        } else {
+            it = selection_.erase(it);
+            changed = true;
+        }
+    }
+    if (changed) emit selectionChanged();
+}
+
+void UvCanvas::editShape(const QString& text, const std::function<void(Shape&)>& fn, std::uint64_t interaction) {
+    const std::string current = layerId().toStdString();
+    std::string created;
+    try {
+        session_->edit(
+            text,
+            [&](Document& d) {
+                std::string id = current;
+                if (id.empty()) id = created = addHighlightLayer(d);
+                Shape s = std::get<Shape>(*d.param(id, "shape"));
+                fn(s);
+                d.setParam(id, "shape", s);
+            },
+            interaction);
+    } catch (const InputError& e) {
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+        return;
+    }
+    if (!created.empty()) session_->setCurrentNode(QString::fromStdString(created));
+}
+
+glm::dvec2 UvCanvas::selectionCentre(const Shape& shape) const {
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (const auto& [o, i] : selection_) {
+        const glm::dvec2 uv = shape.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].uv;
+        lo = glm::min(lo, uv);
+        hi = glm::max(hi, uv);
+    }
+    return 0.5 * (lo + hi);
+}
+
+void UvCanvas::applyTransform(const QString& text, const std::function<glm::dvec2(const glm::dvec2&)>& map,
+                              std::uint64_t interaction) {
+    if (selection_.empty()) return;
+    const auto sel = selection_;
+    editShape(
+        text,
+        [&](Shape& s) {
+            for (const auto& [o, i] : sel) {
+                auto& p = s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)];
+                p.uv = map(p.uv);
+            }
+        },
+        interaction);
+}
+
+void UvCanvas::moveSelection(const glm::dvec2& delta, std::uint64_t interaction) {
+    applyTransform(tr("Move points"), [&](const glm::dvec2& uv) { return uv + delta; }, interaction);
+}
+
+// Rotations and scales act in the canvas's square-pixel space (2u, v), so that they look
+// the same on screen as they do on the sphere's equator.
+void UvCanvas::rotateSelection(double degrees, std::uint64_t interaction) {
+    const glm::dvec2 c = selectionCentre(layerShape());
+    const double a = degrees * kPi / 180.0;
+    const double cs = std::cos(a), sn = std::sin(a);
+    applyTransform(
+        tr("Rotate points"),
+        [&](const glm::dvec2& uv) {
+            const glm::dvec2 d{2.0 * (uv.x - c.x), uv.y - c.y};
+            const glm::dvec2 r{cs * d.x - sn * d.y, sn * d.x + cs * d.y};
+            return glm::dvec2{c.x + 0.5 * r.x, c.y + r.y};
+        },
+        interaction);
+}
+
+void UvCanvas::scaleSelection(double factor, std::uint64_t interaction) {
+    const glm::dvec2 c = selectionCentre(layerShape());
+    applyTransform(tr("Scale points"), [&](const glm::dvec2& uv) { return c + factor * (uv - c); }, interaction);
+}
+
+void UvCanvas::deleteSelection() {
+    if (selection_.empty()) return;
+    const auto sel = selection_;
+    selection_.clear();
+    editShape(tr("Delete points"), [&](Shape& s) {
+        for (auto it = sel.rbegin(); it != sel.rend(); ++it) {
+            auto& pts = s.outlines[static_cast<std::size_t>(it->first)].points;
+            pts.erase(pts.begin() + it->second);
+        }
+        // An outline left with fewer than three points goes entirely.
+        std::erase_if(s.outlines, [](const Outline& o) { return o.points.size() < limits::kMinPointsPerOutline; });
+    });
+    emit selectionChanged();
+}
+
+void UvCanvas::toggleSmooth() {
+    if (selection_.empty()) return;
+    const Shape s0 = layerShape();
+    bool anyCorner = false;
+    for (const auto& [o, i] : selection_)
+        anyCorner = anyCorner || !s0.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].smooth;
+    const auto sel = selection_;
+    editShape(anyCorner ? tr("Make points smooth") : tr("Make points corners"), [&](Shape& s) {
+        for (const auto& [o, i] : sel) s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].smooth = anyCorner;
+    });
+}
+
+void UvCanvas::setSelectionWeight(double weight) {
+    if (selection_.empty()) return;
+    const auto sel = selection_;
+    editShape(tr("Set point weight"), [&](Shape& s) {
+        for (const auto& [o, i] : sel) s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].weight = weight;
+    });
+}
+
+bool UvCanvas::closePendingOutline() {
+    if (drawing_.size() < limits::kMinPointsPerOutline) {
+        emit statusMessage(tr("An outline needs at least 3 points"));
+        return false;
+    }
+    Outline outline;
+    for (const glm::dvec2& uv : drawing_) outline.points.push_back({uv, 1.0, false});
+    drawing_.clear();
+    std::size_t index = 0;
+    editShape(tr("Draw outline"), [&](Shape& s) {
+        index = s.outlines.size();
+        s.outlines.push_back(outline);
+    });
+    std::set<PointRef> sel;
+    for (std::size_t i = 0; i < outline.points.size(); ++i)
+        sel.insert({static_cast<int>(index), static_cast<int>(i)});
+    setSelection(std::move(sel));
+    update();
+    return true;
+}
+
+void UvCanvas::cancelPendingOutline() {
+    drawing_.clear();
+    update();
+}
+
+void UvCanvas::insertPoint(int outline, int afterPoint, const glm::dvec2& uv) {
+    bool smooth = false;
+    editShape(tr("Insert point"), [&](Shape& s) {
+        auto& pts = s.outlines.at(static_cast<std::size_t>(outline)).points;
+        const std::size_t a = static_cast<std::size_t>(afterPoint);
+        smooth = pts.at(a).smooth && pts.at((a + 1) % pts.size()).smooth;
+        const double w = 0.5 * (pts[a].weight + pts[(a + 1) % pts.size()].weight);
+        pts.insert(pts.begin() + afterPoint + 1, ControlPoint{uv, w, smooth});
+    });
+    setSelection({{outline, afterPoint + 1}});
+}
+
+// --- modal transforms (G, R, S) --------------------------------------------------------
+
+void UvCanvas::startModal(Modal modal) {
+    if (selection_.empty()) return;
+    modal_ = modal;
+    drag_ = Drag::Modal;
+    pressPos_ = mouse_;
+    dragStartShape_ = layerShape();
+    interaction_ = session_->newInteraction();
+    emit statusMessage(modal == Modal::Grab     ? tr("Move: move the mouse, click or Enter to confirm, Esc to cancel")
+                       : modal == Modal::Rotate ? tr("Rotate: move the mouse around the selection, click or Enter to confirm")
+                                                : tr("Scale: move the mouse from the selection, click or Enter to confirm"));
+}
+
+void UvCanvas::updateModal(const QPointF& mouse) {
+    const auto sel = selection_;
+    const Shape start = dragStartShape_;
+    std::function<glm::dvec2(const glm::dvec2&)> map;
+    if (modal_ == Modal::Grab) {
+        glm::dvec2 delta = toUv(mouse) - toUv(pressPos_);
+        if (snap_) delta = {std::round(delta.x / kGridU) * kGridU, std::round(delta.y / kGridV) * kGridV};
+        map = [delta](const glm::dvec2& uv) { return uv + delta; };
+    } else {
+        selection_ = sel;
+        const glm::dvec2 c = selectionCentre(start);
+        const QPointF cw = toWidget(c);
+        const QPointF a = pressPos_ - cw, b = mouse - cw;
+        if (modal_ == Modal::Rotate) {
+            double ang = std::atan2(-b.y(), b.x()) - std::atan2(-a.y(), a.x());
+            if (snap_) ang = std::round(ang / (kPi / 12.0)) * (kPi / 12.0);
+            const double cs = std::cos(ang), sn = std::sin(ang);
+            map = [=](const glm::dvec2& uv) {
+                const glm::dvec2 d{2.0 * (uv.x - c.x), uv.y - c.y};
+                return glm::dvec2{c.x + 0.5 * (cs * d.x - sn * d.y), c.y + sn * d.x + cs * d.y};
+            };
+        } else {
+            const double la = std::max(1.0, pointDistance(pressPos_, cw));
+            double f = pointDistance(mouse, cw) / la;
+            if (snap_) f = std::round(f * 10.0) / 10.0;
+            map = [=](const glm::dvec2& uv) { return c + f * (uv - c); };
+        }
+    }
+    editShape(
+        modal_ == Modal::Grab ? tr("Move points") : modal_ == Modal::Rotate ? tr("Rotate points") : tr("Scale points"),
+        [&](Shape& s) {
+            s = start;
+            for (const auto& [o, i] : sel) {
+                auto& p = s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)];
+                p.uv = map(p.uv);
+            }
+        },
+        interaction_);
+}
+
+void UvCanvas::endModal(bool accept) {
+    if (modal_ == Modal::None) return;
+    if (!accept) {
+        const Shape start = dragStartShape_;
+        editShape(tr("Move points"), [&](Shape& s) { s = start; }, interaction_);
+    }
+    modal_ = Modal::None;
+    drag_ = Drag::None;
+    interaction_ = 0;
+    update();
+}
+
+// --- mouse and keys ---------------------------------------------------------------------
+
+void UvCanvas::mousePressEvent(QMouseEvent* event) {
+    const QPointF p = event->position();
+    mouse_ = p;
+    setFocus(Qt::MouseFocusReason);
+    if (drag_ == Drag::Modal) {
+        endModal(event->button() == Qt::LeftButton);
+        return;
+    }
+    if (event->button() == Qt::MiddleButton ||
+        (event->button() == Qt::LeftButton && (event->modifiers() & Qt::AltModifier))) {
+        drag_ = Drag::Pan;
+        pressPos_ = p;
+        setCursor(Qt::ClosedHandCursor);
+        return;
+    }
+    if (event->button() == Qt::RightButton) {
+        if (tool_ == Tool::Draw && !drawing_.empty()) cancelPendingOutline();
+        return;
+    }
+    if (event->button() != Qt::LeftButton) return;
+
+    if (tool_ == Tool::Draw) {
+        if (drawing_.size() >= limits::kMinPointsPerOutline && pointDistance(p, toWidget(drawing_.front())) <= kPickRadius) {
+            closePendingOutline();
+            return;
+        }
+        drawing_.push_back(snapped(toUv(p)));
+        update();
+        return;
+    }
+
+    const Shape shape = layerShape();
+    const bool shift = (event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier)) != 0;
+    if (auto hit = pointAt(p, shape)) {
+        if (shift) {
+            auto sel = selection_;
+            if (!sel.erase(*hit)) sel.insert(*hit);
+            setSelection(std::move(sel));
+            if (!selection_.contains(*hit)) return;
+        } else if (!selection_.contains(*hit)) {
+            setSelection({*hit});
+        }
+        drag_ = Drag::Points;
+        dragAnchor_ = *hit;
+        dragStartShape_ = shape;
+        pressPos_ = p;
+        interaction_ = session_->newInteraction();
+        return;
+    }
+    if (auto other = otherLayerPointAt(p)) {
+        session_->setCurrentNode(other->first);
+        setSelection({other->second});
+        drag_ = Drag::Points;
+        dragAnchor_ = other->second;
+        dragStartShape_ = layerShape();
+        pressPos_ = p;
+        interaction_ = session_->newInteraction();
+        return;
+    }
+    drag_ = Drag::Box;
+    pressPos_ = p;
+    boxStartSelection_ = shift ? selection_ : std::set<PointRef>{};
+    if (!shift) setSelection({});
+}
+
+void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
+    const QPointF p = event->position();
+    const QPointF last = mouse_;
+    mouse_ = p;
+    switch (drag_) {
+        case Drag::Pan:
+            origin_ += p - last;
+            update();
+            return;
+        case Drag::Modal:
+            updateModal(p);
+            return;
+        case Drag::Points: {
+            if (!dragAnchor_) return;
+            const auto& anchor = dragStartShape_.outlines[static_cast<std::size_t>(dragAnchor_->first)]
+                                     .points[static_cast<std::size_t>(dragAnchor_->second)];
+            const glm::dvec2 target = snapped(anchor.uv + (toUv(p) - toUv(pressPos_)));
+            const glm::dvec2 delta = target - anchor.uv;
+            const auto sel = selection_;
+            const Shape start = dragStartShape_;
+            editShape(
+                tr("Move points"),
+                [&](Shape& s) {
+                    s = start;
+                    for (const auto& [o, i] : sel)
+                        s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].uv += delta;
+                },
+                interaction_);
+            return;
+        }
+        case Drag::Box: {
+            const QRectF box = QRectF(pressPos_, p).normalized();
+            auto sel = boxStartSelection_;
+            const Shape s = layerShape();
+            for (std::size_t o = 0; o < s.outlines.size(); ++o)
+                for (std::size_t i = 0; i < s.outlines[o].points.size(); ++i)
+                    if (box.contains(toWidget(s.outlines[o].points[i].uv)))
+                        sel.insert({static_cast<int>(o), static_cast<int>(i)});
+            if (sel != selection_) {
+                selection_ = std::move(sel);
+                emit selectionChanged();
+            }
+            update();
+            return;
+        }
+        case Drag::None:
+            break;
+    }
+    if (tool_ == Tool::Draw) update();
+    const glm::dvec2 uv = toUv(p);
+    emit statusMessage(QStringLiteral("u %1  v %2").arg(uv.x, 0, 'f', 4).arg(uv.y, 0, 'f', 4));
+}
+
+void UvCanvas::mouseReleaseEvent(QMouseEvent* event) {
+    if (drag_ == Drag::Modal) return;
+    if (drag_ == Drag::Pan) setCursor(tool_ == Tool::Draw ? Qt::CrossCursor : Qt::ArrowCursor);
+    drag_ = Drag::None;
+    dragAnchor_.reset();
+    interaction_ = 0;
+    update();
+    QWidget::mouseReleaseEvent(event);
+}
+
+void UvCanvas::mouseDoubleClickEvent(QMouseEvent* event) {
+    const QPointF p = event->position();
+    if (event->button() != Qt::LeftButton) return;
+    if (tool_ == Tool::Draw) {
+        // The first click of the double click added the point; the second closes.
+        if (drawing_.size() >= limits::kMinPointsPerOutline) closePendingOutline();
+        return;
+    }
+    const Shape shape = layerShape();
+    if (pointAt(p, shape)) return;
+    if (auto edge = edgeAt(p, shape)) insertPoint(edge->first, edge->second, snapped(toUv(p)));
+}
+
+void UvCanvas::wheelEvent(QWheelEvent* event) {
+    const double steps = event->angleDelta().y() / 120.0;
+    if (steps != 0.0) zoomBy(std::pow(1.15, steps), event->position());
+    event->accept();
+}
+
+void UvCanvas::keyPressEvent(QKeyEvent* event) {
+    const int key = event->key();
+    if (drag_ == Drag::Modal) {
+        if (key == Qt::Key_Escape) endModal(false);
+        else if (key == Qt::Key_Return || key == Qt::Key_Enter) endModal(true);
+        return;
+    }
+    if (tool_ == Tool::Draw) {
+        if (key == Qt::Key_Return || key == Qt::Key_Enter) {
+            closePendingOutline();
+            return;
+        }
+        if (key == Qt::Key_Escape) {
+            if (drawing_.empty()) setTool(Tool::Select);
+            else cancelPendingOutline();
+            return;
+        }
+        if (key == Qt::Key_Backspace && !drawing_.empty()) {
+            drawing_.pop_back();
+            update();
+            return;
+        }
+    }
+    const bool plain = (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) == 0;
+    if (plain) {
+        switch (key) {
+            case Qt::Key_Delete:
+            case Qt::Key_Backspace: deleteSelection(); return;
+            case Qt::Key_Escape: clearSelection(); return;
+            case Qt::Key_G: startModal(Modal::Grab); return;
+            case Qt::Key_R: startModal(Modal::Rotate); return;
+            case Qt::Key_S: startModal(Modal::Scale); return;
+            case Qt::Key_C: toggleSmooth(); return;
+            case Qt::Key_A: selectAll(); return;
+            case Qt::Key_P: setTool(Tool::Draw); return;
+            case Qt::Key_V: setTool(Tool::Select); return;
+            case Qt::Key_Home: frameAll(); return;
+            default: break;
+        }
+    }
+    QWidget::keyPressEvent(event);
+}
+
+// --- painting ---------------------------------------------------------------------------
+
+const QImage& UvCanvas::maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const {
+    MaskCache& c = masks_[id];
+    if (c.shape == shape && c.softness == softness && c.colour == colour.rgba() && !c.image.isNull()) return c.image;
+    c.shape = shape;
+    c.softness = softness;
+    c.colour = colour.rgba();
+    MaskOptions mo;
+    mo.width = 512;
+    mo.height = 256;
+    mo.softness = softness;
+    const MaskRaster m = rasterizeMask(shape, mo);
+    if (m.empty()) {
+        c.image = QImage(1, 1, QImage::Format_ARGB32_Premultiplied);
+        c.image.fill(Qt::transparent);
+        c.image.setText(QStringLiteral("rowBegin"), QStringLiteral("0"));
+        c.image.setText(QStringLiteral("rows"), QStringLiteral("0"));
+        return c.image;
+    }
+    QImage img(m.width, m.rowCount, QImage::Format_ARGB32_Premultiplied);
+    for (int r = 0; r < m.rowCount; ++r) {
+        auto* line = reinterpret_cast<QRgb*>(img.scanLine(m.rowCount - 1 - r));   // v up
+        for (int x = 0; x < m.width; ++x) {
+            const float a = m.values[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.width) + static_cast<std::size_t>(x)];
+            const int alpha = static_cast<int>(std::lround(std::clamp(a, 0.0f, 1.0f) * 140.0f));
+            line[x] = qPremultiply(qRgba(colour.red(), colour.green(), colour.blue(), alpha));
+        }
+    }
+    img.setText(QStringLiteral("rowBegin"), QString::number(m.rowBegin));
+    img.setText(QStringLiteral("rows"), QString::number(m.rowCount));
+    c.image = std::move(img);
+    return c.image;
+}
+
+void UvCanvas::paintEvent(QPaintEvent*) {
+    if (!framed_) frameAll();
+    QPainter p(this);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.fillRect(rect(), QColor(24, 25, 29));
+
+    const auto rectOf = [&](double u0, double v0, double u1, double v1) {
+        return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
+    };
+    // The sphere's texture space and its wrapped copies on either side.
+    p.fillRect(rectOf(-1.0, 0.0, 0.0, 1.0), QColor(33, 34, 40));
+    p.fillRect(rectOf(1.0, 0.0, 2.0, 1.0), QColor(33, 34, 40));
+    p.fillRect(rectOf(0.0, 0.0, 1.0, 1.0), QColor(42, 44, 52));
+
+    const std::vector<LayerView> views = layers();
+    const QString edited = layerId();
+
+    // Masks underneath, in the layers' colours (wrapped copies included).
+    for (const LayerView& lv : views) {
+        const Shape& shape = lv.spec ? lv.spec->shape : lv.drawn;
+        const double softness = lv.spec ? lv.spec->softness : 0.0;
+        const QImage& img = maskImage(lv.id, shape, softness, lv.colour);
+        const int rows = img.text(QStringLiteral("rows")).toInt();
+        if (rows == 0) continue;
+        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / 256.0;
+        const double v1 = v0 + rows / 256.0;
+        for (int k = -1; k <= 1; ++k) p.drawImage(rectOf(k, v0, k + 1.0, v1), img);
+    }
+
+    // Grid.
+    const QRectF sphereRect = rectOf(0.0, 0.0, 1.0, 1.0);
+    if (snap_ && kGridV * scale_ >= 6.0) {
+        p.setPen(QPen(QColor(255, 255, 255, 14), 1.0));
+        for (int i = 0; i <= 64; ++i) {
+            const double x = toWidget({i * kGridU, 0.0}).x();
+            p.drawLine(QPointF(x, sphereRect.top()), QPointF(x, sphereRect.bottom()));
+        }
+        for (int j = 0; j <= 32; ++j) {
+            const double y = toWidget({0.0, j * kGridV}).y();
+            p.drawLine(QPointF(sphereRect.left(), y), QPointF(sphereRect.right(), y));
+        }
+    }
+    for (int i = -8; i <= 16; ++i) {   // every 45 degrees of longitude
+        const double u = i / 8.0;
+        const bool major = i % 4 == 0 || i % 4 == 2;
+        p.setPen(QPen(QColor(255, 255, 255, i == 4 ? 70 : major ? 40 : 20), 1.0));
+        const double x = toWidget({u, 0.0}).x();
+        p.drawLine(QPointF(x, sphereRect.top()), QPointF(x, sphereRect.bottom()));
+    }
+    for (int j = 0; j <= 8; ++j) {   // every 22.5 degrees of latitude
+        p.setPen(QPen(QColor(255, 255, 255, j == 4 ? 70 : j % 2 == 0 ? 36 : 18), 1.0));
+        const double y = toWidget({0.0, j / 8.0}).y();
+        p.drawLine(QPointF(toWidget({-1.0, 0.0}).x(), y), QPointF(toWidget({2.0, 0.0}).x(), y));
+    }
+    p.setPen(QPen(QColor(255, 255, 255, 110), 1.0));
+    p.drawRect(sphereRect);
+
+    // Labels.
+    QFont f = font();
+    f.setPointSizeF(std::max(7.0, f.pointSizeF() * 0.9));
+    p.setFont(f);
+    p.setPen(QColor(200, 205, 215, 170));
+    const struct {
+        double u;
+        const char* text;
+    } longitudes[] = {{0.0, "back  −Z"}, {0.25, "right  −X"}, {0.5, "front  +Z"}, {0.75, "left  +X"}, {1.0, "back  −Z"}};
+    for (const auto& l : longitudes) {
+        const QPointF at = toWidget({l.u, 1.0});
+        p.drawText(QRectF(at.x() - 60, at.y() - 18, 120, 16), Qt::AlignCenter, QString::fromUtf8(l.text));
+    }
+    {
+        const QPointF top = toWidget({0.0, 1.0});
+        const QPointF bottom = toWidget({0.0, 0.0});
+        p.drawText(QRectF(top.x() + 4, top.y() + 2, 120, 16), Qt::AlignLeft | Qt::AlignTop, tr("top  +Y"));
+        p.drawText(QRectF(bottom.x() + 4, bottom.y() - 18, 120, 16), Qt::AlignLeft | Qt::AlignBottom, tr("bottom  −Y"));
+        p.drawText(QRectF(toWidget({-1.0, 1.0}).x() + 4, top.y() + 2, 200, 16), Qt::AlignLeft | Qt::AlignTop,
+                   tr("wrapped copy"));
+        p.drawText(QRectF(toWidget({1.0, 1.0}).x() + 4, top.y() + 2, 200, 16), Qt::AlignLeft | Qt::AlignTop,
+                   tr("wrapped copy"));
+    }
+
+    const double tol = std::max(1e-5, 0.35 / (2.0 * scale_));
+    const auto outlinePath = [&](const Outline& o, double du, double dv) {
+        QPainterPath path;
+        Shape one;
+        one.outlines.push_back(o);
+        const auto polys = flattenShape(one, tol);
+        for (const Polygon& poly : polys) {
+            if (poly.empty()) continue;
+            path.moveTo(toWidget(poly.front() + glm::dvec2(du, dv)));
+            for (std::size_t i = 1; i < poly.size(); ++i) path.lineTo(toWidget(poly[i] + glm::dvec2(du, dv)));
+            path.closeSubpath();
+        }
+        return path;
+    };
+
+    // The shifted outlines: where each highlight is for the current camera and light.
+    for (const LayerView& lv : views) {
+        if (!lv.spec || !lv.offset) continue;
+        const Shape shifted = displaceShape(lv.spec->shape, {lv.offset->du, lv.offset->dv});
+        QColor c = lv.colour.lighter(140);
+        c.setAlpha(lv.id == edited ? 230 : 140);
+        QPen pen(c, 1.5, Qt::DashLine);
+        p.setPen(pen);
+        p.setBrush(Qt::NoBrush);
+        for (const Outline& o : shifted.outlines)
+            for (int k = -1; k <= 1; ++k) {
+                const double du = k - std::floor(lv.offset->du);   // keep the copy nearest [0, 1)
+                p.drawPath(outlinePath(o, du, 0.0));
+            }
+    }
+
+    // Drawn outlines: the other layers thin, the edited one with its points.
+    for (const LayerView& lv : views) {
+        const bool isEdited = lv.id == edited;
+        for (int k = -1; k <= 1; ++k) {
+            QColor c = lv.colour;
+            c.setAlpha(k == 0 ? (isEdited ? 255 : 150) : (isEdited ? 90 : 50));
+            p.setPen(QPen(c, isEdited && k == 0 ? 2.0 : 1.2));
+            for (const Outline& o : lv.drawn.outlines) p.drawPath(outlinePath(o, k, 0.0));
+        }
+    }
+    if (!edited.isEmpty()) {
+        const Shape shape = layerShape();
+        QColor col = views.empty() ? QColor(255, 160, 60) : QColor(255, 160, 60);
+        for (const LayerView& lv : views)
+            if (lv.id == edited) col = lv.colour;
+        for (std::size_t o = 0; o < shape.outlines.size(); ++o)
+            for (std::size_t i = 0; i < shape.outlines[o].points.size(); ++i) {
+                const ControlPoint& cp = shape.outlines[o].points[i];
+                const QPointF at = toWidget(cp.uv);
+                const bool sel = selection_.contains({static_cast<int>(o), static_cast<int>(i)});
+                p.setPen(QPen(sel ? QColor(255, 255, 255) : col.darker(160), 1.2));
+                p.setBrush(sel ? QColor(255, 236, 140) : col);
+                const double r = sel ? kPointRadius + 1.0 : kPointRadius;
+                if (cp.smooth) p.drawEllipse(at, r, r);
+                else p.drawRect(QRectF(at.x() - r, at.y() - r, 2 * r, 2 * r));
+                if (cp.weight != 1.0) {
+                    p.setPen(QColor(230, 230, 240));
+                    p.drawText(at + QPointF(r + 3, -r - 2), QStringLiteral("w %1").arg(cp.weight, 0, 'g', 3));
+                }
+            }
+    }
+
+    // The outline being drawn.
+    if (tool_ == Tool::Draw && !drawing_.empty()) {
+        p.setPen(QPen(QColor(255, 236, 140), 1.5));
+        p.setBrush(Qt::NoBrush);
+        for (std::size_t i = 1; i < drawing_.size(); ++i) p.drawLine(toWidget(drawing_[i - 1]), toWidget(drawing_[i]));
+        p.setPen(QPen(QColor(255, 236, 140, 150), 1.0, Qt::DashLine));
+        p.drawLine(toWidget(drawing_.back()), toWidget(snapped(toUv(mouse_))));
+        for (std::size_t i = 0; i < drawing_.size(); ++i) {
+            const QPointF at = toWidget(drawing_[i]);
+            const bool closing = i == 0 && drawing_.size() >= 3 && pointDistance(mouse_, at) <= kPickRadius;
+            p.setPen(QPen(Qt::white, 1.0));
+            p.setBrush(closing ? QColor(120, 255, 160) : QColor(255, 236, 140));
+            p.drawRect(QRectF(at.x() - kPointRadius, at.y() - kPointRadius, 2 * kPointRadius, 2 * kPointRadius));
+        }
+    }
+
+    if (drag_ == Drag::Box) {
+        p.setPen(QPen(QColor(140, 190, 255), 1.0, Qt::DashLine));
+        p.setBrush(QColor(140, 190, 255, 40));
+        p.drawRect(QRectF(pressPos_, mouse_).normalized());
+    }
+
+    // Read-out: the edited layer and where it is now.
+    QString hud = edited.isEmpty() ? tr("No highlight layer: press P and click to draw one")
+                                   : tr("Layer %1").arg(edited);
+    for (const LayerView& lv : views)
+        if (lv.id == edited && lv.offset)
+            hud += QStringLiteral("   du %1  dv %2").arg(lv.offset->du, 0, 'f', 3).arg(lv.offset->dv, 0, 'f', 3);
+    hud += tool_ == Tool::Draw ? tr("   [draw]") : QString();
+    if (modal_ != Modal::None)
+        hud += modal_ == Modal::Grab ? tr("   [move]") : modal_ == Modal::Rotate ? tr("   [rotate]") : tr("   [scale]");
+    p.setPen(QColor(220, 222, 230));
+    p.drawText(QRectF(8, height() - 22, width() - 16, 18), Qt::AlignLeft | Qt::AlignVCenter, hud);
+}
+
+// ---------------------------------------------------------------------------------------
+// UvCanvasPanel
+
+UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
+    : QWidget(parent), session_(session), canvas_(new UvCanvas(session, this)), toolBar_(new QToolBar(this)) {
+    setObjectName(QStringLiteral("uvCanvasPanel"));
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    layout->addWidget(toolBar_);
+    layout->addWidget(canvas_, 1);
+    toolBar_->setIconSize(QSize(16, 16));
+
+    selectAction_ = toolBar_->addAction(tr("Select"));
+    selectAction_->setCheckable(true);
+    selectAction_->setChecked(true);
+    selectAction_->setToolTip(tr("Select and drag points (V)"));
+    drawAction_ = toolBar_->addAction(tr("Draw"));
+    drawAction_->setCheckable(true);
+    drawAction_->setToolTip(tr("Draw a new outline by clicking points (P)"));
+    connect(selectAction_, &QAction::triggered, this, [this] { canvas_->setTool(UvCanvas::Tool::Select); });
+    connect(drawAction_, &QAction::triggered, this, [this] { canvas_->setTool(UvCanvas::Tool::Draw); });
+    connect(canvas_, &UvCanvas::toolChanged, this, [this](UvCanvas::Tool t) {
+        selectAction_->setChecked(t == UvCanvas::Tool::Select);
+        drawAction_->setChecked(t == UvCanvas::Tool::Draw);
+    });
+    QAction* snap = toolBar_->addAction(tr("Snap"));
+    snap->setCheckable(true);
+    snap->setToolTip(tr("Snap points to the grid (1/64 u, 1/32 v)"));
+    connect(snap, &QAction::toggled, canvas_, &UvCanvas::setSnapToGrid);
+    toolBar_->addSeparator();
+    QAction* smooth = toolBar_->addAction(tr("Corner/Smooth"));
+    smooth->setToolTip(tr("Toggle the selected points between corner and smooth (C)"));
+    connect(smooth, &QAction::triggered, canvas_, &UvCanvas::toggleSmooth);
+    toolBar_->addWidget(new QLabel(tr(" Weight "), toolBar_));
+    weightBox_ = new QDoubleSpinBox(toolBar_);
+    weightBox_->setObjectName(QStringLiteral("pointWeight"));
+    weightBox_->setRange(-limits::kMaxPointWeight, limits::kMaxPointWeight);
+    weightBox_->setDecimals(3);
+    weightBox_->setSingleStep(0.1);
+    weightBox_->setKeyboardTracking(false);
+    weightBox_->setToolTip(tr("Motion weight of the selected points: drawn at c + w (du, dv)"));
+    toolBar_->addWidget(weightBox_);
+    connect(weightBox_, &QDoubleSpinBox::valueChanged, this, [this](double w) {
+        if (!updating_) canvas_->setSelectionWeight(w);
+    });
+    toolBar_->addSeparator();
+    toolBar_->addWidget(new QLabel(tr(" Layer "), toolBar_));
+    layerBox_ = new QComboBox(toolBar_);
+    layerBox_->setObjectName(QStringLiteral("layerBox"));
+    layerBox_->setMinimumContentsLength(10);
+    toolBar_->addWidget(layerBox_);
+    connect(layerBox_, &QComboBox::activated, this, [this](int i) {
+        if (!updating_) session_->setCurrentNode(layerBox_->itemData(i).toString());
+    });
+    QAction* add = toolBar_->addAction(tr("+ Layer"));
+    add->setToolTip(tr("Add a highlight layer to the guide sphere"));
+    connect(add, &QAction::triggered, this, [this] {
+        std::string id;
+        try {
+            session_->edit(tr("Add layer"), [&](Document& d) { id = addHighlightLayer(d); });
+        } catch (const InputError& e) {
+            emit canvas_->statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+            return;
+        }
+        session_->setCurrentNode(QString::fromStdString(id));
+        canvas_->setTool(UvCanvas::Tool::Draw);
+    });
+    toolBar_->addSeparator();
+    QAction* frame = toolBar_->addAction(tr("Frame"));
+    frame->setToolTip(tr("Fit the canvas (Home)"));
+    connect(frame, &QAction::triggered, canvas_, &UvCanvas::frameAll);
+
+    connect(session_, &DocumentSession::documentChanged, this, [this] {
+        refreshLayers();
+        refreshWeight();
+    });
+    connect(session_, &DocumentSession::currentNodeChanged, this, [this] { refreshLayers(); });
+    connect(canvas_, &UvCanvas::selectionChanged, this, [this] { refreshWeight(); });
+    refreshLayers();
+    refreshWeight();
+}
+
+void UvCanvasPanel::refreshLayers() {
+    updating_ = true;
+    layerBox_->clear();
+    const auto ids = highlightLayers(session_->document());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        QPixmap swatch(12, 12);
+        swatch.fill(layerColour(static_cast<int>(i)));
+        layerBox_->addItem(QIcon(swatch), QString::fromStdString(ids[i]), QString::fromStdString(ids[i]));
+    }
+    layerBox_->setCurrentIndex(layerBox_->findData(canvas_->layerId()));
+    updating_ = false;
+}
+
+void UvCanvasPanel::refreshWeight() {
+    updating_ = true;
+    const auto& sel = canvas_->selection();
+    weightBox_->setEnabled(!sel.empty());
+    if (!sel.empty()) {
+        const Shape s = canvas_->layerShape();
+        const auto [o, i] = *sel.begin();
+        weightBox_->setValue(s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].weight);
+    }
+    updating_ = false;
+}
+
+}  // namespace glint::ui
