@@ -413,6 +413,40 @@ TEST(GpuFrame, HighlightOnlyOnTheChosenSubMesh) {
     EXPECT_GT(right, 20);
 }
 
+// A mesh with a base colour texture (glTF BoxTextured: the Cesium logo) is drawn with it.
+TEST(GpuFrame, BaseColourTextureIsSampled) {
+    glContext();
+    const std::filesystem::path file = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+    ASSERT_TRUE(std::filesystem::exists(file)) << file << " missing: run scripts/setup-deps.sh (assimp-testmodels)";
+    const MeshData mesh = loadMesh(file);
+    ASSERT_FALSE(mesh.subMeshes.at(0).baseColorTexture.empty());
+    MeshData plain = mesh;
+    plain.subMeshes[0].baseColorTexture.clear();
+    render::FrameInputs in = ringOn(mesh, {0.6, 0.7, 1.0}, 1.0);
+    render::RenderSettings s;
+    s.view = render::DebugView::DiffuseOnly;
+    s.samples = 1;
+    s.outline = false;
+    const auto draw = [&](const MeshData& m, std::vector<std::string>* warnings) {
+        render::Renderer renderer;
+        renderer.setMesh(m);
+        if (warnings) *warnings = renderer.warnings();
+        render::OffscreenTarget target(96, 96);
+        renderer.render(in, s, target.target());
+        return target.read();
+    };
+    std::vector<std::string> warnings;
+    const render::Rgba8Image textured = draw(mesh, &warnings);
+    EXPECT_TRUE(warnings.empty()) << (warnings.empty() ? "" : warnings.front());
+    const render::Rgba8Image untextured = draw(plain, nullptr);
+    int changed = 0;
+    for (std::size_t i = 0; i < textured.rgba.size(); i += 4)
+        if (std::abs(int(textured.rgba[i]) - int(untextured.rgba[i])) > 20 ||
+            std::abs(int(textured.rgba[i + 2]) - int(untextured.rgba[i + 2])) > 20)
+            ++changed;
+    EXPECT_GT(changed, 200);   // the logo's colours, not the flat base colour
+}
+
 // Golden image of the bundled sample (cube map, MSAA, outline) against a PNG rendered
 // by this renderer on Mesa llvmpipe. GLINT_UPDATE_GOLDEN=1 rewrites it.
 TEST(GpuFrame, HairSampleGoldenImage) {
