@@ -101,6 +101,7 @@ Inspector::Inspector(DocumentSession* session, QWidget* parent) : QScrollArea(pa
     setObjectName(QStringLiteral("inspector"));
     setWidgetResizable(true);
     setFrameShape(QFrame::NoFrame);
+    setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     const auto onChange = [this] {
         if (structureKey() != builtFor_) rebuild();
         else refresh();
@@ -306,6 +307,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             auto* slider = new QSlider(Qt::Horizontal);
             slider->setObjectName(QStringLiteral("slider_") + objBase);
             slider->setRange(0, kSliderSteps);
+            slider->setMinimumWidth(40);
             auto* spin = new QDoubleSpinBox;
             spin->setObjectName(QStringLiteral("spin_") + objBase);
             spin->setRange(spec.min.value_or(-1e6), spec.max.value_or(1e6));
@@ -364,7 +366,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
                 s->setKeyboardTracking(false);
                 s->setToolTip(QString(QChar::fromLatin1(comps[k])));
                 s->setButtonSymbols(QAbstractSpinBox::NoButtons);
-                s->setMinimumWidth(52);
+                s->setMinimumWidth(44);
                 h->addWidget(s, 1);
                 spins.push_back(s);
                 connect(s, &QDoubleSpinBox::valueChanged, this, [this, id, ch](double v) {

@@ -105,14 +105,16 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     setAcceptDrops(true);
     setDockNestingEnabled(true);
     setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
-    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 
     // The preview is the central widget; everything else docks around it.
     previewPanel_ = new PreviewPanel(session_, this);
     setCentralWidget(previewPanel_);
     canvasPanel_ = new UvCanvasPanel(session_, this);
+    canvasPanel_->setMinimumWidth(420);
     inspector_ = new Inspector(session_, this);
+    inspector_->setMinimumWidth(340);
     history_ = new QUndoView(session_->undoStack(), this);
     history_->setObjectName(QStringLiteral("historyView"));
     history_->setEmptyLabel(tr("<opened>"));
@@ -162,9 +164,9 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     // Panels of the other parts of the Studio (node editor, timeline, curve editor) are
     // added here, before the layout is restored.
 
-    resize(1480, 900);
+    resize(1600, 1000);
     resizeDocks({findChild<QDockWidget*>(QStringLiteral("uvCanvasDock")), findChild<QDockWidget*>(QStringLiteral("inspectorDock"))},
-                {560, 400}, Qt::Horizontal);
+                {540, 380}, Qt::Horizontal);
     defaultState_ = saveState();
     restoreLayout();
     newDocument();

@@ -878,7 +878,10 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
+    auto* layerBar = new QToolBar(this);
+    layerBar->setIconSize(QSize(16, 16));
     layout->addWidget(toolBar_);
+    layout->addWidget(layerBar);
     layout->addWidget(canvas_, 1);
     toolBar_->setIconSize(QSize(16, 16));
 
@@ -899,32 +902,35 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
     snap->setCheckable(true);
     snap->setToolTip(tr("Snap points to the grid (1/64 u, 1/32 v)"));
     connect(snap, &QAction::toggled, canvas_, &UvCanvas::setSnapToGrid);
+    QAction* frame = toolBar_->addAction(tr("Frame"));
+    frame->setToolTip(tr("Fit the canvas (Home)"));
+    connect(frame, &QAction::triggered, canvas_, &UvCanvas::frameAll);
     toolBar_->addSeparator();
     QAction* smooth = toolBar_->addAction(tr("Corner/Smooth"));
     smooth->setToolTip(tr("Toggle the selected points between corner and smooth (C)"));
     connect(smooth, &QAction::triggered, canvas_, &UvCanvas::toggleSmooth);
-    toolBar_->addWidget(new QLabel(tr(" Weight "), toolBar_));
-    weightBox_ = new QDoubleSpinBox(toolBar_);
+    layerBar->addWidget(new QLabel(tr(" Weight "), layerBar));
+    weightBox_ = new QDoubleSpinBox(layerBar);
     weightBox_->setObjectName(QStringLiteral("pointWeight"));
     weightBox_->setRange(-limits::kMaxPointWeight, limits::kMaxPointWeight);
     weightBox_->setDecimals(3);
     weightBox_->setSingleStep(0.1);
     weightBox_->setKeyboardTracking(false);
     weightBox_->setToolTip(tr("Motion weight of the selected points: drawn at c + w (du, dv)"));
-    toolBar_->addWidget(weightBox_);
+    layerBar->addWidget(weightBox_);
     connect(weightBox_, &QDoubleSpinBox::valueChanged, this, [this](double w) {
         if (!updating_) canvas_->setSelectionWeight(w);
     });
-    toolBar_->addSeparator();
-    toolBar_->addWidget(new QLabel(tr(" Layer "), toolBar_));
-    layerBox_ = new QComboBox(toolBar_);
+    layerBar->addSeparator();
+    layerBar->addWidget(new QLabel(tr(" Layer "), layerBar));
+    layerBox_ = new QComboBox(layerBar);
     layerBox_->setObjectName(QStringLiteral("layerBox"));
     layerBox_->setMinimumContentsLength(10);
-    toolBar_->addWidget(layerBox_);
+    layerBar->addWidget(layerBox_);
     connect(layerBox_, &QComboBox::activated, this, [this](int i) {
         if (!updating_) session_->setCurrentNode(layerBox_->itemData(i).toString());
     });
-    QAction* add = toolBar_->addAction(tr("+ Layer"));
+    QAction* add = layerBar->addAction(tr("+ Layer"));
     add->setToolTip(tr("Add a highlight layer to the guide sphere"));
     connect(add, &QAction::triggered, this, [this] {
         std::string id;
@@ -937,10 +943,6 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
         session_->setCurrentNode(QString::fromStdString(id));
         canvas_->setTool(UvCanvas::Tool::Draw);
     });
-    toolBar_->addSeparator();
-    QAction* frame = toolBar_->addAction(tr("Frame"));
-    frame->setToolTip(tr("Fit the canvas (Home)"));
-    connect(frame, &QAction::triggered, canvas_, &UvCanvas::frameAll);
 
     connect(session_, &DocumentSession::documentChanged, this, [this] {
         refreshLayers();
