@@ -40,6 +40,7 @@
 #include "glint/error.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/io/mesh.hpp"
+#include "glint/ui/animation_panels.hpp"
 #include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
 #include "glint/ui/export_dialog.hpp"
@@ -163,6 +164,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
 
     // Panels of the other parts of the Studio (node editor, timeline, curve editor) are
     // added here, before the layout is restored.
+    addAnimationPanels(*this);
 
     resize(1600, 1000);
     resizeDocks({findChild<QDockWidget*>(QStringLiteral("uvCanvasDock")), findChild<QDockWidget*>(QStringLiteral("inspectorDock"))},
