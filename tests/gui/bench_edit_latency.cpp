@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <vector>
 
-#include <QOpenGLContext>
-#include <QOpenGLFunctions>
+#include <QThread>
+
 
 #include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
@@ -56,26 +56,43 @@ int main(int argc, char** argv) {
             d.setParams(id, {{"shape", s}, {"alpha_view", 0.5 * i}, {"alpha_light", 0.2}, {"beta_view", 0.7}, {"softness", 0.01}});
         }
     });
+    (void)preview->grabFramebuffer();   // the renderer exists and has chosen its defaults
     preview->settings().cubeSize = 512;
-    preview->settings().lookup = glint::render::HighlightLookup::CubeMap;
+    // The preview's defaults for this GL (on llvmpipe: MSAA off, direct lookup), unless
+    // overridden: GLINT_BENCH_SAMPLES=N (MSAA), GLINT_BENCH_SPHERE=0 (no guide sphere
+    // wireframe), GLINT_BENCH_DIRECT=1 / GLINT_BENCH_CUBEMAP=1 (lookup), GLINT_BENCH_CUBE=N.
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_CUBEMAP")) preview->settings().lookup = glint::render::HighlightLookup::CubeMap;
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_SAMPLES")) preview->settings().samples = qEnvironmentVariableIntValue("GLINT_BENCH_SAMPLES");
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_DIRECT")) preview->settings().lookup = glint::render::HighlightLookup::Direct;
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_CUBE")) preview->settings().cubeSize = qEnvironmentVariableIntValue("GLINT_BENCH_CUBE");
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_SPHERE")) preview->settings().guideSphere = qEnvironmentVariableIntValue("GLINT_BENCH_SPHERE") != 0;
     preview->setOrbit({preview->orbit().target, 35.0, 15.0, preview->orbit().distance, 30.0});
     session->setCurrentNode(QStringLiteral("ring"));
     canvas->selectAll();
 
-    QOpenGLFunctions* gl = nullptr;
-    const auto frame = [&] {
-        preview->repaint();
-        preview->makeCurrent();
-        if (!gl) gl = preview->context()->functions();
-        gl->glFinish();
-        preview->doneCurrent();
-    };
+    // grabFramebuffer() runs paintGL now and reads the pixels back, so the frame is done.
+    const auto frame = [&] { (void)preview->grabFramebuffer(); };
     for (int i = 0; i < 5; ++i) frame();   // warm up: mesh upload, shaders, masks
     if (!preview->hasRenderer()) {
         std::fprintf(stderr, "no renderer: %s\n", qPrintable(preview->rendererError()));
         return 1;
     }
 
+    std::vector<double> idleMs, orbitMs, orbitPaintMs;
+    for (int i = 0; i < std::max(5, iterations / 4); ++i) {   // nothing changed: the cube map is reused
+        const auto t0 = Clock::now();
+        frame();
+        idleMs.push_back(ms(Clock::now() - t0));
+    }
+    for (int i = 0; i < std::max(5, iterations / 4); ++i) {   // the view moves: du, dv change (cube lookup: the cube is rebuilt)
+        auto o = preview->orbit();
+        o.azimuth += 1.0;
+        const auto t0 = Clock::now();
+        preview->setOrbit(o);
+        frame();
+        orbitMs.push_back(ms(Clock::now() - t0));
+        orbitPaintMs.push_back(preview->lastFrameMilliseconds());
+    }
     std::vector<double> editMs, frameMs, totalMs, paintMs;
     const std::uint64_t drag = session->newInteraction();
     for (int i = 0; i < iterations; ++i) {
@@ -92,10 +109,15 @@ int main(int argc, char** argv) {
     }
     std::printf("Glint Studio edit-to-frame latency: %d iterations, 4 layers, %d^2 cube faces, window %dx%d\n", iterations,
                 preview->settings().cubeSize, preview->width(), preview->height());
-    std::printf("GL: %s\n", qPrintable(preview->contextDescription()));
+    std::printf("GL: %s; %s lookup, MSAA %d, guide sphere %s, %d threads available\n", qPrintable(preview->contextDescription()),
+                preview->settings().lookup == glint::render::HighlightLookup::Direct ? "direct" : "cube-map",
+                preview->settings().samples, preview->settings().guideSphere ? "on" : "off", QThread::idealThreadCount());
+    report("frame, nothing changed", idleMs);
+    report("orbit step -> frame (du, dv move)", orbitMs);
+    report("  of which paintGL", orbitPaintMs);
     report("edit (document + undo step)", editMs);
     report("paintGL (renderer calls)", paintMs);
-    report("repaint + glFinish", frameMs);
+    report("paint + read back", frameMs);
     report("edit -> frame finished", totalMs);
     return 0;
 }

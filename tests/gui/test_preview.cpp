@@ -90,11 +90,13 @@ private slots:
     }
 
     void debugViewsRender() {
-        for (const glint::render::DebugView v : glint::render::allDebugViews()) {
-            preview()->settings().view = v;
-            const QImage img = preview()->grabFramebuffer();
-            QVERIFY2(distinctColours(img) > 3, glint::render::debugViewName(v).data());
-        }
+        for (const auto lookup : {glint::render::HighlightLookup::CubeMap, glint::render::HighlightLookup::Direct})
+            for (const glint::render::DebugView v : glint::render::allDebugViews()) {
+                preview()->settings().lookup = lookup;
+                preview()->settings().view = v;
+                const QImage img = preview()->grabFramebuffer();
+                QVERIFY2(distinctColours(img) > 3, glint::render::debugViewName(v).data());
+            }
     }
 
     void draggingTheCentreMovesO() {

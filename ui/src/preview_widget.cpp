@@ -195,6 +195,14 @@ void PreviewWidget::initializeGL() {
         renderer_ = std::make_unique<render::Renderer>();
         contextInfo_ = QString::fromStdString(render::Renderer::contextDescription());
         error_.clear();
+        // A software rasterizer (Mesa llvmpipe) pays dearly for MSAA and for rebuilding the
+        // cube map on every edit: there the preview starts without MSAA and with the direct
+        // lookup, which shows the same highlight (docs/studio.md, docs/PERFORMANCE.md).
+        if (contextInfo_.contains(QStringLiteral("llvmpipe")) || contextInfo_.contains(QStringLiteral("softpipe"))) {
+            settings_.samples = 1;
+            settings_.lookup = render::HighlightLookup::Direct;
+            contextInfo_ += tr(" — software GL: MSAA off, direct lookup");
+        }
     } catch (const std::exception& e) {
         renderer_.reset();
         error_ = QString::fromUtf8(e.what());
@@ -441,6 +449,9 @@ PreviewPanel::PreviewPanel(DocumentSession* session, QWidget* parent)
     connect(lookup, &QComboBox::activated, this, [this, lookup](int i) {
         preview_->settings().lookup = static_cast<render::HighlightLookup>(lookup->itemData(i).toInt());
         preview_->update();
+    });
+    connect(preview_, &PreviewWidget::contextReady, this, [this, lookup] {
+        lookup->setCurrentIndex(lookup->findData(static_cast<int>(preview_->settings().lookup)));
     });
     auto* sphere = new QCheckBox(tr("Sphere"), toolBar_);
     sphere->setObjectName(QStringLiteral("showSphere"));
