@@ -46,3 +46,6 @@ glint_gui_program(glint_studio_latency bench_edit_latency.cpp)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists_animation.cmake")
   include("${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists_animation.cmake")
 endif()
+
+# The new-user workflow with screenshots (docs/studio.md); a program to run by hand.
+glint_gui_program(glint_studio_demo demo_workflow.cpp)
