@@ -147,6 +147,32 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     lightRow->addWidget(lightKind_);
     lightRow->addWidget(light_, 1);
     form->addRow(tr("Light"), lightRow);
+    scene_ = new QLineEdit(what);
+    scene_->setObjectName(QStringLiteral("scene"));
+    scene_->setPlaceholderText(tr("optional glTF/GLB shot: its camera, light and head node drive the bake"));
+    auto* sceneRow = new QHBoxLayout;
+    sceneRow->addWidget(scene_, 1);
+    auto* sceneBrowse = new QPushButton(tr("Browse…"), what);
+    sceneRow->addWidget(sceneBrowse);
+    connect(sceneBrowse, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("Shot"), scene_->text(), tr("glTF (*.glb *.gltf)"));
+        if (!f.isEmpty()) scene_->setText(f);
+    });
+    form->addRow(tr("Scene"), sceneRow);
+    auto* sceneNames = new QHBoxLayout;
+    sceneCamera_ = new QLineEdit(what);
+    sceneCamera_->setObjectName(QStringLiteral("sceneCamera"));
+    sceneCamera_->setPlaceholderText(tr("camera (first)"));
+    sceneLight_ = new QLineEdit(what);
+    sceneLight_->setObjectName(QStringLiteral("sceneLight"));
+    sceneLight_->setPlaceholderText(tr("light (first)"));
+    sceneNode_ = new QLineEdit(what);
+    sceneNode_->setObjectName(QStringLiteral("sceneNode"));
+    sceneNode_->setPlaceholderText(tr("head node (none)"));
+    sceneNames->addWidget(sceneCamera_);
+    sceneNames->addWidget(sceneLight_);
+    sceneNames->addWidget(sceneNode_);
+    form->addRow(tr("Scene names"), sceneNames);
     node_ = new QComboBox(what);
     node_->setObjectName(QStringLiteral("node"));
     form->addRow(tr("Guide sphere"), node_);
@@ -199,7 +225,7 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     });
 
     const auto updateCommand = [this] { command_->setText(commandLine()); };
-    for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_})
+    for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})
         connect(e, &QLineEdit::textChanged, this, updateCommand);
     for (QComboBox* c : {layout_, format_, depth_, color_, lightKind_, node_})
         connect(c, &QComboBox::currentIndexChanged, this, updateCommand);
@@ -272,6 +298,10 @@ void ExportDialog::setJob(const BakeJob& job, const QString& folder, const QStri
         light_->clear();
     }
     node_->setCurrentIndex(std::max(0, node_->findData(QString::fromStdString(job.node))));
+    scene_->setText(QString::fromStdString(job.scene));
+    sceneCamera_->setText(QString::fromStdString(job.sceneCamera));
+    sceneLight_->setText(QString::fromStdString(job.sceneLight));
+    sceneNode_->setText(QString::fromStdString(job.sceneNode));
     maskHeight_->setValue(job.maskHeight);
     threads_->setValue(job.threads);
     resume_->setChecked(job.resume);
@@ -295,6 +325,10 @@ BakeJob ExportDialog::job() const {
     if (lightKind_->currentIndex() == 0) j.lightPosition = parseVec(light_->text(), "--light");
     else j.lightDirection = parseVec(light_->text(), "--light-dir");
     j.node = node_->currentData().toString().toStdString();
+    j.scene = scene_->text().trimmed().toStdString();
+    j.sceneCamera = sceneCamera_->text().trimmed().toStdString();
+    j.sceneLight = sceneLight_->text().trimmed().toStdString();
+    j.sceneNode = sceneNode_->text().trimmed().toStdString();
     j.maskHeight = maskHeight_->value();
     j.threads = threads_->value();
     j.resume = resume_->isChecked();
@@ -319,6 +353,10 @@ QString ExportDialog::commandLine() const {
     if (!preview_->text().trimmed().isEmpty()) add(QStringLiteral("--preview"), folder.filePath(preview_->text().trimmed()));
     add(QStringLiteral("--camera"), camera_->text());
     add(lightKind_->currentIndex() == 0 ? QStringLiteral("--light") : QStringLiteral("--light-dir"), light_->text());
+    add(QStringLiteral("--scene"), scene_->text());
+    add(QStringLiteral("--scene-camera"), sceneCamera_->text());
+    add(QStringLiteral("--scene-light"), sceneLight_->text());
+    add(QStringLiteral("--scene-node"), sceneNode_->text());
     add(QStringLiteral("--node"), node_->currentData().toString());
     if (maskHeight_->value() > 0) a << QStringLiteral("--mask-height") << QString::number(maskHeight_->value());
     if (threads_->value() > 0) a << QStringLiteral("--threads") << QString::number(threads_->value());

@@ -19,6 +19,8 @@
 #include "glint/bake/pattern.hpp"
 #include "glint/bake/preview.hpp"
 #include "glint/error.hpp"
+#include "glint/graph/scene.hpp"
+#include "glint/io/scene_import.hpp"
 
 namespace fs = std::filesystem;
 
@@ -80,7 +82,7 @@ std::size_t PreparedBakeJob::fileCount() const {
     return n;
 }
 
-PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, const BakeJob& job) {
+PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& context, const BakeJob& job) {
     if (job.size < 1 || job.size > 8192) throw usage("--size", "must be in [1, 8192], got " + std::to_string(job.size));
     if (job.threads < 0 || job.threads > 256) throw usage("--threads", "must be in [1, 256]");
     if (job.maskHeight != 0 && (job.maskHeight < 8 || job.maskHeight > 16384))
@@ -108,7 +110,7 @@ PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, 
         p.previewOptions = writeOptionsFor(previewPattern->expand(1), job, "--preview", false);
     }
     p.frames = job.frames;
-    if (p.frames.empty()) p.frames = {doc.frame};
+    if (p.frames.empty()) p.frames = {original.frame};
     // Repeated frames are baked once, at their first place (as parseFrameRange gives them).
     {
         std::set<int> seen;
@@ -117,6 +119,18 @@ PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, 
             if (seen.insert(f).second) unique.push_back(f);
         p.frames = std::move(unique);
     }
+    if (!job.scene.empty()) {
+        SceneImportOptions so;
+        so.camera = job.sceneCamera;
+        so.light = job.sceneLight;
+        so.node = job.sceneNode;
+        so.fps = original.fps();
+        so.firstFrame = *std::min_element(p.frames.begin(), p.frames.end());
+        so.lastFrame = *std::max_element(p.frames.begin(), p.frames.end());
+        p.sceneDocument = original;
+        applyImportedScene(*p.sceneDocument, importScene(job.scene, so));
+    }
+    const Document& doc = p.sceneDocument ? *p.sceneDocument : original;
     const std::pair<const OutputPattern*, const char*> patterns[] = {
         {&pattern, "--out"}, {latPattern ? &*latPattern : nullptr, "--latlong"},
         {previewPattern ? &*previewPattern : nullptr, "--preview"}};
@@ -166,9 +180,10 @@ void removeStaleBakeTemporaries(const std::string& folder) {
     }
 }
 
-BakeJobResult runBakeJob(const Document& doc, const EvalContext& context, const PreparedBakeJob& p,
+BakeJobResult runBakeJob(const Document& original, const EvalContext& context, const PreparedBakeJob& p,
                          const std::function<void(const BakeJobProgress&)>& onFrame, const std::atomic<bool>* cancel) {
     const BakeJob& job = p.job;
+    const Document& doc = p.sceneDocument ? *p.sceneDocument : original;
     const auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
     const int threads =
         job.threads > 0 ? job.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

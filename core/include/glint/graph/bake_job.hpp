@@ -44,6 +44,9 @@ struct BakeJob {
     int maskHeight = 0;                      // [--mask-height] 0: 2N
     int threads = 0;                         // [--threads] 0: one per hardware thread
     bool resume = false;                     // [--resume] skip frames whose files all exist
+    // [--scene] a glTF/GLB shot whose camera, light and head node replace the document's
+    // scene tracks over the frames baked ([--scene-camera], [--scene-light], [--scene-node]).
+    std::string scene, sceneCamera, sceneLight, sceneNode;
 };
 
 // One file of a frame.
@@ -56,6 +59,7 @@ struct BakeJobFile {
 // A checked job: the frames, and every file each frame writes.
 struct PreparedBakeJob {
     BakeJob job;
+    std::optional<Document> sceneDocument;   // the document with --scene applied, if given
     std::vector<int> frames;
     ImageWriteOptions layoutOptions;
     std::optional<ImageWriteOptions> latlongOptions, previewOptions;
@@ -84,7 +88,7 @@ struct BakeJobResult {
 // "--out", "--frames", ...) or the document's node and channel.
 PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, const BakeJob& job);
 
-// Bakes a prepared job. `onFrame` is called from worker threads (one call at a time)
+// Bakes a prepared job (of `doc`, or of its sceneDocument when --scene was given). `onFrame` is called from worker threads (one call at a time)
 // after each frame. `cancel` (may be null) is polled before each image: when set, the
 // workers stop and the result says cancelled. Throws RuntimeFailure when a write fails
 // (images finished before stay).

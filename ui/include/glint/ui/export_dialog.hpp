@@ -2,7 +2,8 @@
 // File ▸ Export: bakes the open document's cube maps — one frame or a sequence — with
 // every option of `glint bake` (frames, size, layout, format, depth, colour encoding,
 // output folder and pattern, lat-long and preview images, camera and light overrides,
-// guide sphere, mask height, threads, resume), or writes the document as a preset.
+// a glTF shot's scene, guide sphere, mask height, threads, resume), or writes the
+// document as a preset.
 //
 // The bake runs on a background thread (glint::runBakeJob, the code path of the CLI, so
 // the files are byte-identical to `glint bake` with the same settings) with a progress
@@ -89,6 +90,10 @@ private:
     QLineEdit* light_;
     QComboBox* lightKind_;
     QComboBox* node_;
+    QLineEdit* scene_;
+    QLineEdit* sceneCamera_;
+    QLineEdit* sceneLight_;
+    QLineEdit* sceneNode_;
     QSpinBox* maskHeight_;
     QSpinBox* threads_;
     QCheckBox* resume_;
