@@ -196,8 +196,7 @@ void Inspector::setChannelValue(const std::string& node, const std::string& chan
         }
     } catch (const InputError& e) {
         refresh();   // back to what the document holds
-        const QString msg = QString::fromStdString(e.diagnostics().front().format());
-        setToolTip(msg);
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
     }
 }
 
@@ -241,7 +240,7 @@ void Inspector::toggleKey(const std::string& node, const std::vector<std::string
             });
         }
     } catch (const InputError& e) {
-        setToolTip(QString::fromStdString(e.diagnostics().front().format()));
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
     }
 }
 
@@ -387,7 +386,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
                             else d.setParam(id, pname, ctx.defaultOrigin.value_or(glm::dvec3(0.0)));
                         });
                     } catch (const InputError& e) {
-                        setToolTip(QString::fromStdString(e.diagnostics().front().format()));
+                        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
                         refresh();
                     }
                 });
@@ -447,7 +446,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
                     session_->edit(tr("Set %1").arg(prettyName(pname)),
                                    [&](Document& d) { d.setParam(id, pname, t.toStdString()); });
                 } catch (const InputError& e) {
-                    setToolTip(QString::fromStdString(e.diagnostics().front().format()));
+                    emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
                 }
             });
             r.refresh = [this, id, pname, combo] {

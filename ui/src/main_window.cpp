@@ -138,6 +138,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
             [this](double ms) { frameTime_->setText(tr("frame %1 ms").arg(ms, 0, 'f', 1)); });
     connect(pv, &PreviewWidget::contextReady, this, [this](const QString& d) { glInfo_->setText(d); });
     connect(pv, &PreviewWidget::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 5000); });
+    connect(inspector_, &Inspector::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 8000); });
     connect(canvasPanel_->canvas(), &UvCanvas::statusMessage, this,
             [this](const QString& t) { statusBar()->showMessage(t, 5000); });
     connect(export_, &ExportDialog::bakeFinished, this, [this](bool ok, bool cancelled) {

@@ -52,6 +52,10 @@ public:
 
     static QString keyStateName(KeyState s);   // "none", "animated", "keyed", "changed"
 
+signals:
+    // Why an edit was refused (the value stays as the document has it).
+    void statusMessage(const QString& text);
+
 private:
     struct Row;
     void rebuild();
