@@ -3,10 +3,12 @@
 // evaluated with their meshes, and a CPU ray caster that gives the surface point and
 // interpolated normal under a pixel (the reference the GPU frames are checked against).
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
@@ -46,44 +48,96 @@ struct SurfaceHit {
     double t = 0.0;
 };
 
-// The nearest triangle hit by the ray through the centre of pixel (x, y) (rows from the
-// top) of a width x height image drawn with clip = proj * view * p.
-inline std::optional<SurfaceHit> castPixel(const MeshData& mesh, const glm::dmat4& proj, const glm::dmat4& view,
-                                           int width, int height, double x, double y) {
-    const glm::dmat4 inv = glm::inverse(proj * view);
-    const double ndcX = (x + 0.5) / width * 2.0 - 1.0;
-    const double ndcY = 1.0 - (y + 0.5) / height * 2.0;
-    glm::dvec4 a = inv * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
-    glm::dvec4 b = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
-    const glm::dvec3 o = glm::dvec3(a) / a.w;
-    const glm::dvec3 d = glm::normalize(glm::dvec3(b) / b.w - o);
-    std::optional<SurfaceHit> best;
-    for (const glm::uvec3& tri : mesh.triangles) {
-        const glm::dvec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y], p2 = mesh.positions[tri.z];
+// The nearest triangle hit by the ray through pixel position (x, y) (rows from the top;
+// pixel centres at +0.5) of a width x height image drawn with clip = proj * view * p.
+// Triangles are binned by their screen-space bounds once, so each ray tests only the
+// triangles that can cover its pixel (those crossing the near plane are tested always).
+class PixelCaster {
+public:
+    PixelCaster(const MeshData& mesh, const glm::dmat4& proj, const glm::dmat4& view, int width, int height)
+        : mesh_(mesh), inv_(glm::inverse(proj * view)), width_(width), height_(height),
+          cols_((width + kCell - 1) / kCell), rows_((height + kCell - 1) / kCell),
+          bins_(static_cast<std::size_t>(cols_ * rows_)) {
+        const glm::dmat4 pv = proj * view;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+            bool behind = false;
+            for (int k = 0; k < 3; ++k) {
+                const glm::dvec4 c = pv * glm::dvec4(glm::dvec3(mesh.positions[mesh.triangles[t][k]]), 1.0);
+                if (c.w <= 1e-9) {
+                    behind = true;
+                    break;
+                }
+                const double px = (c.x / c.w * 0.5 + 0.5) * width, py = (0.5 - c.y / c.w * 0.5) * height;
+                x0 = std::min(x0, px);
+                x1 = std::max(x1, px);
+                y0 = std::min(y0, py);
+                y1 = std::max(y1, py);
+            }
+            if (behind) {
+                always_.push_back(t);
+                continue;
+            }
+            if (x1 < 0 || y1 < 0 || x0 > width || y0 > height) continue;
+            const int cx0 = std::clamp(static_cast<int>(std::floor(x0 - 1)) / kCell, 0, cols_ - 1);
+            const int cx1 = std::clamp(static_cast<int>(std::floor(x1 + 1)) / kCell, 0, cols_ - 1);
+            const int cy0 = std::clamp(static_cast<int>(std::floor(y0 - 1)) / kCell, 0, rows_ - 1);
+            const int cy1 = std::clamp(static_cast<int>(std::floor(y1 + 1)) / kCell, 0, rows_ - 1);
+            for (int cy = cy0; cy <= cy1; ++cy)
+                for (int cx = cx0; cx <= cx1; ++cx) bins_[static_cast<std::size_t>(cy * cols_ + cx)].push_back(t);
+        }
+    }
+
+    std::optional<SurfaceHit> cast(double x, double y) const {
+        const double ndcX = (x + 0.5) / width_ * 2.0 - 1.0;
+        const double ndcY = 1.0 - (y + 0.5) / height_ * 2.0;
+        const glm::dvec4 a = inv_ * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
+        const glm::dvec4 b = inv_ * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+        const glm::dvec3 o = glm::dvec3(a) / a.w;
+        const glm::dvec3 d = glm::normalize(glm::dvec3(b) / b.w - o);
+        std::optional<SurfaceHit> best;
+        const int cx = std::clamp(static_cast<int>(std::floor(x + 0.5)) / kCell, 0, cols_ - 1);
+        const int cy = std::clamp(static_cast<int>(std::floor(y + 0.5)) / kCell, 0, rows_ - 1);
+        for (const std::size_t t : bins_[static_cast<std::size_t>(cy * cols_ + cx)]) test(t, o, d, best);
+        for (const std::size_t t : always_) test(t, o, d, best);
+        return best;
+    }
+
+private:
+    static constexpr int kCell = 4;
+
+    void test(std::size_t index, const glm::dvec3& o, const glm::dvec3& d, std::optional<SurfaceHit>& best) const {
+        const glm::uvec3& tri = mesh_.triangles[index];
+        const glm::dvec3 p0 = mesh_.positions[tri.x], p1 = mesh_.positions[tri.y], p2 = mesh_.positions[tri.z];
         const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
         const glm::dvec3 pv = glm::cross(d, e2);
         const double det = glm::dot(e1, pv);
-        if (std::abs(det) < 1e-14) continue;
+        if (std::abs(det) < 1e-14) return;
         const double invDet = 1.0 / det;
         const glm::dvec3 tv = o - p0;
         const double u = glm::dot(tv, pv) * invDet;
-        if (u < 0.0 || u > 1.0) continue;
+        if (u < 0.0 || u > 1.0) return;
         const glm::dvec3 qv = glm::cross(tv, e1);
         const double v = glm::dot(d, qv) * invDet;
-        if (v < 0.0 || u + v > 1.0) continue;
+        if (v < 0.0 || u + v > 1.0) return;
         const double t = glm::dot(e2, qv) * invDet;
-        if (t <= 0.0 || (best && t >= best->t)) continue;
+        if (t <= 0.0 || (best && t >= best->t)) return;
         SurfaceHit h;
         h.t = t;
         h.p = o + t * d;
-        h.n = glm::normalize((1.0 - u - v) * glm::dvec3(mesh.normals[tri.x]) + u * glm::dvec3(mesh.normals[tri.y]) +
-                             v * glm::dvec3(mesh.normals[tri.z]));
+        h.n = glm::normalize((1.0 - u - v) * glm::dvec3(mesh_.normals[tri.x]) + u * glm::dvec3(mesh_.normals[tri.y]) +
+                             v * glm::dvec3(mesh_.normals[tri.z]));
         // Seen from behind (det < 0 for a counter-clockwise triangle facing away): the
         // renderer is two-sided and flips the normal.
         if (det < 0.0) h.n = -h.n;
         best = h;
     }
-    return best;
-}
+
+    const MeshData& mesh_;
+    glm::dmat4 inv_;
+    int width_, height_, cols_, rows_;
+    std::vector<std::vector<std::size_t>> bins_;
+    std::vector<std::size_t> always_;
+};
 
 }  // namespace glint::test

@@ -217,15 +217,16 @@ PixelReport comparePixels(const MeshData& mesh, const render::FrameInputs& in, r
     const glm::dmat4 proj = renderer.projectionMatrix(in.camera, static_cast<double>(w) / h);
     LayerMaskCache masks;
     const int mh = 2 * s.cubeSize;
+    const test::PixelCaster caster(mesh, proj, view, w, h);
     PixelReport rep;
     for (int y = step / 2; y < h; y += step)
         for (int x = step / 2; x < w; x += step) {
-            const auto hit = test::castPixel(mesh, proj, view, w, h, x, y);
+            const auto hit = caster.cast(x, y);
             if (!hit) continue;
             const glm::dvec3 ref = referenceColor(in, masks, mh, hit->p, hit->n);
             bool smooth = true;
             for (const auto& [ox, oy] : {std::pair{-0.35, -0.35}, {0.35, -0.35}, {-0.35, 0.35}, {0.35, 0.35}}) {
-                const auto sub = test::castPixel(mesh, proj, view, w, h, x + ox, y + oy);
+                const auto sub = caster.cast(x + ox, y + oy);
                 if (!sub) {
                     smooth = false;
                     break;
@@ -352,6 +353,7 @@ TEST(GpuFrame, DebugViewsShowTheirVectors) {
     s.cubeSize = 64;
     const glm::dmat4 view = renderer.viewMatrix(in.camera);
     const glm::dmat4 proj = renderer.projectionMatrix(in.camera, static_cast<double>(w) / h);
+    const test::PixelCaster caster(preset.mesh, proj, view, w, h);
     for (const render::DebugView v : {render::DebugView::TrueNormals, render::DebugView::PseudoNormals, render::DebugView::BlendedNormals}) {
         SCOPED_TRACE(std::string(render::debugViewName(v)));
         s.view = v;
@@ -360,12 +362,12 @@ TEST(GpuFrame, DebugViewsShowTheirVectors) {
         int compared = 0;
         for (int y = 4; y < h; y += 8)
             for (int x = 4; x < w; x += 8) {
-                const auto hit = test::castPixel(preset.mesh, proj, view, w, h, x, y);
+                const auto hit = caster.cast(x, y);
                 if (!hit) continue;
                 glm::dvec3 vec = hit->n;
                 if (v == render::DebugView::PseudoNormals) vec = glm::normalize(hit->p - in.sphere.origin);
                 if (v == render::DebugView::BlendedNormals) vec = blendedNormal(hit->p, hit->n, in.sphere.origin, in.shading.gamma);
-                const auto sub = test::castPixel(preset.mesh, proj, view, w, h, x + 0.3, y + 0.3);
+                const auto sub = caster.cast(x + 0.3, y + 0.3);
                 if (!sub || glm::dot(sub->n, hit->n) < 0.99) continue;   // near a crease or silhouette
                 const std::size_t i = (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 4;
                 for (int k = 0; k < 3; ++k) {

@@ -48,11 +48,9 @@ HeadlessContext::HeadlessContext() : impl_(std::make_unique<Impl>()) {
     if (!eglInitialize(impl_->display, &major, &minor)) throw RuntimeFailure(eglErrorText("eglInitialize failed"));
     const char* exts = eglQueryString(impl_->display, EGL_EXTENSIONS);
     if (!hasExtension(exts, "EGL_KHR_surfaceless_context") || !hasExtension(exts, "EGL_KHR_no_config_context")) {
-        eglTerminate(impl_->display);
         throw RuntimeFailure("headless OpenGL: the EGL display lacks EGL_KHR_surfaceless_context or EGL_KHR_no_config_context");
     }
     if (!eglBindAPI(EGL_OPENGL_API)) {
-        eglTerminate(impl_->display);
         throw RuntimeFailure(eglErrorText("desktop OpenGL is not available through EGL"));
     }
     const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 1,
@@ -60,17 +58,18 @@ HeadlessContext::HeadlessContext() : impl_(std::make_unique<Impl>()) {
     impl_->context = eglCreateContext(impl_->display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
     if (impl_->context == EGL_NO_CONTEXT) {
         const std::string why = eglErrorText("no OpenGL 4.1 core context");
-        eglTerminate(impl_->display);
         throw RuntimeFailure(why);
     }
     makeCurrent();
 }
 
+// The display is not terminated: EGL hands the same display to every caller in the
+// process, so terminating it would pull it from under other contexts (and unload the
+// driver while its allocations are still referenced).
 HeadlessContext::~HeadlessContext() {
     if (impl_->display != EGL_NO_DISPLAY) {
         eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (impl_->context != EGL_NO_CONTEXT) eglDestroyContext(impl_->display, impl_->context);
-        eglTerminate(impl_->display);
     }
 }
 
