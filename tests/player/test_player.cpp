@@ -11,7 +11,11 @@ using namespace glint;
 
 namespace {
 
-const std::string kXvfb = "xvfb-run -a -s \"-screen 0 1024x768x24\" ";
+// Under the sanitizer pass, glfwTerminate unloads Mesa's GLX driver, and LeakSanitizer
+// then reports two 56-byte blocks the driver keeps, attributed to an unloaded module (so
+// no suppression can name them). Leak checking of the renderer's own code runs in the
+// unit tests on EGL; here only the player process skips it.
+const std::string kXvfb = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" xvfb-run -a -s \"-screen 0 1024x768x24\" ";
 
 TEST(Player, PlaysFramesAndSavesTheLastOne) {
     const fs::path dir = test::scratchDir("player");
