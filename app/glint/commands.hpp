@@ -55,6 +55,7 @@ struct RenderArgs {
     std::optional<int> frame;
     std::string frames;
     bool turntable = false;
+    bool fit = false;       // frame the whole mesh
     std::string orbit;      // AZ,EL[,DIST]
     std::string camera, light, lightDir;
     std::optional<double> gamma;

@@ -82,6 +82,8 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     c->add_flag("--turntable", a.turntable, "Orbit the camera once around its target over the frames (keeps distance and elevation)");
     c->add_option("--orbit", a.orbit, "Camera at AZIMUTH,ELEVATION[,DISTANCE] (degrees) around its target, for every frame");
     c->add_option("--camera", a.camera, "Camera eye X,Y,Z, model-local, for every frame");
+    c->add_flag("--fit", a.fit, "Aim the camera at the mesh's bounding-box centre from a distance that fits the whole mesh "
+                                "(keeps the view direction; for meshes other than the preset's)");
     c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame");
     c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z, for every frame")->excludes("--light");
     c->add_option("--gamma", a.gamma, "Pseudonormal blend gamma in [0, 1] (overrides the preset)")->check(CLI::Range(0.0, 1.0));
@@ -175,11 +177,22 @@ int runRender(const RenderArgs& a) {
         if (a.gamma) in.shading.gamma = *a.gamma;
         if (lightPos) in.scene.light = Light::point(*lightPos);
         if (lightDir) in.scene.light = Light::directional(*lightDir);
+        if (a.fit) {
+            // The same direction, aimed at the box centre, far enough for the bounding sphere.
+            const Aabb box = boundingBox(mesh);
+            glm::dvec3 dir = in.camera.eye - in.camera.target;
+            if (glm::length(dir) < 1e-12) dir = {0.0, 0.0, 1.0};
+            const double radius = std::max(0.5 * glm::length(box.size()), 1e-6);
+            const double distance = 1.1 * radius / std::sin(glm::radians(a.fov) * 0.5);
+            in.camera.target = box.centre();
+            in.camera.eye = box.centre() + glm::normalize(dir) * distance;
+            in.scene.eye = in.camera.eye;
+        }
         const glm::dvec3 target = in.camera.target;
         std::optional<glm::dvec3> newEye = eye;
         if (orbit) {
             Orbit o = orbit->first;
-            if (!orbit->second) o.distance = std::max(glm::length(in.camera.eye - target), 1e-6);
+            if (!orbit->second || a.fit) o.distance = std::max(glm::length(in.camera.eye - target), 1e-6);
             newEye = orbitEye(target, o);
         }
         if (a.turntable) {

@@ -77,6 +77,7 @@ std::string baseColorTexture(const fs::path& file, const aiMaterial* mat) {
         if (mat->GetTexture(type, 0, &path) != aiReturn_SUCCESS) continue;
         std::string p(path.C_Str());
         if (p.empty() || p.front() == '*') return {};   // embedded ("*N"): no file to point at
+        if (p.front() == '$') return {};                // Assimp's placeholder ("$texture_dummy.bmp"): the file names none
         std::replace(p.begin(), p.end(), '\\', '/');
         const fs::path tex(p);
         return (tex.is_absolute() ? tex : (file.parent_path() / tex)).lexically_normal().string();
