@@ -2,6 +2,7 @@
 // written), --resume.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "glint/io/image.hpp"
@@ -64,6 +65,33 @@ TEST(RenderCli, TurntableKeepsTheRingFacingTheCamera) {
         EXPECT_LT(cy, 60.0);
     }
     EXPECT_NE(frames[0].pixels, frames[2].pixels);
+}
+
+// Another mesh than the preset's (CGAL's head, a different size and place): --fit puts
+// all of it in the middle of the frame.
+TEST(RenderCli, FitFramesAnyMesh) {
+    const fs::path dir = test::scratchDir("render_fit");
+    const std::string cmd = "tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C " + dir.string() + " data/meshes/head.off";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "libcgal-demo missing: run scripts/setup-deps.sh";
+    const auto r = runGlint("render " + angelRing() + " --mesh " + (dir / "data/meshes/head.off").string() +
+                            " --fit --orbit 20,10 --size 120x120 --cube-size 64 --samples 1 --out " + (dir / "head.png").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const StoredImage img = readStoredImage(dir / "head.png");
+    const float bg = img.at(0, 0, 0);
+    double sx = 0, sy = 0;
+    int n = 0, edge = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            if (img.at(x, y, 0) != bg) {
+                sx += x;
+                sy += y;
+                ++n;
+                if (x == 0 || y == 0 || x == img.width - 1 || y == img.height - 1) ++edge;
+            }
+    EXPECT_GT(n, img.width * img.height / 6);   // the head fills a good part of the frame
+    EXPECT_EQ(edge, 0);                         // and all of it is inside
+    EXPECT_NEAR(sx / n, 60.0, 15.0);
+    EXPECT_NEAR(sy / n, 60.0, 15.0);
 }
 
 TEST(RenderCli, BadInputWritesNothing) {
