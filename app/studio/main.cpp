@@ -14,6 +14,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include "glint/ui/gl_driver_pin.hpp"
 #include "glint/ui/main_window.hpp"
 #include "glint/ui/style.hpp"
 
@@ -77,7 +78,9 @@ int main(int argc, char** argv) {
         }
         window.show();
         QDir().mkpath(QFileInfo(cli.value(shot)).absolutePath());
-        if (!window.saveScreenshot(cli.value(shot))) {
+        const bool saved = window.saveScreenshot(cli.value(shot));
+        glint::ui::keepGlDriversLoaded();   // for the leak checker of the sanitizer test pass
+        if (!saved) {
             std::fprintf(stderr, "glint-studio: cannot write %s\n", qPrintable(cli.value(shot)));
             return 1;
         }
@@ -87,5 +90,7 @@ int main(int argc, char** argv) {
 
     window.show();
     QTimer::singleShot(0, &window, [&window] { window.offerRecovery(); });
-    return app.exec();
+    const int rc = app.exec();
+    glint::ui::keepGlDriversLoaded();
+    return rc;
 }

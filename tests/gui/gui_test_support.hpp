@@ -11,6 +11,7 @@
 #include <QSurfaceFormat>
 #include <QTest>
 
+#include "glint/ui/gl_driver_pin.hpp"
 #include "glint/ui/main_window.hpp"
 
 namespace glint::test {
@@ -63,5 +64,7 @@ inline std::unique_ptr<ui::MainWindow> makeWindow(const QString& recoveryDir = {
         QApplication app(argc, argv);                  \
         app.setAttribute(Qt::AA_Use96Dpi, true);       \
         TestClass tc;                                  \
-        return QTest::qExec(&tc, argc, argv);          \
+        const int rc = QTest::qExec(&tc, argc, argv);  \
+        glint::ui::keepGlDriversLoaded();              \
+        return rc;                                     \
     }

@@ -177,6 +177,9 @@ MainWindow::MainWindow(Options options, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
+    // The session is a child destroyed after this body; its undo stack still signals then.
+    disconnect(session_->undoStack(), nullptr, this, nullptr);
+    disconnect(session_, nullptr, this, nullptr);
     if (!autosavePath().isEmpty()) QFile::remove(autosavePath());
 }
 
