@@ -18,7 +18,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "glint/bake/baker.hpp"
+#include "glint/graph/bake_job.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/layout.hpp"
 #include "glint/bake/pattern.hpp"
@@ -36,35 +36,6 @@ namespace fs = std::filesystem;
 namespace glint::cli {
 namespace {
 
-ImageWriteOptions writeOptionsFor(const fs::path& file, const BakeArgs& a, const std::string& option,
-                                  bool fromArgs) {
-    std::optional<ImageFormat> fmt = formatFromExtension(file);
-    if (fromArgs && !a.format.empty()) {
-        const auto named = formatFromName(a.format);
-        if (!named) throw usage("--format", "unknown format '" + a.format + "' (known: png, exr, tif)");
-        if (fmt && *fmt != *named)
-            throw usage("--format", "--format " + a.format + " does not match the extension of " + option + " '" +
-                                        file.string() + "'");
-        fmt = named;
-    }
-    if (!fmt)
-        throw usage(option, "cannot tell the image format of '" + file.string() +
-                                "': end it in .png, .exr or .tif (or pass --format)");
-    ImageWriteOptions o = ImageWriteOptions::defaultsFor(*fmt);
-    if (fromArgs && !a.depth.empty()) {
-        const auto d = depthFromName(a.depth);
-        if (!d) throw usage("--depth", "unknown depth '" + a.depth + "' (known: 8, 16, half, float)");
-        o.depth = *d;
-    }
-    if (fromArgs && !a.color.empty()) {
-        const auto c = encodingFromName(a.color);
-        if (!c) throw usage("--color", "unknown colour encoding '" + a.color + "' (known: srgb, linear)");
-        o.encoding = *c;
-    }
-    if (const std::string p = o.problem(); !p.empty()) throw usage(fromArgs ? "--depth/--color" : option, p);
-    return o;
-}
-
 // The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
 // only when some guide_sphere leaves its centre unset.
 EvalContext contextFor(const Document& doc, const fs::path& presetPath) {
@@ -81,20 +52,6 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath) {
 }
 
 // [SECTION] sequences
-
-// Hidden temporaries (".NAME.tmp-PID-N.ext") left by a killed bake: their process is gone.
-void removeStaleTemporaries(const std::set<fs::path>& folders) {
-    for (const fs::path& dir : folders) {
-        std::error_code ec;
-        for (const auto& e : fs::directory_iterator(dir.empty() ? fs::path(".") : dir, ec)) {
-            const std::string name = e.path().filename().string();
-            const std::size_t at = name.find(".tmp-");
-            if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
-            const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
-            if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) fs::remove(e.path(), ec);
-        }
-    }
-}
 
 enum class ProgressMode { Text, Json, None };
 
@@ -149,13 +106,6 @@ private:
     std::mutex mutex_;
 };
 
-// The files of one frame, in the order they are written.
-struct FrameOutput {
-    std::string file;
-    std::optional<CubeFace> face;   // faces layout
-    enum class Kind { Layout, LatLong, Preview } kind = Kind::Layout;
-};
-
 }  // namespace
 
 void addBakeCommand(CLI::App& app, BakeArgs& a) {
@@ -195,7 +145,8 @@ void addBakeCommand(CLI::App& app, BakeArgs& a) {
 }
 
 int runBake(const BakeArgs& a) {
-    // Usage problems first, before any file is read or written.
+    // Usage problems of the option values first; the rest is checked by prepareBakeJob
+    // (glint/graph/bake_job.hpp, shared with Glint Studio's export) before any file is written.
     const std::optional<CubeLayout> layout = a.layout.empty() ? CubeLayout::Faces : layoutFromName(a.layout);
     if (!layout) throw usage("--layout", "unknown layout '" + a.layout + "' (known: " + layoutNameList() + ")");
     ProgressMode progressMode = ProgressMode::Text;
@@ -203,187 +154,61 @@ int runBake(const BakeArgs& a) {
     else if (a.progress == "none" || a.quiet) progressMode = ProgressMode::None;
     else if (a.progress != "text") throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
 
-    const OutputPattern pattern = OutputPattern::parse(a.out, "--out");
-    if (layoutNeedsFaceToken(*layout) && !pattern.hasFace())
-        throw usage("--out", "the faces layout writes six files: the pattern needs a {face} token, e.g. out/hair_{face}.####.png");
-    if (!layoutNeedsFaceToken(*layout) && pattern.hasFace())
-        throw usage("--out", "the " + std::string(layoutName(*layout)) + " layout writes one file per frame: remove {face} from the pattern");
-    const ImageWriteOptions layoutOptions = writeOptionsFor(pattern.expand(1, CubeFace::PX), a, "--out", true);
-    std::optional<OutputPattern> latPattern, previewPattern;
-    std::optional<ImageWriteOptions> latOptions, previewOptions;
-    if (!a.latlong.empty()) {
-        latPattern = OutputPattern::parse(a.latlong, "--latlong");
-        latOptions = writeOptionsFor(latPattern->expand(1), a, "--latlong", false);
+    BakeJob job;
+    job.size = a.size;
+    job.out = a.out;
+    job.layout = *layout;
+    if (!a.format.empty()) {
+        job.format = formatFromName(a.format);
+        if (!job.format) throw usage("--format", "unknown format '" + a.format + "' (known: png, exr, tif)");
     }
-    if (!a.preview.empty()) {
-        previewPattern = OutputPattern::parse(a.preview, "--preview");
-        previewOptions = writeOptionsFor(previewPattern->expand(1), a, "--preview", false);
+    if (!a.depth.empty()) {
+        job.depth = depthFromName(a.depth);
+        if (!job.depth) throw usage("--depth", "unknown depth '" + a.depth + "' (known: 8, 16, half, float)");
     }
-    std::optional<glm::dvec3> eye, lightPos, lightDir;
-    if (!a.camera.empty()) eye = parseVec3(a.camera, "--camera");
-    if (!a.light.empty()) lightPos = parseVec3(a.light, "--light");
-    if (!a.lightDir.empty()) {
-        lightDir = parseVec3(a.lightDir, "--light-dir");
-        if (*lightDir == glm::dvec3(0.0)) throw usage("--light-dir", "the direction must not be zero");
+    if (!a.color.empty()) {
+        job.color = encodingFromName(a.color);
+        if (!job.color) throw usage("--color", "unknown colour encoding '" + a.color + "' (known: srgb, linear)");
     }
-    std::vector<int> frames;
-    if (!a.frames.empty()) frames = parseFrameRange(a.frames, "--frames");
+    job.latlong = a.latlong;
+    job.preview = a.preview;
+    if (!a.camera.empty()) job.eye = parseVec3(a.camera, "--camera");
+    if (!a.light.empty()) job.lightPosition = parseVec3(a.light, "--light");
+    if (!a.lightDir.empty()) job.lightDirection = parseVec3(a.lightDir, "--light-dir");
+    if (!a.frames.empty()) job.frames = parseFrameRange(a.frames, "--frames");
+    else if (a.frame) job.frames = {*a.frame};
+    job.node = a.node;
+    job.maskHeight = a.maskHeight;
+    job.threads = a.threads;
+    job.resume = a.resume;
+    job.scene = a.scene;
+    job.sceneCamera = a.sceneCamera;
+    job.sceneLight = a.sceneLight;
+    job.sceneNode = a.sceneNode;
 
     const fs::path presetPath = a.preset;
-    Document doc = loadPreset(presetPath);
-    if (frames.empty()) frames = {a.frame.value_or(doc.frame)};
-    const std::pair<const OutputPattern*, const char*> patterns[] = {
-        {&pattern, "--out"}, {latPattern ? &*latPattern : nullptr, "--latlong"},
-        {previewPattern ? &*previewPattern : nullptr, "--preview"}};
-    for (const auto& [p, option] : patterns)
-        if (p && frames.size() > 1 && !p->hasFrame())
-            throw usage(option, "several frames need a frame number token (#### or %04d) in '" + p->text() + "'");
-    if (!a.scene.empty()) {
-        SceneImportOptions so;
-        so.camera = a.sceneCamera;
-        so.light = a.sceneLight;
-        so.node = a.sceneNode;
-        so.fps = doc.fps();
-        so.firstFrame = *std::min_element(frames.begin(), frames.end());
-        so.lastFrame = *std::max_element(frames.begin(), frames.end());
-        applyImportedScene(doc, importScene(a.scene, so));
-    }
-    const EvalContext baseCtx = contextFor(doc, presetPath);
-    if (!a.node.empty()) {
-        const Node* n = doc.findNode(a.node);
-        if (!n || n->type != node_types::kGuideSphere)
-            throw usage("--node", "'" + a.node + "' is not a guide_sphere node of " + a.preset);
-    }
-    // Evaluate every frame up front: a bad curve value at frame 200 is bad input, found
-    // before the first file is written.
-    const auto evaluateAt = [&](int frame) {
-        EvalContext ctx = baseCtx;
-        ctx.frame = frame;
-        Evaluated ev = evaluate(doc, ctx);
-        if (!a.node.empty()) ev.sphere = evaluateSphere(doc, a.node, ctx);
-        if (eye) ev.scene.eye = *eye;
-        if (lightPos) ev.scene.light = Light::point(*lightPos);
-        if (lightDir) ev.scene.light = Light::directional(*lightDir);
-        return ev;
-    };
-    for (const int f : frames) (void)evaluateAt(f);
+    const Document doc = loadPreset(presetPath);
+    const EvalContext ctx = contextFor(doc, presetPath);
+    const PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
 
-    // The files of each frame, and the folders they go in.
-    const auto outputsOf = [&](int frame) {
-        std::vector<FrameOutput> out;
-        if (*layout == CubeLayout::Faces) {
-            for (const CubeFace f : kCubeFaces) out.push_back({pattern.expand(frame, f), f, FrameOutput::Kind::Layout});
-        } else {
-            out.push_back({pattern.expand(frame), std::nullopt, FrameOutput::Kind::Layout});
-        }
-        if (latPattern) out.push_back({latPattern->expand(frame), std::nullopt, FrameOutput::Kind::LatLong});
-        if (previewPattern) out.push_back({previewPattern->expand(frame), std::nullopt, FrameOutput::Kind::Preview});
-        return out;
-    };
-    std::set<fs::path> folders;
-    for (const int f : frames)
-        for (const FrameOutput& o : outputsOf(f)) {
-            const fs::path dir = fs::path(o.file).parent_path();
-            if (folders.insert(dir).second)
-                prepareFolder(o.file, o.kind == FrameOutput::Kind::Layout ? "--out"
-                                       : o.kind == FrameOutput::Kind::LatLong ? "--latlong" : "--preview");
-        }
-    if (a.resume) removeStaleTemporaries(folders);
-
-    // Frames are baked by workers, each with its own baker; a frame depends only on its
-    // number, so the files are the same whatever the split (and in chunks on a farm).
-    const int threads = a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    const int workers = std::max(1, std::min(threads, static_cast<int>(frames.size())));
-    const int bakeThreads = std::max(1, threads / workers);
-    Progress progress(progressMode, frames.size());
+    Progress progress(progressMode, prepared.frames.size());
     const StopSignals signals;
     gStopRequested.store(false);
-
-    std::atomic<std::size_t> next{0};
-    std::mutex failMutex, printMutex;
-    std::exception_ptr failure;
-    const auto meta = [&](int frame, std::string_view lay) {
-        return std::vector<std::pair<std::string, std::string>>{
-            {"glint:frame", std::to_string(frame)}, {"glint:preset", doc.name}, {"glint:layout", std::string(lay)}};
-    };
-    const auto worker = [&] {
-        Baker baker({bakeThreads, a.maskHeight});
-        for (;;) {
-            const std::size_t i = next.fetch_add(1);
-            if (i >= frames.size() || gStopRequested.load()) return;
-            {
-                const std::lock_guard lock(failMutex);
-                if (failure) return;
-            }
-            const int frame = frames[i];
-            const std::vector<FrameOutput> outputs = outputsOf(frame);
-            if (a.resume && std::all_of(outputs.begin(), outputs.end(), [](const FrameOutput& o) { return fs::exists(o.file); })) {
-                progress.skipped(frame);
-                continue;
-            }
-            try {
-                const auto t0 = std::chrono::steady_clock::now();
-                const Evaluated ev = evaluateAt(frame);
-                std::optional<RgbaImage> lat;
-                const auto latLong = [&]() -> const RgbaImage& {
-                    if (!lat) lat = baker.bakeLatLong(ev.sphere, ev.scene, 4 * a.size, 2 * a.size);
-                    return *lat;
-                };
-                std::vector<std::string> written;
-                const auto write = [&](const FrameOutput& o, const RgbaImage& img, ImageWriteOptions opt) {
-                    if (gStopRequested.load()) throw Interrupted("interrupted");
-                    writeImage(o.file, img.width, img.height, img.rgba.data(), opt);
-                    written.push_back(o.file);
-                };
-                std::vector<LayoutImage> arranged;
-                if (*layout != CubeLayout::LatLong) arranged = arrangeCube(*layout, baker.bakeCube(ev.sphere, ev.scene, a.size));
-                std::size_t nextArranged = 0;
-                for (const FrameOutput& o : outputs) {
-                    ImageWriteOptions opt;
-                    if (o.kind == FrameOutput::Kind::Layout) {
-                        opt = layoutOptions;
-                        opt.attributes = meta(frame, layoutName(*layout));
-                        for (auto& kv : layoutAttributes(*layout, opt.format)) opt.attributes.push_back(kv);
-                        if (o.face) opt.attributes.push_back({"glint:face", std::string(faceToken(*o.face))});
-                        write(o, *layout == CubeLayout::LatLong ? latLong() : arranged[nextArranged++].image, opt);
-                    } else if (o.kind == FrameOutput::Kind::LatLong) {
-                        opt = *latOptions;
-                        opt.attributes = meta(frame, "latlong");
-                        for (auto& kv : layoutAttributes(CubeLayout::LatLong, opt.format)) opt.attributes.push_back(kv);
-                        write(o, latLong(), opt);
-                    } else {
-                        opt = *previewOptions;
-                        opt.attributes = meta(frame, "preview");
-                        write(o, latLongPreview(latLong()), opt);
-                    }
-                }
-                const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                if (!a.quiet) {
-                    const std::lock_guard lock(printMutex);
-                    for (const std::string& f : written) std::cout << f << "\n";
-                    std::cout.flush();
-                }
-                progress.frame(frame, written, seconds);
-            } catch (...) {
-                const std::lock_guard lock(failMutex);
-                if (!failure) failure = std::current_exception();
+    const BakeJobResult result = runBakeJob(
+        doc, ctx, prepared,
+        [&](const BakeJobProgress& p) {
+            if (p.skipped) {
+                progress.skipped(p.frame);
                 return;
             }
-        }
-    };
-    {
-        std::vector<std::jthread> pool;
-        for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
-        worker();
-    }
-    if (failure) {
-        try {
-            std::rethrow_exception(failure);
-        } catch (const Interrupted&) {
-            throw Interrupted("interrupted: finished images are in place; rerun with --resume to complete the bake");
-        }
-    }
-    if (gStopRequested.load())
+            if (!a.quiet) {
+                for (const std::string& f : p.files) std::cout << f << "\n";
+                std::cout.flush();
+            }
+            progress.frame(p.frame, p.files, p.seconds);
+        },
+        &gStopRequested);
+    if (result.cancelled || gStopRequested.load())
         throw Interrupted("interrupted: finished images are in place; rerun with --resume to complete the bake");
     progress.done();
     return kExitOk;
@@ -418,7 +243,7 @@ int runImportScene(const ImportSceneArgs& a) {
     }
     const ImportedScene imported = importScene(a.scene, so);
     applyImportedScene(doc, imported);
-    prepareFolder(a.out, "--out");
+    prepareOutputFolder(a.out, "--out");
     // The mesh path is relative to the preset's folder: keep it pointing at the same file.
     if (doc.mesh && fs::path(*doc.mesh).is_relative()) {
         const fs::path mesh = fs::absolute(resolveMeshPath(doc, a.preset));

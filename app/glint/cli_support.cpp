@@ -33,21 +33,6 @@ glm::dvec3 parseVec3(const std::string& text, const std::string& option) {
     return v;
 }
 
-// Creates the folder if needed and checks that files can be made in it.
-void prepareFolder(const fs::path& file, const std::string& option) {
-    fs::path dir = file.parent_path();
-    if (dir.empty()) dir = ".";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw usage(option, "cannot create the output folder '" + dir.string() + "': " + ec.message());
-    if (!fs::is_directory(dir)) throw usage(option, "'" + dir.string() + "' is not a folder");
-    // Root passes access() checks everywhere, so really try to make a file there.
-    const fs::path probe = temporarySibling(dir / ".glint-write-probe");
-    std::FILE* f = std::fopen(probe.c_str(), "wb");
-    if (!f) throw usage(option, "the output folder '" + dir.string() + "' is not writable");
-    std::fclose(f);
-    fs::remove(probe, ec);
-}
 
 // Set by SIGINT / SIGTERM; the bake stops before its next image.
 std::atomic<bool> gStopRequested{false};

@@ -19,9 +19,6 @@ InputError usage(const std::string& option, const std::string& message);
 // "X,Y,Z" -> three finite numbers, else usage(option, ...).
 glm::dvec3 parseVec3(const std::string& text, const std::string& option);
 
-// Creates the file's folder if needed and checks that files can be made in it.
-void prepareFolder(const std::filesystem::path& file, const std::string& option);
-
 // Set by SIGINT / SIGTERM while a StopSignals is alive; work stops before its next image.
 extern std::atomic<bool> gStopRequested;
 

@@ -17,6 +17,7 @@
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/pattern.hpp"
 #include "glint/error.hpp"
+#include "glint/graph/bake_job.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
@@ -216,7 +217,7 @@ int runRender(const RenderArgs& a) {
 
     std::set<fs::path> folders;
     for (const int f : frames)
-        if (folders.insert(fs::path(pattern.expand(f)).parent_path()).second) prepareFolder(pattern.expand(f), "--out");
+        if (folders.insert(fs::path(pattern.expand(f)).parent_path()).second) prepareOutputFolder(pattern.expand(f), "--out");
 
     render::HeadlessContext context;
     render::Renderer renderer;

@@ -49,19 +49,6 @@ ImageWriteOptions writeOptionsFor(const fs::path& file, const BakeJob& job, cons
     return o;
 }
 
-void prepareFolder(const fs::path& file, const std::string& option) {
-    fs::path dir = file.parent_path();
-    if (dir.empty()) dir = ".";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw usage(option, "cannot create the output folder '" + dir.string() + "': " + ec.message());
-    if (!fs::is_directory(dir)) throw usage(option, "'" + dir.string() + "' is not a folder");
-    const fs::path probe = temporarySibling(dir / ".glint-write-probe");
-    std::FILE* f = std::fopen(probe.c_str(), "wb");
-    if (!f) throw usage(option, "the output folder '" + dir.string() + "' is not writable");
-    std::fclose(f);
-    fs::remove(probe, ec);
-}
 
 Evaluated evaluateJobFrame(const Document& doc, const EvalContext& base, const BakeJob& job, int frame) {
     EvalContext ctx = base;
@@ -157,7 +144,7 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
         for (const BakeJobFile& o : out) {
             const fs::path dir = fs::path(o.path).parent_path();
             if (folders.insert(dir).second)
-                prepareFolder(o.path, o.kind == BakeJobFile::Kind::Layout    ? "--out"
+                prepareOutputFolder(o.path, o.kind == BakeJobFile::Kind::Layout    ? "--out"
                                       : o.kind == BakeJobFile::Kind::LatLong ? "--latlong"
                                                                               : "--preview");
         }
@@ -166,6 +153,20 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
     if (job.resume)
         for (const fs::path& dir : folders) removeStaleBakeTemporaries(dir.string());
     return p;
+}
+
+void prepareOutputFolder(const std::filesystem::path& file, const std::string& option) {
+    fs::path dir = file.parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw usage(option, "cannot create the output folder '" + dir.string() + "': " + ec.message());
+    if (!fs::is_directory(dir)) throw usage(option, "'" + dir.string() + "' is not a folder");
+    const fs::path probe = temporarySibling(dir / ".glint-write-probe");
+    std::FILE* f = std::fopen(probe.c_str(), "wb");
+    if (!f) throw usage(option, "the output folder '" + dir.string() + "' is not writable");
+    std::fclose(f);
+    fs::remove(probe, ec);
 }
 
 void removeStaleBakeTemporaries(const std::string& folder) {

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -95,6 +96,11 @@ PreparedBakeJob prepareBakeJob(const Document& doc, const EvalContext& context, 
 BakeJobResult runBakeJob(const Document& doc, const EvalContext& context, const PreparedBakeJob& job,
                          const std::function<void(const BakeJobProgress&)>& onFrame = {},
                          const std::atomic<bool>* cancel = nullptr);
+
+// Creates the folder of `file` if needed and checks that files can be made in it (root
+// passes access() checks everywhere, so it really makes one). Throws InputError with
+// where = `option`.
+void prepareOutputFolder(const std::filesystem::path& file, const std::string& option);
 
 // Hidden temporaries (".NAME.tmp-PID-N.ext") that a killed bake left in `folder`.
 void removeStaleBakeTemporaries(const std::string& folder);
