@@ -322,6 +322,7 @@ struct Renderer::Impl {
     std::vector<DrawRange> ranges;
     std::vector<GLuint> textures;
     Aabb bounds;
+    double meanRadius = 0.0;   // mean distance of the vertices from the bounding-box centre
     bool hasMesh = false;
     std::vector<std::string> warnings;
 
@@ -662,6 +663,12 @@ void Renderer::setMesh(const MeshData& mesh) {
         m.ranges.push_back(r);
     }
     m.bounds = boundingBox(mesh);
+    m.meanRadius = 0.0;
+    if (!m.bounds.empty() && !mesh.positions.empty()) {
+        double sum = 0.0;
+        for (const glm::vec3& p : mesh.positions) sum += glm::length(glm::dvec3(p) - m.bounds.centre());
+        m.meanRadius = sum / static_cast<double>(mesh.positions.size());
+    }
     m.hasMesh = !mesh.triangles.empty();
     checkGl("uploading the mesh");
 }
@@ -821,9 +828,8 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
     }
 
     if (settings.guideSphere) {
-        const Aabb& b = m.bounds;
         double radius = settings.guideSphereRadius;
-        if (radius <= 0.0) radius = b.empty() ? 1.0 : 0.5 * std::max({b.size().x, b.size().y, b.size().z});
+        if (radius <= 0.0) radius = m.meanRadius > 0.0 ? m.meanRadius : 1.0;
         const glm::dmat4 model = glm::scale(glm::translate(glm::dmat4(1.0), frame.sphere.origin), glm::dvec3(radius));
         glUseProgram(m.lineProgram);
         setMat4(m.lineProgram, "uMvp", mvp * model);

@@ -90,7 +90,7 @@ struct RenderSettings {
     double outlineWidth = 0.006;                 // as a fraction of the mesh's bounding-box diagonal
     glm::dvec3 outlineColor{0.09, 0.07, 0.10};   // linear RGB
     bool guideSphere = false;                    // guide sphere wireframe
-    double guideSphereRadius = 0.0;              // 0: half the mesh's largest extent
+    double guideSphereRadius = 0.0;              // 0: the mean distance of the mesh's vertices from its box centre
     ShadingModel shading = ShadingModel::Glint;
     glm::dvec3 background{0.20, 0.21, 0.24};     // linear RGB
     // Apply the highlight to this sub-mesh only (the hair); absent: to every sub-mesh.
