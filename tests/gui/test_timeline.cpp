@@ -112,6 +112,16 @@ void TestTimeline::setKeyOnAnAnimatedNodeKeysItsCurves() {
     QCOMPARE(alpha->key(1).value, expected);
     QCOMPARE(f.session.document().curves("ring").size(), std::size_t{1});
 
+    // A value changed in the inspector but not keyed yet is what I keys.
+    f.timeline.scrubTo(15.0);
+    f.session.setPendingValue("ring", "alpha_view", 0.125);
+    QCOMPARE(f.timeline.setKey(), 1);
+    const Curve* keyed = f.session.document().curve("ring", "alpha_view");
+    QCOMPARE(keyed->size(), std::size_t{4});
+    QCOMPARE(keyed->key(2).time, 15.0);
+    QCOMPARE(keyed->key(2).value, 0.125);
+    QVERIFY(f.session.pendingValues().empty());
+
     // Without a current node the scene is keyed (its animated channels).
     f.session.setCurrentNode({});
     QCOMPARE(f.timeline.keyOwner(), std::string());

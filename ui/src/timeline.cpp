@@ -542,7 +542,13 @@ int Timeline::setKey() {
     const double frame = std::round(session_.currentFrame());
     try {
         session_.edit(tr("Set key at frame %1").arg(frame), [&](Document& d) {
-            for (const std::string& c : channels) d.keyAtFrame(owner, c, frame);
+            // A value changed in the inspector but not keyed yet is the one to key.
+            const auto& pending = session_.pendingValues();
+            for (const std::string& c : channels) {
+                const auto it = pending.find({owner, c});
+                if (it != pending.end()) d.setKey(owner, c, frame, it->second);
+                else d.keyAtFrame(owner, c, frame);
+            }
         });
     } catch (const InputError& e) {
         setStatus(qs(e.diagnostics().empty() ? e.what() : e.diagnostics().front().message));
