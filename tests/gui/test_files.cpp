@@ -113,6 +113,23 @@ private slots:
         QVERIFY(session()->document() == before);
         closeErrors();
 
+        // Import Mesh, then undo: the document and the mesh on show both go back.
+        const QString shown = session()->meshPath();
+        const QString cube = QStringLiteral("/usr/share/assimp/models/OBJ/box.obj");   // assimp-testmodels
+        QVERIFY2(QFileInfo::exists(cube), "assimp-testmodels missing: run scripts/setup-deps.sh");
+        {
+            QVERIFY(window_->importMesh(cube));
+            QCOMPARE(session()->meshPath(), QFileInfo(cube).absoluteFilePath());
+            session()->undoStack()->undo();
+            QTRY_COMPARE(QFileInfo(session()->meshPath()).absoluteFilePath(), QFileInfo(shown).absoluteFilePath());
+            QCOMPARE(session()->mesh()->vertexCount(), vertices);
+            session()->undoStack()->redo();
+            QTRY_COMPARE(session()->meshPath(), QFileInfo(cube).absoluteFilePath());
+            session()->undoStack()->undo();
+            QTRY_COMPARE(QFileInfo(session()->meshPath()).absoluteFilePath(), QFileInfo(shown).absoluteFilePath());
+            QVERIFY(session()->document() == before);
+        }
+
         // A missing file.
         QVERIFY(!window_->openPreset(QStringLiteral("/no/such/preset.json")));
         QVERIFY(window_->lastError().contains(QStringLiteral("/no/such/preset.json")));

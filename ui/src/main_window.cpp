@@ -150,6 +150,10 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     connect(session_->undoStack(), &QUndoStack::cleanChanged, this, [this] { updateTitle(); });
     connect(session_, &DocumentSession::filePathChanged, this, [this] { updateTitle(); });
     connect(session_, &DocumentSession::documentChanged, this, [this] { updateTitle(); });
+    // Undo and redo (of Import Mesh, say) bring back the mesh the document names; checked
+    // once the current operation is over, so Open doesn't load the mesh twice.
+    connect(session_->undoStack(), &QUndoStack::indexChanged, this,
+            [this] { QTimer::singleShot(0, this, [this] { syncMeshWithDocument(); }); });
 
     autosaveTimer_ = new QTimer(this);
     connect(autosaveTimer_, &QTimer::timeout, this, [this] { writeAutosave(); });
@@ -413,6 +417,23 @@ bool MainWindow::loadSample() {
     sample_ = true;
     updateTitle();
     return true;
+}
+
+void MainWindow::syncMeshWithDocument() {
+    const Document& d = session_->document();
+    if (!d.mesh) return;   // a document that names no mesh keeps the one on show
+    fs::path p = *d.mesh;
+    if (p.is_relative()) {
+        if (session_->filePath().isEmpty()) return;
+        p = fs::absolute(session_->filePath().toStdString()).parent_path() / p;
+    }
+    const QString wanted = QFileInfo(QString::fromStdString(p.string())).absoluteFilePath();
+    if (wanted == QFileInfo(session_->meshPath()).absoluteFilePath() || !QFileInfo::exists(wanted)) return;
+    try {
+        session_->setMesh(loadMesh(wanted.toStdString()), wanted);
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("The document's mesh %1 could not be loaded: %2").arg(wanted, QString::fromUtf8(e.what())), 8000);
+    }
 }
 
 bool MainWindow::importMesh(const QString& path, std::optional<QString> subMesh) {

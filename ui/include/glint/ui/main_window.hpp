@@ -101,6 +101,8 @@ protected:
 
 private:
     void buildMenus();
+    // Loads the mesh the document names when it differs from the one on show.
+    void syncMeshWithDocument();
     void showError(const QString& title, const QString& text);
     void addRecent(const QString& path);
     void refreshRecentMenu();
