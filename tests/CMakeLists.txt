@@ -3,6 +3,8 @@ include(GoogleTest)
 
 # One GoogleTest program for core (links no Qt), one test case per file in unit/.
 file(GLOB GLINT_UNIT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+# The renderer's tests (an OpenGL context: Mesa llvmpipe on EGL) have their own program.
+list(FILTER GLINT_UNIT_TEST_SOURCES EXCLUDE REGEX "/test_render[^/]*\\.cpp$")
 add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
 target_link_libraries(glint_unit_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
@@ -21,6 +23,27 @@ gtest_discover_tests(glint_unit_tests
 
 # glint-player under Xvfb (label player). Xvfb instances started at once race for a
 # display number: the xvfb lock serialises them with the GUI tests.
+# GPU tests: the renderer against the CPU reference, and `glint render`, on a headless
+# EGL context (label gpu). Under the sanitizer pass their processes run without the exit
+# leak check: LeakSanitizer's stop-the-world tracer can crash at exit while Mesa's
+# llvmpipe threads are alive (seen once in CI), and the driver's own blocks are not ours.
+# AddressSanitizer and UBSan stay on; every other test keeps the leak check.
+add_executable(glint_gpu_tests unit/test_render.cpp unit/test_render_cli.cpp)
+target_link_libraries(glint_gpu_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+target_compile_definitions(glint_gpu_tests PRIVATE
+  GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+  GLINT_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources"
+  GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+  GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+add_dependencies(glint_gpu_tests glint glint_resources)
+glint_set_warnings(glint_gpu_tests)
+gtest_discover_tests(glint_gpu_tests
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+  PROPERTIES LABELS gpu ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+  DISCOVERY_TIMEOUT 60)
+
 if(GLINT_BUILD_PLAYER)
   add_executable(glint_player_tests player/test_player.cpp)
   target_link_libraries(glint_player_tests PRIVATE Glint::core GTest::gtest_main)
