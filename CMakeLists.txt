@@ -16,12 +16,23 @@ option(GLINT_BUILD_TESTS "Build the test suite" ON)
 option(GLINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GLINT_BUILD_STUDIO "Build glint-studio and the Qt widgets (needs Qt 6)" ON)
 option(GLINT_BUILD_PLAYER "Build glint-player (needs GLFW 3)" ON)
+# The libFuzzer harnesses (tests/fuzz, docs/security.md): a separate tree built with
+# clang-14, ASan and UBSan (scripts/fuzz.sh configures it); builds core and the harnesses only.
+option(GLINT_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GlintDependencies)
 include(GlintWarnings)
 
-if(GLINT_SANITIZE)
+if(GLINT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GLINT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every object is instrumented for coverage; only the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+elseif(GLINT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -30,6 +41,10 @@ endif()
 set(GLINT_RESOURCE_BUILD_DIR "${CMAKE_BINARY_DIR}/resources")
 
 add_subdirectory(core)
+if(GLINT_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(ui)
 add_subdirectory(resources)
 add_subdirectory(app)

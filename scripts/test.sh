@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds (warnings as errors) and runs every test with CTest; then the same
 # suite again under AddressSanitizer + UndefinedBehaviorSanitizer (skip that second
-# pass with GLINT_SKIP_SANITIZE=1).
+# pass with GLINT_SKIP_SANITIZE=1); then the fuzz harnesses over their corpora plus a
+# fixed number of mutations (scripts/fuzz.sh --ci; skip with GLINT_SKIP_FUZZ=1).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
@@ -15,4 +16,9 @@ if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
        -DGLINT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$jobs"
+fi
+
+if [ "${GLINT_SKIP_FUZZ:-0}" != "1" ]; then
+  echo "== the fuzz harnesses (libFuzzer, ASan + UBSan) =="
+  bash "$root/scripts/fuzz.sh" --ci
 fi

@@ -1039,10 +1039,22 @@ Document loadPreset(const std::filesystem::path& path, const NodeTypeRegistry& r
 }
 
 std::vector<Diagnostic> validatePreset(const std::filesystem::path& path, const NodeTypeRegistry& registry) {
+    const std::string label = path.string();
+    std::string text;
     try {
-        const Document doc = loadPreset(path, registry);
+        text = readFile(path, label);
+    } catch (const InputError& e) {
+        return e.diagnostics();
+    }
+    return validatePresetText(text, label, registry);
+}
+
+std::vector<Diagnostic> validatePresetText(std::string_view text, const std::string& fileLabel,
+                                           const NodeTypeRegistry& registry) {
+    try {
+        const Document doc = presetFromJson(text, fileLabel, registry);
         EvalContext ctx;
-        ctx.file = path.string();
+        ctx.file = fileLabel;
         if (doc.mesh) ctx.defaultOrigin = glm::dvec3(0.0);   // stands in for the mesh's bbox centre
         std::vector<Diagnostic> out = checkEvaluable(doc, ctx);
         if (!doc.isAnimated()) return out;

@@ -55,6 +55,11 @@ Document presetFromJson(std::string_view text, const std::string& fileLabel = {}
 std::vector<Diagnostic> validatePreset(const std::filesystem::path& path,
                                        const NodeTypeRegistry& registry = builtinNodeTypes());
 
+// The same for preset text in memory (the fuzz harness tests/fuzz/fuzz_preset.cpp uses
+// it); `fileLabel` is named in diagnostics.
+std::vector<Diagnostic> validatePresetText(std::string_view text, const std::string& fileLabel = {},
+                                           const NodeTypeRegistry& registry = builtinNodeTypes());
+
 // The document as preset JSON text (ends with a newline).
 std::string presetToJson(const Document& doc);
 
