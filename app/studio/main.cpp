@@ -20,12 +20,22 @@
 
 namespace {
 
-// The bundled resources: beside the build tree's executable (build/app/studio ->
-// build/resources), else where the build put them.
+// The bundled resources: installed (bin/../share/glint), beside the build tree's
+// executable (build/app/studio -> build/resources), else where the build put them.
 QString resourceDir() {
-    const QString beside = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral(GLINT_STUDIO_RESOURCE_RELDIR));
-    if (QFileInfo::exists(QDir(beside).filePath(QStringLiteral("angel_ring.json")))) return QDir::cleanPath(beside);
+    const QDir bin(QCoreApplication::applicationDirPath());
+    for (const QString& rel : {QStringLiteral(GLINT_STUDIO_INSTALLED_RESOURCE_RELDIR), QStringLiteral(GLINT_STUDIO_RESOURCE_RELDIR)}) {
+        const QString dir = bin.filePath(rel);
+        if (QFileInfo::exists(QDir(dir).filePath(QStringLiteral("angel_ring.json")))) return QDir::cleanPath(dir);
+    }
     return QStringLiteral(GLINT_STUDIO_RESOURCE_DIR);
+}
+
+// The user guide's folder: installed (bin/../share/doc/glint), else the source tree's docs/.
+QString docDir() {
+    const QString installed = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral(GLINT_STUDIO_INSTALLED_DOC_RELDIR));
+    if (QFileInfo::exists(QDir(installed).filePath(QStringLiteral("studio.md")))) return QDir::cleanPath(installed);
+    return QStringLiteral(GLINT_STUDIO_SOURCE_DOC_DIR);
 }
 
 }  // namespace
@@ -44,6 +54,7 @@ int main(int argc, char** argv) {
     QApplication::setApplicationName(QStringLiteral("Glint Studio"));
     QApplication::setOrganizationName(QStringLiteral("Glint"));
     QApplication::setApplicationVersion(QStringLiteral(GLINT_VERSION));
+    QApplication::setDesktopFileName(QStringLiteral("glint-studio"));
     glint::ui::applyStudioStyle(app);
 
     QCommandLineParser cli;
@@ -62,6 +73,7 @@ int main(int argc, char** argv) {
     const bool screenshot = cli.isSet(shot);
     glint::ui::MainWindow::Options options;
     options.resourceDir = resourceDir();
+    options.docDir = docDir();
     options.persistLayout = !screenshot;
     options.autosave = !screenshot;
     glint::ui::MainWindow window(options);
@@ -69,7 +81,7 @@ int main(int argc, char** argv) {
     const QStringList files = cli.positionalArguments();
     bool opened = true;
     if (!files.isEmpty()) opened = window.openFile(files.front());
-    else window.loadSample();
+    else opened = window.loadSample();
 
     if (screenshot) {
         if (cli.isSet(size)) {

@@ -3,7 +3,7 @@
 # together, hence the shared RESOURCE_LOCK.
 find_program(GLINT_XVFB_RUN xvfb-run)
 set(GLINT_GUI_TEST_SOURCES)
-foreach(_area IN ITEMS uv_canvas inspector files export preview)
+foreach(_area IN ITEMS uv_canvas inspector files export preview usability)
   list(APPEND GLINT_GUI_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_${_area}.cpp")
 endforeach()
 set(GLINT_GUI_ENV
@@ -17,6 +17,7 @@ function(glint_gui_program target source)
   target_compile_definitions(${target} PRIVATE
     GLINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+    GLINT_DOC_DIR="${PROJECT_SOURCE_DIR}/docs"
     GLINT_CLI_PATH="$<TARGET_FILE:glint>"
     GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
   set_target_properties(${target} PROPERTIES AUTOMOC ON)

@@ -49,6 +49,7 @@ inline std::unique_ptr<ui::MainWindow> makeWindow(const QString& recoveryDir = {
     o.resourceDir = qpath(resourceDir());
     o.persistLayout = false;
     o.autosave = false;
+    o.docDir = QStringLiteral(GLINT_DOC_DIR);
     o.recoveryDir = recoveryDir.isEmpty() ? qpath(std::filesystem::path(GLINT_SCRATCH_DIR) / "recovery") : recoveryDir;
     auto w = std::make_unique<ui::MainWindow>(o);
     w->resize(1200, 760);

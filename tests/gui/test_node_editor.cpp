@@ -11,6 +11,7 @@
 
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
 #include "glint/ui/node_editor.hpp"
 #include "test_node_editor_support.hpp"
@@ -239,7 +240,8 @@ void TestNodeEditor::movesSelectsDeletesAndUndoesToExactStates() {
     QTest::keyClick(f.editor.view(), Qt::Key_Delete);
     QVERIFY(f.session.document().findNode("sphere") == nullptr);
     QVERIFY(f.session.document().connections().empty());
-    QVERIFY(f.session.currentNode().isEmpty());
+    // The deleted node's panels move on to the first layer (every panel shows the same node).
+    QCOMPARE(f.session.currentNode(), QString::fromStdString(ui::highlightLayers(f.session.document()).front()));
     states.push_back(f.session.document());
 
     for (auto i = states.size() - 1; i > 0; --i) {

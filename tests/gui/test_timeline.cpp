@@ -323,6 +323,7 @@ void TestTimeline::buildsAnimatesPlaysAndBakesATwoLayerGraph() {
     session.edit("shapes", [&](Document& d) {
         d.setParam(ring.toStdString(), "shape", test::rectShape(0.40, 0.56, 0.60, 0.64));
         d.setParam(ring.toStdString(), "beta_view", 1.0);
+        d.setParam(ring.toStdString(), "alpha_view", 0.0);   // new layers follow the view; this one starts still
         d.setParam(rim.toStdString(), "shape", test::rectShape(0.47, 0.42, 0.53, 0.47));
         d.setParam(sphere.toStdString(), "center", glm::dvec3(0.0));
         d.scene.camera.eye = glm::dvec3(2.0, 0.5, 4.0);

@@ -483,6 +483,7 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
         if (!updating_) setSelectedValue(v);
     });
     connect(&session_, &DocumentSession::documentChanged, this, &CurveEditor::rebuildChannels);
+    connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });
     connect(&session_, &DocumentSession::currentNodeChanged, this, [this] {
         selected_.clear();
         rebuildChannels();
@@ -536,8 +537,10 @@ void CurveEditor::rebuildChannels() {
         const Curve* c = curveOf({k.owner, k.channel});
         return !c || k.index >= c->size();
     });
-    if (framedFor_ != owner) {
+    // Reframed for another node, and when the shot's range is set to something else.
+    if (framedFor_ != owner || framedRange_ != doc.explicitFrameRange()) {
         framedFor_ = owner;
+        framedRange_ = doc.explicitFrameRange();
         frameAll();
     }
     refreshFields();
@@ -881,6 +884,10 @@ void CurveEditor::frameAll() {
         t1 = r.end;
         v0 = 0.0;
         v1 = 1.0;
+    } else if (const auto& r = session_.document().explicitFrameRange()) {
+        // The shot's range is shown whole, with the keys (some may lie outside it).
+        t0 = std::min(t0, static_cast<double>(r->start));
+        t1 = std::max(t1, static_cast<double>(r->end));
     }
     view_->frameRect(t0, t1, v0, v1);
 }

@@ -1,6 +1,10 @@
 #include "glint/ui/document_session.hpp"
 
+#include <cmath>
+
 #include <QUndoCommand>
+
+#include "glint/ui/document_helpers.hpp"
 
 namespace glint::ui {
 
@@ -41,7 +45,9 @@ void DocumentSession::edit(const QString& text, const std::function<void(Documen
     Document copy = document_;
     fn(copy);   // throws: nothing changed
     if (copy == document_) return;
+    pushing_ = true;
     undo_.push(new SnapshotCommand(this, text, document_, std::move(copy), interaction));
+    pushing_ = false;
 }
 
 void DocumentSession::restore(const Document& doc) {
@@ -51,9 +57,12 @@ void DocumentSession::restore(const Document& doc) {
         emit pendingChanged();
     }
     if (!currentNode_.isEmpty() && document_.findNode(currentNode_.toStdString()) == nullptr) {
-        currentNode_.clear();
+        // Every panel shows the same node: the first layer rather than each its own fallback.
+        const auto layers = highlightLayers(document_);
+        currentNode_ = layers.empty() ? QString() : QString::fromStdString(layers.front());
         emit currentNodeChanged(currentNode_);
     }
+    if (!pushing_) emit historyMoved();
     emit documentChanged();
 }
 
@@ -160,6 +169,26 @@ Evaluated DocumentSession::evaluateDisplayed() const {
     Evaluated ev = pending_.empty() ? evaluate(document_, evalContext()) : evaluate(displayedDocument(), evalContext());
     if (viewEye_) ev.scene.eye = *viewEye_;
     return ev;
+}
+
+std::optional<DocumentSession::ViewShotDifference> DocumentSession::viewShotDifference(const Evaluated& ev) {
+    for (const LayerSpec& layer : ev.sphere.layers) {
+        const Offset shot = computeOffset(layer.motion, ev.sceneState.eye, ev.scene.light, ev.sphere.origin);
+        const Offset view = computeOffset(layer.motion, ev.scene.eye, ev.scene.light, ev.sphere.origin);
+        constexpr double kTolerance = 1e-5;
+        if (std::abs(std::remainder(view.du - shot.du, 1.0)) > kTolerance || std::abs(view.dv - shot.dv) > kTolerance)
+            return ViewShotDifference{layer.name, view, shot};
+    }
+    return std::nullopt;
+}
+
+std::optional<DocumentSession::ViewShotDifference> DocumentSession::viewShotDifference() const {
+    if (!viewEye_) return std::nullopt;
+    try {
+        return viewShotDifference(evaluateDisplayed());
+    } catch (const std::exception&) {
+        return std::nullopt;   // a document that doesn't evaluate shows its error elsewhere
+    }
 }
 
 void DocumentSession::setCurrentNode(const QString& id) {

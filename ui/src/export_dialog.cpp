@@ -20,12 +20,15 @@
 #include <QRegularExpression>
 #include <QCoreApplication>
 #include <QPushButton>
+#include <QSettings>
+#include <QUndoStack>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
 #include "glint/bake/frame_range.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
 
 namespace glint::ui {
@@ -191,6 +194,19 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     form->addRow(tr("Resume"), resume_);
     top->addWidget(what);
 
+    auto* noticeRow = new QHBoxLayout;
+    notice_ = new QLabel(this);
+    notice_->setObjectName(QStringLiteral("exportNotice"));
+    notice_->setWordWrap(true);
+    notice_->setTextFormat(Qt::RichText);
+    noticeRow->addWidget(notice_, 1);
+    saveFirst_ = new QPushButton(tr("Save First"), this);
+    saveFirst_->setObjectName(QStringLiteral("saveFirstButton"));
+    saveFirst_->setToolTip(tr("Save the document, so that the bake and the command below use the saved file"));
+    noticeRow->addWidget(saveFirst_, 0, Qt::AlignTop);
+    top->addLayout(noticeRow);
+    connect(saveFirst_, &QPushButton::clicked, this, [this] { emit saveRequested(); });
+
     command_ = new QLabel(this);
     command_->setObjectName(QStringLiteral("commandLine"));
     command_->setWordWrap(true);
@@ -218,7 +234,10 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     top->addWidget(buttons);
     connect(exportButton_, &QPushButton::clicked, this, [this] { start(); });
     connect(cancelButton_, &QPushButton::clicked, this, &ExportDialog::cancel);
-    connect(close, &QPushButton::clicked, this, &QDialog::hide);
+    connect(close, &QPushButton::clicked, this, [this] {
+        storeSettings();
+        hide();
+    });
     connect(presetButton, &QPushButton::clicked, this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Export preset"), folder_->text(), tr("Glint presets (*.json)"));
         if (!path.isEmpty()) exportPreset(path);
@@ -231,10 +250,32 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
         connect(c, &QComboBox::currentIndexChanged, this, updateCommand);
     for (QSpinBox* s : {size_, maskHeight_, threads_}) connect(s, &QSpinBox::valueChanged, this, updateCommand);
     connect(resume_, &QCheckBox::toggled, this, updateCommand);
+    connect(folder_, &QLineEdit::textChanged, this, [this] { refreshNotice(); });
+    connect(camera_, &QLineEdit::textChanged, this, [this] { refreshNotice(); });
     connect(layout_, &QComboBox::currentIndexChanged, this, [this] { refreshDefaults(); });
     connect(session_, &DocumentSession::documentChanged, this, [this] { refreshDefaults(); });
-    connect(session_, &DocumentSession::filePathChanged, this, [this] { refreshDefaults(); });
-    folder_->setText(QDir::current().filePath(QStringLiteral("out/export")));
+    connect(session_, &DocumentSession::filePathChanged, this, [this] {
+        // Another document (or the same one saved under a new name): its settings, if stored.
+        if (!settingsFor_.isEmpty()) storeSettings();
+        settingsFor_ = settingsKey();
+        // A document just opened (empty history) without stored settings starts from the
+        // defaults; one saved under a new name keeps what the widgets hold.
+        if (!loadSettings() && session_->undoStack()->count() == 0) {
+            setJob(BakeJob{}, defaultFolder(), QString());
+            patternEdited_ = false;
+        }
+        refreshDefaults();
+    });
+    connect(session_->undoStack(), &QUndoStack::cleanChanged, this, [this] {
+        command_->setText(commandLine());
+        refreshNotice();
+    });
+    for (auto signal : {&DocumentSession::viewEyeChanged, &DocumentSession::pendingChanged})
+        connect(session_, signal, this, [this] { refreshNotice(); });
+    connect(session_, &DocumentSession::currentFrameChanged, this, [this] { refreshNotice(); });
+    connect(session_, &DocumentSession::meshChanged, this, [this] { refreshNotice(); });
+    folder_->setText(defaultFolder());
+    settingsFor_ = settingsKey();
     refreshDefaults();
 }
 
@@ -243,12 +284,16 @@ ExportDialog::~ExportDialog() {
     if (worker_.joinable()) worker_.join();
 }
 
+QString ExportDialog::baseName() const {
+    QString base = QString::fromStdString(session_->document().name).trimmed();
+    base.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9_-]+")), QStringLiteral("_"));
+    return base.isEmpty() ? QStringLiteral("highlight") : base;
+}
+
 void ExportDialog::refreshDefaults() {
     const Document& doc = session_->document();
     if (!patternEdited_) {
-        QString base = QString::fromStdString(doc.name).trimmed();
-        base.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9_-]+")), QStringLiteral("_"));
-        if (base.isEmpty()) base = QStringLiteral("highlight");
+        const QString base = baseName();
         const auto layout = static_cast<CubeLayout>(layout_->currentData().toInt());
         pattern_->setText(layout == CubeLayout::Faces       ? base + QStringLiteral("_{face}.####.png")
                           : layout == CubeLayout::ExrCube   ? base + QStringLiteral(".####.exr")
@@ -264,6 +309,92 @@ void ExportDialog::refreshDefaults() {
     node_->setCurrentIndex(std::max(0, node_->findData(keep)));
     node_->blockSignals(false);
     command_->setText(commandLine());
+    refreshNotice();
+}
+
+bool ExportDialog::bakesSavedFile() const {
+    if (session_->filePath().isEmpty() || session_->isModified()) return false;
+    const Document& d = session_->document();
+    bool usesMesh = false;   // a guide sphere whose centre comes from the mesh
+    for (const Node& n : d.nodes())
+        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) usesMesh = true;
+    if (!usesMesh) return true;
+    // `glint bake` takes that centre from the whole mesh the file names.
+    if (!d.mesh || session_->meshPath().isEmpty() || session_->highlightSubMesh()) return false;
+    const QString named = QString::fromStdString(resolveMeshPath(d, session_->filePath().toStdString()).string());
+    return QFileInfo(named).absoluteFilePath() == QFileInfo(session_->meshPath()).absoluteFilePath();
+}
+
+QString ExportDialog::bakePresetPath() const {
+    if (bakesSavedFile()) return session_->filePath();
+    const QDir folder(folder_->text().trimmed().isEmpty() ? QStringLiteral(".") : folder_->text().trimmed());
+    return QFileInfo(folder.filePath(baseName() + QStringLiteral(".snapshot.json"))).absoluteFilePath();
+}
+
+Document ExportDialog::snapshotDocument(const QString& path) const {
+    Document d = session_->document();
+    const EvalContext ctx = session_->evalContext();
+    if (ctx.defaultOrigin)
+        for (const Node& n : session_->document().nodes())
+            if (n.type == node_types::kGuideSphere && !n.params.contains("center")) d.setParam(n.id, "center", *ctx.defaultOrigin);
+    if (d.mesh) {
+        if (!session_->meshPath().isEmpty())
+            d.mesh = meshPathFor(session_->meshPath().toStdString(), path.toStdString());
+        else if (!session_->filePath().isEmpty())
+            d.mesh = std::filesystem::absolute(resolveMeshPath(d, session_->filePath().toStdString())).string();
+    }
+    return d;
+}
+
+QString ExportDialog::notice() const { return noticeHtml().remove(QRegularExpression(QStringLiteral("<[^>]*>"))); }
+
+// Only while the dialog is shown (it evaluates the document): edits elsewhere don't pay.
+void ExportDialog::refreshNotice() {
+    if (!isVisible()) return;
+    notice_->setText(noticeHtml());
+    saveFirst_->setVisible(!bakesSavedFile());
+}
+
+void ExportDialog::showEvent(QShowEvent* event) {
+    QDialog::showEvent(event);
+    command_->setText(commandLine());
+    refreshNotice();
+}
+
+QString ExportDialog::noticeHtml() const {
+    QStringList parts;
+    const bool saved = bakesSavedFile();
+    if (saved) {
+        parts << tr("Bakes the saved file %1.").arg(session_->filePath().toHtmlEscaped());
+    } else {
+        const QString why = session_->filePath().isEmpty() ? tr("The document is not saved")
+                            : session_->isModified()      ? tr("The document has unsaved changes")
+                                                          : tr("The saved file doesn't say which guide-sphere centre the mesh on "
+                                                               "show gives");
+        parts << QStringLiteral("<span style='color:#ffb347'>⚠ %1.</span> %2")
+                     .arg(why, tr("Bake uses what Studio shows: it first writes it to %1 and bakes that file, "
+                                  "which the command below names. Or Save First.")
+                                   .arg(bakePresetPath().toHtmlEscaped()));
+    }
+    if (camera_->text().trimmed().isEmpty()) {
+        if (const auto diff = session_->viewShotDifference()) {
+            parts << QStringLiteral("<span style='color:#ffb347'>⚠ %1</span>")
+                         .arg(tr("The preview's view camera drives the highlight you see (Follows view), but the bake "
+                                 "uses the shot camera: at frame %1 the layer '%2' is at du %3, dv %4 in the view and du "
+                                 "%5, dv %6 in the shot. View ▸ Key View into Shot makes the shot see what you see; "
+                                 "untick Follows view to watch the shot.")
+                                  .arg(session_->currentFrame(), 0, 'g', 6)
+                                  .arg(QString::fromStdString(diff->layer).toHtmlEscaped())
+                                  .arg(diff->view.du, 0, 'f', 4)
+                                  .arg(diff->view.dv, 0, 'f', 4)
+                                  .arg(diff->shot.du, 0, 'f', 4)
+                                  .arg(diff->shot.dv, 0, 'f', 4));
+        }
+    }
+    if (const auto n = static_cast<int>(session_->pendingValues().size()); n > 0)
+        parts << QStringLiteral("<span style='color:#ffb347'>⚠ %1</span>")
+                     .arg(tr("%n changed value(s) are not keyed: the bake doesn't have them (key them with ◆).", nullptr, n));
+    return parts.join(QStringLiteral("<br>"));
 }
 
 void ExportDialog::setFolder(const QString& folder) { folder_->setText(folder); }
@@ -336,7 +467,7 @@ BakeJob ExportDialog::job() const {
 }
 
 QString ExportDialog::commandLine() const {
-    const QString preset = session_->filePath().isEmpty() ? QStringLiteral("PRESET.json") : session_->filePath();
+    const QString preset = bakePresetPath();
     QStringList a{QStringLiteral("glint"), QStringLiteral("bake"), shellQuote(preset)};
     const auto add = [&](const QString& opt, const QString& value) {
         if (!value.trimmed().isEmpty()) a << opt << shellQuote(value.trimmed());
@@ -375,12 +506,25 @@ bool ExportDialog::start() {
     if (worker_.joinable()) worker_.join();
     lastError_.clear();
     written_.clear();
-    const Document doc = session_->document();
+    storeSettings();
+    const bool fromSaved = bakesSavedFile();
+    const QString presetPath = bakePresetPath();
+    Document doc = fromSaved ? session_->document() : snapshotDocument(presetPath);
     EvalContext ctx = session_->evalContext();
     ctx.frame.reset();
     PreparedBakeJob prepared;
     try {
-        prepared = prepareBakeJob(doc, ctx, job());
+        const BakeJob settings = job();
+        prepared = prepareBakeJob(doc, ctx, settings);   // everything checked before anything is written
+        if (!fromSaved) {
+            // The snapshot, read back: the bake is of exactly the file the command names,
+            // with the context `glint bake` gives it (its centres are written out).
+            savePreset(doc, presetPath.toStdString());
+            doc = loadPreset(presetPath.toStdString());
+            ctx = EvalContext{};
+            ctx.file = presetPath.toStdString();
+            prepared = prepareBakeJob(doc, ctx, settings);
+        }
     } catch (const InputError& e) {
         QStringList lines;
         for (const Diagnostic& d : e.diagnostics()) lines << QString::fromStdString(d.format());
@@ -451,12 +595,7 @@ void ExportDialog::wait() {
 bool ExportDialog::exportPreset(const QString& path) {
     Document doc = session_->document();
     // Keep the mesh path pointing at the same file from the new folder.
-    if (doc.mesh && !session_->meshPath().isEmpty()) {
-        const std::filesystem::path mesh = std::filesystem::absolute(session_->meshPath().toStdString());
-        std::error_code ec;
-        const auto rel = std::filesystem::relative(mesh, std::filesystem::absolute(path.toStdString()).parent_path(), ec);
-        doc.mesh = (ec || rel.empty() ? mesh : rel).string();
-    }
+    if (doc.mesh && !session_->meshPath().isEmpty()) doc.mesh = meshPathFor(session_->meshPath().toStdString(), path.toStdString());
     try {
         savePreset(doc, path.toStdString());
     } catch (const std::exception& e) {
@@ -468,8 +607,50 @@ bool ExportDialog::exportPreset(const QString& path) {
     return true;
 }
 
+QString ExportDialog::settingsKey() const { return session_->filePath(); }
+QString ExportDialog::defaultFolder() { return QDir::current().filePath(QStringLiteral("out/export")); }
+
+namespace {
+QSettings studioSettings() { return QSettings(QStringLiteral("Glint"), QStringLiteral("Glint Studio")); }
+constexpr auto kExportSettings = "export/byPreset";
+}  // namespace
+
+void ExportDialog::storeSettings() const {
+    if (settingsFor_.isEmpty()) return;   // untitled: the widgets keep them while it is open
+    QVariantMap v;
+    for (const QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})
+        v.insert(e->objectName(), e->text());
+    for (const QComboBox* c : {layout_, format_, depth_, color_, lightKind_}) v.insert(c->objectName(), c->currentIndex());
+    v.insert(node_->objectName(), node_->currentData());
+    for (const QSpinBox* b : {size_, maskHeight_, threads_}) v.insert(b->objectName(), b->value());
+    v.insert(resume_->objectName(), resume_->isChecked());
+    v.insert(QStringLiteral("patternEdited"), patternEdited_);
+    QSettings s = studioSettings();
+    QVariantMap all = s.value(QLatin1String(kExportSettings)).toMap();
+    all.insert(settingsFor_, v);
+    s.setValue(QLatin1String(kExportSettings), all);
+}
+
+bool ExportDialog::loadSettings() {
+    if (settingsFor_.isEmpty()) return false;
+    const QVariantMap all = studioSettings().value(QLatin1String(kExportSettings)).toMap();
+    if (!all.contains(settingsFor_)) return false;
+    const QVariantMap v = all.value(settingsFor_).toMap();
+    for (QComboBox* c : {layout_, format_, depth_, color_, lightKind_})
+        if (v.contains(c->objectName())) c->setCurrentIndex(std::clamp(v.value(c->objectName()).toInt(), 0, std::max(0, c->count() - 1)));
+    node_->setCurrentIndex(std::max(0, node_->findData(v.value(node_->objectName()).toString())));
+    for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})
+        if (v.contains(e->objectName())) e->setText(v.value(e->objectName()).toString());
+    for (QSpinBox* b : {size_, maskHeight_, threads_})
+        if (v.contains(b->objectName())) b->setValue(v.value(b->objectName()).toInt());
+    resume_->setChecked(v.value(resume_->objectName()).toBool());
+    patternEdited_ = v.value(QStringLiteral("patternEdited")).toBool();
+    return true;
+}
+
 void ExportDialog::closeEvent(QCloseEvent* event) {
     // Closing hides; a running bake goes on and reports in the status bar.
+    storeSettings();
     QDialog::closeEvent(event);
 }
 

@@ -15,6 +15,7 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QScrollBar>
 #include <QSlider>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -90,7 +91,8 @@ void setKeyButton(QToolButton* b, Inspector::KeyState s) {
     const auto i = static_cast<std::size_t>(s);
     b->setText(s == Inspector::KeyState::None || s == Inspector::KeyState::Animated ? QStringLiteral("◇")
                                                                                      : QStringLiteral("◆"));
-    b->setStyleSheet(QString::fromLatin1(styles[i]) + QStringLiteral(" font-size: 15px; border: none;"));
+    // Scoped to the button: an unscoped sheet also styles its tooltip (no box, bare text).
+    b->setStyleSheet(QStringLiteral("QToolButton { %1 font-size: 15px; border: none; }").arg(QString::fromLatin1(styles[i])));
     b->setToolTip(QObject::tr(tips[i]));
     b->setProperty("keyState", Inspector::keyStateName(s));
 }
@@ -102,6 +104,11 @@ Inspector::Inspector(DocumentSession* session, QWidget* parent) : QScrollArea(pa
     setWidgetResizable(true);
     setFrameShape(QFrame::NoFrame);
     setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    // Focus moving to a field scrolls it into view: vertically only (the rows fit the width;
+    // a sideways scroll would clip the labels).
+    connect(horizontalScrollBar(), &QScrollBar::valueChanged, this, [this](int v) {
+        if (v != 0) horizontalScrollBar()->setValue(0);
+    });
     const auto onChange = [this] {
         if (structureKey() != builtFor_) rebuild();
         else refresh();
@@ -271,6 +278,18 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
     auto* title = new QLabel(QStringLiteral("<b>%1</b>  <span style='color:#9a9ca6'>%2</span>")
                                  .arg(QString::fromStdString(type->displayName), QString::fromStdString(id)));
     layout->addWidget(title);
+    if (type->name == node_types::kHighlight) {
+        // Where this layer's alpha, beta came from (set when it was made), else what a new
+        // layer takes from it.
+        QString note = session_->layerNote(QString::fromStdString(id));
+        if (note.isEmpty()) note = tr("New layers (+ Layer) start from this layer's α, β; with no layer selected, "
+                                      "from (1, 0, 1, 0): following the view.");
+        auto* hint = new QLabel(note);
+        hint->setObjectName(QStringLiteral("layerNote"));
+        hint->setWordWrap(true);
+        hint->setStyleSheet(QStringLiteral("color: #9a9ca6;"));
+        layout->addWidget(hint);
+    }
     auto* frame = new QFrame;
     frame->setFrameShape(QFrame::StyledPanel);
     auto* grid = new QGridLayout(frame);
@@ -295,6 +314,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             key->setObjectName(QStringLiteral("key_") + objBase);
             key->setAutoRaise(true);
             key->setFixedWidth(22);
+            key->setFocusPolicy(Qt::NoFocus);   // Tab goes from value field to value field
             r.key = key;
             r.channels = channels;
             connect(key, &QToolButton::clicked, this, [this, id, channels] { toggleKey(id, channels); });
@@ -307,6 +327,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             slider->setObjectName(QStringLiteral("slider_") + objBase);
             slider->setRange(0, kSliderSteps);
             slider->setMinimumWidth(40);
+            slider->setFocusPolicy(Qt::ClickFocus);   // Tab skips to the spin box beside it
             auto* spin = new QDoubleSpinBox;
             spin->setObjectName(QStringLiteral("spin_") + objBase);
             spin->setRange(spec.min.value_or(-1e6), spec.max.value_or(1e6));
@@ -350,6 +371,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
                 swatch = new QToolButton;
                 swatch->setObjectName(QStringLiteral("swatch_") + objBase);
                 swatch->setFixedSize(28, 20);
+                swatch->setFocusPolicy(Qt::NoFocus);
                 h->addWidget(swatch);
             }
             std::vector<QDoubleSpinBox*> spins;

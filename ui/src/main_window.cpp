@@ -6,6 +6,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <QAbstractButton>
+#include <QAbstractSpinBox>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -24,6 +26,10 @@
 #include <QInputDialog>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QKeyEvent>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QTextEdit>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -33,7 +39,9 @@
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTextBrowser>
 #include <QTimer>
+#include <QVBoxLayout>
 #include <QUndoView>
 #include <QUrl>
 
@@ -82,12 +90,35 @@ Document starterDocument() {
 
 // The mesh path as the preset in `presetPath` should name it (relative to its folder).
 std::string meshPathFor(const QString& meshFile, const QString& presetPath) {
-    const fs::path mesh = fs::absolute(meshFile.toStdString());
-    if (presetPath.isEmpty()) return mesh.string();
-    std::error_code ec;
-    const fs::path rel = fs::relative(mesh, fs::absolute(presetPath.toStdString()).parent_path(), ec);
-    return (ec || rel.empty() ? mesh : rel).string();
+    return ui::meshPathFor(meshFile.toStdString(), presetPath.toStdString());
 }
+
+// Keeps the window's single-key shortcuts (".", ",", Space, F, ...) away from a text or
+// number field that has focus: there the key types (the field takes the ShortcutOverride),
+// so typing 0.5 into a spin box doesn't step the frame. Space on a focused button presses it.
+class FieldShortcutGuard : public QObject {
+public:
+    using QObject::QObject;
+    bool eventFilter(QObject* watched, QEvent* event) override {
+        if (event->type() != QEvent::ShortcutOverride) return QObject::eventFilter(watched, event);
+        auto* k = static_cast<QKeyEvent*>(event);
+        if (k->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
+        QWidget* w = QApplication::focusWidget();
+        if (w == nullptr || watched != w) return false;
+        const bool field = qobject_cast<QLineEdit*>(w) || qobject_cast<QAbstractSpinBox*>(w) ||
+                           qobject_cast<QTextEdit*>(w) || qobject_cast<QPlainTextEdit*>(w) ||
+                           (qobject_cast<QComboBox*>(w) && static_cast<QComboBox*>(w)->isEditable());
+        const bool typing = !k->text().isEmpty() || k->key() == Qt::Key_Left || k->key() == Qt::Key_Right ||
+                            k->key() == Qt::Key_Home || k->key() == Qt::Key_End || k->key() == Qt::Key_Delete ||
+                            k->key() == Qt::Key_Backspace;
+        const bool pressButton = qobject_cast<QAbstractButton*>(w) && k->key() == Qt::Key_Space;
+        if (!((field && typing && k->key() != Qt::Key_Escape && k->key() != Qt::Key_Tab && k->key() != Qt::Key_Backtab) ||
+              pressButton))
+            return false;
+        k->accept();
+        return true;
+    }
+};
 
 }  // namespace
 
@@ -120,6 +151,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     history_->setObjectName(QStringLiteral("historyView"));
     history_->setEmptyLabel(tr("<opened>"));
     export_ = new ExportDialog(session_, this);
+    qApp->installEventFilter(new FieldShortcutGuard(this));
 
     buildMenus();
     makeDock(canvasPanel_, tr("UV Canvas"), QStringLiteral("uvCanvasDock"), Qt::LeftDockWidgetArea);
@@ -141,6 +173,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     connect(inspector_, &Inspector::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 8000); });
     connect(canvasPanel_->canvas(), &UvCanvas::statusMessage, this,
             [this](const QString& t) { statusBar()->showMessage(t, 5000); });
+    connect(export_, &ExportDialog::saveRequested, this, [this] { save(); });
     connect(export_, &ExportDialog::bakeFinished, this, [this](bool ok, bool cancelled) {
         statusBar()->showMessage(!ok ? tr("Export failed: %1").arg(export_->lastError())
                                  : cancelled ? tr("Export cancelled")
@@ -277,15 +310,13 @@ void MainWindow::buildMenus() {
     viewMenu_->addAction(tr("&Side View"), this, [this] { preview()->viewSide(); });
     viewMenu_->addAction(tr("&Top View"), this, [this] { preview()->viewTop(); });
     viewMenu_->addAction(tr("Scene &Camera"), this, [this] { preview()->viewFromSceneCamera(); });
+    viewMenu_->addAction(tr("&Key View into Shot"), QKeySequence(QStringLiteral("Ctrl+Alt+0")), this,
+                         [this] { preview()->keyViewIntoShot(); });
     viewMenu_->addAction(tr("&Reset Layout"), this, [this] { restoreState(defaultState_); });
     viewMenu_->addSeparator();
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(tr("&User Guide"), this, [this] {
-        QMessageBox::information(this, tr("User guide"),
-                                 tr("The user guide is docs/studio.md in the Glint repository: panels, navigation, "
-                                    "shortcuts, drawing, export and recovery."));
-    });
+    help->addAction(tr("&User Guide"), QKeySequence::HelpContents, this, [this] { showUserGuide(); });
     help->addAction(tr("&About Glint Studio"), this, [this] {
         QMessageBox::about(this, tr("About Glint Studio"),
                            tr("<b>Glint Studio</b><br>Stylized anime hair highlights (\"angel ring\") after "
@@ -678,6 +709,32 @@ void MainWindow::showExportDialog() {
     export_->show();
     export_->raise();
     export_->activateWindow();
+}
+
+QWidget* MainWindow::showUserGuide() {
+    auto* guide = findChild<QDialog*>(QStringLiteral("userGuide"));
+    if (guide == nullptr) {
+        guide = new QDialog(this, Qt::Window);
+        guide->setObjectName(QStringLiteral("userGuide"));
+        guide->setWindowTitle(tr("Glint Studio — User Guide"));
+        auto* layout = new QVBoxLayout(guide);
+        layout->setContentsMargins(0, 0, 0, 0);
+        auto* browser = new QTextBrowser(guide);
+        browser->setObjectName(QStringLiteral("userGuideBrowser"));
+        browser->setOpenExternalLinks(true);
+        layout->addWidget(browser);
+        const QString file = QDir(options_.docDir).filePath(QStringLiteral("studio.md"));
+        if (QFileInfo::exists(file)) {
+            browser->setSearchPaths({options_.docDir});
+            browser->setSource(QUrl::fromLocalFile(file), QTextDocument::MarkdownResource);
+        } else {
+            browser->setPlainText(tr("The user guide studio.md was not found in %1.").arg(options_.docDir));
+        }
+        guide->resize(900, 760);
+    }
+    guide->show();
+    guide->raise();
+    return guide;
 }
 
 bool MainWindow::saveScreenshot(const QString& path) {

@@ -48,6 +48,9 @@ PreviewWidget::PreviewWidget(DocumentSession* session, QWidget* parent) : QOpenG
         "QLabel { background: rgba(20, 21, 25, 170); color: #e6e8ee; padding: 4px 6px; border-radius: 3px;"
         " font-family: monospace; font-size: 11px; }"));
     readout_->move(8, 8);
+    cameraBadge_ = new QLabel(this);
+    cameraBadge_->setObjectName(QStringLiteral("cameraBadge"));
+    cameraBadge_->setAttribute(Qt::WA_TransparentForMouseEvents);
     light_ = new LightWidget(session_, this);
 
     connect(session_, &DocumentSession::documentChanged, this, [this] { update(); });
@@ -153,17 +156,60 @@ void PreviewWidget::viewFromSceneCamera() {
     }
 }
 
-void PreviewWidget::setSceneCameraFromView() {
+void PreviewWidget::setSceneCameraFromView() { writeViewIntoShot(false); }
+void PreviewWidget::keyViewIntoShot() { writeViewIntoShot(true); }
+
+void PreviewWidget::writeViewIntoShot(bool key) {
     const render::ViewCamera c = viewCamera();
+    const double frame = session_->currentFrame();
     try {
-        session_->edit(tr("Scene camera from view"), [&](Document& d) {
-            d.scene.camera.orbit.reset();
-            d.scene.camera.eye = c.eye;
-            d.scene.camera.target = c.target;
-        });
+        std::vector<std::string> keyed;
+        session_->edit(key ? tr("Key view into shot") : tr("Scene camera from view"),
+                       [&](Document& d) { keyed = writeViewIntoScene(d, frame, c.eye, c.target, key); });
+        emit statusMessage(keyed.empty() ? tr("The scene camera is now this view")
+                                         : tr("Keyed the view into the shot camera at frame %1 (%2)")
+                                               .arg(frame, 0, 'g', 6)
+                                               .arg(QString::fromStdString(keyed.front().substr(0, keyed.front().rfind('.')))));
     } catch (const InputError& e) {
         emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
     }
+}
+
+QString PreviewWidget::drivingCamera() const {
+    if (!followView_) return QStringLiteral("shot");
+    return session_->viewShotDifference() ? QStringLiteral("view") : QStringLiteral("view=shot");
+}
+
+QString PreviewWidget::cameraBadgeText() const { return cameraBadge_->text(); }
+
+void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
+    const QString which = !followView_                                  ? QStringLiteral("shot")
+                          : DocumentSession::viewShotDifference(ev)     ? QStringLiteral("view")
+                                                                       : QStringLiteral("view=shot");
+    QString text, style;
+    QString tip;
+    if (which == QStringLiteral("shot")) {
+        text = tr("● Shot camera drives the highlight");
+        tip = tr("Follows view is off: the document's scene camera drives du, dv, as in the bake");
+        style = QStringLiteral("background: rgba(30, 80, 45, 200); color: #d8f5df;");
+    } else if (which == QStringLiteral("view=shot")) {
+        text = tr("● View drives the highlight = shot camera");
+        tip = tr("The view drives du, dv, and the shot camera (what bakes) puts every layer at the same place");
+        style = QStringLiteral("background: rgba(30, 60, 90, 200); color: #dce9f7;");
+    } else {
+        text = tr("● View camera drives the highlight ≠ shot camera (bake): Ctrl+Alt+0 keys it");
+        tip = tr("The bake uses the shot camera, which puts the highlight elsewhere at this frame. View ▸ Key View "
+                 "into Shot (Ctrl+Alt+0) keys this view into the shot; untick Follows view to see the shot's highlight.");
+        style = QStringLiteral("background: rgba(120, 60, 10, 220); color: #ffe3c4;");
+    }
+    cameraBadge_->setToolTip(tip);
+    cameraBadge_->setMaximumWidth(std::max(120, width() - 16));
+    cameraBadge_->setWordWrap(true);
+    cameraBadge_->setText(text);
+    cameraBadge_->setProperty("camera", which);
+    cameraBadge_->setStyleSheet(QStringLiteral("QLabel { %1 padding: 3px 6px; border-radius: 3px; font-size: 11px; }").arg(style));
+    cameraBadge_->adjustSize();
+    cameraBadge_->move(std::max(8, width() - cameraBadge_->width() - 8), 8);
 }
 
 glm::dvec3 PreviewWidget::currentOrigin() const {
@@ -212,7 +258,10 @@ void PreviewWidget::initializeGL() {
     emit contextReady(contextInfo_);
 }
 
-void PreviewWidget::resizeGL(int, int) { light_->move(8, height() - light_->height() - 8); }
+void PreviewWidget::resizeGL(int, int) {
+    light_->move(8, height() - light_->height() - 8);
+    cameraBadge_->move(std::max(8, width() - cameraBadge_->width() - 8), 8);
+}
 
 void PreviewWidget::paintGL() {
     QElapsedTimer timer;
@@ -236,10 +285,10 @@ void PreviewWidget::paintGL() {
             }
         }
         if (!framedOnce_) {
-            // First view of a mesh: the scene camera when the document has one in front,
-            // framed on the mesh otherwise.
-            viewFromSceneCamera();
+            // First view of a mesh: through the shot camera, so that what you see first is
+            // what bakes (the badge says so); framed on the mesh when there is none.
             frameMesh();
+            viewFromSceneCamera();
         }
     }
     const qreal dpr = devicePixelRatioF();
@@ -260,7 +309,8 @@ void PreviewWidget::paintGL() {
         s.highlightSubMesh = session_->highlightSubMesh();
         renderer_->render(in, s, target);
         lastFrameMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
-        updateReadout();
+        updateReadout(ev);
+        updateCameraBadge(ev);
         emit frameRendered(lastFrameMs_);
     } catch (const InputError& e) {
         gl->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
@@ -276,10 +326,9 @@ void PreviewWidget::paintGL() {
 
 QString PreviewWidget::readout() const { return readout_->text(); }
 
-void PreviewWidget::updateReadout() {
+void PreviewWidget::updateReadout(const Evaluated& ev) {
     QString text;
     try {
-        const Evaluated ev = session_->evaluateDisplayed();
         const Angles e = anglesAround(ev.scene.eye, ev.sphere.origin);
         const Angles l = anglesOf(lightVector(ev.scene.light, ev.sphere.origin));
         text = QStringLiteral("frame %1   %2\n").arg(ev.frame, 0, 'g', 6).arg(followView_ ? tr("view drives du, dv") : tr("scene camera drives du, dv"));
@@ -426,7 +475,10 @@ PreviewPanel::PreviewPanel(DocumentSession* session, QWidget* parent)
     toolBar_->addAction(tr("Scene cam"), preview_, &PreviewWidget::viewFromSceneCamera)
         ->setToolTip(tr("Look through the document's scene camera (0)"));
     toolBar_->addAction(tr("Set cam"), preview_, &PreviewWidget::setSceneCameraFromView)
-        ->setToolTip(tr("Write this view into the document's scene camera (undoable)"));
+        ->setToolTip(tr("Write this view into the document's scene camera (undoable; keys where the camera is animated)"));
+    toolBar_->addAction(tr("Key cam"), preview_, &PreviewWidget::keyViewIntoShot)
+        ->setToolTip(tr("Key this view into the shot camera at the current frame, so the bake sees what you see "
+                        "(Ctrl+Alt+0, undoable)"));
     toolBar_->addSeparator();
 
     auto* view = new QComboBox(toolBar_);

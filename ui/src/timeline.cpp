@@ -353,6 +353,7 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     timer_->setInterval(10);
     connect(timer_, &QTimer::timeout, this, &Timeline::tick);
     connect(&session_, &DocumentSession::documentChanged, this, &Timeline::refresh);
+    connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });   // "Keyed …" is stale now
     connect(&session_, &DocumentSession::currentFrameChanged, this, &Timeline::refresh);
     connect(&session_, &DocumentSession::currentNodeChanged, this, [this] {
         selected_.clear();
@@ -450,14 +451,20 @@ void Timeline::scrubTo(double frame) {
     session_.setCurrentFrame(std::round(frame));
 }
 
+// Stepping stays in the shot's range: past the end it stops there, or wraps to the start
+// when Loop is on (and back past the start likewise).
 void Timeline::stepForward() {
     pause();
-    scrubTo(std::floor(session_.currentFrame() + 1e-9) + 1.0);
+    const FrameRange r = session_.document().frameRange();
+    const double next = std::floor(session_.currentFrame() + 1e-9) + 1.0;
+    scrubTo(next > r.end ? (loop_ && session_.currentFrame() >= r.end ? r.start : r.end) : std::max<double>(next, r.start));
 }
 
 void Timeline::stepBackward() {
     pause();
-    scrubTo(std::ceil(session_.currentFrame() - 1e-9) - 1.0);
+    const FrameRange r = session_.document().frameRange();
+    const double prev = std::ceil(session_.currentFrame() - 1e-9) - 1.0;
+    scrubTo(prev < r.start ? (loop_ && session_.currentFrame() <= r.start ? r.end : r.start) : std::min<double>(prev, r.end));
 }
 
 void Timeline::jumpToStart() {

@@ -44,6 +44,23 @@ double segmentDistance(const QPointF& p, const QPointF& a, const QPointF& b) {
 constexpr double kPointRadius = 5.0;
 constexpr double kPickRadius = 8.0;
 
+// Points stay on the canvas vertically, v in [0, 1]; u may cross the seam (it wraps).
+glm::dvec2 keepOnCanvas(const glm::dvec2& uv) { return {uv.x, std::clamp(uv.y, 0.0, 1.0)}; }
+
+// A vertical move of the selected points of `s`, limited so none leaves [0, 1] (a point
+// already outside can't go further out); the selection keeps its shape.
+double clampDeltaV(const Shape& s, const std::set<UvCanvas::PointRef>& sel, double dv) {
+    double lo = -1e300, hi = 1e300;
+    for (const auto& [o, i] : sel) {
+        const auto oi = static_cast<std::size_t>(o), ii = static_cast<std::size_t>(i);
+        if (oi >= s.outlines.size() || ii >= s.outlines[oi].points.size()) continue;
+        const double v = s.outlines[oi].points[ii].uv.y;
+        lo = std::max(lo, std::min(0.0, -v));
+        hi = std::min(hi, std::max(0.0, 1.0 - v));
+    }
+    return std::clamp(dv, lo, hi);
+}
+
 }  // namespace
 
 struct UvCanvas::LayerView {
@@ -63,6 +80,16 @@ UvCanvas::UvCanvas(DocumentSession* session, QWidget* parent) : QWidget(parent),
     setMouseTracking(true);
     setMinimumSize(320, 180);
     setAttribute(Qt::WA_OpaquePaintEvent);
+    // Undo / redo: a half-drawn outline or a modal move belongs to the state left; back to Select.
+    connect(session_, &DocumentSession::historyMoved, this, [this] {
+        if (modal_ != Modal::None) {
+            modal_ = Modal::None;
+            drag_ = Drag::None;
+            interaction_ = 0;
+        }
+        drawing_.clear();
+        if (tool_ == Tool::Draw) setTool(Tool::Select);
+    });
     connect(session_, &DocumentSession::documentChanged, this, [this] {
         pruneSelection();
         update();
@@ -255,13 +282,13 @@ void UvCanvas::pruneSelection() {
 
 void UvCanvas::editShape(const QString& text, const std::function<void(Shape&)>& fn, std::uint64_t interaction) {
     const std::string current = layerId().toStdString();
-    std::string created;
+    std::string created, origin;
     try {
         session_->edit(
             text,
             [&](Document& d) {
                 std::string id = current;
-                if (id.empty()) id = created = addHighlightLayer(d);
+                if (id.empty()) id = created = addHighlightLayer(d, "highlight", {}, &origin);
                 Shape s = std::get<Shape>(*d.param(id, "shape"));
                 fn(s);
                 d.setParam(id, "shape", s);
@@ -271,7 +298,10 @@ void UvCanvas::editShape(const QString& text, const std::function<void(Shape&)>&
         emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
         return;
     }
-    if (!created.empty()) session_->setCurrentNode(QString::fromStdString(created));
+    if (!created.empty()) {
+        session_->setLayerNote(QString::fromStdString(created), tr("New layer: %1").arg(QString::fromStdString(origin)));
+        session_->setCurrentNode(QString::fromStdString(created));
+    }
 }
 
 glm::dvec2 UvCanvas::selectionCentre(const Shape& shape) const {
@@ -293,14 +323,26 @@ void UvCanvas::applyTransform(const QString& text, const std::function<glm::dvec
         [&](Shape& s) {
             for (const auto& [o, i] : sel) {
                 auto& p = s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)];
-                p.uv = map(p.uv);
+                p.uv = keepOnCanvas(map(p.uv));
             }
         },
         interaction);
 }
 
 void UvCanvas::moveSelection(const glm::dvec2& delta, std::uint64_t interaction) {
-    applyTransform(tr("Move points"), [&](const glm::dvec2& uv) { return uv + delta; }, interaction);
+    const glm::dvec2 d{delta.x, clampDeltaV(layerShape(), selection_, delta.y)};
+    applyTransform(tr("Move points"), [&](const glm::dvec2& uv) { return uv + d; }, interaction);
+}
+
+std::optional<glm::dvec2> UvCanvas::selectionPosition() const {
+    if (selection_.empty()) return std::nullopt;
+    return selectionCentre(layerShape());
+}
+
+void UvCanvas::setSelectionPosition(std::optional<double> u, std::optional<double> v) {
+    const auto at = selectionPosition();
+    if (!at) return;
+    moveSelection({u ? *u - at->x : 0.0, v ? *v - at->y : 0.0});
 }
 
 // Rotations and scales act in the canvas's square-pixel space (2u, v), so that they look
@@ -418,6 +460,7 @@ void UvCanvas::updateModal(const QPointF& mouse) {
     if (modal_ == Modal::Grab) {
         glm::dvec2 delta = toUv(mouse) - toUv(pressPos_);
         if (snap_) delta = {std::round(delta.x / kGridU) * kGridU, std::round(delta.y / kGridV) * kGridV};
+        delta.y = clampDeltaV(start, sel, delta.y);
         map = [delta](const glm::dvec2& uv) { return uv + delta; };
     } else {
         selection_ = sel;
@@ -445,7 +488,7 @@ void UvCanvas::updateModal(const QPointF& mouse) {
             s = start;
             for (const auto& [o, i] : sel) {
                 auto& p = s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)];
-                p.uv = map(p.uv);
+                p.uv = keepOnCanvas(map(p.uv));
             }
         },
         interaction_);
@@ -491,7 +534,7 @@ void UvCanvas::mousePressEvent(QMouseEvent* event) {
             closePendingOutline();
             return;
         }
-        drawing_.push_back(snapped(toUv(p)));
+        drawing_.push_back(keepOnCanvas(snapped(toUv(p))));
         update();
         return;
     }
@@ -547,9 +590,9 @@ void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
             const auto& anchor = dragStartShape_.outlines[static_cast<std::size_t>(dragAnchor_->first)]
                                      .points[static_cast<std::size_t>(dragAnchor_->second)];
             const glm::dvec2 target = snapped(anchor.uv + (toUv(p) - toUv(pressPos_)));
-            const glm::dvec2 delta = target - anchor.uv;
             const auto sel = selection_;
             const Shape start = dragStartShape_;
+            const glm::dvec2 delta{target.x - anchor.uv.x, clampDeltaV(start, sel, target.y - anchor.uv.y)};
             editShape(
                 tr("Move points"),
                 [&](Shape& s) {
@@ -909,6 +952,28 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
     QAction* smooth = toolBar_->addAction(tr("Corner/Smooth"));
     smooth->setToolTip(tr("Toggle the selected points between corner and smooth (C)"));
     connect(smooth, &QAction::triggered, canvas_, &UvCanvas::toggleSmooth);
+    const auto coordBox = [&](const char* name, double lo, double hi, const QString& tip) {
+        auto* b = new QDoubleSpinBox(layerBar);
+        b->setObjectName(QString::fromLatin1(name));
+        b->setRange(lo, hi);
+        b->setDecimals(4);
+        b->setSingleStep(1.0 / 64.0);
+        b->setKeyboardTracking(false);
+        b->setToolTip(tip);
+        return b;
+    };
+    layerBar->addWidget(new QLabel(tr(" u "), layerBar));
+    uBox_ = coordBox("pointU", -2.0, 3.0, tr("u of the selected point (of the selection's centre): 0.5 is the front; past 0 or 1 wraps"));
+    layerBar->addWidget(uBox_);
+    layerBar->addWidget(new QLabel(tr(" v "), layerBar));
+    vBox_ = coordBox("pointV", 0.0, 1.0, tr("v of the selected point (of the selection's centre), 0 bottom to 1 top"));
+    layerBar->addWidget(vBox_);
+    connect(uBox_, &QDoubleSpinBox::valueChanged, this, [this](double u) {
+        if (!updating_) canvas_->setSelectionPosition(u, std::nullopt);
+    });
+    connect(vBox_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (!updating_) canvas_->setSelectionPosition(std::nullopt, v);
+    });
     layerBar->addWidget(new QLabel(tr(" Weight "), layerBar));
     weightBox_ = new QDoubleSpinBox(layerBar);
     weightBox_->setObjectName(QStringLiteral("pointWeight"));
@@ -931,16 +996,21 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
         if (!updating_) session_->setCurrentNode(layerBox_->itemData(i).toString());
     });
     QAction* add = layerBar->addAction(tr("+ Layer"));
-    add->setToolTip(tr("Add a highlight layer to the guide sphere"));
+    add->setObjectName(QStringLiteral("addLayer"));
+    add->setToolTip(tr("Add a highlight layer to the guide sphere, with the current layer's α, β"));
     connect(add, &QAction::triggered, this, [this] {
-        std::string id;
+        std::string id, origin;
+        const std::string from = canvas_->layerId().toStdString();
         try {
-            session_->edit(tr("Add layer"), [&](Document& d) { id = addHighlightLayer(d); });
+            session_->edit(tr("Add layer"), [&](Document& d) { id = addHighlightLayer(d, "highlight", from, &origin); });
         } catch (const InputError& e) {
             emit canvas_->statusMessage(QString::fromStdString(e.diagnostics().front().format()));
             return;
         }
+        const QString note = tr("New layer: %1").arg(QString::fromStdString(origin));
+        session_->setLayerNote(QString::fromStdString(id), note);
         session_->setCurrentNode(QString::fromStdString(id));
+        emit canvas_->statusMessage(tr("Added %1 — %2").arg(QString::fromStdString(id), note));
         canvas_->setTool(UvCanvas::Tool::Draw);
     });
 
@@ -971,6 +1041,12 @@ void UvCanvasPanel::refreshWeight() {
     updating_ = true;
     const auto& sel = canvas_->selection();
     weightBox_->setEnabled(!sel.empty());
+    uBox_->setEnabled(!sel.empty());
+    vBox_->setEnabled(!sel.empty());
+    if (const auto at = canvas_->selectionPosition()) {
+        uBox_->setValue(at->x);
+        vBox_->setValue(at->y);
+    }
     if (!sel.empty()) {
         const Shape s = canvas_->layerShape();
         const auto [o, i] = *sel.begin();

@@ -26,6 +26,7 @@
 #include "glint/graph/edit_ops.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
 #include "node_editor/node_graph_view.hpp"
 #include "node_editor/node_items.hpp"
@@ -340,6 +341,7 @@ NodeEditor::NodeEditor(DocumentSession& session, QWidget* parent)
 
     connect(scene_, &QGraphicsScene::selectionChanged, this, &NodeEditor::onSceneSelectionChanged);
     connect(&session_, &DocumentSession::documentChanged, this, &NodeEditor::rebuild);
+    connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });   // "Connected …" may be undone
     connect(&session_, &DocumentSession::currentNodeChanged, this, &NodeEditor::onCurrentNodeChanged);
     connect(&session_, &DocumentSession::currentFrameChanged, this, &NodeEditor::updateProblems);
     connect(&session_, &DocumentSession::meshChanged, this, &NodeEditor::updateProblems);
@@ -599,12 +601,18 @@ QString NodeEditor::addNode(const QString& type, const QPointF& scenePos) {
     const std::string id = doc.uniqueNodeId(type.toStdString());
     const QPointF p = placeFor(scenePos);
     const auto unplaced = unplacedPositions();
+    // A new highlight starts from the current layer's motion weights, else following the
+    // view (docs/studio.md, "Layers").
+    const std::string from = session_.currentNode().toStdString();
+    std::string origin;
     if (!tryEdit(tr("Add %1").arg(typeLabel(doc.registry(), type)), [&](Document& d) {
             for (const auto& [n, pos] : unplaced) d.setPosition(n, pos);
             d.addNode(id, type.toStdString(), glm::dvec2(p.x(), p.y()));
+            if (type.toStdString() == node_types::kHighlight) origin = initNewHighlight(d, id, from);
         })) {
         return {};
     }
+    if (!origin.empty()) session_.setLayerNote(qs(id), tr("New layer: %1").arg(qs(origin)));
     selectNodes({qs(id)});
     setStatus(tr("Added %1 '%2'").arg(typeLabel(session_.document().registry(), type), qs(id)));
     return qs(id);

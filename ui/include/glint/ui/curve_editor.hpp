@@ -26,6 +26,7 @@
 #include <QWidget>
 
 #include "glint/anim/curve.hpp"
+#include "glint/graph/document.hpp"
 
 class QCheckBox;
 class QDoubleSpinBox;
@@ -179,6 +180,7 @@ private:
     bool updating_ = false;
     QString status_;
     std::string framedFor_ = "\x01";   // the owner last framed (reframe when it changes)
+    std::optional<FrameRange> framedRange_;   // the document's frame range when last framed
     // The drag in progress.
     std::map<CurveChannel, Curve> dragCurves_;
     std::set<CurveKeyRef> dragKeys_;

@@ -17,6 +17,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <QHash>
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
@@ -71,7 +72,8 @@ public:
     double currentFrame() const { return currentFrame_; }
     void setCurrentFrame(double frame);
 
-    // The node the panels show (inspector, UV canvas); empty for none.
+    // The node the panels show (inspector, UV canvas, timeline, curve editor); empty for
+    // none. When an undo or redo removes it, the first highlight layer becomes current.
     QString currentNode() const { return currentNode_; }
     void setCurrentNode(const QString& id);
 
@@ -92,6 +94,24 @@ public:
     // Keys the pending value of a channel at the current frame (one undo step). False if none.
     bool commitPending(const std::string& owner, const std::string& channel);
 
+    // Where the current highlight differs between the view camera and the shot camera: the
+    // first layer whose (du, dv) at the current frame is not the same (within 1e-5) with the
+    // preview's view eye as with the document's scene camera, which is what a bake and
+    // `glint bake` use. Absent when no view eye is set or every layer agrees.
+    struct ViewShotDifference {
+        std::string layer;
+        Offset view, shot;
+    };
+    std::optional<ViewShotDifference> viewShotDifference() const;
+    // The same from an evaluateDisplayed() result: its scene.eye (the view's, when set)
+    // against its sceneState.eye (the shot's).
+    static std::optional<ViewShotDifference> viewShotDifference(const Evaluated& displayed);
+
+    // A note about how a layer was made ("alpha, beta ... from the layer 'ring'"), shown by
+    // the inspector; not part of the document or its history.
+    QString layerNote(const QString& id) const { return layerNotes_.value(id); }
+    void setLayerNote(const QString& id, const QString& note) { layerNotes_.insert(id, note); }
+
     // The document with the pending values keyed in (what the panels show).
     Document displayedDocument() const;
     // displayedDocument() evaluated at the current frame, with the view eye applied.
@@ -101,6 +121,9 @@ signals:
     void viewEyeChanged();
     void pendingChanged();
     void documentChanged();   // after every edit, undo, redo and reset
+    // After an undo or redo (not a new edit), before documentChanged: panels drop what was
+    // about the state left (a status text, a tool mode, a half-drawn outline).
+    void historyMoved();
     void meshChanged();
     void currentFrameChanged(double frame);
     void currentNodeChanged(const QString& id);
@@ -119,8 +142,10 @@ private:
     double currentFrame_ = 1.0;
     QString currentNode_;
     std::uint64_t lastInteraction_ = 0;
+    bool pushing_ = false;   // inside edit(): the command's first redo is not a history move
     std::optional<glm::dvec3> viewEye_;
     std::map<ChannelKey, double> pending_;
+    QHash<QString, QString> layerNotes_;
 };
 
 }  // namespace glint::ui

@@ -40,6 +40,8 @@ public:
         int autosaveSeconds = 30;
         // Folder for the recovery files; empty: the user's application data folder.
         QString recoveryDir;
+        // Folder of the user guide (studio.md and the docs it links); Help ▸ User Guide.
+        QString docDir;
     };
 
     explicit MainWindow(Options options, QWidget* parent = nullptr);
@@ -79,6 +81,8 @@ public:
     bool recoverFrom(const QString& recoveryFile);
 
     void showExportDialog();
+    // Help ▸ User Guide: docs/studio.md rendered in a window (non-modal); the window.
+    QWidget* showUserGuide();
     ExportDialog* exportDialog() const { return export_; }
 
     // The window as a PNG once everything is drawn (for --screenshot).

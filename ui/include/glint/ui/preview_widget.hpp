@@ -10,7 +10,10 @@
 //
 // "Highlight follows view" (default on): the preview's eye drives du, dv (the session's
 // view eye), so orbiting shows the highlight following the camera; off: the document's
-// scene camera drives them and the view is only a look around.
+// scene camera drives them and the view is only a look around. A badge at the top right
+// says which camera drives the highlight and, when the view does and the shot camera would
+// put it elsewhere (what a bake uses), says so in orange; Key View into Shot keys the view
+// into the scene camera at the current frame (like Blender's "lock camera to view").
 
 #include <chrono>
 #include <memory>
@@ -22,6 +25,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "glint/graph/evaluate.hpp"
 #include "glint/render/renderer.hpp"
 
 class QLabel;
@@ -65,8 +69,16 @@ public:
     void viewSide();
     void viewTop();
     void viewFromSceneCamera();
-    // Writes the view's eye and target into the document's scene camera (undoable).
+    // Writes the view's eye and target into the document's scene camera at the current
+    // frame (undoable): static values, keys where the camera is animated.
     void setSceneCameraFromView();
+    // Keys the view into the shot camera at the current frame (undoable; View ▸ Key View
+    // into Shot): afterwards the bake sees the highlight the preview shows at this frame.
+    void keyViewIntoShot();
+    // Which camera drives the highlight, as the badge over the view says it: "view",
+    // "view=shot" (the view drives it and agrees with the shot camera) or "shot".
+    QString drivingCamera() const;
+    QString cameraBadgeText() const;
 
     bool hasRenderer() const { return renderer_ != nullptr; }
     QString rendererError() const { return error_; }
@@ -97,7 +109,10 @@ private:
     enum class Drag { None, Orbit, Pan, Zoom, Origin };
     void cameraChanged();
     void releaseRenderer();
-    void updateReadout();
+    // From the evaluation the frame was drawn with (no second evaluation per paint).
+    void updateReadout(const Evaluated& ev);
+    void updateCameraBadge(const Evaluated& ev);
+    void writeViewIntoShot(bool key);
     glm::dvec3 currentOrigin() const;
 
     DocumentSession* session_;
@@ -119,6 +134,7 @@ private:
     QPointF dragPressPos_;
 
     QLabel* readout_ = nullptr;
+    QLabel* cameraBadge_ = nullptr;
     LightWidget* light_ = nullptr;
 };
 

@@ -78,6 +78,10 @@ public:
     void moveSelection(const glm::dvec2& delta, std::uint64_t interaction = 0);
     void rotateSelection(double degrees, std::uint64_t interaction = 0);
     void scaleSelection(double factor, std::uint64_t interaction = 0);
+    // The selected point's (u, v), or the selection's centre; absent with no selection.
+    std::optional<glm::dvec2> selectionPosition() const;
+    // Moves the selection so that its position has this u and/or v (one undo step).
+    void setSelectionPosition(std::optional<double> u, std::optional<double> v);
     // The outline being drawn (Draw tool), in canvas coordinates.
     const std::vector<glm::dvec2>& pendingOutline() const { return drawing_; }
     bool closePendingOutline();   // adds it as an outline (needs 3 points); false if it can't
@@ -167,6 +171,8 @@ private:
     QToolBar* toolBar_;
     QComboBox* layerBox_;
     QDoubleSpinBox* weightBox_;
+    QDoubleSpinBox* uBox_;
+    QDoubleSpinBox* vBox_;
     QAction* selectAction_;
     QAction* drawAction_;
     bool updating_ = false;
