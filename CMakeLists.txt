@@ -48,6 +48,7 @@ endif()
 add_subdirectory(ui)
 add_subdirectory(resources)
 add_subdirectory(app)
+include(GlintPackaging)   # cmake --install rules and the CPack DEB (README.md)
 
 if(GLINT_BUILD_TESTS)
   enable_testing()

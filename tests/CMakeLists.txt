@@ -69,3 +69,6 @@ endif()
 if(GLINT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The Debian package (label package): tests/package.
+add_subdirectory(package)
