@@ -145,6 +145,9 @@ void addBakeCommand(CLI::App& app, BakeArgs& a) {
 }
 
 int runBake(const BakeArgs& a) {
+    // From the start: a SIGINT/SIGTERM while the preset, the mesh or the shot loads or the
+    // frames are checked stops the bake before its first image, with the documented exit 1.
+    const StopSignals signals;
     // Usage problems of the option values first; the rest is checked by prepareBakeJob
     // (glint/graph/bake_job.hpp, shared with Glint Studio's export) before any file is written.
     const std::optional<CubeLayout> layout = a.layout.empty() ? CubeLayout::Faces : layoutFromName(a.layout);
@@ -192,8 +195,6 @@ int runBake(const BakeArgs& a) {
     const PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
 
     Progress progress(progressMode, prepared.frames.size());
-    const StopSignals signals;
-    gStopRequested.store(false);
     const BakeJobResult result = runBakeJob(
         doc, ctx, prepared,
         [&](const BakeJobProgress& p) {
@@ -201,6 +202,8 @@ int runBake(const BakeArgs& a) {
                 progress.skipped(p.frame);
                 return;
             }
+            for (const std::string& why : p.redone)
+                std::cerr << "glint: " << why << "; frame " << p.frame << " baked again (--resume)" << std::endl;
             if (!a.quiet) {
                 for (const std::string& f : p.files) std::cout << f << "\n";
                 std::cout.flush();

@@ -105,6 +105,9 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
 }
 
 int runRender(const RenderArgs& a) {
+    // From the start: a SIGINT/SIGTERM while the mesh loads or the frames are evaluated
+    // stops the render before its first image, with the documented exit 1.
+    const StopSignals signals;
     // Usage first, before anything is read or written.
     const auto [width, height] = a.size.empty() ? std::pair<int, int>{960, 540} : parseSize(a.size);
     const std::optional<render::HighlightLookup> lookup = a.lookup.empty() ? render::HighlightLookup::CubeMap
@@ -218,6 +221,8 @@ int runRender(const RenderArgs& a) {
     std::set<fs::path> folders;
     for (const int f : frames)
         if (folders.insert(fs::path(pattern.expand(f)).parent_path()).second) prepareOutputFolder(pattern.expand(f), "--out");
+    if (a.resume)   // hidden temporaries of killed runs, as glint bake --resume clears them
+        for (const fs::path& dir : folders) removeStaleBakeTemporaries(dir.string());
 
     render::HeadlessContext context;
     render::Renderer renderer;
@@ -233,8 +238,6 @@ int runRender(const RenderArgs& a) {
     settings.guideSphere = a.guideSphere;
     settings.highlightSubMesh = sub;
 
-    const StopSignals signals;
-    gStopRequested.store(false);
     const auto start = std::chrono::steady_clock::now();
     std::size_t done = 0, skipped = 0;
     for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -242,8 +245,13 @@ int runRender(const RenderArgs& a) {
             throw Interrupted("interrupted: finished frames are in place; rerun with --resume to complete the render");
         const std::string file = pattern.expand(frames[i]);
         if (a.resume && fs::exists(file)) {
-            ++skipped;
-            continue;
+            // Kept only when it decodes whole, at this size, as this frame; else rendered again.
+            const std::string why = imageFileProblem(file, width, height, {{"glint:frame", std::to_string(frames[i])}});
+            if (why.empty()) {
+                ++skipped;
+                continue;
+            }
+            if (!a.quiet) std::cerr << "glint: " << file << ": " << why << "; rendering it again" << std::endl;
         }
         const auto t0 = std::chrono::steady_clock::now();
         renderer.render(inputs[i], settings, target.target());

@@ -2,8 +2,12 @@
 // written), --resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <random>
+#include <vector>
 
 #include "glint/io/image.hpp"
 #include "test_support.hpp"
@@ -130,6 +134,39 @@ TEST(RenderCli, ResumeSkipsFinishedFramesAndSubMeshIsChecked) {
     const auto views = runGlint("render " + angelRing() + " --size 64x48 --cube-size 32 --view highlight --lookup direct --out " +
                                 (dir / "h.png").string());
     EXPECT_EQ(views.code, 0) << views.output;
+}
+
+// kill -9 of a render at random moments (fixed seed), each run resuming the last: only
+// complete frames are ever under their final names, and a last --resume gives the same
+// bytes as one whole render.
+TEST(RenderCli, KilledAtRandomMomentsResumesToTheSameBytes) {
+    const fs::path dir = test::scratchDir("render_kill");
+    const std::string args = " --size 64x48 --cube-size 32 --samples 1 --turntable --frames 1-8 -q --out ";
+    ASSERT_EQ(runGlint("render " + angelRing() + args + (dir / "ref" / "r.####.png").string()).code, 0);
+    const fs::path out = dir / "run";
+    const std::string cmd = std::string(GLINT_CLI_PATH) + " render " + angelRing() + " --resume" + args + (out / "r.####.png").string();
+    std::mt19937 rng(11);
+    for (int round = 0; round < 4; ++round) {
+        test::runThenKill(cmd, std::uniform_int_distribution<unsigned>(100000, 1500000)(rng));
+        if (!fs::exists(out)) continue;
+        for (const auto& e : fs::directory_iterator(out)) {
+            if (e.path().filename().string()[0] != '.') {
+                EXPECT_EQ(imageFileProblem(e.path(), 64, 48), "") << e.path();
+            }
+        }
+    }
+    const auto r = runGlint("render " + angelRing() + " --resume" + args + (out / "r.####.png").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto bytes = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (int f = 1; f <= 8; ++f) {
+        const std::string name = "r.000" + std::to_string(f) + ".png";
+        EXPECT_EQ(bytes(dir / "ref" / name), bytes(out / name)) << name;
+    }
+    const auto names = std::distance(fs::directory_iterator(out), fs::directory_iterator{});
+    EXPECT_EQ(names, 8) << "stale temporaries are removed by --resume";
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #pragma once
 // Helpers shared by the unit tests: paths to test data and the design's reference values.
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -55,6 +57,20 @@ inline CliRun runCommand(const std::string& commandLine) {
     const int status = ::pclose(pipe);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
+}
+
+// Starts `commandLine` in the background (output discarded), kills it with SIGKILL after
+// `micros` microseconds, and waits until it is gone.
+inline void runThenKill(const std::string& commandLine, unsigned micros) {
+    FILE* pipe = ::popen((commandLine + " >/dev/null 2>&1 & echo $!").c_str(), "r");
+    if (!pipe) return;
+    int pid = 0;
+    const bool started = std::fscanf(pipe, "%d", &pid) == 1;
+    ::pclose(pipe);
+    if (!started || pid <= 0) return;
+    ::usleep(micros);
+    ::kill(pid, SIGKILL);
+    for (int i = 0; i < 500 && ::kill(pid, 0) == 0; ++i) ::usleep(10000);
 }
 
 }  // namespace glint::test

@@ -134,13 +134,17 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
     std::set<fs::path> folders;
     for (const int frame : p.frames) {
         std::vector<BakeJobFile> out;
+        const LayoutSize size = layoutSize(layout, job.size);
+        const int latW = 4 * job.size, latH = 2 * job.size;
         if (layout == CubeLayout::Faces) {
-            for (const CubeFace f : kCubeFaces) out.push_back({pattern.expand(frame, f), f, BakeJobFile::Kind::Layout});
+            for (const CubeFace f : kCubeFaces)
+                out.push_back({pattern.expand(frame, f), f, BakeJobFile::Kind::Layout, size.width, size.height});
         } else {
-            out.push_back({pattern.expand(frame), std::nullopt, BakeJobFile::Kind::Layout});
+            out.push_back({pattern.expand(frame), std::nullopt, BakeJobFile::Kind::Layout, size.width, size.height});
         }
-        if (latPattern) out.push_back({latPattern->expand(frame), std::nullopt, BakeJobFile::Kind::LatLong});
-        if (previewPattern) out.push_back({previewPattern->expand(frame), std::nullopt, BakeJobFile::Kind::Preview});
+        if (latPattern) out.push_back({latPattern->expand(frame), std::nullopt, BakeJobFile::Kind::LatLong, latW, latH});
+        if (previewPattern)
+            out.push_back({previewPattern->expand(frame), std::nullopt, BakeJobFile::Kind::Preview, latW, latH});
         for (const BakeJobFile& o : out) {
             const fs::path dir = fs::path(o.path).parent_path();
             if (folders.insert(dir).second)
@@ -211,12 +215,30 @@ BakeJobResult runBakeJob(const Document& original, const EvalContext& context, c
             }
             const int frame = p.frames[i];
             const std::vector<BakeJobFile>& outputs = p.files[i];
-            if (job.resume && std::all_of(outputs.begin(), outputs.end(),
-                                          [](const BakeJobFile& o) { return fs::exists(o.path); })) {
-                const std::lock_guard lock(mutex);
-                ++result.skipped;
-                if (onFrame) onFrame({frame, result.baked + result.skipped, p.frames.size(), true, {}, 0.0});
-                continue;
+            std::vector<std::string> redone;
+            if (job.resume) {
+                // A file under its final name was renamed there complete, but it may have been
+                // damaged since (a full disk on another tool's write, a copy cut short): each
+                // is decoded whole, and any doubt bakes the frame again.
+                bool complete = true;
+                for (const BakeJobFile& o : outputs) {
+                    if (!fs::exists(o.path)) {
+                        complete = false;
+                        continue;
+                    }
+                    const std::string why =
+                        imageFileProblem(o.path, o.width, o.height, {{"glint:frame", std::to_string(frame)}});
+                    if (!why.empty()) {
+                        complete = false;
+                        redone.push_back(o.path + ": " + why);
+                    }
+                }
+                if (complete) {
+                    const std::lock_guard lock(mutex);
+                    ++result.skipped;
+                    if (onFrame) onFrame({frame, result.baked + result.skipped, p.frames.size(), true, {}, {}, 0.0});
+                    continue;
+                }
             }
             try {
                 const auto t0 = std::chrono::steady_clock::now();
@@ -265,7 +287,8 @@ BakeJobResult runBakeJob(const Document& original, const EvalContext& context, c
                 const std::lock_guard lock(mutex);
                 ++result.baked;
                 for (const std::string& f : written) result.files.push_back(f);
-                if (onFrame) onFrame({frame, result.baked + result.skipped, p.frames.size(), false, written, seconds});
+                if (onFrame)
+                    onFrame({frame, result.baked + result.skipped, p.frames.size(), false, redone, written, seconds});
             } catch (...) {
                 const std::lock_guard lock(mutex);
                 if (!failure) failure = std::current_exception();

@@ -1,19 +1,8 @@
 // Writing presets: Document -> pretty JSON text, and the atomic save.
-#include <atomic>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <random>
-#include <system_error>
-
 #include <nlohmann/json.hpp>
 
 #include "glint/graph/preset.hpp"
-
-#if __has_include(<unistd.h>)
-#include <unistd.h>
-#define GLINT_HAVE_FSYNC 1
-#endif
+#include "glint/io/file.hpp"
 
 namespace glint {
 
@@ -247,44 +236,11 @@ std::string presetToJson(const Document& doc) {
 }
 
 void savePreset(const Document& doc, const std::filesystem::path& path) {
-    namespace fs = std::filesystem;
     const std::string text = presetToJson(doc);
-    auto failure = [&](const std::string& why) {
-        return RuntimeFailure("cannot save preset '" + path.string() + "': " + why);
-    };
-
-    // A unique temporary name next to the target, so that the rename stays on one file system.
-    static std::atomic<unsigned> counter{0};
-    std::random_device rd;
-    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    const fs::path temp = dir / ("." + path.filename().string() + ".tmp-" + std::to_string(rd()) + "-" +
-                                 std::to_string(counter.fetch_add(1)));
-
-    std::FILE* f = std::fopen(temp.c_str(), "wbx");
-    if (!f) throw failure(std::strerror(errno));
-    bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    int err = ok ? 0 : errno;
-    ok = ok && std::fflush(f) == 0;
-    if (!ok && err == 0) err = errno;
-#ifdef GLINT_HAVE_FSYNC
-    ok = ok && ::fsync(::fileno(f)) == 0;
-    if (!ok && err == 0) err = errno;
-#endif
-    if (std::fclose(f) != 0 && ok) {
-        ok = false;
-        err = errno;
-    }
-    std::error_code ec;
-    if (!ok) {
-        fs::remove(temp, ec);
-        throw failure(err ? std::strerror(err) : "write failed");
-    }
-    fs::rename(temp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
-        throw failure(ec.message());
-    }
+    // Durable: a preset is the artist's work, so it reaches the disk before it replaces
+    // the old file; a failure ("cannot write PATH: No space left on device") leaves the
+    // old file as it was.
+    writeFileAtomically(path, text, AtomicWriteOptions{.durable = true});
 }
 
 }  // namespace glint

@@ -8,9 +8,11 @@
 #include <cstdint>
 #include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "glint/error.hpp"
+#include "glint/io/file.hpp"
 
 namespace glint {
 
@@ -38,6 +40,8 @@ std::optional<ImageFormat> formatFromExtension(const std::filesystem::path& p) {
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return formatFromName(std::string_view(ext).substr(1));
 }
+
+bool formatStoresAttributes(ImageFormat f) { return f != ImageFormat::Tiff; }
 
 std::string_view depthName(SampleDepth d) {
     switch (d) {
@@ -97,22 +101,42 @@ double srgbDecode(double x) {
     return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
 }
 
-// [SECTION] temporary files
+// [SECTION] checking
 
-std::filesystem::path temporarySibling(const std::filesystem::path& finalPath) {
-    static std::atomic<unsigned> counter{0};
-    const std::string name = "." + finalPath.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter.fetch_add(1)) + finalPath.extension().string();
-    return finalPath.parent_path() / name;
+namespace {
+// OpenImageIO's error texts may span lines; one line for a diagnostic.
+std::string oneLine(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at)) text.replace(at, 1, "; ");
+    return text;
 }
+}  // namespace
 
-void commitTemporary(const std::filesystem::path& tmp, const std::filesystem::path& finalPath) {
+std::string imageFileProblem(const std::filesystem::path& path, int width, int height,
+                             const std::vector<std::pair<std::string, std::string>>& attributes) {
     std::error_code ec;
-    std::filesystem::rename(tmp, finalPath, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw RuntimeFailure("cannot move " + tmp.string() + " to " + finalPath.string() + ": " + ec.message());
-    }
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) return "missing";
+    if (!std::filesystem::is_regular_file(status)) return "not a regular file";
+    if (std::filesystem::file_size(path, ec) == 0 || ec) return "empty file";
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) return "unreadable: " + oneLine(OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if ((width > 0 && spec.width != width) || (height > 0 && spec.height != height))
+        return "is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", expected " +
+               std::to_string(width) + "x" + std::to_string(height);
+    const std::optional<ImageFormat> format = formatFromName(in->format_name());
+    if (!format || formatStoresAttributes(*format))
+        for (const auto& [key, value] : attributes)
+            if (const std::string got = spec.get_string_attribute(key); got != value)
+                return key + " is '" + got + "', expected '" + value + "'";
+    // Decoding every pixel is what finds a truncated or damaged body behind a good header.
+    std::vector<float> pixels(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
+                              static_cast<std::size_t>(spec.nchannels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+        return "damaged: " + oneLine(in->geterror());
+    in->close();
+    return {};
 }
 
 // [SECTION] writing
@@ -225,26 +249,45 @@ OIIO::TypeDesc sampleType(SampleDepth d) {
 
 namespace {
 
-// Writes under a temporary name beside `path`, then renames it into place; on failure
-// nothing is left behind.
+// Encodes into memory and writes the bytes with writeFileAtomically (glint/io/file.hpp),
+// which checks every write: OpenImageIO's file writers do not report every failed
+// write (a PNG on a full disk was left truncated while the writer said it succeeded).
+// TIFF is written to a temporary file instead, which is decoded whole before it is
+// renamed into place.
 void writeThroughTemporary(const std::filesystem::path& path, ImageFormat format, const OIIO::ImageSpec& spec,
                            OIIO::TypeDesc type, const void* data) {
-    const std::filesystem::path tmp = temporarySibling(path);
-    const auto fail = [&](const std::string& why) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw RuntimeFailure("cannot write " + path.string() + ": " + why);
-    };
+    const auto fail = [&](const std::string& why) { throw RuntimeFailure("cannot write " + path.string() + ": " + why); };
     auto out = OIIO::ImageOutput::create(std::string(formatName(format)));
     if (!out) fail("no " + std::string(formatName(format)) + " writer: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail(out->geterror());
+    // PNG and OpenEXR go through memory; OpenImageIO 2.4's TIFF writer claims IOProxy
+    // support but writes a file without its image directory that way, so TIFF takes the
+    // temporary-file path (tests/unit/test_faults.cpp writes every format and depth).
+    if (format != ImageFormat::Tiff && out->supports("ioproxy")) {
+        std::vector<unsigned char> bytes;
+        OIIO::Filesystem::IOVecOutput proxy(bytes);
+        if (!out->set_ioproxy(&proxy) || !out->open(path.string(), spec)) fail(out->geterror());
+        const bool wrote = out->write_image(type, data);
+        const bool closed = out->close();
+        if (!wrote || !closed) fail(out->geterror());
+        out.reset();
+        writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+        return;
+    }
+    const std::filesystem::path tmp = temporarySibling(path);
+    const auto failTmp = [&](const std::string& why) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        fail(why);
+    };
+    if (!out->open(tmp.string(), spec)) failTmp(out->geterror());
     if (!out->write_image(type, data)) {
         const std::string why = out->geterror();
         out->close();
-        fail(why);
+        failTmp(why);
     }
-    if (!out->close()) fail(out->geterror());
+    if (!out->close()) failTmp(out->geterror());
     out.reset();
+    if (const std::string why = imageFileProblem(tmp, spec.width, spec.height); !why.empty()) failTmp(why);
     commitTemporary(tmp, path);
 }
 

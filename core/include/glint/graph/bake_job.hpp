@@ -44,7 +44,9 @@ struct BakeJob {
     std::string node;                        // [--node] guide_sphere to bake; empty: the output
     int maskHeight = 0;                      // [--mask-height] 0: 2N
     int threads = 0;                         // [--threads] 0: one per hardware thread
-    bool resume = false;                     // [--resume] skip frames whose files all exist
+    // [--resume] skip frames whose files are all complete images of that frame (each is
+    // decoded whole and its size and glint:frame checked); any other frame is baked again.
+    bool resume = false;
     // [--scene] a glTF/GLB shot whose camera, light and head node replace the document's
     // scene tracks over the frames baked ([--scene-camera], [--scene-light], [--scene-node]).
     std::string scene, sceneCamera, sceneLight, sceneNode;
@@ -55,6 +57,7 @@ struct BakeJobFile {
     std::string path;
     std::optional<CubeFace> face;
     enum class Kind { Layout, LatLong, Preview } kind = Kind::Layout;
+    int width = 0, height = 0;   // the image's size in pixels
 };
 
 // A checked job: the frames, and every file each frame writes.
@@ -72,7 +75,10 @@ struct BakeJobProgress {
     int frame = 0;
     std::size_t finished = 0;   // frames done or skipped so far, this one included
     std::size_t count = 0;      // frames in the job
-    bool skipped = false;       // --resume: the frame's files all existed
+    bool skipped = false;       // --resume: the frame's files were all complete
+    // --resume: files of this frame that existed but were not complete images of the
+    // frame ("PATH: damaged: ..."), so the frame was baked again.
+    std::vector<std::string> redone;
     std::vector<std::string> files;   // written for this frame
     double seconds = 0.0;
 };

@@ -4,8 +4,9 @@
 //   PNG / TIFF: 8 or 16 bits, colour channels un-premultiplied (PNG's convention) and
 //               encoded with the sRGB transfer function by default;
 //   OpenEXR:    half or float, premultiplied, linear (EXR's convention).
-// Every file is written under a temporary name in its destination folder and renamed
-// into place, so a reader never sees a truncated image.
+// Every file is encoded in memory and written through writeFileAtomically
+// (glint/io/file.hpp), so a reader never sees a truncated image and a failed write
+// (a full disk) fails the call.
 
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "glint/io/file.hpp"
 
 namespace glint {
 
@@ -72,11 +75,15 @@ struct StoredImage {
 };
 StoredImage readStoredImage(const std::filesystem::path& path);
 
-// A temporary path beside `finalPath`, unique to this process and call ("dir/.name.tmp-PID-N.ext").
-std::filesystem::path temporarySibling(const std::filesystem::path& finalPath);
+// Whether files of the format keep ImageWriteOptions::attributes (PNG text chunks, EXR
+// header attributes); OpenImageIO's TIFF writer drops them.
+bool formatStoresAttributes(ImageFormat f);
 
-// Moves `tmp` onto `finalPath` (atomic on one file system); removes tmp and throws
-// RuntimeFailure on failure.
-void commitTemporary(const std::filesystem::path& tmp, const std::filesystem::path& finalPath);
+// Empty when `path` is a complete image: a regular file that decodes whole, of
+// width x height when those are positive, whose string attributes equal `attributes`
+// (e.g. {"glint:frame", "12"}; checked only in formats that store them); otherwise what is wrong ("missing", "empty file",
+// "damaged: ...", "is 64x64, expected 256x256"). For --resume and glint farm verify.
+std::string imageFileProblem(const std::filesystem::path& path, int width = 0, int height = 0,
+                             const std::vector<std::pair<std::string, std::string>>& attributes = {});
 
 }  // namespace glint
