@@ -1,6 +1,9 @@
-// Edit-to-frame latency of Glint Studio (docs/PERFORMANCE.md): from moving a control point
-// in the UV canvas to the preview's frame being finished (glFinish after the repaint), with
-// four highlight layers and 512 x 512 cube faces. Run under xvfb-run (llvmpipe here).
+// Edit-to-frame latency of Glint Studio (docs/PERFORMANCE.md): from an edit to the
+// preview's frame being finished (grabFramebuffer: paintGL and the read-back), with four
+// highlight layers and 512 x 512 cube faces, for three edits in one run: a point drag in
+// the UV canvas, a slider drag in the inspector (alpha view) and a scrub of the timeline
+// over an animated channel; each against the frame with nothing changed (targets: median
+// <= 1.25x, p90 <= 1.5x). Run under xvfb-run (llvmpipe here).
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/tests/gui/glint_studio_latency [ITERATIONS]
 #include <algorithm>
@@ -13,6 +16,7 @@
 
 #include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
+#include "glint/ui/inspector.hpp"
 #include "glint/ui/preview_widget.hpp"
 #include "glint/ui/uv_canvas.hpp"
 #include "gui_test_support.hpp"
@@ -23,10 +27,17 @@ namespace {
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-void report(const char* what, std::vector<double> v) {
+struct Stats {
+    double median = 0.0, p90 = 0.0;
+};
+
+Stats report(const char* what, std::vector<double> v, double idleMedian = 0.0) {
     std::sort(v.begin(), v.end());
     const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
-    std::printf("%-34s median %7.2f ms   p90 %7.2f ms   max %7.2f ms\n", what, at(0.5), at(0.9), v.back());
+    std::printf("%-34s median %7.2f ms   p90 %7.2f ms   max %7.2f ms", what, at(0.5), at(0.9), v.back());
+    if (idleMedian > 0.0) std::printf("   (%.2fx / %.2fx the unchanged frame)", at(0.5) / idleMedian, at(0.9) / idleMedian);
+    std::printf("\n");
+    return {at(0.5), at(0.9)};
 }
 
 }  // namespace
@@ -55,6 +66,10 @@ int main(int argc, char** argv) {
                 for (auto& p : o.points) p.uv += glm::dvec2(0.0, -0.12 * i);
             d.setParams(id, {{"shape", s}, {"alpha_view", 0.5 * i}, {"alpha_light", 0.2}, {"beta_view", 0.7}, {"softness", 0.01}});
         }
+        // An animated channel for the scrub: the last layer's alpha_light over frames 1..48.
+        const std::string last = glint::ui::highlightLayers(d).back();
+        d.setKey(last, "alpha_light", 1.0, 0.0);
+        d.setKey(last, "alpha_light", 48.0, 1.0);
     });
     (void)preview->grabFramebuffer();   // the renderer exists and has chosen its defaults
     preview->settings().cubeSize = 512;
@@ -112,12 +127,33 @@ int main(int argc, char** argv) {
     std::printf("GL: %s; %s lookup, MSAA %d, guide sphere %s, %d threads available\n", qPrintable(preview->contextDescription()),
                 preview->settings().lookup == glint::render::HighlightLookup::Direct ? "direct" : "cube-map",
                 preview->settings().samples, preview->settings().guideSphere ? "on" : "off", QThread::idealThreadCount());
-    report("frame, nothing changed", idleMs);
-    report("orbit step -> frame (du, dv move)", orbitMs);
+    // A slider drag in the inspector: alpha view of the ring, one drag (one undo step).
+    std::vector<double> sliderMs;
+    const std::uint64_t slide = session->newInteraction();
+    for (int i = 0; i < iterations; ++i) {
+        const auto t0 = Clock::now();
+        window->inspector()->setChannelValue("ring", "alpha_view", 1.0 + 0.002 * (i % 2 == 0 ? 1 : -1), slide);
+        frame();
+        sliderMs.push_back(ms(Clock::now() - t0));
+        QApplication::processEvents();
+    }
+    // A scrub: the current frame moves over the animated channel.
+    std::vector<double> scrubMs;
+    for (int i = 0; i < iterations; ++i) {
+        const auto t0 = Clock::now();
+        session->setCurrentFrame(1.0 + static_cast<double>(i % 48));
+        frame();
+        scrubMs.push_back(ms(Clock::now() - t0));
+        QApplication::processEvents();
+    }
+    const Stats idle = report("frame, nothing changed", idleMs);
+    report("orbit step -> frame (du, dv move)", orbitMs, idle.median);
     report("  of which paintGL", orbitPaintMs);
     report("edit (document + undo step)", editMs);
     report("paintGL (renderer calls)", paintMs);
     report("paint + read back", frameMs);
-    report("edit -> frame finished", totalMs);
+    report("point drag -> frame finished", totalMs, idle.median);
+    report("slider drag -> frame finished", sliderMs, idle.median);
+    report("scrub -> frame finished", scrubMs, idle.median);
     return 0;
 }

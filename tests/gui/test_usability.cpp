@@ -5,13 +5,18 @@
 // document, the key button's tooltip and the user guide window.
 #include <filesystem>
 #include <fstream>
+#include <functional>
+
+#include <signal.h>
 #include <iterator>
 
 #include <QAbstractSpinBox>
 #include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QInputDialog>
 #include <QLabel>
+#include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
 #include <QScrollBar>
@@ -19,12 +24,14 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTextBrowser>
+#include <QTimer>
 #include <QToolButton>
 #include <QtTest>
 
 #include "glint/graph/bake_job.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/io/mesh.hpp"
 #include "glint/ui/curve_editor.hpp"
 #include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
@@ -72,6 +79,25 @@ QStringList shellWords(const QString& line) {
     }
     if (inWord) out << word;
     return out;
+}
+
+// Answers the next modal dialog (a message box, the sub-mesh picker) once it is up, the
+// way a user would: `answer` presses its button and returns true.
+void answerModal(std::function<bool(QWidget*)> answer, int tries = 500) {
+    QTimer::singleShot(10, qApp, [answer, tries] {
+        QWidget* w = QApplication::activeModalWidget();
+        if (w != nullptr && answer(w)) return;
+        if (tries > 0) answerModal(answer, tries - 1);
+    });
+}
+
+std::function<bool(QWidget*)> press(QMessageBox::StandardButton which) {
+    return [which](QWidget* w) {
+        auto* box = qobject_cast<QMessageBox*>(w);
+        if (box == nullptr || box->button(which) == nullptr) return false;
+        box->button(which)->click();
+        return true;
+    };
 }
 
 double number(const Document& d, const std::string& node, const std::string& param) {
@@ -439,6 +465,55 @@ private slots:
         window_ = glint::test::makeWindow();
         QVERIFY(window_->openPreset(glint::test::qpath(dir / "a.json")));
         QCOMPARE(dialog()->job().size, 40);
+    }
+
+    // --- modal prompts, answered as a user would ------------------------------------------
+
+    void modalPromptsAreAnsweredProgrammatically() {
+        // Unsaved changes: Cancel keeps them and stops, Discard goes on, Save writes them.
+        session()->edit(QStringLiteral("edit"), [](Document& d) { d.setParam("ring", "alpha_view", 0.4); });
+        answerModal(press(QMessageBox::Cancel));
+        QVERIFY(!window_->maybeSave());
+        QVERIFY(session()->isModified());
+        answerModal(press(QMessageBox::Discard));
+        QVERIFY(window_->maybeSave());
+        const fs::path dir = glint::test::scratchDir("usability_modal");
+        QVERIFY(window_->saveTo(glint::test::qpath(dir / "doc.json")));
+        session()->edit(QStringLiteral("edit"), [](Document& d) { d.setParam("ring", "alpha_view", 0.6); });
+        answerModal(press(QMessageBox::Save));
+        QVERIFY(window_->maybeSave());
+        QVERIFY(!session()->isModified());
+        QCOMPARE(number(glint::loadPreset(dir / "doc.json"), "ring", "alpha_view"), 0.6);
+
+        // Recovery after a crash: Yes brings the autosaved state back as one undo step.
+        const fs::path recovery = dir / "recovery";
+        fs::create_directories(recovery);
+        long dead = 999999;
+        while (::kill(static_cast<pid_t>(dead), 0) == 0) ++dead;
+        Document crashed = session()->document();
+        crashed.setParam("ring", "alpha_light", 0.7);
+        glint::savePreset(crashed, recovery / ("autosave-" + std::to_string(dead) + ".json"));
+        auto fresh = glint::test::makeWindow(glint::test::qpath(recovery));
+        answerModal(press(QMessageBox::Yes));
+        QVERIFY(fresh->offerRecovery());
+        QCOMPARE(number(fresh->session()->document(), "ring", "alpha_light"), 0.7);
+        QVERIFY(fresh->session()->isModified());
+        fresh.reset();
+
+        // The sub-mesh picker of Import Mesh: the hair is picked from the list.
+        const QString fbx = QStringLiteral("/usr/share/assimp/models/FBX/cubes_with_names.fbx");
+        if (!QFileInfo::exists(fbx)) QSKIP("Debian's assimp-testmodels is not installed (scripts/setup-deps.sh)");
+        answerModal([](QWidget* w) {
+            auto* picker = qobject_cast<QInputDialog*>(w);
+            if (picker == nullptr) return false;
+            for (const QString& item : picker->comboBoxItems())
+                if (item.startsWith(QStringLiteral("Cube3"))) picker->setTextValue(item);
+            picker->accept();
+            return true;
+        });
+        QVERIFY(window_->importMesh(fbx));
+        QVERIFY(session()->highlightSubMesh().has_value());
+        QCOMPARE(session()->highlightSubMesh(), glint::findSubMesh(*session()->mesh(), "Cube3"));
     }
 
     void keyTooltipHasItsBoxAndTheGuideOpens() {

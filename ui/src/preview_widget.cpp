@@ -156,6 +156,22 @@ void PreviewWidget::viewFromSceneCamera() {
     }
 }
 
+void PreviewWidget::viewShotDirection() {
+    try {
+        const Evaluated ev = session_->evaluateNow();
+        const glm::dvec3 d = ev.scene.eye - ev.sphere.origin;
+        const double len = glm::length(d);
+        if (!(len > 0.0)) return;
+        orbit_.target = ev.sphere.origin;
+        orbit_.elevation = degrees(std::asin(std::clamp(d.y / len, -1.0, 1.0)));
+        orbit_.azimuth = degrees(std::atan2(d.x, d.z));
+        framedOnce_ = true;
+        cameraChanged();
+    } catch (const InputError&) {
+        // a document that doesn't evaluate keeps the framed view
+    }
+}
+
 void PreviewWidget::setSceneCameraFromView() { writeViewIntoShot(false); }
 void PreviewWidget::keyViewIntoShot() { writeViewIntoShot(true); }
 
@@ -203,12 +219,19 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
         style = QStringLiteral("background: rgba(120, 60, 10, 220); color: #ffe3c4;");
     }
     cameraBadge_->setToolTip(tip);
-    cameraBadge_->setMaximumWidth(std::max(120, width() - 16));
-    cameraBadge_->setWordWrap(true);
     cameraBadge_->setText(text);
     cameraBadge_->setProperty("camera", which);
     cameraBadge_->setStyleSheet(QStringLiteral("QLabel { %1 padding: 3px 6px; border-radius: 3px; font-size: 11px; }").arg(style));
+    // One line where it fits, wrapped to the view's width where it doesn't.
+    const int avail = std::max(120, width() - 16);
+    cameraBadge_->setWordWrap(false);
+    cameraBadge_->setMinimumSize(0, 0);
+    cameraBadge_->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
     cameraBadge_->adjustSize();
+    if (cameraBadge_->width() > avail) {
+        cameraBadge_->setWordWrap(true);
+        cameraBadge_->setFixedSize(avail, cameraBadge_->heightForWidth(avail));
+    }
     cameraBadge_->move(std::max(8, width() - cameraBadge_->width() - 8), 8);
 }
 
@@ -285,10 +308,10 @@ void PreviewWidget::paintGL() {
             }
         }
         if (!framedOnce_) {
-            // First view of a mesh: through the shot camera, so that what you see first is
-            // what bakes (the badge says so); framed on the mesh when there is none.
+            // First view of a mesh: framed on it, from the shot camera's direction around
+            // O — du, dv depend only on that direction, so what you see first is what bakes.
             frameMesh();
-            viewFromSceneCamera();
+            viewShotDirection();
         }
     }
     const qreal dpr = devicePixelRatioF();

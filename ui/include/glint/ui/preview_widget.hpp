@@ -69,6 +69,8 @@ public:
     void viewSide();
     void viewTop();
     void viewFromSceneCamera();
+    // Keeps the framing and looks at O from the shot camera's direction (the first view).
+    void viewShotDirection();
     // Writes the view's eye and target into the document's scene camera at the current
     // frame (undoable): static values, keys where the camera is animated.
     void setSceneCameraFromView();
