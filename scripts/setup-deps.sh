@@ -11,6 +11,7 @@ PACKAGES=(
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libglfw3-dev
   qt6-base-dev libqt6opengl6-dev fonts-dejavu-core xvfb xauth
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
+  slurm-wlm munge
 )
 
 missing=()

@@ -11,6 +11,8 @@ bash "$root/scripts/build.sh" "$root/build" -DGLINT_WERROR=ON
 ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
 
 if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
+  # The farm tests (label farm, a local Slurm cluster) are left out of this pass: they
+  # test process orchestration, which the first pass covers (tests/CMakeLists.txt).
   echo "== the same suite under ASan + UBSan =="
   bash "$root/scripts/build.sh" "$root/build-sanitize" -DGLINT_WERROR=ON -DGLINT_SANITIZE=ON \
        -DGLINT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug

@@ -61,6 +61,13 @@ if(GLINT_BUILD_PLAYER)
     DISCOVERY_TIMEOUT 60)
 endif()
 
+# glint farm on a local Slurm cluster (label farm). Not in the sanitizer pass: these
+# tests orchestrate processes (sbatch, array tasks, verify), which the regular pass
+# covers; the bake code they run is the one the unit tests check under ASan + UBSan.
+if(NOT GLINT_SANITIZE)
+  add_subdirectory(farm)
+endif()
+
 # Qt Test programs for the Studio, run under xvfb-run (label gui).
 if(GLINT_BUILD_STUDIO)
   add_subdirectory(gui)

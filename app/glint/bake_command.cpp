@@ -17,6 +17,9 @@
 #include <signal.h>
 
 #include "cli_support.hpp"
+#include "cli_warnings.hpp"
+#include "bake_setup.hpp"
+#include "farm_manifest.hpp"
 #include "commands.hpp"
 #include "glint/graph/bake_job.hpp"
 #include "glint/bake/frame_range.hpp"
@@ -108,54 +111,60 @@ private:
 
 }  // namespace
 
+void addBakeOptions(CLI::App* c, BakeArgs& a) {
+    const auto group = [](CLI::Option* o) { o->group(kBakeOptionGroup); };
+    group(c->add_option("--size", a.size, "Cube face size N in texels (N x N faces)")->check(CLI::Range(1, 8192)));
+    group(c->add_option("--out", a.out,
+                        "Output pattern: frame padding #### (or %04d) and, for the faces layout, a {face} token "
+                        "(px nx py ny pz nz), e.g. out/hair_{face}.####.png")
+              ->required());
+    group(c->add_option("--layout", a.layout, "faces (default), exr-cube, hcross, vcross, row or latlong"));
+    group(c->add_option("--camera", a.camera,
+                        "Camera eye X,Y,Z in the model-local frame, for every frame (overrides the preset)"));
+    group(c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame (overrides the preset)"));
+    group(c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z (overrides the preset)")
+              ->excludes("--light"));
+    group(c->add_option("--scene", a.scene,
+                        "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)"));
+    group(c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)"));
+    group(c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)"));
+    group(c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame (default: none)"));
+    group(c->add_option("--scene-frame-offset", a.sceneFrameOffset,
+                        "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own "
+                        "numbering); default: the shot's first key is the preset's first frame"));
+    group(c->add_option("--threads", a.threads, "Worker threads (default: one per hardware thread)")
+              ->check(CLI::Range(1, 256)));
+    group(c->add_option("--format", a.format, "png, exr or tif (default: from the pattern's extension)"));
+    group(c->add_option("--depth", a.depth, "8 or 16 (PNG, TIFF), half or float (EXR, TIFF)"));
+    group(c->add_option("--color", a.color, "srgb (default for PNG/TIFF) or linear (EXR is always linear)"));
+    group(c->add_option("--latlong", a.latlong,
+                        "Also write each frame as a 4N x 2N lat-long image (RGBA, OpenEXR orientation); a pattern like --out"));
+    group(c->add_option("--preview", a.preview,
+                        "Also write an opaque 4N x 2N lat-long picture over a dark grid, for looking at; a pattern like --out"));
+    group(c->add_option("--node", a.node, "The guide_sphere node to bake (default: the preset's output)"));
+    group(c->add_option("--mask-height", a.maskHeight, "Mask raster height H (width 2H; default 2N)")
+              ->check(CLI::Range(8, 16384)));
+}
+
 void addBakeCommand(CLI::App& app, BakeArgs& a) {
     CLI::App* c = app.add_subcommand("bake", "Bake the guide sphere's cube map for one frame or a sequence");
     c->add_option("preset", a.preset, "Preset file (JSON)")->required();
-    c->add_option("--size", a.size, "Cube face size N in texels (N x N faces)")->check(CLI::Range(1, 8192));
-    c->add_option("--out", a.out,
-                  "Output pattern: frame padding #### (or %04d) and, for the faces layout, a {face} token "
-                  "(px nx py ny pz nz), e.g. out/hair_{face}.####.png")
-        ->required();
     c->add_option("--frames", a.frames, "Frames to bake: 1-240, 1001-1240x2, 1,5,10-20 (default: the preset's frame)");
     c->add_option("--frame", a.frame, "One frame to bake (same as --frames F)")->excludes("--frames");
-    c->add_option("--layout", a.layout, "faces (default), exr-cube, hcross, vcross, row or latlong");
-    c->add_option("--camera", a.camera, "Camera eye X,Y,Z in the model-local frame, for every frame (overrides the preset)");
-    c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame (overrides the preset)");
-    c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z (overrides the preset)")
-        ->excludes("--light");
-    c->add_option("--scene", a.scene, "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)");
-    c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)");
-    c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)");
-    c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame (default: none)");
-    c->add_option("--threads", a.threads, "Worker threads (default: one per hardware thread)")
-        ->check(CLI::Range(1, 256));
-    c->add_option("--format", a.format, "png, exr or tif (default: from the pattern's extension)");
-    c->add_option("--depth", a.depth, "8 or 16 (PNG, TIFF), half or float (EXR, TIFF)");
-    c->add_option("--color", a.color, "srgb (default for PNG/TIFF) or linear (EXR is always linear)");
-    c->add_option("--latlong", a.latlong,
-                  "Also write each frame as a 4N x 2N lat-long image (RGBA, OpenEXR orientation); a pattern like --out");
-    c->add_option("--preview", a.preview,
-                  "Also write an opaque 4N x 2N lat-long picture over a dark grid, for looking at; a pattern like --out");
-    c->add_option("--node", a.node, "The guide_sphere node to bake (default: the preset's output)");
-    c->add_option("--mask-height", a.maskHeight, "Mask raster height H (width 2H; default 2N)")
-        ->check(CLI::Range(8, 16384));
+    addBakeOptions(c, a);
     c->add_flag("--resume", a.resume, "Skip frames whose files all exist (and clear temporaries of killed runs)");
     c->add_option("--progress", a.progress, "text (default), json (one object per line) or none; on stderr");
-    c->add_flag("-q,--quiet", a.quiet, "Print nothing on success (no file list, no progress)");
+    c->add_flag("-q,--quiet", a.quiet, "Print no file list and no progress (warnings still go to stderr)");
+    c->add_option("--manifest", a.manifest,
+                  "When every frame is done, write a JSON manifest: preset hash, Glint version, options, frames and "
+                  "every file's SHA-256 (docs/farm.md)");
 }
 
-int runBake(const BakeArgs& a) {
-    // From the start: a SIGINT/SIGTERM while the preset, the mesh or the shot loads or the
-    // frames are checked stops the bake before its first image, with the documented exit 1.
-    const StopSignals signals;
+BakeSetup prepareBake(const BakeArgs& a) {
     // Usage problems of the option values first; the rest is checked by prepareBakeJob
     // (glint/graph/bake_job.hpp, shared with Glint Studio's export) before any file is written.
     const std::optional<CubeLayout> layout = a.layout.empty() ? CubeLayout::Faces : layoutFromName(a.layout);
     if (!layout) throw usage("--layout", "unknown layout '" + a.layout + "' (known: " + layoutNameList() + ")");
-    ProgressMode progressMode = ProgressMode::Text;
-    if (a.progress == "json") progressMode = ProgressMode::Json;
-    else if (a.progress == "none" || a.quiet) progressMode = ProgressMode::None;
-    else if (a.progress != "text") throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
 
     BakeJob job;
     job.size = a.size;
@@ -188,15 +197,32 @@ int runBake(const BakeArgs& a) {
     job.sceneCamera = a.sceneCamera;
     job.sceneLight = a.sceneLight;
     job.sceneNode = a.sceneNode;
+    job.sceneFrameOffset = a.sceneFrameOffset;
 
     const fs::path presetPath = a.preset;
-    const Document doc = loadPreset(presetPath);
-    const EvalContext ctx = contextFor(doc, presetPath);
-    const PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
+    Document doc = loadPreset(presetPath);
+    EvalContext ctx = contextFor(doc, presetPath);
+    PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
+    return {std::move(doc), std::move(ctx), std::move(prepared)};
+}
+
+int runBake(const BakeArgs& a) {
+    // From the start: a SIGINT/SIGTERM while the preset, the mesh or the shot loads or the
+    // frames are checked stops the bake before its first image, with the documented exit 1.
+    const StopSignals signals;
+    ProgressMode progressMode = ProgressMode::Text;
+    if (a.progress == "json") progressMode = ProgressMode::Json;
+    else if (a.progress == "none" || a.quiet) progressMode = ProgressMode::None;
+    else if (a.progress != "text") throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
+    if (!a.manifest.empty()) checkManifestPath(a.manifest, "--manifest");
+
+    const BakeSetup setup = prepareBake(a);
+    const PreparedBakeJob& prepared = setup.prepared;
+    printWarnings(prepared.warnings);
 
     Progress progress(progressMode, prepared.frames.size());
     const BakeJobResult result = runBakeJob(
-        doc, ctx, prepared,
+        setup.doc, setup.ctx, prepared,
         [&](const BakeJobProgress& p) {
             if (p.skipped) {
                 progress.skipped(p.frame);
@@ -213,6 +239,7 @@ int runBake(const BakeArgs& a) {
         &gStopRequested);
     if (result.cancelled || gStopRequested.load())
         throw Interrupted("interrupted: finished images are in place; rerun with --resume to complete the bake");
+    if (!a.manifest.empty()) writeBakeManifest(a.manifest, a, prepared);
     progress.done();
     return kExitOk;
 }
@@ -227,6 +254,9 @@ void addImportSceneCommand(CLI::App& app, ImportSceneArgs& a) {
     c->add_option("--light", a.light, "Light name (default: the first)");
     c->add_option("--node", a.node, "Node whose transform is the model (head bone) frame (default: none)");
     c->add_option("--frames", a.frames, "Frames to sample, START-END (default: the preset's frame range)");
+    c->add_option("--frame-offset", a.frameOffset,
+                  "Frame numbering of the shot: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
+                  "default: the shot's first key is the preset's first frame");
 }
 
 int runImportScene(const ImportSceneArgs& a) {
@@ -235,7 +265,7 @@ int runImportScene(const ImportSceneArgs& a) {
     so.camera = a.camera;
     so.light = a.light;
     so.node = a.node;
-    so.fps = doc.fps();
+    setShotTiming(so, doc, a.frameOffset);
     const FrameRange range = doc.frameRange();
     so.firstFrame = range.start;
     so.lastFrame = range.end;
@@ -245,6 +275,7 @@ int runImportScene(const ImportSceneArgs& a) {
         so.lastFrame = *std::max_element(f.begin(), f.end());
     }
     const ImportedScene imported = importScene(a.scene, so);
+    printWarnings(imported.warnings);
     applyImportedScene(doc, imported);
     prepareOutputFolder(a.out, "--out");
     // The mesh path is relative to the preset's folder: keep it pointing at the same file.

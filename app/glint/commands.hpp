@@ -35,6 +35,7 @@ struct BakeArgs {
     std::string progress = "text";   // text | json | none
     std::string scene;      // glTF/GLB with the shot's camera, light and head node
     std::string sceneCamera, sceneLight, sceneNode;
+    std::optional<double> sceneFrameOffset;   // file time t is frame t * fps + offset
     int threads = 0;
     std::string format;     // png | exr | tif; default from the pattern's extension
     std::string depth;      // 8 | 16 | half | float
@@ -44,6 +45,7 @@ struct BakeArgs {
     std::string node;       // guide_sphere node to bake
     int maskHeight = 0;
     bool quiet = false;
+    std::string manifest;   // JSON manifest written when the bake is complete
 };
 
 struct RenderArgs {
@@ -60,6 +62,7 @@ struct RenderArgs {
     std::string camera, light, lightDir;
     std::optional<double> gamma;
     std::string scene, sceneCamera, sceneLight, sceneNode;
+    std::optional<double> sceneFrameOffset;
     std::string lookup;     // cube | direct
     std::string view;       // final | highlight | diffuse | normals | pseudonormals | blended
     int cubeSize = 512;
@@ -77,7 +80,29 @@ struct ImportSceneArgs {
     std::string scene;
     std::string out;
     std::string camera, light, node;
-    std::string frames;    // default: the file's animation at the preset's fps
+    std::string frames;    // default: the preset's frame range
+    std::optional<double> frameOffset;   // file time t is frame t * fps + offset
+};
+
+// glint farm plan | submit | verify (docs/farm.md).
+struct FarmArgs {
+    std::string action;       // plan, submit or verify (the subcommand given)
+    // plan
+    BakeArgs bake;            // the bake of the whole shot: PRESET, --frames and bake options
+    int chunk = 0;            // frames per chunk
+    std::string name;         // job name; default: the preset's file stem
+    std::string planOut;      // --plan FILE: write the plan (JSON) there
+    bool json = false;        // print the plan (or the verify report) as JSON on stdout
+    std::vector<std::string> bakeArgv;   // the bake options as given, filled by the parser
+    // submit / verify
+    std::string plan;         // the plan file
+    std::string scheduler;    // slurm | opencue | flamenco
+    std::string frames;       // submit only the chunks holding these frames
+    std::string partition, timeLimit, dependency, logDir, script;
+    int cpusPerTask = 0;
+    int maxRunning = 0;       // array tasks at once (%N); 0: no limit
+    bool dryRun = false, hold = false, wait = false;
+    bool deleteBad = false;   // verify: remove present but bad files so a resubmit rebakes them
 };
 
 struct ValidateArgs {
@@ -89,12 +114,14 @@ struct NodesArgs {
 };
 
 void addBakeCommand(CLI::App& app, BakeArgs& args);
+void addFarmCommand(CLI::App& app, FarmArgs& args);
 void addValidateCommand(CLI::App& app, ValidateArgs& args);
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 void addImportSceneCommand(CLI::App& app, ImportSceneArgs& args);
 void addNodesCommand(CLI::App& app, NodesArgs& args);
 
 int runBake(const BakeArgs& args);
+int runFarm(const FarmArgs& args);
 int runValidate(const ValidateArgs& args);
 int runRender(const RenderArgs& args);
 int runImportScene(const ImportSceneArgs& args);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "cli_warnings.hpp"
 #include "commands.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/pattern.hpp"
@@ -92,6 +93,9 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)");
     c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)");
     c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame");
+    c->add_option("--scene-frame-offset", a.sceneFrameOffset,
+                  "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
+                  "default: the shot's first key is the preset's first frame");
     c->add_option("--lookup", a.lookup, "cube (default: the guide sphere's cube map) or direct (the shifted masks at u(b), v(b))");
     c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended");
     c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192));
@@ -163,10 +167,15 @@ int runRender(const RenderArgs& a) {
         so.camera = a.sceneCamera;
         so.light = a.sceneLight;
         so.node = a.sceneNode;
-        so.fps = doc.fps();
+        setShotTiming(so, doc, a.sceneFrameOffset);
         so.firstFrame = *std::min_element(frames.begin(), frames.end());
         so.lastFrame = *std::max_element(frames.begin(), frames.end());
-        applyImportedScene(doc, importScene(a.scene, so));
+        so.wholeShot = true;   // as glint bake: every chunk sees the same scene
+        const ImportedScene shot = importScene(a.scene, so);
+        printWarnings(shot.warnings);
+        applyImportedScene(doc, shot);
+    } else if (a.sceneFrameOffset) {
+        throw usage("--scene-frame-offset", "needs --scene");
     }
     EvalContext baseCtx;
     baseCtx.file = presetPath.string();

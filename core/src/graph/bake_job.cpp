@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -106,16 +107,24 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
             if (seen.insert(f).second) unique.push_back(f);
         p.frames = std::move(unique);
     }
+    if (job.sceneFrameOffset && !(std::isfinite(*job.sceneFrameOffset) && std::abs(*job.sceneFrameOffset) <= 1e9))
+        throw usage("--scene-frame-offset", "must be a finite number of frames within +-1e9");
+    if (job.sceneFrameOffset && job.scene.empty()) throw usage("--scene-frame-offset", "needs --scene");
     if (!job.scene.empty()) {
+        // The whole shot is sampled, at times that depend on the frame number alone, so
+        // every chunk of a sequence sees the same scene as the whole bake.
         SceneImportOptions so;
         so.camera = job.sceneCamera;
         so.light = job.sceneLight;
         so.node = job.sceneNode;
-        so.fps = original.fps();
+        setShotTiming(so, original, job.sceneFrameOffset);
         so.firstFrame = *std::min_element(p.frames.begin(), p.frames.end());
         so.lastFrame = *std::max_element(p.frames.begin(), p.frames.end());
+        so.wholeShot = true;
+        ImportedScene shot = importScene(job.scene, so);
+        p.warnings = std::move(shot.warnings);
         p.sceneDocument = original;
-        applyImportedScene(*p.sceneDocument, importScene(job.scene, so));
+        applyImportedScene(*p.sceneDocument, shot);
     }
     const Document& doc = p.sceneDocument ? *p.sceneDocument : original;
     const std::pair<const OutputPattern*, const char*> patterns[] = {

@@ -149,6 +149,17 @@ SceneState evaluateScene(const Scene& scene, double frame, const std::string& fi
     return st;
 }
 
+void setShotTiming(SceneImportOptions& options, const Document& doc, std::optional<double> frameOffset) {
+    options.fps = doc.fps();
+    if (frameOffset) {
+        options.startTime = 0.0;
+        options.startFrame = *frameOffset;
+    } else {
+        options.startTime.reset();
+        options.startFrame = doc.frameRange().start;
+    }
+}
+
 void applyImportedScene(Document& doc, const ImportedScene& imported) {
     const auto& samples = imported.samples;
     if (samples.empty()) refuse({}, "scene", "the imported scene has no samples");

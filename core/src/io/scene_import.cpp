@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <map>
@@ -192,13 +193,15 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
         fail(file, "",
              "the last frame (" + std::to_string(options.lastFrame) + ") comes before the first (" +
                  std::to_string(options.firstFrame) + ")");
-    const long long frameCount = static_cast<long long>(options.lastFrame) - options.firstFrame + 1;
     constexpr long long kMaxFrames = 1'000'000;
-    if (frameCount > kMaxFrames)
-        fail(file, "", "too many frames to sample (" + std::to_string(frameCount) + ", at most " +
-                           std::to_string(kMaxFrames) + ")");
+    if (static_cast<long long>(options.lastFrame) - options.firstFrame + 1 > kMaxFrames)
+        fail(file, "", "too many frames to sample (" +
+                           std::to_string(static_cast<long long>(options.lastFrame) - options.firstFrame + 1) +
+                           ", at most " + std::to_string(kMaxFrames) + ")");
     if (options.startTime && !std::isfinite(*options.startTime))
         fail(file, "", "the start time must be a finite number of seconds");
+    if (!(std::isfinite(options.startFrame) && std::abs(options.startFrame) <= 1e9))
+        fail(file, "", "the start frame must be a finite number within +-1e9");
 
     // ---- the file ---------------------------------------------------------------------
     const std::string ext = lowerExtension(file);
@@ -296,6 +299,8 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
     std::map<const aiNode*, Track> tracks;
     double firstKey = std::numeric_limits<double>::infinity();
     double lastKey = -std::numeric_limits<double>::infinity();
+    std::vector<double> keyTimes;   // seconds of every key of the channels used
+    double keySpacing = std::numeric_limits<double>::infinity();
     for (const auto& path : paths) {
         for (const aiNode* node : path) {
             if (tracks.count(node) != 0) continue;
@@ -305,25 +310,25 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
                     if (anim->mChannels[c]->mNodeName == node->mName) found = anim->mChannels[c];
                 if (found == nullptr) continue;
                 Track track{found, anim->mTicksPerSecond > 0.0 ? anim->mTicksPerSecond : 25.0};
-                const auto extend = [&](double ticks) {
-                    const double seconds = ticks / track.ticksPerSecond;
-                    if (!std::isfinite(seconds)) fail(file, "", "an animation key has a time that is not finite");
-                    firstKey = std::min(firstKey, seconds);
-                    lastKey = std::max(lastKey, seconds);
+                // Every key's time; single keys are the static values Assimp fills in for
+                // unanimated paths and are left out.
+                const auto extend = [&](const auto* keys, unsigned count) {
+                    if (count <= 1) return;
+                    for (unsigned k = 0; k < count; ++k) {
+                        const double seconds = keys[k].mTime / track.ticksPerSecond;
+                        if (!std::isfinite(seconds)) fail(file, "", "an animation key has a time that is not finite");
+                        firstKey = std::min(firstKey, seconds);
+                        lastKey = std::max(lastKey, seconds);
+                        keyTimes.push_back(seconds);
+                        if (k > 0) {
+                            const double gap = seconds - keys[k - 1].mTime / track.ticksPerSecond;
+                            if (gap > 0.0) keySpacing = std::min(keySpacing, gap);
+                        }
+                    }
                 };
-                // Single keys are the static values Assimp fills in for unanimated paths.
-                if (found->mNumPositionKeys > 1) {
-                    extend(found->mPositionKeys[0].mTime);
-                    extend(found->mPositionKeys[found->mNumPositionKeys - 1].mTime);
-                }
-                if (found->mNumRotationKeys > 1) {
-                    extend(found->mRotationKeys[0].mTime);
-                    extend(found->mRotationKeys[found->mNumRotationKeys - 1].mTime);
-                }
-                if (found->mNumScalingKeys > 1) {
-                    extend(found->mScalingKeys[0].mTime);
-                    extend(found->mScalingKeys[found->mNumScalingKeys - 1].mTime);
-                }
+                extend(found->mPositionKeys, found->mNumPositionKeys);
+                extend(found->mRotationKeys, found->mNumRotationKeys);
+                extend(found->mScalingKeys, found->mNumScalingKeys);
                 tracks.emplace(node, track);
                 const std::string animName = anim->mName.C_Str();
                 if (std::find(result.animations.begin(), result.animations.end(), animName) ==
@@ -338,6 +343,64 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
         result.animationEnd = lastKey;
     }
     result.startTime = options.startTime.value_or(result.animationStart);
+    if (std::isfinite(keySpacing)) result.keySpacing = keySpacing;
+
+    // ---- timing: frame f <-> t(f) = startTime + (f - startFrame) / fps -------------------
+    const auto frameAt = [&](double seconds) { return options.startFrame + (seconds - result.startTime) * options.fps; };
+    const auto secondsAt = [&](int frame) {
+        return result.startTime + (static_cast<double>(frame) - options.startFrame) / options.fps;
+    };
+    // Frames are whole: a key closer than this (in frames) to a frame is on it (key times
+    // are stored as 32-bit floats in glTF).
+    constexpr double kOnFrame = 1e-3;
+    const auto toFrame = [&](double f, bool up) {
+        const double r = up ? std::ceil(f - kOnFrame) : std::floor(f + kOnFrame);
+        if (!(std::abs(r) <= 1e9)) fail(file, "", "the shot's keys map to frames beyond +-1e9 (check the frame rate and offset)");
+        return static_cast<int>(r);
+    };
+    result.shotFirstFrame = result.shotLastFrame = toFrame(options.startFrame, false);
+    if (std::isfinite(firstKey)) {
+        result.shotFirstFrame = toFrame(frameAt(firstKey), false);
+        result.shotLastFrame = toFrame(frameAt(lastKey), true);
+    }
+    const auto fpsText = [](double fps) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", fps);
+        return std::string(buf);
+    };
+    std::size_t offFrame = 0;
+    double firstOff = 0.0;
+    for (const double t : keyTimes) {
+        const double f = frameAt(t);
+        if (std::abs(f - std::round(f)) > kOnFrame && offFrame++ == 0) firstOff = t;
+    }
+    if (offFrame > 0) {
+        std::string why = std::to_string(offFrame) + " of the " + std::to_string(keyTimes.size()) +
+                          " animation keys fall between frames at " + fpsText(options.fps) + " fps (the first at " +
+                          fpsText(firstOff) + " s, frame " + fpsText(frameAt(firstOff)) + ")";
+        if (result.keySpacing > 0.0)
+            why += "; the keys are " + fpsText(result.keySpacing) + " s apart, which is " +
+                   fpsText(1.0 / result.keySpacing) + " fps: set the preset's \"fps\" to the shot's frame rate";
+        result.warnings.push_back(Diagnostic{file.string(), "", why});
+    }
+    if (std::isfinite(firstKey) && (options.firstFrame < result.shotFirstFrame || options.lastFrame > result.shotLastFrame))
+        result.warnings.push_back(Diagnostic{
+            file.string(), "",
+            "frames " + std::to_string(options.firstFrame) + "-" + std::to_string(options.lastFrame) +
+                " reach outside the shot's keyed frames " + std::to_string(result.shotFirstFrame) + "-" +
+                std::to_string(result.shotLastFrame) + " (its first key is frame " + fpsText(frameAt(firstKey)) +
+                "); the scene holds still there"});
+
+    int first = options.firstFrame, last = options.lastFrame;
+    if (options.wholeShot) {
+        first = std::min(first, result.shotFirstFrame);
+        last = std::max(last, result.shotLastFrame);
+    }
+    const long long frameCount = static_cast<long long>(last) - first + 1;
+    if (frameCount > kMaxFrames)
+        fail(file, "", "too many frames to sample (" + std::to_string(frameCount) + " with the shot's frames " +
+                           std::to_string(result.shotFirstFrame) + "-" + std::to_string(result.shotLastFrame) +
+                           ", at most " + std::to_string(kMaxFrames) + ")");
 
     // ---- sampling -----------------------------------------------------------------------
     const auto worldTransform = [&](const aiNode* node, double seconds) {
@@ -353,8 +416,8 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
     result.samples.reserve(static_cast<std::size_t>(frameCount));
     for (long long k = 0; k < frameCount; ++k) {
         SceneSample sample;
-        sample.frame = static_cast<int>(options.firstFrame + k);
-        const double seconds = result.startTime + static_cast<double>(k) / options.fps;
+        sample.frame = static_cast<int>(first + k);
+        const double seconds = secondsAt(sample.frame);   // from the frame alone: the same in every chunk
 
         // Camera: at its node's origin (see the note on mPosition above), looking along
         // mLookAt, (0,0,-1) for glTF, of its node.

@@ -50,6 +50,9 @@ struct BakeJob {
     // [--scene] a glTF/GLB shot whose camera, light and head node replace the document's
     // scene tracks over the frames baked ([--scene-camera], [--scene-light], [--scene-node]).
     std::string scene, sceneCamera, sceneLight, sceneNode;
+    // [--scene-frame-offset] the file's time t is frame t * fps + offset; absent: the
+    // shot's first key is the document's first frame (setShotTiming, glint/graph/scene.hpp).
+    std::optional<double> sceneFrameOffset;
 };
 
 // One file of a frame.
@@ -68,6 +71,7 @@ struct PreparedBakeJob {
     ImageWriteOptions layoutOptions;
     std::optional<ImageWriteOptions> latlongOptions, previewOptions;
     std::vector<std::vector<BakeJobFile>> files;   // per frame, in writing order
+    std::vector<Diagnostic> warnings;              // from --scene: keys between frames, frames outside the shot
     std::size_t fileCount() const;
 };
 

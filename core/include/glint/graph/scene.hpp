@@ -55,6 +55,13 @@ struct SceneState {
 // orbit distance <= 0, a zero scale, a non-finite value.
 SceneState evaluateScene(const Scene& scene, double frame, const std::string& file = {});
 
+// How a shot's time maps to the document's frames, for every command that imports one
+// (glint bake / render / import-scene, Studio's export): fps is the document's; without
+// `frameOffset` the shot's earliest key is the document's first frame (frameRange().start),
+// with it the file's time t is frame t * fps + frameOffset (0: the file's own frame
+// numbering, as Blender writes key times = frame / fps). docs/scene-import.md, "Frames and time".
+void setShotTiming(SceneImportOptions& options, const Document& doc, std::optional<double> frameOffset);
+
 // Writes imported per-frame samples into the scene tracks: one Linear key per sample frame
 // for every component of camera.eye / camera.target / camera.up (the camera becomes an
 // eye/target/up camera), of the light (when the samples have one; its type is the first

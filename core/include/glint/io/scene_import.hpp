@@ -13,23 +13,33 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "glint/error.hpp"
 #include "glint/math/angles.hpp"
 
 namespace glint {
 
+// Frame f is sampled at
+//     t(f) = startTime + (f - startFrame) / fps          seconds of the file's timeline
+// whatever frames are asked for, so a frame maps to the same time in every chunk of a
+// sequence (docs/scene-import.md, "Frames and time").
 struct SceneImportOptions {
     std::string camera;      // camera name; empty = the first camera in the file
     std::string light;       // light name; empty = the first light (none is fine)
     std::string node;        // node whose world transform is the model frame; empty = identity
     int firstFrame = 1;      // frames to sample, inclusive
     int lastFrame = 1;
-    double fps = 24.0;       // frame f is sampled at time (f - firstFrame) / fps seconds
-                             // after the start of the file's animation
-    std::string animation;   // only this glTF animation; empty = for each node, the first
-                             // animation in the file that animates it
-    std::optional<double> startTime;  // seconds in the file's timeline that firstFrame maps
+    double fps = 24.0;       // the document's frame rate
+    double startFrame = 1.0; // the frame that startTime maps to
+    std::optional<double> startTime;  // seconds in the file's timeline that startFrame maps
                                       // to; unset = the start of the animation (its earliest
                                       // key among the channels used)
+    std::string animation;   // only this glTF animation; empty = for each node, the first
+                             // animation in the file that animates it
+    // Also sample every frame of the shot's keyed range (shotFirstFrame..shotLastFrame), so
+    // that what is derived from neighbouring samples (the unwrapped Euler angles of the
+    // model transform) is the same whatever range was asked for: chunks of a bake then
+    // equal the whole bake byte for byte.
+    bool wholeShot = false;
 };
 
 struct SceneSample {
@@ -44,10 +54,18 @@ struct SceneSample {
 struct ImportedScene {
     std::string cameraName, lightName, nodeName;   // what was picked (names as in the file)
     std::vector<SceneSample> samples;              // one per frame, firstFrame..lastFrame
+                                                   // (widened to the shot's with wholeShot)
     std::vector<std::string> animations;           // the animations whose channels were used
     double animationStart = 0.0;                   // seconds: earliest / latest key of the
     double animationEnd = 0.0;                     // channels used (0, 0 when static)
-    double startTime = 0.0;                        // seconds that firstFrame was sampled at
+    double startTime = 0.0;                        // seconds that startFrame was sampled at
+    int shotFirstFrame = 1, shotLastFrame = 1;     // the frames of the earliest and latest
+                                                   // key (rounded out); startFrame when static
+    double keySpacing = 0.0;                       // seconds: the smallest gap between two
+                                                   // keys of a channel (0 when static)
+    // Problems that do not stop the import: keys that fall between frames (the shot's
+    // frame rate differs from `fps`), frames asked for outside the shot's keyed range.
+    std::vector<Diagnostic> warnings;
 };
 
 // Throws InputError naming the file and what is wrong (unreadable file, no camera,

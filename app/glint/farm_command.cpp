@@ -1,0 +1,591 @@
+// glint farm: plan a shot's bake in chunks, submit the plan to a scheduler (Slurm job
+// arrays; OpenCue and Flamenco job files), and verify what the farm wrote (docs/farm.md).
+//
+// One plan drives every scheduler: each chunk is a frame range, the exact `glint bake`
+// command line that bakes it (with --resume, --progress json and --manifest), and the
+// files it writes. Submitting and verifying read the plan file, nothing else.
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bake_setup.hpp"
+#include "cli_support.hpp"
+#include "cli_warnings.hpp"
+#include "commands.hpp"
+#include "farm_manifest.hpp"
+#include "glint/bake/frame_range.hpp"
+#include "glint/bake/layout.hpp"
+#include "glint/error.hpp"
+#include "glint/io/file.hpp"
+#include "glint/io/image.hpp"
+#include "glint/io/sha256.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace glint::cli {
+namespace {
+
+constexpr const char* kPlanFormat = "glint-farm-plan";
+
+// The bake options whose value is a path: made absolute in the plan, so that its
+// commands run from any folder on any node.
+bool isPathOption(const std::string& name) {
+    return name == "--out" || name == "--latlong" || name == "--preview" || name == "--scene";
+}
+
+std::string absolutePath(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }
+
+// One argument for a POSIX shell: as is when it is plainly safe, else in single quotes.
+std::string shellQuote(const std::string& s) {
+    static const std::regex kSafe("[A-Za-z0-9_./:=,+%@-]+");
+    if (!s.empty() && std::regex_match(s, kSafe)) return s;
+    std::string out = "'";
+    for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+std::string shellJoin(const std::vector<std::string>& argv) {
+    std::string out;
+    for (const std::string& a : argv) out += (out.empty() ? "" : " ") + shellQuote(a);
+    return out;
+}
+
+fs::path selfExecutable() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? fs::path("glint") : p;
+}
+
+// ---- plan -------------------------------------------------------------------------------
+
+json makePlan(const FarmArgs& a) {
+    if (a.chunk < 1) throw usage("--chunk", "must be at least 1 frame per chunk, got " + std::to_string(a.chunk));
+    if (a.bake.frames.empty()) throw usage("--frames", "give the shot's frames, e.g. --frames 1-240");
+    const std::string name = a.name.empty() ? fs::path(a.bake.preset).stem().string() : a.name;
+    static const std::regex kName("[A-Za-z0-9_.-]{1,64}");
+    if (!std::regex_match(name, kName))
+        throw usage("--name", "'" + name + "' is not a job name: use 1 to 64 letters, digits, '_', '.' or '-'");
+
+    // The bake of the whole shot, with every path absolute, checked as glint bake checks it.
+    BakeArgs bake = a.bake;
+    bake.preset = absolutePath(a.bake.preset);
+    for (std::string* p : {&bake.out, &bake.latlong, &bake.preview, &bake.scene})
+        if (!p->empty()) *p = absolutePath(*p);
+    const BakeSetup setup = prepareBake(bake);
+    printWarnings(setup.prepared.warnings);
+    std::vector<std::string> options;
+    for (std::size_t i = 0; i + 1 < a.bakeArgv.size(); i += 2) {
+        options.push_back(a.bakeArgv[i]);
+        options.push_back(isPathOption(a.bakeArgv[i]) ? absolutePath(a.bakeArgv[i + 1]) : a.bakeArgv[i + 1]);
+    }
+
+    const PreparedBakeJob& job = setup.prepared;
+    const LayoutSize layoutImage = layoutSize(job.job.layout, job.job.size);
+    const fs::path outDir = fs::path(bake.out).parent_path();
+    const std::string exe = selfExecutable().string();
+    json chunks = json::array();
+    for (std::size_t start = 0; start < job.frames.size(); start += static_cast<std::size_t>(a.chunk)) {
+        const std::size_t end = std::min(job.frames.size(), start + static_cast<std::size_t>(a.chunk));
+        const std::vector<int> frames(job.frames.begin() + static_cast<std::ptrdiff_t>(start),
+                                      job.frames.begin() + static_cast<std::ptrdiff_t>(end));
+        const std::string range = formatFrameRange(frames);
+        const std::string manifest =
+            (outDir / (name + "." + std::to_string(frames.front()) + "-" + std::to_string(frames.back()) + ".manifest.json"))
+                .string();
+        std::vector<std::string> argv = {exe, "bake", bake.preset};
+        argv.insert(argv.end(), options.begin(), options.end());
+        for (const char* x : {"--frames", range.c_str(), "--resume", "--progress", "json", "--manifest", manifest.c_str()})
+            argv.emplace_back(x);
+        json files = json::array();
+        for (std::size_t i = start; i < end; ++i)
+            for (const BakeJobFile& f : job.files[i]) {
+                const bool layoutFile = f.kind == BakeJobFile::Kind::Layout;
+                // The lat-long image and the preview are 4N x 2N (docs/cli.md).
+                files.push_back({{"frame", job.frames[i]}, {"path", f.path},
+                                 {"width", layoutFile ? layoutImage.width : 4 * job.job.size},
+                                 {"height", layoutFile ? layoutImage.height : 2 * job.job.size}});
+            }
+        chunks.push_back({{"index", chunks.size()}, {"frames", range}, {"command", shellJoin(argv)}, {"argv", argv},
+                          {"manifest", manifest}, {"files", files}});
+    }
+    return {{"format", kPlanFormat},
+            {"version", 1},
+            {"name", name},
+            {"glint", {{"version", GLINT_VERSION}, {"executable", exe}}},
+            {"preset", {{"path", bake.preset}, {"sha256", sha256OfFile(bake.preset)}}},
+            {"command", "bake"},
+            {"frames", formatFrameRange(job.frames)},
+            {"chunk", a.chunk},
+            {"options", bakeOptionsJson(bake)},
+            {"chunks", chunks}};
+}
+
+int runPlan(const FarmArgs& a) {
+    const json plan = makePlan(a);
+    const std::string text = plan.dump(1) + "\n";
+    if (!a.planOut.empty()) {
+        if (fs::path(a.planOut).extension() != ".json") throw usage("--plan", "the plan is a JSON file: end '" + a.planOut + "' in .json");
+        prepareOutputFolder(a.planOut, "--plan");
+        writeFileAtomically(a.planOut, text);
+    }
+    if (a.json) {
+        std::cout << text;
+        return kExitOk;
+    }
+    std::size_t files = 0;
+    for (const json& c : plan["chunks"]) files += c["files"].size();
+    std::cout << plan["name"].get<std::string>() << ": frames " << plan["frames"].get<std::string>() << " in "
+              << plan["chunks"].size() << " chunks of up to " << a.chunk << " frames, " << files << " files\n";
+    for (const json& c : plan["chunks"])
+        std::cout << "chunk " << c["index"].get<int>() << ": frames " << c["frames"].get<std::string>() << " ("
+                  << c["files"].size() << " files)\n  " << c["command"].get<std::string>() << "\n";
+    if (!a.planOut.empty()) std::cout << "plan written to " << a.planOut << "\n";
+    return kExitOk;
+}
+
+// ---- reading a plan ---------------------------------------------------------------------
+
+struct PlanFile {
+    std::string path;
+    int frame = 0;
+    int width = 0, height = 0;
+};
+
+struct PlanChunk {
+    int index = 0;
+    std::string frames;
+    std::vector<std::string> argv;
+    std::string manifest;
+    std::vector<PlanFile> files;
+    std::vector<int> frameList;
+};
+
+struct Plan {
+    std::string file, name, presetPath, presetSha256, frames;
+    json options;
+    std::vector<PlanChunk> chunks;
+};
+
+Plan readPlan(const std::string& file) {
+    const auto bad = [&](const std::string& where, const std::string& why) { return InputError(Diagnostic{file, where, why}); };
+    const json j = readVersionedJson(file, kPlanFormat, "plan");
+    const auto str = [&](const json& o, const char* key, const std::string& where) { return jsonString(file, o, key, where); };
+    const auto integer = [&](const json& o, const char* key, const std::string& where) {
+        if (!o.contains(key) || !o[key].is_number_integer()) throw bad(where + key, "expected a whole number");
+        return o[key].get<int>();
+    };
+    Plan p;
+    p.file = file;
+    p.name = str(j, "name", "");
+    p.frames = str(j, "frames", "");
+    if (!j.contains("preset")) throw bad("preset", "missing");
+    p.presetPath = str(j["preset"], "path", "preset.");
+    p.presetSha256 = str(j["preset"], "sha256", "preset.");
+    if (!j.contains("options") || !j["options"].is_object()) throw bad("options", "expected an object");
+    p.options = j["options"];
+    if (!j.contains("chunks") || !j["chunks"].is_array() || j["chunks"].empty()) throw bad("chunks", "expected chunks");
+    for (std::size_t i = 0; i < j["chunks"].size(); ++i) {
+        const json& c = j["chunks"][i];
+        const std::string where = "chunks[" + std::to_string(i) + "].";
+        if (!c.is_object()) throw bad("chunks[" + std::to_string(i) + "]", "expected an object");
+        PlanChunk chunk;
+        chunk.index = integer(c, "index", where);
+        if (chunk.index != static_cast<int>(i)) throw bad(where + "index", "expected " + std::to_string(i));
+        chunk.frames = str(c, "frames", where);
+        try {
+            chunk.frameList = parseFrameRange(chunk.frames, "frames");
+        } catch (const InputError& e) {
+            throw bad(where + "frames", e.diagnostics().front().message);
+        }
+        chunk.manifest = str(c, "manifest", where);
+        if (!c.contains("argv") || !c["argv"].is_array() || c["argv"].empty()) throw bad(where + "argv", "expected the command's arguments");
+        for (std::size_t k = 0; k < c["argv"].size(); ++k) {
+            if (!c["argv"][k].is_string()) throw bad(where + "argv[" + std::to_string(k) + "]", "expected a string");
+            chunk.argv.push_back(c["argv"][k].get<std::string>());
+        }
+        if (!c.contains("files") || !c["files"].is_array()) throw bad(where + "files", "expected an array");
+        for (std::size_t k = 0; k < c["files"].size(); ++k) {
+            const json& f = c["files"][k];
+            const std::string fw = where + "files[" + std::to_string(k) + "].";
+            if (!f.is_object()) throw bad(where + "files[" + std::to_string(k) + "]", "expected an object");
+            chunk.files.push_back({str(f, "path", fw), integer(f, "frame", fw), integer(f, "width", fw), integer(f, "height", fw)});
+        }
+        p.chunks.push_back(std::move(chunk));
+    }
+    return p;
+}
+
+// The chunks holding any of `frames` (all chunks when `frames` is empty); usage error for
+// a frame that is not in the plan.
+std::vector<const PlanChunk*> selectChunks(const Plan& plan, const std::string& frames) {
+    std::vector<const PlanChunk*> out;
+    if (frames.empty()) {
+        for (const PlanChunk& c : plan.chunks) out.push_back(&c);
+        return out;
+    }
+    const std::vector<int> wanted = parseFrameRange(frames, "--frames");
+    std::map<int, const PlanChunk*> owner;
+    for (const PlanChunk& c : plan.chunks)
+        for (const int f : c.frameList) owner.emplace(f, &c);
+    std::set<int> picked;
+    for (const int f : wanted) {
+        const auto it = owner.find(f);
+        if (it == owner.end())
+            throw usage("--frames", "frame " + std::to_string(f) + " is not in the plan (frames " + plan.frames + ")");
+        picked.insert(it->second->index);
+    }
+    for (const int i : picked) out.push_back(&plan.chunks[static_cast<std::size_t>(i)]);
+    return out;
+}
+
+// ---- submit -----------------------------------------------------------------------------
+
+void checkSchedulerOptions(const FarmArgs& a) {
+    static const std::regex kPartition("[A-Za-z0-9_.-]{1,64}(,[A-Za-z0-9_.-]{1,64})*");
+    // Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S, or UNLIMITED.
+    static const std::regex kTime("([0-9]+|[0-9]+:[0-9]{1,2}|[0-9]+:[0-9]{1,2}:[0-9]{1,2}|[0-9]+-[0-9]{1,2}"
+                                  "|[0-9]+-[0-9]{1,2}:[0-9]{1,2}|[0-9]+-[0-9]{1,2}:[0-9]{1,2}:[0-9]{1,2}|UNLIMITED|INFINITE)");
+    static const std::regex kJobs("[0-9]+(_[0-9]+)?([:,][0-9]+(_[0-9]+)?)*");
+    if (a.scheduler != "slurm" && a.scheduler != "opencue" && a.scheduler != "flamenco")
+        throw usage("--scheduler", "unknown scheduler '" + a.scheduler + "' (known: slurm, opencue, flamenco)");
+    if (!a.partition.empty() && !std::regex_match(a.partition, kPartition))
+        throw usage("--partition", "'" + a.partition + "' is not a partition name (letters, digits, '_', '.', '-'; several with ',')");
+    if (!a.timeLimit.empty() && !std::regex_match(a.timeLimit, kTime))
+        throw usage("--time-limit", "'" + a.timeLimit + "' is not a Slurm time (MINUTES, M:S, H:M:S, D-H, D-H:M, D-H:M:S or UNLIMITED)");
+    if (!a.dependency.empty() && !std::regex_match(a.dependency, kJobs))
+        throw usage("--dependency", "'" + a.dependency + "' is not a job id (or ids separated by ':'), e.g. 1234");
+    if (a.scheduler != "slurm") {
+        const std::pair<const char*, bool> slurmOnly[] = {
+            {"--partition", !a.partition.empty()}, {"--time-limit", !a.timeLimit.empty()},
+            {"--dependency", !a.dependency.empty()}, {"--max-running", a.maxRunning != 0},
+            {"--log-dir", !a.logDir.empty()},     {"--hold", a.hold},
+            {"--wait", a.wait}};
+        for (const auto& [option, given] : slurmOnly)
+            if (given)
+                throw usage(option, std::string(option) + " is a Slurm option; --scheduler " + a.scheduler +
+                                        " writes a job file that its own tools submit");
+    }
+}
+
+std::string planBase(const std::string& planPath) {
+    fs::path p = fs::absolute(planPath);
+    p.replace_extension();
+    return p.string();
+}
+
+std::string slurmScript(const Plan& plan, const std::vector<const PlanChunk*>& chunks, const FarmArgs& a,
+                        const std::string& logDir) {
+    std::string array;
+    for (const PlanChunk* c : chunks) array += (array.empty() ? "" : ",") + std::to_string(c->index);
+    if (a.maxRunning > 0) array += "%" + std::to_string(a.maxRunning);
+    std::string s = "#!/bin/bash\n";
+    s += "# Generated by glint farm submit --scheduler slurm from " + shellQuote(fs::absolute(plan.file).string()) +
+         " (docs/farm.md).\n# One array task per chunk of the plan; --resume makes a retry bake only what is missing.\n";
+    s += "#SBATCH --job-name=" + plan.name + "\n";
+    s += "#SBATCH --array=" + array + "\n";
+    s += "#SBATCH --output=" + logDir + "/" + plan.name + "-%A_%a.log\n";
+    s += "#SBATCH --requeue\n";
+    if (a.cpusPerTask > 0) s += "#SBATCH --cpus-per-task=" + std::to_string(a.cpusPerTask) + "\n";
+    if (!a.partition.empty()) s += "#SBATCH --partition=" + a.partition + "\n";
+    if (!a.timeLimit.empty()) s += "#SBATCH --time=" + a.timeLimit + "\n";
+    if (!a.dependency.empty()) {
+        std::string ids = a.dependency;
+        std::replace(ids.begin(), ids.end(), ',', ':');
+        s += "#SBATCH --dependency=afterok:" + ids + "\n";
+    }
+    s += "set -euo pipefail\ncase \"${SLURM_ARRAY_TASK_ID:?not run as a Slurm array task}\" in\n";
+    for (const PlanChunk* c : chunks) s += "  " + std::to_string(c->index) + ")  # frames " + c->frames + "\n    exec " + shellJoin(c->argv) + " ;;\n";
+    s += "  *) echo \"glint farm: no chunk $SLURM_ARRAY_TASK_ID in this job\" >&2; exit 2 ;;\nesac\n";
+    return s;
+}
+
+std::string chunkListJson(const std::vector<const PlanChunk*>& chunks, const std::string& indent) {
+    std::string s = "[\n";
+    for (const PlanChunk* c : chunks) {
+        char name[32];
+        std::snprintf(name, sizeof name, "chunk-%03d", c->index);
+        s += indent + json{{"name", name}, {"frames", c->frames}, {"argv", c->argv}}.dump() + ",\n";
+    }
+    return s + "]";
+}
+
+std::string openCueOutline(const Plan& plan, const std::vector<const PlanChunk*>& chunks, const FarmArgs& a) {
+    std::string s = "# Generated by glint farm submit --scheduler opencue from " + fs::absolute(plan.file).string() +
+                    " (docs/farm.md).\n"
+                    "# One OpenCue layer per chunk of the plan, each running the chunk's exact glint bake command.\n"
+                    "# Submit with OpenCue's PyOutline installed and CUEBOT_HOSTS set: python3 THIS_FILE\n"
+                    "from outline import Outline, cuerun\nfrom outline.modules.shell import Shell\n\n";
+    s += "CHUNKS = " + chunkListJson(chunks, "    ") + "\n\n";
+    s += "ol = Outline(" + json(plan.name).dump() + ")\n";
+    s += "for chunk in CHUNKS:\n    ol.add_layer(Shell(chunk[\"name\"], command=chunk[\"argv\"], range=\"1\", chunk=1, threads=" +
+         std::to_string(std::max(1, a.cpusPerTask)) + "))\n";
+    s += "cuerun.launch(ol, use_pycuerun=False)\n";
+    return s;
+}
+
+std::string flamencoJobType(const Plan& plan, const std::vector<const PlanChunk*>& chunks) {
+    std::string s = "// Generated by glint farm submit --scheduler flamenco from " + fs::absolute(plan.file).string() +
+                    " (docs/farm.md).\n"
+                    "// A Flamenco v3 job type with the plan's chunks: save it in the Manager's scripts/ folder,\n"
+                    "// restart the Manager and submit a job of this type; each chunk is one task.\n";
+    s += "const JOB_TYPE = {\n  label: " + json("Glint " + plan.name).dump() + ",\n  settings: [],\n};\n\n";
+    s += "const CHUNKS = " + chunkListJson(chunks, "  ") + ";\n\n";
+    s += "function compileJob(job) {\n  for (const chunk of CHUNKS) {\n    const task = author.Task(chunk.name, \"misc\");\n"
+         "    task.addCommand(author.Command(\"exec\", { exe: chunk.argv[0], args: chunk.argv.slice(1) }));\n"
+         "    job.addTask(task);\n  }\n}\n";
+    return s;
+}
+
+// Runs a command line through the shell; its exit status and stdout.
+std::pair<int, std::string> capture(const std::string& commandLine) {
+    std::FILE* pipe = ::popen(commandLine.c_str(), "r");
+    if (!pipe) throw RuntimeFailure("cannot run '" + commandLine + "'");
+    std::string out;
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+    const int status = ::pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
+}
+
+int runSubmit(const FarmArgs& a) {
+    checkSchedulerOptions(a);
+    const Plan plan = readPlan(a.plan);
+    const std::vector<const PlanChunk*> chunks = selectChunks(plan, a.frames);
+    if (a.scheduler == "slurm") {
+        const std::string logDir = a.logDir.empty() ? (fs::path(planBase(a.plan)).parent_path() / "logs").string()
+                                                    : absolutePath(a.logDir);
+        const std::string script = slurmScript(plan, chunks, a, logDir);
+        if (a.dryRun) {
+            std::cout << script;
+            return kExitOk;
+        }
+        const std::string scriptPath = a.script.empty() ? planBase(a.plan) + ".slurm.sh" : a.script;
+        prepareOutputFolder(scriptPath, "--script");
+        prepareOutputFolder(fs::path(logDir) / "log", "--log-dir");
+        writeFileAtomically(scriptPath, script);
+        ::chmod(scriptPath.c_str(), 0755);
+        std::string cmd = "sbatch --parsable";
+        if (a.hold) cmd += " --hold";
+        if (a.wait) cmd += " --wait";
+        const auto [code, out] = capture(cmd + " " + shellQuote(scriptPath) + " 2>&1");
+        std::string id = out.substr(0, out.find_first_of(";\n"));
+        const bool gotId = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!gotId) {
+            if (code == 127) throw RuntimeFailure("sbatch not found: is Slurm installed? (scripts/slurm-local.sh starts a local cluster)");
+            throw RuntimeFailure("sbatch refused " + scriptPath + " (exit " + std::to_string(code) + "): " + out);
+        }
+        std::cout << id << "\n";
+        std::cerr << "glint farm: submitted job " << id << " (" << chunks.size() << " array task"
+                  << (chunks.size() == 1 ? "" : "s") << ", script " << scriptPath << ", logs " << logDir << ")\n";
+        if (a.wait && code != 0) {
+            std::cerr << "glint farm: job " << id << " ended with failed tasks; glint farm verify " << a.plan
+                      << " lists what is missing\n";
+            return kExitFailure;
+        }
+        return kExitOk;
+    }
+    const bool cue = a.scheduler == "opencue";
+    const std::string text = cue ? openCueOutline(plan, chunks, a) : flamencoJobType(plan, chunks);
+    if (a.dryRun) {
+        std::cout << text;
+        return kExitOk;
+    }
+    const std::string path = a.script.empty() ? planBase(a.plan) + (cue ? ".opencue.py" : ".flamenco.js") : a.script;
+    prepareOutputFolder(path, "--script");
+    writeFileAtomically(path, text);
+    std::cout << path << "\n";
+    std::cerr << "glint farm: wrote the " << (cue ? "OpenCue outline" : "Flamenco job type") << " for " << chunks.size()
+              << " chunk" << (chunks.size() == 1 ? "" : "s") << " (not submitted: "
+              << (cue ? "run it with python3 where PyOutline reaches a Cuebot" : "install it in the Flamenco Manager")
+              << ")\n";
+    return kExitOk;
+}
+
+// ---- verify -----------------------------------------------------------------------------
+
+struct Problem {
+    int frame = 0;
+    std::string path, why;
+};
+
+int runVerify(const FarmArgs& a) {
+    const Plan plan = readPlan(a.plan);
+    std::vector<std::string> notes;
+    std::set<int> allFrames, missing, bad, unverified;
+    std::vector<Problem> problems;
+    std::error_code ec;
+    if (!fs::exists(plan.presetPath, ec)) notes.push_back("the preset " + plan.presetPath + " is gone");
+    else if (sha256OfFile(plan.presetPath) != plan.presetSha256)
+        notes.push_back("the preset " + plan.presetPath + " changed since the plan was made: a resubmit would mix "
+                        "two versions; make a new plan (and bake the whole shot again)");
+
+    for (const PlanChunk& c : plan.chunks) {
+        // The chunk's manifest: absent (the chunk did not finish), good, or stale (another
+        // preset, other options, other frames, unreadable): then every file of the chunk is bad.
+        std::optional<BakeManifest> manifest;
+        std::string stale;
+        const bool hasManifest = fs::exists(c.manifest, ec);
+        if (hasManifest) {
+            try {
+                manifest = readBakeManifest(c.manifest);
+                if (manifest->presetSha256 != plan.presetSha256)
+                    stale = "baked from another preset (its SHA-256 differs from the plan's)";
+                else if (manifest->options != plan.options) stale = "baked with other options than the plan's";
+                else if (manifest->frames != c.frames) stale = "the manifest is of frames " + manifest->frames;
+            } catch (const InputError& e) {
+                stale = "bad manifest: " + e.diagnostics().front().format();
+            }
+            if (!stale.empty()) {
+                manifest.reset();
+                problems.push_back({c.frameList.front(), c.manifest, stale});
+            }
+        }
+        bool chunkTrouble = !stale.empty();
+        for (const PlanFile& f : c.files) {
+            allFrames.insert(f.frame);
+            if (!fs::exists(f.path, ec)) {
+                missing.insert(f.frame);
+                chunkTrouble = true;
+                continue;
+            }
+            std::string why = stale;
+            if (why.empty()) {
+                try {
+                    const StoredImage img = readStoredImage(f.path);
+                    if (img.width != f.width || img.height != f.height)
+                        why = "is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                              ", the plan's layout gives " + std::to_string(f.width) + "x" + std::to_string(f.height);
+                } catch (const InputError& e) {
+                    why = "not a complete image (truncated?): " + e.diagnostics().front().message;
+                }
+            }
+            if (why.empty() && manifest) {
+                const auto it = manifest->files.find(f.path);
+                if (it == manifest->files.end()) why = "not in the chunk's manifest";
+                else if (it->second.frame != f.frame) why = "the manifest has it as frame " + std::to_string(it->second.frame);
+                else if (sha256OfFile(f.path) != it->second.sha256)
+                    why = "its SHA-256 differs from the manifest's: written by another bake (another preset or version?)";
+            }
+            if (!why.empty()) {
+                bad.insert(f.frame);
+                chunkTrouble = true;
+                problems.push_back({f.frame, f.path, why});
+            }
+        }
+        if (!stale.empty())
+            for (const int f : c.frameList) bad.insert(f);
+        // A chunk without a manifest whose files all look right is not proven: it is
+        // resubmitted whole, which with --resume only writes the manifest.
+        if (!hasManifest && !chunkTrouble)
+            for (const int f : c.frameList) unverified.insert(f);
+    }
+    for (const int f : bad) missing.erase(f);
+    std::set<int> resubmit(missing);
+    resubmit.insert(bad.begin(), bad.end());
+    resubmit.insert(unverified.begin(), unverified.end());
+    const auto rangeOf = [](const std::set<int>& s) { return formatFrameRange(std::vector<int>(s.begin(), s.end())); };
+    const bool complete = resubmit.empty() && notes.empty();
+
+    std::size_t deleted = 0;
+    if (a.deleteBad)
+        for (const Problem& p : problems)
+            if (fs::remove(p.path, ec)) ++deleted;
+
+    if (a.json) {
+        json report = {{"plan", plan.file}, {"complete", complete}, {"frames", allFrames.size()},
+                       {"complete_frames", allFrames.size() - resubmit.size()}, {"missing", rangeOf(missing)},
+                       {"bad", rangeOf(bad)}, {"unverified", rangeOf(unverified)}, {"resubmit", rangeOf(resubmit)},
+                       {"notes", notes}, {"problems", json::array()}};
+        for (const Problem& p : problems) report["problems"].push_back({{"frame", p.frame}, {"path", p.path}, {"problem", p.why}});
+        if (a.deleteBad) report["deleted"] = deleted;
+        std::cout << report.dump(1) << "\n";
+        return complete ? kExitOk : kExitFailure;
+    }
+    for (const std::string& n : notes) std::cout << "glint farm verify: " << n << "\n";
+    for (const Problem& p : problems) std::cout << p.path << ": frame " << p.frame << ": " << p.why << "\n";
+    std::cout << plan.name << ": " << allFrames.size() - resubmit.size() << " of " << allFrames.size() << " frames complete\n";
+    if (!missing.empty()) std::cout << "missing: " << rangeOf(missing) << "\n";
+    if (!bad.empty()) std::cout << "bad: " << rangeOf(bad) << "\n";
+    if (!unverified.empty()) std::cout << "unverified (chunk without manifest): " << rangeOf(unverified) << "\n";
+    if (a.deleteBad) std::cout << "deleted " << deleted << " bad file" << (deleted == 1 ? "" : "s") << "\n";
+    if (!resubmit.empty()) {
+        std::cout << "resubmit: " << rangeOf(resubmit) << "\n";
+        if (!bad.empty() && !a.deleteBad)
+            std::cout << "(bad files stay in place and --resume would keep them: rerun verify with --delete-bad first)\n";
+    }
+    return complete ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void addFarmCommand(CLI::App& app, FarmArgs& a) {
+    CLI::App* farm = app.add_subcommand("farm", "Bake a shot on a render farm: plan chunks, submit them, verify the output");
+    farm->require_subcommand(1);
+
+    CLI::App* plan = farm->add_subcommand("plan", "Split a bake into chunks: frame range, exact command and files of each");
+    plan->add_option("preset", a.bake.preset, "Preset file (JSON)")->required();
+    plan->add_option("--frames", a.bake.frames, "The shot's frames: 1-240, 1001-1240x2, 1,5,10-20")->required();
+    plan->add_option("--chunk", a.chunk, "Frames per chunk (one farm task each)")->required();
+    plan->add_option("--name", a.name, "Job name, also the manifests' file names (default: the preset's file name)");
+    plan->add_option("--plan", a.planOut, "Write the plan as JSON to this file (what submit and verify read)");
+    plan->add_flag("--json", a.json, "Print the plan as JSON instead of a list");
+    addBakeOptions(plan, a.bake);
+    plan->callback([plan, &a] {
+        a.action = "plan";
+        a.bakeArgv.clear();
+        for (const CLI::Option* o : plan->get_options())
+            if (o->get_group() == kBakeOptionGroup && o->count() > 0)
+                for (const std::string& v : o->results()) {
+                    a.bakeArgv.push_back(o->get_name());
+                    a.bakeArgv.push_back(v);
+                }
+    });
+
+    CLI::App* submit = farm->add_subcommand("submit", "Submit a plan: a Slurm job array, or OpenCue / Flamenco job files");
+    submit->add_option("plan", a.plan, "Plan file written by glint farm plan --plan")->required();
+    submit->add_option("--scheduler", a.scheduler, "slurm (submitted with sbatch), opencue or flamenco (files written)")->required();
+    submit->add_option("--frames", a.frames, "Only the chunks holding these frames (e.g. the range verify reports)");
+    submit->add_option("--partition", a.partition, "Slurm partition");
+    submit->add_option("--cpus-per-task", a.cpusPerTask, "CPUs booked per task (match the bake's --threads)")
+        ->check(CLI::Range(1, 1024));
+    submit->add_option("--time-limit", a.timeLimit, "Slurm time limit per task: MINUTES, H:M:S, D-H:M:S ...");
+    submit->add_option("--dependency", a.dependency, "Start after this Slurm job (or jobs, a:b) completed successfully");
+    submit->add_option("--max-running", a.maxRunning, "At most this many array tasks at once")->check(CLI::Range(1, 100000));
+    submit->add_option("--log-dir", a.logDir, "Folder of the tasks' logs (default: logs/ beside the plan)");
+    submit->add_option("--script", a.script, "Where to write the job script or file (default: beside the plan)");
+    submit->add_flag("--dry-run", a.dryRun, "Print the job script instead of writing and submitting it");
+    submit->add_flag("--hold", a.hold, "Submit the Slurm job held (release with scontrol release JOB)");
+    submit->add_flag("--wait", a.wait, "Wait until the Slurm job has ended (exit 1 if a task failed)");
+    submit->callback([&a] { a.action = "submit"; });
+
+    CLI::App* verify = farm->add_subcommand("verify", "Check every planned file against the plan and the chunks' manifests");
+    verify->add_option("plan", a.plan, "Plan file written by glint farm plan --plan")->required();
+    verify->add_flag("--json", a.json, "Print the report as JSON");
+    verify->add_flag("--delete-bad", a.deleteBad, "Remove present but bad files, so that resubmitting rebakes them");
+    verify->callback([&a] { a.action = "verify"; });
+}
+
+int runFarm(const FarmArgs& a) {
+    if (a.action == "plan") return runPlan(a);
+    if (a.action == "submit") return runSubmit(a);
+    if (a.action == "verify") return runVerify(a);
+    throw usage("farm", "give a subcommand: plan, submit or verify");
+}
+
+}  // namespace glint::cli

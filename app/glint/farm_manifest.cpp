@@ -1,0 +1,119 @@
+// Bake manifests (farm_manifest.hpp, docs/farm.md).
+#include "farm_manifest.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include "cli_support.hpp"
+#include "glint/bake/frame_range.hpp"
+#include "glint/error.hpp"
+#include "glint/io/file.hpp"
+#include "glint/io/sha256.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace glint::cli {
+
+json bakeOptionsJson(const BakeArgs& a) {
+    json o = json::object();
+    o["size"] = a.size;
+    o["out"] = a.out;
+    o["layout"] = a.layout.empty() ? "faces" : a.layout;
+    const std::pair<const char*, const std::string*> strings[] = {
+        {"camera", &a.camera},   {"light", &a.light},         {"light_dir", &a.lightDir},
+        {"scene", &a.scene},     {"scene_camera", &a.sceneCamera}, {"scene_light", &a.sceneLight},
+        {"scene_node", &a.sceneNode}, {"format", &a.format},  {"depth", &a.depth},
+        {"color", &a.color},     {"latlong", &a.latlong},     {"preview", &a.preview},
+        {"node", &a.node}};
+    for (const auto& [key, value] : strings)
+        if (!value->empty()) o[key] = *value;
+    if (a.sceneFrameOffset) o["scene_frame_offset"] = *a.sceneFrameOffset;
+    if (a.maskHeight != 0) o["mask_height"] = a.maskHeight;
+    // The shot is an input like the preset: its bytes are part of what was baked.
+    if (!a.scene.empty()) o["scene_sha256"] = sha256OfFile(a.scene);
+    return o;
+}
+
+void checkManifestPath(const std::string& path, const std::string& option) {
+    if (fs::path(path).extension() != ".json") throw usage(option, "the manifest is a JSON file: end '" + path + "' in .json");
+    prepareOutputFolder(path, option);
+}
+
+void writeBakeManifest(const fs::path& path, const BakeArgs& a, const PreparedBakeJob& job) {
+    json files = json::array();
+    for (std::size_t i = 0; i < job.frames.size(); ++i) {
+        for (const BakeJobFile& f : job.files[i]) {
+            std::error_code ec;
+            const std::uintmax_t bytes = fs::file_size(f.path, ec);
+            if (ec) throw RuntimeFailure("cannot read back '" + f.path + "' for the manifest: " + ec.message());
+            files.push_back({{"frame", job.frames[i]}, {"path", f.path}, {"bytes", bytes}, {"sha256", sha256OfFile(f.path)}});
+        }
+    }
+    const json m = {{"format", kManifestFormat},
+                    {"version", 1},
+                    {"glint_version", GLINT_VERSION},
+                    {"preset", {{"path", a.preset}, {"sha256", sha256OfFile(a.preset)}}},
+                    {"options", bakeOptionsJson(a)},
+                    {"frames", formatFrameRange(job.frames)},
+                    {"files", files}};
+    writeFileAtomically(path, m.dump(1) + "\n");
+}
+
+json readVersionedJson(const fs::path& path, const std::string& format, const std::string& what) {
+    const auto bad = [&](const std::string& where, const std::string& why) {
+        return InputError(Diagnostic{path.string(), where, why});
+    };
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw bad("", "cannot read the " + what);
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::exception& e) {
+        throw bad("", std::string("not JSON: ") + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != format) throw bad("format", "not a " + format + " file");
+    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
+        throw bad("version", "unknown " + what + " version (this Glint reads version 1)");
+    return j;
+}
+
+std::string jsonString(const fs::path& path, const json& object, const char* key, const std::string& where) {
+    if (!object.is_object() || !object.contains(key) || !object[key].is_string())
+        throw InputError(Diagnostic{path.string(), where + key, "expected a string"});
+    return object[key].get<std::string>();
+}
+
+BakeManifest readBakeManifest(const fs::path& path) {
+    const auto bad = [&](const std::string& where, const std::string& why) {
+        return InputError(Diagnostic{path.string(), where, why});
+    };
+    const json m = readVersionedJson(path, kManifestFormat, "manifest");
+    const auto str = [&](const json& j, const char* key, const std::string& where) { return jsonString(path, j, key, where); };
+    BakeManifest r;
+    r.glintVersion = str(m, "glint_version", "");
+    if (!m.contains("preset") || !m["preset"].is_object()) throw bad("preset", "expected an object");
+    r.presetSha256 = str(m["preset"], "sha256", "preset.");
+    r.frames = str(m, "frames", "");
+    if (!m.contains("options") || !m["options"].is_object()) throw bad("options", "expected an object");
+    r.options = m["options"];
+    if (!m.contains("files") || !m["files"].is_array()) throw bad("files", "expected an array");
+    for (std::size_t i = 0; i < m["files"].size(); ++i) {
+        const json& f = m["files"][i];
+        const std::string where = "files[" + std::to_string(i) + "].";
+        if (!f.is_object()) throw bad("files[" + std::to_string(i) + "]", "expected an object");
+        ManifestFile mf;
+        mf.sha256 = str(f, "sha256", where);
+        if (!f.contains("frame") || !f["frame"].is_number_integer()) throw bad(where + "frame", "expected a whole number");
+        if (!f.contains("bytes") || !f["bytes"].is_number_unsigned()) throw bad(where + "bytes", "expected a byte count");
+        mf.frame = f["frame"].get<int>();
+        mf.bytes = f["bytes"].get<std::uintmax_t>();
+        r.files[str(f, "path", where)] = mf;
+    }
+    return r;
+}
+
+}  // namespace glint::cli

@@ -1,0 +1,190 @@
+#!/usr/bin/env bash
+# The farm tests (CTest label `farm`, tests/farm/CMakeLists.txt): `glint farm` plans,
+# submitted as job arrays to the one-node Slurm cluster of scripts/slurm-local.sh
+# (started by the CTest fixture), verified, and compared byte for byte with a
+# single-process `glint bake`.
+#
+#   farm_tests.sh TEST      with GLINT (the glint binary), PRESETS (the built resources
+#                           folder), WORK (a scratch folder) and SLURM_CONF set
+set -euo pipefail
+
+test_name="${1:?usage: farm_tests.sh TEST}"
+: "${GLINT:?}" "${PRESETS:?}" "${WORK:?}" "${SLURM_CONF:?}"
+export SLURM_CONF
+work="$WORK/$test_name"
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_code() {   # expect_code CODE COMMAND...: runs it, output to $work/last.txt
+  local want="$1"; shift
+  local got=0
+  "$@" >"$work/last.txt" 2>&1 || got=$?
+  [ "$got" -eq "$want" ] || { cat "$work/last.txt" >&2; fail "expected exit $want, got $got: $*"; }
+}
+expect_text() { grep -qF -- "$1" "$work/last.txt" || { cat "$work/last.txt" >&2; fail "expected '$1' in the output"; }; }
+jobs_now() { squeue -h -o %i | wc -l; }
+
+# Waits until the Slurm job has no task pending or running (no time limit: CTest's own
+# timeout stops a hung test).
+wait_job() { while [ -n "$(squeue -h -j "$1" -o %i 2>/dev/null)" ]; do sleep 1; done; }
+
+# Every image of folder A equals the same file in B, and both have COUNT images.
+same_images() {
+  local a="$1" b="$2" count="$3" n=0 f
+  for f in "$a"/*.exr "$a"/*.png; do
+    [ -e "$f" ] || continue
+    cmp -s "$f" "$b/$(basename "$f")" || fail "$(basename "$f") differs between $a and $b"
+    n=$((n + 1))
+  done
+  [ "$n" -eq "$count" ] || fail "expected $count images in $a, found $n"
+  n=$(find "$b" -maxdepth 1 \( -name '*.exr' -o -name '*.png' \) | wc -l)
+  [ "$n" -eq "$count" ] || fail "expected $count images in $b, found $n"
+}
+
+animated="$PRESETS/angel_ring_animated.json"
+bake_opts=(--size 32 --layout exr-cube --threads 1)
+
+case "$test_name" in
+
+# 240 frames of the animated sample in 12 chunks through Slurm == one glint bake.
+slurm_bake)
+  "$GLINT" farm plan "$animated" --frames 1-240 --chunk 20 --name ring "${bake_opts[@]}" \
+      --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --time-limit 10 --wait
+  job="$(head -n 1 "$work/last.txt")"
+  [ -n "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" ] || fail "job $job did not complete"
+  [ "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" -eq 12 ] || { scontrol show job "$job" >&2; fail "expected 12 completed array tasks"; }
+  grep -q '"event":"done"' "$work"/logs/ring-"$job"_11.log || fail "task 11's log has no --progress json done event"
+  expect_code 0 "$GLINT" farm verify "$work/ring.json"
+  expect_text "ring: 240 of 240 frames complete"
+  [ "$(ls "$work"/farm/ring.*.manifest.json | wc -l)" -eq 12 ] || fail "expected 12 manifests"
+  "$GLINT" bake "$animated" --frames 1-240 --size 32 --layout exr-cube --threads 2 -q --out "$work/single/ring.####.exr"
+  same_images "$work/single" "$work/farm" 240
+  ;;
+
+# One array task cancelled (held job, task 5 scancelled while pending, then released):
+# verify reports exactly its frames, a resubmission of that range completes the shot.
+slurm_cancel)
+  "$GLINT" farm plan "$animated" --frames 1-240 --chunk 20 --name ring "${bake_opts[@]}" \
+      --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --hold
+  job="$(head -n 1 "$work/last.txt")"
+  scancel "${job}_5"
+  # Cancelled while pending, task 5 leaves the array: squeue lists the other 11, held.
+  [ "$(squeue -h -j "$job" -r -o %K | sort -n | tr '\n' ' ')" = "0 1 2 3 4 6 7 8 9 10 11 " ] ||
+    { squeue -j "$job" -r >&2; fail "task 5 is still in the array"; }
+  scontrol release "$job"
+  wait_job "$job"
+  [ "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" -eq 11 ] || { scontrol show job "$job" >&2; fail "the other 11 tasks should complete"; }
+  scontrol show job "$job" | grep -q 'ArrayTaskId=5 ' && fail "task 5 ran"
+  expect_code 1 "$GLINT" farm verify "$work/ring.json"
+  expect_text "ring: 220 of 240 frames complete"
+  expect_text "missing: 101-120"
+  expect_text "resubmit: 101-120"
+  "$GLINT" farm verify "$work/ring.json" --json >"$work/report.json" || true
+  grep -q '"resubmit": "101-120"' "$work/report.json" || { cat "$work/report.json" >&2; fail "the JSON report's resubmit range"; }
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --frames 101-120 --wait
+  expect_code 0 "$GLINT" farm verify "$work/ring.json"
+  "$GLINT" bake "$animated" --frames 1-240 --size 32 --layout exr-cube --threads 2 -q --out "$work/single/ring.####.exr"
+  same_images "$work/single" "$work/farm" 240
+  ;;
+
+# verify catches a missing frame, a truncated file and a frame of another preset; the
+# range it reports, resubmitted after --delete-bad, completes the shot.
+verify_catches)
+  "$GLINT" farm plan "$animated" --frames 1-24 --chunk 8 --name ring "${bake_opts[@]}" \
+      --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --wait
+  expect_code 0 "$GLINT" farm verify "$work/ring.json"
+  "$GLINT" bake "$PRESETS/angel_ring.json" --frames 20 --size 32 --layout exr-cube -q --out "$work/other/ring.####.exr"
+  rm "$work/farm/ring.0007.exr"
+  head -c 300 "$work/farm/ring.0012.exr" >"$work/cut.exr" && mv "$work/cut.exr" "$work/farm/ring.0012.exr"
+  cp "$work/other/ring.0020.exr" "$work/farm/ring.0020.exr"
+  expect_code 1 "$GLINT" farm verify "$work/ring.json"
+  expect_text "ring: 21 of 24 frames complete"
+  expect_text "missing: 7"
+  expect_text "bad: 12,20"
+  expect_text "ring.0012.exr: frame 12: not a complete image"
+  expect_text "ring.0020.exr: frame 20: its SHA-256 differs from the manifest's"
+  expect_text "resubmit: 7,12,20"
+  expect_code 1 "$GLINT" farm verify "$work/ring.json" --delete-bad
+  expect_text "deleted 2 bad files"
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --frames 7,12,20 --wait
+  expect_code 0 "$GLINT" farm verify "$work/ring.json"
+  "$GLINT" bake "$animated" --frames 1-24 --size 32 --layout exr-cube -q --out "$work/single/ring.####.exr"
+  same_images "$work/single" "$work/farm" 24
+  # A stale chunk: its manifest says another preset baked it.
+  sed -i 's/"sha256": "[0-9a-f]*"/"sha256": "0000"/' "$work/farm/ring.9-16.manifest.json"
+  expect_code 1 "$GLINT" farm verify "$work/ring.json"
+  expect_text "baked from another preset"
+  expect_text "bad: 9-16"
+  ;;
+
+# Plans are deterministic; bad ranges, chunk sizes and scheduler options exit 2 with a
+# clear message and submit nothing; the OpenCue and Flamenco files hold every chunk.
+plan_checks)
+  plan=("$GLINT" farm plan "$animated" --frames 1-100 --chunk 30 "${bake_opts[@]}" --out "$work/out/ring.####.exr")
+  "${plan[@]}" --plan "$work/a.json" >/dev/null
+  "${plan[@]}" --plan "$work/b.json" >/dev/null
+  cmp -s "$work/a.json" "$work/b.json" || fail "two plans of the same bake differ"
+  expect_code 0 "${plan[@]}" --json
+  cmp -s "$work/last.txt" "$work/a.json" || fail "--json prints the plan file"
+  grep -q '"frames": "91-100"' "$work/a.json" || fail "the last chunk is 91-100"
+  [ "$(grep -c '"manifest":' "$work/a.json")" -eq 4 ] || fail "4 chunks of 30, 30, 30, 10 frames"
+  expect_code 0 "${plan[@]}"
+  expect_text "chunk 3: frames 91-100 (10 files)"
+  expect_text "--frames 91-100 --resume --progress json --manifest $work/out/angel_ring_animated.91-100.manifest.json"
+
+  before="$(jobs_now)"
+  expect_code 2 "$GLINT" farm plan "$animated" --frames 1-100 --chunk 0 "${bake_opts[@]}" --out "$work/bad/x.####.exr"
+  expect_text "--chunk"
+  expect_code 2 "$GLINT" farm plan "$animated" --frames 10-1 --chunk 5 "${bake_opts[@]}" --out "$work/bad/x.####.exr"
+  expect_text "--frames"
+  expect_code 2 "$GLINT" farm plan "$animated" --frames 1-10 --chunk 5 "${bake_opts[@]}" --out "$work/bad/x.exr"
+  expect_text "frame number token"
+  expect_code 2 "$GLINT" farm plan "$animated" --frames 1-10 --chunk 5 --name 'a b' "${bake_opts[@]}" --out "$work/bad/x.####.exr"
+  expect_text "--name"
+  [ ! -e "$work/bad/x.json" ] || fail "a refused plan wrote a file"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler pbs
+  expect_text "unknown scheduler 'pbs'"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler slurm --partition 'two words'
+  expect_text "--partition"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler slurm --time-limit soon
+  expect_text "--time-limit"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler slurm --dependency last
+  expect_text "--dependency"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler slurm --cpus-per-task 0
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler slurm --frames 101-120
+  expect_text "frame 101 is not in the plan (frames 1-100)"
+  expect_code 2 "$GLINT" farm submit "$work/a.json" --scheduler opencue --partition gpu
+  expect_text "--partition is a Slurm option"
+  echo '{"format": "glint-farm-plan", "version": 1, "name": "x"}' >"$work/broken.json"
+  expect_code 2 "$GLINT" farm submit "$work/broken.json" --scheduler slurm
+  expect_text "broken.json: frames: expected a string"
+  expect_code 2 "$GLINT" farm verify "$work/broken.json"
+  [ "$(jobs_now)" -eq "$before" ] || fail "a refused submit reached Slurm"
+  [ ! -e "$work/a.slurm.sh" ] || fail "a refused submit wrote its script"
+
+  expect_code 0 "$GLINT" farm submit "$work/a.json" --scheduler slurm --dry-run --partition glint \
+      --cpus-per-task 2 --time-limit 0:30:00 --dependency 41 --max-running 2
+  for line in "#SBATCH --array=0,1,2,3%2" "#SBATCH --partition=glint" "#SBATCH --cpus-per-task=2" \
+              "#SBATCH --time=0:30:00" "#SBATCH --dependency=afterok:41" "#SBATCH --requeue"; do expect_text "$line"; done
+  expect_text "--frames 31-60 --resume --progress json"
+  [ ! -e "$work/a.slurm.sh" ] || fail "--dry-run wrote the script"
+  expect_code 0 "$GLINT" farm submit "$work/a.json" --scheduler slurm --dry-run --frames 45,95
+  expect_text "#SBATCH --array=1,3"
+  expect_code 0 "$GLINT" farm submit "$work/a.json" --scheduler opencue
+  expect_text "$work/a.opencue.py"
+  expect_code 0 "$GLINT" farm submit "$work/a.json" --scheduler flamenco
+  for f in "$work/a.opencue.py" "$work/a.flamenco.js"; do
+    [ "$(grep -c '"--frames","[0-9-]*","--resume"' "$f")" -eq 4 ] || fail "$f does not hold the 4 chunks"
+    grep -qF '"--frames","61-90","--resume","--progress","json","--manifest"' "$f" || fail "$f: chunk 61-90"
+  done
+  [ "$(jobs_now)" -eq "$before" ] || fail "opencue/flamenco/--dry-run reached Slurm"
+  ;;
+
+*) fail "unknown test $test_name" ;;
+esac
+echo "ok: $test_name"
