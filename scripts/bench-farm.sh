@@ -7,9 +7,10 @@
 #   scripts/bench-farm.sh [BUILD_DIR]     (as root; GLINT_BENCH_SIZE=N face size, default 256,
 #                                          GLINT_BENCH_CHUNKS="10 20 40 60 120")
 #
-# Times are wall clock: for the farm from `glint farm submit --wait` to its return
-# (scheduling, each task's start-up, the bake, Slurm noticing the end), for the single
-# process the bake itself. Prints one line per run and the ratios.
+# Times are wall clock: for the farm from `glint farm submit` until squeue no longer
+# lists the job (polled every 0.1 s): scheduling, each task's start-up, the bake; for the
+# single process the bake itself. Each farm result is verified and compared byte for
+# byte with the single bake. Prints one line per run and the ratios.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
@@ -46,7 +47,9 @@ for c in $chunks; do
       --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
   tasks=$(( (240 + c - 1) / c ))
   t0=$(now)
-  "$glint" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --max-running 2 --wait >/dev/null 2>&1
+  job="$("$glint" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --max-running 2 2>/dev/null)"
+  # Polled every 0.1 s (sbatch --wait polls at growing intervals of seconds).
+  while [ -n "$(squeue -h -j "$job" -o %i 2>/dev/null)" ]; do sleep 0.1; done
   farm=$(calc "$(now) - $t0")
   "$glint" farm verify "$work/ring.json" >/dev/null
   for f in "$work"/single/*.exr; do cmp -s "$f" "$work/farm/$(basename "$f")" || { echo "bench-farm: $f differs" >&2; exit 1; }; done
