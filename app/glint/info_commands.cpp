@@ -29,7 +29,8 @@ int runValidate(const ValidateArgs& a) {
         }
         ++bad;
         for (const Diagnostic& d : problems) std::cerr << d.format() << "\n";
-        std::cerr << p << ": " << problems.size() << " problem" << (problems.size() == 1 ? "" : "s") << "\n";
+        const std::size_t n = problemCount(problems);
+        std::cerr << p << ": " << n << " problem" << (n == 1 ? "" : "s") << "\n";
     }
     return bad == 0 ? kExitOk : kExitUsage;
 }

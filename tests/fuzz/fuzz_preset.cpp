@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     const auto problems = glint::validatePresetText(text, "fuzz.json");
     for (const auto& d : problems) {
-        // Every problem names the file it is about.
-        if (d.file != "fuzz.json" || d.message.empty()) {
+        // Every problem names the file it is about (a "... and N more" entry says how many).
+        if (d.file != "fuzz.json" || (d.message.empty() && d.more == 0)) {
             std::fprintf(stderr, "diagnostic without file or message: %s\n", d.format().c_str());
             std::abort();
         }

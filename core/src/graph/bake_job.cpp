@@ -17,6 +17,7 @@
 #include <signal.h>
 
 #include "glint/bake/baker.hpp"
+#include "glint/bake/layer_masks.hpp"
 #include "glint/bake/pattern.hpp"
 #include "glint/bake/preview.hpp"
 #include "glint/error.hpp"
@@ -138,7 +139,13 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
         if (!n || n->type != node_types::kGuideSphere)
             throw usage("--node", "'" + job.node + "' is not a guide_sphere node of the document");
     }
-    for (const int f : p.frames) (void)evaluateJobFrame(doc, context, job, f);
+    // Every frame evaluates, and every layer's mask fits the raster at this mask height.
+    const int maskHeight = job.maskHeight > 0 ? job.maskHeight : 2 * job.size;
+    for (const int f : p.frames) {
+        const Evaluated ev = evaluateJobFrame(doc, context, job, f);
+        if (auto why = LayerMaskCache::checkMasks(ev.sphere, ev.scene, maskHeight))
+            throw InputError(Diagnostic{context.file, "frame " + std::to_string(f), *why});
+    }
 
     std::set<fs::path> folders;
     for (const int frame : p.frames) {

@@ -83,6 +83,18 @@ std::vector<std::string> nodeChannelNames(const NodeType& type, const Shape* sha
     return out;
 }
 
+namespace {
+// The names a "did you mean" compares against: a shape's points only while there are few
+// (a shape of a million points would make a million names for every misspelt channel).
+std::vector<std::string> suggestedNames(const NodeType& type, const Shape* shape) {
+    std::size_t points = 0;
+    if (shape) {
+        for (const auto& o : shape->outlines) points += o.points.size();
+    }
+    return nodeChannelNames(type, points <= 256 ? shape : nullptr);
+}
+}  // namespace
+
 std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& node, const Shape* shape,
                                               std::string_view channel, std::string* why) {
     auto fail = [&](std::string message) -> std::optional<NodeChannel> {
@@ -91,7 +103,7 @@ std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& 
     };
     auto unknown = [&]() {
         return fail(type.name + " has no channel '" + std::string(channel) + "'" +
-                    closestName(channel, nodeChannelNames(type, shape)));
+                    closestName(channel, suggestedNames(type, shape)));
     };
     const auto cut = channel.find_first_of(".[");
     const std::string_view name = channel.substr(0, cut);
@@ -134,7 +146,7 @@ std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& 
             if (!ok || field < 0) {
                 return fail("'" + std::string(channel) + "': shape points are animated as " + spec->name +
                             "[outline].points[point].u, .v or .weight" +
-                            closestName(channel, nodeChannelNames(type, shape)));
+                            closestName(channel, suggestedNames(type, shape)));
             }
             if (!shape || *outline >= shape->outlines.size()) {
                 return fail("'" + std::string(channel) + "': the shape has no outline " + std::to_string(*outline) +

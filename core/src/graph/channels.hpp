@@ -22,6 +22,8 @@ std::string nearestName(std::string_view word, const Names& known) {
     std::size_t bestD = limit + 1;
     for (const auto& k : known) {
         const std::string_view kv(k);
+        // Lengths further apart than `limit` can't be within it (and a long word costs nothing).
+        if (kv.size() + limit < word.size() || word.size() + limit < kv.size()) continue;
         const std::size_t d = editDistance(word, kv);
         if (d < bestD && d < kv.size()) {
             bestD = d;

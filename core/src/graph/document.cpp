@@ -235,6 +235,11 @@ void Document::setFrameRange(std::optional<FrameRange> range) {
                                       std::to_string(range->end) + ")");
         }
         if (range->start < -1000000000 || range->end > 1000000000) refuse("frame_range", "frame out of range (+-1e9)");
+        const long long length = static_cast<long long>(range->end) - range->start + 1;
+        if (length > limits::kMaxFrameRangeLength) {
+            refuse("frame_range", "a shot has at most " + std::to_string(limits::kMaxFrameRangeLength) + " frames, got " +
+                                      std::to_string(length));
+        }
     }
     frameRange_ = range;
 }
@@ -319,14 +324,15 @@ std::optional<std::string> detail::checkChannelValue(const Document& doc, std::s
     if (!t) return std::nullopt;
     const auto ch = resolveNodeChannel(*t, *n, currentShape(*t, *n), channel, nullptr);
     if (!ch) return std::nullopt;
-    ParamValue v = doc.param(owner, ch->spec->name).value_or(ParamValue{glm::dvec3(0.0)});
-    double* x = slot(v, *ch);
-    if (!x) return std::nullopt;
-    *x = value;
-    const auto problems = checkParamValue(*ch->spec, v);
-    if (problems.empty()) return std::nullopt;
-    const auto& p = problems.front();
-    return ch->spec->name + p.where + ": " + p.message;
+    // The scalar alone: the rest of the parameter was checked when it was set (and a
+    // shape's other points don't need checking again for every key).
+    const bool point = ch->part == NodeChannel::Part::Point;
+    const auto why = checkParamScalar(*ch->spec, value, point ? ch->index : -1);
+    if (!why) return std::nullopt;
+    std::string where = ch->spec->name;
+    if (point) where += "[" + std::to_string(ch->outline) + "].points[" + std::to_string(ch->point) + "]";
+    else if (ch->part == NodeChannel::Part::Component) where += "[" + std::to_string(ch->index) + "]";
+    return where + ": " + *why;
 }
 
 void Document::checkCurveValues(std::string_view owner, std::string_view channel, const Curve& c) const {

@@ -93,6 +93,25 @@ std::optional<std::string> checkNumber(const ParamSpec& spec, double x) {
     return std::nullopt;
 }
 
+std::optional<std::string> coordinateProblem(const char* name, double c) {
+    using namespace limits;
+    if (!std::isfinite(c)) return std::string(name) + " must be a finite number";
+    if (std::fabs(c) > kMaxShapeCoordinate) {
+        return std::string(name) + " must be in [-" + formatNumber(kMaxShapeCoordinate) + ", " +
+               formatNumber(kMaxShapeCoordinate) + "], got " + formatNumber(c);
+    }
+    return std::nullopt;
+}
+
+std::optional<std::string> weightProblem(double w) {
+    using namespace limits;
+    if (!std::isfinite(w) || std::fabs(w) > kMaxPointWeight) {
+        return "weight must be a finite number in [-" + formatNumber(kMaxPointWeight) + ", " +
+               formatNumber(kMaxPointWeight) + "]";
+    }
+    return std::nullopt;
+}
+
 void checkShape(const Shape& shape, std::vector<ParamProblem>& out) {
     using namespace limits;
     if (shape.outlines.size() > kMaxOutlinesPerShape) {
@@ -114,22 +133,22 @@ void checkShape(const Shape& shape, std::vector<ParamProblem>& out) {
             const std::string pat = at + "[" + std::to_string(j) + "]";
             const std::pair<const char*, double> coords[] = {{"u", p.uv.x}, {"v", p.uv.y}};
             for (const auto& [name, c] : coords) {
-                if (!std::isfinite(c)) {
-                    out.push_back({pat, std::string(name) + " must be a finite number"});
-                } else if (std::fabs(c) > kMaxShapeCoordinate) {
-                    out.push_back({pat, std::string(name) + " must be in [-" + formatNumber(kMaxShapeCoordinate) +
-                                            ", " + formatNumber(kMaxShapeCoordinate) + "], got " + formatNumber(c)});
-                }
+                if (auto m = coordinateProblem(name, c)) out.push_back({pat, *m});
             }
-            if (!std::isfinite(p.weight) || std::fabs(p.weight) > kMaxPointWeight) {
-                out.push_back({pat, "weight must be a finite number in [-" + formatNumber(kMaxPointWeight) + ", " +
-                                        formatNumber(kMaxPointWeight) + "]"});
-            }
+            if (auto m = weightProblem(p.weight)) out.push_back({pat, *m});
         }
     }
 }
 
 }  // namespace
+
+std::optional<std::string> checkParamScalar(const ParamSpec& spec, double value, int pointField) {
+    if (spec.kind == ParamKind::Shape) {
+        if (pointField == 2) return weightProblem(value);
+        return coordinateProblem(pointField == 1 ? "v" : "u", value);
+    }
+    return checkNumber(spec, value);
+}
 
 std::vector<ParamProblem> checkParamValue(const ParamSpec& spec, const ParamValue& value) {
     std::vector<ParamProblem> out;

@@ -51,6 +51,10 @@ std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 // Builds the DOM like nlohmann's own parser, and also knows the JSON path of the value
 // being read, so that duplicate keys and numbers too large for a double get a path.
+// Bounded: it refuses strings and keys over limits::kMaxStringLength and nesting deeper
+// than limits::kMaxJsonDepth (scanDepth finds that first, with its place), and adds an
+// object's members in constant time (nlohmann's ordered_json searches the object for
+// each key it adds, quadratic in the number of members).
 class SaxBuilder {
 public:
     using number_integer_t = Json::number_integer_t;
@@ -60,7 +64,8 @@ public:
     using binary_t = Json::binary_t;
 
     Json root;
-    std::vector<std::string> duplicates;   // JSON paths of repeated keys
+    std::vector<std::string> duplicates;   // JSON paths of repeated keys (the first few)
+    std::size_t duplicateCount = 0;
     struct Error {
         std::size_t position = 0;
         std::string lastToken;
@@ -69,13 +74,17 @@ public:
         std::string path;
     };
     std::optional<Error> error;
+    std::optional<std::pair<std::string, std::string>> refused;   // path, why: stopped by a limit
 
     bool null() { return add(nullptr); }
     bool boolean(bool v) { return add(v); }
     bool number_integer(number_integer_t v) { return add(v); }
     bool number_unsigned(number_unsigned_t v) { return add(v); }
     bool number_float(number_float_t v, const string_t&) { return add(v); }
-    bool string(string_t& v) { return add(v); }
+    bool string(string_t& v) {
+        if (v.size() > limits::kMaxStringLength) return refuse(nextPath(), tooLong("string", v.size()));
+        return add(std::move(v));
+    }
     bool binary(binary_t&) { return add(nullptr); }
     bool start_object(std::size_t) { return open(Json::object()); }
     bool start_array(std::size_t) { return open(Json::array()); }
@@ -83,8 +92,12 @@ public:
     bool end_array() { return close(); }
     bool key(string_t& k) {
         Frame& top = frames_.back();
+        if (k.size() > limits::kMaxStringLength) return refuse(containerPath(), tooLong("key", k.size()));
         top.key = k;
-        if (!top.keys.insert(k).second) duplicates.push_back(nextPath());
+        if (!top.keys.insert(k).second) {
+            if (duplicates.size() < kMaxListedProblems) duplicates.push_back(nextPath());
+            ++duplicateCount;
+        }
         return true;
     }
     bool parse_error(std::size_t position, const std::string& lastToken, const Json::exception& ex) {
@@ -99,6 +112,25 @@ private:
         std::set<std::string> keys;
     };
     std::vector<Frame> frames_;
+
+    static std::string tooLong(const char* what, std::size_t n) {
+        return std::string(what) + " too long: " + std::to_string(n) + " bytes (at most " +
+               std::to_string(limits::kMaxStringLength) + ")";
+    }
+    bool refuse(std::string path, std::string why) {
+        refused = {std::move(path), std::move(why)};
+        return false;
+    }
+
+    // Path of the array or object being filled.
+    std::string containerPath() const {
+        std::string p;
+        for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
+            const Frame& f = frames_[i];
+            p = f.value->is_array() ? index(p, f.value->size() - 1) : glint::key(p, f.key);
+        }
+        return p;
+    }
 
     // Path of the value about to be added (or of the key just read).
     std::string nextPath() const {
@@ -125,15 +157,19 @@ private:
             top.push_back(std::move(v));
             return &top.back();
         }
-        Json& slot = top[frames_.back().key];
-        slot = std::move(v);
-        return &slot;
+        // Appended without a search (a repeated key, already reported, is kept twice).
+        auto& members = static_cast<Json::object_t::Container&>(top.get_ref<Json::object_t&>());
+        members.emplace_back(frames_.back().key, std::move(v));
+        return &members.back().second;
     }
     bool add(Json v) {
         place(std::move(v));
         return true;
     }
     bool open(Json v) {
+        if (frames_.size() >= limits::kMaxJsonDepth) {   // scanDepth stops such text first
+            return refuse(nextPath(), "nested deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
+        }
         frames_.push_back({place(std::move(v)), {}, {}});
         return true;
     }
@@ -142,6 +178,35 @@ private:
         return true;
     }
 };
+
+// The byte offset of the first '[' or '{' nested deeper than `maxDepth`, if any: one pass
+// over the text that skips strings, so that the parser never sees such nesting (a
+// megabyte of '[' costs one pass and one message, not a megabyte-deep stack of frames).
+std::optional<std::size_t> scanDepth(std::string_view text, std::size_t maxDepth) {
+    std::size_t depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\') ++i;
+            else if (c == '"') inString = false;
+            continue;
+        }
+        switch (c) {
+            case '"': inString = true; break;
+            case '[':
+            case '{':
+                if (++depth > maxDepth) return i;
+                break;
+            case ']':
+            case '}':
+                if (depth > 0) --depth;
+                break;
+            default: break;
+        }
+    }
+    return std::nullopt;
+}
 
 struct LineColumn {
     std::size_t line = 1;
@@ -175,8 +240,19 @@ std::string cleanParseMessage(const std::string& what) {
 }
 
 std::optional<Json> parseJson(std::string_view text, const std::string& file, std::vector<Diagnostic>& diags) {
+    if (const auto at = scanDepth(text, limits::kMaxJsonDepth)) {
+        const LineColumn lc = lineColumnOf(text, *at + 1);
+        diags.push_back({file, "line " + std::to_string(lc.line) + ", column " + std::to_string(lc.column),
+                         "arrays and objects nested deeper than " + std::to_string(limits::kMaxJsonDepth) +
+                             " levels (a preset needs fewer than 10)"});
+        return std::nullopt;
+    }
     SaxBuilder b;
     const bool ok = Json::sax_parse(text.begin(), text.end(), &b);
+    if (b.refused) {
+        diags.push_back({file, b.refused->first, b.refused->second});
+        return std::nullopt;
+    }
     if (!ok || b.error) {
         const SaxBuilder::Error e = b.error.value_or(SaxBuilder::Error{});
         const LineColumn lc = lineColumnOf(text, e.position);
@@ -200,6 +276,7 @@ std::optional<Json> parseJson(std::string_view text, const std::string& file, st
     for (const auto& p : b.duplicates) {
         diags.push_back({file, p, "duplicate field (each field may appear once)"});
     }
+    if (b.duplicateCount > b.duplicates.size()) diags.push_back({file, "", "", b.duplicateCount - b.duplicates.size()});
     return std::move(b.root);
 }
 
@@ -208,7 +285,7 @@ std::optional<Json> parseJson(std::string_view text, const std::string& file, st
 
 // " (did you mean 'x'?)" when a known name is close to `word`, else "".
 template <class Names>
-std::string suggestion(std::string_view word, const Names& known) {
+std::string suggestionFor(std::string_view word, const Names& known) {
     const std::string best = detail::nearestName(word, known);
     return best.empty() ? std::string() : " (did you mean " + ticked(best) + "?)";
 }
@@ -230,15 +307,29 @@ std::string typeName(const Json& j) {
 struct Reader {
     std::string file;
     const NodeTypeRegistry& registry;
-    std::vector<Diagnostic> diags;
+    std::vector<Diagnostic> diags;   // the first kMaxListedProblems problems
+    std::size_t problemsFound = 0;   // all of them (code compares counts before and after a step)
 
-    void error(const std::string& where, std::string message) { diags.push_back({file, where, std::move(message)}); }
+    void error(const std::string& where, std::string message) {
+        ++problemsFound;
+        if (diags.size() < kMaxListedProblems) diags.push_back({file, where, std::move(message)});
+        else ++unlisted;
+    }
+    std::size_t unlisted = 0;   // problems found beyond the listed ones
+    // False once the report is full: work that only makes messages better can stop.
+    bool listing() const { return diags.size() < kMaxListedProblems; }
+    template <class Names>
+    std::string suggestion(std::string_view word, const Names& known) const {
+        return listing() ? suggestionFor(word, known) : std::string();
+    }
 
     void expected(const std::string& where, std::string_view what, const Json& got) {
         error(where, "expected " + std::string(what) + ", got " + typeName(got));
     }
 
     int version = kPresetVersion;
+    std::size_t channelCount = 0;   // curves read so far, over every "animation" object
+    std::size_t connectionEntries = 0;   // sources read so far, over every "inputs" object
 
     template <class Names>
     void checkFields(const Json& obj, const std::string& path, const Names& known) {
@@ -359,7 +450,7 @@ struct Reader {
             return p;
         }
         checkFields(j, path, kPointFields);
-        const std::size_t before = diags.size();
+        const std::size_t before = problemsFound;
         for (const char* c : {"u", "v"}) {
             const Json* f = field(j, c);
             if (!f) {
@@ -375,13 +466,19 @@ struct Reader {
         if (const Json* f = field(j, "weight")) {
             if (auto w = number(*f, key(path, "weight"))) p.weight = *w;
         }
-        if (diags.size() != before) ok = false;
+        if (problemsFound != before) ok = false;
         return p;
     }
 
     std::optional<Shape> shape(const Json& j, const std::string& path) {
         if (!j.is_array()) {
             error(path, R"(expected a list of outlines [{"points": [...]}, ...], got )" + typeName(j));
+            return std::nullopt;
+        }
+        // Lengths are checked before the elements are read (docs/security.md).
+        if (j.size() > limits::kMaxOutlinesPerShape) {
+            error(path, "too many outlines: " + std::to_string(j.size()) + " (at most " +
+                            std::to_string(limits::kMaxOutlinesPerShape) + " per layer)");
             return std::nullopt;
         }
         Shape s;
@@ -406,6 +503,12 @@ struct Reader {
                 ok = false;
                 continue;
             }
+            if (pts->size() > limits::kMaxPointsPerOutline) {
+                error(key(op, "points"), "too many points: " + std::to_string(pts->size()) + " (at most " +
+                                             std::to_string(limits::kMaxPointsPerOutline) + " per outline)");
+                ok = false;
+                continue;
+            }
             Outline outline;
             outline.points.reserve(pts->size());
             for (std::size_t k = 0; k < pts->size(); ++k) {
@@ -414,11 +517,11 @@ struct Reader {
             s.outlines.push_back(std::move(outline));
         }
         // Counts and ranges are checked even when some point was malformed.
-        const std::size_t before = diags.size();
+        const std::size_t before = problemsFound;
         ParamSpec spec;
         spec.kind = ParamKind::Shape;
         for (const auto& p : checkParamValue(spec, s)) error(path + p.where, p.message);
-        if (!ok || diags.size() != before) return std::nullopt;
+        if (!ok || problemsFound != before) return std::nullopt;
         return s;
     }
 
@@ -582,7 +685,7 @@ struct Reader {
             return std::nullopt;
         }
         checkFields(j, path, kCurveFields);
-        const std::size_t before = diags.size();
+        const std::size_t before = problemsFound;
         Extrapolation ex[2] = {Extrapolation::Constant, Extrapolation::Constant};
         const char* ends[2] = {"before", "after"};
         for (int e = 0; e < 2; ++e) {
@@ -607,6 +710,11 @@ struct Reader {
             error(kp, "a curve needs at least one key (leave the channel out to keep it static)");
             return std::nullopt;
         }
+        if (ks->size() > limits::kMaxKeysPerCurve) {
+            error(kp, "too many keys: " + std::to_string(ks->size()) + " (at most " +
+                          std::to_string(limits::kMaxKeysPerCurve) + " per curve)");
+            return std::nullopt;
+        }
         struct Paths {
             std::string key, time, value, left, right;
         };
@@ -616,7 +724,7 @@ struct Reader {
             const Json& kj = (*ks)[i];
             const std::string at = index(kp, i);
             Key k;
-            const std::size_t mark = diags.size();
+            const std::size_t mark = problemsFound;
             if (kj.is_array()) {
                 paths.push_back({at, index(at, 0), index(at, 1), at, at});
                 if (auto a = numbers<2>(kj, at, R"([time, value] or {"time": ..., "value": ...})")) {
@@ -659,12 +767,12 @@ struct Reader {
                 paths.push_back({at, at, at, at, at});
                 error(at, R"(expected [time, value] or {"time": ..., "value": ...}, got )" + typeName(kj));
             }
-            if (diags.size() == mark) {
+            if (problemsFound == mark) {
                 if (auto why = detail::checkChannelValue(doc, owner, channel, k.value)) error(paths.back().value, *why);
             }
             keys.push_back(k);
         }
-        if (diags.size() != before) return std::nullopt;
+        if (problemsFound != before) return std::nullopt;
         for (const auto& p : validateKeys(keys)) {
             const Paths& kp2 = paths[p.index];
             if (p.field == "time" && p.index > 0 && keys[p.index].time == keys[p.index - 1].time) {
@@ -676,13 +784,19 @@ struct Reader {
                       p.message);
             }
         }
-        if (diags.size() != before) return std::nullopt;
+        if (problemsFound != before) return std::nullopt;
         return Curve::fromKeys(std::move(keys), ex[0], ex[1]);
     }
 
     // The "animation" object of a node or the scene: channel name -> curve.
     void animation(const Json& j, const std::string& path, Document& doc, std::string_view owner) {
         if (!j.is_object()) return expected(path, R"(an object {"channel": {"keys": [...]}, ...})", j);
+        if (channelCount + j.size() > limits::kMaxAnimatedChannels) {
+            error(path, "too many animated channels: " + std::to_string(channelCount + j.size()) +
+                            " in the document (at most " + std::to_string(limits::kMaxAnimatedChannels) + ")");
+            return;
+        }
+        channelCount += j.size();
         for (const auto& [name, cj] : j.items()) {
             const std::string cp = key(path, name);
             if (auto why = doc.checkChannel(owner, name)) {
@@ -829,11 +943,22 @@ struct Reader {
             if (f->is_string()) {
                 entries.emplace_back(f, path);
             } else if (f->is_array()) {
+                if (f->size() > limits::kMaxConnections) {
+                    error(path, "too many connections: " + std::to_string(f->size()) + " (at most " +
+                                    std::to_string(limits::kMaxConnections) + ")");
+                    continue;
+                }
                 for (std::size_t i = 0; i < f->size(); ++i) entries.emplace_back(&(*f)[i], index(path, i));
             } else {
                 expected(path, R"(a list of sources ["node" or "node.port", ...])", *f);
                 continue;
             }
+            if (connectionEntries + entries.size() > limits::kMaxConnections) {
+                error(path, "too many connections in the document (at most " +
+                                std::to_string(limits::kMaxConnections) + ")");
+                return;
+            }
+            connectionEntries += entries.size();
             if (!in.multi && entries.size() > 1) {
                 error(path, "input " + ticked(in.name) + " takes one connection, got " + std::to_string(entries.size()));
                 continue;
@@ -932,7 +1057,11 @@ struct Reader {
                         error("frame_range", "the range is reversed: start " + std::to_string(*a) + " is after end " +
                                                  std::to_string(*b));
                     } else {
-                        doc.setFrameRange(FrameRange{static_cast<int>(*a), static_cast<int>(*b)});
+                        try {
+                            doc.setFrameRange(FrameRange{static_cast<int>(*a), static_cast<int>(*b)});
+                        } catch (const InputError& e) {   // the document's own rules (length)
+                            for (const auto& d : e.diagnostics()) error("frame_range", d.message);
+                        }
                     }
                 }
             }
@@ -966,6 +1095,7 @@ struct Reader {
             if (nodes->size() > limits::kMaxNodes) {
                 error("nodes", "too many nodes: " + std::to_string(nodes->size()) + " (at most " +
                                    std::to_string(limits::kMaxNodes) + ")");
+                return std::nullopt;   // not read: each could be as large as the file
             }
             std::map<std::string, std::string> firstSeen;
             for (std::size_t i = 0; i < nodes->size(); ++i) {
@@ -1029,7 +1159,10 @@ Document presetFromJson(std::string_view text, const std::string& fileLabel, con
     Reader r{fileLabel, registry, {}};
     std::optional<Document> doc;
     if (auto root = parseJson(text, fileLabel, r.diags)) doc = r.document(*root);
-    if (!r.diags.empty() || !doc) throw InputError(std::move(r.diags));
+    if (!r.diags.empty() || !doc) {
+        capProblems(r.diags, r.unlisted);
+        throw InputError(std::move(r.diags));
+    }
     return std::move(*doc);
 }
 
@@ -1056,19 +1189,9 @@ std::vector<Diagnostic> validatePresetText(std::string_view text, const std::str
         EvalContext ctx;
         ctx.file = fileLabel;
         if (doc.mesh) ctx.defaultOrigin = glm::dvec3(0.0);   // stands in for the mesh's bbox centre
-        std::vector<Diagnostic> out = checkEvaluable(doc, ctx);
-        if (!doc.isAnimated()) return out;
-        // Animated values are checked at every frame of the range (the first problem per place).
+        // Every frame of the range (the first problem at each place).
         const FrameRange range = doc.frameRange();
-        const long long last = std::min<long long>(range.end, static_cast<long long>(range.start) + 100000);
-        for (long long f = range.start; f <= last; ++f) {
-            ctx.frame = static_cast<double>(f);
-            for (auto& d : checkEvaluable(doc, ctx)) {
-                const bool seen = std::any_of(out.begin(), out.end(), [&](const Diagnostic& o) { return o.where == d.where; });
-                if (!seen) out.push_back(std::move(d));
-            }
-        }
-        return out;
+        return checkFrames(doc, ctx, range.start, range.end);
     } catch (const InputError& e) {
         return e.diagnostics();
     }

@@ -237,6 +237,13 @@ std::string presetToJson(const Document& doc) {
 
 void savePreset(const Document& doc, const std::filesystem::path& path) {
     const std::string text = presetToJson(doc);
+    if (text.size() > limits::kMaxPresetFileBytes) {   // Glint would refuse to read it back
+        throw InputError(Diagnostic{path.string(), "",
+                                    "the preset would be " + std::to_string(text.size()) + " bytes, more than the " +
+                                        std::to_string(limits::kMaxPresetFileBytes) +
+                                        " Glint reads (docs/security.md): fewer frames of keys (import-scene "
+                                        "--frames) or fewer points; nothing was written"});
+    }
     // Durable: a preset is the artist's work, so it reaches the disk before it replaces
     // the old file; a failure ("cannot write PATH: No space left on device") leaves the
     // old file as it was.

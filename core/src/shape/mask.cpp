@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -29,9 +30,11 @@ using glm::dvec2;
 
 // Values this close to 0 or 1 are stored as exactly 0 or 1.
 constexpr double kSnap = 1e-9;
-// Upper bound on the work of one rasterization (copies x rows x columns), so that an
-// absurd shape (a coordinate of 1e12) fails with a message instead of exhausting memory.
+// Upper bounds on one rasterization, so that an absurd shape (a coordinate of 1e12) fails
+// with a message instead of exhausting memory: the work (copies x rows x columns) and the
+// texels stored (rows x columns; about 24 bytes each while rasterizing).
 constexpr double kMaxTexelWork = 4.0e9;
+constexpr double kMaxTexels = 536870912.0;   // 2^29: one full canvas at height 16384
 
 double snap(double value) {
     if (std::abs(value) <= kSnap) return 0.0;
@@ -249,7 +252,61 @@ private:
     std::vector<double>& cells_;
 };
 
+// The extent of polygons on the raster and what rasterizing them takes.
+struct MaskPlan {
+    bool any = false;   // some polygon can enclose area
+    double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;   // raster units
+    Box box;
+    int pad = 0;
+    double rowLo = 0.0, rowHi = 0.0;   // rows that can be non-zero, [rowLo, rowHi)
+    double kFirst = 0.0, kLast = 0.0;  // the copies u + k that reach columns [0, W)
+    std::optional<std::string> tooLarge;
+};
+
+MaskPlan planMask(const std::vector<Polygon>& polygons, const MaskOptions& options) {
+    const double wd = static_cast<double>(options.width);
+    const double hd = static_cast<double>(options.height);
+    MaskPlan m;
+    for (const Polygon& poly : polygons) {
+        if (poly.size() < 3) continue;
+        for (const dvec2& p : poly) {
+            if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+                throw std::invalid_argument("mask: polygon point is not finite");
+            }
+            m.xMin = std::min(m.xMin, p.x * wd);
+            m.xMax = std::max(m.xMax, p.x * wd);
+            m.yMin = std::min(m.yMin, p.y * hd);
+            m.yMax = std::max(m.yMax, p.y * hd);
+        }
+        m.any = true;
+    }
+    if (!m.any) return m;
+    // Feather: a tent of half-width softness * H texels = two boxes of that width.
+    m.box = makeBox(options.softness * hd);
+    m.pad = 2 * m.box.support;
+    m.rowLo = std::floor(m.yMin) - static_cast<double>(m.pad);
+    m.rowHi = std::ceil(m.yMax) + static_cast<double>(m.pad);   // exclusive
+    m.kFirst = std::floor(-m.xMax / wd);
+    m.kLast = std::ceil(1.0 - m.xMin / wd);
+    const double rows = std::max(1.0, m.rowHi - m.rowLo);
+    const double work = rows * wd * (m.kLast - m.kFirst + 1.0);
+    if (!(work <= kMaxTexelWork) || !(rows * wd <= kMaxTexels) || !(m.rowLo > -1.0e9) || !(m.rowHi < 1.0e9)) {
+        m.tooLarge = "the shape spans " + std::to_string(static_cast<long long>(std::ceil((m.xMax - m.xMin) / wd))) +
+                     " x " + std::to_string(static_cast<long long>(std::ceil((m.yMax - m.yMin) / hd))) +
+                     " canvas units, too large to rasterize at mask height " + std::to_string(options.height) +
+                     " (at most " + std::to_string(static_cast<long long>(kMaxTexels)) + " texels and " +
+                     std::to_string(static_cast<long long>(kMaxTexelWork)) + " texel visits per mask)";
+    }
+    return m;
+}
+
 }  // namespace
+
+std::optional<std::string> checkMaskSize(const Shape& shape, const MaskOptions& options) {
+    validate(options);
+    const double texel = std::min(1.0 / static_cast<double>(options.width), 1.0 / static_cast<double>(options.height));
+    return planMask(flattenShape(shape, options.flattenTolerance * texel), options).tooLarge;
+}
 
 MaskRaster rasterizePolygons(const std::vector<Polygon>& polygons, const MaskOptions& options) {
     validate(options);
@@ -261,37 +318,13 @@ MaskRaster rasterizePolygons(const std::vector<Polygon>& polygons, const MaskOpt
     const double wd = static_cast<double>(W);
     const double hd = static_cast<double>(H);
 
-    // Extent in raster coordinates of the polygons that can enclose area.
-    double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
-    bool any = false;
-    for (const Polygon& poly : polygons) {
-        if (poly.size() < 3) continue;
-        for (const dvec2& p : poly) {
-            if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
-                throw std::invalid_argument("mask: polygon point is not finite");
-            }
-            xMin = std::min(xMin, p.x * wd);
-            xMax = std::max(xMax, p.x * wd);
-            yMin = std::min(yMin, p.y * hd);
-            yMax = std::max(yMax, p.y * hd);
-        }
-        any = true;
-    }
-    if (!any) return mask;
-
-    // Feather: a tent of half-width softness * H texels = two boxes of that width.
-    const Box box = makeBox(options.softness * hd);
-    const int pad = 2 * box.support;
-
-    // Rows that can be non-zero, and the copies u + k that reach columns [0, W).
-    const double rowLo = std::floor(yMin) - static_cast<double>(pad);
-    const double rowHi = std::ceil(yMax) + static_cast<double>(pad);   // exclusive
-    const double kFirst = std::floor(-xMax / wd);
-    const double kLast = std::ceil(1.0 - xMin / wd);
-    const double work = std::max(1.0, rowHi - rowLo) * wd * (kLast - kFirst + 1.0);
-    if (!(work <= kMaxTexelWork) || !(rowLo > -1.0e9) || !(rowHi < 1.0e9)) {
-        throw std::invalid_argument("mask: shape extent too large to rasterize");
-    }
+    const MaskPlan plan = planMask(polygons, options);
+    if (!plan.any) return mask;
+    if (plan.tooLarge) throw MaskTooLarge(*plan.tooLarge);
+    const double xMin = plan.xMin, xMax = plan.xMax, yMin = plan.yMin, yMax = plan.yMax;
+    const Box box = plan.box;
+    const int pad = plan.pad;
+    const double rowLo = plan.rowLo, rowHi = plan.rowHi, kFirst = plan.kFirst, kLast = plan.kLast;
     const int rowBegin = static_cast<int>(rowLo);
     const int rows = std::max(1, static_cast<int>(rowHi) - rowBegin);
     const std::size_t stride = static_cast<std::size_t>(W);

@@ -10,6 +10,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -36,6 +38,10 @@ public:
     // The sphere's non-empty layers in order, their masks rasterized at height
     // `maskHeight` (width 2 * maskHeight).
     std::vector<PreparedLayer> prepare(const SphereSpec& sphere, const SceneSpec& scene, int maskHeight);
+    // The first layer whose mask prepare() could not rasterize at `maskHeight` (too large:
+    // glint/shape/mask.hpp checkMaskSize), as "highlight 'id': why"; nothing when all fit.
+    // prepare() throws InputError with the same message for such a layer.
+    static std::optional<std::string> checkMasks(const SphereSpec& sphere, const SceneSpec& scene, int maskHeight);
     // How many masks the last prepare() rasterized.
     int rasterizedLastCall() const { return rasterized_; }
 

@@ -60,4 +60,12 @@ SphereSpec evaluateSphere(const Document& doc, std::string_view sphereId,
 // each once; empty when the document evaluates.
 std::vector<Diagnostic> checkEvaluable(const Document& doc, const EvalContext& ctx = {});
 
+// Every problem evaluate() would meet at the document's frame or at any whole frame of
+// [first, last], the first one of each place: checkEvaluable, then at each frame only
+// what changes with time (the animated channels against their parameters' rules, the
+// ordered pairs such as dv_min <= dv_max, the scene, the highlights' drawn span), at a
+// cost per frame that grows with the number of curves, not with the shapes. Ranges over
+// limits::kMaxFrameRangeLength frames are refused (where = "frame_range").
+std::vector<Diagnostic> checkFrames(const Document& doc, const EvalContext& ctx, int first, int last);
+
 }  // namespace glint

@@ -36,6 +36,13 @@ inline constexpr std::size_t kMaxOutlinesPerShape = 256;
 inline constexpr double kMaxShapeCoordinate = 10.0;          // |u|, |v| of a control point
 inline constexpr double kMaxPointWeight = 100.0;             // |w| of a control point
 inline constexpr std::size_t kMaxPresetFileBytes = 64u << 20; // 64 MiB
+inline constexpr std::size_t kMaxJsonDepth = 32;               // nested arrays and objects
+inline constexpr std::size_t kMaxKeysPerCurve = 100000;
+inline constexpr std::size_t kMaxAnimatedChannels = 1024;      // curves in one document
+inline constexpr int kMaxFrameRangeLength = 100000;            // frames in the shot's range
+// The u and v extent a highlight's shape may have as drawn at any frame, each point moved
+// by weight x (du, dv) for any camera and light: as much as a drawn shape can span.
+inline constexpr double kMaxLayerSpan = 2.0 * kMaxShapeCoordinate;
 }  // namespace limits
 
 // ---------------------------------------------------------------------------------------
@@ -93,6 +100,12 @@ struct ParamProblem {
 // Every reason `value` isn't acceptable for `spec` (wrong alternative, non-finite, out of
 // range, unknown choice, shape limits); empty when it is.
 std::vector<ParamProblem> checkParamValue(const ParamSpec& spec, const ParamValue& value);
+
+// The problem of one scalar of a parameter, if any, by the same rules as checkParamValue:
+// a number or a vector/colour component, or for a shape field 0 (u), 1 (v) or 2 (weight)
+// of a control point. For values that change alone (a curve's key, a frame) without
+// checking the whole parameter again.
+std::optional<std::string> checkParamScalar(const ParamSpec& spec, double value, int pointField = -1);
 
 // The shortest decimal text that reads back as exactly `x`; integral values without a
 // fraction ("1", not "1.0"), except -0 ("-0.0"). Not for non-finite values.

@@ -11,6 +11,9 @@
 
 #include <cmath>
 #include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "glint/shape/shape.hpp"
@@ -92,6 +95,18 @@ struct MaskOptions {
 // Rasterizes the shape's non-zero fill with exact area coverage: 1 inside, 0 outside
 // away from edges, the covered fraction of each texel on edges (clamped to [0, 1]).
 MaskRaster rasterizeMask(const Shape& shape, const MaskOptions& options);
+
+// What rasterizeMask and rasterizePolygons throw for a shape too large for the raster;
+// what() is checkMaskSize's reason.
+class MaskTooLarge : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+// Why rasterizeMask(shape, options) would refuse the shape as too large for the raster
+// (too many texels to store or to visit: a shape spanning many canvas units at a large
+// mask height), or nothing when it fits. The same computation rasterizeMask makes.
+std::optional<std::string> checkMaskSize(const Shape& shape, const MaskOptions& options);
 MaskRaster rasterizePolygons(const std::vector<Polygon>& polygons, const MaskOptions& options);
 
 }  // namespace glint
