@@ -33,6 +33,7 @@
 #include "glint/io/mesh.hpp"
 #include "glint/io/scene_import.hpp"
 #include "glint/graph/scene.hpp"
+#include "glint/graph/node_type.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,14 +42,14 @@ namespace {
 
 // The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
 // only when some guide_sphere leaves its centre unset.
-EvalContext contextFor(const Document& doc, const fs::path& presetPath) {
+EvalContext contextFor(const Document& doc, const fs::path& presetPath, const AssetAccess& assets) {
     EvalContext ctx;
     ctx.file = presetPath.string();
     bool needsMesh = false;
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
     if (needsMesh && doc.mesh) {
-        const MeshData mesh = loadMesh(resolveMeshPath(doc, presetPath));
+        const MeshData mesh = loadMesh(resolveMeshPath(doc, presetPath), assets);
         ctx.defaultOrigin = boundingBox(mesh).centre();
     }
     return ctx;
@@ -132,6 +133,9 @@ void addBakeOptions(CLI::App* c, BakeArgs& a) {
     group(c->add_option("--scene-frame-offset", a.sceneFrameOffset,
                         "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own "
                         "numbering); default: the shot's first key is the preset's first frame"));
+    group(c->add_option("--asset-path", a.assetPaths,
+                        "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; "
+                        "docs/security.md)"));
     group(c->add_option("--threads", a.threads, "Worker threads (default: one per hardware thread)")
               ->check(CLI::Range(1, 256)));
     group(c->add_option("--format", a.format, "png, exr or tif (default: from the pattern's extension)"));
@@ -198,10 +202,11 @@ BakeSetup prepareBake(const BakeArgs& a) {
     job.sceneLight = a.sceneLight;
     job.sceneNode = a.sceneNode;
     job.sceneFrameOffset = a.sceneFrameOffset;
+    job.assets = assetAccessFromFolders(a.assetPaths, "--asset-path");
 
     const fs::path presetPath = a.preset;
     Document doc = loadPreset(presetPath);
-    EvalContext ctx = contextFor(doc, presetPath);
+    EvalContext ctx = contextFor(doc, presetPath, job.assets);
     PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
     return {std::move(doc), std::move(ctx), std::move(prepared)};
 }
@@ -257,11 +262,14 @@ void addImportSceneCommand(CLI::App& app, ImportSceneArgs& a) {
     c->add_option("--frame-offset", a.frameOffset,
                   "Frame numbering of the shot: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
                   "default: the shot's first key is the preset's first frame");
+    c->add_option("--asset-path", a.assetPaths, "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; docs/security.md)");
 }
 
 int runImportScene(const ImportSceneArgs& a) {
+    const AssetAccess assets = assetAccessFromFolders(a.assetPaths, "--asset-path");
     Document doc = loadPreset(a.preset);
     SceneImportOptions so;
+    so.assets = assets;
     so.camera = a.camera;
     so.light = a.light;
     so.node = a.node;
@@ -274,6 +282,13 @@ int runImportScene(const ImportSceneArgs& a) {
         so.firstFrame = *std::min_element(f.begin(), f.end());
         so.lastFrame = *std::max_element(f.begin(), f.end());
     }
+    // The preset written holds one key per frame and curve; refuse a range that Glint would
+    // then refuse to read (limits::kMaxFrameRangeLength, docs/security.md) before sampling it.
+    const long long sampled = static_cast<long long>(so.lastFrame) - so.firstFrame + 1;
+    if (sampled > limits::kMaxFrameRangeLength)
+        throw usage("--frames", "frames " + std::to_string(so.firstFrame) + "-" + std::to_string(so.lastFrame) + " (" +
+                                    std::to_string(sampled) + ") are more than a preset's frame range may hold (" +
+                                    std::to_string(limits::kMaxFrameRangeLength) + ")");
     const ImportedScene imported = importScene(a.scene, so);
     printWarnings(imported.warnings);
     applyImportedScene(doc, imported);

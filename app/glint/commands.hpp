@@ -36,6 +36,7 @@ struct BakeArgs {
     std::string scene;      // glTF/GLB with the shot's camera, light and head node
     std::string sceneCamera, sceneLight, sceneNode;
     std::optional<double> sceneFrameOffset;   // file time t is frame t * fps + offset
+    std::vector<std::string> assetPaths;   // --asset-path: more folders the shot's and mesh's files may be in
     int threads = 0;
     std::string format;     // png | exr | tif; default from the pattern's extension
     std::string depth;      // 8 | 16 | half | float
@@ -63,6 +64,7 @@ struct RenderArgs {
     std::optional<double> gamma;
     std::string scene, sceneCamera, sceneLight, sceneNode;
     std::optional<double> sceneFrameOffset;
+    std::vector<std::string> assetPaths;   // --asset-path
     std::string lookup;     // cube | direct
     std::string view;       // final | highlight | diffuse | normals | pseudonormals | blended
     int cubeSize = 512;
@@ -82,6 +84,7 @@ struct ImportSceneArgs {
     std::string camera, light, node;
     std::string frames;    // default: the preset's frame range
     std::optional<double> frameOffset;   // file time t is frame t * fps + offset
+    std::vector<std::string> assetPaths;   // --asset-path
 };
 
 // glint farm plan | submit | verify (docs/farm.md).

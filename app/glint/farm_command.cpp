@@ -45,7 +45,7 @@ constexpr const char* kPlanFormat = "glint-farm-plan";
 // The bake options whose value is a path: made absolute in the plan, so that its
 // commands run from any folder on any node.
 bool isPathOption(const std::string& name) {
-    return name == "--out" || name == "--latlong" || name == "--preview" || name == "--scene";
+    return name == "--out" || name == "--latlong" || name == "--preview" || name == "--scene" || name == "--asset-path";
 }
 
 std::string absolutePath(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }

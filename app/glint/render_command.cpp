@@ -96,6 +96,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     c->add_option("--scene-frame-offset", a.sceneFrameOffset,
                   "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
                   "default: the shot's first key is the preset's first frame");
+    c->add_option("--asset-path", a.assetPaths, "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; docs/security.md)");
     c->add_option("--lookup", a.lookup, "cube (default: the guide sphere's cube map) or direct (the shifted masks at u(b), v(b))");
     c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended");
     c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192));
@@ -141,6 +142,7 @@ int runRender(const RenderArgs& a) {
     if (!a.orbit.empty()) orbit = parseOrbit(a.orbit);
     std::vector<int> frames;
     if (!a.frames.empty()) frames = parseFrameRange(a.frames, "--frames");
+    const AssetAccess assets = assetAccessFromFolders(a.assetPaths, "--asset-path");
 
     const fs::path presetPath = a.preset;
     Document doc = loadPreset(presetPath);
@@ -152,7 +154,7 @@ int runRender(const RenderArgs& a) {
     if (!a.mesh.empty()) meshPath = a.mesh;
     else if (doc.mesh) meshPath = resolveMeshPath(doc, presetPath);
     else throw usage("--mesh", a.preset + " names no mesh: pass --mesh FILE");
-    const MeshData mesh = loadMesh(meshPath);
+    const MeshData mesh = loadMesh(meshPath, assets);
     std::optional<std::size_t> sub;
     if (!a.submesh.empty()) {
         sub = findSubMesh(mesh, a.submesh);
@@ -168,6 +170,7 @@ int runRender(const RenderArgs& a) {
         so.light = a.sceneLight;
         so.node = a.sceneNode;
         setShotTiming(so, doc, a.sceneFrameOffset);
+        so.assets = assets;
         so.firstFrame = *std::min_element(frames.begin(), frames.end());
         so.lastFrame = *std::max_element(frames.begin(), frames.end());
         so.wholeShot = true;   // as glint bake: every chunk sees the same scene

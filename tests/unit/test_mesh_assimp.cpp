@@ -400,8 +400,9 @@ TEST(MeshAssimpBroken, GarbageBytes) {
         for (std::size_t n : {std::size_t{3}, std::size_t{64}, bytes.size()}) {
             const fs::path p = dir / ("garbage" + std::to_string(n) + ext);
             writeBytes(p, bytes, n);
+            // Refused by the content check before Assimp sees it (docs/meshes.md).
             const std::string msg = loadError(p);
-            EXPECT_NE(msg.find("Assimp"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("the content is not"), std::string::npos) << msg;
         }
     }
 }

@@ -485,8 +485,9 @@ TEST_F(SceneImport, UnreadableFilesAreInputErrors) {
     for (const char* name : {"garbage.gltf", "garbage.glb"}) {
         const fs::path p = dir / name;
         writeBytes(p, noise);
+        // Refused by the content check before Assimp sees it (docs/scene-import.md).
         const std::string msg = inputErrorOf(p, [&] { importScene(p, frames(1, 1)); });
-        EXPECT_NE(msg.find("Assimp"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("the content is not"), std::string::npos) << msg;
     }
 
     const fs::path empty = dir / "empty.gltf";

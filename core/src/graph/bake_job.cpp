@@ -119,6 +119,7 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
         so.light = job.sceneLight;
         so.node = job.sceneNode;
         setShotTiming(so, original, job.sceneFrameOffset);
+        so.assets = job.assets;
         so.firstFrame = *std::min_element(p.frames.begin(), p.frames.end());
         so.lastFrame = *std::max_element(p.frames.begin(), p.frames.end());
         so.wholeShot = true;

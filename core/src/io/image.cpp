@@ -3,15 +3,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <system_error>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "glint/error.hpp"
+#include "glint/io/asset_access.hpp"
 #include "glint/io/file.hpp"
 
 namespace glint {
@@ -335,12 +338,65 @@ void writeDisplayImage(const std::filesystem::path& path, int width, int height,
 
 // [SECTION] reading
 
+namespace {
+
+// The OpenImageIO reader for what the file's first bytes are: textures and images come
+// from artists' folders, so only these formats' readers ever see them, whatever the
+// extension says (TGA has no magic: accepted by extension when nothing else matches).
+std::string imageReaderFor(const std::filesystem::path& path, std::string& shownFormat) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<unsigned char, 16> h{};
+    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    const auto found = [&](const char* shown, const char* reader) {
+        shownFormat = shown;
+        return std::string(reader);
+    };
+    const auto is = [&](std::initializer_list<unsigned> magic) {
+        if (magic.size() > n) return false;
+        std::size_t i = 0;
+        for (const unsigned b : magic)
+            if (h[i++] != b) return false;
+        return true;
+    };
+    if (is({0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A})) return found("PNG", "png");
+    if (is({0xFF, 0xD8, 0xFF})) return found("JPEG", "jpeg");
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42})) return found("TIFF", "tiff");
+    if (is({0x76, 0x2F, 0x31, 0x01})) return found("OpenEXR", "openexr");
+    if (is({'B', 'M'})) return found("BMP", "bmp");
+    if (is({'#', '?'})) return found("Radiance HDR", "hdr");
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".tga") return found("TGA", "targa");
+    return {};
+}
+
+}  // namespace
+
 StoredImage readStoredImage(const std::filesystem::path& path) {
+    const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
+    (void)checkedAssetFileSize(path);   // a regular file (no device, FIFO), within the size limit
+    std::string shownFormat;
+    const std::string reader = imageReaderFor(path, shownFormat);
+    if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
+    auto in = OIIO::ImageInput::create(reader);
+    if (!in) fail("cannot read image: no " + shownFormat + " reader: " + OIIO::geterror());
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);   // leave alpha as stored
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) throw InputError(Diagnostic{path.string(), "", "cannot read image: " + OIIO::geterror()});
-    const OIIO::ImageSpec& spec = in->spec();
+    OIIO::ImageSpec spec;
+    if (!in->open(path.string(), spec, config)) {
+        const std::string why = in->geterror();
+        fail("cannot read image as " + shownFormat + ": " + (why.empty() ? std::string("unknown error") : why));
+    }
+    // The size the header announces, before anything is allocated for it.
+    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth != 1 ||
+        spec.width > asset_limits::kMaxImageSide || spec.height > asset_limits::kMaxImageSide ||
+        static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
+                static_cast<std::uint64_t>(spec.nchannels) > asset_limits::kMaxImageSamples)
+        fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
+             std::to_string(spec.nchannels) + " channels" + (spec.depth != 1 ? " in a volume" : std::string()) +
+             "; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) + " pixels a side and " +
+             std::to_string(asset_limits::kMaxImageSamples) + " samples");
     StoredImage img;
     img.width = spec.width;
     img.height = spec.height;
@@ -348,8 +404,10 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     img.colorSpace = spec.get_string_attribute("oiio:ColorSpace");
     img.pixels.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
                       static_cast<std::size_t>(img.channels));
-    if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
-        throw InputError(Diagnostic{path.string(), "", "cannot read image: " + in->geterror()});
+    if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+        const std::string why = in->geterror();
+        fail("cannot read image: " + (why.empty() ? std::string("the pixel data is damaged") : why));
+    }
     in->close();
     return img;
 }

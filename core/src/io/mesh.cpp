@@ -28,13 +28,15 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include "asset_scan.hpp"
 #include "glint/error.hpp"
+#include "glint/io/asset_access.hpp"
 
 namespace glint {
 
 namespace detail {
 // mesh_assimp.cpp: glTF 2.0, FBX, Collada, DirectX .x, MD2, PMX.
-MeshData loadMeshWithAssimp(const std::filesystem::path& file);
+MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
 }  // namespace detail
 
 void Aabb::extend(const glm::dvec3& p) {
@@ -205,7 +207,9 @@ void checkCoordinates(const fs::path& file, std::size_t line, const std::vector<
 
 // ---- OBJ -------------------------------------------------------------------------------
 
-void prescanObj(const fs::path& file) {
+// OpenMesh opens each `mtllib` (the rest of the line, relative to the OBJ's folder): it
+// must be a file the asset rules allow (asset_access.hpp), within the size limit.
+void prescanObj(const fs::path& file, const AssetAccess& access) {
     Lines in(file, '#');
     long long nv = 0, nvt = 0, nvn = 0;
     auto checkRef = [&](std::string_view t, long long count, const char* what, bool required) {
@@ -232,6 +236,13 @@ void prescanObj(const fs::path& file) {
             ++nvt;
         } else if (kw == "vn") {
             ++nvn;
+        } else if (kw == "mtllib") {
+            std::string name = in.line().substr(in.line().find("mtllib") + 6);
+            const auto b = name.find_first_not_of(" \t");
+            const auto e = name.find_last_not_of(" \t");
+            name = b == std::string::npos ? std::string() : name.substr(b, e - b + 1);
+            const fs::path lib = resolveAssetReference(file, name, access, lineRef(in.number()));
+            (void)checkedAssetFileSize(lib);
         } else if (kw == "f") {
             if (t.size() < 4)
                 fail(file, lineRef(in.number()),
@@ -257,9 +268,87 @@ void prescanObj(const fs::path& file) {
 
 // ---- OFF -------------------------------------------------------------------------------
 
-// Returns true for ASCII OFF (which is then handed to OpenMesh without its comments:
-// OpenMesh's OFF reader does not know them).
-bool prescanOff(const fs::path& file) {
+// Binary OFF as OpenMesh reads it: the header line ("[ST][N]OFF BINARY"), then
+// little-endian int32 vertex, face and edge counts, each vertex as float32 x y z
+// [nx ny nz] [u v], each face as an int32 corner count and that many int32 indices.
+// OpenMesh trusts the counts (a face count of -1 loops for minutes), so the whole layout
+// is walked here against the file's size first. The result is the same mesh as ASCII OFF
+// text (floats with 9 significant digits: exact), which OpenMesh then reads: its OFF
+// reader keeps a "binary" flag from one file to the next, so after a binary OFF *file* an
+// ASCII OFF stream was misread (std::bad_alloc); OpenMesh never reads binary OFF itself.
+std::string prescanOffBinary(const fs::path& file, std::string_view kw) {
+    const std::string where = "binary OFF";
+    if (kw.find('C') != std::string_view::npos || kw.find('4') != std::string_view::npos ||
+        kw.find('n') != std::string_view::npos)
+        fail(file, lineRef(1), "binary OFF with colours or other dimensions (" + shown(kw) + ") is not supported");
+    const std::uintmax_t size = fs::file_size(file);
+    std::ifstream in(file, std::ios::binary);
+    std::vector<char> d(static_cast<std::size_t>(size));
+    in.read(d.data(), static_cast<std::streamsize>(d.size()));
+    if (in.gcount() != static_cast<std::streamsize>(d.size())) fail(file, "", "read error");
+    const auto nl = std::find(d.begin(), d.end(), '\n');
+    if (nl == d.end()) fail(file, lineRef(1), "binary OFF header line does not end");
+    std::size_t pos = static_cast<std::size_t>(nl - d.begin()) + 1;
+    const auto need = [&](std::uint64_t bytes, const std::string& what) {
+        if (bytes > d.size() - pos)
+            fail(file, "byte " + std::to_string(pos),
+                 what + " needs " + std::to_string(bytes) + " bytes, the file has " + std::to_string(d.size() - pos) +
+                     " left (truncated, or a count that is too large?)");
+    };
+    const auto readInt = [&]() {
+        std::uint32_t v = 0;
+        for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(d[pos + static_cast<std::size_t>(k)])) << (8 * k);
+        pos += 4;
+        return static_cast<std::int32_t>(v);
+    };
+    need(12, "the vertex, face and edge counts");
+    const std::int32_t nv = readInt(), nf = readInt();
+    (void)readInt();
+    if (nv < 0 || nf < 0)
+        fail(file, where, "negative counts: " + std::to_string(nv) + " vertices, " + std::to_string(nf) + " faces");
+    std::uint64_t vertexBytes = 12;
+    if (kw.find('N') != std::string_view::npos) vertexBytes += 12;
+    if (kw.find("ST") != std::string_view::npos) vertexBytes += 8;
+    // The smallest faces (3 corners) first, so a huge count is refused before any walk.
+    need(static_cast<std::uint64_t>(nv) * vertexBytes + static_cast<std::uint64_t>(nf) * 16,
+         std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
+    std::ostringstream text;
+    text.imbue(std::locale::classic());
+    text.precision(9);
+    text << kw << "\n" << nv << " " << nf << " 0\n";
+    for (std::int32_t i = 0; i < nv; ++i) {
+        for (std::size_t c = 0; c < vertexBytes / 4; ++c) {
+            float v = 0.0f;
+            std::memcpy(&v, &d[pos + 4 * c], 4);
+            if (c < 3 && !std::isfinite(v)) fail(file, "vertex " + std::to_string(i), "non-finite coordinate");
+            if (!std::isfinite(v)) v = 0.0f;   // a normal or texture coordinate: replaced after reading
+            text << (c == 0 ? "" : " ") << static_cast<double>(v);
+        }
+        text << "\n";
+        pos += static_cast<std::size_t>(vertexBytes);
+    }
+    for (std::int32_t i = 0; i < nf; ++i) {
+        const std::string face = "face " + std::to_string(i);
+        need(4, face);
+        const std::int32_t n = readInt();
+        if (n < 3) fail(file, face, "face needs at least 3 vertices, found " + std::to_string(n));
+        need(static_cast<std::uint64_t>(n) * 4, face);
+        text << n;
+        for (std::int32_t k = 0; k < n; ++k) {
+            const std::int32_t idx = readInt();
+            if (idx < 0 || idx >= nv)
+                fail(file, face, "refers to vertex " + std::to_string(idx) + " but the file has " + std::to_string(nv) +
+                                     " vertices (index out of range)");
+            text << " " << idx;
+        }
+        text << "\n";
+    }
+    return text.str();
+}
+
+// Returns true: OFF is handed to OpenMesh as text, ASCII OFF without its comments
+// (OpenMesh's OFF reader does not know them), binary OFF as `binaryAsText`.
+bool prescanOff(const fs::path& file, std::string& binaryAsText) {
     Lines in(file, '#');
     if (!in.nextNonEmpty()) fail(file, "", "the file has no OFF header");
     auto t = tokens(in.line());
@@ -270,7 +359,10 @@ bool prescanOff(const fs::path& file) {
                            return c == 'S' || c == 'T' || c == 'C' || c == 'N' || c == '4' || c == 'n';
                        });
     if (!isOff) fail(file, lineRef(in.number()), "not an OFF file: expected an OFF header, found " + shown(kw));
-    if (t.size() > 1 && t[1] == "BINARY") return false;   // left to OpenMesh and the checks after it
+    if (t.size() > 1 && t[1] == "BINARY") {
+        binaryAsText = prescanOffBinary(file, kw);
+        return true;
+    }
     if (kw.find('4') != std::string_view::npos || kw.find('n') != std::string_view::npos)
         return true;   // higher-dimensional variants: left to OpenMesh
     const std::size_t firstCoord = 0;
@@ -334,6 +426,8 @@ struct PlyProperty {
     bool list = false;
     int size = 0;        // scalar size, or the list's item size
     int countSize = 0;   // list count size
+    std::string type;        // scalar type, or the list's item type ("float", "uchar", ...)
+    std::string countType;   // list count type
 };
 struct PlyElement {
     std::string name;
@@ -347,6 +441,28 @@ int plyTypeSize(std::string_view t) {
     if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
     if (t == "double" || t == "float64") return 8;
     return 0;
+}
+
+// Empty when `t` is a value OpenMesh reads as PLY type `type`, else what is wrong.
+std::string plyValueProblem(std::string_view t, const std::string& type) {
+    if (type == "float" || type == "float32" || type == "double" || type == "float64") {
+        double v = 0.0;
+        if (!parseDouble(t, v)) return "is not a number";
+        if (!std::isfinite(v)) return "is not a finite number";
+        if ((type == "float" || type == "float32") && std::abs(v) > 3.4e38) return "is out of range for a float";
+        return {};
+    }
+    long long v = 0;
+    if (!parseInt(t, v)) return "is not an integer (the property is " + type + ")";
+    long long lo = 0, hi = 0;
+    if (type == "char" || type == "int8") lo = -128, hi = 127;
+    else if (type == "uchar" || type == "uint8") lo = 0, hi = 255;
+    else if (type == "short" || type == "int16") lo = -32768, hi = 32767;
+    else if (type == "ushort" || type == "uint16") lo = 0, hi = 65535;
+    else if (type == "int" || type == "int32") lo = -2147483648LL, hi = 2147483647LL;
+    else lo = 0, hi = 4294967295LL;
+    if (v < lo || v > hi) return "is out of range for " + type;
+    return {};
 }
 
 void prescanPly(const fs::path& file, std::uintmax_t fileSize) {
@@ -385,10 +501,13 @@ void prescanPly(const fs::path& file, std::uintmax_t fileSize) {
                 p.list = true;
                 p.countSize = plyTypeSize(t[2]);
                 p.size = plyTypeSize(t[3]);
+                p.countType = std::string(t[2]);
+                p.type = std::string(t[3]);
                 p.name = std::string(t[4]);
                 if (p.countSize == 0 || p.size == 0) fail(file, where, "unknown PLY list type");
             } else if (t.size() >= 3 && t[1] != "list") {
                 p.size = plyTypeSize(t[1]);
+                p.type = std::string(t[1]);
                 p.name = std::string(t[2]);
                 if (p.size == 0) fail(file, where, "unknown PLY property type " + shown(t[1]));
             } else {
@@ -433,51 +552,69 @@ void prescanPly(const fs::path& file, std::uintmax_t fileSize) {
         return;
     }
 
+    // OpenMesh reads ASCII PLY value by value with operator>>: a token it cannot read
+    // ("inf", "nan", a float in an integer property, a value out of the type's range)
+    // leaves its stream failed and the values after it unset. So every value of every
+    // element is checked against its property's type, one element per line.
     for (const auto& e : elements) {
         std::array<std::size_t, 3> xyz{};
-        bool checkXyz = e.name == "vertex";
-        for (std::size_t axis = 0; axis < 3 && checkXyz; ++axis) {
+        const bool isVertex = e.name == "vertex";
+        for (std::size_t axis = 0; axis < 3 && isVertex; ++axis) {
             const char* names[3] = {"x", "y", "z"};
             const auto it = std::find_if(e.props.begin(), e.props.end(),
                                          [&](const PlyProperty& p) { return p.name == names[axis]; });
             if (it == e.props.end()) fail(file, "", "PLY vertex element has no '" + std::string(names[axis]) + "'");
             xyz[axis] = static_cast<std::size_t>(it - e.props.begin());
         }
-        if (std::any_of(e.props.begin(), e.props.end(), [](const PlyProperty& p) { return p.list; }) &&
-            e.name == "vertex")
-            checkXyz = false;   // a list in a vertex: token positions vary, leave to OpenMesh
         const bool checkFace = e.name == "face" && !e.props.empty() && e.props.front().list;
         for (long long i = 0; i < e.count; ++i) {
             if (!in.nextNonEmpty())
                 fail(file, lineRef(in.number()),
                      "file ends after " + std::to_string(i) + " of " + std::to_string(e.count) + " " + e.name +
                          " elements (truncated?)");
+            const std::string where = lineRef(in.number());
             const auto t = tokens(in.line());
-            if (checkXyz) {
-                if (t.size() < e.props.size())
-                    fail(file, lineRef(in.number()), "vertex has " + std::to_string(t.size()) + " values, expected " +
-                                                         std::to_string(e.props.size()));
-                const std::vector<std::string_view> c{t[xyz[0]], t[xyz[1]], t[xyz[2]]};
-                checkCoordinates(file, in.number(), c, 0, "vertex");
-            }
-            if (checkFace) {
+            std::size_t k = 0;   // next token
+            for (std::size_t pi = 0; pi < e.props.size(); ++pi) {
+                const PlyProperty& p = e.props[pi];
+                const auto value = [&](const std::string& type, const std::string& what) {
+                    if (k >= t.size())
+                        fail(file, where, e.name + " has " + std::to_string(t.size()) + " values; its " + what +
+                                              " is missing (one " + e.name + " per line)");
+                    const std::string problem = plyValueProblem(t[k], type);
+                    if (!problem.empty()) fail(file, where, e.name + " " + what + " " + shown(t[k]) + " " + problem);
+                    return t[k++];
+                };
+                if (!p.list) {
+                    if (isVertex && k < t.size() && (pi == xyz[0] || pi == xyz[1] || pi == xyz[2]))
+                        checkCoordinates(file, in.number(), std::vector<std::string_view>(3, t[k]), 0, "vertex");
+                    value(p.type, "property '" + p.name + "'");
+                    continue;
+                }
                 long long n = 0;
-                if (!parseInt(t[0], n) || n < 0)
-                    fail(file, lineRef(in.number()), "face vertex count " + shown(t[0]) + " is not an integer");
-                if (n < 3) fail(file, lineRef(in.number()), "face needs at least 3 vertices, found " + std::to_string(n));
-                if (static_cast<long long>(t.size()) < n + 1)
-                    fail(file, lineRef(in.number()), "face announces " + std::to_string(n) + " vertices but lists " +
-                                                         std::to_string(t.size() - 1));
-                for (std::size_t k = 1; k <= static_cast<std::size_t>(n); ++k) {
-                    long long idx = 0;
-                    if (!parseInt(t[k], idx))
-                        fail(file, lineRef(in.number()), "face vertex index " + shown(t[k]) + " is not an integer");
-                    if (idx < 0 || idx >= nv)
-                        fail(file, lineRef(in.number()),
-                             "face refers to vertex " + std::to_string(idx) + " but the file has " +
-                                 std::to_string(nv) + " vertices (index out of range)");
+                const std::string_view countToken = value(p.countType, "list '" + p.name + "' count");
+                if (!parseInt(countToken, n) || n < 0)
+                    fail(file, where, e.name + " list count " + shown(countToken) + " is not an integer");
+                if (checkFace && pi == 0 && n < 3)
+                    fail(file, where, "face needs at least 3 vertices, found " + std::to_string(n));
+                if (static_cast<std::size_t>(n) > t.size() - k)
+                    fail(file, where, e.name + " list '" + p.name + "' announces " + std::to_string(n) +
+                                          " values but the line has " + std::to_string(t.size() - k));
+                for (long long j = 0; j < n; ++j) {
+                    const std::string_view item = value(p.type, "list '" + p.name + "' value");
+                    if (checkFace && pi == 0) {
+                        long long idx = 0;
+                        if (!parseInt(item, idx))
+                            fail(file, where, "face vertex index " + shown(item) + " is not an integer");
+                        if (idx < 0 || idx >= nv)
+                            fail(file, where, "face refers to vertex " + std::to_string(idx) + " but the file has " +
+                                                  std::to_string(nv) + " vertices (index out of range)");
+                    }
                 }
             }
+            if (k != t.size())
+                fail(file, where, e.name + " has " + std::to_string(t.size()) + " values, expected " + std::to_string(k) +
+                                      " (one " + e.name + " per line)");
         }
     }
 }
@@ -780,11 +917,8 @@ std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view na
     return std::nullopt;
 }
 
-MeshData loadMesh(const std::filesystem::path& file) {
-    std::error_code ec;
-    const auto status = fs::status(file, ec);
-    if (!fs::exists(status)) fail(file, "", "file not found");
-    if (!fs::is_regular_file(status)) fail(file, "", "not a regular file");
+MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) {
+    const std::uintmax_t size = checkedAssetFileSize(file);
     const std::string ext = lowerExtension(file);
     const auto& exts = supportedMeshExtensions();
     if (std::find(exts.begin(), exts.end(), ext) == exts.end()) {
@@ -793,14 +927,13 @@ MeshData loadMesh(const std::filesystem::path& file) {
         fail(file, "", "unknown mesh format " + shown(ext.empty() ? std::string("(no extension)") : ext) +
                            " (supported: " + list + ")");
     }
-    const std::uintmax_t size = fs::file_size(file, ec);
-    if (ec) fail(file, "", "cannot read the file size: " + ec.message());
-    if (size == 0) fail(file, "", "the file is empty");
-    if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file);
+    detail::checkContentMatchesExtension(file, ext);
+    if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file, access);
 
     bool offText = false;
-    if (ext == ".obj") prescanObj(file);
-    else if (ext == ".off") offText = prescanOff(file);
+    std::string offBinaryAsText;
+    if (ext == ".obj") prescanObj(file, access);
+    else if (ext == ".off") offText = prescanOff(file, offBinaryAsText);
     else if (ext == ".ply") prescanPly(file, size);
     else if (ext == ".stl") prescanStl(file, size);
     else prescanOm(file, size);
@@ -815,7 +948,7 @@ MeshData loadMesh(const std::filesystem::path& file) {
         bool ok = false;
         try {
             if (offText) {
-                std::istringstream text(withoutComments(file));
+                std::istringstream text(offBinaryAsText.empty() ? withoutComments(file) : offBinaryAsText);
                 ok = OpenMesh::IO::read_mesh(om, text, ".off", opt, true);
             } else {
                 ok = OpenMesh::IO::read_mesh(om, file.string(), opt, true);

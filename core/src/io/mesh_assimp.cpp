@@ -15,11 +15,21 @@
 //   "mesh_N" (N its index in the file); repeats get "_2", "_3", ... appended.
 // - Assimp's DefaultLogger is left as it is by default, the NullLogger, so nothing is
 //   printed; Assimp's error string goes into the InputError.
+// - Hostile files (docs/security.md): loadMesh has checked the content against the
+//   extension; glTF/GLB are pre-scanned (asset_scan.hpp) before Assimp sees them; every
+//   file Assimp opens goes through ConfinedIOSystem (regular files inside the asset's
+//   folder or the user's --asset-path folders only); Assimp runs on a thread with a
+//   large stack, so that a deep node tree in a format without a pre-scan (FBX, Collada,
+//   X) cannot overflow the caller's stack, and its exceptions come back as InputError.
+
+#include <pthread.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <new>
 #include <set>
@@ -30,17 +40,21 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "asset_scan.hpp"
+#include "assimp_confined_io.hpp"
 #include "glint/error.hpp"
+#include "glint/io/asset_access.hpp"
 #include "glint/io/mesh.hpp"
 
 namespace glint::detail {
 
-MeshData loadMeshWithAssimp(const std::filesystem::path& file);
+MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
 
 namespace {
 
@@ -68,8 +82,11 @@ std::string materialName(const aiMaterial* mat) {
 }
 
 // The base colour texture (glTF's baseColorTexture, else the classic diffuse map),
-// resolved against the mesh file's folder; empty for none or an embedded texture.
-std::string baseColorTexture(const fs::path& file, const aiMaterial* mat) {
+// resolved against the mesh file's folder; empty for none or an embedded texture. A
+// path that the asset rules refuse (absolute, outside the folders, not a regular file,
+// missing) is not kept: `refused` says why, and the sub-mesh has no texture.
+std::string baseColorTexture(const fs::path& file, const aiMaterial* mat, const AssetAccess& access,
+                             std::string& refused) {
     if (mat == nullptr) return {};
     for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
         if (mat->GetTextureCount(type) == 0) continue;
@@ -78,11 +95,45 @@ std::string baseColorTexture(const fs::path& file, const aiMaterial* mat) {
         std::string p(path.C_Str());
         if (p.empty() || p.front() == '*') return {};   // embedded ("*N"): no file to point at
         if (p.front() == '$') return {};                // Assimp's placeholder ("$texture_dummy.bmp"): the file names none
+        fs::path resolved;
+        if (auto why = checkAssetReference(file, p, access, resolved)) {
+            refused = "base colour texture " + *why;
+            return {};
+        }
         std::replace(p.begin(), p.end(), '\\', '/');
         const fs::path tex(p);
         return (tex.is_absolute() ? tex : (file.parent_path() / tex)).lexically_normal().string();
     }
     return {};
+}
+
+// Runs `work` on a thread with a 256 MiB stack (reserved, touched only as used) and
+// rethrows what it threw. Falls back to the calling thread if no thread can be made.
+void runWithLargeStack(const std::function<void()>& work) {
+    struct Job {
+        const std::function<void()>* work;
+        std::exception_ptr error;
+    } job{&work, nullptr};
+    const auto body = [](void* arg) -> void* {
+        auto* j = static_cast<Job*>(arg);
+        try {
+            (*j->work)();
+        } catch (...) {
+            j->error = std::current_exception();
+        }
+        return nullptr;
+    };
+    pthread_attr_t attr;
+    pthread_t thread;
+    bool started = false;
+    if (pthread_attr_init(&attr) == 0) {
+        if (pthread_attr_setstacksize(&attr, std::size_t{256} << 20) == 0)
+            started = pthread_create(&thread, &attr, body, &job) == 0;
+        pthread_attr_destroy(&attr);
+    }
+    if (started) pthread_join(thread, nullptr);
+    else body(&job);
+    if (job.error) std::rethrow_exception(job.error);
 }
 
 // Text DirectX files are checked for balanced braces before Assimp sees them: Assimp
@@ -116,6 +167,7 @@ void prescanTextX(const fs::path& file) {
 struct Builder {
     const fs::path& file;
     const aiScene& scene;
+    const AssetAccess& access;
     MeshData out;
     std::vector<bool> hasNormal;   // per output vertex: a usable normal from the file
     bool anyUvs = false;
@@ -201,7 +253,9 @@ struct Builder {
         sub.name = uniqueName(std::move(name));
         const aiMaterial* mat = mesh.mMaterialIndex < scene.mNumMaterials ? scene.mMaterials[mesh.mMaterialIndex] : nullptr;
         sub.material = materialName(mat);
-        sub.baseColorTexture = baseColorTexture(file, mat);
+        std::string refused;
+        sub.baseColorTexture = baseColorTexture(file, mat, access, refused);
+        if (!refused.empty()) out.warnings.push_back("sub-mesh '" + sub.name + "': " + refused + "; not used");
         out.subMeshes.push_back(std::move(sub));
     }
 
@@ -221,43 +275,54 @@ struct Builder {
 
 }  // namespace
 
-MeshData loadMeshWithAssimp(const std::filesystem::path& file) {
+MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".x") prescanTextX(file);
+    if (ext == ".gltf" || ext == ".glb") prescanGltf(file, access);
 
-    Assimp::Importer importer;
-    // Points and lines are dropped: only triangles are kept.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                           aiProcess_ValidateDataStructure;
-    const aiScene* scene = nullptr;
-    try {
-        scene = importer.ReadFile(file.string(), flags);
-    } catch (const std::bad_alloc&) {
-        failAssimp(file, "", "the file announces more data than fits in memory");
-    } catch (const std::exception& e) {
-        failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
-    }
-    if (scene == nullptr) {
-        const std::string err = importer.GetErrorString();
-        failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
-    }
-    if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
-        failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
+    MeshData result;
+    runWithLargeStack([&] {
+        std::vector<std::string> refusals;
+        Assimp::Importer importer;
+        importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals));
+        // Points and lines are dropped: only triangles are kept.
+        importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                               aiProcess_ValidateDataStructure;
+        const aiScene* scene = nullptr;
+        try {
+            scene = importer.ReadFile(file.string(), flags);
+        } catch (const std::bad_alloc&) {
+            failAssimp(file, "", "the file announces more data than fits in memory");
+        } catch (const std::exception& e) {
+            failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
+        } catch (...) {
+            failAssimp(file, "", "cannot read the mesh (Assimp failed without a message)");
+        }
+        if (!refusals.empty() && scene == nullptr) failAssimp(file, "", refusals.front());
+        if (scene == nullptr) {
+            const std::string err = importer.GetErrorString();
+            failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
+        }
+        if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+            failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-    Builder b{file, *scene, {}, {}, false, {}, {}};
-    b.walk(*scene->mRootNode, glm::dmat4(1.0), 0);
-    if (b.out.triangles.empty()) failAssimp(file, "", "mesh has no faces");
+        Builder b{file, *scene, access, {}, {}, false, {}, {}};
+        b.walk(*scene->mRootNode, glm::dmat4(1.0), 0);
+        if (b.out.triangles.empty()) failAssimp(file, "", "mesh has no faces");
 
-    if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
-        const auto computed = computeVertexNormals(b.out.positions, b.out.triangles);
-        for (std::size_t i = 0; i < b.out.normals.size(); ++i)
-            if (!b.hasNormal[i]) b.out.normals[i] = computed[i];
-    }
-    if (!b.anyUvs) b.out.uvs.clear();
-    return std::move(b.out);
+        if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
+            const auto computed = computeVertexNormals(b.out.positions, b.out.triangles);
+            for (std::size_t i = 0; i < b.out.normals.size(); ++i)
+                if (!b.hasNormal[i]) b.out.normals[i] = computed[i];
+        }
+        if (!b.anyUvs) b.out.uvs.clear();
+        for (const std::string& r : refusals) b.out.warnings.push_back(r + "; not read");
+        result = std::move(b.out);
+    });
+    return result;
 }
 
 }  // namespace glint::detail

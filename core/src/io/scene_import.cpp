@@ -31,6 +31,8 @@
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 
+#include "asset_scan.hpp"
+#include "assimp_confined_io.hpp"
 #include "glint/error.hpp"
 
 namespace glint {
@@ -183,6 +185,33 @@ glm::dvec3 unitOr(const glm::dvec3& v, const glm::dvec3& fallback) {
     return v / len;
 }
 
+// The shot file through the checks of docs/security.md, then Assimp: a regular file
+// within the size limit whose content is glTF / GLB, the glTF pre-scan (asset_scan.hpp),
+// and an IOSystem that opens only files the asset rules allow. Never null.
+const aiScene* readCheckedShot(Assimp::Importer& importer, const fs::path& file, const AssetAccess& access) {
+    (void)checkedAssetFileSize(file);
+    detail::checkContentMatchesExtension(file, lowerExtension(file));
+    detail::prescanGltf(file, access);
+    std::vector<std::string> refusals;
+    importer.SetIOHandler(new detail::ConfinedIOSystem(file, access, refusals));
+    const aiScene* scene = nullptr;
+    try {
+        // No post-processing: only the node tree, cameras, lights and animations are used.
+        scene = importer.ReadFile(file.string(), 0u);
+    } catch (const std::bad_alloc&) {
+        fail(file, "", "the file announces more data than fits in memory");
+    } catch (const std::exception& e) {
+        fail(file, "", std::string("cannot read the scene: ") + e.what());
+    } catch (...) {
+        fail(file, "", "cannot read the scene (Assimp failed without a message)");
+    }
+    if (scene == nullptr && !refusals.empty()) fail(file, "", refusals.front());
+    if (scene == nullptr)
+        fail(file, "", std::string("cannot read the scene (Assimp: ") + importer.GetErrorString() + ")");
+    if (scene->mRootNode == nullptr) fail(file, "", "the scene has no nodes");
+    return scene;
+}
+
 }  // namespace
 
 ImportedScene importScene(const std::filesystem::path& file, const SceneImportOptions& options) {
@@ -207,20 +236,8 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
     const std::string ext = lowerExtension(file);
     if (ext != ".gltf" && ext != ".glb")
         fail(file, "", "expected a glTF 2.0 scene (.gltf or .glb), got a \"" + ext + "\" file");
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) fail(file, "", "no such file (or not a regular file)");
-
     Assimp::Importer importer;
-    const aiScene* scene = nullptr;
-    try {
-        // No post-processing: only the node tree, cameras, lights and animations are used.
-        scene = importer.ReadFile(file.string(), 0u);
-    } catch (const std::exception& e) {
-        fail(file, "", std::string("cannot read the scene: ") + e.what());
-    }
-    if (scene == nullptr)
-        fail(file, "", std::string("cannot read the scene (Assimp: ") + importer.GetErrorString() + ")");
-    if (scene->mRootNode == nullptr) fail(file, "", "the scene has no nodes");
+    const aiScene* scene = readCheckedShot(importer, file, options.assets);
 
     ImportedScene result;
 

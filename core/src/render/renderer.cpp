@@ -576,7 +576,7 @@ std::string Renderer::contextDescription() {
 
 void Renderer::setMesh(const MeshData& mesh) {
     Impl& m = *impl_;
-    m.warnings.clear();
+    m.warnings = mesh.warnings;   // what loadMesh left out (a refused texture path, ...)
     if (!m.textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.textures.size()), m.textures.data());
     m.textures.clear();
     m.ranges.clear();

@@ -22,6 +22,7 @@
 #include "glint/bake/layout.hpp"
 #include "glint/graph/document.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/io/asset_access.hpp"
 #include "glint/io/image.hpp"
 
 namespace glint {
@@ -53,6 +54,7 @@ struct BakeJob {
     // [--scene-frame-offset] the file's time t is frame t * fps + offset; absent: the
     // shot's first key is the document's first frame (setShotTiming, glint/graph/scene.hpp).
     std::optional<double> sceneFrameOffset;
+    AssetAccess assets;                      // [--asset-path] more folders the shot's buffers may be in
 };
 
 // One file of a frame.

@@ -18,6 +18,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "glint/io/asset_access.hpp"
+
 namespace glint {
 
 // Axis-aligned bounding box. A default-constructed box is empty (min > max).
@@ -49,6 +51,8 @@ struct MeshData {
     std::vector<glm::vec2> uvs;          // empty, or one per position
     std::vector<glm::uvec3> triangles;   // indices into positions, counter-clockwise = front
     std::vector<SubMesh> subMeshes;      // at least one when triangles is not empty
+    std::vector<std::string> warnings;   // what was left out while loading (a texture the
+                                         // asset rules refused, ...); for the user to see
 
     bool hasUvs() const { return !uvs.empty() && uvs.size() == positions.size(); }
     std::size_t vertexCount() const { return positions.size(); }
@@ -67,9 +71,15 @@ const std::vector<std::string>& supportedMeshExtensions();
 // are triangulated. Normals are the file's where it has them, otherwise (and for
 // any vertex whose stored normal is zero or not finite) area-and-angle weighted vertex
 // normals. OpenMesh files give a single sub-mesh named after the file stem.
-// Throws InputError: missing or unreadable file, unknown extension, truncated or
-// malformed content, no faces, non-finite coordinates, face indices out of range.
-MeshData loadMesh(const std::filesystem::path& file);
+// Throws InputError: missing or unreadable file, not a regular file, larger than
+// asset_limits::kMaxFileBytes, unknown extension, content that is not the extension's
+// format, truncated or malformed content, counts the file's size cannot hold, no faces,
+// non-finite coordinates, face indices out of range, and references (OBJ material
+// libraries, glTF buffers, files Assimp opens) that the asset rules of asset_access.hpp
+// refuse; `access` names the folders besides the mesh's own that references may use.
+// A base colour texture the rules refuse is left out, with a MeshData::warnings entry.
+// Hostile files are handled as docs/security.md describes.
+MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access = {});
 
 // Writes positions, normals and (when present) UVs; the format comes from the extension
 // (".obj", ".off", ".ply", ".stl", ".om"; PLY, STL and OM are written binary).

@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "glint/error.hpp"
+#include "glint/io/asset_access.hpp"
 #include "glint/math/angles.hpp"
 
 namespace glint {
@@ -40,6 +41,7 @@ struct SceneImportOptions {
     // model transform) is the same whatever range was asked for: chunks of a bake then
     // equal the whole bake byte for byte.
     bool wholeShot = false;
+    AssetAccess assets;      // folders besides the file's own that its buffers may be in
 };
 
 struct SceneSample {
@@ -69,7 +71,9 @@ struct ImportedScene {
 };
 
 // Throws InputError naming the file and what is wrong (unreadable file, no camera,
-// unknown camera/light/node name — listing the names the file has).
+// unknown camera/light/node name — listing the names the file has). The file is checked
+// before Assimp reads it (docs/security.md): size, content, the glTF pre-scan with its
+// JSON path on error, and buffers only from files the asset rules allow.
 ImportedScene importScene(const std::filesystem::path& file, const SceneImportOptions& options);
 
 }  // namespace glint

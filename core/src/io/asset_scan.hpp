@@ -1,0 +1,32 @@
+#pragma once
+// Checks that run on a mesh or shot file before an importer is trusted with it
+// (docs/security.md): the format by content against the extension, and the glTF / GLB
+// pre-scan. Internal to core (mesh.cpp, mesh_assimp.cpp, scene_import.cpp, the fuzz
+// harnesses through loadMesh and importScene).
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "glint/io/asset_access.hpp"
+
+namespace glint::detail {
+
+// What the first bytes of a file look like ("glTF binary (GLB)", "PLY", "JSON", ...),
+// empty when none of the formats Glint knows.
+std::string sniffFormat(std::string_view head);
+
+// Throws InputError naming the file when its content is not the format its extension
+// (lower case, with the dot) names: PLY bytes under a .glb name never reach Assimp.
+void checkContentMatchesExtension(const std::filesystem::path& file, const std::string& ext);
+
+// The glTF 2.0 / GLB pre-scan: the GLB header and chunk lengths against the file size,
+// the JSON's nesting depth and size, every index into every array, accessor and sparse
+// accessor ranges against their buffer views and buffers, buffer lengths against the
+// real data (GLB BIN chunk, data URI, or a confined external file), index values
+// against the vertex counts, attribute types, animation sampler sizes, and the node
+// hierarchy (one parent per node, no cycle, depth at most kMaxNodeDepth). Throws
+// InputError with the JSON path of the first problem.
+void prescanGltf(const std::filesystem::path& file, const AssetAccess& access);
+
+}  // namespace glint::detail
