@@ -1,0 +1,11 @@
+// Fuzz harness: loadMesh on .obj files (OpenMesh behind Glint's pre-scan, core/src/io/mesh.cpp).
+// Any input must load or give an InputError naming the file; never a crash, a hang or an
+// unbounded allocation. Seeds: tests/fuzz/corpus/mesh_obj/ (docs/security.md).
+#include "fuzz_file_input.hpp"
+#include "glint/io/mesh.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const auto file = glint::fuzz::writeInput(data, size, ".obj");
+    glint::fuzz::expectInputErrorsOnly(file, [&] { (void)glint::loadMesh(file); });
+    return 0;
+}
