@@ -112,30 +112,21 @@ private:
 
 }  // namespace
 
-void addBakeOptions(CLI::App* c, BakeArgs& a) {
+void addBakeOptions(CLI::App* c, BakeArgs& a, bool outRequired) {
     const auto group = [](CLI::Option* o) { o->group(kBakeOptionGroup); };
     group(c->add_option("--size", a.size, "Cube face size N in texels (N x N faces)")->check(CLI::Range(1, 8192)));
     group(c->add_option("--out", a.out,
                         "Output pattern: frame padding #### (or %04d) and, for the faces layout, a {face} token "
                         "(px nx py ny pz nz), e.g. out/hair_{face}.####.png")
-              ->required());
+              ->required(outRequired));
     group(c->add_option("--layout", a.layout, "faces (default), exr-cube, hcross, vcross, row or latlong"));
     group(c->add_option("--camera", a.camera,
                         "Camera eye X,Y,Z in the model-local frame, for every frame (overrides the preset)"));
     group(c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame (overrides the preset)"));
     group(c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z (overrides the preset)")
               ->excludes("--light"));
-    group(c->add_option("--scene", a.scene,
-                        "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)"));
-    group(c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)"));
-    group(c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)"));
-    group(c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame (default: none)"));
-    group(c->add_option("--scene-frame-offset", a.sceneFrameOffset,
-                        "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own "
-                        "numbering); default: the shot's first key is the preset's first frame"));
-    group(c->add_option("--asset-path", a.assetPaths,
-                        "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; "
-                        "docs/security.md)"));
+    addShotOptions(c, kBakeOptionGroup,
+                   {a.scene, a.sceneCamera, a.sceneLight, a.sceneNode, a.sceneFrameOffset, a.assetPaths});
     group(c->add_option("--threads", a.threads, "Worker threads (default: one per hardware thread)")
               ->check(CLI::Range(1, 256)));
     group(c->add_option("--format", a.format, "png, exr or tif (default: from the pattern's extension)"));

@@ -21,8 +21,9 @@ inline constexpr const char* kBakeOptionGroup = "Bake options";
 
 // --size, --out, --layout, --camera, --light(-dir), --scene*, --threads, --format,
 // --depth, --color, --latlong, --preview, --node, --mask-height: all but the preset, the
-// frames and how the run reports (--resume, --progress, -q, --manifest).
-void addBakeOptions(CLI::App* command, BakeArgs& args);
+// frames and how the run reports (--resume, --progress, -q, --manifest). `outRequired`:
+// --out is required by the parser (glint farm plan checks it itself).
+void addBakeOptions(CLI::App* command, BakeArgs& args, bool outRequired = true);
 
 struct BakeSetup {
     Document doc;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <system_error>
 
+#include <CLI/CLI.hpp>
+
 #include "glint/io/image.hpp"
 
 namespace fs = std::filesystem;
@@ -36,6 +38,21 @@ glm::dvec3 parseVec3(const std::string& text, const std::string& option) {
 
 // Set by SIGINT / SIGTERM; the bake stops before its next image.
 std::atomic<bool> gStopRequested{false};
+void addShotOptions(CLI::App* c, const std::string& group, const ShotOptionTargets& t) {
+    c->add_option("--scene", t.scene, "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)")
+        ->group(group);
+    c->add_option("--scene-camera", t.camera, "Camera to use from --scene (default: the first)")->group(group);
+    c->add_option("--scene-light", t.light, "Light to use from --scene (default: the first)")->group(group);
+    c->add_option("--scene-node", t.node, "Node of --scene whose transform is the model frame (default: none)")->group(group);
+    c->add_option("--scene-frame-offset", t.frameOffset,
+                  "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
+                  "default: the shot's first key is the preset's first frame")
+        ->group(group);
+    c->add_option("--asset-path", t.assetPaths,
+                  "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; docs/security.md)")
+        ->group(group);
+}
+
 namespace {
 extern "C" void onStopSignal(int) { gStopRequested.store(true); }
 }  // namespace

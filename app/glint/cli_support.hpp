@@ -4,12 +4,18 @@
 
 #include <atomic>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <signal.h>
 
 #include "glint/error.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace glint::cli {
 
@@ -18,6 +24,19 @@ InputError usage(const std::string& option, const std::string& message);
 
 // "X,Y,Z" -> three finite numbers, else usage(option, ...).
 glm::dvec3 parseVec3(const std::string& text, const std::string& option);
+
+// The options that take the shot from a glTF file, the same for bake and render:
+// --scene, --scene-camera, --scene-light, --scene-node, --scene-frame-offset and
+// --asset-path, in option group `group`.
+struct ShotOptionTargets {
+    std::string& scene;
+    std::string& camera;
+    std::string& light;
+    std::string& node;
+    std::optional<double>& frameOffset;
+    std::vector<std::string>& assetPaths;
+};
+void addShotOptions(CLI::App* command, const std::string& group, const ShotOptionTargets& targets);
 
 // Set by SIGINT / SIGTERM while a StopSignals is alive; work stops before its next image.
 extern std::atomic<bool> gStopRequested;

@@ -58,6 +58,7 @@ struct RenderArgs {
     std::optional<int> frame;
     std::string frames;
     bool turntable = false;
+    std::string turntableFrames;   // the frames one turn spans (default: those rendered)
     bool fit = false;       // frame the whole mesh
     std::string orbit;      // AZ,EL[,DIST]
     std::string camera, light, lightDir;
@@ -75,6 +76,7 @@ struct RenderArgs {
     bool resume = false;
     std::string progress = "text";
     bool quiet = false;
+    std::string manifest;   // write a manifest (docs/farm.md) when every frame is done
 };
 
 struct ImportSceneArgs {
@@ -89,14 +91,15 @@ struct ImportSceneArgs {
 
 // glint farm plan | submit | verify (docs/farm.md).
 struct FarmArgs {
-    std::string action;       // plan, submit or verify (the subcommand given)
+    std::string action;       // plan, plan-render, submit or verify (the subcommand given)
     // plan
     BakeArgs bake;            // the bake of the whole shot: PRESET, --frames and bake options
+    RenderArgs render;        // plan render: the render of the whole shot
     int chunk = 0;            // frames per chunk
     std::string name;         // job name; default: the preset's file stem
     std::string planOut;      // --plan FILE: write the plan (JSON) there
     bool json = false;        // print the plan (or the verify report) as JSON on stdout
-    std::vector<std::string> bakeArgv;   // the bake options as given, filled by the parser
+    std::vector<std::string> optionArgv;   // the bake or render options as given (argv, paths absolute)
     // submit / verify
     std::string plan;         // the plan file
     std::string scheduler;    // slurm | opencue | flamenco

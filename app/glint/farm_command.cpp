@@ -1,9 +1,9 @@
 // glint farm: plan a shot's bake in chunks, submit the plan to a scheduler (Slurm job
 // arrays; OpenCue and Flamenco job files), and verify what the farm wrote (docs/farm.md).
 //
-// One plan drives every scheduler: each chunk is a frame range, the exact `glint bake`
-// command line that bakes it (with --resume, --progress json and --manifest), and the
-// files it writes. Submitting and verifying read the plan file, nothing else.
+// One plan drives every scheduler: each chunk is a frame range, the exact `glint bake` or
+// `glint render` command line that makes it (with --resume, --progress json and
+// --manifest), and the files it writes. Submitting and verifying read the plan file, nothing else.
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bake_setup.hpp"
+#include "render_setup.hpp"
 #include "cli_support.hpp"
 #include "cli_warnings.hpp"
 #include "commands.hpp"
@@ -42,10 +43,11 @@ namespace {
 
 constexpr const char* kPlanFormat = "glint-farm-plan";
 
-// The bake options whose value is a path: made absolute in the plan, so that its
-// commands run from any folder on any node.
+// The bake and render options whose value is a path: made absolute in the plan, so that
+// its commands run from any folder on any node.
 bool isPathOption(const std::string& name) {
-    return name == "--out" || name == "--latlong" || name == "--preview" || name == "--scene" || name == "--asset-path";
+    return name == "--out" || name == "--latlong" || name == "--preview" || name == "--scene" || name == "--asset-path" ||
+           name == "--mesh";
 }
 
 std::string absolutePath(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }
@@ -73,53 +75,94 @@ fs::path selfExecutable() {
 
 // ---- plan -------------------------------------------------------------------------------
 
-json makePlan(const FarmArgs& a) {
-    if (a.chunk < 1) throw usage("--chunk", "must be at least 1 frame per chunk, got " + std::to_string(a.chunk));
-    if (a.bake.frames.empty()) throw usage("--frames", "give the shot's frames, e.g. --frames 1-240");
-    const std::string name = a.name.empty() ? fs::path(a.bake.preset).stem().string() : a.name;
-    static const std::regex kName("[A-Za-z0-9_.-]{1,64}");
-    if (!std::regex_match(name, kName))
-        throw usage("--name", "'" + name + "' is not a job name: use 1 to 64 letters, digits, '_', '.' or '-'");
+// What a plan splits: one command over the shot's frames, checked as that command checks it.
+struct ShotToPlan {
+    std::string command;                 // bake | render
+    std::string preset;                  // absolute
+    std::vector<std::string> options;    // the image-shaping options as given, paths absolute
+    std::vector<std::string> perChunk;   // added to every chunk's command
+    std::vector<int> frames;
+    std::vector<std::vector<json>> files;   // per frame: {frame, path, width, height}
+    std::string out;                     // the output pattern (absolute)
+    json optionsJson;                    // bakeOptionsJson / renderOptionsJson
+};
 
+ShotToPlan bakeShot(const FarmArgs& a) {
     // The bake of the whole shot, with every path absolute, checked as glint bake checks it.
     BakeArgs bake = a.bake;
     bake.preset = absolutePath(a.bake.preset);
     for (std::string* p : {&bake.out, &bake.latlong, &bake.preview, &bake.scene})
         if (!p->empty()) *p = absolutePath(*p);
+    for (std::string& p : bake.assetPaths) p = absolutePath(p);
     const BakeSetup setup = prepareBake(bake);
     printWarnings(setup.prepared.warnings);
-    std::vector<std::string> options;
-    for (std::size_t i = 0; i + 1 < a.bakeArgv.size(); i += 2) {
-        options.push_back(a.bakeArgv[i]);
-        options.push_back(isPathOption(a.bakeArgv[i]) ? absolutePath(a.bakeArgv[i + 1]) : a.bakeArgv[i + 1]);
-    }
-
     const PreparedBakeJob& job = setup.prepared;
     const LayoutSize layoutImage = layoutSize(job.job.layout, job.job.size);
-    const fs::path outDir = fs::path(bake.out).parent_path();
+    ShotToPlan shot{"bake", bake.preset, a.optionArgv, {}, job.frames, {}, bake.out, bakeOptionsJson(bake)};
+    for (std::size_t i = 0; i < job.frames.size(); ++i) {
+        std::vector<json>& files = shot.files.emplace_back();
+        for (const BakeJobFile& f : job.files[i]) {
+            const bool layoutFile = f.kind == BakeJobFile::Kind::Layout;
+            // The lat-long image and the preview are 4N x 2N (docs/cli.md).
+            files.push_back({{"frame", job.frames[i]}, {"path", f.path},
+                             {"width", layoutFile ? layoutImage.width : 4 * job.job.size},
+                             {"height", layoutFile ? layoutImage.height : 2 * job.job.size}});
+        }
+    }
+    return shot;
+}
+
+ShotToPlan renderShot(const FarmArgs& a) {
+    RenderArgs render = a.render;
+    render.preset = absolutePath(a.render.preset);
+    for (std::string* p : {&render.out, &render.mesh, &render.scene})
+        if (!p->empty()) *p = absolutePath(*p);
+    for (std::string& p : render.assetPaths) p = absolutePath(p);
+    // One turn over the whole shot: each chunk's command names the shot's frames.
+    if (render.turntable && render.turntableFrames.empty()) render.turntableFrames = render.frames;
+    const RenderSetup setup = prepareRender(render);
+    printWarnings(setup.warnings);
+    ShotToPlan shot{"render", render.preset, a.optionArgv, {}, setup.frames, {}, render.out, renderOptionsJson(render)};
+    if (a.render.turntable && a.render.turntableFrames.empty()) shot.perChunk = {"--turntable-frames", render.turntableFrames};
+    for (std::size_t i = 0; i < setup.frames.size(); ++i)
+        shot.files.push_back({json{{"frame", setup.frames[i]}, {"path", setup.files[i]}, {"width", setup.width},
+                                   {"height", setup.height}}});
+    return shot;
+}
+
+json makePlan(const FarmArgs& a) {
+    const bool render = a.action == "plan-render";
+    const std::string& preset = render ? a.render.preset : a.bake.preset;
+    const std::string& frames = render ? a.render.frames : a.bake.frames;
+    if (preset.empty()) throw usage("preset", "give the preset to plan, e.g. glint farm plan" + std::string(render ? " render" : "") + " shot.json --frames 1-240 --chunk 20 --out ...");
+    if (a.chunk < 1) throw usage("--chunk", "must be at least 1 frame per chunk, got " + std::to_string(a.chunk));
+    if (frames.empty()) throw usage("--frames", "give the shot's frames, e.g. --frames 1-240");
+    if ((render ? a.render.out : a.bake.out).empty()) throw usage("--out", "give the output pattern, e.g. --out out/hair.####.png");
+    const std::string name = a.name.empty() ? fs::path(preset).stem().string() : a.name;
+    static const std::regex kName("[A-Za-z0-9_.-]{1,64}");
+    if (!std::regex_match(name, kName))
+        throw usage("--name", "'" + name + "' is not a job name: use 1 to 64 letters, digits, '_', '.' or '-'");
+
+    const ShotToPlan shot = render ? renderShot(a) : bakeShot(a);
+    const fs::path outDir = fs::path(shot.out).parent_path();
     const std::string exe = selfExecutable().string();
     json chunks = json::array();
-    for (std::size_t start = 0; start < job.frames.size(); start += static_cast<std::size_t>(a.chunk)) {
-        const std::size_t end = std::min(job.frames.size(), start + static_cast<std::size_t>(a.chunk));
-        const std::vector<int> frames(job.frames.begin() + static_cast<std::ptrdiff_t>(start),
-                                      job.frames.begin() + static_cast<std::ptrdiff_t>(end));
-        const std::string range = formatFrameRange(frames);
-        const std::string manifest =
-            (outDir / (name + "." + std::to_string(frames.front()) + "-" + std::to_string(frames.back()) + ".manifest.json"))
-                .string();
-        std::vector<std::string> argv = {exe, "bake", bake.preset};
-        argv.insert(argv.end(), options.begin(), options.end());
+    for (std::size_t start = 0; start < shot.frames.size(); start += static_cast<std::size_t>(a.chunk)) {
+        const std::size_t end = std::min(shot.frames.size(), start + static_cast<std::size_t>(a.chunk));
+        const std::vector<int> chunkFrames(shot.frames.begin() + static_cast<std::ptrdiff_t>(start),
+                                           shot.frames.begin() + static_cast<std::ptrdiff_t>(end));
+        const std::string range = formatFrameRange(chunkFrames);
+        const std::string manifest = (outDir / (name + "." + std::to_string(chunkFrames.front()) + "-" +
+                                                std::to_string(chunkFrames.back()) + ".manifest.json"))
+                                         .string();
+        std::vector<std::string> argv = {exe, shot.command, shot.preset};
+        argv.insert(argv.end(), shot.options.begin(), shot.options.end());
+        argv.insert(argv.end(), shot.perChunk.begin(), shot.perChunk.end());
         for (const char* x : {"--frames", range.c_str(), "--resume", "--progress", "json", "--manifest", manifest.c_str()})
             argv.emplace_back(x);
         json files = json::array();
         for (std::size_t i = start; i < end; ++i)
-            for (const BakeJobFile& f : job.files[i]) {
-                const bool layoutFile = f.kind == BakeJobFile::Kind::Layout;
-                // The lat-long image and the preview are 4N x 2N (docs/cli.md).
-                files.push_back({{"frame", job.frames[i]}, {"path", f.path},
-                                 {"width", layoutFile ? layoutImage.width : 4 * job.job.size},
-                                 {"height", layoutFile ? layoutImage.height : 2 * job.job.size}});
-            }
+            for (const json& f : shot.files[i]) files.push_back(f);
         chunks.push_back({{"index", chunks.size()}, {"frames", range}, {"command", shellJoin(argv)}, {"argv", argv},
                           {"manifest", manifest}, {"files", files}});
     }
@@ -127,11 +170,11 @@ json makePlan(const FarmArgs& a) {
             {"version", 1},
             {"name", name},
             {"glint", {{"version", GLINT_VERSION}, {"executable", exe}}},
-            {"preset", {{"path", bake.preset}, {"sha256", sha256OfFile(bake.preset)}}},
-            {"command", "bake"},
-            {"frames", formatFrameRange(job.frames)},
+            {"preset", {{"path", shot.preset}, {"sha256", sha256OfFile(shot.preset)}}},
+            {"command", shot.command},
+            {"frames", formatFrameRange(shot.frames)},
             {"chunk", a.chunk},
-            {"options", bakeOptionsJson(bake)},
+            {"options", shot.optionsJson},
             {"chunks", chunks}};
 }
 
@@ -456,12 +499,10 @@ int runVerify(const FarmArgs& a) {
                 problems.push_back({c.frameList.front(), c.manifest, stale});
             }
         }
-        bool chunkTrouble = !stale.empty();
         for (const PlanFile& f : c.files) {
             allFrames.insert(f.frame);
             if (!fs::exists(f.path, ec)) {
                 missing.insert(f.frame);
-                chunkTrouble = true;
                 continue;
             }
             std::string why = stale;
@@ -470,7 +511,7 @@ int runVerify(const FarmArgs& a) {
                     const StoredImage img = readStoredImage(f.path);
                     if (img.width != f.width || img.height != f.height)
                         why = "is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                              ", the plan's layout gives " + std::to_string(f.width) + "x" + std::to_string(f.height);
+                              ", the plan expects " + std::to_string(f.width) + "x" + std::to_string(f.height);
                 } catch (const InputError& e) {
                     why = "not a complete image (truncated?): " + e.diagnostics().front().message;
                 }
@@ -484,16 +525,17 @@ int runVerify(const FarmArgs& a) {
             }
             if (!why.empty()) {
                 bad.insert(f.frame);
-                chunkTrouble = true;
                 problems.push_back({f.frame, f.path, why});
             }
         }
         if (!stale.empty())
             for (const int f : c.frameList) bad.insert(f);
-        // A chunk without a manifest whose files all look right is not proven: it is
-        // resubmitted whole, which with --resume only writes the manifest.
-        if (!hasManifest && !chunkTrouble)
-            for (const int f : c.frameList) unverified.insert(f);
+        // A chunk without a manifest did not finish (or was not run by this plan): its files
+        // that look right are not proven. It is resubmitted whole; --resume keeps what
+        // decodes whole, bakes the rest and writes the manifest.
+        if (!hasManifest)
+            for (const int f : c.frameList)
+                if (!missing.count(f) && !bad.count(f)) unverified.insert(f);
     }
     for (const int f : bad) missing.erase(f);
     std::set<int> resubmit(missing);
@@ -538,23 +580,47 @@ void addFarmCommand(CLI::App& app, FarmArgs& a) {
     CLI::App* farm = app.add_subcommand("farm", "Bake a shot on a render farm: plan chunks, submit them, verify the output");
     farm->require_subcommand(1);
 
-    CLI::App* plan = farm->add_subcommand("plan", "Split a bake into chunks: frame range, exact command and files of each");
-    plan->add_option("preset", a.bake.preset, "Preset file (JSON)")->required();
-    plan->add_option("--frames", a.bake.frames, "The shot's frames: 1-240, 1001-1240x2, 1,5,10-20")->required();
-    plan->add_option("--chunk", a.chunk, "Frames per chunk (one farm task each)")->required();
-    plan->add_option("--name", a.name, "Job name, also the manifests' file names (default: the preset's file name)");
-    plan->add_option("--plan", a.planOut, "Write the plan as JSON to this file (what submit and verify read)");
-    plan->add_flag("--json", a.json, "Print the plan as JSON instead of a list");
-    addBakeOptions(plan, a.bake);
-    plan->callback([plan, &a] {
+    // glint farm plan PRESET ... plans a bake; glint farm plan render PRESET ... a render.
+    // Both check their own required options (makePlan), so that either parses.
+    CLI::App* plan = farm->add_subcommand("plan", "Split a bake (or, with 'render', a render) into chunks: frame range, "
+                                                  "exact command and files of each");
+    const auto planOptions = [&a](CLI::App* c, std::string& preset, std::string& frames) {
+        c->add_option("preset", preset, "Preset file (JSON)");
+        c->add_option("--frames", frames, "The shot's frames: 1-240, 1001-1240x2, 1,5,10-20 (required)");
+        c->add_option("--chunk", a.chunk, "Frames per chunk, one farm task each (required)");
+        c->add_option("--name", a.name, "Job name, also the manifests' file names (default: the preset's file name)");
+        c->add_option("--plan", a.planOut, "Write the plan as JSON to this file (what submit and verify read)");
+        c->add_flag("--json", a.json, "Print the plan as JSON instead of a list");
+    };
+    // The image-shaping options given, as argv with paths made absolute: what every chunk's
+    // command repeats.
+    const auto collect = [&a](const CLI::App* c, const char* group) {
+        a.optionArgv.clear();
+        for (const CLI::Option* o : c->get_options()) {
+            if (o->get_group() != group || o->count() == 0) continue;
+            if (o->get_expected_max() == 0) {   // a flag
+                a.optionArgv.push_back(o->get_name());
+                continue;
+            }
+            for (const std::string& v : o->results()) {
+                a.optionArgv.push_back(o->get_name());
+                a.optionArgv.push_back(isPathOption(o->get_name()) ? absolutePath(v) : v);
+            }
+        }
+    };
+    planOptions(plan, a.bake.preset, a.bake.frames);
+    addBakeOptions(plan, a.bake, /*outRequired=*/false);
+    CLI::App* planRender = plan->add_subcommand("render", "Split a glint render into chunks (render options)");
+    planOptions(planRender, a.render.preset, a.render.frames);
+    addRenderOptions(planRender, a.render, /*outRequired=*/false);
+    planRender->callback([planRender, collect, &a] {
+        a.action = "plan-render";
+        collect(planRender, kRenderOptionGroup);
+    });
+    plan->callback([plan, planRender, collect, &a] {
+        if (planRender->parsed()) return;
         a.action = "plan";
-        a.bakeArgv.clear();
-        for (const CLI::Option* o : plan->get_options())
-            if (o->get_group() == kBakeOptionGroup && o->count() > 0)
-                for (const std::string& v : o->results()) {
-                    a.bakeArgv.push_back(o->get_name());
-                    a.bakeArgv.push_back(v);
-                }
+        collect(plan, kBakeOptionGroup);
     });
 
     CLI::App* submit = farm->add_subcommand("submit", "Submit a plan: a Slurm job array, or OpenCue / Flamenco job files");
@@ -582,7 +648,7 @@ void addFarmCommand(CLI::App& app, FarmArgs& a) {
 }
 
 int runFarm(const FarmArgs& a) {
-    if (a.action == "plan") return runPlan(a);
+    if (a.action == "plan" || a.action == "plan-render") return runPlan(a);
     if (a.action == "submit") return runSubmit(a);
     if (a.action == "verify") return runVerify(a);
     throw usage("farm", "give a subcommand: plan, submit or verify");

@@ -1,4 +1,4 @@
-// Bake manifests (farm_manifest.hpp, docs/farm.md).
+// Bake and render manifests (farm_manifest.hpp, docs/farm.md).
 #include "farm_manifest.hpp"
 
 #include <cerrno>
@@ -38,29 +38,63 @@ json bakeOptionsJson(const BakeArgs& a) {
     return o;
 }
 
+json renderOptionsJson(const RenderArgs& a) {
+    json o = json::object();
+    o["command"] = "render";
+    o["out"] = a.out;
+    o["size"] = a.size.empty() ? "960x540" : a.size;
+    const std::pair<const char*, const std::string*> strings[] = {
+        {"mesh", &a.mesh},           {"submesh", &a.submesh},       {"turntable_frames", &a.turntableFrames},
+        {"orbit", &a.orbit},         {"camera", &a.camera},         {"light", &a.light},
+        {"light_dir", &a.lightDir},  {"scene", &a.scene},           {"scene_camera", &a.sceneCamera},
+        {"scene_light", &a.sceneLight}, {"scene_node", &a.sceneNode}, {"lookup", &a.lookup},
+        {"view", &a.view}};
+    for (const auto& [key, value] : strings)
+        if (!value->empty()) o[key] = *value;
+    const std::pair<const char*, bool> flags[] = {
+        {"turntable", a.turntable}, {"fit", a.fit}, {"no_outline", a.noOutline}, {"guide_sphere", a.guideSphere}};
+    for (const auto& [key, on] : flags)
+        if (on) o[key] = true;
+    if (a.gamma) o["gamma"] = *a.gamma;
+    if (a.sceneFrameOffset) o["scene_frame_offset"] = *a.sceneFrameOffset;
+    o["cube_size"] = a.cubeSize;
+    o["samples"] = a.samples;
+    o["fov"] = a.fov;
+    // The mesh and the shot are inputs like the preset: their bytes are part of the images.
+    if (!a.mesh.empty()) o["mesh_sha256"] = sha256OfFile(a.mesh);
+    if (!a.scene.empty()) o["scene_sha256"] = sha256OfFile(a.scene);
+    return o;
+}
+
 void checkManifestPath(const std::string& path, const std::string& option) {
     if (fs::path(path).extension() != ".json") throw usage(option, "the manifest is a JSON file: end '" + path + "' in .json");
     prepareOutputFolder(path, option);
 }
 
-void writeBakeManifest(const fs::path& path, const BakeArgs& a, const PreparedBakeJob& job) {
+void writeManifest(const fs::path& path, const std::string& presetPath, const json& options, const std::vector<int>& frames,
+                   const std::vector<ManifestEntry>& entries) {
     json files = json::array();
-    for (std::size_t i = 0; i < job.frames.size(); ++i) {
-        for (const BakeJobFile& f : job.files[i]) {
-            std::error_code ec;
-            const std::uintmax_t bytes = fs::file_size(f.path, ec);
-            if (ec) throw RuntimeFailure("cannot read back '" + f.path + "' for the manifest: " + ec.message());
-            files.push_back({{"frame", job.frames[i]}, {"path", f.path}, {"bytes", bytes}, {"sha256", sha256OfFile(f.path)}});
-        }
+    for (const ManifestEntry& f : entries) {
+        std::error_code ec;
+        const std::uintmax_t bytes = fs::file_size(f.path, ec);
+        if (ec) throw RuntimeFailure("cannot read back '" + f.path + "' for the manifest: " + ec.message());
+        files.push_back({{"frame", f.frame}, {"path", f.path}, {"bytes", bytes}, {"sha256", sha256OfFile(f.path)}});
     }
     const json m = {{"format", kManifestFormat},
                     {"version", 1},
                     {"glint_version", GLINT_VERSION},
-                    {"preset", {{"path", a.preset}, {"sha256", sha256OfFile(a.preset)}}},
-                    {"options", bakeOptionsJson(a)},
-                    {"frames", formatFrameRange(job.frames)},
+                    {"preset", {{"path", presetPath}, {"sha256", sha256OfFile(presetPath)}}},
+                    {"options", options},
+                    {"frames", formatFrameRange(frames)},
                     {"files", files}};
     writeFileAtomically(path, m.dump(1) + "\n");
+}
+
+void writeBakeManifest(const fs::path& path, const BakeArgs& a, const PreparedBakeJob& job) {
+    std::vector<ManifestEntry> entries;
+    for (std::size_t i = 0; i < job.frames.size(); ++i)
+        for (const BakeJobFile& f : job.files[i]) entries.push_back({job.frames[i], f.path});
+    writeManifest(path, a.preset, bakeOptionsJson(a), job.frames, entries);
 }
 
 json readVersionedJson(const fs::path& path, const std::string& format, const std::string& what) {

@@ -1,6 +1,6 @@
 #pragma once
-// Bake manifests (docs/farm.md, "Manifests"): one JSON file per bake (per farm chunk),
-// written next to the images when every frame is done, naming the preset (SHA-256 of its
+// Bake and render manifests (docs/farm.md, "Manifests"): one JSON file per bake or render
+// (per farm chunk), written next to the images when every frame is done, naming the preset (SHA-256 of its
 // bytes), the Glint version, the options that shape the images, the frames, and every
 // file with its size and SHA-256. `glint farm verify` reads them to tell a complete shot
 // from a stale or mixed one.
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,10 @@ inline constexpr const char* kManifestFormat = "glint-bake-manifest";
 // images do not depend on them), as given; the same object in a plan and its manifests.
 nlohmann::json bakeOptionsJson(const BakeArgs& args);
 
+// The same for a render: the options that decide its images, with "command": "render"
+// (so that a render's manifest never passes for a bake's), and the mesh's SHA-256.
+nlohmann::json renderOptionsJson(const RenderArgs& args);
+
 // A manifest path must end in .json and its folder must be creatable and writable;
 // InputError with where = `option` otherwise.
 void checkManifestPath(const std::string& path, const std::string& option);
@@ -30,6 +35,17 @@ void checkManifestPath(const std::string& path, const std::string& option);
 // Writes the manifest of a finished bake atomically (temporary + rename). RuntimeFailure
 // when it cannot be written.
 void writeBakeManifest(const std::filesystem::path& path, const BakeArgs& args, const PreparedBakeJob& job);
+
+// One written file of a manifest.
+struct ManifestEntry {
+    int frame = 0;
+    std::string path;
+};
+
+// The manifest of any finished run: the preset's hash, `options` (bakeOptionsJson or
+// renderOptionsJson), the frames and each file's size and SHA-256, read back from disk.
+void writeManifest(const std::filesystem::path& path, const std::string& presetPath, const nlohmann::json& options,
+                   const std::vector<int>& frames, const std::vector<ManifestEntry>& files);
 
 struct ManifestFile {
     int frame = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 #include "cli_support.hpp"
 #include "cli_warnings.hpp"
 #include "commands.hpp"
+#include "farm_manifest.hpp"
+#include "render_setup.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/pattern.hpp"
 #include "glint/error.hpp"
@@ -72,59 +75,67 @@ std::pair<Orbit, bool> parseOrbit(const std::string& text) {
 
 }  // namespace
 
+void addRenderOptions(CLI::App* c, RenderArgs& a, bool outRequired) {
+    const auto group = [](CLI::Option* o) { o->group(kRenderOptionGroup); };
+    group(c->add_option("--out", a.out, "Output pattern: frames/hair.####.png (.png or .tif; #### = frame number)")->required(outRequired));
+    group(c->add_option("--mesh", a.mesh, "Mesh to render (default: the preset's mesh)"));
+    group(c->add_option("--submesh", a.submesh, "Apply the highlight to this sub-mesh only; its bounding-box centre is the default O"));
+    group(c->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default 960x540)"));
+    group(c->add_flag("--turntable", a.turntable, "Orbit the camera once around its target over the frames (keeps distance and elevation)"));
+    group(c->add_option("--turntable-frames", a.turntableFrames,
+                        "The frames one --turntable turn spans (default: the frames rendered); a farm chunk gets the shot's"));
+    group(c->add_option("--orbit", a.orbit, "Camera at AZIMUTH,ELEVATION[,DISTANCE] (degrees) around its target, for every frame"));
+    group(c->add_option("--camera", a.camera, "Camera eye X,Y,Z, model-local, for every frame"));
+    group(c->add_flag("--fit", a.fit, "Aim the camera at the mesh's bounding-box centre from a distance that fits the whole mesh "
+                                      "(keeps the view direction; for meshes other than the preset's)"));
+    group(c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame"));
+    group(c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z, for every frame")->excludes("--light"));
+    group(c->add_option("--gamma", a.gamma, "Pseudonormal blend gamma in [0, 1] (overrides the preset)")->check(CLI::Range(0.0, 1.0)));
+    addShotOptions(c, kRenderOptionGroup,
+                   {a.scene, a.sceneCamera, a.sceneLight, a.sceneNode, a.sceneFrameOffset, a.assetPaths});
+    group(c->add_option("--lookup", a.lookup, "cube (default: the guide sphere's cube map) or direct (the shifted masks at u(b), v(b))"));
+    group(c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended"));
+    group(c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192)));
+    group(c->add_option("--samples", a.samples, "MSAA samples (default 4; 1 = off)")->check(CLI::Range(1, 32)));
+    group(c->add_option("--fov", a.fov, "Vertical field of view in degrees (default 30)")->check(CLI::Range(1.0, 170.0)));
+    group(c->add_flag("--no-outline", a.noOutline, "No inverted-hull outline"));
+    group(c->add_flag("--guide-sphere", a.guideSphere, "Draw the guide sphere as a wireframe"));
+}
+
 void addRenderCommand(CLI::App& app, RenderArgs& a) {
     CLI::App* c = app.add_subcommand("render", "Render frames of the mesh with toon shading and the highlight, offscreen (EGL)");
     c->add_option("preset", a.preset, "Preset file (JSON)")->required();
-    c->add_option("--out", a.out, "Output pattern: frames/hair.####.png (.png or .tif; #### = frame number)")->required();
-    c->add_option("--mesh", a.mesh, "Mesh to render (default: the preset's mesh)");
-    c->add_option("--submesh", a.submesh, "Apply the highlight to this sub-mesh only; its bounding-box centre is the default O");
-    c->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default 960x540)");
     c->add_option("--frames", a.frames, "Frames: 1-240, 1-240x2, 1,5,10-20 (default: the preset's frame)");
     c->add_option("--frame", a.frame, "One frame (same as --frames F)")->excludes("--frames");
-    c->add_flag("--turntable", a.turntable, "Orbit the camera once around its target over the frames (keeps distance and elevation)");
-    c->add_option("--orbit", a.orbit, "Camera at AZIMUTH,ELEVATION[,DISTANCE] (degrees) around its target, for every frame");
-    c->add_option("--camera", a.camera, "Camera eye X,Y,Z, model-local, for every frame");
-    c->add_flag("--fit", a.fit, "Aim the camera at the mesh's bounding-box centre from a distance that fits the whole mesh "
-                                "(keeps the view direction; for meshes other than the preset's)");
-    c->add_option("--light", a.light, "Point light position X,Y,Z, model-local, for every frame");
-    c->add_option("--light-dir", a.lightDir, "Directional light travelling along X,Y,Z, for every frame")->excludes("--light");
-    c->add_option("--gamma", a.gamma, "Pseudonormal blend gamma in [0, 1] (overrides the preset)")->check(CLI::Range(0.0, 1.0));
-    c->add_option("--scene", a.scene, "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)");
-    c->add_option("--scene-camera", a.sceneCamera, "Camera to use from --scene (default: the first)");
-    c->add_option("--scene-light", a.sceneLight, "Light to use from --scene (default: the first)");
-    c->add_option("--scene-node", a.sceneNode, "Node of --scene whose transform is the model frame");
-    c->add_option("--scene-frame-offset", a.sceneFrameOffset,
-                  "Frame numbering of --scene: the file's time t is frame t*fps+OFFSET (0: the file's own numbering); "
-                  "default: the shot's first key is the preset's first frame");
-    c->add_option("--asset-path", a.assetPaths, "Folder besides the asset's own whose files a mesh or shot may refer to (repeatable; docs/security.md)");
-    c->add_option("--lookup", a.lookup, "cube (default: the guide sphere's cube map) or direct (the shifted masks at u(b), v(b))");
-    c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended");
-    c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192));
-    c->add_option("--samples", a.samples, "MSAA samples (default 4; 1 = off)")->check(CLI::Range(1, 32));
-    c->add_option("--fov", a.fov, "Vertical field of view in degrees (default 30)")->check(CLI::Range(1.0, 170.0));
-    c->add_flag("--no-outline", a.noOutline, "No inverted-hull outline");
-    c->add_flag("--guide-sphere", a.guideSphere, "Draw the guide sphere as a wireframe");
-    c->add_flag("--resume", a.resume, "Skip frames whose file exists");
+    addRenderOptions(c, a);
+    c->add_flag("--resume", a.resume, "Skip frames whose file exists and decodes whole (and clear temporaries of killed runs)");
     c->add_option("--progress", a.progress, "text (default), json or none; on stderr");
     c->add_flag("-q,--quiet", a.quiet, "Print nothing on success");
+    c->add_option("--manifest", a.manifest,
+                  "When every frame is done, write a JSON manifest: preset hash, Glint version, options, frames and "
+                  "every file's SHA-256 (docs/farm.md)");
 }
 
-int runRender(const RenderArgs& a) {
-    // From the start: a SIGINT/SIGTERM while the mesh loads or the frames are evaluated
-    // stops the render before its first image, with the documented exit 1.
-    const StopSignals signals;
+RenderSetup prepareRender(const RenderArgs& a) {
+    RenderSetup r;
     // Usage first, before anything is read or written.
     const auto [width, height] = a.size.empty() ? std::pair<int, int>{960, 540} : parseSize(a.size);
+    r.width = width;
+    r.height = height;
     const std::optional<render::HighlightLookup> lookup = a.lookup.empty() ? render::HighlightLookup::CubeMap
                                                                              : render::lookupFromName(a.lookup);
     if (!lookup) throw usage("--lookup", "unknown lookup '" + a.lookup + "' (known: cube, direct)");
     const std::optional<render::DebugView> view = a.view.empty() ? render::DebugView::Final : render::debugViewFromName(a.view);
     if (!view) throw usage("--view", "unknown view '" + a.view + "' (known: final, highlight, diffuse, normals, pseudonormals, blended)");
+    r.lookup = *lookup;
+    r.view = *view;
     if (a.progress != "text" && a.progress != "json" && a.progress != "none")
         throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
     if (a.turntable && (!a.orbit.empty() || !a.camera.empty()))
         throw usage("--turntable", "--turntable moves the camera itself: leave out --orbit and --camera");
+    if (!a.turntableFrames.empty() && !a.turntable) throw usage("--turntable-frames", "needs --turntable");
     if (!a.orbit.empty() && !a.camera.empty()) throw usage("--orbit", "give --orbit or --camera, not both");
+    if (!a.manifest.empty()) checkManifestPath(a.manifest, "--manifest");
     const OutputPattern pattern = OutputPattern::parse(a.out, "--out");
     if (pattern.hasFace()) throw usage("--out", "a render is one image per frame: remove {face} from the pattern");
     {
@@ -140,28 +151,42 @@ int runRender(const RenderArgs& a) {
     }
     std::optional<std::pair<Orbit, bool>> orbit;
     if (!a.orbit.empty()) orbit = parseOrbit(a.orbit);
-    std::vector<int> frames;
+    std::vector<int>& frames = r.frames;
     if (!a.frames.empty()) frames = parseFrameRange(a.frames, "--frames");
     const AssetAccess assets = assetAccessFromFolders(a.assetPaths, "--asset-path");
 
     const fs::path presetPath = a.preset;
-    Document doc = loadPreset(presetPath);
+    r.doc = loadPreset(presetPath);
+    Document& doc = r.doc;
     if (frames.empty()) frames = {a.frame.value_or(doc.frame)};
     if (frames.size() > 1 && !pattern.hasFrame())
         throw usage("--out", "several frames need a frame number token (#### or %04d) in '" + pattern.text() + "'");
+    // The turn: frame turn[k] is at k/turn.size() of a full circle, whatever frames are rendered.
+    std::map<int, std::size_t> turnIndex;
+    std::size_t turnLength = frames.size();
+    if (a.turntable) {
+        const std::vector<int> turn = a.turntableFrames.empty() ? frames : parseFrameRange(a.turntableFrames, "--turntable-frames");
+        turnLength = turn.size();
+        for (std::size_t k = 0; k < turn.size(); ++k) turnIndex.emplace(turn[k], k);
+        for (const int f : frames)
+            if (!turnIndex.count(f))
+                throw usage("--turntable-frames", "frame " + std::to_string(f) + " is not in the turn's frames '" +
+                                                      a.turntableFrames + "'");
+    }
+    for (const int f : frames) r.files.push_back(pattern.expand(f));
 
-    fs::path meshPath;
-    if (!a.mesh.empty()) meshPath = a.mesh;
-    else if (doc.mesh) meshPath = resolveMeshPath(doc, presetPath);
+    if (!a.mesh.empty()) r.meshPath = a.mesh;
+    else if (doc.mesh) r.meshPath = resolveMeshPath(doc, presetPath);
     else throw usage("--mesh", a.preset + " names no mesh: pass --mesh FILE");
-    const MeshData mesh = loadMesh(meshPath, assets);
-    std::optional<std::size_t> sub;
+    r.mesh = loadMesh(r.meshPath, assets);
+    const MeshData& mesh = r.mesh;
+    std::optional<std::size_t>& sub = r.subMesh;
     if (!a.submesh.empty()) {
         sub = findSubMesh(mesh, a.submesh);
         if (!sub) {
             std::string names;
             for (const SubMesh& s : mesh.subMeshes) names += (names.empty() ? "" : ", ") + s.name;
-            throw usage("--submesh", "'" + a.submesh + "' is not a sub-mesh of " + meshPath.string() + " (it has: " + names + ")");
+            throw usage("--submesh", "'" + a.submesh + "' is not a sub-mesh of " + r.meshPath.string() + " (it has: " + names + ")");
         }
     }
     if (!a.scene.empty()) {
@@ -175,7 +200,7 @@ int runRender(const RenderArgs& a) {
         so.lastFrame = *std::max_element(frames.begin(), frames.end());
         so.wholeShot = true;   // as glint bake: every chunk sees the same scene
         const ImportedScene shot = importScene(a.scene, so);
-        printWarnings(shot.warnings);
+        r.warnings = shot.warnings;
         applyImportedScene(doc, shot);
     } else if (a.sceneFrameOffset) {
         throw usage("--scene-frame-offset", "needs --scene");
@@ -212,12 +237,13 @@ int runRender(const RenderArgs& a) {
             newEye = orbitEye(target, o);
         }
         if (a.turntable) {
-            // Same distance and elevation, azimuth advanced by a full turn over the frames.
-            const glm::dvec3 r = in.camera.eye - target;
+            // Same distance and elevation, azimuth advanced by a full turn over the turn's frames.
+            const glm::dvec3 rel = in.camera.eye - target;
             Orbit o;
-            o.distance = std::max(glm::length(r), 1e-6);
-            o.elevation = glm::degrees(std::asin(std::clamp(r.y / o.distance, -1.0, 1.0)));
-            o.azimuth = glm::degrees(std::atan2(r.x, r.z)) + 360.0 * static_cast<double>(index) / static_cast<double>(frames.size());
+            o.distance = std::max(glm::length(rel), 1e-6);
+            o.elevation = glm::degrees(std::asin(std::clamp(rel.y / o.distance, -1.0, 1.0)));
+            o.azimuth = glm::degrees(std::atan2(rel.x, rel.z)) +
+                        360.0 * static_cast<double>(turnIndex.at(frames[index])) / static_cast<double>(turnLength);
             newEye = orbitEye(target, o);
         }
         if (newEye) {
@@ -226,36 +252,50 @@ int runRender(const RenderArgs& a) {
         }
         return in;
     };
-    std::vector<render::FrameInputs> inputs;
-    inputs.reserve(frames.size());
-    for (std::size_t i = 0; i < frames.size(); ++i) inputs.push_back(inputsAt(i));
+    r.inputs.reserve(frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) r.inputs.push_back(inputsAt(i));
 
     std::set<fs::path> folders;
-    for (const int f : frames)
-        if (folders.insert(fs::path(pattern.expand(f)).parent_path()).second) prepareOutputFolder(pattern.expand(f), "--out");
+    for (const std::string& file : r.files)
+        if (folders.insert(fs::path(file).parent_path()).second) prepareOutputFolder(file, "--out");
+    r.folders.assign(folders.begin(), folders.end());
+    return r;
+}
+
+int runRender(const RenderArgs& a) {
+    // From the start: a SIGINT/SIGTERM while the mesh loads or the frames are evaluated
+    // stops the render before its first image, with the documented exit 1.
+    const StopSignals signals;
+    const RenderSetup setup = prepareRender(a);
+    printWarnings(setup.warnings);
+    const std::vector<int>& frames = setup.frames;
+    const std::vector<render::FrameInputs>& inputs = setup.inputs;
+    const int width = setup.width, height = setup.height;
+    const Document& doc = setup.doc;
+    const fs::path& meshPath = setup.meshPath;
     if (a.resume)   // hidden temporaries of killed runs, as glint bake --resume clears them
-        for (const fs::path& dir : folders) removeStaleBakeTemporaries(dir.string());
+        for (const fs::path& dir : setup.folders) removeStaleBakeTemporaries(dir.string());
 
     render::HeadlessContext context;
     render::Renderer renderer;
-    renderer.setMesh(mesh);
+    renderer.setMesh(setup.mesh);
     for (const std::string& w : renderer.warnings()) std::cerr << "glint: warning: " << meshPath.string() << ": " << w << "\n";
     render::OffscreenTarget target(width, height);
     render::RenderSettings settings;
-    settings.lookup = *lookup;
-    settings.view = *view;
+    settings.lookup = setup.lookup;
+    settings.view = setup.view;
     settings.cubeSize = a.cubeSize;
     settings.samples = a.samples;
     settings.outline = !a.noOutline;
     settings.guideSphere = a.guideSphere;
-    settings.highlightSubMesh = sub;
+    settings.highlightSubMesh = setup.subMesh;
 
     const auto start = std::chrono::steady_clock::now();
     std::size_t done = 0, skipped = 0;
     for (std::size_t i = 0; i < frames.size(); ++i) {
         if (gStopRequested.load())
             throw Interrupted("interrupted: finished frames are in place; rerun with --resume to complete the render");
-        const std::string file = pattern.expand(frames[i]);
+        const std::string& file = setup.files[i];
         if (a.resume && fs::exists(file)) {
             // Kept only when it decodes whole, at this size, as this frame; else rendered again.
             const std::string why = imageFileProblem(file, width, height, {{"glint:frame", std::to_string(frames[i])}});
@@ -270,8 +310,8 @@ int runRender(const RenderArgs& a) {
         const render::Rgba8Image img = target.read();
         writeDisplayImage(file, img.width, img.height, img.rgba.data(),
                           {{"glint:frame", std::to_string(frames[i])}, {"glint:preset", doc.name},
-                           {"glint:view", std::string(render::debugViewName(*view))},
-                           {"glint:lookup", std::string(render::lookupName(*lookup))}});
+                           {"glint:view", std::string(render::debugViewName(setup.view))},
+                           {"glint:lookup", std::string(render::lookupName(setup.lookup))}});
         ++done;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (!a.quiet) std::cout << file << std::endl;
@@ -287,6 +327,11 @@ int runRender(const RenderArgs& a) {
     if (!a.quiet && a.progress == "text" && frames.size() > 1)
         std::cerr << "rendered " << done << " frames (" << skipped << " skipped) in " << elapsed << " s on "
                   << render::Renderer::contextDescription() << std::endl;
+    if (!a.manifest.empty()) {
+        std::vector<ManifestEntry> entries;
+        for (std::size_t i = 0; i < frames.size(); ++i) entries.push_back({frames[i], setup.files[i]});
+        writeManifest(a.manifest, a.preset, renderOptionsJson(a), frames, entries);
+    }
     if (!a.quiet && a.progress == "json")
         std::cerr << nlohmann::json{{"event", "done"}, {"frames", done}, {"skipped", skipped}, {"seconds", elapsed}}.dump() << std::endl;
     return kExitOk;

@@ -19,7 +19,7 @@ set_tests_properties(farm_cluster_start PROPERTIES FIXTURES_SETUP slurm LABELS f
 set_tests_properties(farm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm LABELS farm ENVIRONMENT "${GLINT_FARM_ENV}"
                      RESOURCE_LOCK slurm)
 
-foreach(t plan_checks verify_catches slurm_bake slurm_cancel)
+foreach(t plan_checks verify_catches slurm_bake slurm_cancel slurm_kill_running slurm_render)
   add_test(NAME farm_${t} COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/farm_tests.sh" ${t})
   set_tests_properties(farm_${t} PROPERTIES FIXTURES_REQUIRED slurm LABELS farm RESOURCE_LOCK slurm
                        ENVIRONMENT "${GLINT_FARM_ENV}")

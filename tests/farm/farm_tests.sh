@@ -91,6 +91,70 @@ slurm_cancel)
   same_images "$work/single" "$work/farm" 240
   ;;
 
+# One array task killed while it runs (scancel mid-chunk, after its first frames are
+# written): verify reports the chunk's frames (the finished ones are unproven without the
+# chunk's manifest), the resubmission completes the shot to the same bytes.
+slurm_kill_running)
+  "$GLINT" farm plan "$animated" --frames 1-240 --chunk 120 --name ring --size 96 --layout exr-cube --threads 1 \
+      --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --max-running 1
+  job="$(head -n 1 "$work/last.txt")"
+  log="$work/logs/ring-${job}_0.log"
+  # Task 0 runs alone (--max-running 1): wait for its third frame, then kill it.
+  until [ -f "$log" ] && [ "$(grep -c '"event":"frame"' "$log")" -ge 3 ]; do
+    scontrol show job "${job}_0" | grep -q 'JobState=COMPLETED' && fail "task 0 finished before it could be killed"
+    sleep 0.1
+  done
+  scancel "${job}_0"
+  wait_job "$job"
+  scontrol show job "${job}_0" | grep -q 'JobState=CANCELLED' || { scontrol show job "${job}_0" >&2; fail "task 0 was not cancelled"; }
+  scontrol show job "${job}_1" | grep -q 'JobState=COMPLETED' || { scontrol show job "${job}_1" >&2; fail "task 1 should complete"; }
+  [ ! -e "$work/farm/ring.1-120.manifest.json" ] || fail "the killed chunk wrote its manifest"
+  written="$(ls "$work"/farm/ring.0*.exr | wc -l)"
+  [ "$written" -lt 240 ] || fail "the killed task wrote every frame"
+  # No file of the killed chunk is broken under its final name.
+  for f in "$work"/farm/ring.0*.exr; do exrheader "$f" >/dev/null 2>&1 || fail "$f is not a complete EXR"; done
+  expect_code 1 "$GLINT" farm verify "$work/ring.json"
+  expect_text "ring: 120 of 240 frames complete"
+  expect_text "unverified (chunk without manifest): 1-"
+  expect_text "resubmit: 1-120"
+  expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --frames 1-120 --wait
+  expect_code 0 "$GLINT" farm verify "$work/ring.json"
+  "$GLINT" bake "$animated" --frames 1-240 --size 96 --layout exr-cube --threads 2 -q --out "$work/single/ring.####.exr"
+  same_images "$work/single" "$work/farm" 240
+  ;;
+
+# A render planned in chunks (a turntable: each chunk turns as the whole shot does) through
+# Slurm, verified, and byte-identical to one glint render; a render's manifest is not a bake's.
+slurm_render)
+  render_opts=(--size 96x54 --samples 1 --cube-size 64 --turntable)
+  expect_code 0 "$GLINT" farm plan render "$animated" --frames 1-12 --chunk 4 --name turn "${render_opts[@]}" \
+      --out "$work/farm/turn.####.png" --plan "$work/turn.json"
+  expect_text "chunk 2: frames 9-12 (4 files)"
+  expect_text "render $animated --out '$work/farm/turn.####.png'"
+  expect_text "--turntable-frames 1-12 --frames 9-12 --resume --progress json --manifest $work/farm/turn.9-12.manifest.json"
+  grep -q '"command": "render"' "$work/turn.json" || fail "the plan's command is render"
+  expect_code 0 "$GLINT" farm submit "$work/turn.json" --scheduler slurm --cpus-per-task 1 --wait
+  expect_code 0 "$GLINT" farm verify "$work/turn.json"
+  expect_text "turn: 12 of 12 frames complete"
+  "$GLINT" render "$animated" --frames 1-12 "${render_opts[@]}" -q --out "$work/single/turn.####.png"
+  same_images "$work/single" "$work/farm" 12
+  # A frame rendered at another size is caught; so is a chunk whose manifest is a bake's.
+  "$GLINT" render "$animated" --frame 6 --size 64x36 --samples 1 --cube-size 64 -q --out "$work/other/turn.####.png"
+  cp "$work/other/turn.0006.png" "$work/farm/turn.0006.png"
+  expect_code 1 "$GLINT" farm verify "$work/turn.json"
+  expect_text "turn.0006.png: frame 6: is 64x36, the plan expects 96x54"
+  expect_text "bad: 6"
+  # Usage errors of the render options exit 2 and write no plan.
+  expect_code 2 "$GLINT" farm plan render "$animated" --frames 1-12 --chunk 4 --size 96 --out "$work/bad/t.####.png" --plan "$work/bad.json"
+  expect_text "--size"
+  expect_code 2 "$GLINT" farm plan render "$animated" --frames 1-12 --chunk 4 --out "$work/bad/t.####.exr" --plan "$work/bad.json"
+  expect_text ".png or .tif"
+  expect_code 2 "$GLINT" farm plan render "$animated" --frames 1-12 --out "$work/bad/t.####.png" --plan "$work/bad.json"
+  expect_text "--chunk"
+  [ ! -e "$work/bad.json" ] || fail "a refused plan wrote a file"
+  ;;
+
 # verify catches a missing frame, a truncated file and a frame of another preset; the
 # range it reports, resubmitted after --delete-bad, completes the shot.
 verify_catches)
