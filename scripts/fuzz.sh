@@ -105,6 +105,10 @@ run_one() {
   return "$status"
 }
 
+# OpenImageIO's own leak on damaged images (tests/lsan.supp, as for the unit tests): the
+# image and mesh harnesses decode damaged files on purpose.
+export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+
 failed=()
 for n in "${names[@]}"; do
   if [ "$mode" = ci ]; then

@@ -16,11 +16,11 @@ target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(glint_unit_tests glint glint_resources)
 glint_set_warnings(glint_unit_tests)
-# tests/unit/lsan.supp: OpenImageIO's own leak on damaged files (the sanitizer pass; the
+# tests/lsan.supp: OpenImageIO's own leak on damaged files (the sanitizer pass; the
 # glint processes the tests start inherit it).
 gtest_discover_tests(glint_unit_tests
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-  PROPERTIES LABELS unit ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/unit/lsan.supp"
+  PROPERTIES LABELS unit ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
   DISCOVERY_TIMEOUT 60)
 
 # glint-player under Xvfb (label player). Xvfb instances started at once race for a
