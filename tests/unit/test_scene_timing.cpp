@@ -295,5 +295,24 @@ TEST_F(SceneTiming, CliChunksImportSceneAndFpsWarning) {
     EXPECT_NE(warned.output.find("glint: warning: " + shot.string()), std::string::npos) << warned.output;
 }
 
+// glint import-scene writes one key per frame and curve: a range longer than a preset may
+// hold (limits::kMaxFrameRangeLength) is refused before the shot is sampled, exit 2,
+// nothing written (it used to sample 100,001+ frames and write a preset Glint refused).
+TEST_F(SceneTiming, ImportSceneRefusesMoreFramesThanAPresetHolds) {
+    const std::string glint = GLINT_CLI_PATH;
+    const fs::path preset = dir / "timing.json";
+    savePreset(shotPreset(kShotFps), preset);
+    const fs::path out = dir / "long.json";
+    const test::CliRun r = test::runCommand(glint + " import-scene " + preset.string() + " --scene " + shot.string() +
+                                            " --frames 1-100001 --out " + out.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("100000"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    const test::CliRun ok = test::runCommand(glint + " import-scene " + preset.string() + " --scene " + shot.string() +
+                                             " --frames 1-30 --out " + out.string());
+    EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
 }  // namespace
 }  // namespace glint
