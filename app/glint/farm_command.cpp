@@ -507,14 +507,10 @@ int runVerify(const FarmArgs& a) {
             }
             std::string why = stale;
             if (why.empty()) {
-                try {
-                    const StoredImage img = readStoredImage(f.path);
-                    if (img.width != f.width || img.height != f.height)
-                        why = "is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                              ", the plan expects " + std::to_string(f.width) + "x" + std::to_string(f.height);
-                } catch (const InputError& e) {
-                    why = "not a complete image (truncated?): " + e.diagnostics().front().message;
-                }
+                // Decoded whole (in bands) at the planned size: Glint's own output, so not
+                // held to the limits of textures from the internet.
+                why = imageFileProblem(f.path, f.width, f.height);
+                if (!why.empty() && why.rfind("is ", 0) != 0) why = "not a complete image (truncated?): " + why;
             }
             if (why.empty() && manifest) {
                 const auto it = manifest->files.find(f.path);

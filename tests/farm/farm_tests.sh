@@ -143,7 +143,7 @@ slurm_render)
   "$GLINT" render "$animated" --frame 6 --size 64x36 --samples 1 --cube-size 64 -q --out "$work/other/turn.####.png"
   cp "$work/other/turn.0006.png" "$work/farm/turn.0006.png"
   expect_code 1 "$GLINT" farm verify "$work/turn.json"
-  expect_text "turn.0006.png: frame 6: is 64x36, the plan expects 96x54"
+  expect_text "turn.0006.png: frame 6: is 64x36, expected 96x54"
   expect_text "bad: 6"
   # Usage errors of the render options exit 2 and write no plan.
   expect_code 2 "$GLINT" farm plan render "$animated" --frames 1-12 --chunk 4 --size 96 --out "$work/bad/t.####.png" --plan "$work/bad.json"

@@ -258,6 +258,38 @@ TEST_F(AssetSafety, PlyValuesThatOpenMeshCannotReadAreRefusedTheSameWayEveryTime
     }
 }
 
+// Found by the 10-minute fuzz runs (tests/fuzz/corpus/mesh_*/regress-*): what the pre-scans
+// accepted and OpenMesh then misread.
+TEST_F(AssetSafety, FuzzFoundOffPlyAndObjHeadersAreRefusedBeforeOpenMesh) {
+    const struct {
+        const char* name;
+        std::string body;
+        const char* where;
+        const char* says;
+    } cases[] = {
+        // OFF: an edge count that is not a number left OpenMesh's counts unset (a 15 GB reserve).
+        {"e.off", std::string("OFF 0 0 \x07\x8b#x\n"), "line 1", "three whole numbers"},
+        {"two.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "line 2", "three whole numbers"},
+        // PLY: an element with a count but no property (41 GB reserved from 424 bytes) and
+        // an element declared twice.
+        {"noprop.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 433333333\nend_header\n", "",
+         "element 'vertex' has no properties"},
+        {"twice.ply",
+         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+         "element vertex 3\nproperty float x\nend_header\n0 0 0\n",
+         "line 7", "declared twice"},
+        // OBJ: a comment after a face's corners, which OpenMesh reads as corners (vertex -1).
+        {"comment.obj", "v 0 1 0\nv 0 1 0\nvt 1 0\nv 0 1 0\nf 1/ 2 3#b i/4\n", "line 5", "comment after a face"},
+    };
+    for (const auto& c : cases) {
+        const fs::path p = dir / c.name;
+        writeBytes(p, c.body);
+        const Diagnostic d = meshError(p);
+        EXPECT_EQ(d.where, c.where) << c.name << " -> " << d.message;
+        EXPECT_TRUE(contains(d.message, c.says)) << c.name << " -> " << d.message;
+    }
+}
+
 // ---- "Meshes" ----------------------------------------------------------------------------------
 
 TEST_F(AssetSafety, DeepNodeChainsAreRefusedBeforeAssimpRecurses) {
@@ -596,17 +628,27 @@ TEST_F(AssetSafety, TextureReadingRefusesDevicesWrongContentAndHugeHeaders) {
         return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
                            static_cast<char>(v)};
     };
-    bytes.replace(16, 8, be(20000) + be(20000));
-    std::uint32_t crc = 0xFFFFFFFFu;
-    for (std::size_t i = 12; i < 29; ++i) {   // "IHDR" and its 13 bytes
-        crc ^= static_cast<unsigned char>(bytes[i]);
-        for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    bytes.replace(29, 4, be(crc ^ 0xFFFFFFFFu));
+    const auto announce = [&](std::uint32_t side, const fs::path& to) {
+        bytes.replace(16, 8, be(side) + be(side));
+        std::uint32_t crc = 0xFFFFFFFFu;
+        for (std::size_t i = 12; i < 29; ++i) {   // "IHDR" and its 13 bytes
+            crc ^= static_cast<unsigned char>(bytes[i]);
+            for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+        bytes.replace(29, 4, be(crc ^ 0xFFFFFFFFu));
+        writeBytes(to, bytes);
+    };
     const fs::path big = dir / "big.png";
-    writeBytes(big, bytes);
+    announce(20000, big);
     d = inputError(big, [&] { (void)readStoredImage(big); });
     EXPECT_TRUE(contains(d.message, "20000 x 20000")) << d.message;
+    // Within the side and sample limits, but 4096 x 4096 x 4 samples from a file of a few
+    // dozen bytes: refused from the header, before the gigabyte is allocated.
+    const fs::path tiny = dir / "tiny.png";
+    announce(4096, tiny);
+    d = inputError(tiny, [&] { (void)readStoredImage(tiny); });
+    EXPECT_TRUE(contains(d.message, "4096 x 4096")) << d.message;
+    EXPECT_TRUE(contains(d.message, "more than a file of " + std::to_string(bytes.size()) + " bytes can hold")) << d.message;
 }
 
 // ---- the CLI ----------------------------------------------------------------------------------

@@ -133,11 +133,21 @@ std::string imageFileProblem(const std::filesystem::path& path, int width, int h
         for (const auto& [key, value] : attributes)
             if (const std::string got = spec.get_string_attribute(key); got != value)
                 return key + " is '" + got + "', expected '" + value + "'";
-    // Decoding every pixel is what finds a truncated or damaged body behind a good header.
-    std::vector<float> pixels(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
-                              static_cast<std::size_t>(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
-        return "damaged: " + oneLine(in->geterror());
+    // Decoding every pixel is what finds a truncated or damaged body behind a good header;
+    // in bands of rows, so that checking a 8192 cube costs a band's memory, not the image's.
+    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth != 1) return "not a 2D image";
+    const std::size_t rowSamples = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.nchannels);
+    constexpr std::size_t kBandSamples = std::size_t{1} << 22;
+    // Tiled files are read a whole row of tiles at a time (OpenImageIO reads tiles whole).
+    const int step = std::max(spec.tile_height > 0 ? spec.tile_height : 1,
+                              static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(spec.height),
+                                                                     std::max<std::size_t>(1, kBandSamples / rowSamples))));
+    std::vector<float> band(rowSamples * static_cast<std::size_t>(step));
+    for (int y = spec.y; y < spec.y + spec.height; y += step) {
+        const int end = std::min(y + step, spec.y + spec.height);
+        if (!in->read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, band.data()))
+            return "damaged: " + oneLine(in->geterror());
+    }
     in->close();
     return {};
 }
@@ -375,7 +385,7 @@ std::string imageReaderFor(const std::filesystem::path& path, std::string& shown
 
 StoredImage readStoredImage(const std::filesystem::path& path) {
     const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
-    (void)checkedAssetFileSize(path);   // a regular file (no device, FIFO), within the size limit
+    const std::uintmax_t fileBytes = checkedAssetFileSize(path);   // a regular file (no device, FIFO), within the size limit
     std::string shownFormat;
     const std::string reader = imageReaderFor(path, shownFormat);
     if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
@@ -397,6 +407,15 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
              std::to_string(spec.nchannels) + " channels" + (spec.depth != 1 ? " in a volume" : std::string()) +
              "; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) + " pixels a side and " +
              std::to_string(asset_limits::kMaxImageSamples) + " samples");
+    const std::uint64_t samples = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
+                                  static_cast<std::uint64_t>(spec.nchannels);
+    const std::uint64_t allowance = std::max(asset_limits::kMinImageSampleAllowance,
+                                             static_cast<std::uint64_t>(fileBytes) * asset_limits::kMaxImageSamplesPerFileByte);
+    if (samples > allowance)
+        fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
+             std::to_string(spec.nchannels) + " channels, more than a file of " + std::to_string(fileBytes) +
+             " bytes can hold (at most " + std::to_string(asset_limits::kMaxImageSamplesPerFileByte) +
+             " samples per byte): a damaged or hostile header");
     StoredImage img;
     img.width = spec.width;
     img.height = spec.height;

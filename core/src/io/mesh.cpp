@@ -166,9 +166,13 @@ public:
     bool next() {
         if (!std::getline(in_, line_)) return false;
         ++number_;
+        trailingComment_ = false;
         if (comment_ != '\0') {
             const auto c = line_.find(comment_);
-            if (c != std::string::npos) line_.erase(c);
+            if (c != std::string::npos) {
+                trailingComment_ = line_.find_first_not_of(" \t") < c;
+                line_.erase(c);
+            }
         }
         if (!line_.empty() && line_.back() == '\r') line_.pop_back();
         return true;
@@ -180,6 +184,8 @@ public:
         return false;
     }
     const std::string& line() const { return line_; }
+    // The line had a comment after some text (removed from line()).
+    bool hadTrailingComment() const { return trailingComment_; }
     std::size_t number() const { return number_; }
     std::istream& stream() { return in_; }
 
@@ -188,6 +194,7 @@ private:
     char comment_;
     std::string line_;
     std::size_t number_ = 0;
+    bool trailingComment_ = false;
 };
 
 // Parses three finite coordinates from t[first..first+2].
@@ -244,6 +251,10 @@ void prescanObj(const fs::path& file, const AssetAccess& access) {
             const fs::path lib = resolveAssetReference(file, name, access, lineRef(in.number()));
             (void)checkedAssetFileSize(lib);
         } else if (kw == "f") {
+            // OpenMesh reads a face line to its end, a '#' and what follows included (as
+            // corners that are not numbers: vertex -1, undefined behaviour in OpenMesh).
+            if (in.hadTrailingComment())
+                fail(file, lineRef(in.number()), "a comment after a face's corners: put it on a line of its own");
             if (t.size() < 4)
                 fail(file, lineRef(in.number()),
                      "face needs at least 3 vertices, found " + std::to_string(t.size() - 1));
@@ -374,9 +385,12 @@ bool prescanOff(const fs::path& file, std::string& binaryAsText) {
         counts = t;
         countsLine = in.number();
     }
-    long long nv = 0, nf = 0;
-    if (counts.size() < 2 || !parseInt(counts[0], nv) || !parseInt(counts[1], nf) || nv < 0 || nf < 0)
-        fail(file, lineRef(countsLine), "expected the vertex, face and edge counts");
+    // Exactly three whole numbers: what OpenMesh reads when a count is missing or not a
+    // number is unset (a 15 GB reserve was seen).
+    long long nv = 0, nf = 0, ne = 0;
+    if (counts.size() != 3 || !parseInt(counts[0], nv) || !parseInt(counts[1], nf) || !parseInt(counts[2], ne) ||
+        nv < 0 || nf < 0 || ne < 0)
+        fail(file, lineRef(countsLine), "expected the vertex, face and edge counts (three whole numbers)");
     for (long long i = 0; i < nv; ++i) {
         if (!in.nextNonEmpty())
             fail(file, lineRef(in.number()),
@@ -490,9 +504,13 @@ void prescanPly(const fs::path& file, std::uintmax_t fileSize) {
                 fail(file, where, "unknown PLY format " + shown(t[1]));
         } else if (kw == "element") {
             PlyElement e;
-            if (t.size() < 3 || !parseInt(t[2], e.count) || e.count < 0)
+            if (t.size() != 3 || !parseInt(t[2], e.count) || e.count < 0)
                 fail(file, where, "element line needs a name and a count");
             e.name = std::string(t[1]);
+            if (!elements.empty() && elements.back().props.empty() && elements.back().count > 0)
+                fail(file, where, "element '" + elements.back().name + "' has no properties");
+            for (const PlyElement& other : elements)
+                if (other.name == e.name) fail(file, where, "element '" + e.name + "' is declared twice");
             elements.push_back(std::move(e));
         } else if (kw == "property") {
             if (elements.empty()) fail(file, where, "property before any element");
@@ -521,6 +539,10 @@ void prescanPly(const fs::path& file, std::uintmax_t fileSize) {
         }
     }
     if (format.empty()) fail(file, "", "PLY header has no format line");
+    // Every element with a count has data (a count with no property to read was reserved
+    // whole by OpenMesh: 41 GB from a 424-byte file).
+    if (!elements.empty() && elements.back().props.empty() && elements.back().count > 0)
+        fail(file, "", "element '" + elements.back().name + "' has no properties");
     for (const auto& e : elements) {
         if (e.name == "vertex" && std::any_of(e.props.begin(), e.props.end(), [](const PlyProperty& p) { return p.list; }))
             fail(file, "", "PLY vertex element with a list property is not supported");

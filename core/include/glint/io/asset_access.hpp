@@ -37,6 +37,12 @@ inline constexpr std::uint64_t kMaxUnbackedAccessorBytes = std::uint64_t{64} << 
 // Textures: the largest side, and pixels x channels (4-byte floats in memory).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr std::uint64_t kMaxImageSamples = std::uint64_t{1} << 28;   // 1 GiB of floats
+// ... and no more samples than the file's bytes can hold: no codec of the readers allowed
+// (deflate at most ~1032:1, LZW ~2730:1, RLE and JPEG less) decodes more than this many
+// samples per byte, so a header of a few hundred bytes cannot make Glint allocate a
+// gigabyte. Images of up to kMinImageSampleAllowance samples are never refused for it.
+inline constexpr std::uint64_t kMaxImageSamplesPerFileByte = 4096;
+inline constexpr std::uint64_t kMinImageSampleAllowance = std::uint64_t{1} << 24;
 }  // namespace asset_limits
 
 // Why `reference` (as written in `assetFile`, already URI-decoded) may not be read, or
