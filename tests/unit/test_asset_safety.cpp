@@ -649,6 +649,18 @@ TEST_F(AssetSafety, TextureReadingRefusesDevicesWrongContentAndHugeHeaders) {
     d = inputError(tiny, [&] { (void)readStoredImage(tiny); });
     EXPECT_TRUE(contains(d.message, "4096 x 4096")) << d.message;
     EXPECT_TRUE(contains(d.message, "more than a file of " + std::to_string(bytes.size()) + " bytes can hold")) << d.message;
+    // An OpenEXR header whose attribute announces 2^31 - 1 bytes in a 40-byte file (OpenEXR
+    // allocated what an attribute announced; found by fuzz_image): refused before OpenEXR.
+    std::string exr = std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("comments\0string\0", 16) +
+                      std::string("\xff\xff\xff\x7f", 4) + "0123456789AB";
+    const fs::path hugeAttribute = dir / "attribute.exr";
+    writeBytes(hugeAttribute, exr);
+    d = inputError(hugeAttribute, [&] { (void)readStoredImage(hugeAttribute); });
+    EXPECT_TRUE(contains(d.message, "attribute 'comments' announces 2147483647 bytes")) << d.message;
+    // The same check passes Glint's own EXR files.
+    const fs::path good = dir / "good.exr";
+    writeImage(good, 2, 2, rgba.data(), ImageWriteOptions::defaultsFor(ImageFormat::Exr));
+    EXPECT_EQ(readStoredImage(good).width, 2);
 }
 
 // ---- the CLI ----------------------------------------------------------------------------------

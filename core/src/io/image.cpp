@@ -381,6 +381,56 @@ std::string imageReaderFor(const std::filesystem::path& path, std::string& shown
     return {};
 }
 
+// OpenEXR headers: the attributes' declared sizes against the file, before OpenEXR
+// allocates them (a 93-byte file declaring a huge attribute made it allocate 330 MB).
+// Layout (openexr.com "OpenEXR file layout"): magic, version (4 bytes each), then per
+// part a list of attributes - name, type name (NUL-terminated, at most 255 bytes each),
+// int32 little-endian size, the value - ended by an empty name; a multi-part file (bit 12
+// of the version) ends its list of headers with an empty one. Empty: fine, else why not.
+std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(fileBytes, std::uintmax_t{64} << 20)));
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    const std::size_t n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    if (n < 8) return "the OpenEXR header is truncated";
+    const auto u8 = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
+    const bool multipart = (u8(5) & 0x10u) != 0;
+    std::size_t at = 8;
+    // A NUL-terminated name of at most 255 bytes at `at`; its length, or npos.
+    const auto name = [&]() -> std::size_t {
+        for (std::size_t k = 0; k < 256 && at + k < n; ++k)
+            if (bytes[at + k] == '\0') return k;
+        return std::string::npos;
+    };
+    for (int part = 0;; ++part) {
+        if (part > 10000) return "the OpenEXR file has too many parts";
+        std::size_t attributes = 0;
+        for (;; ++attributes) {
+            const std::size_t nameLength = name();
+            if (nameLength == std::string::npos) return "an OpenEXR attribute name is too long or truncated";
+            if (nameLength == 0) {
+                ++at;
+                break;
+            }
+            const std::string attribute(bytes.data() + at, nameLength);
+            at += nameLength + 1;
+            const std::size_t typeLength = name();
+            if (typeLength == std::string::npos || typeLength == 0)
+                return "the OpenEXR attribute '" + attribute + "' has no type name";
+            at += typeLength + 1;
+            if (at + 4 > n) return "the OpenEXR header is truncated";
+            const std::uint32_t size = u8(at) | (u8(at + 1) << 8) | (u8(at + 2) << 16) | (u8(at + 3) << 24);
+            at += 4;
+            if (size > fileBytes - std::min<std::uintmax_t>(fileBytes, at))
+                return "the OpenEXR attribute '" + attribute + "' announces " + std::to_string(size) +
+                       " bytes, more than the file holds";
+            if (at + size > n) return {};   // a header beyond what was read: sizes so far fit
+            at += size;
+        }
+        if (!multipart || attributes == 0) return {};
+    }
+}
+
 }  // namespace
 
 StoredImage readStoredImage(const std::filesystem::path& path) {
@@ -389,6 +439,8 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     std::string shownFormat;
     const std::string reader = imageReaderFor(path, shownFormat);
     if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
+    if (reader == "openexr")
+        if (const std::string why = exrHeaderProblem(path, fileBytes); !why.empty()) fail("cannot read image: " + why);
     auto in = OIIO::ImageInput::create(reader);
     if (!in) fail("cannot read image: no " + shownFormat + " reader: " + OIIO::geterror());
     OIIO::ImageSpec config;
