@@ -270,6 +270,8 @@ TEST_F(AssetSafety, FuzzFoundOffPlyAndObjHeadersAreRefusedBeforeOpenMesh) {
         // OFF: an edge count that is not a number left OpenMesh's counts unset (a 15 GB reserve).
         {"e.off", std::string("OFF 0 0 \x07\x8b#x\n"), "line 1", "three whole numbers"},
         {"two.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "line 2", "three whole numbers"},
+        // nOFF / 4OFF: higher-dimensional, left to OpenMesh unchecked (2 GB from 67 bytes).
+        {"n.off", "STnOFF BINARF\n4\n1 0 0\n", "line 1", "higher-dimensional OFF"},
         // PLY: an element with a count but no property (41 GB reserved from 424 bytes) and
         // an element declared twice.
         {"noprop.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 433333333\nend_header\n", "",

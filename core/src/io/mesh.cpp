@@ -374,8 +374,10 @@ bool prescanOff(const fs::path& file, std::string& binaryAsText) {
         binaryAsText = prescanOffBinary(file, kw);
         return true;
     }
+    // 4OFF (homogeneous) and nOFF (n-dimensional) are not 3D meshes: OpenMesh trusted their
+    // dimension and counts unchecked (2 GB from a 67-byte nOFF file, found by fuzz_mesh_off).
     if (kw.find('4') != std::string_view::npos || kw.find('n') != std::string_view::npos)
-        return true;   // higher-dimensional variants: left to OpenMesh
+        fail(file, lineRef(in.number()), "higher-dimensional OFF (" + shown(kw) + ") is not a 3D mesh: Glint reads OFF, COFF, NOFF, STOFF and their combinations");
     const std::size_t firstCoord = 0;
     std::vector<std::string_view> counts(t.begin() + 1, t.end());
     std::size_t countsLine = in.number();
