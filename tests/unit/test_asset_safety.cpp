@@ -272,6 +272,8 @@ TEST_F(AssetSafety, FuzzFoundOffPlyAndObjHeadersAreRefusedBeforeOpenMesh) {
         {"two.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "line 2", "three whole numbers"},
         // nOFF / 4OFF: higher-dimensional, left to OpenMesh unchecked (2 GB from 67 bytes).
         {"n.off", "STnOFF BINARF\n4\n1 0 0\n", "line 1", "higher-dimensional OFF"},
+        // Counts on the header line with nothing after them: OpenMesh misread them (7 GB).
+        {"empty.off", "OFF 0 0 0#\n", "line 1", "has no vertices"},
         // PLY: an element with a count but no property (41 GB reserved from 424 bytes) and
         // an element declared twice.
         {"noprop.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 433333333\nend_header\n", "",
@@ -659,6 +661,20 @@ TEST_F(AssetSafety, TextureReadingRefusesDevicesWrongContentAndHugeHeaders) {
     writeBytes(hugeAttribute, exr);
     d = inputError(hugeAttribute, [&] { (void)readStoredImage(hugeAttribute); });
     EXPECT_TRUE(contains(d.message, "attribute 'comments' announces 2147483647 bytes")) << d.message;
+    // A header without a dataWindow (OpenEXR allocated 2 GB for one of 682 bytes) and one
+    // whose dataWindow is larger than the limit are refused the same way.
+    const std::string channels = std::string("channels\0chlist\0", 16) + std::string("\x13\0\0\0", 4) +
+                                 std::string("R\0\x01\0\0\0\0\0\0\0\x01\0\0\0\x01\0\0\0\0", 19);
+    exr = std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + channels + std::string("\0", 1) + std::string(64, 'x');
+    writeBytes(hugeAttribute, exr);
+    d = inputError(hugeAttribute, [&] { (void)readStoredImage(hugeAttribute); });
+    EXPECT_TRUE(contains(d.message, "no dataWindow")) << d.message;
+    exr = std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + channels + std::string("dataWindow\0box2i\0", 17) +
+          std::string("\x10\0\0\0", 4) + std::string("\0\0\0\0\0\0\0\0\xff\xff\0\0\x01\0\0\0", 16) +
+          std::string("\0", 1) + std::string(64, 'x');
+    writeBytes(hugeAttribute, exr);
+    d = inputError(hugeAttribute, [&] { (void)readStoredImage(hugeAttribute); });
+    EXPECT_TRUE(contains(d.message, "dataWindow is 65536 x 2 pixels")) << d.message;
     // The same check passes Glint's own EXR files.
     const fs::path good = dir / "good.exr";
     writeImage(good, 2, 2, rgba.data(), ImageWriteOptions::defaultsFor(ImageFormat::Exr));

@@ -405,11 +405,15 @@ std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
     for (int part = 0;; ++part) {
         if (part > 10000) return "the OpenEXR file has too many parts";
         std::size_t attributes = 0;
+        bool hasChannels = false, hasDataWindow = false;
         for (;; ++attributes) {
             const std::size_t nameLength = name();
             if (nameLength == std::string::npos) return "an OpenEXR attribute name is too long or truncated";
             if (nameLength == 0) {
                 ++at;
+                if (attributes > 0 && (!hasChannels || !hasDataWindow))
+                    return std::string("the OpenEXR header has no ") + (hasChannels ? "dataWindow" : "channels") +
+                           " attribute";
                 break;
             }
             const std::string attribute(bytes.data() + at, nameLength);
@@ -425,6 +429,21 @@ std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
                 return "the OpenEXR attribute '" + attribute + "' announces " + std::to_string(size) +
                        " bytes, more than the file holds";
             if (at + size > n) return {};   // a header beyond what was read: sizes so far fit
+            if (attribute == "channels") hasChannels = true;
+            if (attribute == "dataWindow") {
+                // box2i: xMin, yMin, xMax, yMax (int32): the image's size, which OpenEXR
+                // sizes its tables by before any pixel is read.
+                if (size != 16) return "the OpenEXR dataWindow is not a box2i";
+                const auto i32 = [&](std::size_t k) {
+                    return static_cast<std::int32_t>(u8(k) | (u8(k + 1) << 8) | (u8(k + 2) << 16) | (u8(k + 3) << 24));
+                };
+                const std::int64_t w = std::int64_t{i32(at + 8)} - i32(at) + 1, h = std::int64_t{i32(at + 12)} - i32(at + 4) + 1;
+                if (w < 1 || h < 1 || w > asset_limits::kMaxImageSide || h > asset_limits::kMaxImageSide)
+                    return "the OpenEXR dataWindow is " + std::to_string(w) + " x " + std::to_string(h) +
+                           " pixels; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) +
+                           " pixels a side";
+                hasDataWindow = true;
+            }
             at += size;
         }
         if (!multipart || attributes == 0) return {};

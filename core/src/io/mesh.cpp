@@ -393,6 +393,9 @@ bool prescanOff(const fs::path& file, std::string& binaryAsText) {
     if (counts.size() != 3 || !parseInt(counts[0], nv) || !parseInt(counts[1], nf) || !parseInt(counts[2], ne) ||
         nv < 0 || nf < 0 || ne < 0)
         fail(file, lineRef(countsLine), "expected the vertex, face and edge counts (three whole numbers)");
+    // A mesh needs faces; and OpenMesh misreads counts on the header line with nothing after
+    // them ("OFF 0 0 0": a 7 GB reserve, found by fuzz_mesh_off).
+    if (nv == 0 || nf == 0) fail(file, lineRef(countsLine), "the OFF file has no " + std::string(nv == 0 ? "vertices" : "faces"));
     for (long long i = 0; i < nv; ++i) {
         if (!in.nextNonEmpty())
             fail(file, lineRef(in.number()),
