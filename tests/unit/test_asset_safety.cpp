@@ -653,6 +653,13 @@ TEST_F(AssetSafety, TextureReadingRefusesDevicesWrongContentAndHugeHeaders) {
     d = inputError(tiny, [&] { (void)readStoredImage(tiny); });
     EXPECT_TRUE(contains(d.message, "4096 x 4096")) << d.message;
     EXPECT_TRUE(contains(d.message, "more than a file of " + std::to_string(bytes.size()) + " bytes can hold")) << d.message;
+    // A PNG whose chunk after IHDR announces 1.7 GB in a file of a few hundred bytes
+    // (libpng allocated it; found by fuzz_image): refused before libpng.
+    std::string pngChunk = bytes.substr(0, 33) + be(1697972340) + "tEXt" + "Software" + std::string(1, '\0') + "x";
+    const fs::path hugeChunk = dir / "chunk.png";
+    writeBytes(hugeChunk, pngChunk);
+    d = inputError(hugeChunk, [&] { (void)readStoredImage(hugeChunk); });
+    EXPECT_TRUE(contains(d.message, "PNG chunk 'tEXt' at byte 33 announces 1697972340 bytes")) << d.message;
     // An OpenEXR header whose attribute announces 2^31 - 1 bytes in a 40-byte file (OpenEXR
     // allocated what an attribute announced; found by fuzz_image): refused before OpenEXR.
     std::string exr = std::string("\x76\x2f\x31\x01\x02\x00\x00\x00", 8) + std::string("comments\0string\0", 16) +

@@ -450,6 +450,30 @@ std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
     }
 }
 
+// PNG chunks: each declared length must fit in the file, before libpng allocates it (a
+// 345-byte PNG whose tEXt chunk declared 1.7 GB took 2 GB; found by fuzz_image). Layout:
+// the 8-byte signature, then chunks of a 4-byte big-endian length, a 4-byte type, the
+// data and a 4-byte CRC, up to IEND. Empty: fine, else why not.
+std::string pngChunkProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::uintmax_t at = 8;
+    for (int chunks = 0; at + 8 <= fileBytes; ++chunks) {
+        if (chunks > 1'000'000) return "the PNG file has too many chunks";
+        std::array<unsigned char, 8> h{};
+        in.seekg(static_cast<std::streamoff>(at));
+        if (!in.read(reinterpret_cast<char*>(h.data()), 8)) return {};
+        const std::uint32_t length = (std::uint32_t{h[0]} << 24) | (std::uint32_t{h[1]} << 16) |
+                                     (std::uint32_t{h[2]} << 8) | std::uint32_t{h[3]};
+        const std::string type(reinterpret_cast<const char*>(h.data()) + 4, 4);
+        if (length > fileBytes - at - 8)
+            return "the PNG chunk '" + type + "' at byte " + std::to_string(at) + " announces " + std::to_string(length) +
+                   " bytes, more than the file holds";
+        if (type == "IEND") return {};
+        at += 12 + std::uintmax_t{length};
+    }
+    return {};
+}
+
 }  // namespace
 
 StoredImage readStoredImage(const std::filesystem::path& path) {
@@ -460,6 +484,8 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
     if (reader == "openexr")
         if (const std::string why = exrHeaderProblem(path, fileBytes); !why.empty()) fail("cannot read image: " + why);
+    if (reader == "png")
+        if (const std::string why = pngChunkProblem(path, fileBytes); !why.empty()) fail("cannot read image: " + why);
     auto in = OIIO::ImageInput::create(reader);
     if (!in) fail("cannot read image: no " + shownFormat + " reader: " + OIIO::geterror());
     OIIO::ImageSpec config;
