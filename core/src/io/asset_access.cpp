@@ -7,21 +7,23 @@
 #include <cctype>
 #include <system_error>
 
+#include "asset_scan.hpp"
 #include "glint/error.hpp"
 
 namespace glint {
+
+std::string detail::quotedForMessage(std::string_view text, std::size_t maxLength) {
+    std::string out(text.substr(0, maxLength));
+    for (char& c : out)
+        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+    return "'" + out + (text.size() > maxLength ? "...'" : "'");
+}
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string shownRef(std::string_view s) {
-    constexpr std::size_t kMax = 120;
-    std::string out(s.substr(0, kMax));
-    for (char& c : out)
-        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-    return "'" + out + (s.size() > kMax ? "...'" : "'");
-}
+std::string shownRef(std::string_view s) { return detail::quotedForMessage(s, 120); }
 
 // The canonical form of an existing folder, or nothing.
 std::optional<fs::path> canonicalFolder(const fs::path& dir) {

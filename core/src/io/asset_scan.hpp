@@ -12,6 +12,10 @@
 
 namespace glint::detail {
 
+// `text` for an error message: in quotes, at most `maxLength` characters (then "..."),
+// unprintable bytes shown as '?'.
+std::string quotedForMessage(std::string_view text, std::size_t maxLength);
+
 // What the first bytes of a file look like ("glTF binary (GLB)", "PLY", "JSON", ...),
 // empty when none of the formats Glint knows.
 std::string sniffFormat(std::string_view head);

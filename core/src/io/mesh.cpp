@@ -149,13 +149,7 @@ bool parseInt(std::string_view t, long long& out) {
     return r.ec == std::errc() && r.ptr == t.data() + t.size();
 }
 
-std::string shown(std::string_view t) {
-    constexpr std::size_t kMax = 24;
-    std::string s(t.substr(0, kMax));
-    for (char& c : s)
-        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-    return "'" + s + (t.size() > kMax ? "...'" : "'");
-}
+std::string shown(std::string_view t) { return detail::quotedForMessage(t, 24); }
 
 // Reads lines, counting them, with '\r' and everything after `comment` removed.
 class Lines {
