@@ -372,6 +372,25 @@ TEST_F(AssetSafety, GlbChunkLengthsAreCheckedAgainstTheFileSize) {
     EXPECT_EQ(meshError(p).where, "buffers[0].byteLength");
 }
 
+TEST_F(AssetSafety, OffCountsOnTheHeaderLineAreReadAsCounts) {
+    // OpenMesh takes the line after the header as the counts: "OFF 4 1 0" then vertices
+    // gave an empty mesh, or (fuzz_mesh_off, tests/fuzz/corpus/mesh_off/regress-*) the
+    // first vertex "0 8 0" read as 8 faces and a coordinate as a corner count: 1.5 GB, 20 s.
+    const fs::path p = dir / "header.off";
+    writeBytes(p, "OFF 4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    MeshData m = loadMesh(p);
+    EXPECT_EQ(m.positions.size(), 4u);
+    EXPECT_EQ(m.triangleCount(), 2u);
+    writeBytes(p, "# made by hand\nOFF # keyword\n4 1 0\n0 0 0\n1 0 0 # a comment\n1 1 0\n0 1 0\n\n4 0 1 2 3\n");
+    m = loadMesh(p);
+    EXPECT_EQ(m.positions.size(), 4u);
+    EXPECT_EQ(m.triangleCount(), 2u);
+    writeBytes(p, "OFF 4 1 0\n0 8 0\n1 0 0\n1 1 1\n0 111111111111111111111111111111111111 0\n4 0 1 2 3\n");
+    m = loadMesh(p);
+    EXPECT_EQ(m.positions.size(), 4u);
+    EXPECT_FLOAT_EQ(m.positions[0].y, 8.f);
+}
+
 TEST_F(AssetSafety, BinaryOffCountsAreCheckedBeforeOpenMeshLoops) {
     // 63-byte binary OFF files (OpenMesh looped for minutes on these).
     const auto off = [&](std::int32_t nv, std::int32_t nf) {
@@ -686,6 +705,60 @@ TEST_F(AssetSafety, TextureReadingRefusesDevicesWrongContentAndHugeHeaders) {
     const fs::path good = dir / "good.exr";
     writeImage(good, 2, 2, rgba.data(), ImageWriteOptions::defaultsFor(ImageFormat::Exr));
     EXPECT_EQ(readStoredImage(good).width, 2);
+}
+
+TEST_F(AssetSafety, BmpHeadersAreCheckedBeforeOpenImageIODecodesThem) {
+    const auto le = [](std::uint32_t v, int n) {
+        std::string s;
+        for (int i = 0; i < n; ++i) s += static_cast<char>((v >> (8 * i)) & 0xFFu);
+        return s;
+    };
+    // "BM", file size, reserved, pixel offset 54; a 40-byte info header; then the pixels.
+    const auto bmp = [&](std::int32_t w, std::int32_t h, std::uint32_t bpp, std::uint32_t compression,
+                         const std::string& pixels) {
+        std::string s = "BM" + le(static_cast<std::uint32_t>(54 + pixels.size()), 4) + le(0, 4) + le(54, 4);
+        s += le(40, 4) + le(static_cast<std::uint32_t>(w), 4) + le(static_cast<std::uint32_t>(h), 4) + le(1, 2) +
+             le(bpp, 2) + le(compression, 4) + le(static_cast<std::uint32_t>(pixels.size()), 4) + le(2835, 4) +
+             le(2835, 4) + le(0, 4) + le(0, 4);
+        return s + pixels;
+    };
+    const fs::path p = dir / "t.bmp";
+    // A real 2 x 2 24-bit BMP (rows padded to 4 bytes) reads; its top-down twin too.
+    const std::string rows = std::string("\x00\x00\xff\x00\xff\x00\x00\x00", 8) + std::string("\xff\x00\x00\xff\xff\xff\x00\x00", 8);
+    writeBytes(p, bmp(2, 2, 24, 0, rows));
+    StoredImage img = readStoredImage(p);
+    EXPECT_EQ(img.width, 2);
+    EXPECT_EQ(img.height, 2);
+    writeBytes(p, bmp(2, -2, 24, 0, rows));
+    EXPECT_EQ(readStoredImage(p).height, 2);
+    // Found by fuzz_image (tests/fuzz/corpus/image/regress-bmp-rle-width.bmp): a 59-byte
+    // BMP announcing 33554433 x 77 pixels, RLE8 at 24 bits per pixel; OpenImageIO decodes
+    // RLE inside open() and threw std::length_error out of it.
+    const char found[] =
+        "\x42\x4d\x46\x00\x00\x00\x00\x00\x00\x00\x36\x00\x30\x00\x28\x00"
+        "\x00\x00\x01\x00\x00\x02\x4d\x00\x00\x00\x01\x00\x18\x00\x01\x00"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x1a\x33\x80\x1a\x33"
+        "\x80\x00\x00\x1a\x33\x80\x1a\x33\x80\x00\x00";
+    writeBytes(p, std::string(found, sizeof found - 1));
+    Diagnostic d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "RLE8 compression with 24 bits per pixel")) << d.message;
+    EXPECT_TRUE(contains(imageFileProblem(p, 0, 0), "RLE8 compression with 24 bits per pixel"));
+    // The same mismatch at a size that OpenImageIO's open() decodes made its scanline
+    // reader crash (SIGSEGV): refused from the header.
+    writeBytes(p, bmp(16, 16, 24, 1, std::string("\x00\x01", 2)));
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "RLE8 compression with 24 bits per pixel")) << d.message;
+    // A well-formed RLE8 header, but 4096 x 4096 pixels from a few bytes: refused before
+    // OpenImageIO allocates them.
+    writeBytes(p, bmp(4096, 4096, 8, 1, std::string("\x00\x01", 2)));
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "4096 x 4096")) << d.message;
+    EXPECT_TRUE(contains(d.message, "more than a file of")) << d.message;
+    writeBytes(p, bmp(33554433, 77, 24, 0, rows));
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "33554433 x 77")) << d.message;
+    // farm verify's decoder reports such a file instead of crashing.
+    EXPECT_TRUE(contains(imageFileProblem(p, 0, 0), "33554433 x 77"));
 }
 
 // ---- the CLI ----------------------------------------------------------------------------------

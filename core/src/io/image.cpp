@@ -113,15 +113,21 @@ std::string oneLine(std::string text) {
     for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at)) text.replace(at, 1, "; ");
     return text;
 }
-}  // namespace
 
-std::string imageFileProblem(const std::filesystem::path& path, int width, int height,
-                             const std::vector<std::pair<std::string, std::string>>& attributes) {
+std::string imageReaderFor(const std::filesystem::path& path, std::string& shownFormat);
+std::string formatHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes);
+
+std::string decodedFileProblem(const std::filesystem::path& path, int width, int height,
+                               const std::vector<std::pair<std::string, std::string>>& attributes) {
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) return "missing";
     if (!std::filesystem::is_regular_file(status)) return "not a regular file";
-    if (std::filesystem::file_size(path, ec) == 0 || ec) return "empty file";
+    const std::uintmax_t fileBytes = std::filesystem::file_size(path, ec);
+    if (fileBytes == 0 || ec) return "empty file";
+    std::string shownFormat;
+    if (const std::string why = formatHeaderProblem(path, imageReaderFor(path, shownFormat), fileBytes); !why.empty())
+        return "damaged: " + why;
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) return "unreadable: " + oneLine(OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
@@ -150,6 +156,21 @@ std::string imageFileProblem(const std::filesystem::path& path, int width, int h
     }
     in->close();
     return {};
+}
+
+}  // namespace
+
+std::string imageFileProblem(const std::filesystem::path& path, int width, int height,
+                             const std::vector<std::pair<std::string, std::string>>& attributes) {
+    // A damaged file can make an OpenImageIO reader throw (std::length_error from a BMP
+    // header, found by fuzz_image): that is a problem of the file, not a crash.
+    try {
+        return decodedFileProblem(path, width, height, attributes);
+    } catch (const std::bad_alloc&) {
+        return "damaged: decoding it needs more memory than there is";
+    } catch (const std::exception& e) {
+        return "damaged: " + oneLine(e.what());
+    }
 }
 
 // [SECTION] writing
@@ -474,18 +495,70 @@ std::string pngChunkProblem(const std::filesystem::path& path, std::uintmax_t fi
     return {};
 }
 
-}  // namespace
+// How many samples (pixels x channels) a file of `fileBytes` may announce: a damaged or
+// hostile header announces far more than its bytes can hold (asset_limits, asset_access.hpp).
+std::uint64_t sampleAllowance(std::uintmax_t fileBytes) {
+    return std::max(asset_limits::kMinImageSampleAllowance,
+                    static_cast<std::uint64_t>(fileBytes) * asset_limits::kMaxImageSamplesPerFileByte);
+}
 
-StoredImage readStoredImage(const std::filesystem::path& path) {
+// BMP headers: OpenImageIO decodes a run-length-encoded BMP whole inside open(), sized by
+// the header, before the size can be checked (a 59-byte BMP announcing 33554433 x 77
+// pixels threw std::length_error out of open(); found by fuzz_image). Layout
+// (little-endian): "BM" and the rest of the 14-byte file header, then the DIB header,
+// starting with its uint32 size. A 12-byte core header holds uint16 width, height,
+// planes and bits per pixel from byte 18; the others int32 width and height (negative:
+// top-down) at bytes 18 and 22, uint16 planes and bits per pixel at 26 and 28, uint32
+// compression at 30. Empty: fine, else why not.
+std::string bmpHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<unsigned char, 34> h{};
+    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    const auto u16 = [&](std::size_t i) { return std::uint32_t{h[i]} | (std::uint32_t{h[i + 1]} << 8); };
+    const auto u32 = [&](std::size_t i) { return u16(i) | (u16(i + 2) << 16); };
+    if (n < 26) return "the BMP header is truncated";
+    const bool core = u32(14) == 12;   // BITMAPCOREHEADER
+    if (!core && n < 34) return "the BMP header is truncated";
+    const auto i32 = [&](std::size_t i) { return std::int64_t{static_cast<std::int32_t>(u32(i))}; };
+    const std::int64_t w = core ? std::int64_t{u16(18)} : i32(18);
+    std::int64_t rows = core ? std::int64_t{u16(20)} : i32(22);
+    if (rows < 0) rows = -rows;   // top-down
+    const std::uint32_t bpp = core ? u16(24) : u16(28);
+    const std::uint32_t compression = core ? 0 : u32(30);
+    if (bpp != 1 && bpp != 4 && bpp != 8 && bpp != 16 && bpp != 24 && bpp != 32)
+        return "the BMP header announces " + std::to_string(bpp) + " bits per pixel (BMP has 1, 4, 8, 16, 24 or 32)";
+    // Run-length encoding is defined for 8 bits (RLE8, 1) and 4 bits (RLE4, 2) per pixel
+    // only; OpenImageIO crashed (SIGSEGV) reading an RLE8 BMP of 24 bits per pixel.
+    if (compression > 3)
+        return "the BMP uses compression " + std::to_string(compression) +
+               " (JPEG or PNG inside BMP); Glint reads uncompressed, RLE and bit-field BMPs";
+    if ((compression == 1 && bpp != 8) || (compression == 2 && bpp != 4))
+        return "the BMP header announces " + std::string(compression == 1 ? "RLE8" : "RLE4") + " compression with " +
+               std::to_string(bpp) + " bits per pixel: a damaged header";
+    if (w < 1 || rows < 1 || w > asset_limits::kMaxImageSide || rows > asset_limits::kMaxImageSide)
+        return "the BMP header announces " + std::to_string(w) + " x " + std::to_string(rows) +
+               " pixels; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) +
+               " pixels a side";
+    // OpenImageIO holds up to 4 channels of a BMP.
+    const std::uint64_t samples = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(rows) * 4;
+    if (samples > sampleAllowance(fileBytes))
+        return "the BMP header announces " + std::to_string(w) + " x " + std::to_string(rows) +
+               " pixels, more than a file of " + std::to_string(fileBytes) + " bytes can hold: a damaged or hostile header";
+    return {};
+}
+
+// What the header checks above find in a file for `reader`; empty: nothing.
+std::string formatHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes) {
+    if (reader == "openexr") return exrHeaderProblem(path, fileBytes);
+    if (reader == "png") return pngChunkProblem(path, fileBytes);
+    if (reader == "bmp") return bmpHeaderProblem(path, fileBytes);
+    return {};
+}
+
+StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::string& reader,
+                                const std::string& shownFormat, std::uintmax_t fileBytes) {
     const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
-    const std::uintmax_t fileBytes = checkedAssetFileSize(path);   // a regular file (no device, FIFO), within the size limit
-    std::string shownFormat;
-    const std::string reader = imageReaderFor(path, shownFormat);
-    if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
-    if (reader == "openexr")
-        if (const std::string why = exrHeaderProblem(path, fileBytes); !why.empty()) fail("cannot read image: " + why);
-    if (reader == "png")
-        if (const std::string why = pngChunkProblem(path, fileBytes); !why.empty()) fail("cannot read image: " + why);
     auto in = OIIO::ImageInput::create(reader);
     if (!in) fail("cannot read image: no " + shownFormat + " reader: " + OIIO::geterror());
     OIIO::ImageSpec config;
@@ -506,9 +579,7 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
              std::to_string(asset_limits::kMaxImageSamples) + " samples");
     const std::uint64_t samples = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
                                   static_cast<std::uint64_t>(spec.nchannels);
-    const std::uint64_t allowance = std::max(asset_limits::kMinImageSampleAllowance,
-                                             static_cast<std::uint64_t>(fileBytes) * asset_limits::kMaxImageSamplesPerFileByte);
-    if (samples > allowance)
+    if (samples > sampleAllowance(fileBytes))
         fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
              std::to_string(spec.nchannels) + " channels, more than a file of " + std::to_string(fileBytes) +
              " bytes can hold (at most " + std::to_string(asset_limits::kMaxImageSamplesPerFileByte) +
@@ -526,6 +597,29 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     }
     in->close();
     return img;
+}
+
+}  // namespace
+
+StoredImage readStoredImage(const std::filesystem::path& path) {
+    const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
+    const std::uintmax_t fileBytes = checkedAssetFileSize(path);   // a regular file (no device, FIFO), within the size limit
+    std::string shownFormat;
+    const std::string reader = imageReaderFor(path, shownFormat);
+    if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
+    if (const std::string why = formatHeaderProblem(path, reader, fileBytes); !why.empty()) fail("cannot read image: " + why);
+    // OpenImageIO's readers may throw (std::length_error, std::bad_alloc) on damaged
+    // files the checks above do not foresee: reported as this file's error, not a crash.
+    try {
+        return readWithOpenImageIO(path, reader, shownFormat, fileBytes);
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        fail("cannot read image as " + shownFormat + ": it needs more memory than there is (a damaged file?)");
+    } catch (const std::exception& e) {
+        fail("cannot read image as " + shownFormat + ": " + e.what());
+    }
+    return {};
 }
 
 }  // namespace glint

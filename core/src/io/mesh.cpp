@@ -351,26 +351,27 @@ std::string prescanOffBinary(const fs::path& file, std::string_view kw) {
     return text.str();
 }
 
-// Returns true: OFF is handed to OpenMesh as text, ASCII OFF without its comments
-// (OpenMesh's OFF reader does not know them), binary OFF as `binaryAsText`.
-bool prescanOff(const fs::path& file, std::string& binaryAsText) {
+// The OFF text OpenMesh reads: binary OFF as `prescanOffBinary` writes it; ASCII OFF as
+// the lines checked here, without comments (OpenMesh's OFF reader does not know them) and
+// with the counts on a line of their own. OpenMesh reads the whole header line as the
+// keyword and the counts from the *next* line, so "OFF 3 1 0" followed by vertices was
+// misread: the first vertex taken as the counts (an empty mesh, or a coordinate taken as a
+// face's corner count: 1.5 GB and 20 s from a 79-byte file, found by fuzz_mesh_off).
+std::string prescanOff(const fs::path& file) {
     Lines in(file, '#');
     if (!in.nextNonEmpty()) fail(file, "", "the file has no OFF header");
     auto t = tokens(in.line());
-    const std::string_view kw = t.front();
+    const std::string kw(t.front());
     // [ST][C][N][4][n]OFF, optionally followed by BINARY.
     const bool isOff = kw.size() >= 3 && kw.substr(kw.size() - 3) == "OFF" &&
                        std::all_of(kw.begin(), kw.end() - 3, [](char c) {
                            return c == 'S' || c == 'T' || c == 'C' || c == 'N' || c == '4' || c == 'n';
                        });
     if (!isOff) fail(file, lineRef(in.number()), "not an OFF file: expected an OFF header, found " + shown(kw));
-    if (t.size() > 1 && t[1] == "BINARY") {
-        binaryAsText = prescanOffBinary(file, kw);
-        return true;
-    }
+    if (t.size() > 1 && t[1] == "BINARY") return prescanOffBinary(file, kw);
     // 4OFF (homogeneous) and nOFF (n-dimensional) are not 3D meshes: OpenMesh trusted their
     // dimension and counts unchecked (2 GB from a 67-byte nOFF file, found by fuzz_mesh_off).
-    if (kw.find('4') != std::string_view::npos || kw.find('n') != std::string_view::npos)
+    if (kw.find('4') != std::string::npos || kw.find('n') != std::string::npos)
         fail(file, lineRef(in.number()), "higher-dimensional OFF (" + shown(kw) + ") is not a 3D mesh: Glint reads OFF, COFF, NOFF, STOFF and their combinations");
     const std::size_t firstCoord = 0;
     std::vector<std::string_view> counts(t.begin() + 1, t.end());
@@ -387,14 +388,15 @@ bool prescanOff(const fs::path& file, std::string& binaryAsText) {
     if (counts.size() != 3 || !parseInt(counts[0], nv) || !parseInt(counts[1], nf) || !parseInt(counts[2], ne) ||
         nv < 0 || nf < 0 || ne < 0)
         fail(file, lineRef(countsLine), "expected the vertex, face and edge counts (three whole numbers)");
-    // A mesh needs faces; and OpenMesh misreads counts on the header line with nothing after
-    // them ("OFF 0 0 0": a 7 GB reserve, found by fuzz_mesh_off).
     if (nv == 0 || nf == 0) fail(file, lineRef(countsLine), "the OFF file has no " + std::string(nv == 0 ? "vertices" : "faces"));
+    std::string text = kw + "\n" + std::to_string(nv) + " " + std::to_string(nf) + " " + std::to_string(ne) + "\n";
     for (long long i = 0; i < nv; ++i) {
         if (!in.nextNonEmpty())
             fail(file, lineRef(in.number()),
                  "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices (truncated?)");
         checkCoordinates(file, in.number(), tokens(in.line()), firstCoord, "vertex");
+        text += in.line();
+        text += '\n';
     }
     for (long long i = 0; i < nf; ++i) {
         if (!in.nextNonEmpty())
@@ -416,20 +418,11 @@ bool prescanOff(const fs::path& file, std::string& binaryAsText) {
                      "face refers to vertex " + std::to_string(idx) + " but the file has " + std::to_string(nv) +
                          " vertices (index out of range)");
         }
+        text += in.line();
+        text += '\n';
     }
     if (in.stream().bad()) fail(file, "", "read error");
-    return true;
-}
-
-// The file without '#' comments and blank lines.
-std::string withoutComments(const fs::path& file) {
-    Lines in(file, '#');
-    std::string out;
-    while (in.nextNonEmpty()) {
-        out += in.line();
-        out += '\n';
-    }
-    return out;
+    return text;
 }
 
 // ---- PLY -------------------------------------------------------------------------------
@@ -951,10 +944,9 @@ MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) 
     detail::checkContentMatchesExtension(file, ext);
     if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file, access);
 
-    bool offText = false;
-    std::string offBinaryAsText;
+    std::string offText;  // OFF is handed to OpenMesh as checked text (prescanOff)
     if (ext == ".obj") prescanObj(file, access);
-    else if (ext == ".off") offText = prescanOff(file, offBinaryAsText);
+    else if (ext == ".off") offText = prescanOff(file);
     else if (ext == ".ply") prescanPly(file, size);
     else if (ext == ".stl") prescanStl(file, size);
     else prescanOm(file, size);
@@ -968,8 +960,8 @@ MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) 
         OpenMeshMessages capture;
         bool ok = false;
         try {
-            if (offText) {
-                std::istringstream text(offBinaryAsText.empty() ? withoutComments(file) : offBinaryAsText);
+            if (ext == ".off") {
+                std::istringstream text(offText);
                 ok = OpenMesh::IO::read_mesh(om, text, ".off", opt, true);
             } else {
                 ok = OpenMesh::IO::read_mesh(om, file.string(), opt, true);
