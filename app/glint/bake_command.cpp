@@ -132,6 +132,8 @@ void addBakeOptions(CLI::App* c, BakeArgs& a, bool outRequired) {
     group(c->add_option("--format", a.format, "png, exr or tif (default: from the pattern's extension)"));
     group(c->add_option("--depth", a.depth, "8 or 16 (PNG, TIFF), half or float (EXR, TIFF)"));
     group(c->add_option("--color", a.color, "srgb (default for PNG/TIFF) or linear (EXR is always linear)"));
+    group(c->add_option("--png-compression", a.pngCompression,
+                        "fast, default or small: zlib effort for every PNG the bake writes (same pixels; docs/cli.md)"));
     group(c->add_option("--latlong", a.latlong,
                         "Also write each frame as a 4N x 2N lat-long image (RGBA, OpenEXR orientation); a pattern like --out"));
     group(c->add_option("--preview", a.preview,
@@ -176,6 +178,11 @@ BakeSetup prepareBake(const BakeArgs& a) {
     if (!a.color.empty()) {
         job.color = encodingFromName(a.color);
         if (!job.color) throw usage("--color", "unknown colour encoding '" + a.color + "' (known: srgb, linear)");
+    }
+    if (!a.pngCompression.empty()) {
+        job.pngCompression = pngCompressionFromName(a.pngCompression);
+        if (!job.pngCompression)
+            throw usage("--png-compression", "unknown PNG compression '" + a.pngCompression + "' (known: fast, default, small)");
     }
     job.latlong = a.latlong;
     job.preview = a.preview;

@@ -41,6 +41,7 @@ struct BakeArgs {
     std::string format;     // png | exr | tif; default from the pattern's extension
     std::string depth;      // 8 | 16 | half | float
     std::string color;      // srgb | linear
+    std::string pngCompression;   // fast | default | small
     std::string latlong;    // optional lat-long image (data: RGBA, OpenEXR orientation)
     std::string preview;    // optional opaque lat-long picture for people
     std::string node;       // guide_sphere node to bake

@@ -27,7 +27,7 @@ json bakeOptionsJson(const BakeArgs& a) {
         {"camera", &a.camera},   {"light", &a.light},         {"light_dir", &a.lightDir},
         {"scene", &a.scene},     {"scene_camera", &a.sceneCamera}, {"scene_light", &a.sceneLight},
         {"scene_node", &a.sceneNode}, {"format", &a.format},  {"depth", &a.depth},
-        {"color", &a.color},     {"latlong", &a.latlong},     {"preview", &a.preview},
+        {"color", &a.color},     {"png_compression", &a.pngCompression}, {"latlong", &a.latlong}, {"preview", &a.preview},
         {"node", &a.node}};
     for (const auto& [key, value] : strings)
         if (!value->empty()) o[key] = *value;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -133,6 +134,35 @@ TEST(Cli, MinimalPresetFromTheReadmeBakes) {
     EXPECT_TRUE(fs::exists(dir / "m_pz.tif"));
 }
 
+TEST(Cli, PngCompressionChangesTheFilesNotThePixels) {
+    // --png-compression fast|default|small: default is the files of a bake without it.
+    const fs::path dir = test::scratchDir("cli_png_compression");
+    std::map<std::string, std::uintmax_t> sizes;
+    for (const std::string c : {"", "fast", "default", "small"}) {
+        const std::string name = c.empty() ? "none" : c;
+        const CliRun r = runGlint("bake " + angelRing() + " --size 64 -q --out " + (dir / (name + "_{face}.png")).string() +
+                                  " --latlong " + (dir / (name + "_ll.png")).string() +
+                                  (c.empty() ? std::string() : " --png-compression " + c));
+        ASSERT_EQ(r.code, 0) << r.output;
+        sizes[name] = fs::file_size(dir / (name + "_pz.png")) + fs::file_size(dir / (name + "_ll.png"));
+    }
+    const auto bytes = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    };
+    for (const std::string file : {"_pz.png", "_ll.png"}) {
+        EXPECT_EQ(bytes(dir / ("none" + file)), bytes(dir / ("default" + file))) << file;
+        const StoredImage ref = readStoredImage(dir / ("default" + file));
+        for (const std::string c : {"fast", "small"}) {
+            const StoredImage img = readStoredImage(dir / (c + file));
+            EXPECT_EQ(img.pixels, ref.pixels) << c << file;
+            EXPECT_NE(bytes(dir / (c + file)), bytes(dir / ("default" + file))) << c << file;
+        }
+    }
+    EXPECT_GT(sizes["fast"], sizes["default"]);
+    EXPECT_LE(sizes["small"], sizes["default"]);
+}
+
 TEST(Cli, BadUsageExitsTwoAndWritesNothing) {
     const fs::path dir = test::scratchDir("cli_bad");
     const std::string out = " --out " + (dir / "o" / "x_{face}.png").string();
@@ -154,6 +184,9 @@ TEST(Cli, BadUsageExitsTwoAndWritesNothing) {
         {"bake " + angelRing() + " --size 16 --node nope" + out, "nope"},
         {"bake " + angelRing() + " --size 16 --threads 0" + out, "--threads"},
         {"bake " + angelRing() + " --size 16 --out /proc/glint_{face}.png", "/proc"},
+        {"bake " + angelRing() + " --size 16 --png-compression tiny" + out, "--png-compression"},
+        {"bake " + angelRing() + " --size 16 --png-compression fast --out " + (dir / "o" / "x_{face}.exr").string(),
+         "writes no PNG"},
     };
     for (const Case& c : cases) {
         const CliRun r = runGlint(c.args);

@@ -111,6 +111,13 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     color_->addItem(QStringLiteral("srgb"), QStringLiteral("srgb"));
     color_->addItem(QStringLiteral("linear"), QStringLiteral("linear"));
     form->addRow(tr("Colour"), color_);
+    pngCompression_ = new QComboBox(what);
+    pngCompression_->setObjectName(QStringLiteral("pngCompression"));
+    pngCompression_->addItem(tr("default (zlib level 6)"), QString());
+    pngCompression_->addItem(tr("fast (larger files)"), QStringLiteral("fast"));
+    pngCompression_->addItem(tr("small (slower)"), QStringLiteral("small"));
+    pngCompression_->setToolTip(tr("How hard PNG files are compressed; the pixels are the same"));
+    form->addRow(tr("PNG compression"), pngCompression_);
     folder_ = new QLineEdit(what);
     folder_->setObjectName(QStringLiteral("folder"));
     auto* folderRow = new QHBoxLayout;
@@ -246,7 +253,7 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     const auto updateCommand = [this] { command_->setText(commandLine()); };
     for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})
         connect(e, &QLineEdit::textChanged, this, updateCommand);
-    for (QComboBox* c : {layout_, format_, depth_, color_, lightKind_, node_})
+    for (QComboBox* c : {layout_, format_, depth_, color_, pngCompression_, lightKind_, node_})
         connect(c, &QComboBox::currentIndexChanged, this, updateCommand);
     for (QSpinBox* s : {size_, maskHeight_, threads_}) connect(s, &QSpinBox::valueChanged, this, updateCommand);
     connect(resume_, &QCheckBox::toggled, this, updateCommand);
@@ -411,6 +418,9 @@ void ExportDialog::setJob(const BakeJob& job, const QString& folder, const QStri
     format_->setCurrentIndex(job.format ? format_->findData(q(formatName(*job.format))) : 0);
     depth_->setCurrentIndex(job.depth ? depth_->findData(q(depthName(*job.depth))) : 0);
     color_->setCurrentIndex(job.color ? color_->findData(q(encodingName(*job.color))) : 0);
+    pngCompression_->setCurrentIndex(
+        job.pngCompression && *job.pngCompression != PngCompression::Default
+            ? pngCompression_->findData(q(pngCompressionName(*job.pngCompression))) : 0);
     setFolder(folder);
     setPattern(pattern);
     latlong_->setText(QString::fromStdString(job.latlong));
@@ -447,6 +457,8 @@ BakeJob ExportDialog::job() const {
     if (const QString f = format_->currentData().toString(); !f.isEmpty()) j.format = formatFromName(f.toStdString());
     if (const QString d = depth_->currentData().toString(); !d.isEmpty()) j.depth = depthFromName(d.toStdString());
     if (const QString c = color_->currentData().toString(); !c.isEmpty()) j.color = encodingFromName(c.toStdString());
+    if (const QString c = pngCompression_->currentData().toString(); !c.isEmpty())
+        j.pngCompression = pngCompressionFromName(c.toStdString());
     const QDir folder(folder_->text().trimmed().isEmpty() ? QStringLiteral(".") : folder_->text().trimmed());
     const auto inFolder = [&](const QString& p) { return p.trimmed().isEmpty() ? std::string() : folder.filePath(p.trimmed()).toStdString(); };
     j.out = inFolder(pattern_->text());
@@ -479,6 +491,7 @@ QString ExportDialog::commandLine() const {
     add(QStringLiteral("--format"), format_->currentData().toString());
     add(QStringLiteral("--depth"), depth_->currentData().toString());
     add(QStringLiteral("--color"), color_->currentData().toString());
+    add(QStringLiteral("--png-compression"), pngCompression_->currentData().toString());
     add(QStringLiteral("--out"), folder.filePath(pattern_->text().trimmed()));
     if (!latlong_->text().trimmed().isEmpty()) add(QStringLiteral("--latlong"), folder.filePath(latlong_->text().trimmed()));
     if (!preview_->text().trimmed().isEmpty()) add(QStringLiteral("--preview"), folder.filePath(preview_->text().trimmed()));
@@ -620,7 +633,7 @@ void ExportDialog::storeSettings() const {
     QVariantMap v;
     for (const QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})
         v.insert(e->objectName(), e->text());
-    for (const QComboBox* c : {layout_, format_, depth_, color_, lightKind_}) v.insert(c->objectName(), c->currentIndex());
+    for (const QComboBox* c : {layout_, format_, depth_, color_, pngCompression_, lightKind_}) v.insert(c->objectName(), c->currentIndex());
     v.insert(node_->objectName(), node_->currentData());
     for (const QSpinBox* b : {size_, maskHeight_, threads_}) v.insert(b->objectName(), b->value());
     v.insert(resume_->objectName(), resume_->isChecked());
@@ -636,7 +649,7 @@ bool ExportDialog::loadSettings() {
     const QVariantMap all = studioSettings().value(QLatin1String(kExportSettings)).toMap();
     if (!all.contains(settingsFor_)) return false;
     const QVariantMap v = all.value(settingsFor_).toMap();
-    for (QComboBox* c : {layout_, format_, depth_, color_, lightKind_})
+    for (QComboBox* c : {layout_, format_, depth_, color_, pngCompression_, lightKind_})
         if (v.contains(c->objectName())) c->setCurrentIndex(std::clamp(v.value(c->objectName()).toInt(), 0, std::max(0, c->count() - 1)));
     node_->setCurrentIndex(std::max(0, node_->findData(v.value(node_->objectName()).toString())));
     for (QLineEdit* e : {frames_, folder_, pattern_, latlong_, preview_, camera_, light_, scene_, sceneCamera_, sceneLight_, sceneNode_})

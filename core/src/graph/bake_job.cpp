@@ -47,6 +47,7 @@ ImageWriteOptions writeOptionsFor(const fs::path& file, const BakeJob& job, cons
     ImageWriteOptions o = ImageWriteOptions::defaultsFor(*fmt);
     if (fromJob && job.depth) o.depth = *job.depth;
     if (fromJob && job.color) o.encoding = *job.color;
+    if (job.pngCompression) o.pngCompression = *job.pngCompression;
     if (const std::string p = o.problem(); !p.empty()) throw usage(fromJob ? "--depth/--color" : option, p);
     return o;
 }
@@ -98,6 +99,11 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
         previewPattern = OutputPattern::parse(job.preview, "--preview");
         p.previewOptions = writeOptionsFor(previewPattern->expand(1), job, "--preview", false);
     }
+    if (job.pngCompression && p.layoutOptions.format != ImageFormat::Png &&
+        (!p.latlongOptions || p.latlongOptions->format != ImageFormat::Png) &&
+        (!p.previewOptions || p.previewOptions->format != ImageFormat::Png))
+        throw usage("--png-compression", "the bake writes no PNG file (--out is " +
+                                             std::string(formatName(p.layoutOptions.format)) + ")");
     p.frames = job.frames;
     if (p.frames.empty()) p.frames = {original.frame};
     // Repeated frames are baked once, at their first place (as parseFrameRange gives them).

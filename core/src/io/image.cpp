@@ -72,6 +72,21 @@ std::optional<ColorEncoding> encodingFromName(std::string_view n) {
     return std::nullopt;
 }
 
+std::string_view pngCompressionName(PngCompression c) {
+    switch (c) {
+        case PngCompression::Fast: return "fast";
+        case PngCompression::Default: return "default";
+        case PngCompression::Small: return "small";
+    }
+    return "default";
+}
+
+std::optional<PngCompression> pngCompressionFromName(std::string_view n) {
+    for (const PngCompression c : {PngCompression::Fast, PngCompression::Default, PngCompression::Small})
+        if (n == pngCompressionName(c)) return c;
+    return std::nullopt;
+}
+
 ImageWriteOptions ImageWriteOptions::defaultsFor(ImageFormat f) {
     ImageWriteOptions o;
     o.format = f;
@@ -343,7 +358,14 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
     if (o.format != ImageFormat::Exr) spec.attribute("oiio:UnassociatedAlpha", 1);   // already un-premultiplied
     if (o.format == ImageFormat::Exr) spec.attribute("compression", "zip");
     if (o.format == ImageFormat::Tiff) spec.attribute("compression", "zip");
-    if (o.format == ImageFormat::Png) spec.attribute("png:compressionLevel", 6);
+    if (o.format == ImageFormat::Png) {
+        // zlib level and libpng row filters (OpenImageIO's png:filter takes libpng's
+        // PNG_FILTER_* bits: 8 none, 0xF8 all five; 0 leaves libpng's own choice).
+        const int level = o.pngCompression == PngCompression::Fast ? 1 : o.pngCompression == PngCompression::Small ? 9 : 6;
+        spec.attribute("png:compressionLevel", level);
+        if (o.pngCompression == PngCompression::Fast) spec.attribute("png:filter", 8);
+        if (o.pngCompression == PngCompression::Small) spec.attribute("png:filter", 0xF8);
+    }
     for (const auto& [k, v] : o.attributes) spec.attribute(k, v);
 
     writeThroughTemporary(path, o.format, spec, data.type, data.data());

@@ -37,6 +37,7 @@ struct BakeJob {
     std::optional<ImageFormat> format;       // [--format] absent: from --out's extension
     std::optional<SampleDepth> depth;        // [--depth] absent: the format's default
     std::optional<ColorEncoding> color;      // [--color] absent: the format's default
+    std::optional<PngCompression> pngCompression;   // [--png-compression] every PNG file the job writes
     std::string latlong;                     // [--latlong] optional pattern
     std::string preview;                     // [--preview] optional pattern
     std::optional<glm::dvec3> eye;           // [--camera] model-local eye for every frame

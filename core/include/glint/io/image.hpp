@@ -31,12 +31,20 @@ std::string_view depthName(SampleDepth d);           // "8", "16", "half", "floa
 std::optional<SampleDepth> depthFromName(std::string_view name);
 std::string_view encodingName(ColorEncoding e);      // "linear", "srgb"
 std::optional<ColorEncoding> encodingFromName(std::string_view name);
+// How hard the PNG writer compresses (the pixels are the same; docs/cli.md has the file
+// sizes and times): Fast = zlib level 1 without row filters, Default = level 6 with
+// libpng's adaptive filters (Glint's files before the choice existed), Small = level 9
+// trying every row filter.
+enum class PngCompression { Fast, Default, Small };
+std::string_view pngCompressionName(PngCompression c);   // "fast", "default", "small"
+std::optional<PngCompression> pngCompressionFromName(std::string_view name);
 
 struct ImageWriteOptions {
     ImageFormat format = ImageFormat::Png;
     SampleDepth depth = SampleDepth::U8;
     ColorEncoding encoding = ColorEncoding::Srgb;
     std::vector<std::pair<std::string, std::string>> attributes;   // extra string metadata
+    PngCompression pngCompression = PngCompression::Default;       // PNG only
 
     // The defaults for a format: PNG/TIFF 8-bit sRGB, EXR half linear.
     static ImageWriteOptions defaultsFor(ImageFormat f);

@@ -115,6 +115,7 @@ private:
     QComboBox* format_;
     QComboBox* depth_;
     QComboBox* color_;
+    QComboBox* pngCompression_;
     QLineEdit* folder_;
     QLineEdit* pattern_;
     QLineEdit* latlong_;
