@@ -93,10 +93,13 @@ private slots:
         job.size = 24;
         job.latlong = "ll.####.exr";
         job.preview = "pv.####.png";
+        job.pngCompression = glint::PngCompression::Fast;
         compareWithCli("faces", job, QStringLiteral("ring_{face}.####.png"),
-                       {QStringLiteral("--frames"), QStringLiteral("1-9x4"), QStringLiteral("--latlong"),
-                        QStringLiteral("@DIR@/ll.####.exr"), QStringLiteral("--preview"), QStringLiteral("@DIR@/pv.####.png")});
+                       {QStringLiteral("--frames"), QStringLiteral("1-9x4"), QStringLiteral("--png-compression"),
+                        QStringLiteral("fast"), QStringLiteral("--latlong"), QStringLiteral("@DIR@/ll.####.exr"),
+                        QStringLiteral("--preview"), QStringLiteral("@DIR@/pv.####.png")});
         QVERIFY(window_->exportDialog()->commandLine().contains(QStringLiteral("--frames 1-9x4 --size 24")));
+        QVERIFY(window_->exportDialog()->commandLine().contains(QStringLiteral("--png-compression fast")));
     }
 
     void exrCubeWithOverridesEqualsCli() {
