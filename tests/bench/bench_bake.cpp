@@ -4,6 +4,10 @@
 //   BM_MemsetFloor/N            memset of the 6 * N * N RGBA float output buffer
 //   BM_BakeFrame/N/layers/thr   one frame of a sequence: camera moves, masks cached
 //   BM_BakeFirstFrame/...       a fresh baker: mask rasterization included
+//   BM_DirectionTableCube/N     building the N x N cube's direction table (once per
+//                               size and process), against BM_BakeFrame at that size
+//   BM_DirectionTableDirect/N   the same table from uvFromDirection(texelDirection(...))
+//                               per texel, one thread (how it was built before)
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -11,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include "glint/bake/baker.hpp"
+#include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 
 using namespace glint;
@@ -95,6 +100,32 @@ void BM_BakeFirstFrame(benchmark::State& state) {
     }
 }
 
+void BM_DirectionTableCube(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    for (auto _ : state) {
+        const DirectionTable t = DirectionTable::buildCube(n);
+        benchmark::DoNotOptimize(t.u());
+    }
+}
+
+void BM_DirectionTableDirect(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    for (auto _ : state) {
+        const auto count = static_cast<std::size_t>(6 * n * n);
+        std::vector<double> u(count), v(count);
+        std::size_t i = 0;
+        for (int f = 0; f < kCubeFaceCount; ++f)
+            for (int row = 0; row < n; ++row)
+                for (int col = 0; col < n; ++col, ++i) {
+                    const glm::dvec2 uv = uvFromDirection(texelDirection(static_cast<CubeFace>(f), n, col, row));
+                    u[i] = wrapU(uv.x);
+                    v[i] = uv.y;
+                }
+        const DirectionTable t(n, u, v);
+        benchmark::DoNotOptimize(t.u());
+    }
+}
+
 // The straightforward reference: every layer sampled at every texel, the direction and
 // its (u, v) computed on the fly, one thread. For scale only.
 void BM_NaiveLoop(benchmark::State& state) {
@@ -140,6 +171,8 @@ void bakeArgs(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
+BENCHMARK(BM_DirectionTableCube)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DirectionTableDirect)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MemsetFloor)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BakeFrame)->Apply(bakeArgs);
 BENCHMARK(BM_NaiveLoop)->Args({512, 4})->ArgNames({"face", "layers"})->Unit(benchmark::kMillisecond);

@@ -670,3 +670,44 @@ TEST(Layout, DISABLED_WriteDocumentationImages) {
     }
     writeImage(out / "layout_latlong.png", img.width, img.height, img.rgba.data(), png);
 }
+
+TEST(Layout, CubeDirectionTableEqualsTheDirectFormulaAtEveryTexel) {
+    // DirectionTable::buildCube derives most texels from the cube's symmetries
+    // (direction_table.cpp fillCube); each must be uvFromDirection(texelDirection(...)).
+    for (const int n : {1, 2, 3, 5, 16, 17, 64}) {
+        const DirectionTable t = DirectionTable::buildCube(n);
+        ASSERT_EQ(t.pixelCount(), 6 * n * n);
+        int i = 0;
+        for (int f = 0; f < kCubeFaceCount; ++f)
+            for (int row = 0; row < n; ++row)
+                for (int col = 0; col < n; ++col, ++i) {
+                    const glm::dvec2 uv = uvFromDirection(texelDirection(static_cast<CubeFace>(f), n, col, row));
+                    const double du = std::abs(wrapU(uv.x) - static_cast<double>(t.u()[i]));
+                    EXPECT_LT(std::min(du, 1.0 - du), 1e-6) << "n " << n << " face " << f << " (" << col << "," << row << ")";
+                    EXPECT_NEAR(uv.y, static_cast<double>(t.v()[i]), 1e-6) << "n " << n << " face " << f << " (" << col << "," << row << ")";
+                    EXPECT_GE(t.u()[i], 0.0f);
+                    EXPECT_LT(t.u()[i], 1.0f);
+                }
+    }
+    // Each tile lists exactly the chunks with a pixel in it, ascending.
+    for (const int n : {5, 64}) {
+        const DirectionTable t = DirectionTable::buildCube(n);
+        std::vector<std::vector<std::uint32_t>> expected(DirectionTable::kTilesU * DirectionTable::kTilesV);
+        for (int c = 0; c < t.chunkCount(); ++c)
+            for (std::uint32_t i = t.chunkBegin(c); i < t.chunkBegin(c + 1); ++i) {
+                const int tu = std::clamp(static_cast<int>(std::floor(static_cast<double>(t.u()[i]) * DirectionTable::kTilesU)), 0, DirectionTable::kTilesU - 1);
+                const int tv = std::clamp(static_cast<int>(std::floor(static_cast<double>(t.v()[i]) * DirectionTable::kTilesV)), 0, DirectionTable::kTilesV - 1);
+                auto& list = expected[static_cast<std::size_t>(tv * DirectionTable::kTilesU + tu)];
+                if (list.empty() || list.back() != static_cast<std::uint32_t>(c)) list.push_back(static_cast<std::uint32_t>(c));
+            }
+        for (std::size_t tile = 0; tile < expected.size(); ++tile) {
+            const auto got = t.chunksInTile(static_cast<int>(tile));
+            EXPECT_TRUE(std::equal(got.begin(), got.end(), expected[tile].begin(), expected[tile].end())) << "n " << n << " tile " << tile;
+        }
+    }
+    // The cached table is the same table.
+    const auto cached = DirectionTable::cube(17);
+    const DirectionTable fresh = DirectionTable::buildCube(17);
+    EXPECT_TRUE(std::equal(fresh.u(), fresh.u() + fresh.pixelCount(), cached->u()));
+    EXPECT_TRUE(std::equal(fresh.v(), fresh.v() + fresh.pixelCount(), cached->v()));
+}

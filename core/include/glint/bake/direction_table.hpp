@@ -25,6 +25,8 @@ public:
     // = face * N * N + row * N + column (rows from the top of each face).
     // Cached: every call with the same N returns the same table.
     static std::shared_ptr<const DirectionTable> cube(int faceSize);
+    // The same table built afresh, not cached (for benchmarks and tests).
+    static DirectionTable buildCube(int faceSize);
 
     // A W x H lat-long image in OpenEXR's convention: longitude +pi at the left edge,
     // -pi at the right, latitude +pi/2 at the top; pixel (x, y) has longitude
@@ -33,6 +35,9 @@ public:
 
     // From (u, v) per pixel, the image made of rows of `rowLength` pixels (u in [0, 1)).
     DirectionTable(int rowLength, const std::vector<double>& u, const std::vector<double>& v);
+    // The same from the stored values; the chunks are binned by these floats, the values
+    // the baker samples at.
+    DirectionTable(int rowLength, std::vector<float>&& u, std::vector<float>&& v);
 
     int pixelCount() const { return static_cast<int>(u_.size()); }
     const float* u() const { return u_.data(); }
