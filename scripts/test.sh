@@ -8,6 +8,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
 
 bash "$root/scripts/build.sh" "$root/build" -DGLINT_WERROR=ON
+# The glint processes of the tests keep mesh bounds (docs/meshes.md) in a cache of the
+# run's own, emptied first, not in the user's ~/.cache.
+export GLINT_CACHE_DIR="$root/build/tests/scratch/cache"
+rm -rf "$GLINT_CACHE_DIR"
 ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
 
 if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
@@ -16,6 +20,8 @@ if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== the same suite under ASan + UBSan =="
   bash "$root/scripts/build.sh" "$root/build-sanitize" -DGLINT_WERROR=ON -DGLINT_SANITIZE=ON \
        -DGLINT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug
+  export GLINT_CACHE_DIR="$root/build-sanitize/tests/scratch/cache"
+  rm -rf "$GLINT_CACHE_DIR"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$jobs"
 fi

@@ -49,8 +49,8 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath, const As
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
     if (needsMesh && doc.mesh) {
-        const MeshData mesh = loadMesh(resolveMeshPath(doc, presetPath), assets);
-        ctx.defaultOrigin = boundingBox(mesh).centre();
+        // Only the bounding box is needed: from the bounds cache when these bytes were loaded before.
+        ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
     }
     return ctx;
 }

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <system_error>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,24 @@
 namespace fs = std::filesystem;
 
 namespace glint::cli {
+
+MeshBoundsCache meshBoundsCache() {
+    MeshBoundsCache c;
+    c.version = GLINT_VERSION;
+    const auto env = [](const char* name) -> std::optional<std::string> {
+        const char* v = std::getenv(name);
+        if (v == nullptr) return std::nullopt;
+        return std::string(v);
+    };
+    if (const auto dir = env("GLINT_CACHE_DIR")) {
+        c.folder = *dir;   // empty: no cache
+    } else if (const auto xdg = env("XDG_CACHE_HOME"); xdg && std::filesystem::path(*xdg).is_absolute()) {
+        c.folder = std::filesystem::path(*xdg) / "glint";
+    } else if (const auto home = env("HOME"); home && std::filesystem::path(*home).is_absolute()) {
+        c.folder = std::filesystem::path(*home) / ".cache" / "glint";
+    }
+    return c;
+}
 
 InputError usage(const std::string& option, const std::string& message) {
     return InputError(Diagnostic{"", option, message});

@@ -12,6 +12,7 @@
 #include <signal.h>
 
 #include "glint/error.hpp"
+#include "glint/io/mesh.hpp"
 
 namespace CLI {
 class App;
@@ -37,6 +38,11 @@ struct ShotOptionTargets {
     std::vector<std::string>& assetPaths;
 };
 void addShotOptions(CLI::App* command, const std::string& group, const ShotOptionTargets& targets);
+
+// Where `glint` keeps mesh bounding boxes (docs/meshes.md, "The bounds cache"):
+// $GLINT_CACHE_DIR (set but empty: no cache), else $XDG_CACHE_HOME/glint, else
+// $HOME/.cache/glint; keyed by this build's version.
+MeshBoundsCache meshBoundsCache();
 
 // Set by SIGINT / SIGTERM while a StopSignals is alive; work stops before its next image.
 extern std::atomic<bool> gStopRequested;

@@ -424,3 +424,27 @@ TEST(CliSequence, BadCurvesExitTwoNamingTheKeyAndWriteNothing) {
     EXPECT_NE(r.output.find("nodes[" + std::to_string(ring) + "].animation.intensity.keys[2]"), std::string::npos) << r.output;
     EXPECT_TRUE(emptyOrMissing(dir / "o"));
 }
+
+TEST(Cli, TheDefaultCentreComesFromTheBoundsCacheTheSecondTime) {
+    // The animated sample's guide sphere has no centre: the mesh's box gives it. The
+    // second bake reads the box from GLINT_CACHE_DIR instead of loading the mesh, and
+    // writes the same bytes; GLINT_CACHE_DIR set empty keeps no cache.
+    const fs::path dir = test::scratchDir("cli_bounds_cache");
+    const auto bake = [&](const std::string& env, const std::string& name) {
+        return test::runCommand(env + " " + std::string(GLINT_CLI_PATH) + " bake " + animated() + " --frame 1 --size 32 -q --layout exr-cube --out " +
+                                (dir / (name + ".exr")).string());
+    };
+    const std::string cache = "GLINT_CACHE_DIR=" + (dir / "cache").string();
+    ASSERT_EQ(bake(cache, "first").code, 0);
+    ASSERT_EQ(bake(cache, "second").code, 0);
+    ASSERT_EQ(bake("GLINT_CACHE_DIR=", "none").code, 0);
+    const auto bytes = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    };
+    EXPECT_EQ(bytes(dir / "first.exr"), bytes(dir / "second.exr"));
+    EXPECT_EQ(bytes(dir / "first.exr"), bytes(dir / "none.exr"));
+    int stored = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "cache")) stored += e.is_regular_file();
+    EXPECT_EQ(stored, 1);
+}

@@ -12,6 +12,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -31,6 +33,8 @@
 #include "asset_scan.hpp"
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
+#include "glint/io/file.hpp"
+#include "glint/io/sha256.hpp"
 
 namespace glint {
 
@@ -1117,6 +1121,87 @@ Aabb boundingBox(const MeshData& mesh, std::size_t subMesh) {
     for (std::size_t t = s.firstTriangle; t < end; ++t)
         for (unsigned i : {mesh.triangles[t].x, mesh.triangles[t].y, mesh.triangles[t].z})
             if (i < mesh.positions.size()) box.extend(glm::dvec3(mesh.positions[i]));
+    return box;
+}
+
+
+// ---- the bounds cache ------------------------------------------------------------------
+
+namespace {
+
+// Bumped when loading can give another box for the same bytes (a change to the importers
+// or the pre-scans that keeps or drops other triangles): older entries are then not found.
+constexpr int kMeshBoundsRevision = 1;
+
+// The cache file of `file`'s bytes: FOLDER/mesh-bounds/VERSION-rN/SHA256.EXT (the version
+// reduced to letters, digits, '.', '_' and '-').
+fs::path boundsEntry(const fs::path& file, const std::string& ext, const MeshBoundsCache& cache) {
+    std::string version = cache.version.empty() ? std::string("unknown") : cache.version;
+    for (char& c : version)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+    return cache.folder / "mesh-bounds" / (version + "-r" + std::to_string(kMeshBoundsRevision)) /
+           (sha256OfFile(file) + ext);
+}
+
+// "glint-mesh-bounds 1" and the six numbers min x y z, max x y z as C99 hex floats
+// (exact); nullopt for anything else.
+std::optional<Aabb> readBoundsEntry(const fs::path& entry) {
+    std::ifstream in(entry, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::string head;
+    std::getline(in, head);
+    if (head != "glint-mesh-bounds 1") return std::nullopt;
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.size() > 1024) return std::nullopt;
+    double v[6];
+    const char* p = text.c_str();
+    for (double& x : v) {
+        char* end = nullptr;
+        x = std::strtod(p, &end);
+        if (end == p || !std::isfinite(x)) return std::nullopt;
+        p = end;
+    }
+    while (*p == ' ' || *p == '\n') ++p;
+    if (*p != '\0') return std::nullopt;
+    Aabb box;
+    box.min = {v[0], v[1], v[2]};
+    box.max = {v[3], v[4], v[5]};
+    if (box.empty()) return std::nullopt;
+    return box;
+}
+
+void writeBoundsEntry(const fs::path& entry, const Aabb& box) {
+    std::string text = "glint-mesh-bounds 1\n";
+    char buf[64];
+    for (const double x : {box.min.x, box.min.y, box.min.z, box.max.x, box.max.y, box.max.z}) {
+        std::snprintf(buf, sizeof buf, "%a\n", x);
+        text += buf;
+    }
+    std::error_code ec;
+    fs::create_directories(entry.parent_path(), ec);
+    if (ec) return;
+    try {
+        writeFileAtomically(entry, text);
+    } catch (const RuntimeFailure&) {
+        // A cache that can't be written (read-only home, full disk) only costs the next load.
+    }
+}
+
+}  // namespace
+
+Aabb meshBounds(const std::filesystem::path& file, const AssetAccess& access, const MeshBoundsCache& cache) {
+    if (cache.folder.empty()) return boundingBox(loadMesh(file, access));
+    // What loadMesh checks before reading the mesh: the file itself, its extension, its content.
+    (void)checkedAssetFileSize(file);
+    const std::string ext = lowerExtension(file);
+    const auto& exts = supportedMeshExtensions();
+    if (std::find(exts.begin(), exts.end(), ext) == exts.end()) return boundingBox(loadMesh(file, access));
+    detail::checkContentMatchesExtension(file, ext);
+    const fs::path entry = boundsEntry(file, ext, cache);
+    if (const std::optional<Aabb> known = readBoundsEntry(entry)) return *known;
+    const Aabb box = boundingBox(loadMesh(file, access));
+    // Stored only when the bytes loaded are the bytes hashed (the file did not change meanwhile).
+    if (!box.empty() && boundsEntry(file, ext, cache) == entry) writeBoundsEntry(entry, box);
     return box;
 }
 

@@ -103,6 +103,20 @@ Aabb boundingBox(const MeshData& mesh);
 // applied to that sub-mesh only.
 Aabb boundingBox(const MeshData& mesh, std::size_t subMesh);
 
+// Where meshBounds keeps the boxes it has computed (docs/meshes.md, "The bounds cache").
+struct MeshBoundsCache {
+    std::filesystem::path folder;   // empty: no cache, every call loads the mesh
+    std::string version;            // the Glint build's version: part of the key
+};
+
+// boundingBox(loadMesh(file, access)) without loading the mesh when this Glint version has
+// loaded the same bytes (same extension) before: the box is kept in `cache.folder` under
+// the file's SHA-256. A miss loads the mesh (its errors are loadMesh's) and stores the box
+// atomically; a cache that can't be read or written is passed over. A hit still checks
+// what loadMesh checks first (a regular file within the size limit, a known extension,
+// content that matches it) but reads nothing the mesh refers to.
+Aabb meshBounds(const std::filesystem::path& file, const AssetAccess& access, const MeshBoundsCache& cache);
+
 // The index of the first sub-mesh called `name` (exact match), if any.
 std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view name);
 
