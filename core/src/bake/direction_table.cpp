@@ -131,9 +131,7 @@ void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
 }  // namespace
 
 DirectionTable::DirectionTable(int rowLength, const std::vector<double>& u, const std::vector<double>& v)
-    : DirectionTable(rowLength, std::vector<float>(u.begin(), u.end()), std::vector<float>(v.begin(), v.end())) {
-    if (v.size() != u.size()) throw std::invalid_argument("DirectionTable: u/v sizes do not make whole rows");
-}
+    : DirectionTable(rowLength, std::vector<float>(u.begin(), u.end()), std::vector<float>(v.begin(), v.end())) {}
 
 DirectionTable::DirectionTable(int rowLength, std::vector<float>&& u, std::vector<float>&& v)
     : u_(std::move(u)), v_(std::move(v)) {

@@ -935,17 +935,33 @@ std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view na
     return std::nullopt;
 }
 
-MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) {
-    const std::uintmax_t size = checkedAssetFileSize(file);
-    const std::string ext = lowerExtension(file);
+namespace {
+
+// What loadMesh checks before reading a mesh (and meshBounds before using its cache): a
+// regular file within the size limit, a known extension, content that matches it.
+struct CheckedMeshFile {
+    std::uintmax_t size = 0;
+    std::string ext;   // lower case, with the dot
+};
+CheckedMeshFile checkMeshFile(const fs::path& file) {
+    CheckedMeshFile c;
+    c.size = checkedAssetFileSize(file);
+    c.ext = lowerExtension(file);
     const auto& exts = supportedMeshExtensions();
-    if (std::find(exts.begin(), exts.end(), ext) == exts.end()) {
+    if (std::find(exts.begin(), exts.end(), c.ext) == exts.end()) {
         std::string list;
         for (const auto& e : exts) list += (list.empty() ? "" : ", ") + e;
-        fail(file, "", "unknown mesh format " + shown(ext.empty() ? std::string("(no extension)") : ext) +
+        fail(file, "", "unknown mesh format " + shown(c.ext.empty() ? std::string("(no extension)") : c.ext) +
                            " (supported: " + list + ")");
     }
-    detail::checkContentMatchesExtension(file, ext);
+    detail::checkContentMatchesExtension(file, c.ext);
+    return c;
+}
+
+}  // namespace
+
+MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) {
+    const auto [size, ext] = checkMeshFile(file);
     if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file, access);
 
     std::string offText;  // OFF is handed to OpenMesh as checked text (prescanOff)
@@ -1124,7 +1140,6 @@ Aabb boundingBox(const MeshData& mesh, std::size_t subMesh) {
     return box;
 }
 
-
 // ---- the bounds cache ------------------------------------------------------------------
 
 namespace {
@@ -1191,12 +1206,7 @@ void writeBoundsEntry(const fs::path& entry, const Aabb& box) {
 
 Aabb meshBounds(const std::filesystem::path& file, const AssetAccess& access, const MeshBoundsCache& cache) {
     if (cache.folder.empty()) return boundingBox(loadMesh(file, access));
-    // What loadMesh checks before reading the mesh: the file itself, its extension, its content.
-    (void)checkedAssetFileSize(file);
-    const std::string ext = lowerExtension(file);
-    const auto& exts = supportedMeshExtensions();
-    if (std::find(exts.begin(), exts.end(), ext) == exts.end()) return boundingBox(loadMesh(file, access));
-    detail::checkContentMatchesExtension(file, ext);
+    const std::string ext = checkMeshFile(file).ext;
     const fs::path entry = boundsEntry(file, ext, cache);
     if (const std::optional<Aabb> known = readBoundsEntry(entry)) return *known;
     const Aabb box = boundingBox(loadMesh(file, access));
