@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -759,6 +760,52 @@ TEST_F(AssetSafety, BmpHeadersAreCheckedBeforeOpenImageIODecodesThem) {
     EXPECT_TRUE(contains(d.message, "33554433 x 77")) << d.message;
     // farm verify's decoder reports such a file instead of crashing.
     EXPECT_TRUE(contains(imageFileProblem(p, 0, 0), "33554433 x 77"));
+}
+
+TEST_F(AssetSafety, JpegIptcBlocksAreCheckedBeforeOpenImageIOReadsThem) {
+    // A real JPEG (oiiotool's 8 x 8 checker, the fuzz seed) with an APP13 segment put
+    // right after its SOI marker.
+    const fs::path seed = fs::path(GLINT_TEST_DATA_DIR).parent_path() / "fuzz" / "corpus" / "image" / "checker.jpg";
+    std::ifstream in(seed, std::ios::binary);
+    const std::string jpeg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(jpeg.size(), 2u);
+    const auto be16 = [](std::size_t v) { return std::string{static_cast<char>(v >> 8), static_cast<char>(v & 0xFF)}; };
+    // "Photoshop 3.0\0", resource "8BIM" 0x0404 with an empty name, a 4-byte size, datasets.
+    const auto withIptc = [&](std::size_t announced, const std::string& datasets) {
+        const std::string data = std::string("Photoshop 3.0\0" "8BIM\x04\x04\0\0\0\0", 24) + be16(announced) + datasets;
+        return jpeg.substr(0, 2) + "\xFF\xED" + be16(data.size() + 2) + data + jpeg.substr(2);
+    };
+    const std::string caption = std::string("\x1C\x02\x78", 3) + be16(5) + "hello";   // 2:120, caption
+    const fs::path p = dir / "t.jpg";
+    writeBytes(p, withIptc(caption.size(), caption));
+    EXPECT_EQ(readStoredImage(p).width, 8);
+    EXPECT_EQ(imageFileProblem(p, 8, 8), "");
+    // Found by fuzz_image (tests/fuzz/corpus/image/regress-jpeg-iptc-overrun.jpg): an IPTC
+    // block announcing more bytes than its segment holds, whose dataset's length runs
+    // past the segment; OpenImageIO's open() read 92 bytes beyond it (ASan).
+    writeBytes(p, withIptc(97, std::string("\x1C\x02\x41", 3) + be16(92) + "short"));
+    Diagnostic d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "IPTC metadata (APP13 segment at byte 2) runs past its segment")) << d.message;
+    EXPECT_TRUE(contains(imageFileProblem(p, 0, 0), "runs past its segment"));
+    // libjpeg skips stray bytes before a marker, and so does the check (found by fuzz_image:
+    // regress-jpeg-iptc-after-garbage.jpg).
+    std::string stray = withIptc(97, std::string("\x1C\x02\x41", 3) + be16(92) + "short");
+    stray.insert(2, std::string("\xFF\xFE\x00\x04hi\0\x17", 8));   // a comment, then two stray bytes
+    writeBytes(p, stray);
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "(APP13 segment at byte 10) runs past its segment")) << d.message;
+    // A segment that ends inside the "Photoshop 3.0" signature or the resource header.
+    std::string cut = jpeg.substr(0, 2) + "\xFF\xED" + be16(2 + 9) + "Photoshop" + jpeg.substr(2);
+    writeBytes(p, cut);
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "runs past its segment")) << d.message;
+    cut = jpeg.substr(0, 2) + "\xFF\xED" + be16(2 + 20) + std::string("Photoshop 3.0\0" "8BIM\x04\x04", 20) + jpeg.substr(2);
+    writeBytes(p, cut);
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "runs past its segment")) << d.message;
+    // Other APP13 contents are left to the reader.
+    writeBytes(p, jpeg.substr(0, 2) + "\xFF\xED" + be16(2 + 5) + "notes" + jpeg.substr(2));
+    EXPECT_EQ(readStoredImage(p).width, 8);
 }
 
 // ---- the CLI ----------------------------------------------------------------------------------

@@ -570,11 +570,105 @@ std::string bmpHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
     return {};
 }
 
+// JPEG metadata: OpenImageIO's JPEG reader decodes a Photoshop APP13 segment's IPTC block
+// trusting the block's own sizes, not the segment's, and reads past the segment (a
+// 1068-byte JPEG whose IPTC block announced 97 bytes in a 91-byte segment read 92 bytes
+// beyond it; ASan heap-buffer-overflow, found by fuzz_image). Layout (ITU T.81 B.1.1):
+// after the SOI marker FF D8, segments of a marker (FF, fill FFs, a code) and, except for
+// RST0-7, SOI, EOI and TEM, a 2-byte big-endian length counting itself, up to SOS (FF DA)
+// where the entropy-coded data starts. A Photoshop APP13 (FF ED) segment holds
+// "Photoshop 3.0\0", then image resources "8BIM", a 2-byte id (0x0404: IPTC), a name and a
+// 4-byte size; OpenImageIO reads the IPTC block's size from bytes 24-25 of the segment's
+// data and its datasets from byte 26: 1C, a record (1 or 2), a dataset number and a
+// 2-byte length, then the value. This walks those bytes as the reader does and refuses
+// the file where the reader would read outside the segment. Empty: fine, else why not.
+std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::uintmax_t next = 0;   // where the stream stands: reading on from there needs no seek
+    const auto byteAt = [&](std::uintmax_t at) -> int {
+        if (at != next) {
+            in.clear();
+            in.seekg(static_cast<std::streamoff>(at));
+        }
+        const int c = in.get();
+        next = at + 1;
+        return in ? c : -1;
+    };
+    std::uintmax_t at = 2;   // after SOI
+    for (int segments = 0; at + 4 <= fileBytes; ++segments) {
+        if (segments > 100'000) return "the JPEG file has too many segments before its image data";
+        // libjpeg skips bytes that are not a marker (warning of "extraneous bytes") up to
+        // the next FF, then FF fill bytes; FF 00 is no marker.
+        std::uintmax_t codeAt = at;
+        int code = 0;
+        while (code == 0) {
+            while (codeAt < fileBytes && byteAt(codeAt) != 0xFF) ++codeAt;
+            while (codeAt < fileBytes && byteAt(codeAt) == 0xFF) ++codeAt;
+            if (codeAt >= fileBytes) return {};
+            code = byteAt(codeAt);
+            if (code == 0) ++codeAt;
+        }
+        if (code < 0 || code == 0xDA || code == 0xD9) return {};         // image data or the end
+        if (code == 0x01 || (code >= 0xD0 && code <= 0xD8)) {            // no length
+            at = codeAt + 1;
+            continue;
+        }
+        const int hi = byteAt(codeAt + 1), lo = byteAt(codeAt + 2);
+        if (hi < 0 || lo < 0) return {};
+        const std::uintmax_t length = static_cast<std::uintmax_t>((hi << 8) | lo);
+        const std::uintmax_t dataAt = codeAt + 3;
+        if (length < 2 || length - 2 > fileBytes - std::min(fileBytes, dataAt)) return {};   // libjpeg reports it
+        const std::size_t n = static_cast<std::size_t>(length - 2);
+        if (code == 0xED) {
+            std::vector<unsigned char> data(n);
+            in.clear();
+            in.seekg(static_cast<std::streamoff>(dataAt));
+            in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(n));
+            next = dataAt + n;
+            const std::string where = "the JPEG's IPTC metadata (APP13 segment at byte " + std::to_string(codeAt - 1) + ")";
+            const std::string overrun = where + " runs past its segment: a damaged file";
+            // The reader compares "Photoshop 3.0\0" and "8BIM" byte by byte, stopping at
+            // the first difference: a segment ending before a difference is overrun.
+            const auto matches = [&](std::size_t from, const char* text, std::size_t count, bool& past) {
+                for (std::size_t k = 0; k < count; ++k) {
+                    if (from + k >= n) { past = true; return false; }
+                    if (data[from + k] != static_cast<unsigned char>(text[k])) return false;
+                }
+                return true;
+            };
+            bool past = false;
+            const bool iptc = matches(0, "Photoshop 3.0", 14, past) && matches(14, "8BIM", 4, past) && n >= 20 &&
+                              ((data[18] << 8) | data[19]) == 0x0404;
+            if (past) return overrun;
+            if (iptc) {
+                if (n < 26) return overrun;
+                std::size_t p = 26;
+                for (long left = (data[24] << 8) | data[25]; left > 0;) {
+                    if (p >= n) return overrun;
+                    if (data[p] != 0x1C) break;
+                    if (p + 1 >= n) return overrun;
+                    if (data[p + 1] != 0x01 && data[p + 1] != 0x02) break;
+                    if (p + 4 >= n) return overrun;
+                    const std::size_t size = static_cast<std::size_t>((data[p + 3] << 8) | data[p + 4]);
+                    const bool readsValue = data[p + 1] == 0x02;
+                    p += 5;
+                    if (readsValue && size > n - p) return overrun;
+                    p += size;
+                    left -= 5 + static_cast<long>(size);
+                }
+            }
+        }
+        at = dataAt + n;
+    }
+    return {};
+}
+
 // What the header checks above find in a file for `reader`; empty: nothing.
 std::string formatHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes) {
     if (reader == "openexr") return exrHeaderProblem(path, fileBytes);
     if (reader == "png") return pngChunkProblem(path, fileBytes);
     if (reader == "bmp") return bmpHeaderProblem(path, fileBytes);
+    if (reader == "jpeg") return jpegMarkerProblem(path, fileBytes);
     return {};
 }
 
