@@ -4,6 +4,8 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 

@@ -15,6 +15,9 @@ set(GLINT_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/glint")
 set(GLINT_INSTALL_DOCDIR "${CMAKE_INSTALL_DATADIR}/doc/glint")
 
 install(TARGETS glint RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT glint)
+# The OpenImageIO module, where the programs look for it: bin/../lib/glint/
+# (core/src/io/oiio_loader.cpp).
+install(TARGETS glint-oiio LIBRARY DESTINATION "lib/glint" COMPONENT glint)
 if(TARGET glint-studio)
   install(TARGETS glint-studio RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT glint)
 endif()

@@ -7,10 +7,24 @@ add_library(Glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                       PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_compile_features(glint_core PUBLIC cxx_std_20)
-# GLM appears in public headers; the file-format libraries stay private.
+# GLM appears in public headers; the file-format libraries stay private. OpenImageIO is
+# not among them: it lives in glint-oiio.so, opened on first use (below).
 target_link_libraries(glint_core
   PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO OpenMeshCore
-          assimp::assimp PkgConfig::EPOXY PkgConfig::EGL)
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG OpenEXR::OpenEXR OpenMeshCore
+          assimp::assimp PkgConfig::EPOXY PkgConfig::EGL ${CMAKE_DL_LIBS})
 target_compile_definitions(glint_core PUBLIC GLM_FORCE_XYZW_ONLY)
 glint_set_warnings(glint_core)
+
+# glint-oiio.so: the OpenImageIO adapter that glint_core opens the first time it reads a
+# texture or a TIFF file (core/src/io/oiio_module.hpp; docs/architecture.md). Built into
+# lib/glint/ of the build tree, the layout it is installed in (bin/../lib/glint/).
+add_library(glint-oiio MODULE "${CMAKE_CURRENT_SOURCE_DIR}/oiio_module/glint_oiio.cpp")
+set_target_properties(glint-oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib/glint")
+target_include_directories(glint-oiio PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_compile_features(glint-oiio PRIVATE cxx_std_20)
+target_link_libraries(glint-oiio PRIVATE OpenImageIO::OpenImageIO)
+glint_set_warnings(glint-oiio)
+add_dependencies(glint_core glint-oiio)
+target_compile_definitions(glint_core PRIVATE GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint-oiio>")

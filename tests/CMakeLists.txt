@@ -15,6 +15,10 @@ target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_CLI_PATH="$<TARGET_FILE:glint>"
   GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(glint_unit_tests glint glint_resources)
+# The PNG and OpenEXR codecs' own tests (test_png_codec.cpp, test_exr_codec.cpp) include
+# core's internal headers.
+target_include_directories(glint_unit_tests PRIVATE "${PROJECT_SOURCE_DIR}/core/src")
+target_link_libraries(glint_unit_tests PRIVATE OpenEXR::OpenEXR PNG::PNG)
 glint_set_warnings(glint_unit_tests)
 # tests/lsan.supp: OpenImageIO's own leak on damaged files (the sanitizer pass; the
 # glint processes the tests start inherit it).

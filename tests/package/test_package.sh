@@ -23,7 +23,7 @@ echo "package_deb: built $deb ($(du -h "$deb" | cut -f1))"
 
 # What it holds.
 dpkg-deb --contents "$deb" | awk '{print $NF}' >"$work/contents.txt"
-for f in ./usr/bin/glint ./usr/bin/glint-studio ./usr/bin/glint-player \
+for f in ./usr/bin/glint ./usr/bin/glint-studio ./usr/bin/glint-player ./usr/lib/glint/glint-oiio.so \
          ./usr/share/glint/angel_ring.json ./usr/share/glint/angel_ring_animated.json ./usr/share/glint/hair_sample.obj \
          ./usr/share/doc/glint/studio.md ./usr/share/doc/glint/README.md ./usr/share/doc/glint/images/studio_main.png \
          ./usr/share/applications/glint-studio.desktop ./usr/share/icons/hicolor/scalable/apps/glint-studio.svg \
@@ -31,6 +31,7 @@ for f in ./usr/bin/glint ./usr/bin/glint-studio ./usr/bin/glint-player \
   grep -qxF "$f" "$work/contents.txt" || { echo "package_deb: $f is missing from the package"; exit 1; }
 done
 dpkg-deb --field "$deb" Depends | grep -q "libqt6widgets6" || { echo "package_deb: Depends lacks Qt"; exit 1; }
+dpkg-deb --field "$deb" Depends | grep -q "libopenimageio" || { echo "package_deb: Depends lacks OpenImageIO (the module's)"; exit 1; }
 
 trap 'dpkg -r glint >/dev/null 2>&1 || true' EXIT
 dpkg -i "$deb" >"$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; exit 1; }
@@ -42,6 +43,9 @@ grep -qF "$version" "$work/version.txt"
 for face in px nx py ny pz nz; do
   test -s "$work/bake/ring_$face.png" || { echo "package_deb: the installed bake wrote no ring_$face.png"; exit 1; }
 done
+# TIFF goes through the installed OpenImageIO module, /usr/lib/glint/glint-oiio.so.
+/usr/bin/glint bake /usr/share/glint/angel_ring.json --size 32 --out "$work/bake/ring_{face}.tif" -q
+test -s "$work/bake/ring_px.tif" || { echo "package_deb: the installed bake wrote no TIFF"; exit 1; }
 
 # The installed Studio opens the installed sample (exit 1 if it can't) and draws it.
 export XDG_CONFIG_HOME="$work/config" XDG_DATA_HOME="$work/data"

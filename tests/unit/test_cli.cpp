@@ -163,6 +163,39 @@ TEST(Cli, PngCompressionChangesTheFilesNotThePixels) {
     EXPECT_LE(sizes["small"], sizes["default"]);
 }
 
+TEST(Cli, PngAndExrBakesNeedNoOpenImageIO) {
+    // PNG and OpenEXR go through libpng and OpenEXR directly; OpenImageIO lives in
+    // glint-oiio.so, opened only for TIFF and textures (docs/architecture.md). With the
+    // module made unfindable, PNG and EXR bakes (and --resume's check of their files)
+    // work, and a TIFF bake fails with exit 1, naming where the module was looked for,
+    // and leaves nothing behind.
+    const fs::path dir = test::scratchDir("cli_no_oiio");
+    const std::string env = "env GLINT_OIIO_MODULE=" + (dir / "missing-glint-oiio.so").string() + " ";
+    const auto bake = [&](const std::string& args) {
+        return test::runCommand(env + std::string(GLINT_CLI_PATH) + " bake " + angelRing() + " --size 16 -q " + args);
+    };
+    CliRun r = bake("--out " + (dir / "f_{face}.png").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    r = bake("--layout exr-cube --out " + (dir / "c.exr").string() + " --latlong " + (dir / "l.exr").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    r = bake("--resume --out " + (dir / "f_{face}.png").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(imageFileProblem(dir / "c.exr", 16, 96), "");
+    r = bake("--out " + (dir / "t_{face}.tif").string());
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("missing-glint-oiio.so (not found)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("GLINT_OIIO_MODULE"), std::string::npos) << r.output;
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().extension().string() == ".tif" || e.path().filename().string().find(".tmp") != std::string::npos,
+                  false)
+            << e.path();
+    // The same bake with the module found writes the TIFF faces.
+    r = test::runCommand(std::string(GLINT_CLI_PATH) + " bake " + angelRing() + " --size 16 -q --out " +
+                         (dir / "t_{face}.tif").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(readStoredImage(dir / "t_px.tif").width, 16);
+}
+
 TEST(Cli, BadUsageExitsTwoAndWritesNothing) {
     const fs::path dir = test::scratchDir("cli_bad");
     const std::string out = " --out " + (dir / "o" / "x_{face}.png").string();

@@ -10,12 +10,12 @@
 #include <fstream>
 #include <system_error>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
 #include "glint/io/file.hpp"
+#include "io/exr_codec.hpp"
+#include "io/oiio_module.hpp"
+#include "io/png_codec.hpp"
 
 namespace glint {
 
@@ -141,35 +141,71 @@ std::string decodedFileProblem(const std::filesystem::path& path, int width, int
     const std::uintmax_t fileBytes = std::filesystem::file_size(path, ec);
     if (fileBytes == 0 || ec) return "empty file";
     std::string shownFormat;
-    if (const std::string why = formatHeaderProblem(path, imageReaderFor(path, shownFormat), fileBytes); !why.empty())
-        return "damaged: " + why;
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) return "unreadable: " + oneLine(OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if ((width > 0 && spec.width != width) || (height > 0 && spec.height != height))
-        return "is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", expected " +
-               std::to_string(width) + "x" + std::to_string(height);
-    const std::optional<ImageFormat> format = formatFromName(in->format_name());
+    const std::string reader = imageReaderFor(path, shownFormat);
+    if (const std::string why = formatHeaderProblem(path, reader, fileBytes); !why.empty()) return "damaged: " + why;
+    const auto sizeProblem = [&](int w, int h) -> std::string {
+        if ((width > 0 && w != width) || (height > 0 && h != height))
+            return "is " + std::to_string(w) + "x" + std::to_string(h) + ", expected " + std::to_string(width) + "x" +
+                   std::to_string(height);
+        return {};
+    };
+    const auto attributeProblem = [&](const auto& got) -> std::string {
+        for (const auto& [key, value] : attributes) {
+            std::string found;
+            for (const auto& [k, v] : got)
+                if (k == key) found = v;
+            if (found != value) return key + " is '" + found + "', expected '" + value + "'";
+        }
+        return {};
+    };
+    // PNG and OpenEXR, what Glint writes, are decoded through libpng and OpenEXR directly
+    // (io/png_codec.hpp, io/exr_codec.hpp: whole, a band of rows at a time), so that
+    // --resume and farm verify do not load OpenImageIO (io/oiio_module.hpp).
+    if (reader == "png" || reader == "openexr") {
+        std::string why;
+        int w = 0, h = 0;
+        std::vector<std::pair<std::string, std::string>> found;
+        if (reader == "png") {
+            png::Info info;
+            why = png::decodeFile(path, info);
+            w = info.width, h = info.height, found = std::move(info.text);
+        } else {
+            exr::Info info;
+            why = exr::decodeFile(path, info);
+            w = info.width, h = info.height, found = std::move(info.attributes);
+        }
+        // A size or attribute mismatch is the more useful answer when the header was read.
+        if (w > 0 && h > 0) {
+            if (std::string size = sizeProblem(w, h); !size.empty()) return size;
+            if (std::string attribute = attributeProblem(found); !attribute.empty() && why.empty()) return attribute;
+        }
+        return oneLine(why);
+    }
+    std::string error;
+    bool noReader = false;
+    auto in = oiio::module().open(path.string(), "", false, error, noReader);
+    if (!in) return "unreadable: " + oneLine(error);
+    const oiio::Header& spec = in->header();
+    if (std::string size = sizeProblem(spec.width, spec.height); !size.empty()) return size;
+    const std::optional<ImageFormat> format = formatFromName(spec.formatName);
     if (!format || formatStoresAttributes(*format))
         for (const auto& [key, value] : attributes)
-            if (const std::string got = spec.get_string_attribute(key); got != value)
+            if (const std::string got = in->stringAttribute(key); got != value)
                 return key + " is '" + got + "', expected '" + value + "'";
     // Decoding every pixel is what finds a truncated or damaged body behind a good header;
     // in bands of rows, so that checking a 8192 cube costs a band's memory, not the image's.
-    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth != 1) return "not a 2D image";
-    const std::size_t rowSamples = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.nchannels);
+    if (spec.width < 1 || spec.height < 1 || spec.channels < 1 || spec.depth != 1) return "not a 2D image";
+    const std::size_t rowSamples = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.channels);
     constexpr std::size_t kBandSamples = std::size_t{1} << 22;
     // Tiled files are read a whole row of tiles at a time (OpenImageIO reads tiles whole).
-    const int step = std::max(spec.tile_height > 0 ? spec.tile_height : 1,
+    const int step = std::max(spec.tileHeight > 0 ? spec.tileHeight : 1,
                               static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(spec.height),
                                                                      std::max<std::size_t>(1, kBandSamples / rowSamples))));
     std::vector<float> band(rowSamples * static_cast<std::size_t>(step));
     for (int y = spec.y; y < spec.y + spec.height; y += step) {
         const int end = std::min(y + step, spec.y + spec.height);
-        if (!in->read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, band.data()))
-            return "damaged: " + oneLine(in->geterror());
+        if (!in->readRows(y, end, band.data())) return "damaged: " + oneLine(in->error());
     }
-    in->close();
     return {};
 }
 
@@ -194,14 +230,14 @@ namespace {
 
 // The samples a file stores, in the type it stores them in.
 struct Encoded {
-    OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+    enum class Type { U8, U16, Float } type = Type::Float;
     std::vector<float> floats;
     std::vector<std::uint8_t> u8;
     std::vector<std::uint16_t> u16;
     const void* data() const {
-        return type == OIIO::TypeDesc::UINT8 ? static_cast<const void*>(u8.data())
-               : type == OIIO::TypeDesc::UINT16 ? static_cast<const void*>(u16.data())
-                                                : static_cast<const void*>(floats.data());
+        return type == Type::U8 ? static_cast<const void*>(u8.data())
+               : type == Type::U16 ? static_cast<const void*>(u16.data())
+                                   : static_cast<const void*>(floats.data());
     }
 };
 
@@ -275,68 +311,90 @@ Encoded encodeForFile(int width, int height, const float* rgba, const ImageWrite
         }
     };
     if (o.depth == SampleDepth::U8) {
-        e.type = OIIO::TypeDesc::UINT8;
+        e.type = Encoded::Type::U8;
         fill(e.u8);
     } else {
-        e.type = OIIO::TypeDesc::UINT16;
+        e.type = Encoded::Type::U16;
         fill(e.u16);
     }
     return e;
 }
 
-OIIO::TypeDesc sampleType(SampleDepth d) {
+oiio::Sample sampleType(SampleDepth d) {
     switch (d) {
-        case SampleDepth::U8: return OIIO::TypeDesc::UINT8;
-        case SampleDepth::U16: return OIIO::TypeDesc::UINT16;
-        case SampleDepth::Half: return OIIO::TypeDesc::HALF;
-        case SampleDepth::Float: return OIIO::TypeDesc::FLOAT;
+        case SampleDepth::U8: return oiio::Sample::U8;
+        case SampleDepth::U16: return oiio::Sample::U16;
+        case SampleDepth::Half: return oiio::Sample::Half;
+        case SampleDepth::Float: return oiio::Sample::Float;
     }
-    return OIIO::TypeDesc::UINT8;
+    return oiio::Sample::U8;
 }
 
 }  // namespace
 
 namespace {
 
-// Encodes into memory and writes the bytes with writeFileAtomically (glint/io/file.hpp),
-// which checks every write: OpenImageIO's file writers do not report every failed
-// write (a PNG on a full disk was left truncated while the writer said it succeeded).
-// TIFF is written to a temporary file instead, which is decoded whole before it is
-// renamed into place.
-void writeThroughTemporary(const std::filesystem::path& path, ImageFormat format, const OIIO::ImageSpec& spec,
-                           OIIO::TypeDesc type, const void* data) {
-    const auto fail = [&](const std::string& why) { throw RuntimeFailure("cannot write " + path.string() + ": " + why); };
-    auto out = OIIO::ImageOutput::create(std::string(formatName(format)));
-    if (!out) fail("no " + std::string(formatName(format)) + " writer: " + OIIO::geterror());
-    // PNG and OpenEXR go through memory; OpenImageIO 2.4's TIFF writer claims IOProxy
-    // support but writes a file without its image directory that way, so TIFF takes the
-    // temporary-file path (tests/unit/test_faults.cpp writes every format and depth).
-    if (format != ImageFormat::Tiff && out->supports("ioproxy")) {
-        std::vector<unsigned char> bytes;
-        OIIO::Filesystem::IOVecOutput proxy(bytes);
-        if (!out->set_ioproxy(&proxy) || !out->open(path.string(), spec)) fail(out->geterror());
-        const bool wrote = out->write_image(type, data);
-        const bool closed = out->close();
-        if (!wrote || !closed) fail(out->geterror());
-        out.reset();
-        writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-        return;
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+// What every file Glint writes says about itself, before the caller's attributes. No
+// timestamp: the same bake gives the same bytes, so farm chunks can be compared with
+// whole runs. (These are the attributes Glint's files had when OpenImageIO wrote them:
+// the PNG text chunks oiio:ColorSpace and Software; the OpenEXR string attributes
+// Software and an empty capDate; tests/unit/test_png_codec.cpp and test_exr_codec.cpp
+// compare the files.)
+Attributes pngText(bool srgb, const Attributes& extra) {
+    Attributes text{{"oiio:ColorSpace", srgb ? "sRGB" : "Linear"}, {"Software", "Glint"}};
+    text.insert(text.end(), extra.begin(), extra.end());
+    return text;
+}
+
+// PNG through libpng (io/png_codec.hpp), in memory, then writeFileAtomically
+// (glint/io/file.hpp), which checks every write.
+void writePng(const std::filesystem::path& path, int width, int height, int bits, const void* samples, bool srgb,
+              PngCompression compression, const Attributes& extra) {
+    png::EncodeOptions options;
+    // zlib level and libpng row filters (PNG_FILTER_* bits: 0x08 none, 0xF8 all five; 0
+    // leaves libpng's own choice).
+    options.zlibLevel = compression == PngCompression::Fast ? 1 : compression == PngCompression::Small ? 9 : 6;
+    options.filters = compression == PngCompression::Fast ? 0x08 : compression == PngCompression::Small ? 0xF8 : 0;
+    options.srgb = srgb;
+    std::string bytes;
+    try {
+        bytes = png::encode(width, height, bits, samples, options, pngText(srgb, extra));
+    } catch (const std::exception& e) {
+        throw RuntimeFailure("cannot write " + path.string() + ": " + e.what());
     }
+    writeFileAtomically(path, bytes);
+}
+
+// TIFF through OpenImageIO (io/oiio_module.hpp), to a temporary file that is decoded
+// whole before it is renamed into place (OpenImageIO 2.4's TIFF writer claims IOProxy
+// support but writes a file without its image directory that way; its file writers do
+// not report every failed write).
+void writeTiff(const std::filesystem::path& path, int width, int height, oiio::Sample sample, const void* samples,
+               bool srgb, const Attributes& extra) {
+    oiio::WriteSpec spec;
+    spec.format = "tiff";
+    spec.width = width;
+    spec.height = height;
+    spec.sample = sample;
+    spec.strings = {{"oiio:ColorSpace", srgb ? "sRGB" : "Linear"}, {"Software", "Glint"}, {"DateTime", ""}, {"compression", "zip"}};
+    spec.strings.insert(spec.strings.end(), extra.begin(), extra.end());
+    spec.ints = {{"oiio:UnassociatedAlpha", 1}};   // already un-premultiplied
     const std::filesystem::path tmp = temporarySibling(path);
     const auto failTmp = [&](const std::string& why) {
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        fail(why);
+        throw RuntimeFailure("cannot write " + path.string() + ": " + why);
     };
-    if (!out->open(tmp.string(), spec)) failTmp(out->geterror());
-    if (!out->write_image(type, data)) {
-        const std::string why = out->geterror();
-        out->close();
-        failTmp(why);
+    std::string why;
+    try {
+        why = oiio::module().write(tmp.string(), spec, samples);
+    } catch (const RuntimeFailure& e) {
+        failTmp(e.what());
     }
-    if (!out->close()) failTmp(out->geterror());
-    out.reset();
-    if (const std::string why = imageFileProblem(tmp, spec.width, spec.height); !why.empty()) failTmp(why);
+    if (!why.empty()) failTmp(why);
+    if (const std::string problem = imageFileProblem(tmp, width, height); !problem.empty()) failTmp(problem);
     commitTemporary(tmp, path);
 }
 
@@ -346,29 +404,29 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
                 const ImageWriteOptions& o) {
     if (const std::string p = o.problem(); !p.empty()) throw RuntimeFailure(path.string() + ": " + p);
     const Encoded data = encodeForFile(width, height, rgba, o);
-
-    OIIO::ImageSpec spec(width, height, 4, sampleType(o.depth));
-    spec.channelnames = {"R", "G", "B", "A"};
-    spec.alpha_channel = 3;
-    spec.attribute("oiio:ColorSpace", o.encoding == ColorEncoding::Srgb ? "sRGB" : "Linear");
-    spec.attribute("Software", "Glint");
-    // No timestamp (OpenImageIO stamps EXR and TIFF otherwise): the same bake gives the
-    // same bytes, so farm chunks can be compared with whole runs.
-    spec.attribute("DateTime", "");
-    if (o.format != ImageFormat::Exr) spec.attribute("oiio:UnassociatedAlpha", 1);   // already un-premultiplied
-    if (o.format == ImageFormat::Exr) spec.attribute("compression", "zip");
-    if (o.format == ImageFormat::Tiff) spec.attribute("compression", "zip");
-    if (o.format == ImageFormat::Png) {
-        // zlib level and libpng row filters (OpenImageIO's png:filter takes libpng's
-        // PNG_FILTER_* bits: 8 none, 0xF8 all five; 0 leaves libpng's own choice).
-        const int level = o.pngCompression == PngCompression::Fast ? 1 : o.pngCompression == PngCompression::Small ? 9 : 6;
-        spec.attribute("png:compressionLevel", level);
-        if (o.pngCompression == PngCompression::Fast) spec.attribute("png:filter", 8);
-        if (o.pngCompression == PngCompression::Small) spec.attribute("png:filter", 0xF8);
+    const bool srgb = o.encoding == ColorEncoding::Srgb;
+    switch (o.format) {
+        case ImageFormat::Png:
+            writePng(path, width, height, o.depth == SampleDepth::U8 ? 8 : 16, data.data(), srgb, o.pngCompression,
+                     o.attributes);
+            return;
+        case ImageFormat::Exr: {
+            // OpenEXR through the OpenEXR library (io/exr_codec.hpp), in memory.
+            Attributes attributes{{"Software", "Glint"}, {"capDate", ""}};
+            attributes.insert(attributes.end(), o.attributes.begin(), o.attributes.end());
+            std::string bytes;
+            try {
+                bytes = exr::encode(width, height, data.floats.data(), o.depth == SampleDepth::Half, attributes);
+            } catch (const std::exception& e) {
+                throw RuntimeFailure("cannot write " + path.string() + ": " + e.what());
+            }
+            writeFileAtomically(path, bytes);
+            return;
+        }
+        case ImageFormat::Tiff:
+            writeTiff(path, width, height, sampleType(o.depth), data.data(), srgb, o.attributes);
+            return;
     }
-    for (const auto& [k, v] : o.attributes) spec.attribute(k, v);
-
-    writeThroughTemporary(path, o.format, spec, data.type, data.data());
 }
 
 void writeDisplayImage(const std::filesystem::path& path, int width, int height, const std::uint8_t* rgba,
@@ -376,17 +434,10 @@ void writeDisplayImage(const std::filesystem::path& path, int width, int height,
     const std::optional<ImageFormat> format = formatFromExtension(path);
     if (!format || *format == ImageFormat::Exr)
         throw RuntimeFailure("cannot write " + path.string() + ": pictures are written as .png or .tif");
-    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-    spec.channelnames = {"R", "G", "B", "A"};
-    spec.alpha_channel = 3;
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    spec.attribute("Software", "Glint");
-    spec.attribute("DateTime", "");
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (*format == ImageFormat::Tiff) spec.attribute("compression", "zip");
-    if (*format == ImageFormat::Png) spec.attribute("png:compressionLevel", 6);
-    for (const auto& [k, v] : attributes) spec.attribute(k, v);
-    writeThroughTemporary(path, *format, spec, OIIO::TypeDesc::UINT8, rgba);
+    if (*format == ImageFormat::Png)
+        writePng(path, width, height, 8, rgba, true, PngCompression::Default, attributes);
+    else
+        writeTiff(path, width, height, oiio::Sample::U8, rgba, true, attributes);
 }
 
 // [SECTION] reading
@@ -675,43 +726,39 @@ std::string formatHeaderProblem(const std::filesystem::path& path, const std::st
 StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::string& reader,
                                 const std::string& shownFormat, std::uintmax_t fileBytes) {
     const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
-    auto in = OIIO::ImageInput::create(reader);
-    if (!in) fail("cannot read image: no " + shownFormat + " reader: " + OIIO::geterror());
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);   // leave alpha as stored
-    OIIO::ImageSpec spec;
-    if (!in->open(path.string(), spec, config)) {
-        const std::string why = in->geterror();
-        fail("cannot read image as " + shownFormat + ": " + (why.empty() ? std::string("unknown error") : why));
-    }
+    std::string error;
+    bool noReader = false;
+    auto in = oiio::module().open(path.string(), reader, true, error, noReader);   // alpha left as stored
+    if (!in && noReader) fail("cannot read image: no " + shownFormat + " reader: " + error);
+    if (!in) fail("cannot read image as " + shownFormat + ": " + (error.empty() ? std::string("unknown error") : error));
+    const oiio::Header& spec = in->header();
     // The size the header announces, before anything is allocated for it.
-    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.depth != 1 ||
+    if (spec.width < 1 || spec.height < 1 || spec.channels < 1 || spec.depth != 1 ||
         spec.width > asset_limits::kMaxImageSide || spec.height > asset_limits::kMaxImageSide ||
         static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
-                static_cast<std::uint64_t>(spec.nchannels) > asset_limits::kMaxImageSamples)
+                static_cast<std::uint64_t>(spec.channels) > asset_limits::kMaxImageSamples)
         fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
-             std::to_string(spec.nchannels) + " channels" + (spec.depth != 1 ? " in a volume" : std::string()) +
+             std::to_string(spec.channels) + " channels" + (spec.depth != 1 ? " in a volume" : std::string()) +
              "; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) + " pixels a side and " +
              std::to_string(asset_limits::kMaxImageSamples) + " samples");
     const std::uint64_t samples = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
-                                  static_cast<std::uint64_t>(spec.nchannels);
+                                  static_cast<std::uint64_t>(spec.channels);
     if (samples > sampleAllowance(fileBytes))
         fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
-             std::to_string(spec.nchannels) + " channels, more than a file of " + std::to_string(fileBytes) +
+             std::to_string(spec.channels) + " channels, more than a file of " + std::to_string(fileBytes) +
              " bytes can hold (at most " + std::to_string(asset_limits::kMaxImageSamplesPerFileByte) +
              " samples per byte): a damaged or hostile header");
     StoredImage img;
     img.width = spec.width;
     img.height = spec.height;
-    img.channels = spec.nchannels;
-    img.colorSpace = spec.get_string_attribute("oiio:ColorSpace");
+    img.channels = spec.channels;
+    img.colorSpace = in->stringAttribute("oiio:ColorSpace");
     img.pixels.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
                       static_cast<std::size_t>(img.channels));
-    if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
-        const std::string why = in->geterror();
+    if (!in->readAll(img.pixels.data())) {
+        const std::string why = in->error();
         fail("cannot read image: " + (why.empty() ? std::string("the pixel data is damaged") : why));
     }
-    in->close();
     return img;
 }
 

@@ -53,8 +53,8 @@ LayoutSize layoutSize(CubeLayout layout, int faceSize);
 
 // Extra header attributes to pass through ImageWriteOptions::attributes. For OpenEXR:
 // exr-cube -> textureformat "CubeFace Environment" and latlong -> "LatLong Environment",
-// which OpenImageIO's EXR writer stores as the standard `envmap` attribute (cube /
-// latlong). Nothing for the other layouts or other formats.
+// which the EXR writer (core/src/io/exr_codec.cpp) also stores as the standard `envmap`
+// attribute (cube / latlong), as OpenImageIO's did. Nothing for the other layouts or other formats.
 std::vector<std::pair<std::string, std::string>> layoutAttributes(CubeLayout layout, ImageFormat format);
 
 struct LayoutImage {

@@ -1,12 +1,14 @@
 #pragma once
-// Writing and reading images through OpenImageIO, with Glint's conventions:
+// Writing and reading images with Glint's conventions (PNG through libpng, OpenEXR through
+// OpenEXR, the rest through OpenImageIO in glint-oiio.so: docs/architecture.md):
 // in memory, RGBA floats, premultiplied by alpha, linear.
 //   PNG / TIFF: 8 or 16 bits, colour channels un-premultiplied (PNG's convention) and
 //               encoded with the sRGB transfer function by default;
 //   OpenEXR:    half or float, premultiplied, linear (EXR's convention).
-// Every file is encoded in memory and written through writeFileAtomically
-// (glint/io/file.hpp), so a reader never sees a truncated image and a failed write
-// (a full disk) fails the call.
+// PNG and OpenEXR files are encoded in memory and written through writeFileAtomically
+// (glint/io/file.hpp); TIFF goes to a temporary file that is decoded whole before it is
+// renamed into place. Either way a reader never sees a truncated image and a failed
+// write (a full disk) fails the call.
 
 #include <cstdint>
 #include <filesystem>
