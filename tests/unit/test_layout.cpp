@@ -295,6 +295,30 @@ TEST(Layout, SourceIsTheInverseOfTheArrangement) {
         }
 }
 
+// The overload for a cube that is not needed afterwards (bake_job's: exr-cube takes over
+// the cube's buffer, faces are copied without zeroing) gives the same images, at even
+// and odd sizes (the middle row and column of a mirrored odd face stay in place).
+TEST(Layout, ArrangingATemporaryCubeGivesTheSameImages) {
+    for (const int n : {1, 2, 5, 8})
+        for (const CubeLayout l : kArranged) {
+            const CubeMapImage cube = directionCube(n);
+            const std::vector<LayoutImage> want = arrangeCube(l, cube);
+            CubeMapImage temporary = cube;
+            const float* buffer = temporary.rgba.data();
+            const std::vector<LayoutImage> got = arrangeCube(l, std::move(temporary));
+            ASSERT_EQ(got.size(), want.size()) << layoutName(l);
+            for (std::size_t i = 0; i < got.size(); ++i) {
+                EXPECT_EQ(got[i].face, want[i].face) << layoutName(l);
+                EXPECT_EQ(got[i].image.width, want[i].image.width) << layoutName(l);
+                EXPECT_EQ(got[i].image.height, want[i].image.height) << layoutName(l);
+                EXPECT_TRUE(got[i].image.rgba == want[i].image.rgba) << layoutName(l) << " n=" << n << " image " << i;
+            }
+            if (l == CubeLayout::ExrCube) {
+                EXPECT_EQ(got.front().image.rgba.data(), buffer) << "exr-cube keeps the buffer";
+            }
+        }
+}
+
 // [SECTION] written, read back, direction by direction
 
 TEST(Layout, EveryLayoutWrittenAndReadBackShowsTheDocumentedDirections) {

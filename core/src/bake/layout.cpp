@@ -1,9 +1,12 @@
 #include "glint/bake/layout.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <span>
+#include <iterator>
 #include <stdexcept>
+#include <utility>
 
 namespace glint {
 
@@ -141,6 +144,65 @@ std::vector<LayoutImage> arrangeCube(CubeLayout layout, const CubeMapImage& cube
         }
         out.push_back(std::move(li));
     }
+    return out;
+}
+
+std::vector<LayoutImage> arrangeCube(CubeLayout layout, CubeMapImage&& cube) {
+    const int n = cube.size;
+    const auto un = static_cast<std::size_t>(n);
+    const std::size_t faceValues = un * un * 4;
+    if (n <= 0 || cube.rgba.size() != 6 * faceValues || (layout != CubeLayout::Faces && layout != CubeLayout::ExrCube))
+        return arrangeCube(layout, std::as_const(cube));
+    std::vector<LayoutImage> out;
+    if (layout == CubeLayout::Faces) {
+        // Each image is one face as it is: a slice of the cube's values, copied once
+        // without being zeroed first.
+        out.reserve(6);
+        for (const CubeFace face : kCubeFaces) {
+            LayoutImage li;
+            li.face = face;
+            li.image.width = n;
+            li.image.height = n;
+            const auto first = cube.rgba.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(face) * faceValues);
+            li.image.rgba.assign(first, first + static_cast<std::ptrdiff_t>(faceValues));
+            out.push_back(std::move(li));
+        }
+        return out;
+    }
+    // exr-cube stacks the faces in the cube's own order, each mirrored: the cube's buffer
+    // becomes the image, each face mirrored where it lies (no second buffer).
+    for (std::size_t k = 0; k < std::size(kExrCube); ++k)
+        if (static_cast<std::size_t>(kExrCube[k].face) != k || kExrCube[k].row != static_cast<int>(k) || kExrCube[k].column != 0)
+            return arrangeCube(layout, std::as_const(cube));
+    using Pixel = std::array<float, 4>;
+    const auto pixel = [&](std::size_t face, std::size_t row, std::size_t column) {
+        return cube.rgba.begin() + static_cast<std::ptrdiff_t>(face * faceValues + (row * un + column) * 4);
+    };
+    for (const Cell& cell : kExrCube) {
+        const auto face = static_cast<std::size_t>(cell.face);
+        const bool flipX = cell.turn == Turn::MirrorX || cell.turn == Turn::Turn180;
+        const bool flipY = cell.turn == Turn::MirrorY || cell.turn == Turn::Turn180;
+        if (flipY)
+            for (std::size_t y = 0; y < un / 2; ++y)
+                std::swap_ranges(pixel(face, y, 0), pixel(face, y, 0) + static_cast<std::ptrdiff_t>(un * 4),
+                                 pixel(face, un - 1 - y, 0));
+        if (flipX)
+            for (std::size_t y = 0; y < un; ++y)
+                for (std::size_t x = 0; x < un / 2; ++x) {
+                    Pixel a, b;
+                    std::copy_n(pixel(face, y, x), 4, a.begin());
+                    std::copy_n(pixel(face, y, un - 1 - x), 4, b.begin());
+                    std::copy_n(b.begin(), 4, pixel(face, y, x));
+                    std::copy_n(a.begin(), 4, pixel(face, y, un - 1 - x));
+                }
+    }
+    LayoutImage li;
+    li.image.width = n;
+    li.image.height = 6 * n;
+    li.image.rgba = std::move(cube.rgba);
+    cube.rgba.clear();
+    cube.size = 0;
+    out.push_back(std::move(li));
     return out;
 }
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 
 #include <ImathBox.h>
 #include <ImathVec.h>
@@ -22,6 +23,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <ImfTileDescription.h>
 
 #include "glint/io/asset_access.hpp"
@@ -263,9 +265,22 @@ std::string decodeChecked(const std::filesystem::path& path, Info& info) {
     return {};
 }
 
+// OpenImageIO, which wrote and read these files before, runs OpenEXR's thread pool with
+// a thread per core (its exr_threads default): blocks are compressed and decompressed in
+// parallel. The same here, set once, unless the application has set a count itself.
+void startThreadPool() {
+    static const bool started = [] {
+        if (Imf::globalThreadCount() == 0)
+            Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+        return true;
+    }();
+    (void)started;
+}
+
 }  // namespace
 
 std::string encode(int width, int height, const float* rgba, bool halfSamples, const Attributes& attributes) {
+    startThreadPool();
     if (width < 1 || height < 1 || rgba == nullptr)
         throw std::runtime_error("cannot encode an OpenEXR image of " + std::to_string(width) + "x" +
                                  std::to_string(height) + " pixels" + (rgba == nullptr ? " without pixels" : ""));
@@ -273,8 +288,7 @@ std::string encode(int width, int height, const float* rgba, bool halfSamples, c
         const Imf::Header header = headerFor(width, height, halfSamples, attributes);
         StringOStream stream;
         {
-            // The global thread count is the process's (OpenEXR's default, or what the
-            // application set); this file does not change it.
+            // The blocks are compressed on OpenEXR's thread pool (startThreadPool).
             Imf::OutputFile out(stream, header);
             const std::array<const char*, 4> names{"R", "G", "B", "A"};
             const std::size_t rowSamples = static_cast<std::size_t>(width) * 4;
@@ -320,6 +334,7 @@ std::string encode(int width, int height, const float* rgba, bool halfSamples, c
 }
 
 std::string decodeFile(const std::filesystem::path& path, Info& info) {
+    startThreadPool();
     info = Info{};
     // Whatever a damaged file makes OpenEXR throw (Iex::BaseExc, a std::exception;
     // std::bad_alloc for a size it believes) is a problem of the file, not a crash.

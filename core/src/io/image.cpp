@@ -271,15 +271,11 @@ const Quantizer& quantizerFor(SampleDepth d, ColorEncoding e) {
     return srgb ? q16srgb : q16lin;
 }
 
-// Converts premultiplied linear RGBA into what the file stores: EXR keeps it as it is;
-// PNG and TIFF get colour un-premultiplied (their convention), clamped, and encoded.
+// Converts premultiplied linear RGBA into what PNG and TIFF store: colour un-premultiplied
+// (their convention), clamped, and encoded (OpenEXR keeps the samples as they are).
 Encoded encodeForFile(int width, int height, const float* rgba, const ImageWriteOptions& o) {
     const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     Encoded e;
-    if (o.format == ImageFormat::Exr) {
-        e.floats.assign(rgba, rgba + n * 4);
-        return e;
-    }
     const auto straight = [&](std::size_t i, float out[4]) {
         const float* p = rgba + i * 4;
         const float a = std::clamp(p[3], 0.0f, 1.0f);
@@ -403,7 +399,8 @@ void writeTiff(const std::filesystem::path& path, int width, int height, oiio::S
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& o) {
     if (const std::string p = o.problem(); !p.empty()) throw RuntimeFailure(path.string() + ": " + p);
-    const Encoded data = encodeForFile(width, height, rgba, o);
+    // OpenEXR stores the samples as they are: no converted copy.
+    const Encoded data = o.format == ImageFormat::Exr ? Encoded{} : encodeForFile(width, height, rgba, o);
     const bool srgb = o.encoding == ColorEncoding::Srgb;
     switch (o.format) {
         case ImageFormat::Png:
@@ -416,7 +413,7 @@ void writeImage(const std::filesystem::path& path, int width, int height, const 
             attributes.insert(attributes.end(), o.attributes.begin(), o.attributes.end());
             std::string bytes;
             try {
-                bytes = exr::encode(width, height, data.floats.data(), o.depth == SampleDepth::Half, attributes);
+                bytes = exr::encode(width, height, rgba, o.depth == SampleDepth::Half, attributes);
             } catch (const std::exception& e) {
                 throw RuntimeFailure("cannot write " + path.string() + ": " + e.what());
             }

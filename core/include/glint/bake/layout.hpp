@@ -65,6 +65,10 @@ struct LayoutImage {
 // The images of a layout, in writing order (faces: +X -X +Y -Y +Z -Z). Not for LatLong,
 // which is baked rather than arranged: throws std::invalid_argument.
 std::vector<LayoutImage> arrangeCube(CubeLayout layout, const CubeMapImage& cube);
+// The same images from a cube map that is not needed afterwards: exr-cube takes over the
+// cube's buffer (each face mirrored in place) and faces copies each face without zeroing
+// a buffer first; the other layouts as above. `cube` is left empty for exr-cube.
+std::vector<LayoutImage> arrangeCube(CubeLayout layout, CubeMapImage&& cube);
 
 // The cube texel shown at pixel (x, y) of image `image` of a layout for N x N faces
 // (the inverse of arrangeCube); empty for the unused cells of the crosses. Throws
