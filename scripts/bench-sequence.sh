@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sequence-bake measurements for docs/PERFORMANCE.md, all in one run on this machine:
 #  1. `glint bake` of 240 frames of 256^2 faces as PNG (the animated sample), against the
-#     OpenImageIO-only encoding floor: rewriting the same 1440 images with OIIO alone;
+#     encoding floor: rewriting the same 1440 images with Glint's libpng encoder alone, at
+#     the same settings (tests/bench/encode_floor.cpp);
 #  2. peak RSS of 24-frame and 240-frame bakes (it must not grow with the frame count);
 #  3. one frame to exr-cube at 512^2 faces against OpenEXR's exrenvmap turning a lat-long
 #     EXR of the same bake into a 512^2 cube map at its default quality, and the
@@ -37,8 +38,8 @@ echo "## 240 frames, 256^2 faces, PNG 8-bit ($images images)"
 awk -v s="$s240" -v f1="$f1" -v f2="$f2" 'BEGIN {
   printf "| run | seconds | frames/s | ratio to the 2-thread floor |\n|---|---|---|---|\n";
   printf "| glint bake --frames 1-240 (whole process, 2 threads) | %.2f | %.1f | %.2f |\n", s, 240/s, s/f2;
-  printf "| OpenImageIO alone, 2 threads (the floor) | %.2f | %.1f | 1.00 |\n", f2, 240/f2;
-  printf "| OpenImageIO alone, 1 thread | %.2f | %.1f | %.2f |\n", f1, 240/f1, f1/f2 }'
+  printf "| the PNG encoder alone, 2 threads (the floor) | %.2f | %.1f | 1.00 |\n", f2, 240/f2;
+  printf "| the PNG encoder alone, 1 thread | %.2f | %.1f | %.2f |\n", f1, 240/f1, f1/f2 }'
 echo
 echo "## Peak memory (RSS)"
 echo "| frames | peak RSS (MiB) | seconds |"

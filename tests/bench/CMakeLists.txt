@@ -7,7 +7,9 @@ target_compile_definitions(glint_bench PRIVATE GLINT_RESOURCE_DIR="${GLINT_RESOU
 add_dependencies(glint_bench glint_resources)
 glint_set_warnings(glint_bench)
 
-# The OpenImageIO-only encoding floor that scripts/bench-sequence.sh compares against.
+# The encoding floor that scripts/bench-sequence.sh compares against: Glint's libpng
+# encoder alone for PNG (core/src/io/png_codec.cpp), OpenImageIO for the rest.
 add_executable(glint_encode_floor encode_floor.cpp)
-target_link_libraries(glint_encode_floor PRIVATE OpenImageIO::OpenImageIO Threads::Threads)
+target_include_directories(glint_encode_floor PRIVATE "${PROJECT_SOURCE_DIR}/core/src")
+target_link_libraries(glint_encode_floor PRIVATE Glint::core PNG::PNG OpenImageIO::OpenImageIO Threads::Threads)
 glint_set_warnings(glint_encode_floor)

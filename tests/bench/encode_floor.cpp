@@ -1,7 +1,9 @@
 // The encoding floor for sequence bakes: rewrites a folder of PNG/EXR/TIFF images with
-// OpenImageIO alone (no Glint code in the timed part), to compare `glint bake --frames`
-// against. Images are read into memory first (untimed), then written with THREADS
-// threads, each writing whole files, as Glint does.
+// the encoder alone, to compare `glint bake --frames` against. PNG files go through the
+// libpng encoder Glint uses (core/src/io/png_codec.hpp, at Glint's default settings:
+// zlib level 6, libpng's adaptive filters) and are written to disk; EXR and TIFF files
+// through OpenImageIO. Images are read into memory first (untimed), then written with
+// THREADS threads, each writing whole files, as Glint does.
 //
 //   glint_encode_floor INPUT_DIR OUTPUT_DIR [THREADS]
 // prints: images=<n> seconds=<wall time of the writes>
@@ -9,11 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+
+#include "io/png_codec.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,6 +53,19 @@ int main(int argc, char** argv) {
     const auto work = [&] {
         for (std::size_t i; (i = next.fetch_add(1)) < images.size();) {
             const Loaded& l = images[i];
+            if (fs::path(l.name).extension() == ".png" && l.spec.nchannels == 4 &&
+                (l.spec.format == OIIO::TypeDesc::UINT8 || l.spec.format == OIIO::TypeDesc::UINT16)) {
+                const int bits = l.spec.format == OIIO::TypeDesc::UINT8 ? 8 : 16;
+                glint::png::Text text;
+                for (const auto& p : l.spec.extra_attribs)
+                    if (p.type() == OIIO::TypeDesc::STRING) text.emplace_back(p.name().string(), p.get_string());
+                const std::string bytes = glint::png::encode(l.spec.width, l.spec.height, bits, l.pixels.data(),
+                                                             glint::png::EncodeOptions{}, text);
+                std::ofstream file(out / l.name, std::ios::binary | std::ios::trunc);
+                file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+                if (!file) std::fprintf(stderr, "cannot write %s\n", l.name.c_str());
+                continue;
+            }
             auto o = OIIO::ImageOutput::create(l.name);
             OIIO::ImageSpec spec = l.spec;
             spec.attribute("oiio:UnassociatedAlpha", 1);
