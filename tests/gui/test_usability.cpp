@@ -19,6 +19,8 @@
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
+#include <QDockWidget>
+#include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
@@ -330,6 +332,27 @@ private slots:
         }
         QVERIFY(visited.size() >= 4);
         QCOMPARE(visited.front(), QStringLiteral("spin_ring.alpha_light"));
+    }
+
+    void noPanelCoversAnotherInALaptopSizedWindow() {
+        // At 1280 x 800 the bottom docks' minimum widths did not fit beside the Inspector,
+        // so QMainWindow drew the Curve Editor over its Guide Sphere and Toon Shading rows;
+        // the Curve Editor's tool row now scrolls instead.
+        window_->resize(1280, 800);
+        QTest::qWait(50);
+        QCoreApplication::processEvents();
+        const QList<QDockWidget*> docks = window_->findChildren<QDockWidget*>();
+        QVERIFY(docks.size() >= 4);
+        for (QDockWidget* a : docks)
+            for (QDockWidget* b : docks) {
+                if (a == b || !a->isVisible() || !b->isVisible() || a->isFloating() || b->isFloating()) continue;
+                const QRect overlap = a->geometry().intersected(b->geometry());
+                QVERIFY2(overlap.isEmpty() || overlap.width() * overlap.height() < 16,
+                         qPrintable(a->objectName() + " overlaps " + b->objectName()));
+            }
+        auto* row = window_->findChild<QScrollArea*>(QStringLiteral("curveToolScroll"));
+        QVERIFY(row);
+        QVERIFY(window_->findChild<QToolButton*>(QStringLiteral("curveFrameSelected")));
     }
 
     void shortcutsDoNotFireInNumberFieldsAndSteppingStaysInTheShot() {

@@ -15,6 +15,8 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QPixmap>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSplitter>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -389,11 +391,16 @@ void CurveView::wheelEvent(QWheelEvent* event) {
 CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     : QWidget(parent), session_(session), view_(new CurveView(*this, this)), legend_(new QListWidget(this)) {
     setObjectName(QStringLiteral("curveEditor"));
-    auto* bar = new QHBoxLayout;
+    // The tool row scrolls sideways when the panel is narrower than its buttons, instead of
+    // making the panel that wide: a dock's minimum width that does not fit beside the
+    // others makes QMainWindow draw it over its neighbour (the Inspector, at 1280 x 800).
+    auto* barHolder = new QWidget;
+    barHolder->setObjectName(QStringLiteral("curveToolRow"));
+    auto* bar = new QHBoxLayout(barHolder);
     bar->setContentsMargins(4, 2, 4, 2);
     bar->setSpacing(2);
     auto button = [&](const QString& text, const QString& tip, const QString& name, auto slot) {
-        auto* b = new QToolButton(this);
+        auto* b = new QToolButton(barHolder);
         b->setText(text);
         b->setToolTip(tip);
         b->setObjectName(name);
@@ -419,12 +426,21 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     button(tr("Frame all"), tr("Show every visible curve (A)"), QStringLiteral("curveFrameAll"), [this] { frameAll(); });
     button(tr("Frame selected"), tr("Show the selected keys (F)"), QStringLiteral("curveFrameSelected"),
            [this] { frameSelected(); });
-    snapBox_ = new QCheckBox(tr("Snap"), this);
+    snapBox_ = new QCheckBox(tr("Snap"), barHolder);
     snapBox_->setToolTip(tr("Keys move in whole frames"));
     snapBox_->setChecked(snap_);
     connect(snapBox_, &QCheckBox::toggled, this, &CurveEditor::setSnapToFrames);
     bar->addWidget(snapBox_);
     bar->addStretch(1);
+    auto* barScroll = new QScrollArea(this);
+    barScroll->setObjectName(QStringLiteral("curveToolScroll"));
+    barScroll->setFrameShape(QFrame::NoFrame);
+    barScroll->setWidgetResizable(true);
+    barScroll->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    barScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    barScroll->setWidget(barHolder);
+    barScroll->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    barScroll->setFixedHeight(barHolder->sizeHint().height() + barScroll->horizontalScrollBar()->sizeHint().height());
 
     // Left column: the legend, then the selected key's time and value.
     auto* side = new QWidget(this);
@@ -468,7 +484,7 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
-    layout->addLayout(bar);
+    layout->addWidget(barScroll);
     layout->addWidget(splitter, 1);
 
     connect(legend_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {
