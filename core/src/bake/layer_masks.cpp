@@ -1,5 +1,7 @@
 #include "glint/bake/layer_masks.hpp"
 
+#include <algorithm>
+
 #include "glint/error.hpp"
 
 namespace glint {
@@ -35,16 +37,64 @@ std::optional<std::string> LayerMaskCache::checkMasks(const SphereSpec& sphere, 
     return std::nullopt;
 }
 
+MaskStore::Held MaskStore::get(const Shape& shape, double softness, int height) {
+    ++clock_;
+    for (Entry& e : entries_) {
+        if (e.height == height && e.softness == softness && e.shape == shape) {
+            e.lastUse = clock_;
+            return e.held;
+        }
+    }
+    Entry e;
+    e.held.mask = std::make_shared<const MaskRaster>(rasterizeMask(shape, maskOptions(softness, height)));
+    e.held.revision = ++nextRevision_;
+    e.shape = shape;
+    e.softness = softness;
+    e.height = height;
+    e.lastUse = clock_;
+    ++rasterizations_;
+    Held out = e.held;   // held while evicting: the new mask stays
+    entries_.push_back(std::move(e));
+    evict();
+    return out;
+}
+
+std::size_t MaskStore::bytesHeld() const {
+    std::size_t bytes = 0;
+    for (const Entry& e : entries_) bytes += e.held.mask->values.size() * sizeof(float);
+    return bytes;
+}
+
+void MaskStore::evict() {
+    std::size_t bytes = bytesHeld();
+    while (bytes > budget_) {
+        // The least recently used mask that only the store holds.
+        auto victim = entries_.end();
+        for (auto it = entries_.begin(); it != entries_.end(); ++it)
+            if (it->held.mask.use_count() == 1 && (victim == entries_.end() || it->lastUse < victim->lastUse)) victim = it;
+        if (victim == entries_.end()) return;   // all in use
+        bytes -= victim->held.mask->values.size() * sizeof(float);
+        entries_.erase(victim);
+    }
+}
+
+LayerMaskCache::LayerMaskCache(std::shared_ptr<MaskStore> store) { setStore(std::move(store)); }
+
+void LayerMaskCache::setStore(std::shared_ptr<MaskStore> store) {
+    store_ = store ? std::move(store) : std::make_shared<MaskStore>();
+    slots_.clear();
+}
+
 const LayerMaskCache::Slot& LayerMaskCache::maskFor(std::size_t slot, const Shape& shape, double softness,
                                                     int height) {
     Slot& s = slots_.at(slot);
-    if (s.height != height || s.softness != softness || !(s.shape == shape)) {
-        s.mask = rasterizeMask(shape, maskOptions(softness, height));
+    if (!s.held.mask || s.height != height || s.softness != softness || !(s.shape == shape)) {
+        const std::uint64_t before = store_->rasterizations();
+        s.held = store_->get(shape, softness, height);
         s.shape = shape;
         s.softness = softness;
         s.height = height;
-        s.revision = ++nextRevision_;
-        ++rasterized_;
+        rasterized_ += static_cast<int>(store_->rasterizations() - before);
     }
     return s;
 }
@@ -72,9 +122,9 @@ std::vector<PreparedLayer> LayerMaskCache::prepare(const SphereSpec& sphere, con
             throw InputError(Diagnostic{"", "", layerProblem(layer, e.what())});
         }
         const Slot& s = *slot;
-        if (s.mask.empty()) continue;
-        p.mask = &s.mask;
-        p.revision = s.revision;
+        if (s.held.mask->empty()) continue;
+        p.mask = s.held.mask.get();
+        p.revision = s.held.revision;
         p.color = layer.color * layer.intensity;
         p.blend = layer.blend;
         out.push_back(p);
