@@ -169,6 +169,129 @@ TEST(GpuCube, RebuildsOnlyWhenInputsChange) {
     EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
 }
 
+// [SECTION] incremental mask uploads
+
+// How many elements of two equally long buffers differ (all of them when the sizes do).
+template <typename T>
+std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
+    if (a.size() != b.size()) return std::max(a.size(), b.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (!(a[i] == b[i])) ++n;
+    return n;
+}
+
+// Editing one of four layers uploads that layer's rows alone while they fit the rows the
+// atlas keeps for it, lays the atlas out anew when they don't, and either way the frame
+// and the cube map are exactly those of a renderer that starts from nothing.
+TEST(GpuFrame, EditingOneLayerUploadsOnlyItsMask) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    ASSERT_EQ(in.sphere.layers.size(), 1u);
+    const LayerSpec ring = in.sphere.layers[0];
+    ASSERT_EQ(ring.shape.outlines.size(), 1u);
+    ASSERT_EQ(ring.shape.outlines[0].points.size(), 28u);   // 25: the top of the arc, 10: a low zigzag point
+    in.sphere.layers.clear();
+    const BlendMode modes[] = {BlendMode::Add, BlendMode::Screen, BlendMode::Over, BlendMode::Add};
+    for (int i = 0; i < 4; ++i) {   // four rings stacked up the sphere
+        LayerSpec l = ring;
+        l.name = "ring " + std::to_string(i);
+        for (ControlPoint& c : l.shape.outlines[0].points) c.uv += glm::dvec2(0.02 * i, 0.07 * (i - 1));
+        l.color = glm::dvec3(1.0 - 0.2 * i, 0.5 + 0.1 * i, 0.3 + 0.15 * i);
+        l.blend = modes[i];
+        in.sphere.layers.push_back(l);
+    }
+    render::RenderSettings s;
+    s.cubeSize = 64;
+    s.maskHeight = 512;   // rings some 50 rows tall
+    s.samples = 1;
+    s.outline = false;
+    const int w = 128, h = 96;
+    const auto rowsOf = [&](const render::FrameInputs& f) {
+        LayerMaskCache cache;
+        std::vector<int> rows;
+        for (const PreparedLayer& l : cache.prepare(f.sphere, f.scene, s.maskHeight)) rows.push_back(l.mask->rowCount);
+        return rows;
+    };
+    const auto sum = [](const std::vector<int>& v) {
+        int n = 0;
+        for (const int x : v) n += x;
+        return n;
+    };
+    const auto freshFrame = [&](const render::FrameInputs& f) {
+        render::Renderer fresh;
+        fresh.setMesh(preset.mesh);
+        render::OffscreenTarget t(w, h);
+        fresh.render(f, s, t.target());
+        EXPECT_EQ(fresh.lastFrameStats().masksUploaded, 4);
+        return t.read();
+    };
+    for (const auto lookup : {render::HighlightLookup::Direct, render::HighlightLookup::CubeMap}) {
+        SCOPED_TRACE(std::string(render::lookupName(lookup)));
+        s.lookup = lookup;
+        const bool cube = lookup == render::HighlightLookup::CubeMap;
+        render::Renderer renderer;
+        renderer.setMesh(preset.mesh);
+        render::OffscreenTarget target(w, h);
+        render::FrameInputs f = in;
+        renderer.render(f, s, target.target());
+        const std::vector<int> rows0 = rowsOf(f);
+        ASSERT_EQ(rows0.size(), 4u);
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 4);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, sum(rows0));
+        const render::Rgba8Image before = target.read();
+
+        // A drag step: layer 2's top a few rows higher; the mask grows within its slot.
+        f.sphere.layers[2].shape.outlines[0].points[25].uv.y += 0.01;
+        const std::vector<int> rows1 = rowsOf(f);
+        ASSERT_GT(rows1[2], rows0[2]);
+        renderer.render(f, s, target.target());
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, rows1[2]);
+        EXPECT_EQ(renderer.lastFrameStats().cubeRebuilt, cube);
+        const render::Rgba8Image edited = target.read();
+        EXPECT_GT(differing(edited.rgba, before.rgba), 0u) << "the edit does not show in the frame";
+        EXPECT_EQ(differing(edited.rgba, freshFrame(f).rgba), 0u);
+
+        // Nothing changed: nothing uploaded.
+        renderer.render(f, s, target.target());
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 0);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, 0);
+
+        // Back down: a shorter mask in the same slot.
+        f.sphere.layers[2].shape.outlines[0].points[25].uv.y -= 0.01;
+        renderer.render(f, s, target.target());
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, rows0[2]);
+        EXPECT_EQ(differing(target.read().rgba, before.rgba), 0u);
+
+        // A spike far down from layer 2's lower edge: well beyond any spare rows, so the
+        // atlas is laid out anew and every mask uploaded.
+        f.sphere.layers[2].shape.outlines[0].points[10].uv.y -= 0.3;
+        const std::vector<int> rows2 = rowsOf(f);
+        ASSERT_GT(rows2[2], 2 * rows0[2] + 64);
+        renderer.render(f, s, target.target());
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 4);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, sum(rows2));
+        EXPECT_EQ(differing(target.read().rgba, freshFrame(f).rgba), 0u);
+
+        // Then an edit of layer 1 in the new layout, and step II alone from there.
+        f.sphere.layers[1].shape.outlines[0].points[25].uv.y += 0.01;
+        renderer.render(f, s, target.target());
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
+        EXPECT_EQ(renderer.lastFrameStats().maskRowsUploaded, rowsOf(f)[1]);
+        EXPECT_EQ(differing(target.read().rgba, freshFrame(f).rgba), 0u);
+        const CubeMapImage incremental = renderer.bakeCubeOnGpu(f.sphere, f.scene, s.cubeSize, s.maskHeight);
+        EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 0);
+        render::Renderer fresh;
+        const CubeMapImage fromNothing = fresh.bakeCubeOnGpu(f.sphere, f.scene, s.cubeSize, s.maskHeight);
+        EXPECT_EQ(fresh.lastFrameStats().masksUploaded, 4);
+        ASSERT_EQ(incremental.size, fromNothing.size);
+        EXPECT_EQ(differing(incremental.rgba, fromNothing.rgba), 0u);
+    }
+}
+
 // [SECTION] frames against the CPU shading functions
 
 // The CPU reference colour at one surface point (sRGB-encoded, 0..255 per channel).

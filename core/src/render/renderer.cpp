@@ -133,15 +133,13 @@ namespace {
 
 using detail::checkGl;
 
-GLint loc(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
-
-void setMat4(GLuint p, const char* name, const glm::dmat4& m) {
+void setMat4(GLint location, const glm::dmat4& m) {
     const glm::mat4 f(m);
-    glUniformMatrix4fv(loc(p, name), 1, GL_FALSE, glm::value_ptr(f));
+    glUniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(f));
 }
 
-void setVec3(GLuint p, const char* name, const glm::dvec3& v) {
-    glUniform3f(loc(p, name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+void setVec3(GLint location, const glm::dvec3& v) {
+    glUniform3f(location, static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
 }
 
 int blendCode(BlendMode m) {
@@ -296,6 +294,96 @@ struct CubeKey {
     bool operator==(const CubeKey&) const = default;
 };
 
+// [SECTION] uniform locations
+// Looked up once per program after linking: glGetUniformLocation is a lookup by string,
+// and a frame sets some thirty uniforms plus six per layer, which the Studio pays on
+// every edit (edit-to-frame latency, docs/PERFORMANCE.md). A name the linker dropped as
+// unused gives -1, which glUniform* ignores, as before.
+
+GLint uniform(GLuint program, const std::string& name) { return glGetUniformLocation(program, name.c_str()); }
+
+// kHighlightGlsl's uniforms, in the cube and in the model program. The per-layer arrays
+// are looked up element by element ("uRowOffset[3]"), as they were set before: GL 4.1
+// promises no consecutive locations for the elements of an array.
+struct LayerUniforms {
+    GLint masks = -1, layerCount = -1, maskWidth = -1, maskHeight = -1;
+    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{}, shift{}, color{}, blend{};
+
+    explicit LayerUniforms(GLuint p)
+        : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maskWidth(uniform(p, "uMaskWidth")),
+          maskHeight(uniform(p, "uMaskHeight")) {
+        for (int i = 0; i < detail::kMaxLayers; ++i) {
+            const std::string idx = "[" + std::to_string(i) + "]";
+            const auto at = static_cast<std::size_t>(i);
+            rowOffset[at] = uniform(p, "uRowOffset" + idx);
+            rowBegin[at] = uniform(p, "uRowBegin" + idx);
+            rowCount[at] = uniform(p, "uRowCount" + idx);
+            shift[at] = uniform(p, "uShift" + idx);
+            color[at] = uniform(p, "uColor" + idx);
+            blend[at] = uniform(p, "uBlend" + idx);
+        }
+    }
+};
+
+struct CubeUniforms {
+    LayerUniforms layers;
+    GLint face, faceSize;
+
+    explicit CubeUniforms(GLuint p) : layers(p), face(uniform(p, "uFace")), faceSize(uniform(p, "uFaceSize")) {}
+};
+
+struct ModelUniforms {
+    LayerUniforms layers;
+    GLint mvp, inflate, flat, flatColor, origin, gamma, lightType, light, lit, shadow, threshold, softness, base, hasTexture,
+        baseTexture, highlight, lookup, environment, mapMode, view, shading, matcap, viewRotation, matcapColor;
+
+    explicit ModelUniforms(GLuint p)
+        : layers(p), mvp(uniform(p, "uMvp")), inflate(uniform(p, "uInflate")), flat(uniform(p, "uFlat")),
+          flatColor(uniform(p, "uFlatColor")), origin(uniform(p, "uOrigin")), gamma(uniform(p, "uGamma")),
+          lightType(uniform(p, "uLightType")), light(uniform(p, "uLight")), lit(uniform(p, "uLit")),
+          shadow(uniform(p, "uShadow")), threshold(uniform(p, "uThreshold")), softness(uniform(p, "uSoftness")),
+          base(uniform(p, "uBase")), hasTexture(uniform(p, "uHasTexture")), baseTexture(uniform(p, "uBaseTexture")),
+          highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")), environment(uniform(p, "uEnvironment")),
+          mapMode(uniform(p, "uMapMode")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
+          matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")) {}
+};
+
+struct LineUniforms {
+    GLint mvp, color;
+    explicit LineUniforms(GLuint p) : mvp(uniform(p, "uMvp")), color(uniform(p, "uColor")) {}
+};
+
+struct EncodeUniforms {
+    GLint colorBuffer;
+    explicit EncodeUniforms(GLuint p) : colorBuffer(uniform(p, "uColorBuffer")) {}
+};
+
+// [SECTION] mask atlas
+// Every layer's stored mask rows in one R32F texture, W = 2H texels wide: layer i owns
+// the rows [offset, offset + capacity) and holds its rowCount rows at the start of them.
+// The shaders read a layer's row r (0 <= r < rowCount) at uRowOffset + r and never look
+// past rowCount (maskRow in shaders.hpp), so what the spare rows hold is never sampled.
+// The spare rows let a layer whose mask was re-rasterized a little taller (a dragged
+// control point) be uploaded alone with glTexSubImage2D: a 2048-wide row is 8 KiB, so
+// the edited layer's ~100 rows instead of all layers' rows per drag step.
+
+// A slot's rows for a mask of `rows` rows: a quarter more, rounded up to 64 rows. A drag
+// step moves a shape's v extent by a few rows; a quarter covers a long drag of a large
+// shape, and 64 rows cover small ones (a few-row dot grows many times over). The cost is
+// memory alone (at most a quarter and 64 rows more per layer): nothing is uploaded into
+// the spare rows.
+long long slotCapacity(int rows) {
+    constexpr long long kQuantum = 64;
+    const long long want = static_cast<long long>(rows) + rows / 4;
+    return std::max(kQuantum, (want + kQuantum - 1) / kQuantum * kQuantum);
+}
+
+struct MaskSlot {
+    int offset = 0;     // first atlas row
+    int capacity = 0;   // rows reserved
+    std::optional<std::uint64_t> revision;   // of the mask the rows hold; none: not uploaded yet
+};
+
 }  // namespace
 
 // [SECTION] renderer
@@ -326,63 +414,85 @@ struct Renderer::Impl {
     bool hasMesh = false;
     std::vector<std::string> warnings;
 
+    // The programs' uniform locations (set right after each program is linked).
+    std::optional<CubeUniforms> cubeLoc;
+    std::optional<ModelUniforms> modelLoc;
+    std::optional<LineUniforms> lineLoc;
+    std::optional<EncodeUniforms> encodeLoc;
+
     LayerMaskCache masks;
-    std::vector<std::uint64_t> uploadedRevisions;   // per prepared layer, what the atlas holds
+    std::vector<MaskSlot> maskSlots;   // per prepared layer, its rows of the atlas
     std::optional<CubeKey> cubeKey;
     FrameStats stats;
 
-    // Uploads the prepared layers' masks (only when one changed) and sets the layer
-    // uniforms of `program`.
-    void bindLayers(GLuint program, const std::vector<PreparedLayer>& layers, int maskHeight) {
+    // Lays the atlas out anew for the prepared layers (slots with spare rows, or exact
+    // ones when the spare rows would not fit the GL's limit) and allocates it; its
+    // contents are undefined until each slot is uploaded.
+    void layOutAtlas(const std::vector<PreparedLayer>& layers, int width) {
+        long long exact = 0, spare = 0;
+        for (const PreparedLayer& l : layers) {
+            exact += l.mask->rowCount;
+            spare += slotCapacity(l.mask->rowCount);
+        }
+        if (exact > maxTextureSize || width > maxTextureSize)
+            throw RuntimeFailure("renderer: the layers' masks need a " + std::to_string(width) + "x" + std::to_string(exact) +
+                                 " texture, more than this GL's limit of " + std::to_string(maxTextureSize) +
+                                 "; lower the mask height or the number of layers");
+        const bool withSpare = spare <= maxTextureSize;
+        maskSlots.assign(layers.size(), MaskSlot{});
+        int at = 0;
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            const int rows = layers[i].mask->rowCount;
+            maskSlots[i].offset = at;
+            maskSlots[i].capacity = withSpare ? static_cast<int>(slotCapacity(rows)) : rows;
+            at += maskSlots[i].capacity;
+        }
+        glBindTexture(GL_TEXTURE_2D, maskTexture);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, std::max(at, 1), 0, GL_RED, GL_FLOAT, nullptr);
+        maskTextureWidth = width;
+        maskTextureRows = at;
+    }
+
+    // Uploads the prepared layers' masks that changed, each into its own rows of the
+    // atlas (every mask when the atlas is laid out anew: another layer count or width,
+    // or a mask outgrew its slot), and sets the layer uniforms of `program`.
+    void bindLayers(GLuint program, const LayerUniforms& u, const std::vector<PreparedLayer>& layers, int maskHeight) {
         if (layers.size() > static_cast<std::size_t>(detail::kMaxLayers))
             throw RuntimeFailure("renderer: " + std::to_string(layers.size()) + " highlight layers on one guide sphere; the GPU path takes at most " +
                                  std::to_string(detail::kMaxLayers));
-        std::vector<std::uint64_t> revisions;
-        int rows = 0;
-        for (const PreparedLayer& l : layers) {
-            revisions.push_back(l.revision);
-            rows += l.mask->rowCount;
-        }
         const int width = 2 * maskHeight;
-        if (revisions != uploadedRevisions || width != maskTextureWidth) {
-            if (rows > maxTextureSize || width > maxTextureSize)
-                throw RuntimeFailure("renderer: the layers' masks need a " + std::to_string(width) + "x" + std::to_string(rows) +
-                                     " texture, more than this GL's limit of " + std::to_string(maxTextureSize) +
-                                     "; lower the mask height or the number of layers");
-            std::vector<float> atlas(static_cast<std::size_t>(std::max(rows, 1)) * static_cast<std::size_t>(width), 0.0f);
-            std::size_t at = 0;
-            for (const PreparedLayer& l : layers) {
-                std::copy(l.mask->values.begin(), l.mask->values.end(), atlas.begin() + static_cast<std::ptrdiff_t>(at));
-                at += l.mask->values.size();
-            }
-            glBindTexture(GL_TEXTURE_2D, maskTexture);
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, std::max(rows, 1), 0, GL_RED, GL_FLOAT, atlas.data());
-            maskTextureWidth = width;
-            maskTextureRows = rows;
-            uploadedRevisions = revisions;
-            stats.masksUploaded = static_cast<int>(layers.size());
+        bool layOut = layers.size() != maskSlots.size() || width != maskTextureWidth;
+        for (std::size_t i = 0; i < layers.size() && !layOut; ++i) layOut = layers[i].mask->rowCount > maskSlots[i].capacity;
+        if (layOut) layOutAtlas(layers, width);
+        glBindTexture(GL_TEXTURE_2D, maskTexture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            const MaskRaster& mask = *layers[i].mask;
+            MaskSlot& slot = maskSlots[i];
+            if (slot.revision == layers[i].revision) continue;
+            if (mask.rowCount > 0)
+                glTexSubImage2D(GL_TEXTURE_2D, 0, 0, slot.offset, width, mask.rowCount, GL_RED, GL_FLOAT, mask.values.data());
+            slot.revision = layers[i].revision;
+            ++stats.masksUploaded;
+            stats.maskRowsUploaded += mask.rowCount;
         }
         glUseProgram(program);
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, maskTexture);
-        glUniform1i(loc(program, "uMasks"), 0);
-        glUniform1i(loc(program, "uLayerCount"), static_cast<GLint>(layers.size()));
-        glUniform1i(loc(program, "uMaskWidth"), width);
-        glUniform1i(loc(program, "uMaskHeight"), maskHeight);
-        int offset = 0;
+        glUniform1i(u.masks, 0);
+        glUniform1i(u.layerCount, static_cast<GLint>(layers.size()));
+        glUniform1i(u.maskWidth, width);
+        glUniform1i(u.maskHeight, maskHeight);
         for (std::size_t i = 0; i < layers.size(); ++i) {
             const PreparedLayer& l = layers[i];
-            const std::string idx = "[" + std::to_string(i) + "]";
-            glUniform1i(loc(program, ("uRowOffset" + idx).c_str()), offset);
-            glUniform1i(loc(program, ("uRowBegin" + idx).c_str()), l.mask->rowBegin);
-            glUniform1i(loc(program, ("uRowCount" + idx).c_str()), l.mask->rowCount);
+            glUniform1i(u.rowOffset[i], maskSlots[i].offset);
+            glUniform1i(u.rowBegin[i], l.mask->rowBegin);
+            glUniform1i(u.rowCount[i], l.mask->rowCount);
             const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
             const double dv = l.shifted ? l.offset.dv : 0.0;
-            glUniform2f(loc(program, ("uShift" + idx).c_str()), static_cast<float>(du), static_cast<float>(dv));
-            setVec3(program, ("uColor" + idx).c_str(), l.color);
-            glUniform1i(loc(program, ("uBlend" + idx).c_str()), blendCode(l.blend));
-            offset += l.mask->rowCount;
+            glUniform2f(u.shift[i], static_cast<float>(du), static_cast<float>(dv));
+            setVec3(u.color[i], l.color);
+            glUniform1i(u.blend[i], blendCode(l.blend));
         }
     }
 
@@ -419,8 +529,8 @@ struct Renderer::Impl {
             tiles = faceTiles(faceSize);
             tileSize = faceSize;
         }
-        bindLayers(cubeProgram, layers, maskHeight);
-        glUniform1i(loc(cubeProgram, "uFaceSize"), faceSize);
+        bindLayers(cubeProgram, cubeLoc->layers, layers, maskHeight);
+        glUniform1i(cubeLoc->faceSize, faceSize);
         glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
         glViewport(0, 0, faceSize, faceSize);
         glDisable(GL_DEPTH_TEST);
@@ -446,7 +556,7 @@ struct Renderer::Impl {
             }
             if (quads.empty()) continue;
             glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
-            glUniform1i(loc(cubeProgram, "uFace"), f);
+            glUniform1i(cubeLoc->face, f);
             glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 2));
         }
         glBindVertexArray(0);
@@ -462,6 +572,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     using detail::buildProgram;
     m.cubeProgram = buildProgram("cube", detail::kTileVertex, std::string(detail::kHighlightGlsl) + detail::kCubeFragment);
+    m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);
     glGenBuffers(1, &m.tileVbo);
     glBindVertexArray(m.tileVao);
@@ -470,8 +581,11 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
     m.modelProgram = buildProgram("model", detail::kModelVertex, std::string(detail::kHighlightGlsl) + detail::kModelFragment);
+    m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
+    m.lineLoc.emplace(m.lineProgram);
     m.encodeProgram = buildProgram("encode", detail::kFullscreenVertex, detail::kEncodeFragment);
+    m.encodeLoc.emplace(m.encodeProgram);
     glGenVertexArrays(1, &m.emptyVao);
     glGenTextures(1, &m.maskTexture);
     glBindTexture(GL_TEXTURE_2D, m.maskTexture);
@@ -678,6 +792,14 @@ const Aabb& Renderer::meshBounds() const { return impl_->bounds; }
 const std::vector<std::string>& Renderer::warnings() const { return impl_->warnings; }
 const FrameStats& Renderer::lastFrameStats() const { return impl_->stats; }
 
+void Renderer::setMaskStore(std::shared_ptr<MaskStore> store) {
+    Impl& m = *impl_;
+    m.masks.setStore(std::move(store));
+    // Another store numbers its masks anew: nothing uploaded can be trusted.
+    m.maskSlots.clear();
+    m.cubeKey.reset();
+}
+
 glm::dmat4 Renderer::viewMatrix(const ViewCamera& camera) const {
     glm::dvec3 up = camera.up;
     const glm::dvec3 forward = camera.target - camera.eye;
@@ -761,49 +883,50 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
 
     if (m.hasMesh) {
         const GLuint p = m.modelProgram;
-        if (!cube) m.bindLayers(p, layers, mh);   // the direct lookup samples the masks
+        const ModelUniforms& u = *m.modelLoc;
+        if (!cube) m.bindLayers(p, u.layers, layers, mh);   // the direct lookup samples the masks
         glUseProgram(p);
-        setMat4(p, "uMvp", mvp);
-        setVec3(p, "uOrigin", frame.sphere.origin);
-        glUniform1f(loc(p, "uGamma"), static_cast<float>(frame.shading.gamma));
+        setMat4(u.mvp, mvp);
+        setVec3(u.origin, frame.sphere.origin);
+        glUniform1f(u.gamma, static_cast<float>(frame.shading.gamma));
         const Light& light = frame.scene.light;
         if (light.kind == Light::Kind::Directional) {
-            glUniform1i(loc(p, "uLightType"), 0);
-            setVec3(p, "uLight", -glm::normalize(light.direction));
+            glUniform1i(u.lightType, 0);
+            setVec3(u.light, -glm::normalize(light.direction));
         } else {
-            glUniform1i(loc(p, "uLightType"), 1);
-            setVec3(p, "uLight", light.position);
+            glUniform1i(u.lightType, 1);
+            setVec3(u.light, light.position);
         }
         const ToonParams& toon = frame.shading.toon;
-        setVec3(p, "uLit", toon.litColor);
-        setVec3(p, "uShadow", toon.shadowColor);
-        glUniform1f(loc(p, "uThreshold"), static_cast<float>(toon.threshold));
-        glUniform1f(loc(p, "uSoftness"), static_cast<float>(toon.softness));
-        setVec3(p, "uBase", frame.shading.baseColor);
-        glUniform1i(loc(p, "uLookup"), cube ? 0 : 1);
-        glUniform1i(loc(p, "uMapMode"), blendCode(mapBlendMode(frame.sphere)));
-        glUniform1i(loc(p, "uView"), static_cast<int>(settings.view));
-        glUniform1i(loc(p, "uShading"), static_cast<int>(settings.shading));
+        setVec3(u.lit, toon.litColor);
+        setVec3(u.shadow, toon.shadowColor);
+        glUniform1f(u.threshold, static_cast<float>(toon.threshold));
+        glUniform1f(u.softness, static_cast<float>(toon.softness));
+        setVec3(u.base, frame.shading.baseColor);
+        glUniform1i(u.lookup, cube ? 0 : 1);
+        glUniform1i(u.mapMode, blendCode(mapBlendMode(frame.sphere)));
+        glUniform1i(u.view, static_cast<int>(settings.view));
+        glUniform1i(u.shading, static_cast<int>(settings.shading));
         const glm::mat3 viewRot = glm::mat3(glm::dmat3(view));
-        glUniformMatrix3fv(loc(p, "uViewRotation"), 1, GL_FALSE, glm::value_ptr(viewRot));
+        glUniformMatrix3fv(u.viewRotation, 1, GL_FALSE, glm::value_ptr(viewRot));
         glm::dvec3 matcapColor{1.0};
         if (!frame.sphere.layers.empty()) matcapColor = frame.sphere.layers.front().color * frame.sphere.layers.front().intensity;
-        setVec3(p, "uMatcapColor", matcapColor);
+        setVec3(u.matcapColor, matcapColor);
         glActiveTexture(GL_TEXTURE1);
         glBindTexture(GL_TEXTURE_CUBE_MAP, m.cubeTexture);
-        glUniform1i(loc(p, "uEnvironment"), 1);
+        glUniform1i(u.environment, 1);
         glActiveTexture(GL_TEXTURE3);
         glBindTexture(GL_TEXTURE_2D, m.matcapTexture);
-        glUniform1i(loc(p, "uMatcap"), 3);
-        glUniform1i(loc(p, "uBaseTexture"), 2);
+        glUniform1i(u.matcap, 3);
+        glUniform1i(u.baseTexture, 2);
         glBindVertexArray(m.meshVao);
 
         // Inverted hull: the mesh pushed out along its normals, only its back faces drawn.
         if (settings.outline && settings.outlineWidth > 0.0 && settings.view == DebugView::Final) {
             const double diag = m.bounds.empty() ? 1.0 : glm::length(m.bounds.size());
-            glUniform1i(loc(p, "uFlat"), 1);
-            setVec3(p, "uFlatColor", settings.outlineColor);
-            glUniform1f(loc(p, "uInflate"), static_cast<float>(settings.outlineWidth * diag));
+            glUniform1i(u.flat, 1);
+            setVec3(u.flatColor, settings.outlineColor);
+            glUniform1f(u.inflate, static_cast<float>(settings.outlineWidth * diag));
             glEnable(GL_CULL_FACE);
             glCullFace(GL_FRONT);
             glFrontFace(GL_CCW);
@@ -812,13 +935,13 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
                                reinterpret_cast<const void*>(r.firstIndex * sizeof(unsigned)));
             glDisable(GL_CULL_FACE);
         }
-        glUniform1i(loc(p, "uFlat"), 0);
-        glUniform1f(loc(p, "uInflate"), 0.0f);
+        glUniform1i(u.flat, 0);
+        glUniform1f(u.inflate, 0.0f);
         for (std::size_t i = 0; i < m.ranges.size(); ++i) {
             const DrawRange& r = m.ranges[i];
             const bool highlight = !settings.highlightSubMesh || *settings.highlightSubMesh == i;
-            glUniform1i(loc(p, "uHighlight"), highlight ? 1 : 0);
-            glUniform1i(loc(p, "uHasTexture"), r.texture ? 1 : 0);
+            glUniform1i(u.highlight, highlight ? 1 : 0);
+            glUniform1i(u.hasTexture, r.texture ? 1 : 0);
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, r.texture ? r.texture : m.whiteTexture);
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(r.count), GL_UNSIGNED_INT,
@@ -832,17 +955,17 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         if (radius <= 0.0) radius = m.meanRadius > 0.0 ? m.meanRadius : 1.0;
         const glm::dmat4 model = glm::scale(glm::translate(glm::dmat4(1.0), frame.sphere.origin), glm::dvec3(radius));
         glUseProgram(m.lineProgram);
-        setMat4(m.lineProgram, "uMvp", mvp * model);
+        setMat4(m.lineLoc->mvp, mvp * model);
         glEnable(GL_BLEND);
         glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         glBindVertexArray(m.sphereVao);
         // Hidden parts faint, visible parts bright.
         glDepthFunc(GL_GREATER);
         glDepthMask(GL_FALSE);
-        glUniform4f(loc(m.lineProgram, "uColor"), 0.35f, 0.75f, 1.0f, 0.18f);
+        glUniform4f(m.lineLoc->color, 0.35f, 0.75f, 1.0f, 0.18f);
         glDrawArrays(GL_LINES, 0, m.sphereVertices);
         glDepthFunc(GL_LEQUAL);
-        glUniform4f(loc(m.lineProgram, "uColor"), 0.35f, 0.75f, 1.0f, 0.85f);
+        glUniform4f(m.lineLoc->color, 0.35f, 0.75f, 1.0f, 0.85f);
         glDrawArrays(GL_LINES, 0, m.sphereVertices);
         glDepthFunc(GL_LESS);
         glDepthMask(GL_TRUE);
@@ -864,7 +987,7 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
     glUseProgram(m.encodeProgram);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.resolved.texture);
-    glUniform1i(loc(m.encodeProgram, "uColorBuffer"), 0);
+    glUniform1i(m.encodeLoc->colorBuffer, 0);
     glBindVertexArray(m.emptyVao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);

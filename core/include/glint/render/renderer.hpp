@@ -34,6 +34,10 @@
 #include "glint/graph/evaluate.hpp"
 #include "glint/io/mesh.hpp"
 
+namespace glint {
+class MaskStore;   // glint/bake/layer_masks.hpp
+}
+
 namespace glint::render {
 
 enum class HighlightLookup { CubeMap, Direct };
@@ -108,6 +112,7 @@ struct RenderTarget {
 struct FrameStats {
     bool cubeRebuilt = false;   // the cube map was rebuilt this frame
     int masksUploaded = 0;      // layer masks rasterized and uploaded this frame
+    int maskRowsUploaded = 0;   // rows of mask texels (W each) uploaded this frame
 };
 
 class Renderer {
@@ -132,8 +137,10 @@ public:
     const std::vector<std::string>& warnings() const;
 
     // Draws one frame into the target. Layer masks are rasterized and uploaded only when
-    // a layer's shape, softness or the mask size changed; the cube map is rebuilt on the
-    // GPU only in cube-map lookup mode and when a mask, an offset or a colour changed.
+    // a layer's shape, softness or the mask size changed, and then only that layer's
+    // (all of them when the layer count or mask size changed or a mask outgrew the rows
+    // kept for it); the cube map is rebuilt on the GPU only in cube-map lookup mode and
+    // when a mask, an offset or a colour changed.
     void render(const FrameInputs& frame, const RenderSettings& settings, const RenderTarget& target);
 
     // Step II alone: rebuilds the renderer's cube map (the one render() samples in
@@ -147,6 +154,10 @@ public:
                                int maskHeight = 0);
 
     const FrameStats& lastFrameStats() const;
+
+    // Takes the layer masks from `store` (shared with other users of the same masks, such
+    // as the Studio's UV canvas; glint/bake/layer_masks.hpp); null: a store of its own.
+    void setMaskStore(std::shared_ptr<MaskStore> store);
 
     // The matrices render() uses for a camera, the mesh's bounds and an aspect ratio
     // (width / height): clip = projection * view * model-local position.
