@@ -108,18 +108,44 @@ int main(int argc, char** argv) {
         orbitMs.push_back(ms(Clock::now() - t0));
         orbitPaintMs.push_back(preview->lastFrameMilliseconds());
     }
-    std::vector<double> editMs, frameMs, totalMs, paintMs;
+    // A point drag: the edit, the UV canvas redrawn (repaint(): now, not at the next event
+    // loop pass, so that its cost is counted) and the preview's frame. While the drag is
+    // in progress the preview draws its draft (docs/studio.md); GLINT_BENCH_NO_DRAFT=1
+    // measures the full frame instead.
+    preview->setDraftWhileDragging(!qEnvironmentVariableIsSet("GLINT_BENCH_NO_DRAFT"));
+    std::vector<double> editMs, canvasMs, frameMs, totalMs, paintMs;
     const std::uint64_t drag = session->newInteraction();
+    const std::uint64_t rasterizedBefore = session->maskStore()->rasterizations();
+    const std::uint64_t evaluationsBefore = session->displayedEvaluations();
     for (int i = 0; i < iterations; ++i) {
         const auto t0 = Clock::now();
         canvas->moveSelection({(i % 2 == 0 ? 1.0 : -1.0) / 512.0, 0.0}, drag);   // one drag step
         const auto t1 = Clock::now();
-        frame();
+        canvas->repaint();
         const auto t2 = Clock::now();
+        frame();
+        const auto t3 = Clock::now();
         editMs.push_back(ms(t1 - t0));
-        frameMs.push_back(ms(t2 - t1));
-        totalMs.push_back(ms(t2 - t0));
+        canvasMs.push_back(ms(t2 - t1));
+        frameMs.push_back(ms(t3 - t2));
+        totalMs.push_back(ms(t3 - t0));
         paintMs.push_back(preview->lastFrameMilliseconds());
+        QApplication::processEvents();
+    }
+    const bool draftSeen = preview->lastFrameWasDraft();
+    const double rasterizedPerStep =
+        static_cast<double>(session->maskStore()->rasterizations() - rasterizedBefore) / iterations;
+    const double evaluationsPerStep = static_cast<double>(session->displayedEvaluations() - evaluationsBefore) / iterations;
+    // The drag ends: the refined frame (masks at full size for the moved layer).
+    std::vector<double> refineMs;
+    for (int i = 0; i < std::max(5, iterations / 4); ++i) {
+        canvas->moveSelection({(i % 2 == 0 ? 1.0 : -1.0) / 512.0, 0.0}, session->newInteraction());
+        canvas->repaint();
+        frame();
+        const auto t0 = Clock::now();
+        session->endInteraction();
+        frame();
+        refineMs.push_back(ms(Clock::now() - t0));
         QApplication::processEvents();
     }
     std::printf("Glint Studio edit-to-frame latency: %d iterations, 4 layers, %d^2 cube faces, window %dx%d\n", iterations,
@@ -149,10 +175,14 @@ int main(int argc, char** argv) {
     const Stats idle = report("frame, nothing changed", idleMs);
     report("orbit step -> frame (du, dv move)", orbitMs, idle.median);
     report("  of which paintGL", orbitPaintMs);
+    std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",
+                draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);
     report("edit (document + undo step)", editMs);
+    report("UV canvas repaint", canvasMs);
     report("paintGL (renderer calls)", paintMs);
     report("paint + read back", frameMs);
     report("point drag -> frame finished", totalMs, idle.median);
+    report("drag end -> refined frame", refineMs, idle.median);
     report("slider drag -> frame finished", sliderMs, idle.median);
     report("scrub -> frame finished", scrubMs, idle.median);
     return 0;

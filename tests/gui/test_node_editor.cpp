@@ -4,6 +4,8 @@
 // problem markers, and undo back to the exact documents.
 #include <QClipboard>
 #include <QContextMenuEvent>
+#include <QGraphicsItem>
+#include <QGraphicsScene>
 #include <QGraphicsView>
 #include <QLineEdit>
 #include <QMimeData>
@@ -74,6 +76,7 @@ private slots:
     void copiesAndPastesBetweenDocuments();
     void duplicates();
     void marksNodesThatCannotEvaluate();
+    void rebuildsOnlyWhenNodesOrWiresChange();
 };
 
 void TestNodeEditor::addsNodesFromTheSearchPopup() {
@@ -322,6 +325,45 @@ void TestNodeEditor::marksNodesThatCannotEvaluate() {
     // Problems of a preset that failed to load are listed with their place.
     f.editor.showLoadProblems({Diagnostic{"shot.json", "nodes[1].params.gamma", "must be in [0, 1], got 2"}});
     QVERIFY(f.editor.problemText().contains(QStringLiteral("shot.json: nodes[1].params.gamma")));
+}
+
+// Issue 14: a parameter edit, a key or a node moved elsewhere leaves the items and wires
+// in place (no rebuild: the latency of a drag in another panel); adding, removing or
+// wiring nodes, and undoing it, rebuilds them.
+void TestNodeEditor::rebuildsOnlyWhenNodesOrWiresChange() {
+    Fixture f{test::twoLayerDocument()};
+    const auto wires = [&] {
+        int n = 0;
+        for (QGraphicsItem* item : f.editor.scene()->items())
+            if (item->type() == QGraphicsItem::UserType + 602) ++n;   // node_editor::WireItem::Type
+        return n;
+    };
+    const int rebuilds = f.editor.fullRebuilds();
+    const int wireItems = wires();
+    const std::string layer = ui::highlightLayers(f.session.document()).front();
+    f.session.edit(QStringLiteral("alpha"), [&](Document& d) { d.setParam(layer, "alpha_view", 0.25); });
+    f.session.edit(QStringLiteral("key"), [&](Document& d) { d.setKey(layer, "beta_view", 3.0, 0.5); });
+    const QPointF before = f.editor.nodeScenePos(QStringLiteral("sphere"));
+    f.session.edit(QStringLiteral("move"), [&](Document& d) { d.setPosition("sphere", glm::dvec2(before.x() + 80.0, before.y() + 40.0)); });
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds);
+    QCOMPARE(f.editor.nodeScenePos(QStringLiteral("sphere")), before + QPointF(80.0, 40.0));   // moved all the same
+    QCOMPARE(wires(), wireItems);
+    f.session.undoStack()->undo();   // the move back: still no rebuild
+    QCOMPARE(f.editor.nodeScenePos(QStringLiteral("sphere")), before);
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds);
+
+    // Structure: a new node, a wire, undo of both.
+    const QString added = f.editor.addNode(QStringLiteral("highlight"), QPointF(0.0, 300.0));
+    QVERIFY(!added.isEmpty());
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds + 1);
+    QVERIFY(f.editor.connectPorts({added.toStdString(), "layer", "sphere", "layers"}));
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds + 2);
+    QCOMPARE(wires(), wireItems + 1);
+    f.session.undoStack()->undo();
+    f.session.undoStack()->undo();
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds + 4);
+    QCOMPARE(wires(), wireItems);
+    QVERIFY(f.editor.nodeScenePos(added).isNull());
 }
 
 QTEST_MAIN(TestNodeEditor)

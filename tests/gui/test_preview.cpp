@@ -7,6 +7,7 @@
 #include "glint/ui/document_session.hpp"
 #include "glint/ui/inspector.hpp"
 #include "glint/ui/preview_widget.hpp"
+#include "glint/ui/uv_canvas.hpp"
 #include "gui_test_support.hpp"
 
 namespace {
@@ -120,6 +121,84 @@ private slots:
         window_->session()->undoStack()->undo();
         QVERIFY(!window_->session()->document().param("sphere", "center").has_value());
     }
+
+    // Issue 14: a step of a point drag evaluates the document once for the canvas and the
+    // preview, rasterizes the moved layer's mask once for both (the preview's draft frame
+    // samples the canvas's masks), says so in the status bar, and refines when the drag
+    // settles to the frame an undragged preview draws.
+    void aDragDrawsADraftFromTheCanvasMasksAndRefines() {
+        auto* session = window_->session();
+        auto* canvas = window_->uvCanvas();
+        preview()->settings().view = glint::render::DebugView::HighlightOnly;
+        canvas->selectAll();
+        canvas->repaint();
+        preview()->grabFramebuffer();
+        QVERIFY(!preview()->lastFrameWasDraft());
+        QSignalSpy status(preview(), &glint::ui::PreviewWidget::statusMessage);
+        const std::uint64_t drag = session->newInteraction();
+        for (int step = 1; step <= 3; ++step) {
+            const std::uint64_t rasterized = session->maskStore()->rasterizations();
+            const std::uint64_t evaluations = session->displayedEvaluations();
+            canvas->moveSelection({0.004, 0.002}, drag);
+            QVERIFY(session->interactionActive());
+            canvas->repaint();
+            const QImage draft = preview()->grabFramebuffer();
+            QVERIFY(preview()->lastFrameWasDraft());
+            QVERIFY(distinctColours(draft) > 3);
+            QCOMPARE(session->maskStore()->rasterizations(), rasterized + 1);
+            QCOMPARE(session->displayedEvaluations(), evaluations + 1);
+        }
+        QCOMPARE(status.count(), 1);   // once, when the drag began
+        QVERIFY2(status.front().front().toString().contains(QStringLiteral("draft while dragging")),
+                 qPrintable(status.front().front().toString()));
+        QVERIFY(preview()->readout().contains(QStringLiteral("(draft)")));
+        QCOMPARE(session->undoStack()->count(), 1);   // one drag, one step
+
+        // The mouse stops: the session settles, the preview redraws by itself, refined.
+        QSignalSpy settled(session, &glint::ui::DocumentSession::interactionSettled);
+        QVERIFY(settled.wait(5000));
+        QVERIFY(!session->interactionActive());
+        const QImage refined = preview()->grabFramebuffer();
+        QVERIFY(!preview()->lastFrameWasDraft());
+        QVERIFY(status.back().front().toString().contains(QStringLiteral("refined")));
+        preview()->setDraftWhileDragging(false);
+        QCOMPARE(differingPixels(refined, preview()->grabFramebuffer()), 0);
+
+        // Without the draft, a drag step draws the full frame.
+        preview()->setDraftWhileDragging(false);
+        canvas->moveSelection({0.004, 0.0}, session->newInteraction());
+        const QImage full = preview()->grabFramebuffer();
+        QVERIFY(!preview()->lastFrameWasDraft());
+        session->endInteraction();
+        QCOMPARE(differingPixels(full, preview()->grabFramebuffer()), 0);
+        // An undo ends a drag at once.
+        preview()->setDraftWhileDragging(true);
+        canvas->moveSelection({0.004, 0.0}, session->newInteraction());
+        QVERIFY(session->interactionActive());
+        session->undoStack()->undo();
+        QVERIFY(!session->interactionActive());
+    }
+
+    // Panels that draw the same state share one evaluation; another state evaluates anew.
+    void panelsShareOneEvaluationPerState() {
+        auto* session = window_->session();
+        canvas()->repaint();
+        preview()->grabFramebuffer();
+        const std::uint64_t n = session->displayedEvaluations();
+        canvas()->repaint();
+        preview()->grabFramebuffer();
+        (void)session->viewShotDifference();
+        QCOMPARE(session->displayedEvaluations(), n);
+        const auto a = session->displayed();
+        session->setCurrentFrame(session->currentFrame() + 1.0);
+        QVERIFY(session->displayed() != a);
+        QCOMPARE(session->displayedEvaluations(), n + 1);
+        preview()->grabFramebuffer();
+        QCOMPARE(session->displayedEvaluations(), n + 1);
+    }
+
+private:
+    glint::ui::UvCanvas* canvas() { return window_->uvCanvas(); }
 };
 
 GLINT_GUI_TEST_MAIN(PreviewTest)

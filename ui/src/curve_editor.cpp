@@ -498,7 +498,10 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     connect(valueField_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
         if (!updating_) setSelectedValue(v);
     });
-    connect(&session_, &DocumentSession::documentChanged, this, &CurveEditor::rebuildChannels);
+    // It shows curves only: an edit of static values (a point dragged, a slider) redraws nothing.
+    connect(&session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
+        if (change.changesCurves()) rebuildChannels();
+    });
     connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });
     connect(&session_, &DocumentSession::currentNodeChanged, this, [this] {
         selected_.clear();

@@ -35,7 +35,23 @@ private:
     std::uint64_t interaction_;
 };
 
-DocumentSession::DocumentSession(QObject* parent) : QObject(parent) {}
+// The shared mask store keeps, besides the masks in use, recent ones up to this size, so
+// that undo, redo and a drag back over earlier shapes find their masks again.
+constexpr std::size_t kMaskStoreBytes = std::size_t{96} << 20;
+
+DocumentSession::DocumentSession(QObject* parent)
+    : QObject(parent), maskStore_(std::make_shared<MaskStore>(kMaskStoreBytes)) {
+    settle_.setSingleShot(true);
+    settle_.setInterval(kSettleMilliseconds);
+    connect(&settle_, &QTimer::timeout, this, &DocumentSession::endInteraction);
+}
+
+void DocumentSession::endInteraction() {
+    settle_.stop();
+    if (!interactionActive_) return;
+    interactionActive_ = false;
+    emit interactionSettled();
+}
 DocumentSession::~DocumentSession() {
     undo_.clear();   // the commands point back at this session
 }
@@ -45,13 +61,21 @@ void DocumentSession::edit(const QString& text, const std::function<void(Documen
     Document copy = document_;
     fn(copy);   // throws: nothing changed
     if (copy == document_) return;
+    if (interaction != 0) {
+        interactionActive_ = true;
+        settle_.start();
+    } else {
+        endInteraction();   // a discrete edit: whatever was being dragged is done
+    }
     pushing_ = true;
     undo_.push(new SnapshotCommand(this, text, document_, std::move(copy), interaction));
     pushing_ = false;
 }
 
 void DocumentSession::restore(const Document& doc) {
+    const DocumentChange change = diffDocuments(document_, doc);
     document_ = doc;
+    touch();
     if (!pending_.empty()) {
         pending_.clear();
         emit pendingChanged();
@@ -62,7 +86,11 @@ void DocumentSession::restore(const Document& doc) {
         currentNode_ = layers.empty() ? QString() : QString::fromStdString(layers.front());
         emit currentNodeChanged(currentNode_);
     }
-    if (!pushing_) emit historyMoved();
+    if (!pushing_) {
+        endInteraction();   // an undo or redo: the frames shown are final ones again
+        emit historyMoved();
+    }
+    emit documentEdited(change);
     emit documentChanged();
 }
 
@@ -70,33 +98,44 @@ void DocumentSession::reset(Document doc, const QString& filePath) {
     undo_.clear();
     pending_.clear();
     document_ = std::move(doc);
+    touch();
     currentFrame_ = document_.frame;
     setFilePath(filePath);
     currentNode_.clear();
     undo_.setClean();
     emit currentNodeChanged(currentNode_);
     emit currentFrameChanged(currentFrame_);
+    emit documentEdited(DocumentChange::everything());
     emit documentChanged();
 }
 
 void DocumentSession::setFilePath(const QString& path) {
     if (path == filePath_) return;
     filePath_ = path;
+    touch();
     emit filePathChanged(path);
 }
 
 void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path) {
     mesh_ = std::move(mesh);
     meshPath_ = path;
+    touch();
     highlightSubMesh_.reset();
     emit meshChanged();
-    emit documentChanged();   // the default O may have moved
+    DocumentChange change;
+    change.context = true;   // the default O may have moved
+    emit documentEdited(change);
+    emit documentChanged();
 }
 
 void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
     if (index && (!mesh_ || *index >= mesh_->subMeshes.size())) index.reset();
     highlightSubMesh_ = index;
+    touch();
     emit meshChanged();
+    DocumentChange change;
+    change.context = true;
+    emit documentEdited(change);
     emit documentChanged();
 }
 
@@ -116,6 +155,7 @@ Evaluated DocumentSession::evaluateNow() const { return evaluate(document_, eval
 void DocumentSession::setCurrentFrame(double frame) {
     if (frame == currentFrame_) return;
     currentFrame_ = frame;
+    touch();
     if (!pending_.empty()) {
         pending_.clear();
         emit pendingChanged();
@@ -126,17 +166,20 @@ void DocumentSession::setCurrentFrame(double frame) {
 void DocumentSession::setViewEye(std::optional<glm::dvec3> eye) {
     if (eye == viewEye_) return;
     viewEye_ = eye;
+    touch();
     emit viewEyeChanged();
 }
 
 void DocumentSession::setPendingValue(const std::string& owner, const std::string& channel, double value) {
     pending_[{owner, channel}] = value;
+    touch();
     emit pendingChanged();
 }
 
 void DocumentSession::clearPending() {
     if (pending_.empty()) return;
     pending_.clear();
+    touch();
     emit pendingChanged();
 }
 
@@ -146,6 +189,7 @@ bool DocumentSession::commitPending(const std::string& owner, const std::string&
     const double value = it->second;
     const double frame = currentFrame_;
     pending_.erase(it);
+    touch();
     emit pendingChanged();
     edit(QStringLiteral("Set key %1").arg(QString::fromStdString(channel)),
          [&](Document& d) { d.setKey(owner, channel, frame, value); });
@@ -165,10 +209,23 @@ Document DocumentSession::displayedDocument() const {
     return d;
 }
 
-Evaluated DocumentSession::evaluateDisplayed() const {
-    Evaluated ev = pending_.empty() ? evaluate(document_, evalContext()) : evaluate(displayedDocument(), evalContext());
-    if (viewEye_) ev.scene.eye = *viewEye_;
-    return ev;
+std::shared_ptr<const Evaluated> DocumentSession::displayed() const {
+    if (cachedRevision_ != revision_) {
+        cached_.reset();
+        cachedError_ = nullptr;
+        cachedRevision_ = revision_;
+        ++evaluations_;
+        try {
+            auto ev = std::make_shared<Evaluated>(pending_.empty() ? evaluate(document_, evalContext())
+                                                                   : evaluate(displayedDocument(), evalContext()));
+            if (viewEye_) ev->scene.eye = *viewEye_;
+            cached_ = std::move(ev);
+        } catch (...) {
+            cachedError_ = std::current_exception();
+        }
+    }
+    if (cachedError_) std::rethrow_exception(cachedError_);
+    return cached_;
 }
 
 std::optional<DocumentSession::ViewShotDifference> DocumentSession::viewShotDifference(const Evaluated& ev) {

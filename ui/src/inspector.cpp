@@ -113,7 +113,10 @@ Inspector::Inspector(DocumentSession* session, QWidget* parent) : QScrollArea(pa
         if (structureKey() != builtFor_) rebuild();
         else refresh();
     };
-    connect(session_, &DocumentSession::documentChanged, this, onChange);
+    // A node moved in the node editor changes no field.
+    connect(session_, &DocumentSession::documentEdited, this, [onChange](const DocumentChange& change) {
+        if (!change.onlyMoved()) onChange();
+    });
     connect(session_, &DocumentSession::currentNodeChanged, this, onChange);
     connect(session_, &DocumentSession::currentFrameChanged, this, [this] { refresh(); });
     connect(session_, &DocumentSession::pendingChanged, this, [this] { refresh(); });
@@ -341,7 +344,10 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             makeKey({pname});
             auto interaction = std::make_shared<std::uint64_t>(0);
             connect(slider, &QSlider::sliderPressed, this, [this, interaction] { *interaction = session_->newInteraction(); });
-            connect(slider, &QSlider::sliderReleased, this, [interaction] { *interaction = 0; });
+            connect(slider, &QSlider::sliderReleased, this, [this, interaction] {
+                *interaction = 0;
+                session_->endInteraction();   // the preview refines now
+            });
             connect(slider, &QSlider::valueChanged, this, [this, id, pname, ur, interaction](int v) {
                 if (refreshing_) return;
                 setChannelValue(id, pname, ur.lo + (ur.hi - ur.lo) * v / kSliderSteps, *interaction);
@@ -424,6 +430,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
                     const double lin[3] = {srgbDecode(picked.redF()), srgbDecode(picked.greenF()), srgbDecode(picked.blueF())};
                     const std::uint64_t in = session_->newInteraction();
                     for (int k = 0; k < 3; ++k) setChannelValue(id, channels[static_cast<std::size_t>(k)], lin[k], in);
+                    session_->endInteraction();   // one step, not a drag
                 });
             }
             grid->addWidget(box, row, 1, 1, 2);

@@ -133,6 +133,9 @@ void LightWidget::mouseMoveEvent(QMouseEvent* event) {
     if (interaction_ != 0) dragTo(event->position(), back_);
 }
 
-void LightWidget::mouseReleaseEvent(QMouseEvent*) { interaction_ = 0; }
+void LightWidget::mouseReleaseEvent(QMouseEvent*) {
+    if (interaction_ != 0) session_->endInteraction();
+    interaction_ = 0;
+}
 
 }  // namespace glint::ui

@@ -53,7 +53,14 @@ PreviewWidget::PreviewWidget(DocumentSession* session, QWidget* parent) : QOpenG
     cameraBadge_->setAttribute(Qt::WA_TransparentForMouseEvents);
     light_ = new LightWidget(session_, this);
 
-    connect(session_, &DocumentSession::documentChanged, this, [this] { update(); });
+    // An edit that changes no pixel (a node moved in the node editor, the document renamed)
+    // draws no frame.
+    connect(session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
+        if (change.changesHighlight()) update();
+    });
+    connect(session_, &DocumentSession::interactionSettled, this, [this] {
+        if (lastFrameDraft_) update();   // refine the draft frame
+    });
     connect(session_, &DocumentSession::currentFrameChanged, this, [this] { update(); });
     connect(session_, &DocumentSession::pendingChanged, this, [this] { update(); });
     connect(session_, &DocumentSession::currentNodeChanged, this, [this] { update(); });
@@ -237,7 +244,7 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
 
 glm::dvec3 PreviewWidget::currentOrigin() const {
     try {
-        return session_->evaluateDisplayed().sphere.origin;
+        return session_->displayed()->sphere.origin;
     } catch (const std::exception&) {
         return session_->evalContext().defaultOrigin.value_or(glm::dvec3(0.0));
     }
@@ -262,6 +269,7 @@ void PreviewWidget::initializeGL() {
     });
     try {
         renderer_ = std::make_unique<render::Renderer>();
+        renderer_->setMaskStore(session_->maskStore());   // the masks the UV canvas draws too
         contextInfo_ = QString::fromStdString(render::Renderer::contextDescription());
         error_.clear();
         // A software rasterizer (Mesa llvmpipe) pays dearly for MSAA and for rebuilding the
@@ -325,13 +333,29 @@ void PreviewWidget::paintGL() {
         return;
     }
     try {
-        const Evaluated ev = session_->evaluateDisplayed();
+        const std::shared_ptr<const Evaluated> evaluated = session_->displayed();
+        const Evaluated& ev = *evaluated;
         render::FrameInputs in = render::frameInputs(ev, orbit_.fovY);
         in.camera = viewCamera();
         render::RenderSettings s = settings_;
         s.highlightSubMesh = session_->highlightSubMesh();
+        // While a drag is in progress: the direct lookup on masks at the UV canvas's
+        // resolution (the canvas has rasterized them already, into the same store); the
+        // full frame follows when the drag settles.
+        const bool draft = draftWhileDragging_ && session_->interactionActive();
+        if (draft) {
+            s.lookup = render::HighlightLookup::Direct;
+            s.maskHeight = DocumentSession::kCanvasMaskHeight;
+        }
         renderer_->render(in, s, target);
         lastFrameMs_ = static_cast<double>(timer.nsecsElapsed()) / 1e6;
+        if (draft != lastFrameDraft_) {
+            lastFrameDraft_ = draft;
+            emit statusMessage(draft ? tr("Preview: draft while dragging (direct lookup, masks %1 × %2); refines when the mouse stops")
+                                           .arg(2 * DocumentSession::kCanvasMaskHeight)
+                                           .arg(DocumentSession::kCanvasMaskHeight)
+                                     : tr("Preview refined"));
+        }
         updateReadout(ev);
         updateCameraBadge(ev);
         emit frameRendered(lastFrameMs_);
@@ -369,7 +393,7 @@ void PreviewWidget::updateReadout(const Evaluated& ev) {
                         .arg(o.du, 7, 'f', 4)
                         .arg(o.dv, 7, 'f', 4);
         }
-        text += QStringLiteral("\n%1 ms").arg(lastFrameMs_, 0, 'f', 1);
+        text += QStringLiteral("\n%1 ms%2").arg(lastFrameMs_, 0, 'f', 1).arg(lastFrameDraft_ ? tr(" (draft)") : QString());
     } catch (const std::exception&) {
     }
     readout_->setText(text);
@@ -458,6 +482,7 @@ void PreviewWidget::mouseMoveEvent(QMouseEvent* event) {
 
 void PreviewWidget::mouseReleaseEvent(QMouseEvent*) {
     drag_ = Drag::None;
+    if (interaction_ != 0) session_->endInteraction();
     interaction_ = 0;
 }
 

@@ -352,7 +352,10 @@ Timeline::Timeline(DocumentSession& session, QWidget* parent)
     timer_->setTimerType(Qt::PreciseTimer);
     timer_->setInterval(10);
     connect(timer_, &QTimer::timeout, this, &Timeline::tick);
-    connect(&session_, &DocumentSession::documentChanged, this, &Timeline::refresh);
+    // The range, fps and key marks: from the curves and the timing only.
+    connect(&session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
+        if (change.changesCurves()) refresh();
+    });
     connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });   // "Keyed …" is stale now
     connect(&session_, &DocumentSession::currentFrameChanged, this, &Timeline::refresh);
     connect(&session_, &DocumentSession::currentNodeChanged, this, [this] {

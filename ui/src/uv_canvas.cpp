@@ -175,9 +175,9 @@ Shape UvCanvas::layerShape() const {
 std::vector<UvCanvas::LayerView> UvCanvas::layers() const {
     std::vector<LayerView> out;
     const Document& doc = session_->document();
-    std::optional<Evaluated> ev;
+    std::shared_ptr<const Evaluated> ev;
     try {
-        ev = session_->evaluateDisplayed();
+        ev = session_->displayed();
     } catch (const std::exception&) {
     }
     const auto ids = highlightLayers(doc);
@@ -502,6 +502,7 @@ void UvCanvas::endModal(bool accept) {
     }
     modal_ = Modal::None;
     drag_ = Drag::None;
+    if (interaction_ != 0) session_->endInteraction();
     interaction_ = 0;
     update();
 }
@@ -631,6 +632,7 @@ void UvCanvas::mouseReleaseEvent(QMouseEvent* event) {
     if (drag_ == Drag::Pan) setCursor(tool_ == Tool::Draw ? Qt::CrossCursor : Qt::ArrowCursor);
     drag_ = Drag::None;
     dragAnchor_.reset();
+    if (interaction_ != 0) session_->endInteraction();   // the preview refines now
     interaction_ = 0;
     update();
     QWidget::mouseReleaseEvent(event);
@@ -701,16 +703,14 @@ void UvCanvas::keyPressEvent(QKeyEvent* event) {
 // --- painting ---------------------------------------------------------------------------
 
 const QImage& UvCanvas::maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const {
+    // From the session's store: the preview's draft frame samples the same masks.
+    constexpr int kHeight = DocumentSession::kCanvasMaskHeight;
+    const MaskStore::Held held = session_->maskStore()->get(shape, softness, kHeight);
     MaskCache& c = masks_[id];
-    if (c.shape == shape && c.softness == softness && c.colour == colour.rgba() && !c.image.isNull()) return c.image;
-    c.shape = shape;
-    c.softness = softness;
+    if (c.revision == held.revision && c.colour == colour.rgba() && !c.image.isNull()) return c.image;
+    c.revision = held.revision;
     c.colour = colour.rgba();
-    MaskOptions mo;
-    mo.width = 512;
-    mo.height = 256;
-    mo.softness = softness;
-    const MaskRaster m = rasterizeMask(shape, mo);
+    const MaskRaster& m = *held.mask;
     if (m.empty()) {
         c.image = QImage(1, 1, QImage::Format_ARGB32_Premultiplied);
         c.image.fill(Qt::transparent);
@@ -757,8 +757,8 @@ void UvCanvas::paintEvent(QPaintEvent*) {
         const QImage& img = maskImage(lv.id, shape, softness, lv.colour);
         const int rows = img.text(QStringLiteral("rows")).toInt();
         if (rows == 0) continue;
-        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / 256.0;
-        const double v1 = v0 + rows / 256.0;
+        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / DocumentSession::kCanvasMaskHeight;
+        const double v1 = v0 + static_cast<double>(rows) / DocumentSession::kCanvasMaskHeight;
         for (int k = -1; k <= 1; ++k) p.drawImage(rectOf(k, v0, k + 1.0, v1), img);
     }
 

@@ -340,7 +340,7 @@ NodeEditor::NodeEditor(DocumentSession& session, QWidget* parent)
     layout->addWidget(statusLabel_);
 
     connect(scene_, &QGraphicsScene::selectionChanged, this, &NodeEditor::onSceneSelectionChanged);
-    connect(&session_, &DocumentSession::documentChanged, this, &NodeEditor::rebuild);
+    connect(&session_, &DocumentSession::documentEdited, this, &NodeEditor::onDocumentEdited);
     connect(&session_, &DocumentSession::historyMoved, this, [this] { setStatus(QString()); });   // "Connected …" may be undone
     connect(&session_, &DocumentSession::currentNodeChanged, this, &NodeEditor::onCurrentNodeChanged);
     connect(&session_, &DocumentSession::currentFrameChanged, this, &NodeEditor::updateProblems);
@@ -409,7 +409,38 @@ bool NodeEditor::tryEdit(const QString& text, const std::function<void(Document&
     }
 }
 
+void NodeEditor::onDocumentEdited(const DocumentChange& change) {
+    if (change.structure || change.context) {
+        rebuild();
+        return;
+    }
+    // The same nodes and wires: items show no parameter, so only positions can differ.
+    const Document& doc = session_.document();
+    bool moved = false;
+    for (const std::string& id : change.moved) {
+        const Node* n = doc.findNode(id);
+        NodeItem* item = itemOf(qs(id));
+        if (!n || !item || !n->position) {   // back to the automatic layout
+            rebuild();
+            return;
+        }
+        const QPointF p(n->position->x, n->position->y);
+        if (item->pos() == p) continue;   // moved here by the user's drag already
+        syncing_ = true;
+        item->onMoved = nullptr;
+        item->snapping = false;
+        item->setPos(p);
+        item->snapping = snapping_;
+        item->onMoved = [this] { updateWireEnds(); };
+        syncing_ = false;
+        moved = true;
+    }
+    if (moved) updateWireEnds();
+    if (change.changesHighlight()) updateProblems();
+}
+
 void NodeEditor::rebuild() {
+    ++fullRebuilds_;
     if (drag_) {
         if (drag_->temp) {
             scene_->removeItem(drag_->temp);

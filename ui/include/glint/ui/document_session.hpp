@@ -6,6 +6,11 @@
 // stores the document before and after (documents are small: restoring a snapshot is
 // exact and cheap). Drags pass an interaction id so that all the moves of one drag
 // merge into one command.
+//
+// What an edit touched travels with it (documentEdited's DocumentChange), so panels
+// redraw only what changed; the displayed evaluation is made once per state and shared
+// by every panel (displayed()); and the masks are rasterized into one MaskStore that the
+// UV canvas and the preview share (docs/studio.md, "What a change redraws").
 
 #include <cstdint>
 #include <functional>
@@ -20,9 +25,12 @@
 #include <QHash>
 #include <QObject>
 #include <QString>
+#include <QTimer>
 #include <QUndoStack>
 
+#include "glint/bake/layer_masks.hpp"
 #include "glint/graph/document.hpp"
+#include "glint/graph/document_diff.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/io/mesh.hpp"
 
@@ -115,12 +123,36 @@ public:
     // The document with the pending values keyed in (what the panels show).
     Document displayedDocument() const;
     // displayedDocument() evaluated at the current frame, with the view eye applied.
-    Evaluated evaluateDisplayed() const;
+    Evaluated evaluateDisplayed() const { return *displayed(); }
+    // The same, evaluated once per state (document, frame, pending values, view eye, mesh,
+    // file) and shared by every panel; throws the evaluation's InputError each time it is
+    // asked for a state that does not evaluate.
+    std::shared_ptr<const Evaluated> displayed() const;
+    // Counts the evaluations displayed() made (tests, the latency benchmark).
+    std::uint64_t displayedEvaluations() const { return evaluations_; }
+    // Bumped by every change that can change what the panels show.
+    std::uint64_t revision() const { return revision_; }
+
+    // The masks of the layers, shared by the UV canvas and the preview's renderer.
+    const std::shared_ptr<MaskStore>& maskStore() const { return maskStore_; }
+    // The UV canvas draws the masks this high (512 x 256 texels); the preview's draft frame
+    // while dragging uses the same height, so one rasterization serves both.
+    static constexpr int kCanvasMaskHeight = 256;
+
+    // A drag in progress: edits with an interaction id arrived in the last
+    // kSettleMilliseconds. The preview draws a cheaper frame meanwhile and refines when
+    // interactionSettled() comes (the mouse stopped or was released: endInteraction()).
+    bool interactionActive() const { return interactionActive_; }
+    void endInteraction();
+    static constexpr int kSettleMilliseconds = 250;
 
 signals:
     void viewEyeChanged();
     void pendingChanged();
+    // After every edit, undo and redo, before documentChanged: what it changed.
+    void documentEdited(const glint::DocumentChange& change);
     void documentChanged();   // after every edit, undo, redo and reset
+    void interactionSettled();
     // After an undo or redo (not a new edit), before documentChanged: panels drop what was
     // about the state left (a status text, a tool mode, a half-drawn outline).
     void historyMoved();
@@ -132,6 +164,7 @@ signals:
 private:
     friend class SnapshotCommand;
     void restore(const Document& doc);
+    void touch() { ++revision_; }
 
     Document document_;
     QUndoStack undo_;
@@ -146,6 +179,14 @@ private:
     std::optional<glm::dvec3> viewEye_;
     std::map<ChannelKey, double> pending_;
     QHash<QString, QString> layerNotes_;
+    std::uint64_t revision_ = 1;
+    mutable std::uint64_t cachedRevision_ = 0;
+    mutable std::shared_ptr<const Evaluated> cached_;
+    mutable std::exception_ptr cachedError_;
+    mutable std::uint64_t evaluations_ = 0;
+    std::shared_ptr<MaskStore> maskStore_;
+    bool interactionActive_ = false;
+    QTimer settle_;
 };
 
 }  // namespace glint::ui

@@ -35,6 +35,7 @@
 
 #include "glint/error.hpp"
 #include "glint/graph/document.hpp"
+#include "glint/graph/document_diff.hpp"
 
 class QGraphicsScene;
 class QGraphicsView;
@@ -132,6 +133,9 @@ public:
     QString problemText() const;
     QSize sizeHint() const override { return {640, 320}; }
 
+    // How many times the items and wires were rebuilt from the document (tests).
+    int fullRebuilds() const { return fullRebuilds_; }
+
 signals:
     void statusMessageChanged(const QString& message);
 
@@ -140,6 +144,9 @@ private:
     struct WireDrag;
 
     void rebuild();
+    // After an edit: a full rebuild when nodes or connections changed, else only the moved
+    // items and their wires, and the problem marks when the highlight's inputs changed.
+    void onDocumentEdited(const DocumentChange& change);
     void updateProblems();
     void placeProblemLabel();
     void onSceneSelectionChanged();
@@ -180,6 +187,7 @@ private:
     QString status_;
     QStringList loadProblems_;
     bool syncing_ = false;
+    int fullRebuilds_ = 0;
     bool snapping_ = true;
 };
 

@@ -86,6 +86,12 @@ public:
     QString rendererError() const { return error_; }
     QString contextDescription() const { return contextInfo_; }
     double lastFrameMilliseconds() const { return lastFrameMs_; }
+    // The cheaper frame while a drag is in progress (DocumentSession::interactionActive):
+    // direct lookup, masks DocumentSession::kCanvasMaskHeight high, the UV canvas's
+    // resolution. On by default.
+    bool draftWhileDragging() const { return draftWhileDragging_; }
+    void setDraftWhileDragging(bool on) { draftWhileDragging_ = on; }
+    bool lastFrameWasDraft() const { return lastFrameDraft_; }
     // The read-out shown over the view (angles, du, dv).
     QString readout() const;
     // The widget position of the guide-sphere centre O (absent: not on screen / no renderer).
@@ -128,6 +134,8 @@ private:
     QString error_;
     QString contextInfo_;
     double lastFrameMs_ = 0.0;
+    bool draftWhileDragging_ = true;
+    bool lastFrameDraft_ = false;
 
     Drag drag_ = Drag::None;
     QPointF last_;

@@ -144,9 +144,10 @@ private:
     std::set<PointRef> boxStartSelection_;
     Modal modal_ = Modal::None;
 
+    // The coloured image of a layer's mask (from the session's MaskStore), redrawn when
+    // the mask's revision or the colour changes.
     struct MaskCache {
-        Shape shape;
-        double softness = -1.0;
+        std::uint64_t revision = 0;
         QRgb colour = 0;
         QImage image;
     };
