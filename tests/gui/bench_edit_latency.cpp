@@ -1,5 +1,6 @@
 // Edit-to-frame latency of Glint Studio (docs/PERFORMANCE.md): from an edit to the
-// preview's frame being finished (grabFramebuffer: paintGL and the read-back), with four
+// window's next frame (the event loop's pass that repaints every dirty panel, the
+// preview's paintGL and the window's composition and flush), with four
 // highlight layers and 512 x 512 cube faces, for three edits in one run: a point drag in
 // the UV canvas, a slider drag in the inspector (alpha view) and a scrub of the timeline
 // over an animated channel; each against the frame with nothing changed (targets: median
@@ -85,71 +86,77 @@ int main(int argc, char** argv) {
     session->setCurrentNode(QStringLiteral("ring"));
     canvas->selectAll();
 
-    // grabFramebuffer() runs paintGL now and reads the pixels back, so the frame is done.
-    const auto frame = [&] { (void)preview->grabFramebuffer(); };
-    for (int i = 0; i < 5; ++i) frame();   // warm up: mesh upload, shaders, masks
+    // What the Studio does after an input event: one pass of the event loop, in which
+    // every panel marked dirty repaints (the UV canvas, the inspector, ..., the preview's
+    // paintGL) and the window is composed and flushed to the X server. `present()` runs
+    // that pass until the preview has drawn its frame.
+    int painted = 0;
+    QObject::connect(preview, &glint::ui::PreviewWidget::frameRendered, [&](double) { ++painted; });
+    const auto present = [&] {
+        const int before = painted;
+        for (int k = 0; k < 100 && painted == before; ++k) QApplication::processEvents();
+        QApplication::processEvents();   // what the pass left posted (a status text)
+    };
+    for (int i = 0; i < 5; ++i) {   // warm up: mesh upload, shaders, masks
+        preview->update();
+        present();
+    }
     if (!preview->hasRenderer()) {
         std::fprintf(stderr, "no renderer: %s\n", qPrintable(preview->rendererError()));
         return 1;
     }
+    const int warm = std::max(5, iterations / 4);
 
-    std::vector<double> idleMs, orbitMs, orbitPaintMs;
-    for (int i = 0; i < std::max(5, iterations / 4); ++i) {   // nothing changed: the cube map is reused
+    std::vector<double> idleMs, orbitMs;
+    for (int i = 0; i < warm * 2; ++i) {   // nothing changed: the preview redrawn as it is
         const auto t0 = Clock::now();
-        frame();
+        preview->update();
+        present();
         idleMs.push_back(ms(Clock::now() - t0));
     }
-    for (int i = 0; i < std::max(5, iterations / 4); ++i) {   // the view moves: du, dv change (cube lookup: the cube is rebuilt)
+    for (int i = 0; i < warm; ++i) {   // the view moves: du, dv change
         auto o = preview->orbit();
         o.azimuth += 1.0;
         const auto t0 = Clock::now();
         preview->setOrbit(o);
-        frame();
+        present();
         orbitMs.push_back(ms(Clock::now() - t0));
-        orbitPaintMs.push_back(preview->lastFrameMilliseconds());
     }
-    // A point drag: the edit, the UV canvas redrawn (repaint(): now, not at the next event
-    // loop pass, so that its cost is counted) and the preview's frame. While the drag is
-    // in progress the preview draws its draft (docs/studio.md); GLINT_BENCH_NO_DRAFT=1
-    // measures the full frame instead.
-    preview->setDraftWhileDragging(!qEnvironmentVariableIsSet("GLINT_BENCH_NO_DRAFT"));
-    std::vector<double> editMs, canvasMs, frameMs, totalMs, paintMs;
+    // A point drag in one direction (each step a new shape, as under the mouse). While
+    // the drag is in progress the preview draws its draft (docs/studio.md);
+    // GLINT_BENCH_NO_DRAFT=1 measures the full frame instead.
+    preview->setDraftWhileDragging(!qEnvironmentVariableIsSet("GLINT_BENCH_NO_DRAFT"));   // new-api
+    std::vector<double> editMs, dragMs, paintMs;
     const std::uint64_t drag = session->newInteraction();
-    const std::uint64_t rasterizedBefore = session->maskStore()->rasterizations();
-    const std::uint64_t evaluationsBefore = session->displayedEvaluations();
+    const std::uint64_t rasterizedBefore = session->maskStore()->rasterizations();   // new-api
+    const std::uint64_t evaluationsBefore = session->displayedEvaluations();         // new-api
     for (int i = 0; i < iterations; ++i) {
         const auto t0 = Clock::now();
-        canvas->moveSelection({(i % 2 == 0 ? 1.0 : -1.0) / 512.0, 0.0}, drag);   // one drag step
+        canvas->moveSelection({0.5 / 512.0, 0.25 / 256.0 * (i % 2 == 0 ? 1.0 : -0.5)}, drag);   // one drag step
         const auto t1 = Clock::now();
-        canvas->repaint();
+        present();
         const auto t2 = Clock::now();
-        frame();
-        const auto t3 = Clock::now();
         editMs.push_back(ms(t1 - t0));
-        canvasMs.push_back(ms(t2 - t1));
-        frameMs.push_back(ms(t3 - t2));
-        totalMs.push_back(ms(t3 - t0));
+        dragMs.push_back(ms(t2 - t0));
         paintMs.push_back(preview->lastFrameMilliseconds());
-        QApplication::processEvents();
     }
-    const bool draftSeen = preview->lastFrameWasDraft();
-    const double rasterizedPerStep =
-        static_cast<double>(session->maskStore()->rasterizations() - rasterizedBefore) / iterations;
-    const double evaluationsPerStep = static_cast<double>(session->displayedEvaluations() - evaluationsBefore) / iterations;
-    // The drag ends: the refined frame (masks at full size for the moved layer).
+    const bool draftSeen = preview->lastFrameWasDraft();   // new-api
+    const double rasterizedPerStep =                        // new-api
+        static_cast<double>(session->maskStore()->rasterizations() - rasterizedBefore) / iterations;   // new-api
+    const double evaluationsPerStep =                       // new-api
+        static_cast<double>(session->displayedEvaluations() - evaluationsBefore) / iterations;   // new-api
+    // The drag ends (the mouse released): the refined frame, masks at full size.
     std::vector<double> refineMs;
-    for (int i = 0; i < std::max(5, iterations / 4); ++i) {
-        canvas->moveSelection({(i % 2 == 0 ? 1.0 : -1.0) / 512.0, 0.0}, session->newInteraction());
-        canvas->repaint();
-        frame();
+    for (int i = 0; i < warm; ++i) {
+        canvas->moveSelection({-0.5 / 512.0, 0.0}, session->newInteraction());
+        present();
         const auto t0 = Clock::now();
         session->endInteraction();
-        frame();
+        present();
         refineMs.push_back(ms(Clock::now() - t0));
-        QApplication::processEvents();
     }
-    std::printf("Glint Studio edit-to-frame latency: %d iterations, 4 layers, %d^2 cube faces, window %dx%d\n", iterations,
-                preview->settings().cubeSize, preview->width(), preview->height());
+    std::printf("Glint Studio edit-to-frame latency: %d iterations, 4 layers, %d^2 cube faces, window %dx%d, preview %dx%d\n",
+                iterations, preview->settings().cubeSize, window->width(), window->height(), preview->width(), preview->height());
     std::printf("GL: %s; %s lookup, MSAA %d, guide sphere %s, %d threads available\n", qPrintable(preview->contextDescription()),
                 preview->settings().lookup == glint::render::HighlightLookup::Direct ? "direct" : "cube-map",
                 preview->settings().samples, preview->settings().guideSphere ? "on" : "off", QThread::idealThreadCount());
@@ -158,32 +165,29 @@ int main(int argc, char** argv) {
     const std::uint64_t slide = session->newInteraction();
     for (int i = 0; i < iterations; ++i) {
         const auto t0 = Clock::now();
-        window->inspector()->setChannelValue("ring", "alpha_view", 1.0 + 0.002 * (i % 2 == 0 ? 1 : -1), slide);
-        frame();
+        window->inspector()->setChannelValue("ring", "alpha_view", 1.0 - 0.002 * i, slide);
+        present();
         sliderMs.push_back(ms(Clock::now() - t0));
-        QApplication::processEvents();
     }
+    session->endInteraction();   // new-api
+    present();
     // A scrub: the current frame moves over the animated channel.
     std::vector<double> scrubMs;
     for (int i = 0; i < iterations; ++i) {
         const auto t0 = Clock::now();
         session->setCurrentFrame(1.0 + static_cast<double>(i % 48));
-        frame();
+        present();
         scrubMs.push_back(ms(Clock::now() - t0));
-        QApplication::processEvents();
     }
+    std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",   // new-api
+                draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);   // new-api
     const Stats idle = report("frame, nothing changed", idleMs);
     report("orbit step -> frame (du, dv move)", orbitMs, idle.median);
-    report("  of which paintGL", orbitPaintMs);
-    std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",
-                draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);
-    report("edit (document + undo step)", editMs);
-    report("UV canvas repaint", canvasMs);
-    report("paintGL (renderer calls)", paintMs);
-    report("paint + read back", frameMs);
-    report("point drag -> frame finished", totalMs, idle.median);
+    report("  edit (document, undo step, panels)", editMs);
+    report("  of which the preview's paintGL", paintMs);
+    report("point drag -> frame", dragMs, idle.median);
     report("drag end -> refined frame", refineMs, idle.median);
-    report("slider drag -> frame finished", sliderMs, idle.median);
-    report("scrub -> frame finished", scrubMs, idle.median);
+    report("slider drag -> frame", sliderMs, idle.median);
+    report("scrub -> frame", scrubMs, idle.median);
     return 0;
 }

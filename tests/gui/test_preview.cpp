@@ -151,7 +151,7 @@ private slots:
         QCOMPARE(status.count(), 1);   // once, when the drag began
         QVERIFY2(status.front().front().toString().contains(QStringLiteral("draft while dragging")),
                  qPrintable(status.front().front().toString()));
-        QVERIFY(preview()->readout().contains(QStringLiteral("(draft)")));
+        QVERIFY(preview()->readout().contains(QStringLiteral("draft while dragging")));
         QCOMPARE(session->undoStack()->count(), 1);   // one drag, one step
 
         // The mouse stops: the session settles, the preview redraws by itself, refined.

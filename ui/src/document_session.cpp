@@ -119,8 +119,9 @@ void DocumentSession::setFilePath(const QString& path) {
 void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path) {
     mesh_ = std::move(mesh);
     meshPath_ = path;
-    touch();
     highlightSubMesh_.reset();
+    updateMeshCentre();
+    touch();
     emit meshChanged();
     DocumentChange change;
     change.context = true;   // the default O may have moved
@@ -131,6 +132,7 @@ void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path)
 void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
     if (index && (!mesh_ || *index >= mesh_->subMeshes.size())) index.reset();
     highlightSubMesh_ = index;
+    updateMeshCentre();
     touch();
     emit meshChanged();
     DocumentChange change;
@@ -139,12 +141,18 @@ void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
     emit documentChanged();
 }
 
+// The default O, kept: a bounding box over every vertex is asked for by every evaluation
+// and check, several times per edit.
+void DocumentSession::updateMeshCentre() {
+    meshCentre_.reset();
+    if (!mesh_) return;
+    const Aabb box = highlightSubMesh_ ? boundingBox(*mesh_, *highlightSubMesh_) : boundingBox(*mesh_);
+    if (!box.empty()) meshCentre_ = box.centre();
+}
+
 EvalContext DocumentSession::evalContext() const {
     EvalContext ctx;
-    if (mesh_) {
-        const Aabb box = highlightSubMesh_ ? boundingBox(*mesh_, *highlightSubMesh_) : boundingBox(*mesh_);
-        if (!box.empty()) ctx.defaultOrigin = box.centre();
-    }
+    ctx.defaultOrigin = meshCentre_;
     ctx.file = filePath_.toStdString();
     ctx.frame = currentFrame_;
     return ctx;

@@ -161,13 +161,24 @@ MainWindow::MainWindow(Options options, QWidget* parent)
 
     frameTime_ = new QLabel(tr("—"), this);
     frameTime_->setObjectName(QStringLiteral("frameTime"));
+    // A fixed width: a text that grows by a digit would lay the window out again, which
+    // resizes the preview and so draws another frame, for ever (issue 14).
+    frameTime_->setFixedWidth(frameTime_->fontMetrics().horizontalAdvance(tr("frame 99999.9 ms")) + 8);
+    frameTime_->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
     glInfo_ = new QLabel(tr("OpenGL: starting"), this);
     glInfo_->setObjectName(QStringLiteral("glInfo"));
     statusBar()->addPermanentWidget(frameTime_);
     statusBar()->addPermanentWidget(glInfo_);
     PreviewWidget* pv = previewPanel_->preview();
-    connect(pv, &PreviewWidget::frameRendered, this,
-            [this](double ms) { frameTime_->setText(tr("frame %1 ms").arg(ms, 0, 'f', 1)); });
+    // The frame time is shown twice a second, not per frame: a label changed with every
+    // frame would compose the window once more after every frame (20 ms on llvmpipe).
+    auto* frameTimeTimer = new QTimer(this);
+    frameTimeTimer->setInterval(500);
+    connect(frameTimeTimer, &QTimer::timeout, this, [this] {
+        if (lastFrameMs_ > 0.0) frameTime_->setText(tr("frame %1 ms").arg(lastFrameMs_, 0, 'f', 1));
+    });
+    frameTimeTimer->start();
+    connect(pv, &PreviewWidget::frameRendered, this, [this](double ms) { lastFrameMs_ = ms; });
     connect(pv, &PreviewWidget::contextReady, this, [this](const QString& d) { glInfo_->setText(d); });
     connect(pv, &PreviewWidget::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 5000); });
     connect(inspector_, &Inspector::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 8000); });

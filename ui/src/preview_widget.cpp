@@ -56,18 +56,18 @@ PreviewWidget::PreviewWidget(DocumentSession* session, QWidget* parent) : QOpenG
     // An edit that changes no pixel (a node moved in the node editor, the document renamed)
     // draws no frame.
     connect(session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
-        if (change.changesHighlight()) update();
+        if (change.changesHighlight()) changed();
     });
     connect(session_, &DocumentSession::interactionSettled, this, [this] {
-        if (lastFrameDraft_) update();   // refine the draft frame
+        if (lastFrameDraft_) changed();   // refine the draft frame
     });
-    connect(session_, &DocumentSession::currentFrameChanged, this, [this] { update(); });
-    connect(session_, &DocumentSession::pendingChanged, this, [this] { update(); });
-    connect(session_, &DocumentSession::currentNodeChanged, this, [this] { update(); });
+    connect(session_, &DocumentSession::currentFrameChanged, this, [this] { changed(); });
+    connect(session_, &DocumentSession::pendingChanged, this, [this] { changed(); });
+    connect(session_, &DocumentSession::currentNodeChanged, this, [this] { changed(); });
     connect(session_, &DocumentSession::meshChanged, this, [this] {
         meshDirty_ = true;
         framedOnce_ = false;
-        update();
+        changed();
     });
     cameraChanged();
 }
@@ -111,7 +111,28 @@ render::ViewCamera PreviewWidget::viewCamera() const {
 
 void PreviewWidget::cameraChanged() {
     session_->setViewEye(followView_ ? std::optional<glm::dvec3>(viewCamera().eye) : std::nullopt);
+    changed();
+}
+
+// The read-out and the camera badge are children of this widget with translucent
+// backgrounds: repainting one repaints the view under it, which runs paintGL. So they are
+// set when something changes, before the frame, in the same event-loop pass as the frame;
+// set from inside paintGL they would ask for another frame after every frame (the preview
+// redrew itself for ever, 8 frames a second on llvmpipe, before issue 14).
+void PreviewWidget::changed() {
+    refreshOverlays();
     update();
+}
+
+void PreviewWidget::refreshOverlays() {
+    if (!renderer_ || !renderer_->hasMesh()) return;   // paintGL says why
+    try {
+        const std::shared_ptr<const Evaluated> ev = session_->displayed();
+        updateReadout(*ev);
+        updateCameraBadge(*ev);
+    } catch (const std::exception&) {
+        // paintGL shows why the document doesn't evaluate
+    }
 }
 
 void PreviewWidget::frameMesh() {
@@ -209,6 +230,11 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
     const QString which = !followView_                                  ? QStringLiteral("shot")
                           : DocumentSession::viewShotDifference(ev)     ? QStringLiteral("view")
                                                                        : QStringLiteral("view=shot");
+    // Restyled only when it says something else or the view's width changed: a style
+    // sheet set again repaints the badge, and so the view under it.
+    const QString state = which + QLatin1Char('/') + QString::number(width());
+    if (state == badgeState_) return;
+    badgeState_ = state;
     QString text, style;
     QString tip;
     if (which == QStringLiteral("shot")) {
@@ -239,7 +265,15 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
         cameraBadge_->setWordWrap(true);
         cameraBadge_->setFixedSize(avail, cameraBadge_->heightForWidth(avail));
     }
-    cameraBadge_->move(std::max(8, width() - cameraBadge_->width() - 8), 8);
+    placeCameraBadge();
+}
+
+// At the top right; under the read-out where the view is too narrow for both side by side.
+void PreviewWidget::placeCameraBadge() {
+    const int x = std::max(8, width() - cameraBadge_->width() - 8);
+    const QRect r = readout_->geometry();
+    const int y = !readout_->text().isEmpty() && x < r.right() + 8 ? r.bottom() + 6 : 8;
+    if (cameraBadge_->pos() != QPoint(x, y)) cameraBadge_->move(x, y);
 }
 
 glm::dvec3 PreviewWidget::currentOrigin() const {
@@ -291,7 +325,7 @@ void PreviewWidget::initializeGL() {
 
 void PreviewWidget::resizeGL(int, int) {
     light_->move(8, height() - light_->height() - 8);
-    cameraBadge_->move(std::max(8, width() - cameraBadge_->width() - 8), 8);
+    placeCameraBadge();
 }
 
 void PreviewWidget::paintGL() {
@@ -356,6 +390,7 @@ void PreviewWidget::paintGL() {
                                            .arg(DocumentSession::kCanvasMaskHeight)
                                      : tr("Preview refined"));
         }
+        // The same texts refreshOverlays() set before this frame: no change, no repaint.
         updateReadout(ev);
         updateCameraBadge(ev);
         emit frameRendered(lastFrameMs_);
@@ -393,11 +428,14 @@ void PreviewWidget::updateReadout(const Evaluated& ev) {
                         .arg(o.du, 7, 'f', 4)
                         .arg(o.dv, 7, 'f', 4);
         }
-        text += QStringLiteral("\n%1 ms%2").arg(lastFrameMs_, 0, 'f', 1).arg(lastFrameDraft_ ? tr(" (draft)") : QString());
+        // The frame time is in the status bar: a text that changed every frame would
+        // repaint this label, and so the view, after every frame.
+        if (draftWhileDragging_ && session_->interactionActive()) text += tr("\n(draft while dragging)");
     } catch (const std::exception&) {
     }
     readout_->setText(text);
     readout_->adjustSize();
+    placeCameraBadge();
 }
 
 // --- navigation -------------------------------------------------------------------------

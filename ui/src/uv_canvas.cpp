@@ -90,7 +90,8 @@ UvCanvas::UvCanvas(DocumentSession* session, QWidget* parent) : QWidget(parent),
         drawing_.clear();
         if (tool_ == Tool::Draw) setTool(Tool::Select);
     });
-    connect(session_, &DocumentSession::documentChanged, this, [this] {
+    connect(session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
+        if (change.onlyMoved()) return;   // a node moved in the node editor: no shape changed
         pruneSelection();
         update();
     });
@@ -733,35 +734,38 @@ const QImage& UvCanvas::maskImage(const QString& id, const Shape& shape, double 
     return c.image;
 }
 
-void UvCanvas::paintEvent(QPaintEvent*) {
-    if (!framed_) frameAll();
-    QPainter p(this);
-    p.setRenderHint(QPainter::Antialiasing);
-    p.fillRect(rect(), QColor(24, 25, 29));
-
+void UvCanvas::updateBackdrop() const {
+    const qreal dpr = devicePixelRatioF();
+    if (backdrop_.size == size() && backdrop_.dpr == dpr && backdrop_.scale == scale_ && backdrop_.origin == origin_ &&
+        backdrop_.snap == snap_ && backdrop_.font == font() && !backdrop_.under.isNull())
+        return;
+    backdrop_.size = size();
+    backdrop_.dpr = dpr;
+    backdrop_.scale = scale_;
+    backdrop_.origin = origin_;
+    backdrop_.snap = snap_;
+    backdrop_.font = font();
+    const QSize pixels(std::max(1, static_cast<int>(std::lround(width() * dpr))),
+                       std::max(1, static_cast<int>(std::lround(height() * dpr))));
     const auto rectOf = [&](double u0, double v0, double u1, double v1) {
         return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
     };
-    // The sphere's texture space and its wrapped copies on either side.
-    p.fillRect(rectOf(-1.0, 0.0, 0.0, 1.0), QColor(33, 34, 40));
-    p.fillRect(rectOf(1.0, 0.0, 2.0, 1.0), QColor(33, 34, 40));
-    p.fillRect(rectOf(0.0, 0.0, 1.0, 1.0), QColor(42, 44, 52));
-
-    const std::vector<LayerView> views = layers();
-    const QString edited = layerId();
-
-    // Masks underneath, in the layers' colours (wrapped copies included).
-    for (const LayerView& lv : views) {
-        const Shape& shape = lv.spec ? lv.spec->shape : lv.drawn;
-        const double softness = lv.spec ? lv.spec->softness : 0.0;
-        const QImage& img = maskImage(lv.id, shape, softness, lv.colour);
-        const int rows = img.text(QStringLiteral("rows")).toInt();
-        if (rows == 0) continue;
-        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / DocumentSession::kCanvasMaskHeight;
-        const double v1 = v0 + static_cast<double>(rows) / DocumentSession::kCanvasMaskHeight;
-        for (int k = -1; k <= 1; ++k) p.drawImage(rectOf(k, v0, k + 1.0, v1), img);
+    backdrop_.under = QImage(pixels, QImage::Format_ARGB32_Premultiplied);
+    backdrop_.under.setDevicePixelRatio(dpr);
+    {
+        QPainter p(&backdrop_.under);
+        p.setRenderHint(QPainter::Antialiasing);
+        p.fillRect(rect(), QColor(24, 25, 29));
+        // The sphere's texture space and its wrapped copies on either side.
+        p.fillRect(rectOf(-1.0, 0.0, 0.0, 1.0), QColor(33, 34, 40));
+        p.fillRect(rectOf(1.0, 0.0, 2.0, 1.0), QColor(33, 34, 40));
+        p.fillRect(rectOf(0.0, 0.0, 1.0, 1.0), QColor(42, 44, 52));
     }
-
+    backdrop_.over = QImage(pixels, QImage::Format_ARGB32_Premultiplied);
+    backdrop_.over.setDevicePixelRatio(dpr);
+    backdrop_.over.fill(Qt::transparent);
+    QPainter p(&backdrop_.over);
+    p.setRenderHint(QPainter::Antialiasing);
     // Grid.
     const QRectF sphereRect = rectOf(0.0, 0.0, 1.0, 1.0);
     if (snap_ && kGridV * scale_ >= 6.0) {
@@ -814,20 +818,62 @@ void UvCanvas::paintEvent(QPaintEvent*) {
                    tr("wrapped copy"));
     }
 
+}
+
+void UvCanvas::paintEvent(QPaintEvent*) {
+    if (!framed_) frameAll();
+    QPainter p(this);
+    p.setRenderHint(QPainter::Antialiasing);
+    const auto rectOf = [&](double u0, double v0, double u1, double v1) {
+        return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
+    };
+    // The texture space's backdrop and, over the masks, its grid and labels: drawn once
+    // per view (size, zoom, pan, snap), not per frame (a drag step repaints the canvas).
+    updateBackdrop();
+    p.drawImage(QPointF(0.0, 0.0), backdrop_.under);
+
+    const std::vector<LayerView> views = layers();
+    const QString edited = layerId();
+
+    // Masks underneath, in the layers' colours (wrapped copies included).
+    for (const LayerView& lv : views) {
+        const Shape& shape = lv.spec ? lv.spec->shape : lv.drawn;
+        const double softness = lv.spec ? lv.spec->softness : 0.0;
+        const QImage& img = maskImage(lv.id, shape, softness, lv.colour);
+        const int rows = img.text(QStringLiteral("rows")).toInt();
+        if (rows == 0) continue;
+        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / DocumentSession::kCanvasMaskHeight;
+        const double v1 = v0 + static_cast<double>(rows) / DocumentSession::kCanvasMaskHeight;
+        for (int k = -1; k <= 1; ++k) p.drawImage(rectOf(k, v0, k + 1.0, v1), img);
+    }
+
+    p.drawImage(QPointF(0.0, 0.0), backdrop_.over);
+
     const double tol = std::max(1e-5, 0.35 / (2.0 * scale_));
-    const auto outlinePath = [&](const Outline& o, double du, double dv) {
-        QPainterPath path;
+    // Each outline flattened once, its wrapped copies offset from it; a copy that is off
+    // the widget is not stroked (stroking antialiased and dashed paths is most of this
+    // paint's cost on a CPU raster, and it runs on every drag step).
+    const QRectF visible = QRectF(rect()).adjusted(-4.0, -4.0, 4.0, 4.0);
+    const auto flattened = [&](const Outline& o) {
         Shape one;
         one.outlines.push_back(o);
-        const auto polys = flattenShape(one, tol);
-        for (const Polygon& poly : polys) {
-            if (poly.empty()) continue;
-            path.moveTo(toWidget(poly.front() + glm::dvec2(du, dv)));
-            for (std::size_t i = 1; i < poly.size(); ++i) path.lineTo(toWidget(poly[i] + glm::dvec2(du, dv)));
-            path.closeSubpath();
-        }
-        return path;
+        return flattenShape(one, tol);
     };
+    const auto strokeCopies = [&](const std::vector<Polygon>& polys, double du0, const auto& penFor) {
+        for (int k = -1; k <= 1; ++k) {
+            QPainterPath path;
+            for (const Polygon& poly : polys) {
+                if (poly.empty()) continue;
+                path.moveTo(toWidget(poly.front() + glm::dvec2(du0 + k, 0.0)));
+                for (std::size_t i = 1; i < poly.size(); ++i) path.lineTo(toWidget(poly[i] + glm::dvec2(du0 + k, 0.0)));
+                path.closeSubpath();
+            }
+            if (!path.controlPointRect().intersects(visible)) continue;
+            p.setPen(penFor(k));
+            p.drawPath(path);
+        }
+    };
+    p.setBrush(Qt::NoBrush);
 
     // The shifted outlines: where each highlight is for the current camera and light.
     for (const LayerView& lv : views) {
@@ -835,25 +881,22 @@ void UvCanvas::paintEvent(QPaintEvent*) {
         const Shape shifted = displaceShape(lv.spec->shape, {lv.offset->du, lv.offset->dv});
         QColor c = lv.colour.lighter(140);
         c.setAlpha(lv.id == edited ? 230 : 140);
-        QPen pen(c, 1.5, Qt::DashLine);
-        p.setPen(pen);
-        p.setBrush(Qt::NoBrush);
-        for (const Outline& o : shifted.outlines)
-            for (int k = -1; k <= 1; ++k) {
-                const double du = k - std::floor(lv.offset->du);   // keep the copy nearest [0, 1)
-                p.drawPath(outlinePath(o, du, 0.0));
-            }
+        // Pens at most one pixel wide take the raster engine's fast (cosmetic) stroker, about
+        // ten times cheaper than a wider antialiased or dashed stroke.
+        const QPen pen(c, 1.0, Qt::DashLine);
+        for (const Outline& o : shifted.outlines)   // the copy nearest [0, 1) in the middle
+            strokeCopies(flattened(o), -std::floor(lv.offset->du), [&](int) { return pen; });
     }
 
     // Drawn outlines: the other layers thin, the edited one with its points.
     for (const LayerView& lv : views) {
         const bool isEdited = lv.id == edited;
-        for (int k = -1; k <= 1; ++k) {
+        const auto penFor = [&](int k) {
             QColor c = lv.colour;
             c.setAlpha(k == 0 ? (isEdited ? 255 : 150) : (isEdited ? 90 : 50));
-            p.setPen(QPen(c, isEdited && k == 0 ? 2.0 : 1.2));
-            for (const Outline& o : lv.drawn.outlines) p.drawPath(outlinePath(o, k, 0.0));
-        }
+            return QPen(c, isEdited && k == 0 ? 2.0 : 1.0);
+        };
+        for (const Outline& o : lv.drawn.outlines) strokeCopies(flattened(o), 0.0, penFor);
     }
     if (!edited.isEmpty()) {
         const Shape shape = layerShape();

@@ -165,6 +165,7 @@ private:
     friend class SnapshotCommand;
     void restore(const Document& doc);
     void touch() { ++revision_; }
+    void updateMeshCentre();
 
     Document document_;
     QUndoStack undo_;
@@ -172,6 +173,7 @@ private:
     std::optional<MeshData> mesh_;
     QString meshPath_;
     std::optional<std::size_t> highlightSubMesh_;
+    std::optional<glm::dvec3> meshCentre_;   // of the mesh or the highlight sub-mesh
     double currentFrame_ = 1.0;
     QString currentNode_;
     std::uint64_t lastInteraction_ = 0;

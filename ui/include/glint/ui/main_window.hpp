@@ -127,6 +127,7 @@ private:
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;
     QLabel* frameTime_ = nullptr;
+    double lastFrameMs_ = 0.0;   // shown by frameTime_, twice a second
     QLabel* glInfo_ = nullptr;
     QTimer* autosaveTimer_ = nullptr;
     QString lastError_;

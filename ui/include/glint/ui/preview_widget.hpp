@@ -116,6 +116,10 @@ protected:
 private:
     enum class Drag { None, Orbit, Pan, Zoom, Origin };
     void cameraChanged();
+    // Something the frame shows changed: the overlays now, the frame at the next pass.
+    void changed();
+    void refreshOverlays();
+    void placeCameraBadge();
     void releaseRenderer();
     // From the evaluation the frame was drawn with (no second evaluation per paint).
     void updateReadout(const Evaluated& ev);
@@ -136,6 +140,7 @@ private:
     double lastFrameMs_ = 0.0;
     bool draftWhileDragging_ = true;
     bool lastFrameDraft_ = false;
+    QString badgeState_;   // what the camera badge was last set for
 
     Drag drag_ = Drag::None;
     QPointF last_;

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include <QFont>
 #include <QImage>
 #include <QWidget>
 
@@ -152,6 +153,19 @@ private:
         QImage image;
     };
     mutable std::map<QString, MaskCache> masks_;
+    // What doesn't change while editing (fills under the masks; grid and labels over
+    // them), for one view of the canvas.
+    struct Backdrop {
+        QImage under, over;
+        QSize size;
+        qreal dpr = 0.0;
+        double scale = 0.0;
+        QPointF origin;
+        bool snap = false;
+        QFont font;
+    };
+    void updateBackdrop() const;
+    mutable Backdrop backdrop_;
 };
 
 // The canvas with its tool bar: tools, snapping, layer picker, new layer, corner/smooth,
