@@ -179,6 +179,29 @@ private slots:
         QVERIFY(!session->interactionActive());
     }
 
+    // Issue 14: with nothing changing the preview draws no frame. (Its read-out and camera
+    // badge are translucent children of the GL view; set from inside paintGL they asked
+    // for another frame after every frame, for ever.) An orbit step or an edit draws one.
+    void drawsNoFrameWhenNothingChanges() {
+        QSignalSpy frames(preview(), &glint::ui::PreviewWidget::frameRendered);
+        preview()->update();
+        QVERIFY(frames.wait(10000));
+        QTest::qWait(300);   // what that frame left to do
+        frames.clear();
+        QTest::qWait(1500);
+        QCOMPARE(frames.count(), 0);
+        auto o = preview()->orbit();
+        o.azimuth += 5.0;
+        preview()->setOrbit(o);
+        QVERIFY(frames.wait(10000));
+        QTest::qWait(300);
+        QCOMPARE(frames.count(), 1);
+        window_->inspector()->setChannelValue("ring", "alpha_view", 0.5);
+        QVERIFY(frames.wait(10000));
+        QTest::qWait(1500);
+        QCOMPARE(frames.count(), 2);
+    }
+
     // Panels that draw the same state share one evaluation; another state evaluates anew.
     void panelsShareOneEvaluationPerState() {
         auto* session = window_->session();
