@@ -834,3 +834,12 @@ TEST_F(AssetSafety, ImportSceneRefusesAHostileShotWithExitTwoAndWritesNothing) {
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_TRUE(fs::exists(out));
 }
+
+TEST_F(AssetSafety, FilesReadThroughOpenImageIOAreCheckedForAttributesToo) {
+    // A JPEG (a format Glint doesn't write, so read through glint-oiio.so) has no
+    // glint:frame: --resume and farm verify say so, as for PNG and OpenEXR files.
+    const fs::path seed = fs::path(GLINT_TEST_DATA_DIR).parent_path() / "fuzz" / "corpus" / "image" / "checker.jpg";
+    EXPECT_EQ(imageFileProblem(seed, 8, 8), "");
+    EXPECT_EQ(imageFileProblem(seed, 8, 8, {{"glint:frame", "5"}}), "glint:frame is '', expected '5'");
+    EXPECT_EQ(imageFileProblem(seed, 16, 8, {{"glint:frame", "5"}}), "is 8x8, expected 16x8");   // size first
+}

@@ -149,13 +149,11 @@ std::string decodedFileProblem(const std::filesystem::path& path, int width, int
                    std::to_string(height);
         return {};
     };
-    const auto attributeProblem = [&](const auto& got) -> std::string {
-        for (const auto& [key, value] : attributes) {
-            std::string found;
-            for (const auto& [k, v] : got)
-                if (k == key) found = v;
-            if (found != value) return key + " is '" + found + "', expected '" + value + "'";
-        }
+    // `valueOf(key)`: the file's value of an attribute ("" when it has none).
+    const auto attributeProblem = [&](const auto& valueOf) -> std::string {
+        for (const auto& [key, value] : attributes)
+            if (const std::string found = valueOf(key); found != value)
+                return key + " is '" + found + "', expected '" + value + "'";
         return {};
     };
     // PNG and OpenEXR, what Glint writes, are decoded through libpng and OpenEXR directly
@@ -177,7 +175,13 @@ std::string decodedFileProblem(const std::filesystem::path& path, int width, int
         // A size or attribute mismatch is the more useful answer when the header was read.
         if (w > 0 && h > 0) {
             if (std::string size = sizeProblem(w, h); !size.empty()) return size;
-            if (std::string attribute = attributeProblem(found); !attribute.empty() && why.empty()) return attribute;
+            const auto valueOf = [&](const std::string& key) {
+                std::string v;
+                for (const auto& [k, got] : found)
+                    if (k == key) v = got;
+                return v;
+            };
+            if (std::string attribute = attributeProblem(valueOf); !attribute.empty() && why.empty()) return attribute;
         }
         return oneLine(why);
     }
@@ -189,9 +193,9 @@ std::string decodedFileProblem(const std::filesystem::path& path, int width, int
     if (std::string size = sizeProblem(spec.width, spec.height); !size.empty()) return size;
     const std::optional<ImageFormat> format = formatFromName(spec.formatName);
     if (!format || formatStoresAttributes(*format))
-        for (const auto& [key, value] : attributes)
-            if (const std::string got = in->stringAttribute(key); got != value)
-                return key + " is '" + got + "', expected '" + value + "'";
+        if (std::string attribute = attributeProblem([&](const std::string& key) { return in->stringAttribute(key); });
+            !attribute.empty())
+            return attribute;
     // Decoding every pixel is what finds a truncated or damaged body behind a good header;
     // in bands of rows, so that checking a 8192 cube costs a band's memory, not the image's.
     if (spec.width < 1 || spec.height < 1 || spec.channels < 1 || spec.depth != 1) return "not a 2D image";
