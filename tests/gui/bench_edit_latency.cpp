@@ -125,11 +125,11 @@ int main(int argc, char** argv) {
     // A point drag in one direction (each step a new shape, as under the mouse). While
     // the drag is in progress the preview draws its draft (docs/studio.md);
     // GLINT_BENCH_NO_DRAFT=1 measures the full frame instead.
-    preview->setDraftWhileDragging(!qEnvironmentVariableIsSet("GLINT_BENCH_NO_DRAFT"));   // new-api
+    preview->setDraftWhileDragging(!qEnvironmentVariableIsSet("GLINT_BENCH_NO_DRAFT"));
     std::vector<double> editMs, dragMs, paintMs;
     const std::uint64_t drag = session->newInteraction();
-    const std::uint64_t rasterizedBefore = session->maskStore()->rasterizations();   // new-api
-    const std::uint64_t evaluationsBefore = session->displayedEvaluations();         // new-api
+    const std::uint64_t rasterizedBefore = session->maskStore()->rasterizations();
+    const std::uint64_t evaluationsBefore = session->displayedEvaluations();
     for (int i = 0; i < iterations; ++i) {
         const auto t0 = Clock::now();
         canvas->moveSelection({0.5 / 512.0, 0.25 / 256.0 * (i % 2 == 0 ? 1.0 : -0.5)}, drag);   // one drag step
@@ -140,11 +140,11 @@ int main(int argc, char** argv) {
         dragMs.push_back(ms(t2 - t0));
         paintMs.push_back(preview->lastFrameMilliseconds());
     }
-    const bool draftSeen = preview->lastFrameWasDraft();   // new-api
-    const double rasterizedPerStep =                        // new-api
-        static_cast<double>(session->maskStore()->rasterizations() - rasterizedBefore) / iterations;   // new-api
-    const double evaluationsPerStep =                       // new-api
-        static_cast<double>(session->displayedEvaluations() - evaluationsBefore) / iterations;   // new-api
+    const bool draftSeen = preview->lastFrameWasDraft();
+    const double rasterizedPerStep =
+        static_cast<double>(session->maskStore()->rasterizations() - rasterizedBefore) / iterations;
+    const double evaluationsPerStep =
+        static_cast<double>(session->displayedEvaluations() - evaluationsBefore) / iterations;
     // The drag ends (the mouse released): the refined frame, masks at full size.
     std::vector<double> refineMs;
     for (int i = 0; i < warm; ++i) {
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
         present();
         sliderMs.push_back(ms(Clock::now() - t0));
     }
-    session->endInteraction();   // new-api
+    session->endInteraction();
     present();
     // A scrub: the current frame moves over the animated channel.
     std::vector<double> scrubMs;
@@ -179,8 +179,8 @@ int main(int argc, char** argv) {
         present();
         scrubMs.push_back(ms(Clock::now() - t0));
     }
-    std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",   // new-api
-                draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);   // new-api
+    std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",
+                draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);
     const Stats idle = report("frame, nothing changed", idleMs);
     report("orbit step -> frame (du, dv move)", orbitMs, idle.median);
     report("  edit (document, undo step, panels)", editMs);

@@ -90,6 +90,10 @@ void DocumentSession::restore(const Document& doc) {
         endInteraction();   // an undo or redo: the frames shown are final ones again
         emit historyMoved();
     }
+    announce(change);
+}
+
+void DocumentSession::announce(const DocumentChange& change) {
     emit documentEdited(change);
     emit documentChanged();
 }
@@ -105,8 +109,7 @@ void DocumentSession::reset(Document doc, const QString& filePath) {
     undo_.setClean();
     emit currentNodeChanged(currentNode_);
     emit currentFrameChanged(currentFrame_);
-    emit documentEdited(DocumentChange::everything());
-    emit documentChanged();
+    announce(DocumentChange::everything());
 }
 
 void DocumentSession::setFilePath(const QString& path) {
@@ -123,10 +126,7 @@ void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path)
     updateMeshCentre();
     touch();
     emit meshChanged();
-    DocumentChange change;
-    change.context = true;   // the default O may have moved
-    emit documentEdited(change);
-    emit documentChanged();
+    announce(DocumentChange::contextOnly());   // the default O may have moved
 }
 
 void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
@@ -135,10 +135,7 @@ void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
     updateMeshCentre();
     touch();
     emit meshChanged();
-    DocumentChange change;
-    change.context = true;
-    emit documentEdited(change);
-    emit documentChanged();
+    announce(DocumentChange::contextOnly());
 }
 
 // The default O, kept: a bounding box over every vertex is asked for by every evaluation
@@ -250,7 +247,7 @@ std::optional<DocumentSession::ViewShotDifference> DocumentSession::viewShotDiff
 std::optional<DocumentSession::ViewShotDifference> DocumentSession::viewShotDifference() const {
     if (!viewEye_) return std::nullopt;
     try {
-        return viewShotDifference(evaluateDisplayed());
+        return viewShotDifference(*displayed());
     } catch (const std::exception&) {
         return std::nullopt;   // a document that doesn't evaluate shows its error elsewhere
     }

@@ -118,11 +118,13 @@ void PreviewWidget::cameraChanged() {
 // backgrounds: repainting one repaints the view under it, which runs paintGL. So they are
 // set when something changes, before the frame, in the same event-loop pass as the frame;
 // set from inside paintGL they would ask for another frame after every frame (the preview
-// redrew itself for ever, 8 frames a second on llvmpipe, before issue 14).
+// redrew itself for ever, about 7 frames a second on llvmpipe, before issue 14).
 void PreviewWidget::changed() {
     refreshOverlays();
     update();
 }
+
+bool PreviewWidget::draftFrame() const { return draftWhileDragging_ && session_->interactionActive(); }
 
 void PreviewWidget::refreshOverlays() {
     if (!renderer_ || !renderer_->hasMesh()) return;   // paintGL says why
@@ -376,7 +378,7 @@ void PreviewWidget::paintGL() {
         // While a drag is in progress: the direct lookup on masks at the UV canvas's
         // resolution (the canvas has rasterized them already, into the same store); the
         // full frame follows when the drag settles.
-        const bool draft = draftWhileDragging_ && session_->interactionActive();
+        const bool draft = draftFrame();
         if (draft) {
             s.lookup = render::HighlightLookup::Direct;
             s.maskHeight = DocumentSession::kCanvasMaskHeight;
@@ -430,7 +432,7 @@ void PreviewWidget::updateReadout(const Evaluated& ev) {
         }
         // The frame time is in the status bar: a text that changed every frame would
         // repaint this label, and so the view, after every frame.
-        if (draftWhileDragging_ && session_->interactionActive()) text += tr("\n(draft while dragging)");
+        if (draftFrame()) text += tr("\n(draft while dragging)");
     } catch (const std::exception&) {
     }
     readout_->setText(text);

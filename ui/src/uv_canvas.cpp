@@ -703,21 +703,25 @@ void UvCanvas::keyPressEvent(QKeyEvent* event) {
 
 // --- painting ---------------------------------------------------------------------------
 
-const QImage& UvCanvas::maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const {
+QRectF UvCanvas::uvRect(double u0, double v0, double u1, double v1) const {
+    return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
+}
+
+const UvCanvas::MaskCache& UvCanvas::maskImage(const QString& id, const Shape& shape, double softness,
+                                               const QColor& colour) const {
     // From the session's store: the preview's draft frame samples the same masks.
-    constexpr int kHeight = DocumentSession::kCanvasMaskHeight;
-    const MaskStore::Held held = session_->maskStore()->get(shape, softness, kHeight);
+    const MaskStore::Held held = session_->maskStore()->get(shape, softness, DocumentSession::kCanvasMaskHeight);
     MaskCache& c = masks_[id];
-    if (c.revision == held.revision && c.colour == colour.rgba() && !c.image.isNull()) return c.image;
+    if (c.revision == held.revision && c.colour == colour.rgba() && !c.image.isNull()) return c;
     c.revision = held.revision;
     c.colour = colour.rgba();
     const MaskRaster& m = *held.mask;
-    if (m.empty()) {
+    c.rowBegin = m.rowBegin;
+    c.rows = m.empty() ? 0 : m.rowCount;
+    if (c.rows == 0) {
         c.image = QImage(1, 1, QImage::Format_ARGB32_Premultiplied);
         c.image.fill(Qt::transparent);
-        c.image.setText(QStringLiteral("rowBegin"), QStringLiteral("0"));
-        c.image.setText(QStringLiteral("rows"), QStringLiteral("0"));
-        return c.image;
+        return c;
     }
     QImage img(m.width, m.rowCount, QImage::Format_ARGB32_Premultiplied);
     for (int r = 0; r < m.rowCount; ++r) {
@@ -728,10 +732,8 @@ const QImage& UvCanvas::maskImage(const QString& id, const Shape& shape, double 
             line[x] = qPremultiply(qRgba(colour.red(), colour.green(), colour.blue(), alpha));
         }
     }
-    img.setText(QStringLiteral("rowBegin"), QString::number(m.rowBegin));
-    img.setText(QStringLiteral("rows"), QString::number(m.rowCount));
     c.image = std::move(img);
-    return c.image;
+    return c;
 }
 
 void UvCanvas::updateBackdrop() const {
@@ -747,9 +749,6 @@ void UvCanvas::updateBackdrop() const {
     backdrop_.font = font();
     const QSize pixels(std::max(1, static_cast<int>(std::lround(width() * dpr))),
                        std::max(1, static_cast<int>(std::lround(height() * dpr))));
-    const auto rectOf = [&](double u0, double v0, double u1, double v1) {
-        return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
-    };
     backdrop_.under = QImage(pixels, QImage::Format_ARGB32_Premultiplied);
     backdrop_.under.setDevicePixelRatio(dpr);
     {
@@ -757,9 +756,9 @@ void UvCanvas::updateBackdrop() const {
         p.setRenderHint(QPainter::Antialiasing);
         p.fillRect(rect(), QColor(24, 25, 29));
         // The sphere's texture space and its wrapped copies on either side.
-        p.fillRect(rectOf(-1.0, 0.0, 0.0, 1.0), QColor(33, 34, 40));
-        p.fillRect(rectOf(1.0, 0.0, 2.0, 1.0), QColor(33, 34, 40));
-        p.fillRect(rectOf(0.0, 0.0, 1.0, 1.0), QColor(42, 44, 52));
+        p.fillRect(uvRect(-1.0, 0.0, 0.0, 1.0), QColor(33, 34, 40));
+        p.fillRect(uvRect(1.0, 0.0, 2.0, 1.0), QColor(33, 34, 40));
+        p.fillRect(uvRect(0.0, 0.0, 1.0, 1.0), QColor(42, 44, 52));
     }
     backdrop_.over = QImage(pixels, QImage::Format_ARGB32_Premultiplied);
     backdrop_.over.setDevicePixelRatio(dpr);
@@ -767,7 +766,7 @@ void UvCanvas::updateBackdrop() const {
     QPainter p(&backdrop_.over);
     p.setRenderHint(QPainter::Antialiasing);
     // Grid.
-    const QRectF sphereRect = rectOf(0.0, 0.0, 1.0, 1.0);
+    const QRectF sphereRect = uvRect(0.0, 0.0, 1.0, 1.0);
     if (snap_ && kGridV * scale_ >= 6.0) {
         p.setPen(QPen(QColor(255, 255, 255, 14), 1.0));
         for (int i = 0; i <= 64; ++i) {
@@ -824,9 +823,6 @@ void UvCanvas::paintEvent(QPaintEvent*) {
     if (!framed_) frameAll();
     QPainter p(this);
     p.setRenderHint(QPainter::Antialiasing);
-    const auto rectOf = [&](double u0, double v0, double u1, double v1) {
-        return QRectF(toWidget({u0, v1}), toWidget({u1, v0}));
-    };
     // The texture space's backdrop and, over the masks, its grid and labels: drawn once
     // per view (size, zoom, pan, snap), not per frame (a drag step repaints the canvas).
     updateBackdrop();
@@ -839,12 +835,11 @@ void UvCanvas::paintEvent(QPaintEvent*) {
     for (const LayerView& lv : views) {
         const Shape& shape = lv.spec ? lv.spec->shape : lv.drawn;
         const double softness = lv.spec ? lv.spec->softness : 0.0;
-        const QImage& img = maskImage(lv.id, shape, softness, lv.colour);
-        const int rows = img.text(QStringLiteral("rows")).toInt();
-        if (rows == 0) continue;
-        const double v0 = img.text(QStringLiteral("rowBegin")).toDouble() / DocumentSession::kCanvasMaskHeight;
-        const double v1 = v0 + static_cast<double>(rows) / DocumentSession::kCanvasMaskHeight;
-        for (int k = -1; k <= 1; ++k) p.drawImage(rectOf(k, v0, k + 1.0, v1), img);
+        const MaskCache& mask = maskImage(lv.id, shape, softness, lv.colour);
+        if (mask.rows == 0) continue;
+        const double v0 = static_cast<double>(mask.rowBegin) / DocumentSession::kCanvasMaskHeight;
+        const double v1 = v0 + static_cast<double>(mask.rows) / DocumentSession::kCanvasMaskHeight;
+        for (int k = -1; k <= 1; ++k) p.drawImage(uvRect(k, v0, k + 1.0, v1), mask.image);
     }
 
     p.drawImage(QPointF(0.0, 0.0), backdrop_.over);

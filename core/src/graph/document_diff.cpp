@@ -34,6 +34,12 @@ DocumentChange DocumentChange::everything() {
     return c;
 }
 
+DocumentChange DocumentChange::contextOnly() {
+    DocumentChange c;
+    c.context = true;
+    return c;
+}
+
 bool DocumentChange::onlyMoved() const {
     if (structure || scene || timing || metadata || context || !params.empty() || !curves.empty()) return false;
     return !moved.empty() && std::all_of(nodes.begin(), nodes.end(), [&](const std::string& n) { return moved.count(n) != 0; });

@@ -40,6 +40,8 @@ struct DocumentChange {
     bool changesCurves() const { return structure || timing || context || !curves.empty(); }
     // Everything: a new document.
     static DocumentChange everything();
+    // Only what the document is evaluated with (another mesh or sub-mesh).
+    static DocumentChange contextOnly();
     // Only editor positions changed (a node dragged in the node editor).
     bool onlyMoved() const;
 };

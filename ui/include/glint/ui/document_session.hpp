@@ -111,7 +111,7 @@ public:
         Offset view, shot;
     };
     std::optional<ViewShotDifference> viewShotDifference() const;
-    // The same from an evaluateDisplayed() result: its scene.eye (the view's, when set)
+    // The same from a displayed() result: its scene.eye (the view's, when set)
     // against its sceneState.eye (the shot's).
     static std::optional<ViewShotDifference> viewShotDifference(const Evaluated& displayed);
 
@@ -122,11 +122,10 @@ public:
 
     // The document with the pending values keyed in (what the panels show).
     Document displayedDocument() const;
-    // displayedDocument() evaluated at the current frame, with the view eye applied.
-    Evaluated evaluateDisplayed() const { return *displayed(); }
-    // The same, evaluated once per state (document, frame, pending values, view eye, mesh,
-    // file) and shared by every panel; throws the evaluation's InputError each time it is
-    // asked for a state that does not evaluate.
+    // displayedDocument() evaluated at the current frame, with the view eye applied; made
+    // once per state (document, frame, pending values, view eye, mesh, file) and shared by
+    // every panel. Throws the evaluation's InputError each time it is asked for a state
+    // that does not evaluate.
     std::shared_ptr<const Evaluated> displayed() const;
     // Counts the evaluations displayed() made (tests, the latency benchmark).
     std::uint64_t displayedEvaluations() const { return evaluations_; }
@@ -165,6 +164,7 @@ private:
     friend class SnapshotCommand;
     void restore(const Document& doc);
     void touch() { ++revision_; }
+    void announce(const DocumentChange& change);   // documentEdited, then documentChanged
     void updateMeshCentre();
 
     Document document_;

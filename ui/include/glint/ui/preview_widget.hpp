@@ -120,6 +120,7 @@ private:
     void changed();
     void refreshOverlays();
     void placeCameraBadge();
+    bool draftFrame() const;   // the frame to draw now is a draft
     void releaseRenderer();
     // From the evaluation the frame was drawn with (no second evaluation per paint).
     void updateReadout(const Evaluated& ev);

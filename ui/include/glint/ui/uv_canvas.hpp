@@ -124,7 +124,6 @@ private:
     void startModal(Modal modal);
     void updateModal(const QPointF& mouse);
     void endModal(bool accept);
-    const QImage& maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const;
 
     DocumentSession* session_;
     Tool tool_ = Tool::Select;
@@ -150,8 +149,13 @@ private:
     struct MaskCache {
         std::uint64_t revision = 0;
         QRgb colour = 0;
-        QImage image;
+        QImage image;          // the stored rows, v up
+        int rowBegin = 0;      // of the rows, in texels of kCanvasMaskHeight
+        int rows = 0;          // 0: an empty mask
     };
+    const MaskCache& maskImage(const QString& id, const Shape& shape, double softness, const QColor& colour) const;
+    // The widget rectangle of the texture-space box [u0, u1] x [v0, v1].
+    QRectF uvRect(double u0, double v0, double u1, double v1) const;
     mutable std::map<QString, MaskCache> masks_;
     // What doesn't change while editing (fills under the masks; grid and labels over
     // them), for one view of the canvas.
