@@ -2,10 +2,22 @@
 file(GLOB_RECURSE GLINT_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB_RECURSE GLINT_CORE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp")
 
-add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS})
+# The per-texel rule (core/src/rule/highlight_rule.glsl) is C++ and GLSL at once: the
+# baker includes it as code, the renderer takes it as this generated string.
+set(GLINT_RULE_GLSL "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/highlight_rule.glsl")
+set(GLINT_RULE_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/rule/highlight_rule_glsl.hpp")
+add_custom_command(OUTPUT "${GLINT_RULE_HEADER}"
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${GLINT_RULE_GLSL} -DINPUT_NAME=core/src/rule/highlight_rule.glsl
+          -DOUTPUT=${GLINT_RULE_HEADER} -DNAME=kHighlightRuleGlsl
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
+  DEPENDS "${GLINT_RULE_GLSL}" "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
+  COMMENT "Embedding the per-texel highlight rule")
+
+add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} "${GLINT_RULE_HEADER}")
 add_library(Glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
-                                      PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+                                      PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src"
+                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_compile_features(glint_core PUBLIC cxx_std_20)
 # GLM appears in public headers; the file-format libraries stay private. OpenImageIO is
 # not among them: it lives in glint-oiio.so, opened on first use (below).

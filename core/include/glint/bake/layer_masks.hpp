@@ -22,6 +22,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "glint/bake/layer_ops.hpp"
 #include "glint/bake/spec.hpp"
 #include "glint/math/angles.hpp"
 #include "glint/shape/mask.hpp"
@@ -73,6 +74,7 @@ struct PreparedLayer {
     glm::dvec3 color{1.0};               // colour * intensity
     BlendMode blend = BlendMode::Add;
     std::uint64_t revision = 0;          // changes whenever this layer's mask is re-rasterized
+    std::vector<ResolvedOp> ops;         // the layer's operations (glint/bake/layer_ops.hpp)
 };
 
 class LayerMaskCache {

@@ -13,6 +13,26 @@
 
 namespace glint {
 
+// One shape operation applied to a layer after its shift (docs/operations.md): the
+// operation nodes between a highlight and the guide sphere evaluate to these, in order
+// from the highlight towards the sphere. Pivots are in canvas (u, v) where the shape is
+// drawn; they travel with the layer's shift (du, dv). Angles in degrees, counter-clockwise
+// on the canvas, measured in its isotropic frame (2u, v).
+enum class LayerOpKind { Translate = 0, Rotate = 1, Scale = 2, Split = 3, Square = 4 };
+
+struct LayerOp {
+    LayerOpKind kind = LayerOpKind::Translate;
+    glm::dvec2 offset{0.0, 0.0};   // translate: (du, dv) added to the layer's shift
+    glm::dvec2 pivot{0.5, 0.5};    // rotate, scale, split
+    double angle = 0.0;            // rotate: the turn; scale: its axis; split: the cut line
+    double scale = 1.0;            // scale: the factor along the axis (> 0)
+    double gap = 0.0;              // split: the distance the halves are pushed apart (v units)
+    double amount = 0.0;           // square: 0 the shape, 1 its bounding rectangle
+    std::string node;              // the node it came from, for messages
+
+    bool operator==(const LayerOp&) const = default;
+};
+
 struct LayerSpec {
     std::string name;              // the node id it came from, for messages
     Shape shape;
@@ -21,6 +41,7 @@ struct LayerSpec {
     double intensity = 1.0;
     double softness = 0.0;         // feather width in v units (see MaskOptions)
     BlendMode blend = BlendMode::Add;
+    std::vector<LayerOp> ops;      // applied in order after the shift
 };
 
 // One guide sphere with the layers composed onto it, in order.
