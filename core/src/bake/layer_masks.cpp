@@ -127,6 +127,7 @@ std::vector<PreparedLayer> LayerMaskCache::prepare(const SphereSpec& sphere, con
         p.revision = s.held.revision;
         p.color = layer.color * layer.intensity;
         p.blend = layer.blend;
+        p.ops = resolveOps(layer, p.offset);
         out.push_back(p);
     }
     return out;
