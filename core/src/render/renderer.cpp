@@ -15,6 +15,7 @@
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 #include "gl.hpp"
+#include "rule/highlight_rule_glsl.hpp"
 #include "shaders.hpp"
 
 namespace glint::render {
@@ -267,15 +268,20 @@ std::vector<FaceTile> faceTiles(int n) {
     return tiles;
 }
 
-// Whether a layer, sampled at (u - shift.x, v - shift.y), can be non-zero in the tile.
+// Whether a layer, sampled at (u - shift.x, v - shift.y) after its operations' inverse
+// maps, can be non-zero in the tile: the mask's extent, shifted and widened by the reach
+// of bilinear sampling, taken forward through the operations (forwardBox, as the CPU
+// baker does).
 bool layerReaches(const PreparedLayer& l, const FaceTile& t) {
     const double du = l.shifted ? l.offset.du : 0.0, dv = l.shifted ? l.offset.dv : 0.0;
     const double mu = 2.0 / l.mask->width, mv = 2.0 / l.mask->height;   // bilinear reach, and then some
-    if (l.mask->vMax + dv + mv < t.vMin || l.mask->vMin + dv - mv > t.vMax) return false;
+    UvBox box{l.mask->uMin + du - mu, l.mask->uMax + du + mu, l.mask->vMin + dv - mv, l.mask->vMax + dv + mv};
+    if (!l.ops.empty()) box = forwardBox(l.ops, box);
+    if (box.vMax < t.vMin || box.vMin > t.vMax) return false;
     if (t.allU) return true;
-    const double half = 0.5 * (l.mask->uMax - l.mask->uMin) + mu;
-    if (half >= 0.5) return true;
-    double d = 0.5 * (l.mask->uMin + l.mask->uMax) + du - t.uCentre;
+    const double half = 0.5 * (box.uMax - box.uMin);
+    if (!(half < 0.5)) return true;
+    double d = 0.5 * (box.uMin + box.uMax) - t.uCentre;
     d -= std::round(d);
     return std::abs(d) <= half + t.uHalf;
 }
@@ -286,6 +292,7 @@ struct CubeKey {
         std::uint64_t revision;
         float du, dv, r, g, b;
         int blend;
+        std::vector<ResolvedOp> ops;
         bool operator==(const Layer&) const = default;
     };
     int faceSize = 0;
@@ -296,7 +303,7 @@ struct CubeKey {
 
 // [SECTION] uniform locations
 // Looked up once per program after linking: glGetUniformLocation is a lookup by string,
-// and a frame sets some thirty uniforms plus six per layer, which the Studio pays on
+// and a frame sets some thirty uniforms plus eight per layer, which the Studio pays on
 // every edit (edit-to-frame latency, docs/PERFORMANCE.md). A name the linker dropped as
 // unused gives -1, which glUniform* ignores, as before.
 
@@ -306,12 +313,12 @@ GLint uniform(GLuint program, const std::string& name) { return glGetUniformLoca
 // are looked up element by element ("uRowOffset[3]"), as they were set before: GL 4.1
 // promises no consecutive locations for the elements of an array.
 struct LayerUniforms {
-    GLint masks = -1, layerCount = -1, maskWidth = -1, maskHeight = -1;
-    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{}, shift{}, color{}, blend{};
+    GLint masks = -1, layerCount = -1, maskWidth = -1, maskHeight = -1, ops = -1;
+    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{}, shift{}, color{}, blend{}, opBegin{}, opCount{};
 
     explicit LayerUniforms(GLuint p)
         : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maskWidth(uniform(p, "uMaskWidth")),
-          maskHeight(uniform(p, "uMaskHeight")) {
+          maskHeight(uniform(p, "uMaskHeight")), ops(uniform(p, "uOps")) {
         for (int i = 0; i < detail::kMaxLayers; ++i) {
             const std::string idx = "[" + std::to_string(i) + "]";
             const auto at = static_cast<std::size_t>(i);
@@ -321,6 +328,8 @@ struct LayerUniforms {
             shift[at] = uniform(p, "uShift" + idx);
             color[at] = uniform(p, "uColor" + idx);
             blend[at] = uniform(p, "uBlend" + idx);
+            opBegin[at] = uniform(p, "uOpBegin" + idx);
+            opCount[at] = uniform(p, "uOpCount" + idx);
         }
     }
 };
@@ -378,6 +387,15 @@ long long slotCapacity(int rows) {
     return std::max(kQuantum, (want + kQuantum - 1) / kQuantum * kQuantum);
 }
 
+// [SECTION] operations texture
+// Every layer's operations (glint/bake/layer_ops.hpp ResolvedOp) in one row of an RGBA32F
+// texture on its own unit, detail::kTexelsPerOp texels each: a, b, then (kind, 0, 0, 0).
+// Layer i's are the operations [uOpBegin[i], uOpBegin[i] + uOpCount[i]). A texture rather
+// than uniform arrays: 16 layers of 16 operations would take 768 vec4 uniforms, past GL
+// 4.1's minimum of 256 fragment uniform vectors. The row is uploaded only when some
+// operation changed, and then a few dozen floats; a mask is never touched for it.
+constexpr int kOpsUnit = 4;   // 0 masks, 1 cube map, 2 base colour, 3 matcap
+
 struct MaskSlot {
     int offset = 0;     // first atlas row
     int capacity = 0;   // rows reserved
@@ -396,6 +414,9 @@ struct Renderer::Impl {
     GLsizei sphereVertices = 0;
     GLuint maskTexture = 0;
     int maskTextureWidth = 0, maskTextureRows = 0;
+    GLuint opsTexture = 0;
+    int opsTextureWidth = 1;           // texels allocated
+    std::vector<ResolvedOp> opsUploaded;   // every layer's operations, in order, as the texture holds them
     GLuint cubeTexture = 0, cubeFbo = 0;
     int cubeTextureSize = 0;
     GLuint tileVao = 0, tileVbo = 0;
@@ -476,13 +497,18 @@ struct Renderer::Impl {
             ++stats.masksUploaded;
             stats.maskRowsUploaded += mask.rowCount;
         }
+        uploadOps(layers);
         glUseProgram(program);
+        glActiveTexture(GL_TEXTURE0 + kOpsUnit);
+        glBindTexture(GL_TEXTURE_2D, opsTexture);
+        glUniform1i(u.ops, kOpsUnit);
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, maskTexture);
         glUniform1i(u.masks, 0);
         glUniform1i(u.layerCount, static_cast<GLint>(layers.size()));
         glUniform1i(u.maskWidth, width);
         glUniform1i(u.maskHeight, maskHeight);
+        GLint opBegin = 0;
         for (std::size_t i = 0; i < layers.size(); ++i) {
             const PreparedLayer& l = layers[i];
             glUniform1i(u.rowOffset[i], maskSlots[i].offset);
@@ -493,7 +519,48 @@ struct Renderer::Impl {
             glUniform2f(u.shift[i], static_cast<float>(du), static_cast<float>(dv));
             setVec3(u.color[i], l.color);
             glUniform1i(u.blend[i], blendCode(l.blend));
+            glUniform1i(u.opBegin[i], opBegin);
+            glUniform1i(u.opCount[i], static_cast<GLint>(l.ops.size()));
+            opBegin += static_cast<GLint>(l.ops.size());
         }
+    }
+
+    // Writes the layers' operations into opsTexture unless it holds them already.
+    void uploadOps(const std::vector<PreparedLayer>& layers) {
+        std::size_t total = 0;
+        bool same = true;
+        for (const PreparedLayer& l : layers)
+            for (const ResolvedOp& op : l.ops) {
+                same = same && total < opsUploaded.size() && opsUploaded[total] == op;
+                ++total;
+            }
+        if (same && total == opsUploaded.size()) return;
+        const long long texels = static_cast<long long>(total) * detail::kTexelsPerOp;
+        if (texels > maxTextureSize)
+            throw RuntimeFailure("renderer: " + std::to_string(total) + " layer operations on one guide sphere; this GL takes at most " +
+                                 std::to_string(maxTextureSize / detail::kTexelsPerOp));
+        opsUploaded.clear();
+        opsUploaded.reserve(total);
+        std::vector<float> data;
+        data.reserve(static_cast<std::size_t>(texels) * 4);
+        for (const PreparedLayer& l : layers)
+            for (const ResolvedOp& op : l.ops) {
+                opsUploaded.push_back(op);
+                for (const float v : {op.a.x, op.a.y, op.a.z, op.a.w, op.b.x, op.b.y, op.b.z, op.b.w,
+                                      static_cast<float>(op.kind), 0.0f, 0.0f, 0.0f})
+                    data.push_back(v);
+            }
+        glActiveTexture(GL_TEXTURE0 + kOpsUnit);
+        glBindTexture(GL_TEXTURE_2D, opsTexture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        if (texels > opsTextureWidth) {
+            // Room to grow: a layer that gains an operation doesn't reallocate every time.
+            const long long width = std::min<long long>(maxTextureSize, std::max<long long>(texels, 2LL * opsTextureWidth));
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, static_cast<GLsizei>(width), 1, 0, GL_RGBA, GL_FLOAT, nullptr);
+            opsTextureWidth = static_cast<int>(width);
+        }
+        if (texels > 0)
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(texels), 1, GL_RGBA, GL_FLOAT, data.data());
     }
 
     CubeKey keyOf(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) const {
@@ -504,7 +571,7 @@ struct Renderer::Impl {
             const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
             const double dv = l.shifted ? l.offset.dv : 0.0;
             k.layers.push_back({l.revision, static_cast<float>(du), static_cast<float>(dv), static_cast<float>(l.color.x),
-                                static_cast<float>(l.color.y), static_cast<float>(l.color.z), blendCode(l.blend)});
+                                static_cast<float>(l.color.y), static_cast<float>(l.color.z), blendCode(l.blend), l.ops});
         }
         return k;
     }
@@ -571,7 +638,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    m.cubeProgram = buildProgram("cube", detail::kTileVertex, std::string(detail::kHighlightGlsl) + detail::kCubeFragment);
+    const std::string highlight = std::string(detail::kHighlightRuleGlsl) + detail::kHighlightGlsl;
+    m.cubeProgram = buildProgram("cube", detail::kTileVertex, highlight + detail::kCubeFragment);
     m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);
     glGenBuffers(1, &m.tileVbo);
@@ -580,7 +648,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", detail::kModelVertex, std::string(detail::kHighlightGlsl) + detail::kModelFragment);
+    m.modelProgram = buildProgram("model", detail::kModelVertex, highlight + detail::kModelFragment);
     m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
     m.lineLoc.emplace(m.lineProgram);
@@ -593,6 +661,13 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     const float zero = 0.0f;
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT, &zero);
+    // Nearest, no mipmaps: complete for texelFetch.
+    glGenTextures(1, &m.opsTexture);
+    glBindTexture(GL_TEXTURE_2D, m.opsTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    const float noOp[4] = {0, 0, 0, 0};
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 1, 1, 0, GL_RGBA, GL_FLOAT, noOp);
     glGenTextures(1, &m.cubeTexture);
     glGenFramebuffers(1, &m.cubeFbo);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -673,6 +748,7 @@ Renderer::~Renderer() {
     glDeleteVertexArrays(1, &m.sphereVao);
     glDeleteBuffers(1, &m.sphereVbo);
     glDeleteTextures(1, &m.maskTexture);
+    glDeleteTextures(1, &m.opsTexture);
     glDeleteTextures(1, &m.cubeTexture);
     glDeleteFramebuffers(1, &m.cubeFbo);
     glDeleteTextures(1, &m.matcapTexture);

@@ -1,17 +1,24 @@
 #pragma once
-// GLSL 4.10 sources of the renderer's programs. The mask sampling and layer composition
-// repeat, operation for operation, MaskRaster::sample and the baker's composeRun
-// (glint/shape/mask.hpp, core/src/bake/baker.cpp) so that the GPU cube map equals the
-// CPU bake; the model pass repeats glint/math/shading.hpp.
+// GLSL 4.10 sources of the renderer's programs. The mask sampling repeats, operation for
+// operation, MaskRaster::sample (glint/shape/mask.hpp) so that the GPU cube map equals the
+// CPU bake; the layer operations' inverse maps and the blend are not repeated here but
+// pasted in from the per-texel rule the CPU baker runs too (kHighlightRuleGlsl, generated
+// from core/src/rule/highlight_rule.glsl; docs/operations.md, "One source"), ahead of
+// kHighlightGlsl. The model pass repeats glint/math/shading.hpp.
 
 namespace glint::render::detail {
 
 inline constexpr int kMaxLayers = 16;
 
-// Shared by the cube pass and the direct-lookup model pass.
+// Texels per layer operation in the operations texture (a, b, then the kind in .r).
+inline constexpr int kTexelsPerOp = 3;
+
+// Shared by the cube pass and the direct-lookup model pass; needs kHighlightRuleGlsl
+// (inverseOp, blendLayer) before it.
 inline constexpr const char* kHighlightGlsl = R"GLSL(
 const int MAX_LAYERS = 16;
 const float PI = 3.14159265358979323846;
+const int TEXELS_PER_OP = 3;     // kTexelsPerOp
 
 uniform sampler2D uMasks;        // R32F: every layer's stored mask rows, stacked
 uniform int uLayerCount;
@@ -23,6 +30,9 @@ uniform int uRowCount[MAX_LAYERS];    // MaskRaster::rowCount
 uniform vec2 uShift[MAX_LAYERS];      // (du mod 1, dv) when sampled shifted, else 0
 uniform vec3 uColor[MAX_LAYERS];      // colour * intensity
 uniform int uBlend[MAX_LAYERS];       // 0 add, 1 screen, 2 over
+uniform sampler2D uOps;               // RGBA32F, one row: per operation its a, b and (kind, 0, 0, 0)
+uniform int uOpBegin[MAX_LAYERS];     // index of the layer's first operation
+uniform int uOpCount[MAX_LAYERS];     // how many it has (0: the mask sampled as drawn)
 
 vec2 uvOf(vec3 d) {
     float len = length(d);
@@ -59,21 +69,30 @@ float sampleMask(int layer, vec2 uv) {
     return lower + fy * (upper - lower);
 }
 
-// The layers composed in order onto transparent black (premultiplied RGBA).
+// The layers composed in order onto transparent black (premultiplied RGBA). Each layer's
+// lookup goes back through its operations, last to first (docs/operations.md), and the
+// mask is sampled where it lands, shifted as without operations.
 vec4 composeLayers(vec2 uv) {
     vec4 o = vec4(0.0);
     for (int i = 0; i < uLayerCount; ++i) {
-        float m = sampleMask(i, uv - uShift[i]);
-        if (!(m > 0.0)) continue;
-        vec3 c = uColor[i];
-        if (uBlend[i] == 0) {
-            o.rgb += c * m;
-        } else if (uBlend[i] == 1) {
-            o.rgb = vec3(1.0) - (vec3(1.0) - o.rgb) * (vec3(1.0) - c * m);
-        } else {
-            o.rgb += (c - o.rgb) * m;
+        vec2 q = uv;
+        bool keep = true;
+        for (int k = uOpCount[i] - 1; k >= 0; --k) {
+            int t = TEXELS_PER_OP * (uOpBegin[i] + k);
+            vec4 a = texelFetch(uOps, ivec2(t, 0), 0);
+            vec4 b = texelFetch(uOps, ivec2(t + 1, 0), 0);
+            int kind = int(texelFetch(uOps, ivec2(t + 2, 0), 0).r);
+            vec3 r = inverseOp(kind, a, b, q);
+            if (!(r.z > 0.0)) {
+                keep = false;
+                break;
+            }
+            q = r.xy;
         }
-        o.a = o.a + m - o.a * m;
+        if (!keep) continue;
+        float m = sampleMask(i, q - uShift[i]);
+        if (!(m > 0.0)) continue;
+        o = blendLayer(o, uColor[i], m, uBlend[i]);
     }
     return o;
 }
