@@ -60,6 +60,10 @@ int runNodes(const NodesArgs& a) {
                 if (p.min) pj["min"] = *p.min;
                 if (p.max) pj["max"] = *p.max;
                 if (!p.choices.empty()) pj["choices"] = p.choices;
+                if (!p.displayName.empty()) pj["display_name"] = p.displayName;
+                if (p.uiMin) pj["ui_min"] = *p.uiMin;
+                if (p.uiMax) pj["ui_max"] = *p.uiMax;
+                if (!p.unit.empty()) pj["unit"] = p.unit;
                 params.push_back(pj);
             }
             j["params"] = params;
@@ -77,8 +81,9 @@ int runNodes(const NodesArgs& a) {
             std::cout << "    " << p.name << " (" << paramKindName(p.kind);
             if (p.defaultValue) std::cout << ", default " << formatParamValue(*p.defaultValue);
             if (p.min || p.max)
-                std::cout << ", range [" << (p.min ? std::to_string(*p.min) : "-inf") << ", "
-                          << (p.max ? std::to_string(*p.max) : "inf") << "]";
+                std::cout << ", range [" << (p.min ? formatNumber(*p.min) : "-inf") << ", "
+                          << (p.max ? formatNumber(*p.max) : "inf") << "]";
+            if (!p.unit.empty()) std::cout << ", " << p.unit;
             if (!p.choices.empty()) {
                 std::cout << ", one of";
                 for (const auto& ch : p.choices) std::cout << " " << ch;

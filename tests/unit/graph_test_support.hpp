@@ -27,6 +27,7 @@ inline NodeTypeRegistry registryWithPassNode() {
     pass.name = "pass";
     pass.inputs = {{"in", PortType::Layer, true, ""}};
     pass.outputs = {{"out", PortType::Layer, false, ""}};
+    pass.evaluate = [](const NodeEval& n, std::string_view) -> NodeValue { return n.inputs("in").front(); };
     r.registerType(pass);
     return r;
 }

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include "glint/graph/node_type.hpp"
 #include "glint/bake/pattern.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
@@ -265,13 +266,16 @@ TEST(Cli, MissingMeshForTheDefaultCentreIsBadInput) {
 TEST(Cli, NodesListsTheRegistry) {
     const CliRun r = runGlint("nodes");
     EXPECT_EQ(r.code, 0);
-    for (const char* t : {"highlight", "guide_sphere", "toon_shading", "alpha_view", "gamma"})
+    for (const char* t : {"highlight", "guide_sphere", "toon_shading", "alpha_view", "gamma", "rotate", "split", "gap"})
         EXPECT_NE(r.output.find(t), std::string::npos) << t;
     const CliRun j = runGlint("nodes --json");
     EXPECT_EQ(j.code, 0);
     const auto types = nlohmann::json::parse(j.output);
     ASSERT_TRUE(types.is_array());
-    EXPECT_EQ(types.size(), 3u);
+    ASSERT_EQ(types.size(), builtinNodeTypes().types().size());
+    EXPECT_EQ(types[4]["type"], "rotate");
+    EXPECT_EQ(types[4]["params"][2]["name"], "angle");
+    EXPECT_EQ(types[4]["params"][2]["unit"], "deg");
 }
 
 

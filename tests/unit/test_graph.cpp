@@ -39,9 +39,11 @@ Document chain() { return test::chainDocument(); }
 
 // --- registry ----------------------------------------------------------------------------
 
-TEST(GraphRegistry, BuiltinTypesAreTheThreeSteps) {
+TEST(GraphRegistry, BuiltinTypesAreTheThreeStepsAndTheOperations) {
     const auto& r = builtinNodeTypes();
-    EXPECT_EQ(r.names(), (std::vector<std::string>{"highlight", "guide_sphere", "toon_shading"}));
+    EXPECT_EQ(r.names(), (std::vector<std::string>{"highlight", "guide_sphere", "toon_shading", "translate", "rotate",
+                                                   "scale", "split", "square"}));
+    for (const auto& t : r.types()) EXPECT_TRUE(t.evaluate) << t.name;
 
     const NodeType* h = r.find("highlight");
     ASSERT_NE(h, nullptr);
@@ -102,7 +104,10 @@ TEST(GraphRegistry, RegisterTypeAddsAndRejectsBadTypes) {
     t.category = "Highlight";
     t.inputs = {{"in", PortType::Layer, false, ""}};
     t.outputs = {{"out", PortType::Layer, false, ""}};
-    t.params = {{"amount", ParamKind::Number, ParamValue{0.5}, 0.0, 1.0, {}, "how much"}};
+    t.params = {numberParam("amount", 0.5, 0.0, 1.0, "how much")};
+    NodeType noBehaviour = t;
+    EXPECT_THROW(r.registerType(noBehaviour), std::invalid_argument);   // no evaluate function
+    t.evaluate = [](const NodeEval& n, std::string_view) -> NodeValue { return n.inputs("in").front(); };
     const NodeType& added = r.registerType(t);
     EXPECT_EQ(&added, r.find("tint"));
     EXPECT_EQ(r.names().back(), "tint");
@@ -138,7 +143,8 @@ TEST(GraphDocument, AddAndRemoveNodes) {
     EXPECT_THAT(refusal([&] { d.addNode("9lives", "highlight"); }), HasSubstr("invalid node id"));
     EXPECT_THAT(refusal([&] { d.addNode("has space", "highlight"); }), HasSubstr("invalid node id"));
     EXPECT_THAT(refusal([&] { d.addNode("b", "sparkle"); }),
-                HasSubstr("unknown node type 'sparkle' (known types: highlight, guide_sphere, toon_shading)"));
+                HasSubstr("unknown node type 'sparkle' (known types: highlight, guide_sphere, toon_shading, translate, rotate, scale, "
+                          "split, square)"));
     EXPECT_EQ(d.uniqueNodeId("a"), "a_2");
     EXPECT_EQ(d.uniqueNodeId("new node"), "new_node");
     EXPECT_EQ(d.uniqueNodeId("2x"), "n2x");

@@ -1,7 +1,10 @@
 #include "glint/graph/edit_ops.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+
+#include "glint/graph/evaluate.hpp"
 
 namespace glint {
 
@@ -90,6 +93,57 @@ std::vector<std::string> mergeNodes(Document& target, const Document& source, gl
     }
     target = std::move(out);
     return added;
+}
+
+bool isLayerOperation(const NodeType& type) {
+    const auto hasLayer = [](const std::vector<PortSpec>& ports) {
+        return std::any_of(ports.begin(), ports.end(), [](const PortSpec& p) { return p.type == PortType::Layer; });
+    };
+    return hasLayer(type.inputs) && hasLayer(type.outputs);
+}
+
+bool insertLayerOperation(Document& doc, std::string_view op, std::string_view after) {
+    const NodeType* opType = doc.typeOf(op);
+    const NodeType* afterType = doc.typeOf(after);
+    if (!opType || !afterType || !isLayerOperation(*opType) || op == after) return false;
+    const auto layerPort = [](const std::vector<PortSpec>& ports) -> const PortSpec* {
+        for (const auto& p : ports)
+            if (p.type == PortType::Layer) return &p;
+        return nullptr;
+    };
+    const PortSpec* in = layerPort(opType->inputs);
+    const PortSpec* out = layerPort(opType->outputs);
+    const PortSpec* afterOut = layerPort(afterType->outputs);
+    if (!afterOut || !doc.inputsOf(op, in->name).empty()) return false;
+    const std::string opId(op), afterId(after);
+    Document next = doc;   // all or nothing
+    for (const Connection& c : doc.outputsOf(afterId)) {
+        if (c.fromPort != afterOut->name) continue;
+        const auto siblings = next.inputsOf(c.toNode, c.toPort);
+        std::size_t index = 0;
+        while (index < siblings.size() && !(siblings[index] == c)) ++index;
+        next.disconnect(c);
+        next.connect({opId, out->name, c.toNode, c.toPort}, index);
+    }
+    next.connect({afterId, afterOut->name, opId, in->name});
+    if (opType->param("pivot_u") && opType->param("pivot_v")) {
+        if (const auto src = layerSourceOf(next, afterId)) {
+            if (const auto shape = next.param(*src, "shape"); shape && std::holds_alternative<Shape>(*shape)) {
+                double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
+                for (const Outline& o : std::get<Shape>(*shape).outlines)
+                    for (const ControlPoint& p : o.points) {
+                        uMin = std::min(uMin, p.uv.x);
+                        uMax = std::max(uMax, p.uv.x);
+                        vMin = std::min(vMin, p.uv.y);
+                        vMax = std::max(vMax, p.uv.y);
+                    }
+                if (uMin <= uMax)
+                    next.setParams(opId, {{"pivot_u", 0.5 * (uMin + uMax)}, {"pivot_v", 0.5 * (vMin + vMax)}});
+            }
+        }
+    }
+    doc = std::move(next);
+    return true;
 }
 
 }  // namespace glint

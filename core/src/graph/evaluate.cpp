@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <variant>
 
 #include "graph/channels.hpp"
+#include "graph/layer_span.hpp"
 
 namespace glint {
 
@@ -15,51 +17,14 @@ using namespace node_types;
 
 using Params = std::map<std::string, ParamValue, std::less<>>;
 
-// The extent of a shape's control points and of their motion weights.
-struct PointExtent {
-    double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
-    double wMin = INFINITY, wMax = -INFINITY;
+using detail::PointExtent;
 
-    void add(const ControlPoint& p) {
-        uMin = std::min(uMin, p.uv.x);
-        uMax = std::max(uMax, p.uv.x);
-        vMin = std::min(vMin, p.uv.y);
-        vMax = std::max(vMax, p.uv.y);
-        wMin = std::min(wMin, p.weight);
-        wMax = std::max(wMax, p.weight);
-    }
-    void add(const PointExtent& o) {
-        uMin = std::min(uMin, o.uMin);
-        uMax = std::max(uMax, o.uMax);
-        vMin = std::min(vMin, o.vMin);
-        vMax = std::max(vMax, o.vMax);
-        wMin = std::min(wMin, o.wMin);
-        wMax = std::max(wMax, o.wMax);
-    }
-};
-
-// How far the shape as drawn (each point at c + w (du, dv)) can reach, for any camera and
-// light: |du| <= (|alpha_v| + |alpha_l|) / 2 (azimuths are within +-pi) and |dv| <= the
-// smaller of (|beta_v| + |beta_l|) / 2 and the dv limits. Points with equal weights move
-// together, so only the spread of the weights stretches the shape.
-struct LayerSpan {
-    double u = 0.0, v = 0.0;   // canvas units
-    double du = 0.0, dv = 0.0, weightSpread = 0.0;
-};
-
-LayerSpan layerSpan(const PointExtent& e, const MotionParams& m) {
-    LayerSpan s;
-    if (!(e.uMin <= e.uMax)) return s;   // no points
-    s.weightSpread = e.wMax - e.wMin;
-    s.du = 0.5 * (std::fabs(m.alphaView) + std::fabs(m.alphaLight));
-    s.dv = std::min(0.5 * (std::fabs(m.betaView) + std::fabs(m.betaLight)),
-                    std::max(std::fabs(m.dvMin), std::fabs(m.dvMax)));
-    s.u = e.uMax - e.uMin + (s.weightSpread > 0.0 ? s.du * s.weightSpread : 0.0);
-    s.v = e.vMax - e.vMin + (s.weightSpread > 0.0 ? s.dv * s.weightSpread : 0.0);
-    return s;
+// Whether a node type can be a document's output: it gives a Shading or a Cubemap.
+const PortSpec* outputPortOf(const NodeType& type, PortType kind) {
+    for (const auto& p : type.outputs)
+        if (p.type == kind) return &p;
+    return nullptr;
 }
-
-bool spanFits(const LayerSpan& s) { return s.u <= limits::kMaxLayerSpan && s.v <= limits::kMaxLayerSpan; }
 
 struct Evaluator {
     const Document& doc;
@@ -155,87 +120,82 @@ struct Evaluator {
     static double number(const Params& p, std::string_view name) { return std::get<double>(p.find(name)->second); }
     static glm::dvec3 vec(const Params& p, std::string_view name) { return std::get<glm::dvec3>(p.find(name)->second); }
 
-    // A highlight whose shape as drawn could reach further than limits::kMaxLayerSpan: its
-    // mask could not be rasterized (docs/security.md). Names the weight that drives it.
-    [[noreturn]] void failSpan(const Node& n, const MotionParams& m, const LayerSpan& sp) const {
-        const bool inU = !(sp.u <= limits::kMaxLayerSpan);
-        const std::string a = inU ? "alpha_view" : "beta_view";
-        const std::string b = inU ? "alpha_light" : "beta_light";
-        const double va = inU ? m.alphaView : m.betaView;
-        const double vb = inU ? m.alphaLight : m.betaLight;
-        const std::string pick = std::fabs(va) >= std::fabs(vb) ? a : b;
+    // Where a parameter's problem is: its curve if animated, else its static value.
+    [[noreturn]] void failParam(const Node& n, std::string_view param, const std::string& why) const {
         const auto i = doc.indexOf(n.id);
-        const bool animated = n.animation.contains(pick);
+        const bool animated = n.animation.contains(param);
         const std::string where = (i ? "nodes[" + std::to_string(*i) + "]" : std::string("node")) +
-                                  (animated ? ".animation." : ".params.") + pick;
-        const std::string axis = inU ? "u" : "v";
-        throw InputError(Diagnostic{
-            ctx.file, where,
-            n.type + " '" + n.id + "': the shape as drawn could span " + formatNumber(inU ? sp.u : sp.v) +
-                " canvas units in " + axis + (animated ? atFrame() : std::string()) + " (its points' weights differ by " +
-                formatNumber(sp.weightSpread) + " and |d" + axis + "| reaches " + formatNumber(inU ? sp.du : sp.dv) +
-                " with " + a + " " + formatNumber(va) + ", " + b + " " + formatNumber(vb) + "); at most " +
-                formatNumber(limits::kMaxLayerSpan) + ": lower " + a + " and " + b +
-                " or bring the weights closer together"});
+                                  (animated ? ".animation." : ".params.") + std::string(param);
+        throw InputError(Diagnostic{ctx.file, where, n.type + " '" + n.id + "': " + why});
     }
 
-    LayerSpec layer(const Node& n) const {
-        const Params p = values(n);
-        LayerSpec l;
-        l.name = n.id;
-        l.shape = std::get<Shape>(p.find("shape")->second);
-        l.motion.alphaView = number(p, "alpha_view");
-        l.motion.alphaLight = number(p, "alpha_light");
-        l.motion.betaView = number(p, "beta_view");
-        l.motion.betaLight = number(p, "beta_light");
-        l.motion.dvMin = number(p, "dv_min");
-        l.motion.dvMax = number(p, "dv_max");
-        l.color = vec(p, "color");
-        l.intensity = number(p, "intensity");
-        l.softness = number(p, "softness");
-        const auto blend = blendModeFromName(std::get<std::string>(p.find("blend")->second));
-        if (!blend) fail(n.id, "unknown blend mode");
-        l.blend = *blend;
-        PointExtent ext;
-        for (const auto& o : l.shape.outlines)
-            for (const auto& pt : o.points) ext.add(pt);
-        if (const LayerSpan sp = layerSpan(ext, l.motion); !spanFits(sp)) failSpan(n, l.motion, sp);
-        return l;
-    }
+    // What a node type's evaluation function sees of one node.
+    struct Eval final : NodeEval {
+        const Evaluator& e;
+        const Node& n;
+        Params p;
+        int depth;
+        Eval(const Evaluator& ev, const Node& nd, int d) : e(ev), n(nd), p(ev.values(nd)), depth(d) {}
 
-    SphereSpec sphere(std::string_view id) const {
-        const Node& n = node(id, kGuideSphere);
-        SphereSpec s;
-        const Params p = values(n);
-        if (auto c = p.find("center"); c != p.end()) {
-            s.origin = std::get<glm::dvec3>(c->second);
-        } else if (ctx.defaultOrigin) {
-            s.origin = *ctx.defaultOrigin;
-        } else {
-            fail(n.id, "center not set and no mesh to take it from");
+        const ParamValue& value(std::string_view name) const {
+            auto it = p.find(name);
+            if (it == p.end()) e.fail(n.id, "parameter '" + std::string(name) + "' is not set and has no default");
+            return it->second;
         }
-        const auto inputs = doc.inputsOf(n.id, "layers");
-        if (inputs.empty()) fail(n.id, "input 'layers' is not connected (connect at least one highlight)");
-        for (const auto& c : inputs) {
-            const Node* src = doc.findNode(c.fromNode);
-            if (!src || src->type != kHighlight) {
-                fail(n.id, "input 'layers' comes from '" + c.fromNode + "', which is not a highlight node");
-            }
-            s.layers.push_back(layer(*src));
+        template <class T>
+        const T& as(std::string_view name) const {
+            const T* v = std::get_if<T>(&value(name));
+            if (!v) e.fail(n.id, "parameter '" + std::string(name) + "' read as the wrong kind");
+            return *v;
         }
-        return s;
+        const Node& node() const override { return n; }
+        double frame() const override { return e.t; }
+        double number(std::string_view name) const override { return as<double>(name); }
+        glm::dvec3 vector(std::string_view name) const override { return as<glm::dvec3>(name); }
+        const std::string& choice(std::string_view name) const override { return as<std::string>(name); }
+        const Shape& shape(std::string_view name) const override { return as<Shape>(name); }
+        bool has(std::string_view name) const override { return p.contains(name); }
+        std::vector<NodeValue> inputs(std::string_view port) const override {
+            const NodeType* type = e.doc.registry().find(n.type);
+            if (!type || !type->input(port)) e.fail(n.id, "has no input '" + std::string(port) + "'");
+            std::vector<NodeValue> out;
+            for (const auto& c : e.doc.inputsOf(n.id, port)) out.push_back(e.evaluateNode(c.fromNode, c.fromPort, depth + 1));
+            return out;
+        }
+        std::optional<glm::dvec3> defaultOrigin() const override { return e.ctx.defaultOrigin; }
+        [[noreturn]] void fail(const std::string& why) const override { e.fail(n.id, why); }
+        [[noreturn]] void failParam(std::string_view param, const std::string& why) const override {
+            e.failParam(n, param, why);
+        }
+        bool animated(std::string_view channel) const override { return n.animation.contains(channel); }
+    };
+
+    // The value of a node's output port, its inputs evaluated first (the graph is acyclic:
+    // Document refuses cycles).
+    NodeValue evaluateNode(std::string_view id, std::string_view port, int depth = 0) const {
+        const Node* n = doc.findNode(id);
+        if (!n) fail(id, "no such node");
+        const NodeType* type = doc.registry().find(n->type);
+        if (!type) fail(n->id, "unknown node type");
+        const PortSpec* out = type->output(port);
+        if (!out) fail(n->id, "has no output '" + std::string(port) + "'");
+        if (depth > static_cast<int>(limits::kMaxNodes)) fail(n->id, "the graph above it is deeper than the nodes it has");
+        const Eval node(*this, *n, depth);
+        NodeValue v = type->evaluate(node, port);
+        if (portTypeOf(v) != out->type) {
+            fail(n->id, "its type evaluated output '" + std::string(port) + "' to a " +
+                            std::string(portTypeName(portTypeOf(v))) + ", not a " + std::string(portTypeName(out->type)));
+        }
+        return v;
     }
 
-    ShadingSpec shading(const Node& n) const {
-        const Params p = values(n);
-        ShadingSpec s;
-        s.gamma = number(p, "gamma");
-        s.toon.litColor = vec(p, "lit_color");
-        s.toon.shadowColor = vec(p, "shadow_color");
-        s.toon.threshold = number(p, "threshold");
-        s.toon.softness = number(p, "softness");
-        s.baseColor = vec(p, "base_color");
-        return s;
+    SphereValue sphere(std::string_view id) const {
+        const Node* n = doc.findNode(id);
+        if (!n) fail(id, "no such node");
+        const NodeType* type = doc.registry().find(n->type);
+        const PortSpec* port = type ? outputPortOf(*type, PortType::Cubemap) : nullptr;
+        if (!port) fail(id, "expected a guide_sphere node (or another with a cubemap output)");
+        return std::get<SphereValue>(evaluateNode(id, port->name));
     }
 
     // What can change from frame to frame in one node with curves, checked at time t
@@ -323,76 +283,104 @@ struct Evaluator {
             if (const Curve* c = a.curveOf(prefix + "weight")) p.weight = c->evaluate(t);
             ext.add(p);
         }
-        if (const LayerSpan sp = layerSpan(ext, m); !spanFits(sp)) failSpan(n, m, sp);
+        const auto animated = [&](std::string_view ch) { return n.animation.contains(ch); };
+        if (auto p = detail::spanProblem(ext, m, animated, atFrame())) failParam(n, p->param, p->message);
     }
 
     void checkTime() const {
         if (!std::isfinite(t)) throw InputError(Diagnostic{ctx.file, "frame", "the frame to evaluate is not finite"});
     }
 
-    std::vector<const Node*> ofType(std::string_view type) const {
-        std::vector<const Node*> out;
-        for (const auto& n : doc.nodes()) {
-            if (n.type == type) out.push_back(&n);
-        }
-        return out;
-    }
-
-    [[noreturn]] void failDocument(const std::string& why) const {
-        throw InputError(Diagnostic{ctx.file, "", why});
-    }
-
-    // The node evaluate() starts from.
-    const Node& outputNode() const {
-        if (doc.output) {
-            const Node* n = doc.findNode(*doc.output);
-            if (!n) {
-                throw InputError(Diagnostic{ctx.file, "output", "no node '" + *doc.output + "'"});
-            }
-            if (n->type != kToonShading && n->type != kGuideSphere) {
-                fail(n->id, "can't be the output: expected a toon_shading or guide_sphere node");
-            }
-            return *n;
-        }
-        for (std::string_view type : {kToonShading, kGuideSphere}) {
-            const auto found = ofType(type);
-            if (found.size() == 1) return *found.front();
-            if (found.size() > 1) {
-                std::string ids;
-                for (const Node* n : found) ids += (ids.empty() ? "'" : ", '") + n->id + "'";
-                failDocument(std::to_string(found.size()) + " " + std::string(type) + " nodes (" + ids +
-                             ") and no \"output\": set \"output\" to the one to evaluate");
-            }
-        }
-        failDocument("nothing to evaluate: no toon_shading or guide_sphere node");
-    }
-
     Evaluated run() const {
         checkTime();
-        const Node& out = outputNode();
+        const OutputNodes out = outputNodes(doc, ctx.file);
+        const NodeType* type = doc.registry().find(doc.findNode(out.output)->type);
+        const PortSpec* shadingPort = outputPortOf(*type, PortType::Shading);
+        const PortSpec* port = shadingPort ? shadingPort : outputPortOf(*type, PortType::Cubemap);
         Evaluated e;
         e.frame = t;
         e.sceneState = evaluateScene(doc.scene, t, ctx.file);
         e.scene.eye = e.sceneState.eye;
         e.scene.light = e.sceneState.light;
-        if (out.type == kToonShading) {
-            e.shadingNode = out.id;
-            e.shading = shading(out);
-            const auto env = doc.inputsOf(out.id, "environment");
-            if (env.empty()) fail(out.id, "input 'environment' is not connected (connect a guide_sphere)");
-            const Node* src = doc.findNode(env.front().fromNode);
-            if (!src || src->type != kGuideSphere) {
-                fail(out.id, "input 'environment' comes from '" + env.front().fromNode +
-                                 "', which is not a guide_sphere node");
-            }
-            e.sphereNode = src->id;
+        NodeValue v = evaluateNode(out.output, port->name);
+        if (auto* sh = std::get_if<ShadingValue>(&v)) {
+            e.shadingNode = sh->node;
+            e.shading = sh->spec;
+            e.sphereNode = sh->sphere.node;
+            e.sphere = std::move(sh->sphere.spec);
         } else {
-            e.sphereNode = out.id;
+            auto& sp = std::get<SphereValue>(v);
+            e.sphereNode = sp.node;
+            e.sphere = std::move(sp.spec);
         }
-        e.sphere = sphere(e.sphereNode);
         return e;
     }
 };
+
+// The nodes of the document whose type has an output of this kind.
+std::vector<const Node*> nodesGiving(const Document& doc, PortType kind) {
+    std::vector<const Node*> out;
+    for (const auto& n : doc.nodes()) {
+        const NodeType* t = doc.registry().find(n.type);
+        if (t && outputPortOf(*t, kind)) out.push_back(&n);
+    }
+    return out;
+}
+
+// The output rule, with its reasons (docs/architecture.md, "The output rule").
+std::variant<OutputNodes, Diagnostic> resolveOutput(const Document& doc, const std::string& file) {
+    const auto nodeWhere = [&](const Node& n) {
+        const auto i = doc.indexOf(n.id);
+        return i ? "nodes[" + std::to_string(*i) + "]" : std::string();
+    };
+    const Node* chosen = nullptr;
+    if (doc.output) {
+        chosen = doc.findNode(*doc.output);
+        if (!chosen) return Diagnostic{file, "output", "no node '" + *doc.output + "'"};
+        const NodeType* t = doc.registry().find(chosen->type);
+        if (!t || !canBeOutput(*t)) {
+            return Diagnostic{file, nodeWhere(*chosen),
+                              chosen->type + " '" + chosen->id +
+                                  "': can't be the output: expected a toon_shading or guide_sphere node"};
+        }
+    } else {
+        for (PortType kind : {PortType::Shading, PortType::Cubemap}) {
+            const auto found = nodesGiving(doc, kind);
+            if (found.size() == 1) {
+                chosen = found.front();
+                break;
+            }
+            if (found.size() > 1) {
+                std::string ids;
+                bool oneType = true;
+                for (const Node* n : found) {
+                    ids += (ids.empty() ? "'" : ", '") + n->id + "'";
+                    oneType = oneType && n->type == found.front()->type;
+                }
+                const std::string what = oneType ? found.front()->type : std::string(portTypeName(kind));
+                return Diagnostic{file, "",
+                                  std::to_string(found.size()) + " " + what + " nodes (" + ids +
+                                      ") and no \"output\": set \"output\" to the one to evaluate"};
+            }
+        }
+        if (!chosen) return Diagnostic{file, "", "nothing to evaluate: no toon_shading or guide_sphere node"};
+    }
+    OutputNodes out;
+    out.output = chosen->id;
+    const NodeType& type = *doc.registry().find(chosen->type);
+    if (outputPortOf(type, PortType::Shading)) {
+        out.shading = chosen->id;
+        for (const auto& in : type.inputs) {
+            if (in.type != PortType::Cubemap) continue;
+            const auto c = doc.inputsOf(chosen->id, in.name);
+            if (!c.empty()) out.sphere = c.front().fromNode;
+            break;
+        }
+    } else {
+        out.sphere = chosen->id;
+    }
+    return out;
+}
 
 }  // namespace
 
@@ -401,7 +389,44 @@ Evaluated evaluate(const Document& doc, const EvalContext& ctx) { return Evaluat
 SphereSpec evaluateSphere(const Document& doc, std::string_view sphereId, const EvalContext& ctx) {
     const Evaluator e{doc, ctx};
     e.checkTime();
-    return e.sphere(sphereId);
+    return e.sphere(sphereId).spec;
+}
+
+bool canBeOutput(const NodeType& type) {
+    return outputPortOf(type, PortType::Shading) || outputPortOf(type, PortType::Cubemap);
+}
+
+std::optional<std::string> layerSourceOf(const Document& doc, std::string_view id) {
+    std::string at(id);
+    for (std::size_t steps = 0; steps <= doc.nodes().size(); ++steps) {
+        const Node* n = doc.findNode(at);
+        if (!n) return std::nullopt;
+        const NodeType* t = doc.registry().find(n->type);
+        const PortSpec* in = nullptr;
+        if (t)
+            for (const auto& p : t->inputs)
+                if (p.type == PortType::Layer) {
+                    in = &p;
+                    break;
+                }
+        if (!in) return at;
+        const auto c = doc.inputsOf(at, in->name);
+        if (c.empty()) return std::nullopt;
+        at = c.front().fromNode;
+    }
+    return std::nullopt;
+}
+
+OutputNodes outputNodes(const Document& doc, const std::string& file) {
+    auto r = resolveOutput(doc, file);
+    if (auto* d = std::get_if<Diagnostic>(&r)) throw InputError(std::move(*d));
+    return std::get<OutputNodes>(std::move(r));
+}
+
+std::optional<OutputNodes> findOutputNodes(const Document& doc) {
+    auto r = resolveOutput(doc, {});
+    if (auto* o = std::get_if<OutputNodes>(&r)) return std::move(*o);
+    return std::nullopt;
 }
 
 std::vector<Diagnostic> checkFrames(const Document& doc, const EvalContext& ctx, int first, int last) {
@@ -469,7 +494,8 @@ std::vector<Diagnostic> checkEvaluable(const Document& doc, const EvalContext& c
     };
     collect([&] { (void)evaluate(doc, ctx); });
     for (const auto& n : doc.nodes()) {
-        if (n.type == kGuideSphere) collect([&] { (void)evaluateSphere(doc, n.id, ctx); });
+        const NodeType* t = doc.registry().find(n.type);
+        if (t && outputPortOf(*t, PortType::Cubemap)) collect([&] { (void)evaluateSphere(doc, n.id, ctx); });
     }
     return out;
 }

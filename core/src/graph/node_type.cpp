@@ -13,6 +13,7 @@
 
 #include "glint/math/shading.hpp"
 #include "glint/math/angles.hpp"
+#include "graph/builtin_nodes.hpp"
 
 namespace glint {
 
@@ -215,6 +216,7 @@ const NodeType& NodeTypeRegistry::registerType(NodeType type) {
         throw std::invalid_argument("node type '" + type.name + "': " + why);
     };
     if (type.name.empty()) fail("empty name");
+    if (!type.evaluate) fail("no evaluate function (what the node computes)");
     if (find(type.name)) fail("already registered");
     auto uniqueNames = [&](const auto& items, const char* what) {
         std::set<std::string> seen;
@@ -258,91 +260,83 @@ std::vector<std::string> NodeTypeRegistry::names() const {
 }
 
 // ---------------------------------------------------------------------------------------
-// [SECTION] built-in types
+// [SECTION] helpers for defining types, and the built-in registry
 
-namespace {
-
-ParamSpec number(std::string name, double def, std::optional<double> lo, std::optional<double> hi,
-                 std::string description) {
-    return {std::move(name), ParamKind::Number, ParamValue{def}, lo, hi, {}, std::move(description)};
+ParamSpec numberParam(std::string name, double def, std::optional<double> min, std::optional<double> max,
+                      std::string description) {
+    ParamSpec p;
+    p.name = std::move(name);
+    p.kind = ParamKind::Number;
+    p.defaultValue = ParamValue{def};
+    p.min = min;
+    p.max = max;
+    p.description = std::move(description);
+    return p;
 }
 
-ParamSpec color(std::string name, glm::dvec3 def, std::string description) {
-    return {std::move(name), ParamKind::Color, ParamValue{def}, 0.0, std::nullopt, {}, std::move(description)};
+ParamSpec colorParam(std::string name, glm::dvec3 def, std::string description) {
+    ParamSpec p;
+    p.name = std::move(name);
+    p.kind = ParamKind::Color;
+    p.defaultValue = ParamValue{def};
+    p.min = 0.0;
+    p.description = std::move(description);
+    return p;
 }
 
-NodeType highlightType() {
-    NodeType t;
-    t.name = std::string(node_types::kHighlight);
-    t.displayName = "Highlight";
-    t.category = "Highlight";
-    t.description = "One highlight layer: a shape drawn on the guide sphere's UV canvas and how it "
-                    "follows the camera and the light (step I).";
-    t.outputs = {{"layer", PortType::Layer, false, "the highlight layer"}};
-    t.params = {
-        {"shape", ParamKind::Shape, ParamValue{Shape{}}, std::nullopt, std::nullopt, {},
-         "closed outlines of control points (u, v) in texture space, filled with the non-zero rule"},
-        number("alpha_view", 0.0, std::nullopt, std::nullopt, "alpha_v: how much du follows the camera's azimuth"),
-        number("alpha_light", 0.0, std::nullopt, std::nullopt, "alpha_l: how much du follows the light's azimuth"),
-        number("beta_view", 0.0, std::nullopt, std::nullopt, "beta_v: how much dv follows the camera's elevation"),
-        number("beta_light", 0.0, std::nullopt, std::nullopt, "beta_l: how much dv follows the light's elevation"),
-        number("dv_min", -1.0, std::nullopt, std::nullopt, "lower limit of the vertical offset dv"),
-        number("dv_max", 1.0, std::nullopt, std::nullopt, "upper limit of the vertical offset dv"),
-        color("color", {1.0, 1.0, 1.0}, "highlight colour, linear RGB, each >= 0"),
-        number("intensity", 1.0, 0.0, std::nullopt, "multiplies the colour"),
-        number("softness", 0.004, 0.0, 0.5, "feather width of the mask edge, in v units"),
-        {"blend", ParamKind::Choice, ParamValue{std::string(blendModeName(BlendMode::Add))}, std::nullopt,
-         std::nullopt,
-         {std::string(blendModeName(BlendMode::Add)), std::string(blendModeName(BlendMode::Screen)),
-          std::string(blendModeName(BlendMode::Over))},
-         "how the layer goes on top of what is below it"},
-    };
-    t.orderedParams = {{"dv_min", "dv_max"}};
-    return t;
+ParamSpec choiceParam(std::string name, std::string def, std::vector<std::string> choices, std::string description) {
+    ParamSpec p;
+    p.name = std::move(name);
+    p.kind = ParamKind::Choice;
+    p.defaultValue = ParamValue{std::move(def)};
+    p.choices = std::move(choices);
+    p.description = std::move(description);
+    return p;
 }
 
-NodeType guideSphereType() {
-    NodeType t;
-    t.name = std::string(node_types::kGuideSphere);
-    t.displayName = "Guide Sphere";
-    t.category = "Sphere";
-    t.description = "The guide sphere at centre O with its highlight layers composed in order, "
-                    "as a cube environment map (step II).";
-    t.inputs = {{"layers", PortType::Layer, true, "highlight layers, bottom first"}};
-    t.outputs = {{"cubemap", PortType::Cubemap, false, "the composed cube map"}};
-    t.params = {{"center", ParamKind::Vec3, std::nullopt, std::nullopt, std::nullopt, {},
-                 "O, model-local; default: the bounding-box centre of the preset's mesh"}};
-    return t;
+ParamSpec shapeParam(std::string name, std::string description) {
+    ParamSpec p;
+    p.name = std::move(name);
+    p.kind = ParamKind::Shape;
+    p.defaultValue = ParamValue{Shape{}};
+    p.description = std::move(description);
+    return p;
 }
 
-NodeType toonShadingType() {
-    const ToonParams toon;
-    NodeType t;
-    t.name = std::string(node_types::kToonShading);
-    t.displayName = "Toon Shading";
-    t.category = "Shading";
-    t.description = "Looks the cube map up with the pseudonormal blend and puts it on a cel-shaded "
-                    "diffuse term (step III).";
-    t.inputs = {{"environment", PortType::Cubemap, false, "the guide sphere's cube map"}};
-    t.outputs = {{"shading", PortType::Shading, false, "the shaded result"}};
-    t.params = {
-        number("gamma", 1.0, 0.0, 1.0, "1: sphere-like pseudonormal, 0: the true normals"),
-        color("lit_color", toon.litColor, "diffuse colour on the lit side"),
-        color("shadow_color", toon.shadowColor, "diffuse colour on the shadow side"),
-        number("threshold", toon.threshold, -1.0, 1.0, "dot(n, l) where shadow turns to lit"),
-        number("softness", toon.softness, 0.0, 1.0, "half width of the shadow/lit transition"),
-        color("base_color", {1.0, 1.0, 1.0}, "albedo multiplying the diffuse term"),
-    };
-    return t;
+ParamSpec withUi(ParamSpec spec, std::string displayName, std::optional<double> uiMin, std::optional<double> uiMax,
+                 std::string unit, std::optional<std::uint32_t> curveColor) {
+    spec.displayName = std::move(displayName);
+    spec.uiMin = uiMin;
+    spec.uiMax = uiMax;
+    spec.unit = std::move(unit);
+    spec.curveColor = curveColor;
+    return spec;
 }
 
-}  // namespace
+std::string_view displayNameOf(const ParamSpec& spec) {
+    return spec.displayName.empty() ? std::string_view(spec.name) : std::string_view(spec.displayName);
+}
+
+PortType portTypeOf(const NodeValue& value) {
+    switch (value.index()) {
+        case 0: return PortType::Layer;
+        case 1: return PortType::Cubemap;
+        default: return PortType::Shading;
+    }
+}
+
+NodeValue NodeEval::input(std::string_view port) const {
+    auto values = inputs(port);
+    if (values.size() != 1) {
+        fail("input '" + std::string(port) + "' is " +
+             (values.empty() ? std::string("not connected") : std::to_string(values.size()) + " connections, not one"));
+    }
+    return std::move(values.front());
+}
 
 NodeTypeRegistry makeBuiltinRegistry() {
     NodeTypeRegistry r;
-    r.registerType(highlightType());
-    r.registerType(guideSphereType());
-    r.registerType(toonShadingType());
+    detail::registerBuiltinTypes(r);
     return r;
 }
 

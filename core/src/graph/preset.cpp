@@ -8,6 +8,8 @@
 // [SECTION] entry points
 #include "glint/graph/preset.hpp"
 
+#include "glint/graph/evaluate.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -1113,7 +1115,7 @@ struct Reader {
                         for (const auto& nd : doc.nodes()) ids.push_back(nd.id);
                         error("output", "unknown node " + ticked(*s) + suggestion(*s, ids));
                     }
-                } else if (n->type != node_types::kToonShading && n->type != node_types::kGuideSphere) {
+                } else if (const NodeType* t = doc.registry().find(n->type); !t || !canBeOutput(*t)) {
                     error("output", "node " + ticked(*s) + " is a " + n->type +
                                         " node; the output must be a toon_shading or guide_sphere node");
                 } else {

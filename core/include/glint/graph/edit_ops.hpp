@@ -38,4 +38,17 @@ Document extractNodes(const Document& doc, std::span<const std::string> ids);
 std::vector<std::string> mergeNodes(Document& target, const Document& source,
                                     glm::dvec2 offset = glm::dvec2(0.0));
 
+// Whether nodes of this type take a layer in and give a layer out (an operation such as
+// rotate or split, docs/operations.md).
+bool isLayerOperation(const NodeType& type);
+
+// Puts the layer operation `op` (already in the document, its layer input unconnected)
+// into the chain right after `after` (a node with a layer output): every connection out
+// of `after`'s layer output now comes out of `op`'s, at the same place among its target's
+// inputs, and `after` feeds `op`. Where `op` has pivot_u/pivot_v parameters they are set
+// to the centre of the rectangle around the control points of the highlight the chain
+// starts from, as drawn. Returns false (and changes nothing) when either node isn't what
+// that needs.
+bool insertLayerOperation(Document& doc, std::string_view op, std::string_view after);
+
 }  // namespace glint

@@ -2,10 +2,10 @@
 // Evaluating a document into the plain values the baker and renderer take
 // (glint/bake/spec.hpp).
 //
-// Which node: the document's `output` if set (a toon_shading or guide_sphere node), else
-// its only toon_shading node, else its only guide_sphere node. A toon_shading node
-// takes the guide sphere connected to its `environment` input; a guide_sphere node
-// gives default shading. Layers come in the order of the sphere's `layers` input.
+// Which node: the output rule (outputNodes below). Each node is evaluated by its type's
+// evaluation function, its inputs first: a guide_sphere composes the layers on its
+// `layers` input in order, each one a highlight passed through the operation nodes
+// between it and the sphere (docs/operations.md).
 //
 // Time: every parameter is evaluated at EvalContext::frame (fractional frames are fine):
 // its static value where it isn't animated, else with its channels' curves applied
@@ -49,6 +49,30 @@ struct Evaluated {
     SceneState sceneState;    // the whole scene at `frame`: world and model-local
 };
 
+// The output rule, in one place for evaluate(), presets, the Studio and the CLI: the
+// document's `output` if set (a node that gives a Shading or a Cubemap: toon_shading,
+// guide_sphere), else its only node giving a Shading, else its only node giving a
+// Cubemap. `sphere` is the guide sphere the output shows: the output itself, or the node
+// connected to the shading node's cubemap input (absent while that isn't connected).
+struct OutputNodes {
+    std::string output;
+    std::optional<std::string> shading;
+    std::optional<std::string> sphere;
+};
+// Throws InputError (where "output", "nodes[i]" or "") when no node is the output.
+OutputNodes outputNodes(const Document& doc, const std::string& file = {});
+// The same without the reason.
+std::optional<OutputNodes> findOutputNodes(const Document& doc);
+// Whether a node of this type can be a document's output.
+bool canBeOutput(const NodeType& type);
+
+// The node a layer starts from: `id` itself, or for a node with a layer input (an
+// operation) the node upstream of its first layer input, followed to a node without one
+// (a highlight). Absent when the chain is unconnected or `id` is no node.
+std::optional<std::string> layerSourceOf(const Document& doc, std::string_view id);
+
+// Evaluation is generic over the registry: each node is evaluated by its type's
+// NodeType::evaluate, its inputs first (glint/graph/node_type.hpp).
 // Throws InputError naming the node (where = "nodes[i]", message "type 'id': why").
 Evaluated evaluate(const Document& doc, const EvalContext& ctx = {});
 

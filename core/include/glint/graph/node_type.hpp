@@ -10,7 +10,10 @@
 // Parameters are plain typed values addressed by name, so that keyframe tracks can
 // later be attached to every numeric one by (node id, parameter name[, component]).
 
+#include <cstdint>
 #include <deque>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +23,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "glint/bake/spec.hpp"
 #include "glint/shape/shape.hpp"
 
 namespace glint {
@@ -43,6 +47,8 @@ inline constexpr int kMaxFrameRangeLength = 100000;            // frames in the 
 // The u and v extent a highlight's shape may have as drawn at any frame, each point moved
 // by weight x (du, dv) for any camera and light: as much as a drawn shape can span.
 inline constexpr double kMaxLayerSpan = 2.0 * kMaxShapeCoordinate;
+// Shape operations (translate, rotate, ...) on one layer's way to the sphere.
+inline constexpr std::size_t kMaxLayerOps = 16;
 }  // namespace limits
 
 // ---------------------------------------------------------------------------------------
@@ -88,6 +94,15 @@ struct ParamSpec {
     std::optional<double> max;
     std::vector<std::string> choices;   // Choice only
     std::string description;
+    // How editors show it (the inspector, the curve editor, `glint nodes`): a display name
+    // (empty: the name), the range of its slider where that is narrower than [min, max]
+    // or where min/max are open, its unit ("deg", "v units"), and its curve's colour
+    // (0xRRGGBB; absent: one derived from the channel name).
+    std::string displayName;
+    std::optional<double> uiMin;
+    std::optional<double> uiMax;
+    std::string unit;
+    std::optional<std::uint32_t> curveColor;
 };
 
 // One reason a value doesn't fit its spec. `where` continues the parameter's path in
@@ -115,6 +130,64 @@ std::string formatNumber(double x);
 std::string formatParamValue(const ParamValue& value);
 
 // ---------------------------------------------------------------------------------------
+// Values on the wires, and what an evaluation function sees
+
+// A guide sphere's composed layers (a Cubemap output), with the node it came from.
+struct SphereValue {
+    std::string node;
+    SphereSpec spec;
+};
+
+// The step III result (a Shading output): the shading parameters and the sphere they
+// look up.
+struct ShadingValue {
+    std::string node;
+    ShadingSpec spec;
+    SphereValue sphere;
+};
+
+// The value of an output port; the alternative follows the port's type: Layer ->
+// LayerSpec, Cubemap -> SphereValue, Shading -> ShadingValue.
+using NodeValue = std::variant<LayerSpec, SphereValue, ShadingValue>;
+PortType portTypeOf(const NodeValue& value);
+
+struct Node;
+class NodeEval;
+
+// What a node type's evaluation function gets: the node's parameters at the evaluated
+// time (static values with their curves applied, each checked against its spec), its
+// inputs evaluated upstream, and a way to fail that names the node. Implemented by the
+// evaluator (glint/graph/evaluate.hpp).
+class NodeEval {
+public:
+    virtual ~NodeEval() = default;
+    virtual const Node& node() const = 0;
+    virtual double frame() const = 0;
+    // A parameter's value at this time: the kinds are those of its ParamSpec.
+    virtual double number(std::string_view param) const = 0;
+    virtual glm::dvec3 vector(std::string_view param) const = 0;   // Vec3 and Color
+    virtual const std::string& choice(std::string_view param) const = 0;
+    virtual const Shape& shape(std::string_view param) const = 0;
+    // A parameter without a default that the node doesn't set (and that isn't animated).
+    virtual bool has(std::string_view param) const = 0;
+    // The values of the nodes connected to an input, in order. input() wants exactly one
+    // connection and fails naming the input otherwise.
+    virtual std::vector<NodeValue> inputs(std::string_view port) const = 0;
+    NodeValue input(std::string_view port) const;
+    // The mesh-derived default O, if the caller gave one.
+    virtual std::optional<glm::dvec3> defaultOrigin() const = 0;
+    // Stops the evaluation: "type 'id': why" at nodes[i], or at the parameter's place
+    // (nodes[i].params.p, or nodes[i].animation.p when that channel is animated).
+    [[noreturn]] virtual void fail(const std::string& why) const = 0;
+    [[noreturn]] virtual void failParam(std::string_view param, const std::string& why) const = 0;
+    // Whether a channel ("alpha_view", "color.r") of the node has a curve.
+    virtual bool animated(std::string_view channel) const = 0;
+};
+
+// A node type's behaviour: the value of one of its output ports.
+using EvaluateFn = std::function<NodeValue(const NodeEval& node, std::string_view output)>;
+
+// ---------------------------------------------------------------------------------------
 // Node types
 
 struct NodeType {
@@ -127,6 +200,8 @@ struct NodeType {
     std::vector<ParamSpec> params;
     // Pairs (a, b) of Number parameters that must satisfy a <= b (dv_min <= dv_max).
     std::vector<std::pair<std::string, std::string>> orderedParams;
+    // Its behaviour (required): computes an output from the parameters and inputs.
+    EvaluateFn evaluate;
 
     const ParamSpec* param(std::string_view n) const;
     const PortSpec* input(std::string_view n) const;
@@ -161,6 +236,27 @@ namespace node_types {
 inline constexpr std::string_view kHighlight = "highlight";
 inline constexpr std::string_view kGuideSphere = "guide_sphere";
 inline constexpr std::string_view kToonShading = "toon_shading";
+// Layer -> Layer shape operations (docs/operations.md).
+inline constexpr std::string_view kTranslate = "translate";
+inline constexpr std::string_view kRotate = "rotate";
+inline constexpr std::string_view kScale = "scale";
+inline constexpr std::string_view kSplit = "split";
+inline constexpr std::string_view kSquare = "square";
 }  // namespace node_types
+
+// Helpers for defining types (core/src/graph/builtin_nodes.cpp shows them in use).
+ParamSpec numberParam(std::string name, double def, std::optional<double> min, std::optional<double> max,
+                      std::string description);
+ParamSpec colorParam(std::string name, glm::dvec3 def, std::string description);
+ParamSpec choiceParam(std::string name, std::string def, std::vector<std::string> choices, std::string description);
+ParamSpec shapeParam(std::string name, std::string description);
+// The same spec with editor metadata set (ParamSpec::displayName, uiMin/uiMax, unit,
+// curveColor); `unit` empty and the colour absent leave them unset.
+ParamSpec withUi(ParamSpec spec, std::string displayName, std::optional<double> uiMin = std::nullopt,
+                 std::optional<double> uiMax = std::nullopt, std::string unit = {},
+                 std::optional<std::uint32_t> curveColor = std::nullopt);
+
+// The name editors show for a parameter: its displayName, else its name.
+std::string_view displayNameOf(const ParamSpec& spec);
 
 }  // namespace glint
