@@ -2,7 +2,11 @@
 // selections and transforms, undo and redo to exact states.
 #include <QtTest>
 
+#include <cmath>
+
 #include "glint/graph/document.hpp"
+#include "glint/graph/edit_ops.hpp"
+#include "glint/math/angles.hpp"
 #include "glint/ui/document_session.hpp"
 #include "glint/ui/uv_canvas.hpp"
 #include "gui_test_support.hpp"
@@ -20,6 +24,43 @@ class UvCanvasTest : public QObject {
     glint::ui::DocumentSession* session() { return window_->session(); }
 
     void click(const glm::dvec2& uv) { QTest::mouseClick(canvas(), Qt::LeftButton, {}, canvas()->toWidget(uv).toPoint()); }
+
+    // A drag from `from` to `to` in a few steps.
+    void drag(const QPoint& from, const QPoint& to) {
+        QTest::mousePress(canvas(), Qt::LeftButton, {}, from);
+        for (int i = 1; i <= 4; ++i) QTest::mouseMove(canvas(), from + (to - from) * i / 4);
+        QTest::mouseRelease(canvas(), Qt::LeftButton, {}, to);
+    }
+
+    // The layer "highlight" gets a rectangle around (0.5, 0.625), the sphere a centre, and the operation `id`
+    // of `type` right after it (its pivot at the rectangle's centre); the operation becomes
+    // the current node.
+    void addOperation(const std::string& type, const std::string& id) {
+        session()->edit(QStringLiteral("Set up"), [&](Document& d) {
+            Shape s;
+            s.outlines.push_back({{ControlPoint{{0.4375, 0.5625}, 1.0, false}, ControlPoint{{0.5625, 0.5625}, 1.0, false},
+                                   ControlPoint{{0.5625, 0.6875}, 1.0, false}, ControlPoint{{0.4375, 0.6875}, 1.0, false}}});
+            d.setParam("highlight", "shape", s);
+            d.setParam("sphere", "center", glm::dvec3(0.0, 1.5, 0.0));   // no mesh: the sphere needs one to evaluate
+            d.addNode(id, type);
+            if (!glint::insertLayerOperation(d, id, "highlight")) throw std::runtime_error("insertLayerOperation");
+        });
+        session()->setCurrentNode(QString::fromStdString(id));
+    }
+    // GLINT_GIZMO_SHOT=/tmp/gizmo: saves the canvas as /tmp/gizmo_<name>.png (to look at).
+    void shot(const char* name) {
+        if (qEnvironmentVariableIsSet("GLINT_GIZMO_SHOT"))
+            canvas()->grab().save(qEnvironmentVariable("GLINT_GIZMO_SHOT") + QStringLiteral("_%1.png").arg(QLatin1String(name)));
+    }
+    double number(const std::string& node, const std::string& channel) {
+        return session()->document().channelValue(node, channel, session()->currentFrame());
+    }
+    // The angle (degrees) of a widget position seen from the canvas point `pivot`, in the
+    // isotropic frame (2u, v).
+    double isoAngle(const glm::dvec2& pivot, const QPointF& at) {
+        const glm::dvec2 uv = canvas()->toUv(at);
+        return std::atan2(uv.y - pivot.y, 2.0 * (uv.x - pivot.x)) * 180.0 / glint::kPi;
+    }
 
 private slots:
     void init() {
@@ -165,6 +206,135 @@ private slots:
         QVERIFY(session()->document() == start);
         QCOMPARE(session()->undoStack()->index(), steps);
         QCOMPARE(session()->undoStack()->count(), steps);   // the cancelled move left no step
+    }
+
+    void rotateGizmoDragsThePivotAndTheAngle() {
+        canvas()->setSnapToGrid(false);
+        addOperation("rotate", "turn");
+        QCOMPARE(canvas()->layerId(), QStringLiteral("highlight"));   // the chain's highlight is edited
+        const glm::dvec2 pivot0{number("turn", "pivot_u"), number("turn", "pivot_v")};
+        QVERIFY(std::abs(pivot0.x - 0.5) < 1e-12 && std::abs(pivot0.y - 0.625) < 1e-12);
+        const auto pivotAt = canvas()->gizmoPivotPos();
+        QVERIFY(pivotAt.has_value());
+        QVERIFY(QLineF(*pivotAt, canvas()->toWidget(pivot0)).length() < 1e-9);
+        const auto knobAt = canvas()->gizmoAnglePos();   // angle 0: along +u
+        QVERIFY(knobAt.has_value());
+        QVERIFY(QLineF(*knobAt, *pivotAt + QPointF(UvCanvas::kGizmoArm, 0.0)).length() < 1e-9);
+        const Shape drawn = canvas()->layerShape();
+        const Document before = session()->document();
+        const int steps = session()->undoStack()->count();
+
+        // The pivot handle: moved by the drag, one undo step.
+        const QPoint from = pivotAt->toPoint(), to = from + QPoint(30, -20);
+        drag(from, to);
+        const glm::dvec2 onePixel = canvas()->toUv(QPointF(1.0, 1.0)) - canvas()->toUv(QPointF(0.0, 0.0));
+        const glm::dvec2 moved{number("turn", "pivot_u"), number("turn", "pivot_v")};
+        const glm::dvec2 expected = pivot0 + glm::dvec2(30.0 * onePixel.x, 20.0 * -onePixel.y);
+        QVERIFY2(std::abs(moved.x - expected.x) <= std::abs(onePixel.x) && std::abs(moved.y - expected.y) <= std::abs(onePixel.y),
+                 qPrintable(QStringLiteral("pivot %1 %2, expected %3 %4").arg(moved.x).arg(moved.y).arg(expected.x).arg(expected.y)));
+        QCOMPARE(session()->undoStack()->count(), steps + 1);
+        QCOMPARE(session()->undoStack()->text(steps), QStringLiteral("Move pivot"));
+        QVERIFY(QLineF(*canvas()->gizmoPivotPos(), canvas()->toWidget(moved)).length() < 1e-9);
+        QVERIFY(canvas()->layerShape() == drawn);   // the shape is not edited
+        session()->undoStack()->undo();
+        QVERIFY(session()->document() == before);
+        session()->undoStack()->redo();
+        QCOMPARE(number("turn", "pivot_u"), moved.x);
+
+        // The angle knob: the angle of the drag's end about the pivot, in (2u, v).
+        const QPointF c = *canvas()->gizmoPivotPos();
+        const QPoint press = canvas()->gizmoAnglePos()->toPoint();
+        const QPoint target = (c + QPointF(40.0, -50.0)).toPoint();
+        const Document beforeTurn = session()->document();
+        drag(press, target);
+        const double turned = number("turn", "angle");
+        const double exact = isoAngle(moved, target) - isoAngle(moved, press);   // turned as much as the mouse
+        QVERIFY2(std::abs(turned - exact) < 1e-6, qPrintable(QStringLiteral("angle %1, expected %2").arg(turned).arg(exact)));
+        QVERIFY(std::abs(turned - isoAngle(moved, target)) < 1.0);                  // ~51 degrees
+        QVERIFY(turned > 45.0 && turned < 57.0);
+        QCOMPARE(session()->undoStack()->count(), steps + 2);
+        QCOMPARE(session()->undoStack()->text(steps + 1), QStringLiteral("Set angle"));
+        // The knob follows, and the evaluated layer turns by it (what the dashed outline shows).
+        const QPointF knob = *canvas()->gizmoAnglePos() - c;
+        QVERIFY(std::abs(std::atan2(-knob.y(), knob.x()) * 180.0 / glint::kPi - turned) < 1e-9);
+        const auto ev = session()->displayed();
+        QCOMPARE(ev->sphere.layers.size(), std::size_t(1));
+        QCOMPARE(ev->sphere.layers[0].ops.size(), std::size_t(1));
+        QCOMPARE(ev->sphere.layers[0].ops[0].angle, turned);
+        QCOMPARE(ev->sphere.layers[0].ops[0].pivot, moved);
+        session()->undoStack()->undo();
+        QVERIFY(session()->document() == beforeTurn);
+        session()->undoStack()->undo();
+        QVERIFY(session()->document() == before);
+
+        // Snap on: the angle goes in steps of 15 degrees.
+        canvas()->setSnapToGrid(true);
+        drag(canvas()->gizmoAnglePos()->toPoint(), (*canvas()->gizmoPivotPos() + QPointF(40.0, -50.0)).toPoint());
+        QCOMPARE(number("turn", "angle"), 45.0);
+        shot("rotate");
+    }
+
+    void gizmoOnlyForItsOperation() {
+        canvas()->setSnapToGrid(false);
+        addOperation("rotate", "turn");
+        const QPoint pivotAt = canvas()->gizmoPivotPos()->toPoint();
+        session()->setCurrentNode(QStringLiteral("highlight"));
+        QVERIFY(!canvas()->gizmoPivotPos().has_value());
+        QVERIFY(!canvas()->gizmoAnglePos().has_value());
+        const double u0 = number("turn", "pivot_u"), v0 = number("turn", "pivot_v");
+        drag(pivotAt, pivotAt + QPoint(30, -20));
+        QCOMPARE(number("turn", "pivot_u"), u0);
+        QCOMPARE(number("turn", "pivot_v"), v0);
+        session()->setCurrentNode(QStringLiteral("shade"));   // another node type: none either
+        QVERIFY(!canvas()->gizmoPivotPos().has_value());
+    }
+
+    void splitGizmoTurnsTheCut() {
+        canvas()->setSnapToGrid(false);
+        addOperation("split", "cut");
+        session()->edit(QStringLiteral("Gap"), [](Document& d) { d.setParam("cut", "gap", 0.05); });
+        const glm::dvec2 pivot{number("cut", "pivot_u"), number("cut", "pivot_v")};
+        const QPointF c = *canvas()->gizmoPivotPos();
+        const QPoint press = canvas()->gizmoAnglePos()->toPoint();
+        const QPoint target = (c + QPointF(-20.0, -60.0)).toPoint();   // up and to the left: ~108 degrees
+        drag(press, target);
+        const double angle = number("cut", "angle");
+        QVERIFY2(std::abs(angle - (isoAngle(pivot, target) - isoAngle(pivot, press))) < 1e-6, qPrintable(QString::number(angle)));
+        QVERIFY(angle > 100.0 && angle < 115.0);
+        QCOMPARE(number("cut", "gap"), 0.05);
+        QCOMPARE(number("cut", "pivot_u"), pivot.x);
+        shot("split");
+    }
+
+    void scaleGizmoTurnsTheAxis() {
+        canvas()->setSnapToGrid(true);
+        addOperation("scale", "stretch");
+        session()->edit(QStringLiteral("Scale"), [](Document& d) { d.setParam("stretch", "scale", 1.6); });
+        drag(canvas()->gizmoAnglePos()->toPoint(), (*canvas()->gizmoPivotPos() + QPointF(50.0, -30.0)).toPoint());
+        QCOMPARE(number("stretch", "angle"), 30.0);   // ~31 degrees, snapped
+        QCOMPARE(number("stretch", "scale"), 1.6);
+        shot("scale");
+    }
+
+    void gizmoFollowsTheInspectorsKeyRule() {
+        canvas()->setSnapToGrid(true);
+        addOperation("rotate", "turn");
+        session()->setCurrentFrame(10.0);
+        session()->edit(QStringLiteral("Key"), [](Document& d) { d.setKey("turn", "angle", 10.0, 0.0); });
+        const QPoint target = (*canvas()->gizmoPivotPos() + QPointF(0.0, -60.0)).toPoint();   // straight up
+        // A key at this frame: the drag moves it.
+        drag(canvas()->gizmoAnglePos()->toPoint(), target);
+        QCOMPARE(number("turn", "angle"), 90.0);
+        QVERIFY(session()->pendingValues().empty());
+        // No key at this frame: the value is pending ("changed, not keyed"), the document keeps its key.
+        session()->setCurrentFrame(20.0);
+        const Document keyed = session()->document();
+        drag(canvas()->gizmoAnglePos()->toPoint(), (*canvas()->gizmoPivotPos() + QPointF(-60.0, 0.0)).toPoint());
+        QVERIFY(session()->document() == keyed);
+        const auto it = session()->pendingValues().find({"turn", "angle"});
+        QVERIFY(it != session()->pendingValues().end());
+        QCOMPARE(it->second, 180.0);
+        QVERIFY(std::abs(canvas()->gizmoAnglePos()->x() - (canvas()->gizmoPivotPos()->x() - UvCanvas::kGizmoArm)) < 1e-6);
     }
 
     void layersAndCurrentNode() {

@@ -1,6 +1,8 @@
 // The UV canvas (glint/ui/uv_canvas.hpp).
 #include "glint/ui/uv_canvas.hpp"
 
+#include "glint/bake/layer_ops.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -43,6 +45,7 @@ double segmentDistance(const QPointF& p, const QPointF& a, const QPointF& b) {
 
 constexpr double kPointRadius = 5.0;
 constexpr double kPickRadius = 8.0;
+constexpr double kHandleRadius = 7.0;   // a press this near a gizmo handle takes it
 
 // Points stay on the canvas vertically, v in [0, 1]; u may cross the seam (it wraps).
 glm::dvec2 keepOnCanvas(const glm::dvec2& uv) { return {uv.x, std::clamp(uv.y, 0.0, 1.0)}; }
@@ -159,8 +162,11 @@ QString UvCanvas::layerId() const {
     const Document& doc = session_->document();
     const QString current = session_->currentNode();
     if (!current.isEmpty()) {
-        const Node* n = doc.findNode(current.toStdString());
-        if (n && n->type == node_types::kHighlight) return current;
+        // A highlight, or an operation: the highlight its layer starts from.
+        if (const auto src = layerSourceOf(doc, current.toStdString())) {
+            const Node* n = doc.findNode(*src);
+            if (n && n->type == node_types::kHighlight) return QString::fromStdString(*src);
+        }
     }
     const auto layers = highlightLayers(doc);
     return layers.empty() ? QString() : QString::fromStdString(layers.front());
@@ -440,6 +446,172 @@ void UvCanvas::insertPoint(int outline, int afterPoint, const glm::dvec2& uv) {
     setSelection({{outline, afterPoint + 1}});
 }
 
+// --- the operation gizmo (rotate, scale, split) ---------------------------------------
+
+std::optional<UvCanvas::Gizmo> UvCanvas::gizmo() const {
+    const QString current = session_->currentNode();
+    if (current.isEmpty()) return std::nullopt;
+    const Document& doc = session_->document();
+    const Node* n = doc.findNode(current.toStdString());
+    if (!n || (n->type != node_types::kRotate && n->type != node_types::kScale && n->type != node_types::kSplit))
+        return std::nullopt;
+    Gizmo g;
+    g.node = n->id;
+    g.type = n->type;
+    const double frame = session_->currentFrame();
+    const auto value = [&](const char* channel) {
+        const auto it = session_->pendingValues().find({g.node, channel});
+        return it != session_->pendingValues().end() ? it->second : doc.channelValue(g.node, channel, frame);
+    };
+    g.pivot = {value("pivot_u"), value("pivot_v")};
+    g.angle = value("angle");
+    if (g.type == node_types::kScale) g.scale = value("scale");
+    if (g.type == node_types::kSplit) g.gap = value("gap");
+    return g;
+}
+
+namespace {
+
+// The unit direction of `degrees` on the widget (the isotropic frame (2u, v) is square
+// on the canvas; widget y runs down).
+QPointF widgetDirection(double degrees) {
+    const double a = degrees * kPi / 180.0;
+    return {std::cos(a), -std::sin(a)};
+}
+
+// The angle (degrees, counter-clockwise) of a widget vector.
+double widgetAngle(const QPointF& d) { return std::atan2(-d.y(), d.x()) * 180.0 / kPi; }
+
+}  // namespace
+
+std::optional<QPointF> UvCanvas::gizmoPivotPos() const {
+    const auto g = gizmo();
+    if (!g) return std::nullopt;
+    return toWidget(g->pivot);
+}
+
+std::optional<QPointF> UvCanvas::gizmoAnglePos() const {
+    const auto g = gizmo();
+    if (!g) return std::nullopt;
+    return toWidget(g->pivot) + kGizmoArm * widgetDirection(g->angle);
+}
+
+void UvCanvas::setOperationChannels(const std::string& node, const std::vector<std::pair<std::string, double>>& values,
+                                    const QString& text, std::uint64_t interaction) {
+    const double frame = session_->currentFrame();
+    std::vector<std::pair<std::string, double>> pending;
+    bool keyed = false;
+    try {
+        session_->edit(
+            text,
+            [&](Document& d) {
+                for (const auto& [channel, value] : values) {
+                    const Curve* c = d.curve(node, channel);
+                    if (c && c->findKey(frame)) {
+                        d.setKey(node, channel, frame, value);
+                        keyed = true;
+                    } else if (!c) {
+                        d.setParam(node, channel, value);
+                    }
+                }
+            },
+            interaction);
+        for (const auto& [channel, value] : values) {
+            const Curve* c = session_->document().curve(node, channel);
+            if (c && !c->findKey(frame)) pending.emplace_back(channel, value);
+        }
+        // After the edit: an edit of the document drops the pending values.
+        for (const auto& [channel, value] : pending) session_->setPendingValue(node, channel, value);
+    } catch (const InputError& e) {
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+        return;
+    }
+    QStringList parts;
+    for (const auto& [channel, value] : values)
+        parts << QStringLiteral("%1 %2").arg(QString::fromStdString(channel)).arg(value, 0, 'f', channel == "angle" ? 1 : 4);
+    QString msg = tr("%1 %2: %3").arg(text, QString::fromStdString(node), parts.join(QStringLiteral("  ")));
+    if (!pending.empty()) msg += tr("   (changed, not keyed: key it in the inspector; changing frame drops it)");
+    else if (keyed) msg += tr("   (key at frame %1)").arg(frame);
+    emit statusMessage(msg);
+}
+
+void UvCanvas::paintGizmo(QPainter& p, const Gizmo& g, const std::optional<glm::dvec2>& shift) const {
+    const QPointF c = toWidget(g.pivot);
+    const QColor accent(255, 214, 90);
+    const QColor dark(20, 20, 24, 200);
+    const auto handle = [&](const QPointF& at, double r, const QColor& col, double width) {
+        p.setBrush(Qt::NoBrush);
+        p.setPen(QPen(dark, width + 2.0));
+        p.drawEllipse(at, r, r);
+        p.setPen(QPen(col, width));
+        p.drawEllipse(at, r, r);
+        p.drawLine(at + QPointF(-r - 3.0, 0.0), at + QPointF(r + 3.0, 0.0));
+        p.drawLine(at + QPointF(0.0, -r - 3.0), at + QPointF(0.0, r + 3.0));
+    };
+    // Where the pivot is for the current shift (the operation turns about it), faint.
+    if (shift) {
+        const glm::dvec2 at = g.pivot + glm::dvec2(shift->x - std::floor(shift->x), shift->y);
+        const QPointF s = toWidget(at);
+        if (pointDistance(s, c) > 1.0) {
+            p.setPen(QPen(QColor(255, 214, 90, 70), 1.0, Qt::DotLine));
+            p.drawLine(c, s);
+        }
+        handle(s, 4.0, QColor(255, 214, 90, 110), 1.0);
+    }
+    const QPointF dir = widgetDirection(g.angle);
+    const QPointF knob = c + kGizmoArm * dir;
+    p.setBrush(Qt::NoBrush);
+    if (g.type == node_types::kRotate) {
+        // The u direction for reference, and the arc of the turn.
+        p.setPen(QPen(QColor(255, 214, 90, 90), 1.0, Qt::DashLine));
+        p.drawLine(c, c + QPointF(kGizmoArm, 0.0));
+        const double r = 0.45 * kGizmoArm;
+        const double span = std::clamp(g.angle, -360.0, 360.0);
+        p.setPen(QPen(QColor(255, 214, 90, 160), 1.0));
+        p.drawArc(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r), 0, static_cast<int>(std::lround(span * 16.0)));
+    } else if (g.type == node_types::kSplit) {
+        // The cut line across the pivot and the two gap edges at +-gap/2 along its normal
+        // (v units in the isotropic frame: gap/2 * scale_ pixels).
+        const QPointF across = 2.5 * kGizmoArm * dir;
+        const QPointF normal = QPointF(-dir.y(), dir.x()) * -1.0;   // (-sin, cos) on the widget: y down
+        p.setPen(QPen(QColor(dark), 3.0));
+        p.drawLine(c - across, c + across);
+        p.setPen(QPen(QColor(255, 214, 90, 200), 1.0, Qt::DashLine));
+        p.drawLine(c - across, c + across);
+        if (g.gap > 0.0) {
+            const QPointF off = 0.5 * g.gap * scale_ * normal;
+            p.setPen(QPen(QColor(140, 230, 255, 200), 1.0));
+            for (const double sgn : {1.0, -1.0}) p.drawLine(c - across + sgn * off, c + across + sgn * off);
+        }
+    } else {
+        // The scale's axis across the pivot; ticks where its ends go at this scale.
+        const QPointF across = 1.5 * kGizmoArm * dir;
+        p.setPen(QPen(QColor(255, 214, 90, 110), 1.0, Qt::DashLine));
+        p.drawLine(c - across, c + across);
+        const QPointF normal(-dir.y(), dir.x());
+        p.setPen(QPen(QColor(140, 230, 255, 220), 1.5));
+        for (const double sgn : {1.0, -1.0}) {
+            const QPointF at = c + sgn * 0.5 * kGizmoArm * std::clamp(g.scale, 0.0, 3.0) * dir;
+            p.drawLine(at - 5.0 * normal, at + 5.0 * normal);
+        }
+    }
+    // The arm and its knob.
+    p.setPen(QPen(dark, 3.0));
+    p.drawLine(c, knob);
+    p.setPen(QPen(accent, 1.5));
+    p.drawLine(c, knob);
+    p.setPen(QPen(dark, 1.2));
+    p.setBrush(accent);
+    p.drawEllipse(knob, 5.0, 5.0);
+    handle(c, 6.0, accent, 1.5);
+    // Read-out by the knob.
+    QString text = QStringLiteral("%1°").arg(g.angle, 0, 'f', 1);
+    if (g.type == node_types::kScale) text += QStringLiteral("  ×%1").arg(g.scale, 0, 'f', 2);
+    if (g.type == node_types::kSplit) text += tr("  gap %1").arg(g.gap, 0, 'f', 3);
+    p.setPen(QColor(255, 236, 170));
+    p.drawText(knob + QPointF(9.0, dir.y() > 0.0 ? 14.0 : -6.0), text);
+}
+
 // --- modal transforms (G, R, S) --------------------------------------------------------
 
 void UvCanvas::startModal(Modal modal) {
@@ -541,6 +713,22 @@ void UvCanvas::mousePressEvent(QMouseEvent* event) {
         return;
     }
 
+    // The operation gizmo's handles, before the points when the press is right on one.
+    if (const auto g = gizmo()) {
+        const QPointF c = toWidget(g->pivot);
+        const double dc = pointDistance(p, c);
+        const double dk = pointDistance(p, c + kGizmoArm * widgetDirection(g->angle));
+        if (std::min(dc, dk) <= kHandleRadius) {
+            drag_ = dk < dc ? Drag::GizmoAngle : Drag::GizmoPivot;
+            gizmoStart_ = g;
+            pressPos_ = p;
+            interaction_ = session_->newInteraction();
+            emit statusMessage(drag_ == Drag::GizmoAngle ? tr("Drag to turn the angle of %1").arg(QString::fromStdString(g->node))
+                                                         : tr("Drag to move the pivot of %1").arg(QString::fromStdString(g->node)));
+            return;
+        }
+    }
+
     const Shape shape = layerShape();
     const bool shift = (event->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier)) != 0;
     if (auto hit = pointAt(p, shape)) {
@@ -605,6 +793,28 @@ void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
                 interaction_);
             return;
         }
+        case Drag::GizmoPivot: {
+            if (!gizmoStart_) return;
+            const glm::dvec2 to = keepOnCanvas(snapped(gizmoStart_->pivot + (toUv(p) - toUv(pressPos_))));
+            setOperationChannels(gizmoStart_->node, {{"pivot_u", to.x}, {"pivot_v", to.y}}, tr("Move pivot"), interaction_);
+            update();
+            return;
+        }
+        case Drag::GizmoAngle: {
+            if (!gizmoStart_) return;
+            // Turned by as much as the mouse turned about the pivot since the press; taken
+            // the whole turn nearest the value shown, so that it runs on past +-180.
+            const QPointF c = toWidget(gizmoStart_->pivot);
+            double a = gizmoStart_->angle + widgetAngle(p - c) - widgetAngle(pressPos_ - c);
+            const auto now = gizmo();
+            const double ref = now ? now->angle : gizmoStart_->angle;
+            a -= 360.0 * std::round((a - ref) / 360.0);
+            if (snap_) a = std::round(a / 15.0) * 15.0;
+            a = std::clamp(a, -3600.0, 3600.0);
+            setOperationChannels(gizmoStart_->node, {{"angle", a}}, tr("Set angle"), interaction_);
+            update();
+            return;
+        }
         case Drag::Box: {
             const QRectF box = QRectF(pressPos_, p).normalized();
             auto sel = boxStartSelection_;
@@ -633,6 +843,7 @@ void UvCanvas::mouseReleaseEvent(QMouseEvent* event) {
     if (drag_ == Drag::Pan) setCursor(tool_ == Tool::Draw ? Qt::CrossCursor : Qt::ArrowCursor);
     drag_ = Drag::None;
     dragAnchor_.reset();
+    gizmoStart_.reset();
     if (interaction_ != 0) session_->endInteraction();   // the preview refines now
     interaction_ = 0;
     update();
@@ -874,13 +1085,29 @@ void UvCanvas::paintEvent(QPaintEvent*) {
     for (const LayerView& lv : views) {
         if (!lv.spec || !lv.offset) continue;
         const Shape shifted = displaceShape(lv.spec->shape, {lv.offset->du, lv.offset->dv});
+        // After the layer's operations (docs/operations.md): each point of the outline
+        // taken through their forward maps, long edges cut first so that they bend.
+        const std::vector<ResolvedOp> ops = resolveOps(*lv.spec, *lv.offset);
+        const auto moved = [&](std::vector<Polygon> polys) {
+            if (ops.empty()) return polys;
+            for (Polygon& poly : polys) {
+                Polygon dense;
+                for (std::size_t i = 0; i < poly.size(); ++i) {
+                    const glm::dvec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+                    const int steps = std::clamp(static_cast<int>(glm::length(b - a) / 0.004), 1, 256);
+                    for (int k = 0; k < steps; ++k) dense.push_back(forwardPoint(ops, a + (b - a) * (k / double(steps))));
+                }
+                poly = std::move(dense);
+            }
+            return polys;
+        };
         QColor c = lv.colour.lighter(140);
         c.setAlpha(lv.id == edited ? 230 : 140);
         // Pens at most one pixel wide take the raster engine's fast (cosmetic) stroker, about
         // ten times cheaper than a wider antialiased or dashed stroke.
         const QPen pen(c, 1.0, Qt::DashLine);
         for (const Outline& o : shifted.outlines)   // the copy nearest [0, 1) in the middle
-            strokeCopies(flattened(o), -std::floor(lv.offset->du), [&](int) { return pen; });
+            strokeCopies(moved(flattened(o)), -std::floor(lv.offset->du), [&](int) { return pen; });
     }
 
     // Drawn outlines: the other layers thin, the edited one with its points.
@@ -913,6 +1140,14 @@ void UvCanvas::paintEvent(QPaintEvent*) {
                     p.drawText(at + QPointF(r + 3, -r - 2), QStringLiteral("w %1").arg(cp.weight, 0, 'g', 3));
                 }
             }
+    }
+
+    // The current operation's gizmo, over the outlines.
+    if (const auto g = gizmo()) {
+        std::optional<glm::dvec2> shift;
+        for (const LayerView& lv : views)
+            if (lv.id == edited && lv.offset) shift = glm::dvec2(lv.offset->du, lv.offset->dv);
+        paintGizmo(p, *g, shift);
     }
 
     // The outline being drawn.

@@ -9,7 +9,16 @@
 // the preview's camera and light.
 //
 // Edits go through DocumentSession::edit; a drag is one undo step. The edited layer is
-// the session's current node when it is a highlight, else the document's first highlight.
+// the session's current node when it is a highlight, the highlight its chain starts from
+// when it is a layer operation, else the document's first highlight.
+//
+// When the current node is a rotate, scale or split operation (docs/operations.md) the
+// canvas shows its gizmo: the pivot as a handle where the shape is drawn (and, faint,
+// where it is for the layer's current shift), a line from it along the angle in the
+// isotropic frame (2u, v) with a knob at its end (split: the cut line across, with its
+// two gap edges). Dragging the pivot or the knob edits pivot_u/pivot_v or angle, one
+// undo step per drag; an animated channel follows the inspector's rule (a key at this
+// frame moves; otherwise the value is pending, "changed, not keyed").
 
 #include <cstdint>
 #include <functional>
@@ -32,6 +41,7 @@
 
 class QComboBox;
 class QDoubleSpinBox;
+class QPainter;
 class QToolBar;
 class QAction;
 
@@ -90,6 +100,13 @@ public:
     // Inserts a point on edge (point, point + 1) of an outline at `uv`.
     void insertPoint(int outline, int afterPoint, const glm::dvec2& uv);
 
+    // The operation gizmo's handles in widget coordinates: the pivot (as set, where the
+    // shape is drawn) and the angle knob; absent when the current node has no gizmo.
+    std::optional<QPointF> gizmoPivotPos() const;
+    std::optional<QPointF> gizmoAnglePos() const;
+    // The knob's distance from the pivot, in pixels.
+    static constexpr double kGizmoArm = 72.0;
+
 signals:
     void selectionChanged();
     void toolChanged(glint::ui::UvCanvas::Tool tool);
@@ -106,9 +123,22 @@ protected:
     void keyPressEvent(QKeyEvent* event) override;
 
 private:
-    enum class Drag { None, Points, Box, Pan, Modal };
+    enum class Drag { None, Points, Box, Pan, Modal, GizmoPivot, GizmoAngle };
     enum class Modal { None, Grab, Rotate, Scale };
     struct LayerView;
+    // The current node's operation gizmo: its values as shown (pending ones included).
+    struct Gizmo {
+        std::string node, type;
+        glm::dvec2 pivot{0.5};
+        double angle = 0.0, scale = 1.0, gap = 0.0;
+    };
+    std::optional<Gizmo> gizmo() const;
+    // Sets channels of an operation node by the inspector's rule: a static parameter is
+    // set, an animated channel with a key at the current frame moves the key, one without
+    // gets a pending value. One undo step with `interaction`.
+    void setOperationChannels(const std::string& node, const std::vector<std::pair<std::string, double>>& values,
+                              const QString& text, std::uint64_t interaction);
+    void paintGizmo(QPainter& p, const Gizmo& g, const std::optional<glm::dvec2>& shift) const;
 
     std::vector<LayerView> layers() const;
     glm::dvec2 snapped(const glm::dvec2& uv) const;
@@ -143,6 +173,7 @@ private:
     std::uint64_t interaction_ = 0;
     std::set<PointRef> boxStartSelection_;
     Modal modal_ = Modal::None;
+    std::optional<Gizmo> gizmoStart_;   // the gizmo when its drag began
 
     // The coloured image of a layer's mask (from the session's MaskStore), redrawn when
     // the mask's revision or the colour changes.
