@@ -84,7 +84,9 @@ void TestCurveEditor::listsTheCurrentNodesAndTheScenesCurves() {
     QVERIFY(f.editor.isVisible(ch[0]));
     QVERIFY(!f.editor.isVisible(ch[2]));   // scene curves start hidden next to a node's
     QCOMPARE(f.editor.legend()->count(), 3);
-    QVERIFY(ui::curveColor("alpha_view") != ui::curveColor("beta_view"));
+    const NodeType* highlight = builtinNodeTypes().find(node_types::kHighlight);
+    QVERIFY(ui::curveColor("alpha_view", highlight) != ui::curveColor("beta_view", highlight));
+    QCOMPARE(ui::curveColor("alpha_view", highlight), QColor(0xff, 0x5c, 0x5c));   // the type's colour
 
     // Hiding a curve in the legend: its keys can't be picked any more.
     f.editor.legend()->item(0)->setCheckState(Qt::Unchecked);

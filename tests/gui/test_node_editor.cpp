@@ -33,6 +33,7 @@ NodeTypeRegistry& passRegistry() {
         pass.category = "Utility";
         pass.inputs = {{"in", PortType::Layer, true, ""}};
         pass.outputs = {{"out", PortType::Layer, false, ""}};
+        pass.evaluate = [](const NodeEval& n, std::string_view) -> NodeValue { return n.inputs("in").front(); };
         reg.registerType(pass);
         return reg;
     }();
@@ -86,7 +87,8 @@ void TestNodeEditor::addsNodesFromTheSearchPopup() {
     ui::NodeSearchPopup* popup = f.editor.searchPopup();
     QVERIFY(popup != nullptr);
     QVERIFY(popup->isVisible());
-    QCOMPARE(popup->visibleTypes(), (QStringList{"highlight", "guide_sphere", "toon_shading"}));
+    QCOMPARE(popup->visibleTypes(), (QStringList{"highlight", "guide_sphere", "toon_shading", "translate", "rotate",
+                                                 "scale", "split", "square"}));
 
     QTest::keyClicks(popup->searchField(), QStringLiteral("sphere"));
     QCOMPARE(popup->visibleTypes(), QStringList{"guide_sphere"});

@@ -55,15 +55,13 @@ QString numberLabel(double v, double step) {
 
 }  // namespace
 
-QColor curveColor(const std::string& channel) {
-    static const std::map<std::string, QColor> fixed = {
-        {"alpha_view", QColor(0xff, 0x5c, 0x5c)}, {"alpha_light", QColor(0xff, 0xa6, 0x3c)},
-        {"beta_view", QColor(0x6c, 0xd8, 0x5c)},  {"beta_light", QColor(0x3c, 0xd0, 0xc0)},
-        {"gamma", QColor(0xc0, 0x7c, 0xff)},      {"dv_min", QColor(0x8c, 0x9c, 0xff)},
-        {"dv_max", QColor(0x5c, 0x6c, 0xff)},     {"intensity", QColor(0xff, 0xe0, 0x4c)},
-        {"softness", QColor(0xb0, 0xb0, 0xb0)},
-    };
-    if (auto it = fixed.find(channel); it != fixed.end()) return it->second;
+QColor curveColor(const std::string& channel, const NodeType* type) {
+    // The colour the node type gives the parameter (ParamSpec::curveColor).
+    if (const ParamSpec* spec = type ? type->param(channel) : nullptr; spec && spec->curveColor) {
+        const std::uint32_t rgb = *spec->curveColor;
+        return QColor(static_cast<int>((rgb >> 16) & 0xffu), static_cast<int>((rgb >> 8) & 0xffu),
+                      static_cast<int>(rgb & 0xffu));
+    }
     if (endsWith(channel, ".r") || endsWith(channel, ".x") || endsWith(channel, ".u")) return QColor(0xf0, 0x60, 0x60);
     if (endsWith(channel, ".g") || endsWith(channel, ".y") || endsWith(channel, ".v")) return QColor(0x70, 0xe0, 0x70);
     if (endsWith(channel, ".b") || endsWith(channel, ".z") || endsWith(channel, ".weight")) return QColor(0x70, 0x90, 0xff);
@@ -195,7 +193,7 @@ void CurveView::paintEvent(QPaintEvent* /*event*/) {
         if (!editor_.isVisible(c)) continue;
         const Curve* curve = editor_.curveOf(c);
         if (!curve) continue;
-        const QColor color = curveColor(c.channel);
+        const QColor color = curveColor(c.channel, doc.typeOf(c.owner));
         QPainterPath path;
         bool first = true;
         for (double x = plot.left(); x <= plot.right() + 2.0; x += 2.0) {
@@ -540,7 +538,7 @@ void CurveEditor::rebuildChannels() {
     for (std::size_t i = 0; i < channels_.size(); ++i) {
         const CurveChannel& c = channels_[i];
         QPixmap swatch(12, 12);
-        swatch.fill(curveColor(c.channel));
+        swatch.fill(curveColor(c.channel, session_.document().typeOf(c.owner)));
         auto* item = new QListWidgetItem(QIcon(swatch), c.owner.empty() ? tr("scene: %1").arg(qs(c.channel)) : qs(c.channel),
                                          legend_);
         item->setFlags(Qt::ItemIsEnabled | Qt::ItemIsUserCheckable | Qt::ItemIsSelectable);

@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 
 #include "glint/error.hpp"
+#include "glint/graph/evaluate.hpp"
 #include "glint/graph/scene.hpp"
 
 namespace glint::ui {
@@ -21,40 +22,13 @@ std::vector<std::string> highlightLayers(const Document& doc) {
 }
 
 std::optional<std::string> outputShading(const Document& doc) {
-    if (doc.output) {
-        const Node* n = doc.findNode(*doc.output);
-        if (n && n->type == node_types::kToonShading) return n->id;
-        if (n) return std::nullopt;
-    }
-    std::optional<std::string> found;
-    for (const Node& n : doc.nodes())
-        if (n.type == node_types::kToonShading) {
-            if (found) return std::nullopt;
-            found = n.id;
-        }
-    return found;
+    const auto out = findOutputNodes(doc);
+    return out ? out->shading : std::nullopt;
 }
 
 std::optional<std::string> outputSphere(const Document& doc) {
-    const auto sphereOfShading = [&](const std::string& id) -> std::optional<std::string> {
-        const auto in = doc.inputsOf(id, "environment");
-        if (in.empty()) return std::nullopt;
-        return in.front().fromNode;
-    };
-    if (doc.output) {
-        const Node* n = doc.findNode(*doc.output);
-        if (n && n->type == node_types::kGuideSphere) return n->id;
-        if (n && n->type == node_types::kToonShading) return sphereOfShading(n->id);
-    }
-    if (const auto shading = outputShading(doc))
-        if (auto s = sphereOfShading(*shading)) return s;
-    std::optional<std::string> found;
-    for (const Node& n : doc.nodes())
-        if (n.type == node_types::kGuideSphere) {
-            if (found) return std::nullopt;
-            found = n.id;
-        }
-    return found;
+    const auto out = findOutputNodes(doc);
+    return out ? out->sphere : std::nullopt;
 }
 
 std::string initNewHighlight(Document& doc, const std::string& id, const std::string& from) {

@@ -43,29 +43,18 @@ struct UiRange {
     double lo, hi;
 };
 
-UiRange sliderRange(const NodeType& type, const ParamSpec& spec) {
-    static const std::map<std::string, UiRange, std::less<>> known{
-        {"alpha_view", {-1.0, 2.0}}, {"alpha_light", {-1.0, 2.0}}, {"beta_view", {-1.0, 2.0}},
-        {"beta_light", {-1.0, 2.0}}, {"dv_min", {-1.0, 1.0}},      {"dv_max", {-1.0, 1.0}},
-        {"intensity", {0.0, 4.0}},   {"gamma", {0.0, 1.0}},        {"threshold", {-1.0, 1.0}},
-    };
-    if (spec.name == "softness") return type.name == node_types::kHighlight ? UiRange{0.0, 0.1} : UiRange{0.0, 0.5};
-    if (auto it = known.find(spec.name); it != known.end()) return it->second;
-    if (spec.min && spec.max) return {*spec.min, *spec.max};
-    return {spec.min.value_or(-2.0), spec.max.value_or(2.0)};
+// The slider's range: the type's editor range (ParamSpec::uiMin/uiMax), else the
+// parameter's limits, else [-2, 2] on an open side.
+UiRange sliderRange(const ParamSpec& spec) {
+    const double lo = spec.uiMin ? *spec.uiMin : spec.min.value_or(-2.0);
+    const double hi = spec.uiMax ? *spec.uiMax : spec.max.value_or(2.0);
+    return {lo, hi};
 }
 
-QString prettyName(const std::string& name) {
-    static const std::map<std::string, QString, std::less<>> names{
-        {"alpha_view", QStringLiteral("α view")},   {"alpha_light", QStringLiteral("α light")},
-        {"beta_view", QStringLiteral("β view")},    {"beta_light", QStringLiteral("β light")},
-        {"dv_min", QStringLiteral("dv min")},       {"dv_max", QStringLiteral("dv max")},
-        {"gamma", QStringLiteral("γ")},             {"lit_color", QStringLiteral("lit colour")},
-        {"shadow_color", QStringLiteral("shadow colour")}, {"base_color", QStringLiteral("base colour")},
-        {"color", QStringLiteral("colour")},        {"center", QStringLiteral("centre O")},
-    };
-    if (auto it = names.find(name); it != names.end()) return it->second;
-    return QString::fromStdString(name);
+// The name the node type gives its parameter for editors (ParamSpec::displayName).
+QString prettyName(const NodeType* type, const std::string& name) {
+    const ParamSpec* spec = type ? type->param(name) : nullptr;
+    return QString::fromStdString(std::string(spec ? displayNameOf(*spec) : std::string_view(name)));
 }
 
 QColor displayColour(const glm::dvec3& linear) {
@@ -191,7 +180,7 @@ void Inspector::setChannelValue(const std::string& node, const std::string& chan
             const auto [param, index] = splitChannel(channel);
             const EvalContext ctx = session_->evalContext();
             session_->edit(
-                tr("Set %1").arg(prettyName(param)),
+                tr("Set %1").arg(prettyName(session_->document().typeOf(node), param)),
                 [&](Document& d) {
                     if (index < 0) {
                         d.setParam(node, param, value);
@@ -306,8 +295,8 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
     for (const ParamSpec& spec : type->params) {
         const std::string pname = spec.name;
         const QString objBase = QString::fromStdString(id + "." + pname);
-        auto* label = new QLabel(prettyName(pname));
-        label->setToolTip(QString::fromStdString(spec.description));
+        auto* label = new QLabel(prettyName(type, pname));
+        label->setToolTip(QString::fromStdString(spec.description + (spec.unit.empty() ? "" : " (" + spec.unit + ")")));
         grid->addWidget(label, row, 0);
         Row r;
         r.node = id;
@@ -325,7 +314,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
         };
 
         if (spec.kind == ParamKind::Number) {
-            const UiRange ur = sliderRange(*type, spec);
+            const UiRange ur = sliderRange(spec);
             auto* slider = new QSlider(Qt::Horizontal);
             slider->setObjectName(QStringLiteral("slider_") + objBase);
             slider->setRange(0, kSliderSteps);
@@ -335,6 +324,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             spin->setObjectName(QStringLiteral("spin_") + objBase);
             spin->setRange(spec.min.value_or(-1e6), spec.max.value_or(1e6));
             spin->setDecimals(4);
+            if (spec.unit == "deg") spin->setSuffix(QStringLiteral("°"));
             spin->setSingleStep((ur.hi - ur.lo) / 100.0);
             spin->setKeyboardTracking(false);
             spin->setMinimumWidth(72);
@@ -469,10 +459,10 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
             combo->setObjectName(QStringLiteral("choice_") + objBase);
             for (const std::string& c : spec.choices) combo->addItem(QString::fromStdString(c));
             grid->addWidget(combo, row, 1, 1, 2);
-            connect(combo, &QComboBox::currentTextChanged, this, [this, id, pname](const QString& t) {
+            connect(combo, &QComboBox::currentTextChanged, this, [this, id, pname, type](const QString& t) {
                 if (refreshing_) return;
                 try {
-                    session_->edit(tr("Set %1").arg(prettyName(pname)),
+                    session_->edit(tr("Set %1").arg(prettyName(type, pname)),
                                    [&](Document& d) { d.setParam(id, pname, t.toStdString()); });
                 } catch (const InputError& e) {
                     emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));

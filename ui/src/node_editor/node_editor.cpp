@@ -636,16 +636,24 @@ QString NodeEditor::addNode(const QString& type, const QPointF& scenePos) {
     // view (docs/studio.md, "Layers").
     const std::string from = session_.currentNode().toStdString();
     std::string origin;
+    bool inserted = false;
     if (!tryEdit(tr("Add %1").arg(typeLabel(doc.registry(), type)), [&](Document& d) {
             for (const auto& [n, pos] : unplaced) d.setPosition(n, pos);
             d.addNode(id, type.toStdString(), glm::dvec2(p.x(), p.y()));
             if (type.toStdString() == node_types::kHighlight) origin = initNewHighlight(d, id, from);
+            // An operation added with a layer selected goes into that layer's chain, its
+            // pivot on the layer's shape (docs/operations.md).
+            if (!from.empty()) inserted = insertLayerOperation(d, id, from);
         })) {
         return {};
     }
     if (!origin.empty()) session_.setLayerNote(qs(id), tr("New layer: %1").arg(qs(origin)));
     selectNodes({qs(id)});
-    setStatus(tr("Added %1 '%2'").arg(typeLabel(session_.document().registry(), type), qs(id)));
+    if (inserted) {
+        setStatus(tr("Added %1 '%2' after '%3'").arg(typeLabel(session_.document().registry(), type), qs(id), qs(from)));
+    } else {
+        setStatus(tr("Added %1 '%2'").arg(typeLabel(session_.document().registry(), type), qs(id)));
+    }
     return qs(id);
 }
 

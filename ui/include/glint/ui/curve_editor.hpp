@@ -55,9 +55,10 @@ struct CurveChannel {
     auto operator<=>(const CurveChannel&) const = default;
 };
 
-// The colour a channel's curve is drawn in (α_v red, α_l orange, β_v green, β_l teal,
-// γ violet, .r/.x red, .g/.y green, .b/.z blue, others by name).
-QColor curveColor(const std::string& channel);
+// The colour a channel's curve is drawn in: the one its node type gives the parameter
+// (ParamSpec::curveColor: α_v red, α_l orange, β_v green, β_l teal, γ violet, ...), else
+// .r/.x/.u red, .g/.y/.v green, .b/.z/.weight blue, others by name.
+QColor curveColor(const std::string& channel, const NodeType* type = nullptr);
 
 class CurveView : public QWidget {
     Q_OBJECT
