@@ -25,14 +25,15 @@ double unwrapNear(double u, double ref) {
     return ref + (t - std::floor(t)) - 0.5;
 }
 
-// The forward map of one resolved operation (docs/operations.md, "The operations").
-glm::dvec2 forwardOne(const ResolvedOp& op, glm::dvec2 q) {
+// The forward map of one resolved operation (docs/operations.md, "The operations") for a
+// point already within half a turn of the operation's pivot (or C).
+glm::dvec2 forwardInTurn(const ResolvedOp& op, glm::dvec2 q) {
     const glm::dvec4 a(op.a), b(op.b);
     switch (static_cast<LayerOpKind>(op.kind)) {
         case LayerOpKind::Translate:
             return {q.x + a.x, q.y + a.y};
         case LayerOpKind::Square: {
-            const glm::dvec2 z((unwrapNear(q.x, a.x) - a.x) / a.z, (q.y - a.y) / a.w);
+            const glm::dvec2 z((q.x - a.x) / a.z, (q.y - a.y) / a.w);
             const double inf = std::max(std::fabs(z.x), std::fabs(z.y));
             const double rho = inf > 0.0 ? std::hypot(z.x, z.y) / inf : 1.0;
             const double f = 1.0 + b.x * (rho - 1.0);
@@ -41,7 +42,7 @@ glm::dvec2 forwardOne(const ResolvedOp& op, glm::dvec2 q) {
         default:
             break;
     }
-    const glm::dvec2 d(2.0 * (unwrapNear(q.x, a.x) - a.x), q.y - a.y);
+    const glm::dvec2 d(2.0 * (q.x - a.x), q.y - a.y);
     const glm::dvec2 axis(a.z, a.w);
     glm::dvec2 s = d;
     switch (static_cast<LayerOpKind>(op.kind)) {
@@ -60,6 +61,13 @@ glm::dvec2 forwardOne(const ResolvedOp& op, glm::dvec2 q) {
             break;
     }
     return {a.x + 0.5 * s.x, a.y + s.y};
+}
+
+// The forward map of one operation: the point is taken within half a turn of the pivot
+// (or C) first, as the inverse map takes the texel.
+glm::dvec2 forwardOne(const ResolvedOp& op, glm::dvec2 q) {
+    if (static_cast<LayerOpKind>(op.kind) != LayerOpKind::Translate) q.x = unwrapNear(q.x, static_cast<double>(op.a.x));
+    return forwardInTurn(op, q);
 }
 
 }  // namespace
@@ -143,12 +151,13 @@ UvBox forwardBox(const std::vector<ResolvedOp>& ops, UvBox box) {
             box = {box.uMin + a.x, box.uMax + a.x, box.vMin + a.y, box.vMax + a.y};
             continue;
         }
-        // The box moved by whole turns so that its centre is within half a turn of the
-        // operation's reference point, as the inverse map sees it.
-        const double mid = 0.5 * (box.uMin + box.uMax);
-        const double turn = unwrapNear(mid, a.x) - mid;
-        std::array<glm::dvec2, 4> corners{glm::dvec2(box.uMin + turn, box.vMin), glm::dvec2(box.uMax + turn, box.vMin),
-                                          glm::dvec2(box.uMin + turn, box.vMax), glm::dvec2(box.uMax + turn, box.vMax)};
+        // The box as the operation sees it: within the half turn [ref - 1/2, ref + 1/2]
+        // around its pivot (or C), where each point is taken before the map. A box that
+        // crosses that turn's edge is two pieces there, one from each side.
+        const double ref = a.x;
+        const double lo = unwrapNear(box.uMin, ref), hi = lo + (box.uMax - box.uMin);
+        const std::array<glm::dvec2, 2> parts{glm::dvec2(lo, std::min(hi, ref + 0.5)), glm::dvec2(ref - 0.5, hi - 1.0)};
+        const std::size_t partCount = hi > ref + 0.5 ? 2 : 1;
         UvBox out{INFINITY, -INFINITY, INFINITY, -INFINITY};
         const auto add = [&](glm::dvec2 p) {
             out.uMin = std::min(out.uMin, p.x);
@@ -156,23 +165,28 @@ UvBox forwardBox(const std::vector<ResolvedOp>& ops, UvBox box) {
             out.vMin = std::min(out.vMin, p.y);
             out.vMax = std::max(out.vMax, p.y);
         };
-        if (kind == LayerOpKind::Rotate || kind == LayerOpKind::Scale) {
-            // Linear about the pivot: the image of the box is the parallelogram of the
-            // corners' images.
-            for (const glm::dvec2& c : corners) add(forwardOne(op, c));
-        } else if (kind == LayerOpKind::Split) {
-            // Each half moves by +-(g/2) n: the box moved both ways holds both.
-            const glm::dvec2 shift(0.5 * b.x * a.z, b.x * a.w);
-            for (const glm::dvec2& c : corners) {
-                add(c + shift);
-                add(c - shift);
-            }
-        } else {
-            // Square: points move along their rays from C by a factor in [1, 1 + k (sqrt 2 - 1)].
-            const double f = 1.0 + std::max(0.0, b.x) * (std::numbers::sqrt2 - 1.0);
-            for (const glm::dvec2& c : corners) {
-                add(c);
-                add(glm::dvec2(a.x, a.y) + f * (c - glm::dvec2(a.x, a.y)));
+        for (std::size_t part = 0; part < partCount; ++part) {
+            const double u0 = parts[part].x, u1 = parts[part].y;
+            const std::array<glm::dvec2, 4> corners{glm::dvec2(u0, box.vMin), glm::dvec2(u1, box.vMin),
+                                                    glm::dvec2(u0, box.vMax), glm::dvec2(u1, box.vMax)};
+            if (kind == LayerOpKind::Rotate || kind == LayerOpKind::Scale) {
+                // Linear about the pivot: the image of the piece is the parallelogram of its
+                // corners' images.
+                for (const glm::dvec2& c : corners) add(forwardInTurn(op, c));
+            } else if (kind == LayerOpKind::Split) {
+                // Each half moves by +-(g/2) n: the piece moved both ways holds both.
+                const glm::dvec2 shift(0.5 * b.x * a.z, b.x * a.w);
+                for (const glm::dvec2& c : corners) {
+                    add(c + shift);
+                    add(c - shift);
+                }
+            } else {
+                // Square: points move along their rays from C by a factor in [1, 1 + k (sqrt 2 - 1)].
+                const double f = 1.0 + std::max(0.0, b.x) * (std::numbers::sqrt2 - 1.0);
+                for (const glm::dvec2& c : corners) {
+                    add(c);
+                    add(glm::dvec2(a.x, a.y) + f * (c - glm::dvec2(a.x, a.y)));
+                }
             }
         }
         box = out;

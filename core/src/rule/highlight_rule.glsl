@@ -34,8 +34,12 @@ RULE_FN float unwrapNear(float u, float ref) {
 //   split      a = (Pu, Pv, nx, ny) (unit normal of the cut), b.x = gap / 2
 //   square     a = (Cu, Cv, Hu, Hv) (the rectangle's centre, half sizes), b.x = amount
 // P, C: pivot and centre, already moved by the layer's shift. Rotate, scale and split
-// work in the canvas's isotropic frame (x, y) = (2u, v). The result's z is 0 where q lies
-// in a split's gap (no highlight comes from there), else 1.
+// work in the canvas's isotropic frame (x, y) = (2u, v), on the half turn around the
+// pivot: q is taken within it first, and a point it would come from outside it (x - Px
+// outside [-1, 1)) is not where q's highlight comes from (that point's own turn maps it
+// elsewhere; without this a squeeze along u would show the shape a second time, half a
+// turn away). The result's z is 0 where no highlight comes from (a split's gap, beyond
+// the half turn), else 1.
 RULE_FN vec3 inverseOp(int kind, vec4 a, vec4 b, vec2 q) {
     if (kind == OP_TRANSLATE) return vec3(q.x - a.x, q.y - a.y, 1.0f);
     if (kind == OP_SQUARE) {
@@ -57,6 +61,7 @@ RULE_FN vec3 inverseOp(int kind, vec4 a, vec4 b, vec2 q) {
         if (abs(e) < b.x) return vec3(q.x, q.y, 0.0f);
         s = d - (e >= 0.0f ? b.x : -b.x) * axis;
     }
+    if (s.x < -1.0f || s.x >= 1.0f) return vec3(q.x, q.y, 0.0f);
     return vec3(a.x + 0.5f * s.x, a.y + s.y, 1.0f);
 }
 
