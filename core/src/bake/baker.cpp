@@ -9,7 +9,9 @@
 #include <thread>
 
 #include "glint/bake/layer_masks.hpp"
+#include "glint/bake/layer_ops.hpp"
 #include "glint/math/angles.hpp"
+#include "rule/highlight_rule.hpp"
 
 namespace glint {
 
@@ -38,6 +40,19 @@ float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, co
     return shifted ? mask.sample(uv.x - offset.du, uv.y - offset.dv) : mask.sample(uv.x, uv.y);
 }
 
+float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, const Offset& offset,
+                  const std::vector<ResolvedOp>& ops) {
+    if (ops.empty()) return sampleLayer(mask, shifted, uv, offset);
+    // As composeRun: the rule works in float, on the texel's (u, v) as the table stores it.
+    glm::vec2 q(static_cast<float>(uv.x), static_cast<float>(uv.y));
+    if (!inverseLookup(ops, q)) return 0.0f;
+    return sampleLayer(mask, shifted, glm::dvec2(q), offset);
+}
+
+float sampleLayer(const PreparedLayer& layer, const glm::dvec2& uv) {
+    return sampleLayer(*layer.mask, layer.shifted, uv, layer.offset, layer.ops);
+}
+
 // [SECTION] baker
 
 namespace {
@@ -46,8 +61,9 @@ namespace {
 struct LayerWork {
     const MaskRaster* mask = nullptr;
     double du = 0.0, dv = 0.0;   // sampling shift (0 when the mask was rasterized displaced)
-    float r = 0, g = 0, b = 0;   // colour * intensity
+    glm::vec3 color{0.0f};       // colour * intensity
     BlendMode blend = BlendMode::Add;
+    const std::vector<ResolvedOp>* ops = nullptr;   // the layer's operations (may be empty)
 };
 
 // Calls fn(tile) for every tile of the canvas that the extent [uLo, uHi] x [vLo, vHi]
@@ -67,31 +83,47 @@ void forEachTile(double uLo, double uHi, double vLo, double vHi, Fn&& fn) {
         for (int tu = tu0; tu <= tu1; ++tu) fn(tv * TU + ((tu % TU) + TU) % TU);
 }
 
-void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t begin, std::uint32_t end, float* out) {
+// The rule's blend (core/src/rule/highlight_rule.glsl blendLayer) onto one output texel.
+template <int Mode>
+inline void blendInto(float* o, const glm::vec3& color, float m) {
+    const glm::vec4 r = rule::blendLayer(glm::vec4(o[0], o[1], o[2], o[3]), color, m, Mode);
+    o[0] = r.x;
+    o[1] = r.y;
+    o[2] = r.z;
+    o[3] = r.w;
+}
+
+// The layer composed onto the pixels [begin, end) of the table. Layers without operations
+// sample their mask at the texel's (u, v) (minus the shift); layers with operations first
+// take (u, v) back through them (inverseLookup), skipping texels that come from a split's
+// gap. Two loops, so the common case pays nothing for the operations.
+template <int Mode>
+void composeRunIn(const LayerWork& w, const DirectionTable& table, std::uint32_t begin, std::uint32_t end, float* out) {
     const float* us = table.u();
     const float* vs = table.v();
-    for (std::uint32_t k = begin; k < end; ++k) {
-        const float m = w.mask->sample(static_cast<double>(us[k]) - w.du, static_cast<double>(vs[k]) - w.dv);
-        if (!(m > 0.0f)) continue;
-        float* o = out + static_cast<std::size_t>(k) * 4;
-        switch (w.blend) {
-            case BlendMode::Add:
-                o[0] += w.r * m;
-                o[1] += w.g * m;
-                o[2] += w.b * m;
-                break;
-            case BlendMode::Screen:
-                o[0] = 1.0f - (1.0f - o[0]) * (1.0f - w.r * m);
-                o[1] = 1.0f - (1.0f - o[1]) * (1.0f - w.g * m);
-                o[2] = 1.0f - (1.0f - o[2]) * (1.0f - w.b * m);
-                break;
-            case BlendMode::Over:
-                o[0] += (w.r - o[0]) * m;
-                o[1] += (w.g - o[1]) * m;
-                o[2] += (w.b - o[2]) * m;
-                break;
+    if (w.ops == nullptr || w.ops->empty()) {
+        for (std::uint32_t k = begin; k < end; ++k) {
+            const float m = w.mask->sample(static_cast<double>(us[k]) - w.du, static_cast<double>(vs[k]) - w.dv);
+            if (!(m > 0.0f)) continue;
+            blendInto<Mode>(out + static_cast<std::size_t>(k) * 4, w.color, m);
         }
-        o[3] = o[3] + m - o[3] * m;
+        return;
+    }
+    const std::vector<ResolvedOp>& ops = *w.ops;
+    for (std::uint32_t k = begin; k < end; ++k) {
+        glm::vec2 q(us[k], vs[k]);
+        if (!inverseLookup(ops, q)) continue;
+        const float m = w.mask->sample(static_cast<double>(q.x) - w.du, static_cast<double>(q.y) - w.dv);
+        if (!(m > 0.0f)) continue;
+        blendInto<Mode>(out + static_cast<std::size_t>(k) * 4, w.color, m);
+    }
+}
+
+void composeRun(const LayerWork& w, const DirectionTable& table, std::uint32_t begin, std::uint32_t end, float* out) {
+    switch (w.blend) {
+        case BlendMode::Add: composeRunIn<rule::BLEND_ADD>(w, table, begin, end, out); break;
+        case BlendMode::Screen: composeRunIn<rule::BLEND_SCREEN>(w, table, begin, end, out); break;
+        case BlendMode::Over: composeRunIn<rule::BLEND_OVER>(w, table, begin, end, out); break;
     }
 }
 
@@ -122,24 +154,26 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
                      const SceneSpec& scene, float* out) {
     std::memset(out, 0, static_cast<std::size_t>(table.pixelCount()) * 4 * sizeof(float));
 
+    const std::vector<PreparedLayer> prepared = impl_->masks.prepare(sphere, scene, maskHeight);
     std::vector<LayerWork> work;
-    for (const PreparedLayer& p : impl_->masks.prepare(sphere, scene, maskHeight)) {
+    for (const PreparedLayer& p : prepared) {
         LayerWork w;
         w.mask = p.mask;
         if (p.shifted) {
             w.du = p.offset.du;
             w.dv = p.offset.dv;
         }
-        w.r = static_cast<float>(p.color.x);
-        w.g = static_cast<float>(p.color.y);
-        w.b = static_cast<float>(p.color.z);
+        w.color = glm::vec3(p.color);
         w.blend = p.blend;
+        w.ops = &p.ops;   // `prepared` outlives the loops below
         work.push_back(w);
     }
     if (work.empty()) return;
 
     // Which chunks each layer reaches: the chunks of the tiles its extent overlaps, with
-    // one mask texel of margin (bilinear sampling reaches that far past the extent).
+    // one mask texel of margin (bilinear sampling reaches that far past the extent); for a
+    // layer with operations, the tiles of that extent's image through them (forwardBox,
+    // a conservative rectangle).
     const std::size_t words = (static_cast<std::size_t>(table.chunkCount()) + 63) / 64;
     impl_->chunkBits.resize(work.size());
     for (std::size_t li = 0; li < work.size(); ++li) {
@@ -147,10 +181,11 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
         std::vector<std::uint64_t>& bits = impl_->chunkBits[li];
         bits.assign(words, 0);
         const double mu = 1.0 / w.mask->width, mv = 1.0 / w.mask->height;
-        forEachTile(w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu, w.mask->vMin + w.dv - mv,
-                    w.mask->vMax + w.dv + mv, [&](int tile) {
-                        for (const std::uint32_t c : table.chunksInTile(tile)) bits[c >> 6] |= std::uint64_t{1} << (c & 63);
-                    });
+        UvBox box{w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu, w.mask->vMin + w.dv - mv, w.mask->vMax + w.dv + mv};
+        if (!w.ops->empty()) box = forwardBox(*w.ops, box);
+        forEachTile(box.uMin, box.uMax, box.vMin, box.vMax, [&](int tile) {
+            for (const std::uint32_t c : table.chunksInTile(tile)) bits[c >> 6] |= std::uint64_t{1} << (c & 63);
+        });
     }
     std::vector<std::uint32_t>& visit = impl_->visit;
     visit.clear();

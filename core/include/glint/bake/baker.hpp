@@ -6,7 +6,9 @@
 // drawn at a frame is the drawn shape moved by (du, dv), so its mask is rasterized once
 // and sampled shifted; with other weights the displaced shape c_i + w_i (du, dv) is
 // rasterized for the frame and sampled unshifted. Masks are cached between frames while
-// the shape, softness and resolution stay the same.
+// the shape, softness and resolution stay the same. A layer with operations (translate,
+// rotate, scale, split, square: glint/bake/layer_ops.hpp, docs/operations.md) takes each
+// texel's (u, v) back through them first and samples the same mask there.
 //
 // The work is split by tiles of output pixels, and every pixel is computed by one
 // thread with the same operations in the same order: output is bit-identical whatever
@@ -19,6 +21,7 @@
 #include <glm/vec4.hpp>
 
 #include "glint/bake/direction_table.hpp"
+#include "glint/bake/layer_ops.hpp"
 #include "glint/bake/spec.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/shape/mask.hpp"
@@ -69,8 +72,19 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+struct PreparedLayer;
+
 // The value of one layer's mask at direction d for the given offset, evaluated the way
-// the baker does (for tests and for the direct-lookup mode of the renderer).
+// the baker does (for tests and for the direct-lookup mode of the renderer). This form
+// applies no operations: it is the layer as drawn, shifted.
 float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, const Offset& offset);
+// The same with the layer's operations (resolveOps, glint/bake/layer_ops.hpp): uv is taken
+// back through them in float, as the baker does with its table's float (u, v), and the
+// mask sampled there; 0 where uv comes from a split's gap. With no operations it is the
+// form above exactly.
+float sampleLayer(const MaskRaster& mask, bool shifted, const glm::dvec2& uv, const Offset& offset,
+                  const std::vector<ResolvedOp>& ops);
+// One prepared layer (glint/bake/layer_masks.hpp) at uv, with its operations.
+float sampleLayer(const PreparedLayer& layer, const glm::dvec2& uv);
 
 }  // namespace glint
