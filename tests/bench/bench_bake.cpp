@@ -3,6 +3,7 @@
 //
 //   BM_MemsetFloor/N            memset of the 6 * N * N RGBA float output buffer
 //   BM_BakeFrame/N/layers/thr   one frame of a sequence: camera moves, masks cached
+//   BM_BakeFrameOps/...         BM_BakeFrame with a rotate and a split on every layer
 //   BM_BakeFirstFrame/...       a fresh baker: mask rasterization included
 //   BM_DirectionTableCube/N     building the N x N cube's direction table (once per
 //                               size and process), against BM_BakeFrame at that size
@@ -85,6 +86,36 @@ void BM_BakeFrame(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetBytesProcessed(static_cast<std::int64_t>(out.size() * sizeof(float)) * state.iterations());
+}
+
+// BM_BakeFrame with a rotate (15 degrees) and a split (gap 0.03, vertical cut) on each
+// layer, about the layer's centre (docs/operations.md): the cost of the operations' inverse
+// maps per texel.
+void BM_BakeFrameOps(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    SphereSpec s = sphere(static_cast<int>(state.range(1)));
+    for (std::size_t i = 0; i < s.layers.size(); ++i) {
+        LayerOp rotate;
+        rotate.kind = LayerOpKind::Rotate;
+        rotate.pivot = {0.5 + 0.07 * static_cast<double>(i), 0.63};
+        rotate.angle = 15.0;
+        LayerOp split;
+        split.kind = LayerOpKind::Split;
+        split.pivot = rotate.pivot;
+        split.angle = 90.0;
+        split.gap = 0.03;
+        s.layers[i].ops = {rotate, split};
+    }
+    Baker baker({static_cast<int>(state.range(2)), 0});
+    const auto table = DirectionTable::cube(n);
+    std::vector<float> out(static_cast<std::size_t>(table->pixelCount()) * 4);
+    baker.bakeInto(*table, 2 * n, s, sceneFor(0), out.data());
+    std::int64_t frame = 1;
+    for (auto _ : state) {
+        baker.bakeInto(*table, 2 * n, s, sceneFor(frame++), out.data());
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
 }
 
 void BM_BakeFirstFrame(benchmark::State& state) {
@@ -176,6 +207,7 @@ BENCHMARK(BM_DirectionTableDirect)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MemsetFloor)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BakeFrame)->Apply(bakeArgs);
 BENCHMARK(BM_NaiveLoop)->Args({512, 4})->ArgNames({"face", "layers"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BakeFrameOps)->Args({512, 4, 2})->ArgNames({"face", "layers", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BakeFirstFrame)->Args({512, 4, 2})->ArgNames({"face", "layers", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

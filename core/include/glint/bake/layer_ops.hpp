@@ -47,7 +47,8 @@ struct UvBox {
 UvBox forwardBox(const std::vector<ResolvedOp>& ops, UvBox box);
 
 // The texel (u, v) taken back through the operations, last to first: the point of the
-// shifted shape that lands there; false when it lies in a split's gap.
+// shifted shape that lands there; false when it lies in a split's gap or comes from more
+// than half a turn from a pivot (docs/operations.md, "Wrap in u").
 bool inverseLookup(const std::vector<ResolvedOp>& ops, glm::vec2& uv);
 
 }  // namespace glint
