@@ -14,9 +14,11 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
+#include "glint/bake/baker.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/io/mesh.hpp"
+#include "glint/math/cube.hpp"
 #include "glint/render/headless.hpp"
 #include "glint/render/renderer.hpp"
 
@@ -139,5 +141,53 @@ private:
     std::vector<std::vector<std::size_t>> bins_;
     std::vector<std::size_t> always_;
 };
+
+
+// [SECTION] cube map parity: the CPU bake against the GPU's cube map
+
+struct CubeDiff {
+    double maxAll = 0.0;
+    double maxAwayFromEdges = 0.0;
+    std::size_t overTolerance = 0;   // texels away from edges with a difference > 1/255
+    std::size_t covered = 0;         // texels with some highlight
+};
+
+// A texel is on a shape edge when the CPU alpha in its 3x3 neighbourhood (same face)
+// is not all equal. Texels marked in `skip` (face-major, as the image) are left out.
+inline CubeDiff compareCubes(const CubeMapImage& cpu, const CubeMapImage& gpu, const std::vector<bool>& skip = {}) {
+    CubeDiff d;
+    const int n = cpu.size;
+    for (int f = 0; f < 6; ++f)
+        for (int r = 0; r < n; ++r)
+            for (int c = 0; c < n; ++c) {
+                const auto face = static_cast<CubeFace>(f);
+                const glm::vec4 a = cpu.texel(face, c, r), b = gpu.texel(face, c, r);
+                if (a.w > 0.0f) ++d.covered;
+                if (!skip.empty() && skip[static_cast<std::size_t>((f * n + r) * n + c)]) continue;
+                double diff = 0.0;
+                for (int k = 0; k < 4; ++k) diff = std::max(diff, static_cast<double>(std::abs(a[k] - b[k])));
+                d.maxAll = std::max(d.maxAll, diff);
+                bool edge = false;
+                for (int dr = -1; dr <= 1 && !edge; ++dr)
+                    for (int dc = -1; dc <= 1 && !edge; ++dc) {
+                        const int rr = std::clamp(r + dr, 0, n - 1), cc = std::clamp(c + dc, 0, n - 1);
+                        if (std::abs(cpu.texel(face, cc, rr).w - a.w) > 1e-6f) edge = true;
+                    }
+                if (edge) continue;
+                d.maxAwayFromEdges = std::max(d.maxAwayFromEdges, diff);
+                if (diff > 1.0 / 255.0) ++d.overTolerance;
+            }
+    return d;
+}
+
+// How many elements of two equally long buffers differ (all of them when the sizes do).
+template <typename T>
+std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
+    if (a.size() != b.size()) return std::max(a.size(), b.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (!(a[i] == b[i])) ++n;
+    return n;
+}
 
 }  // namespace glint::test

@@ -26,8 +26,14 @@
 #include "glint/bake/spec.hpp"
 #include "glint/shape/mask.hpp"
 #include "glint/shape/shape.hpp"
+#include "layer_op_builders.hpp"
 
 using namespace glint;
+using glint::test::rotateOp;
+using glint::test::scaleOp;
+using glint::test::splitOp;
+using glint::test::squareOp;
+using glint::test::translateOp;
 
 namespace {
 
@@ -326,41 +332,6 @@ Shape blob(glm::dvec2 c, double size = 1.0, double weight = 1.0) {
     return Shape{{o}};
 }
 
-LayerOp translateOp(double du, double dv) {
-    LayerOp op;
-    op.kind = LayerOpKind::Translate;
-    op.offset = {du, dv};
-    return op;
-}
-LayerOp rotateOp(glm::dvec2 pivot, double angle) {
-    LayerOp op;
-    op.kind = LayerOpKind::Rotate;
-    op.pivot = pivot;
-    op.angle = angle;
-    return op;
-}
-LayerOp scaleOp(glm::dvec2 pivot, double angle, double s) {
-    LayerOp op;
-    op.kind = LayerOpKind::Scale;
-    op.pivot = pivot;
-    op.angle = angle;
-    op.scale = s;
-    return op;
-}
-LayerOp splitOp(glm::dvec2 pivot, double angle, double gap) {
-    LayerOp op;
-    op.kind = LayerOpKind::Split;
-    op.pivot = pivot;
-    op.angle = angle;
-    op.gap = gap;
-    return op;
-}
-LayerOp squareOp(double amount) {
-    LayerOp op;
-    op.kind = LayerOpKind::Square;
-    op.amount = amount;
-    return op;
-}
 
 LayerSpec layerOf(Shape shape, std::vector<LayerOp> ops, BlendMode blend = BlendMode::Add,
                   glm::dvec3 color = {0.9, 0.7, 0.5}, double intensity = 1.0, double softness = 0.0,

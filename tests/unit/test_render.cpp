@@ -13,6 +13,7 @@
 #include "glint/bake/layer_masks.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/texture_space.hpp"
+#include "layer_op_builders.hpp"
 #include "render_test_support.hpp"
 #include "test_support.hpp"
 
@@ -20,42 +21,12 @@ namespace glint {
 namespace {
 
 using test::glContext;
+using test::compareCubes;
+using test::CubeDiff;
+using test::differing;
 
 // [SECTION] cube map parity
 
-struct CubeDiff {
-    double maxAll = 0.0;
-    double maxAwayFromEdges = 0.0;
-    std::size_t overTolerance = 0;   // texels away from edges with a difference > 1/255
-    std::size_t covered = 0;         // texels with some highlight
-};
-
-// A texel is on a shape edge when the CPU alpha in its 3x3 neighbourhood (same face)
-// is not all equal.
-CubeDiff compareCubes(const CubeMapImage& cpu, const CubeMapImage& gpu) {
-    CubeDiff d;
-    const int n = cpu.size;
-    for (int f = 0; f < 6; ++f)
-        for (int r = 0; r < n; ++r)
-            for (int c = 0; c < n; ++c) {
-                const auto face = static_cast<CubeFace>(f);
-                const glm::vec4 a = cpu.texel(face, c, r), b = gpu.texel(face, c, r);
-                if (a.w > 0.0f) ++d.covered;
-                double diff = 0.0;
-                for (int k = 0; k < 4; ++k) diff = std::max(diff, static_cast<double>(std::abs(a[k] - b[k])));
-                d.maxAll = std::max(d.maxAll, diff);
-                bool edge = false;
-                for (int dr = -1; dr <= 1 && !edge; ++dr)
-                    for (int dc = -1; dc <= 1 && !edge; ++dc) {
-                        const int rr = std::clamp(r + dr, 0, n - 1), cc = std::clamp(c + dc, 0, n - 1);
-                        if (std::abs(cpu.texel(face, cc, rr).w - a.w) > 1e-6f) edge = true;
-                    }
-                if (edge) continue;
-                d.maxAwayFromEdges = std::max(d.maxAwayFromEdges, diff);
-                if (diff > 1.0 / 255.0) ++d.overTolerance;
-            }
-    return d;
-}
 
 struct CubeCase {
     const char* name;
@@ -171,15 +142,6 @@ TEST(GpuCube, RebuildsOnlyWhenInputsChange) {
 
 // [SECTION] incremental mask uploads
 
-// How many elements of two equally long buffers differ (all of them when the sizes do).
-template <typename T>
-std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
-    if (a.size() != b.size()) return std::max(a.size(), b.size());
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (!(a[i] == b[i])) ++n;
-    return n;
-}
 
 // Editing one of four layers uploads that layer's rows alone while they fit the rows the
 // atlas keeps for it, lays the atlas out anew when they don't, and either way the frame

@@ -16,6 +16,7 @@
 #include "glint/bake/layer_ops.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
+#include "layer_op_builders.hpp"
 #include "render_test_support.hpp"
 #include "test_support.hpp"
 
@@ -23,43 +24,17 @@ namespace glint {
 namespace {
 
 using test::glContext;
+using test::compareCubes;
+using test::CubeDiff;
+using test::differing;
+using glint::test::rotateOp;
+using glint::test::scaleOp;
+using glint::test::splitOp;
+using glint::test::squareOp;
+using glint::test::translateOp;
 
 // [SECTION] cube map parity (as tests/unit/test_render.cpp)
 
-struct CubeDiff {
-    double maxAll = 0.0;
-    double maxAwayFromEdges = 0.0;
-    std::size_t overTolerance = 0;   // texels away from edges with a difference > 1/255
-    std::size_t covered = 0;         // texels with some highlight
-};
-
-// A texel is on a shape edge when the CPU alpha in its 3x3 neighbourhood (same face)
-// is not all equal. Texels marked in `skip` (face-major, as the image) are left out.
-CubeDiff compareCubes(const CubeMapImage& cpu, const CubeMapImage& gpu, const std::vector<bool>& skip = {}) {
-    CubeDiff d;
-    const int n = cpu.size;
-    for (int f = 0; f < 6; ++f)
-        for (int r = 0; r < n; ++r)
-            for (int c = 0; c < n; ++c) {
-                const auto face = static_cast<CubeFace>(f);
-                const glm::vec4 a = cpu.texel(face, c, r), b = gpu.texel(face, c, r);
-                if (a.w > 0.0f) ++d.covered;
-                if (!skip.empty() && skip[static_cast<std::size_t>((f * n + r) * n + c)]) continue;
-                double diff = 0.0;
-                for (int k = 0; k < 4; ++k) diff = std::max(diff, static_cast<double>(std::abs(a[k] - b[k])));
-                d.maxAll = std::max(d.maxAll, diff);
-                bool edge = false;
-                for (int dr = -1; dr <= 1 && !edge; ++dr)
-                    for (int dc = -1; dc <= 1 && !edge; ++dc) {
-                        const int rr = std::clamp(r + dr, 0, n - 1), cc = std::clamp(c + dc, 0, n - 1);
-                        if (std::abs(cpu.texel(face, cc, rr).w - a.w) > 1e-6f) edge = true;
-                    }
-                if (edge) continue;
-                d.maxAwayFromEdges = std::max(d.maxAwayFromEdges, diff);
-                if (diff > 1.0 / 255.0) ++d.overTolerance;
-            }
-    return d;
-}
 
 // A split cuts a layer with a hard edge: a texel whose direction lies within float error
 // of the gap's edge may fall on either side on the GPU and on the CPU (their (u, v) of a
@@ -117,15 +92,6 @@ std::size_t texelsChanged(const CubeMapImage& a, const CubeMapImage& b) {
     return n;
 }
 
-// How many elements of two equally long buffers differ (all of them when the sizes do).
-template <typename T>
-std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
-    if (a.size() != b.size()) return std::max(a.size(), b.size());
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (!(a[i] == b[i])) ++n;
-    return n;
-}
 
 // [SECTION] shapes and operations
 
@@ -139,41 +105,6 @@ Outline ellipse(glm::dvec2 centre, double ru, double rv, int count = 10) {
     return o;
 }
 
-LayerOp translate(double du, double dv) {
-    LayerOp op;
-    op.kind = LayerOpKind::Translate;
-    op.offset = {du, dv};
-    return op;
-}
-LayerOp rotate(glm::dvec2 pivot, double angle) {
-    LayerOp op;
-    op.kind = LayerOpKind::Rotate;
-    op.pivot = pivot;
-    op.angle = angle;
-    return op;
-}
-LayerOp scale(glm::dvec2 pivot, double angle, double s) {
-    LayerOp op;
-    op.kind = LayerOpKind::Scale;
-    op.pivot = pivot;
-    op.angle = angle;
-    op.scale = s;
-    return op;
-}
-LayerOp split(glm::dvec2 pivot, double angle, double gap) {
-    LayerOp op;
-    op.kind = LayerOpKind::Split;
-    op.pivot = pivot;
-    op.angle = angle;
-    op.gap = gap;
-    return op;
-}
-LayerOp square(double amount) {
-    LayerOp op;
-    op.kind = LayerOpKind::Square;
-    op.amount = amount;
-    return op;
-}
 
 LayerSpec layerOf(Shape shape, std::vector<LayerOp> ops, glm::dvec3 color = {0.9, 0.75, 0.55},
                   BlendMode blend = BlendMode::Add, double softness = 0.004) {
@@ -249,16 +180,16 @@ TEST(GpuOps, EveryOperationMatchesCpuBake) {
         c.scene = offAxis();
         cases.push_back(std::move(c));
     };
-    add("translate (0.11, -0.07)", {translate(0.11, -0.07)});
-    add("translate (-0.37, 0.2)", {translate(-0.37, 0.2)});
-    add("rotate 30", {rotate(p, 30.0)});
-    add("rotate -75", {rotate(p, -75.0)});
-    add("scale 1.8 at 20", {scale(p, 20.0, 1.8)});
-    add("scale 0.45 at 100", {scale(p, 100.0, 0.45)});
-    add("split 0.05 at 10", {split(p, 10.0, 0.05)});
-    add("split 0.12 at 80", {split(p, 80.0, 0.12)});
-    add("square 1", {square(1.0)});
-    add("square 0.5", {square(0.5)});
+    add("translate (0.11, -0.07)", {translateOp(0.11, -0.07)});
+    add("translate (-0.37, 0.2)", {translateOp(-0.37, 0.2)});
+    add("rotate 30", {rotateOp(p, 30.0)});
+    add("rotate -75", {rotateOp(p, -75.0)});
+    add("scale 1.8 at 20", {scaleOp(p, 20.0, 1.8)});
+    add("scale 0.45 at 100", {scaleOp(p, 100.0, 0.45)});
+    add("split 0.05 at 10", {splitOp(p, 10.0, 0.05)});
+    add("split 0.12 at 80", {splitOp(p, 80.0, 0.12)});
+    add("square 1", {squareOp(1.0)});
+    add("square 0.5", {squareOp(0.5)});
     expectCasesMatchCpu(cases, 64);
 }
 
@@ -271,10 +202,10 @@ TEST(GpuOps, BlendModesOfOverlappingLayersMatchCpuBake) {
     for (const BlendMode mode : {BlendMode::Add, BlendMode::Screen, BlendMode::Over}) {
         OpsCase c;
         c.name = "second layer " + std::string(blendModeName(mode));
-        c.sphere.layers.push_back(layerOf(Shape{{ellipse({0.48, 0.52}, 0.08, 0.07)}}, {rotate({0.48, 0.52}, 25.0)},
+        c.sphere.layers.push_back(layerOf(Shape{{ellipse({0.48, 0.52}, 0.08, 0.07)}}, {rotateOp({0.48, 0.52}, 25.0)},
                                           {0.9, 0.5, 0.2}, BlendMode::Add, 0.02));
         c.sphere.layers.push_back(layerOf(Shape{{ellipse({0.53, 0.55}, 0.06, 0.1)}},
-                                          {translate(-0.02, 0.01), split({0.53, 0.55}, 60.0, 0.04)}, {0.3, 0.6, 1.0}, mode, 0.02));
+                                          {translateOp(-0.02, 0.01), splitOp({0.53, 0.55}, 60.0, 0.04)}, {0.3, 0.6, 1.0}, mode, 0.02));
         c.scene = offAxis();
         cases.push_back(std::move(c));
     }
@@ -293,11 +224,11 @@ TEST(GpuOps, ShapeAndPivotAcrossTheSeamMatchCpuBake) {
         c.scene.eye = {-1.0, 0.6, -4.5};   // from behind: du about half a turn
         cases.push_back(std::move(c));
     };
-    add("rotate 40 about u = 0.99", {rotate({0.99, 0.52}, 40.0)});
-    add("scale 1.7 along u about u = 0", {scale({0.0, 0.5}, 0.0, 1.7)});
-    add("split across the seam", {split({1.0, 0.5}, 90.0, 0.05)});
-    add("square 1", {square(1.0)});
-    add("rotate about u = 0.02, then square", {rotate({0.02, 0.48}, -30.0), square(0.8)});
+    add("rotate 40 about u = 0.99", {rotateOp({0.99, 0.52}, 40.0)});
+    add("scale 1.7 along u about u = 0", {scaleOp({0.0, 0.5}, 0.0, 1.7)});
+    add("split across the seam", {splitOp({1.0, 0.5}, 90.0, 0.05)});
+    add("square 1", {squareOp(1.0)});
+    add("rotate about u = 0.02, then square", {rotateOp({0.02, 0.48}, -30.0), squareOp(0.8)});
     expectCasesMatchCpu(cases, 64);
 }
 
@@ -308,7 +239,7 @@ TEST(GpuOps, DvAtItsLimitsMatchesCpuBake) {
     for (const bool top : {true, false}) {
         OpsCase c;
         c.name = top ? "dv at dv_max" : "dv at dv_min";
-        LayerSpec l = layerOf(Shape{{ellipse({0.5, 0.5}, 0.07, 0.06)}}, {rotate({0.5, 0.5}, 35.0), square(0.7)});
+        LayerSpec l = layerOf(Shape{{ellipse({0.5, 0.5}, 0.07, 0.06)}}, {rotateOp({0.5, 0.5}, 35.0), squareOp(0.7)});
         l.motion.betaView = 1.5;
         l.motion.dvMin = -0.08;
         l.motion.dvMax = 0.06;
@@ -328,7 +259,7 @@ TEST(GpuOps, ChainsMatchCpuBake) {
         OpsCase c;
         c.name = "rotate then split";
         c.sphere.layers.push_back(
-            layerOf(Shape{{ellipse({0.5, 0.6}, 0.1, 0.05)}}, {rotate({0.5, 0.6}, 35.0), split({0.5, 0.6}, 35.0 + 90.0, 0.04)}));
+            layerOf(Shape{{ellipse({0.5, 0.6}, 0.1, 0.05)}}, {rotateOp({0.5, 0.6}, 35.0), splitOp({0.5, 0.6}, 35.0 + 90.0, 0.04)}));
         c.scene = offAxis();
         cases.push_back(std::move(c));
     }
@@ -336,8 +267,8 @@ TEST(GpuOps, ChainsMatchCpuBake) {
         OpsCase c;
         c.name = "all five";
         c.sphere.layers.push_back(layerOf(Shape{{ellipse({0.45, 0.5}, 0.06, 0.08)}},
-                                          {translate(0.05, 0.02), rotate({0.5, 0.52}, -20.0), scale({0.5, 0.52}, 30.0, 1.6),
-                                           split({0.5, 0.52}, 0.0, 0.03), square(0.6)}));
+                                          {translateOp(0.05, 0.02), rotateOp({0.5, 0.52}, -20.0), scaleOp({0.5, 0.52}, 30.0, 1.6),
+                                           splitOp({0.5, 0.52}, 0.0, 0.03), squareOp(0.6)}));
         c.scene = offAxis();
         cases.push_back(std::move(c));
     }
@@ -352,8 +283,8 @@ TEST(GpuOps, DisplacedLayerMatchesCpuBake) {
     o.points[0].weight = 0.3;
     o.points[3].weight = 1.6;
     std::vector<OpsCase> cases;
-    for (const auto& [name, ops] : {std::pair<std::string, std::vector<LayerOp>>{"rotate, square", {rotate({0.5, 0.55}, 50.0), square(0.9)}},
-                                    {"scale, split", {scale({0.5, 0.55}, 60.0, 1.5), split({0.5, 0.55}, 0.0, 0.03)}}}) {
+    for (const auto& [name, ops] : {std::pair<std::string, std::vector<LayerOp>>{"rotate, square", {rotateOp({0.5, 0.55}, 50.0), squareOp(0.9)}},
+                                    {"scale, split", {scaleOp({0.5, 0.55}, 60.0, 1.5), splitOp({0.5, 0.55}, 0.0, 0.03)}}}) {
         OpsCase c;
         c.name = name;
         c.sphere.layers.push_back(layerOf(Shape{{o}}, ops));
@@ -377,11 +308,11 @@ TEST(GpuOps, SixteenLayersOfSixteenOperationsMatchCpuBake) {
         std::vector<LayerOp> ops;
         for (int k = 0; k < 16; ++k) {
             switch ((i + k) % 5) {
-                case 0: ops.push_back(translate(0.002 * (1 + i % 3), 0.001 * (k % 4))); break;
-                case 1: ops.push_back(rotate(centre, 2.0 + i + k)); break;
-                case 2: ops.push_back(scale(centre, 10.0 * k, 1.0 + 0.01 * (i + 1))); break;
-                case 3: ops.push_back(split(centre, 15.0 * i, 0.001 * (1 + k % 3))); break;
-                default: ops.push_back(square(0.05 * (1 + i % 4))); break;
+                case 0: ops.push_back(translateOp(0.002 * (1 + i % 3), 0.001 * (k % 4))); break;
+                case 1: ops.push_back(rotateOp(centre, 2.0 + i + k)); break;
+                case 2: ops.push_back(scaleOp(centre, 10.0 * k, 1.0 + 0.01 * (i + 1))); break;
+                case 3: ops.push_back(splitOp(centre, 15.0 * i, 0.001 * (1 + k % 3))); break;
+                default: ops.push_back(squareOp(0.05 * (1 + i % 4))); break;
             }
         }
         c.sphere.layers.push_back(layerOf(Shape{{ellipse(centre, 0.025, 0.03, 8)}}, std::move(ops),
@@ -406,8 +337,8 @@ TEST(GpuOps, DirectLookupEqualsCubeMapWithinFiltering) {
     glContext();
     const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
     const std::vector<std::pair<std::string, std::vector<LayerOp>>> cases{
-        {"rotate then split", {rotate({0.5, 0.64}, 12.0), split({0.5, 0.64}, 100.0, 0.04)}},
-        {"scale, square, translate", {scale({0.5, 0.64}, 90.0, 2.2), square(0.7), translate(0.03, -0.02)}},
+        {"rotate then split", {rotateOp({0.5, 0.64}, 12.0), splitOp({0.5, 0.64}, 100.0, 0.04)}},
+        {"scale, square, translate", {scaleOp({0.5, 0.64}, 90.0, 2.2), squareOp(0.7), translateOp(0.03, -0.02)}},
     };
     render::Renderer renderer;
     renderer.setMesh(preset.mesh);
@@ -463,7 +394,7 @@ TEST(GpuOps, EditingAnOperationUploadsNoMaskRows) {
         render::Renderer renderer;
         renderer.setMesh(preset.mesh);
         render::OffscreenTarget target(w, h);
-        render::FrameInputs f = ringWith(preset, {rotate({0.5, 0.64}, 10.0), split({0.5, 0.64}, 90.0, 0.03)});
+        render::FrameInputs f = ringWith(preset, {rotateOp({0.5, 0.64}, 10.0), splitOp({0.5, 0.64}, 90.0, 0.03)});
         renderer.render(f, s, target.target());
         EXPECT_EQ(renderer.lastFrameStats().masksUploaded, 1);
         render::Rgba8Image before = target.read();
@@ -483,7 +414,7 @@ TEST(GpuOps, EditingAnOperationUploadsNoMaskRows) {
         expectEdit("the turn");
         f.sphere.layers[0].ops[1].gap = 0.06;
         expectEdit("the gap");
-        f.sphere.layers[0].ops.push_back(square(0.8));
+        f.sphere.layers[0].ops.push_back(squareOp(0.8));
         expectEdit("an operation added");
         f.sphere.layers[0].ops.erase(f.sphere.layers[0].ops.begin());
         expectEdit("an operation removed");
