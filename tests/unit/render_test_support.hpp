@@ -190,4 +190,33 @@ std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
     return n;
 }
 
+
+// The frame with the cube-map lookup against the frame with the direct lookup, same
+// inputs: the mean difference per 8-bit channel and the channels over 3 levels apart.
+struct LookupDiff {
+    double mean = 0.0;
+    int over = 0;
+    std::size_t channels = 0;
+};
+inline LookupDiff cubeAgainstDirect(render::Renderer& renderer, const render::FrameInputs& in,
+                                    render::OffscreenTarget& target) {
+    render::RenderSettings s;
+    s.cubeSize = 512;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image cube = target.read();
+    s.lookup = render::HighlightLookup::Direct;
+    renderer.render(in, s, target.target());
+    const render::Rgba8Image direct = target.read();
+    LookupDiff d;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < cube.rgba.size(); ++i) {
+        const int x = std::abs(int(cube.rgba[i]) - int(direct.rgba[i]));
+        sum += x;
+        if (x > 3) ++d.over;
+    }
+    d.channels = cube.rgba.size();
+    d.mean = sum / static_cast<double>(d.channels);
+    return d;
+}
+
 }  // namespace glint::test

@@ -405,23 +405,10 @@ TEST(GpuFrame, DirectLookupEqualsCubeMapWithinFiltering) {
     render::Renderer renderer;
     renderer.setMesh(preset.mesh);
     render::OffscreenTarget target(200, 150);
-    render::RenderSettings s;
-    s.cubeSize = 512;
-    renderer.render(in, s, target.target());
-    const render::Rgba8Image cube = target.read();
-    s.lookup = render::HighlightLookup::Direct;
-    renderer.render(in, s, target.target());
-    const render::Rgba8Image direct = target.read();
-    int over = 0;
-    double sum = 0.0;
-    for (std::size_t i = 0; i < cube.rgba.size(); ++i) {
-        const int d = std::abs(int(cube.rgba[i]) - int(direct.rgba[i]));
-        sum += d;
-        if (d > 3) ++over;
-    }
-    EXPECT_LT(sum / static_cast<double>(cube.rgba.size()), 0.05);
+    const test::LookupDiff d = test::cubeAgainstDirect(renderer, in, target);
+    EXPECT_LT(d.mean, 0.05);
     // Only pixels on highlight edges differ by more than 3 levels.
-    EXPECT_LT(over, static_cast<int>(cube.rgba.size() / 4 / 200));
+    EXPECT_LT(d.over, static_cast<int>(d.channels / 4 / 200));
 }
 
 TEST(GpuFrame, DebugViewsShowTheirVectors) {

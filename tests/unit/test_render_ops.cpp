@@ -346,24 +346,15 @@ TEST(GpuOps, DirectLookupEqualsCubeMapWithinFiltering) {
     for (const auto& [name, ops] : cases) {
         SCOPED_TRACE(name);
         const render::FrameInputs in = ringWith(preset, ops);
+        const test::LookupDiff d = test::cubeAgainstDirect(renderer, in, target);
+        EXPECT_LT(d.mean, 0.05);
+        EXPECT_LT(d.over, static_cast<int>(d.channels / 4 / 200));
+        ::testing::Test::RecordProperty(name + ": mean", std::to_string(d.mean));
+        ::testing::Test::RecordProperty(name + ": over 3", d.over);
         render::RenderSettings s;
         s.cubeSize = 512;
-        renderer.render(in, s, target.target());
-        const render::Rgba8Image cube = target.read();
         s.lookup = render::HighlightLookup::Direct;
-        renderer.render(in, s, target.target());
         const render::Rgba8Image direct = target.read();
-        int over = 0;
-        double sum = 0.0;
-        for (std::size_t i = 0; i < cube.rgba.size(); ++i) {
-            const int d = std::abs(int(cube.rgba[i]) - int(direct.rgba[i]));
-            sum += d;
-            if (d > 3) ++over;
-        }
-        EXPECT_LT(sum / static_cast<double>(cube.rgba.size()), 0.05);
-        EXPECT_LT(over, static_cast<int>(cube.rgba.size() / 4 / 200));
-        ::testing::Test::RecordProperty(name + ": mean", std::to_string(sum / static_cast<double>(cube.rgba.size())));
-        ::testing::Test::RecordProperty(name + ": over 3", over);
         // The operations show in the frame.
         renderer.render(ringWith(preset, {}), s, target.target());
         EXPECT_GT(differing(target.read().rgba, direct.rgba), 50u);
