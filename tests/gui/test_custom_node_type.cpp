@@ -122,5 +122,5 @@ private slots:
     }
 };
 
-QTEST_MAIN(CustomNodeTypeTest)
+GLINT_GUI_TEST_MAIN(CustomNodeTypeTest)
 #include "test_custom_node_type.moc"
