@@ -126,8 +126,8 @@ TEST(AnimationChannels, ListsEveryNumericScalar) {
     const Document d = chain();
     const auto hl = d.channels("a");
     for (const char* c : {"alpha_view", "alpha_light", "beta_view", "beta_light", "dv_min", "dv_max", "intensity",
-                          "softness", "color.r", "color.g", "color.b", "shape[0].points[0].u", "shape[0].points[3].v",
-                          "shape[0].points[3].weight"}) {
+                          "softness", "color.r", "color.g", "color.b", "shape#1.u", "shape#4.v",   // points by id
+                          "shape#4.weight"}) {
         EXPECT_NE(std::find(hl.begin(), hl.end(), c), hl.end()) << c;
     }
     EXPECT_EQ(std::find(hl.begin(), hl.end(), "blend"), hl.end());
@@ -202,8 +202,8 @@ TEST(AnimationChannels, SetGetKeyAndRemoveCurves) {
         d.setParam("a", "shape", tri);
     });
     EXPECT_EQ(r.where, "a.shape");
-    EXPECT_THAT(r.message, HasSubstr("'shape[0].points[3].u'"));
-    EXPECT_THAT(refusal([&] { d.resetParam("a", "shape"); }).message, HasSubstr("remove or move its curve"));
+    EXPECT_THAT(r.message, HasSubstr("point #4 is animated ('shape#4.u')"));
+    EXPECT_THAT(refusal([&] { d.resetParam("a", "shape"); }).message, HasSubstr("remove its curves first"));
     d.setFps(30);
     EXPECT_EQ(d.fps(), 30.0);
     EXPECT_THAT(refusal([&] { d.setFps(0.0); }).message, HasSubstr("fps must be"));

@@ -320,11 +320,11 @@ TEST(PresetErrors, FormatAndVersion) {
     EXPECT_TRUE(only(problemsOf(j), "format", "expected a string, got number"));
     j = minimalJson();
     j.erase("version");
-    EXPECT_TRUE(only(problemsOf(j), "version", "missing field 'version' (supported versions: 1, 2)"));
+    EXPECT_TRUE(only(problemsOf(j), "version", "missing field 'version' (supported versions: 1, 2, 3)"));
     j["version"] = "1";
     EXPECT_TRUE(only(problemsOf(j), "version", "expected an integer, got string"));
     const fs::path path = presetData() / "bad_version.json";
-    EXPECT_TRUE(only(validatePreset(path), "version", "unsupported version 7 (supported versions: 1, 2)", path.string()));
+    EXPECT_TRUE(only(validatePreset(path), "version", "unsupported version 7 (supported versions: 1, 2, 3)", path.string()));
 }
 
 TEST(PresetErrors, WrongTypes) {

@@ -69,11 +69,9 @@ std::vector<std::string> nodeChannelNames(const NodeType& type, const Shape* sha
                 break;
             case ParamKind::Shape:
                 if (p.name != "shape" || !shape) break;
-                for (std::size_t i = 0; i < shape->outlines.size(); ++i) {
-                    for (std::size_t j = 0; j < shape->outlines[i].points.size(); ++j) {
-                        for (const char* f : kPointFields) {
-                            out.push_back(p.name + "[" + std::to_string(i) + "].points[" + std::to_string(j) + "]." + f);
-                        }
+                for (const auto& o : shape->outlines) {
+                    for (const auto& pt : o.points) {
+                        for (int f = 0; f < 3; ++f) out.push_back(pointChannelName(p.name, pt.id, f));
                     }
                 }
                 break;
@@ -95,6 +93,57 @@ std::vector<std::string> suggestedNames(const NodeType& type, const Shape* shape
 }
 }  // namespace
 
+std::string pointChannelName(std::string_view param, std::uint32_t id, int field) {
+    return std::string(param) + "#" + std::to_string(id) + "." + kPointFields[field];
+}
+
+std::string canonicalName(const NodeChannel& c, std::string_view channel) {
+    if (c.part != NodeChannel::Part::Point) return std::string(channel);
+    return pointChannelName(c.spec->name, c.pointId, c.index);
+}
+
+std::string positionalName(const NodeChannel& c) {
+    return c.spec->name + "[" + std::to_string(c.outline) + "].points[" + std::to_string(c.point) + "]." +
+           kPointFields[c.index];
+}
+
+namespace {
+// "shape#<id>.<field>": `rest` starts at '#'.
+std::optional<NodeChannel> resolvePointById(const NodeType& type, const ParamSpec& spec, const Shape* shape,
+                                            std::string_view channel, std::string_view rest, std::string* why) {
+    auto fail = [&](std::string message) -> std::optional<NodeChannel> {
+        if (why) *why = std::move(message);
+        return std::nullopt;
+    };
+    rest.remove_prefix(1);
+    const auto dot = rest.find('.');
+    std::uint32_t id = 0;
+    const std::string_view digits = rest.substr(0, dot);
+    const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+    int field = -1;
+    if (dot != std::string_view::npos) {
+        for (int k = 0; k < 3; ++k) {
+            if (rest.substr(dot + 1) == kPointFields[k]) field = k;
+        }
+    }
+    if (digits.empty() || res.ec != std::errc() || res.ptr != digits.data() + digits.size() || id == 0 || field < 0) {
+        return fail("'" + std::string(channel) + "': shape points are animated as " + spec.name + "#<point id>.u, .v or " +
+                    ".weight (or by place, " + spec.name + "[outline].points[point].u)" +
+                    closestName(channel, suggestedNames(type, shape)));
+    }
+    const auto at = shape ? findPoint(*shape, id) : std::nullopt;
+    if (!at) return fail("'" + std::string(channel) + "': the shape has no point with id " + std::to_string(id));
+    NodeChannel c;
+    c.spec = &spec;
+    c.part = NodeChannel::Part::Point;
+    c.index = field;
+    c.outline = at->first;
+    c.point = at->second;
+    c.pointId = id;
+    return c;
+}
+}  // namespace
+
 std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& node, const Shape* shape,
                                               std::string_view channel, std::string* why) {
     auto fail = [&](std::string message) -> std::optional<NodeChannel> {
@@ -105,7 +154,7 @@ std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& 
         return fail(type.name + " has no channel '" + std::string(channel) + "'" +
                     closestName(channel, suggestedNames(type, shape)));
     };
-    const auto cut = channel.find_first_of(".[");
+    const auto cut = channel.find_first_of(".[#");
     const std::string_view name = channel.substr(0, cut);
     std::string_view rest = cut == std::string_view::npos ? std::string_view() : channel.substr(cut);
     const ParamSpec* spec = type.param(name);
@@ -133,6 +182,7 @@ std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& 
         }
         case ParamKind::Shape: {
             c.part = NodeChannel::Part::Point;
+            if (!rest.empty() && rest.front() == '#') return resolvePointById(type, *spec, shape, channel, rest, why);
             const auto outline = readIndex(rest);
             constexpr std::string_view kPoints = ".points";
             bool ok = outline.has_value() && rest.substr(0, kPoints.size()) == kPoints;
@@ -160,6 +210,7 @@ std::optional<NodeChannel> resolveNodeChannel(const NodeType& type, const Node& 
             c.index = field;
             c.outline = *outline;
             c.point = *point;
+            c.pointId = shape->outlines[*outline].points[*point].id;
             return c;
         }
     }

@@ -2,6 +2,7 @@
 // Internal: channel names of nodes and of the scene, and where their values live
 // (shared by the document, the evaluator and the preset reader).
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -38,9 +39,20 @@ struct NodeChannel {
     const ParamSpec* spec = nullptr;
     enum class Part { Whole, Component, Point } part = Part::Whole;
     int index = 0;             // Component: 0..2 (x/y/z or r/g/b); Point: 0 u, 1 v, 2 weight
-    std::size_t outline = 0;   // Point only
+    std::size_t outline = 0;   // Point only: where the point is in the shape now,
     std::size_t point = 0;
+    std::uint32_t pointId = 0;   // and its id (what the channel's name refers to)
 };
+
+// The name a point channel is stored under: "shape#7.u" (param, point id, field 0 u,
+// 1 v, 2 weight); docs/animation.md, "Point ids".
+std::string pointChannelName(std::string_view param, std::uint32_t id, int field);
+// The name the document keeps a resolved channel under: point channels by id (a name
+// given by position, "shape[0].points[3].u", becomes "shape#<id>.u"), others unchanged.
+std::string canonicalName(const NodeChannel& c, std::string_view channel);
+// The positional name of a point channel in `shape` ("shape[0].points[3].u"), for presets
+// whose shapes need no ids.
+std::string positionalName(const NodeChannel& c);
 
 // The channel, or why it isn't one (`why` gets the reason, with the closest name).
 // `shape` is the node's current value of its shape parameter, if it has one.

@@ -18,6 +18,9 @@ namespace {
 }
 
 std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string channelWhere(std::string_view owner, std::string_view channel) {
+    return (owner.empty() ? std::string("scene") : std::string(owner)) + "." + std::string(channel);
+}
 
 std::string portList(const std::vector<PortSpec>& ports) {
     if (ports.empty()) return "none";
@@ -162,6 +165,7 @@ std::optional<std::string> Document::checkParam(std::string_view nodeId, std::st
 }
 
 void Document::setParam(std::string_view nodeId, std::string_view paramName, ParamValue value) {
+    if (auto* shape = std::get_if<Shape>(&value)) assignPointIds(*shape);
     if (auto why = checkParam(nodeId, paramName, value)) {
         refuse(std::string(nodeId) + "." + std::string(paramName), *why);
     }
@@ -182,9 +186,12 @@ void Document::setParams(std::string_view nodeId,
         const NodeType* t = registry_->find(node.type);
         const ParamSpec* spec = t ? t->param(paramName) : nullptr;
         if (!spec) refuse(std::string(nodeId) + "." + paramName, node.type + " has no parameter " + ticked(paramName));
-        node.params.insert_or_assign(paramName, value);
+        ParamValue v = value;
+        if (auto* shape = std::get_if<Shape>(&v)) assignPointIds(*shape);
+        node.params.insert_or_assign(paramName, std::move(v));
     }
-    for (const auto& [paramName, value] : values) {
+    for (const auto& [paramName, given] : values) {
+        const ParamValue& value = node.params.find(paramName)->second;
         if (auto why = trial.checkParam(nodeId, paramName, value)) {
             refuse(std::string(nodeId) + "." + paramName, *why);
         }
@@ -209,13 +216,83 @@ void Document::checkShapeCurves(const Node& node, const ParamValue& shape) const
     const NodeType* t = registry_->find(node.type);
     const Shape* s = std::get_if<Shape>(&shape);
     if (!t || !s) return;
+    // Curves refer to points by id (docs/animation.md, "Point ids"): a point whose id is
+    // gone with curves on it would lose its animation.
+    // (Stored names are "shape#<id>.<field>": the point is the part before the field.)
+    std::map<std::string, std::vector<std::string>> lost;
     for (const auto& [channel, c] : node.animation) {
-        std::string why;
-        if (!detail::resolveNodeChannel(*t, node, s, channel, &why)) {
-            refuse(node.id + ".shape", "the new shape has no point for the animated channel '" + channel +
-                                           "' (" + why + "); remove or move its curve first");
+        if (!detail::resolveNodeChannel(*t, node, s, channel, nullptr)) {
+            lost[channel.substr(0, channel.rfind('.'))].push_back("'" + channel + "'");
         }
     }
+    if (lost.empty()) return;
+    const auto& [point, names] = *lost.begin();
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    const auto hash = point.find('#');
+    const std::string which = hash == std::string::npos ? point : "point #" + point.substr(hash + 1);
+    refuse(node.id + ".shape", which + " is animated (" + list +
+                                   "): deleting it would lose its animation; remove its curves first");
+}
+
+std::string Document::canonicalChannel(std::string_view owner, std::string_view channel) const {
+    if (owner.empty()) return std::string(channel);
+    const Node* n = findNode(owner);
+    const NodeType* t = n ? registry_->find(n->type) : nullptr;
+    if (!t) return std::string(channel);
+    const auto ch = detail::resolveNodeChannel(*t, *n, detail::currentShape(*t, *n), channel, nullptr);
+    return ch ? detail::canonicalName(*ch, channel) : std::string(channel);
+}
+
+std::optional<Shape> Document::shapeAt(std::string_view nodeId, double at) const {
+    const Node* n = findNode(nodeId);
+    const NodeType* t = n ? registry_->find(n->type) : nullptr;
+    const Shape* s = t ? detail::currentShape(*t, *n) : nullptr;
+    if (!s) return std::nullopt;
+    ParamValue v = *s;
+    for (const auto& [channel, c] : n->animation) {
+        const auto ch = detail::resolveNodeChannel(*t, *n, s, channel, nullptr);
+        if (!ch || ch->part != detail::NodeChannel::Part::Point) continue;
+        if (double* x = detail::slot(v, *ch)) *x = c.evaluate(at);
+    }
+    return std::get<Shape>(std::move(v));
+}
+
+void Document::setStaticValues(std::string_view owner, const std::vector<std::pair<std::string, double>>& values,
+                               const std::optional<glm::dvec3>& unsetVector) {
+    if (values.empty()) return;
+    if (owner.empty()) {
+        Scene s = scene;
+        for (const auto& [channel, value] : values) {
+            double* x = detail::sceneSlot(s, channel);
+            if (!x) refuse(channelWhere(owner, channel), detail::sceneChannelProblem(scene, channel));
+            if (auto why = detail::checkSceneValue(channel, value)) refuse(channelWhere(owner, channel), *why);
+            *x = value;
+        }
+        scene = std::move(s);
+        return;
+    }
+    const Node* n = findNode(owner);
+    if (!n) refuse(std::string(owner), "no node " + ticked(owner));
+    const NodeType* t = registry_->find(n->type);
+    if (!t) refuse(std::string(owner), "unknown node type " + ticked(n->type));
+    std::map<std::string, ParamValue, std::less<>> changed;
+    for (const auto& [channel, value] : values) {
+        std::string why;
+        const auto ch = detail::resolveNodeChannel(*t, *n, detail::currentShape(*t, *n), channel, &why);
+        if (!ch) refuse(channelWhere(owner, channel), why);
+        auto it = changed.find(ch->spec->name);
+        if (it == changed.end()) {
+            auto cur = param(owner, ch->spec->name);
+            if (!cur && ch->part == detail::NodeChannel::Part::Component && unsetVector) cur = ParamValue{*unsetVector};
+            if (!cur) refuse(channelWhere(owner, channel), ch->spec->name + " is not set, so it has no static value");
+            it = changed.emplace(ch->spec->name, std::move(*cur)).first;
+        }
+        double* x = detail::slot(it->second, *ch);
+        if (!x) refuse(channelWhere(owner, channel), "not a scalar of " + ch->spec->name);
+        *x = value;
+    }
+    setParams(owner, changed);
 }
 
 // --- time ------------------------------------------------------------------------------
@@ -269,11 +346,6 @@ FrameRange Document::frameRange() const {
 
 // --- animation channels ----------------------------------------------------------------
 
-namespace {
-std::string channelWhere(std::string_view owner, std::string_view channel) {
-    return (owner.empty() ? std::string("scene") : std::string(owner)) + "." + std::string(channel);
-}
-}  // namespace
 
 std::vector<std::string> Document::channels(std::string_view owner) const {
     if (owner.empty()) return detail::sceneChannelNames(scene);
@@ -312,7 +384,7 @@ std::map<std::string, Curve, std::less<>>& Document::curvesRef(std::string_view 
 const Curve* Document::curve(std::string_view owner, std::string_view channel) const {
     if (auto why = checkChannel(owner, channel)) refuse(channelWhere(owner, channel), *why);
     const auto& all = curves(owner);
-    auto it = all.find(channel);
+    auto it = all.find(canonicalChannel(owner, channel));
     return it == all.end() ? nullptr : &it->second;
 }
 
@@ -352,12 +424,13 @@ void Document::setCurve(std::string_view owner, std::string_view channel, Curve 
     }
     checkCurveValues(owner, channel, c);
     c.setDefaultValue(0.0);
-    curvesRef(owner).insert_or_assign(std::string(channel), std::move(c));
+    curvesRef(owner).insert_or_assign(canonicalChannel(owner, channel), std::move(c));
 }
 
 bool Document::removeCurve(std::string_view owner, std::string_view channel) {
+    const std::string stored = canonicalChannel(owner, channel);
     auto& all = curvesRef(owner);
-    auto it = all.find(channel);
+    auto it = all.find(stored);
     if (it == all.end()) return false;
     all.erase(it);
     return true;
@@ -404,7 +477,7 @@ std::size_t Document::setKey(std::string_view owner, std::string_view channel, d
     }
     checkCurveValues(owner, channel, c);
     c.setDefaultValue(0.0);
-    curvesRef(owner).insert_or_assign(std::string(channel), std::move(c));
+    curvesRef(owner).insert_or_assign(canonicalChannel(owner, channel), std::move(c));
     return index;
 }
 
@@ -520,7 +593,16 @@ bool Document::operator==(const Document& other) const {
         });
         return v;
     };
-    return canonical(*this) == canonical(other);
+    if (canonical(*this) != canonical(other)) return false;
+    // Shapes compare by geometry; the points' ids are part of the document too.
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        for (const auto& [param, v] : nodes_[i].params) {
+            const auto* a = std::get_if<Shape>(&v);
+            const auto* b = a ? std::get_if<Shape>(&other.nodes_[i].params.find(param)->second) : nullptr;
+            if (a && b && !sameIds(*a, *b)) return false;
+        }
+    }
+    return true;
 }
 
 }  // namespace glint

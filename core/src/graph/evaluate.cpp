@@ -277,10 +277,9 @@ struct Evaluator {
         const Shape* shape = detail::currentShape(*a.type, n);
         for (const auto& [i, j] : a.movedPoints) {
             ControlPoint p = shape->outlines[i].points[j];
-            const std::string prefix = "shape[" + std::to_string(i) + "].points[" + std::to_string(j) + "].";
-            if (const Curve* c = a.curveOf(prefix + "u")) p.uv.x = c->evaluate(t);
-            if (const Curve* c = a.curveOf(prefix + "v")) p.uv.y = c->evaluate(t);
-            if (const Curve* c = a.curveOf(prefix + "weight")) p.weight = c->evaluate(t);
+            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 0))) p.uv.x = c->evaluate(t);
+            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 1))) p.uv.y = c->evaluate(t);
+            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 2))) p.weight = c->evaluate(t);
             ext.add(p);
         }
         const auto animated = [&](std::string_view ch) { return n.animation.contains(ch); };

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "glint/math/shading.hpp"
 #include "glint/math/angles.hpp"
@@ -137,6 +138,17 @@ void checkShape(const Shape& shape, std::vector<ParamProblem>& out) {
                 if (auto m = coordinateProblem(name, c)) out.push_back({pat, *m});
             }
             if (auto m = weightProblem(p.weight)) out.push_back({pat, *m});
+        }
+    }
+    // Point ids are unique within the shape (0: not given yet, docs/animation.md).
+    std::unordered_map<std::uint32_t, std::string> seen;
+    for (std::size_t i = 0; i < shape.outlines.size(); ++i) {
+        for (std::size_t j = 0; j < shape.outlines[i].points.size(); ++j) {
+            const std::uint32_t id = shape.outlines[i].points[j].id;
+            if (id == 0) continue;
+            const std::string pat = "[" + std::to_string(i) + "].points[" + std::to_string(j) + "]";
+            auto [it, fresh] = seen.emplace(id, pat);
+            if (!fresh) out.push_back({pat, "point id " + std::to_string(id) + " is used twice (first at " + it->second + ")"});
         }
     }
 }

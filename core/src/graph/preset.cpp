@@ -40,7 +40,9 @@ constexpr std::string_view kKeyFields[] = {"time", "value", "interpolation", "ta
 constexpr std::string_view kNewIn2[] = {"fps", "frame_range", "animation", "model", "orbit"};
 constexpr std::string_view kLightFields[] = {"type", "position", "direction"};
 constexpr std::string_view kOutlineFields[] = {"points"};
-constexpr std::string_view kPointFields[] = {"u", "v", "smooth", "weight"};
+constexpr std::string_view kPointFields[] = {"id", "u", "v", "smooth", "weight"};
+// The largest point id a preset may give (ids are unsigned 32-bit in memory).
+constexpr long long kMaxPointId = 1000000000;
 
 std::string key(const std::string& path, std::string_view k) {
     return path.empty() ? std::string(k) : path + "." + std::string(k);
@@ -468,6 +470,18 @@ struct Reader {
         if (const Json* f = field(j, "weight")) {
             if (auto w = number(*f, key(path, "weight"))) p.weight = *w;
         }
+        if (const Json* f = field(j, "id")) {
+            if (version < 3) {
+                error(key(path, "id"), "point ids are new in version 3 (write \"version\": 3)");
+            } else if (auto id = integer(*f, key(path, "id"))) {
+                if (*id < 1 || *id > kMaxPointId) {
+                    error(key(path, "id"), "a point id is an integer in [1, " + std::to_string(kMaxPointId) + "], got " +
+                                               std::to_string(*id));
+                } else {
+                    p.id = static_cast<std::uint32_t>(*id);
+                }
+            }
+        }
         if (problemsFound != before) ok = false;
         return p;
     }
@@ -518,7 +532,9 @@ struct Reader {
             }
             s.outlines.push_back(std::move(outline));
         }
-        // Counts and ranges are checked even when some point was malformed.
+        // Points without an id get the next free one (docs/animation.md, "Point ids").
+        assignPointIds(s);
+        // Counts, ranges and duplicate ids are checked even when some point was malformed.
         const std::size_t before = problemsFound;
         ParamSpec spec;
         spec.kind = ParamKind::Shape;
@@ -799,10 +815,20 @@ struct Reader {
             return;
         }
         channelCount += j.size();
+        std::map<std::string, std::string> named;   // stored name -> the name the file used
         for (const auto& [name, cj] : j.items()) {
             const std::string cp = key(path, name);
+            if (version < 3 && name.find('#') != std::string::npos) {
+                error(cp, "channels named by point id are new in version 3 (write \"version\": 3)");
+                continue;
+            }
             if (auto why = doc.checkChannel(owner, name)) {
                 error(cp, *why);
+                continue;
+            }
+            const std::string stored = doc.canonicalChannel(owner, name);
+            if (auto [it, fresh] = named.emplace(stored, name); !fresh) {
+                error(cp, "the same channel as " + ticked(it->second) + " (both are " + ticked(stored) + ")");
                 continue;
             }
             if (auto c = curve(cj, cp, doc, owner, name)) {

@@ -3,6 +3,7 @@
 
 #include "glint/graph/preset.hpp"
 #include "glint/io/file.hpp"
+#include "graph/channels.hpp"
 
 namespace glint {
 
@@ -12,16 +13,25 @@ using Json = nlohmann::ordered_json;
 
 Json vec(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
 
+// True when the shape's point ids must be written: they are not 1, 2, 3, ... in order,
+// which is what the loader gives points without ids (docs/animation.md, "Point ids").
+bool needsIds(const ParamValue& v) {
+    const auto* s = std::get_if<Shape>(&v);
+    return s && !hasSequentialIds(*s);
+}
+
 Json shapeJson(const Shape& shape) {
+    const bool ids = !hasSequentialIds(shape);
     Json outlines = Json::array();
     for (const auto& o : shape.outlines) {
         Json pts = Json::array();
         for (const auto& p : o.points) {
-            if (!p.smooth && p.weight == 1.0) {
+            if (!ids && !p.smooth && p.weight == 1.0) {
                 pts.push_back(Json::array({p.uv.x, p.uv.y}));
                 continue;
             }
             Json obj = Json::object();
+            if (ids) obj["id"] = p.id;
             obj["u"] = p.uv.x;
             obj["v"] = p.uv.y;
             if (p.smooth) obj["smooth"] = true;
@@ -78,6 +88,24 @@ Json animationJson(const std::map<std::string, Curve, std::less<>>& curves, cons
     return o;
 }
 
+// The node's "animation" object. Its curves are named by point id when its shape needs
+// ids, else by place ("shape[0].points[3].u", what version 2 files use), in the order of
+// the node's channels.
+Json nodeAnimationJson(const Document& doc, const Node& n) {
+    const NodeType* type = doc.registry().find(n.type);
+    const Shape* shape = type ? detail::currentShape(*type, n) : nullptr;
+    std::vector<std::string> order = doc.channels(n.id);
+    if (!shape || !hasSequentialIds(*shape)) return animationJson(n.animation, order);
+    const auto presetName = [&](const std::string& name) {
+        const auto ch = detail::resolveNodeChannel(*type, n, shape, name, nullptr);
+        return ch && ch->part == detail::NodeChannel::Part::Point ? detail::positionalName(*ch) : name;
+    };
+    std::map<std::string, Curve, std::less<>> curves;
+    for (const auto& [name, c] : n.animation) curves.emplace(presetName(name), c);
+    for (auto& name : order) name = presetName(name);
+    return animationJson(curves, order);
+}
+
 Json documentJson(const Document& doc) {
     const int version = presetVersionFor(doc);
     Json root = Json::object();
@@ -129,7 +157,7 @@ Json documentJson(const Document& doc) {
             }
         }
         if (!params.empty()) node["params"] = std::move(params);
-        if (!n.animation.empty()) node["animation"] = animationJson(n.animation, doc.channels(n.id));
+        if (!n.animation.empty()) node["animation"] = nodeAnimationJson(doc, n);
         Json inputs = Json::object();
         if (type) {
             for (const auto& in : type->inputs) {
@@ -223,6 +251,11 @@ private:
 }  // namespace
 
 int presetVersionFor(const Document& doc) {
+    for (const auto& n : doc.nodes()) {
+        for (const auto& [name, v] : n.params) {
+            if (needsIds(v)) return 3;
+        }
+    }
     const bool v1 = !doc.isAnimated() && doc.fps() == 24.0 && !doc.explicitFrameRange() &&
                     doc.scene.model == ModelTransform{} && !doc.scene.camera.orbit;
     return v1 ? 1 : 2;

@@ -84,6 +84,43 @@ bool Shape::allWeightsOne() const {
     });
 }
 
+void assignPointIds(Shape& shape) {
+    std::uint32_t next = 0;
+    for (const auto& o : shape.outlines)
+        for (const auto& p : o.points) next = std::max(next, p.id);
+    for (auto& o : shape.outlines)
+        for (auto& p : o.points)
+            if (p.id == 0) p.id = ++next;
+}
+
+bool hasSequentialIds(const Shape& shape) {
+    std::uint32_t expect = 0;
+    for (const auto& o : shape.outlines)
+        for (const auto& p : o.points)
+            if (p.id != ++expect) return false;
+    return true;
+}
+
+bool sameIds(const Shape& a, const Shape& b) {
+    if (a.outlines.size() != b.outlines.size()) return false;
+    for (std::size_t i = 0; i < a.outlines.size(); ++i) {
+        const auto& pa = a.outlines[i].points;
+        const auto& pb = b.outlines[i].points;
+        if (pa.size() != pb.size()) return false;
+        for (std::size_t j = 0; j < pa.size(); ++j)
+            if (pa[j].id != pb[j].id) return false;
+    }
+    return true;
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> findPoint(const Shape& shape, std::uint32_t id) {
+    if (id == 0) return std::nullopt;
+    for (std::size_t i = 0; i < shape.outlines.size(); ++i)
+        for (std::size_t j = 0; j < shape.outlines[i].points.size(); ++j)
+            if (shape.outlines[i].points[j].id == id) return std::pair{i, j};
+    return std::nullopt;
+}
+
 Shape displaceShape(const Shape& shape, const glm::dvec2& offset) {
     Shape out = shape;
     for (Outline& o : out.outlines) {

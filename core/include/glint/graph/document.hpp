@@ -6,7 +6,7 @@
 // that pass their specs.
 //
 // Animation (docs/animation.md): every numeric scalar of a node or of the scene is a
-// *channel* with a name ("alpha_view", "color.r", "center.x", "shape[0].points[3].u",
+// *channel* with a name ("alpha_view", "color.r", "center.x", "shape#7.u" (point id 7),
 // "camera.orbit.azimuth", "model.rotation.y"); an animated channel has one glint::Curve,
 // stored by its owner (Node::animation, Scene::animation) under that name. Unanimated
 // channels keep their static value. Channel operations take an *owner*: a node id, or
@@ -172,7 +172,7 @@ public:
 
     // --- animation channels (owner: node id or kSceneOwner) ------------------------------
     // Every channel the owner has now, in parameter order: numbers, components of
-    // vectors/colours ("color.r", "center.x"), shape points ("shape[0].points[3].u|v|weight",
+    // vectors/colours ("color.r", "center.x"), shape points by id ("shape#7.u|v|weight",
     // for the points of the node's current shape); scene: camera, light, model channels of
     // the current camera mode and light type.
     std::vector<std::string> channels(std::string_view owner) const;
@@ -201,6 +201,18 @@ public:
     std::size_t setKey(std::string_view owner, std::string_view channel, double frame, double value);
     // setKey with the channel's current value at `frame` ("key this value").
     std::size_t keyAtFrame(std::string_view owner, std::string_view channel, double frame);
+    // The name a channel's curve is kept under: a shape point's channels by the point's id
+    // ("shape#7.u"; a name by place, "shape[0].points[3].u", names the point there now);
+    // other channels as given. Every channel operation above takes either form.
+    std::string canonicalChannel(std::string_view owner, std::string_view channel) const;
+    // Sets the static values of channels (not their curves) as one setParams: a shape's
+    // points, a vector's components, numbers, scene fields. A component of an unset vector
+    // starts from `unsetVector` (the guide sphere's centre from the mesh). All or nothing.
+    void setStaticValues(std::string_view owner, const std::vector<std::pair<std::string, double>>& values,
+                         const std::optional<glm::dvec3>& unsetVector = std::nullopt);
+    // The node's shape at `frame`: its shape parameter with the curves of its points
+    // applied (what the highlight draws then). Absent for a node without a shape.
+    std::optional<Shape> shapeAt(std::string_view nodeId, double frame) const;
 
     // --- connections -------------------------------------------------------------------
     // Refuses unknown nodes or ports, an output-to-output or type-mismatched pair, a

@@ -8,6 +8,10 @@
 // (a segment between two corners is straight). The outlines of a layer are filled
 // together with the non-zero winding rule, and the fill is periodic in u (wrap).
 
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -18,8 +22,14 @@ struct ControlPoint {
     glm::dvec2 uv{0.0, 0.0};
     double weight = 1.0;   // motion weight w_i: drawn at c_i + w_i * (du, dv)
     bool smooth = false;   // false = corner
+    // The point's stable identity within its shape (docs/animation.md, "Point ids"): the
+    // curves of a point refer to it, so inserting or deleting other points never moves an
+    // animation. 0 = none yet (the document gives it the next free id when the shape is set).
+    std::uint32_t id = 0;
 
-    bool operator==(const ControlPoint&) const = default;
+    // Geometry only: two points in the same place are equal whatever their ids
+    // (sameIds() compares identity).
+    bool operator==(const ControlPoint& o) const { return uv == o.uv && weight == o.weight && smooth == o.smooth; }
 };
 
 struct Outline {
@@ -35,6 +45,18 @@ struct Shape {
     bool operator==(const Shape&) const = default;
     bool allWeightsOne() const;
 };
+
+// --- point ids (docs/animation.md, "Point ids") ---------------------------------------
+// Gives every point whose id is 0 the next free id (one more than the highest in the
+// shape), in outline and point order: a shape without ids gets 1, 2, 3, ...
+void assignPointIds(Shape& shape);
+// True when the ids are 1, 2, 3, ... in outline and point order (what assignPointIds gives
+// a shape without ids; a preset then needs to store none).
+bool hasSequentialIds(const Shape& shape);
+// The same ids at the same places.
+bool sameIds(const Shape& a, const Shape& b);
+// (outline, point) of the point with this id.
+std::optional<std::pair<std::size_t, std::size_t>> findPoint(const Shape& shape, std::uint32_t id);
 
 // A flattened closed polygon in (u, v).
 using Polygon = std::vector<glm::dvec2>;
