@@ -6,6 +6,7 @@
 
 #include "glint/graph/document.hpp"
 #include "glint/graph/edit_ops.hpp"
+#include "glint/graph/preset.hpp"
 #include "glint/math/angles.hpp"
 #include "glint/ui/document_session.hpp"
 #include "glint/ui/uv_canvas.hpp"
@@ -51,6 +52,27 @@ class UvCanvasTest : public QObject {
     void shot(const char* name) {
         if (qEnvironmentVariableIsSet("GLINT_GIZMO_SHOT"))
             canvas()->grab().save(qEnvironmentVariable("GLINT_GIZMO_SHOT") + QStringLiteral("_%1.png").arg(QLatin1String(name)));
+    }
+    // The layer "highlight" gets the rectangle of addOperation, point 3 (id 4) animated:
+    // u keyed 0.4375 at frame 1 and 0.5 at frame 21; the current frame is 11.
+    void animatedRectangle() {
+        session()->edit(QStringLiteral("Set up"), [&](Document& d) {
+            Shape s;
+            s.outlines.push_back({{ControlPoint{{0.4375, 0.5625}, 1.0, false}, ControlPoint{{0.5625, 0.5625}, 1.0, false},
+                                   ControlPoint{{0.5625, 0.6875}, 1.0, false}, ControlPoint{{0.4375, 0.6875}, 1.0, false}}});
+            d.setParam("highlight", "shape", s);
+            d.setParam("sphere", "center", glm::dvec3(0.0, 1.5, 0.0));
+            d.setKey("highlight", "shape[0].points[3].u", 1.0, 0.4375);
+            d.setKey("highlight", "shape[0].points[3].u", 21.0, 0.5);
+        });
+        session()->setCurrentNode(QStringLiteral("highlight"));
+        session()->setCurrentFrame(11.0);
+    }
+    std::vector<std::uint32_t> pointIds() {
+        std::vector<std::uint32_t> out;
+        const Shape s = std::get<Shape>(*session()->document().param("highlight", "shape"));
+        for (const auto& p : s.outlines[0].points) out.push_back(p.id);
+        return out;
     }
     double number(const std::string& node, const std::string& channel) {
         return session()->document().channelValue(node, channel, session()->currentFrame());
@@ -351,6 +373,101 @@ private slots:
         QVERIFY(std::get<Shape>(*d.param("highlight", "shape")).outlines.empty());
         session()->setCurrentNode(QStringLiteral("shade"));   // not a highlight: the first layer
         QCOMPARE(canvas()->layerId(), QStringLiteral("highlight"));
+    }
+
+    // Issue 10, "Stable point identity": the canvas shows and edits the animated shape at
+    // the current frame; curves stay on their points through inserts, undo, redo and a
+    // preset round trip; an animated point can't be deleted.
+    void insertBeforeAnAnimatedPointKeepsItsCurveThroughUndoRedoAndPresets() {
+        animatedRectangle();
+        const glint::Curve curve = *session()->document().curve("highlight", "shape#4.u");
+        // Shown at frame 11: point 3 halfway along its curve, not at its static u.
+        QCOMPARE(canvas()->layerShape().outlines[0].points[3].uv.x, curve.evaluate(11.0));
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("animated"));
+        QCOMPARE(canvas()->pointKeyState({0, 2}), QStringLiteral("none"));
+
+        canvas()->insertPoint(0, 2, {0.5, 0.6875});   // between points 2 and 3
+        QCOMPARE(pointIds(), (std::vector<std::uint32_t>{1, 2, 3, 5, 4}));
+        QCOMPARE(*session()->document().curve("highlight", "shape#4.u"), curve);
+        QCOMPARE(session()->document().canonicalChannel("highlight", "shape[0].points[4].u"), std::string("shape#4.u"));
+        QCOMPARE(canvas()->layerShape().outlines[0].points[4].uv.x, curve.evaluate(11.0));
+        QCOMPARE(canvas()->pointKeyState({0, 4}), QStringLiteral("animated"));
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("none"));
+        const Document inserted = session()->document();
+
+        session()->undoStack()->undo();
+        QCOMPARE(pointIds(), (std::vector<std::uint32_t>{1, 2, 3, 4}));
+        QCOMPARE(canvas()->layerShape().outlines[0].points[3].uv.x, curve.evaluate(11.0));
+        session()->undoStack()->redo();
+        QVERIFY(session()->document() == inserted);
+
+        const Document back = glint::presetFromJson(glint::presetToJson(session()->document()));
+        QVERIFY(back == inserted);
+        QCOMPARE(*back.curve("highlight", "shape#4.u"), curve);
+        QCOMPARE(back.shapeAt("highlight", 11.0)->outlines[0].points[4].uv.x, curve.evaluate(11.0));
+    }
+
+    void draggingAnAnimatedPointFollowsTheKeyRule() {
+        animatedRectangle();
+        canvas()->setSnapToGrid(false);
+        const Document start = session()->document();
+        const double shown = canvas()->layerShape().outlines[0].points[3].uv.x;
+
+        // Frame 11 has no key: the move shows, is "changed, not keyed", and the document's
+        // curve and static shape are untouched.
+        canvas()->setSelection({{0, 3}});
+        canvas()->moveSelection({0.03, 0.0});
+        QVERIFY(session()->document() == start);
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("changed"));
+        QVERIFY(std::abs(canvas()->layerShape().outlines[0].points[3].uv.x - (shown + 0.03)) < 1e-12);
+        QCOMPARE(canvas()->layerShape().outlines[0].points[3].uv.y, 0.6875);
+        // K keys it at this frame: a third key, the value as shown.
+        QTest::keyClick(canvas(), Qt::Key_K);
+        const glint::Curve* c = session()->document().curve("highlight", "shape#4.u");
+        QVERIFY(c && c->size() == 3);
+        QVERIFY(std::abs(c->evaluate(11.0) - (shown + 0.03)) < 1e-12);
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("keyed"));
+
+        // K keyed v too (a one-key curve). On a keyed frame the keys move; point 2, not
+        // animated, moves in the static shape; all in one undo step.
+        QVERIFY(session()->document().curve("highlight", "shape#4.v") != nullptr);
+        const int steps = session()->undoStack()->count();
+        canvas()->setSelection({{0, 2}, {0, 3}});
+        canvas()->moveSelection({0.01, 0.0625});
+        QCOMPARE(session()->undoStack()->count(), steps + 1);
+        QVERIFY(std::abs(session()->document().curve("highlight", "shape#4.u")->evaluate(11.0) - (shown + 0.04)) < 1e-12);
+        QCOMPARE(session()->document().curve("highlight", "shape#4.v")->evaluate(11.0), 0.75);
+        const Shape stat = std::get<Shape>(*session()->document().param("highlight", "shape"));
+        QCOMPARE(stat.outlines[0].points[3].uv.x, 0.4375);   // static values of #4: unchanged
+        QCOMPARE(stat.outlines[0].points[3].uv.y, 0.6875);
+        QCOMPARE(stat.outlines[0].points[2].uv, glm::dvec2(0.5725, 0.75));
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("keyed"));
+        canvas()->setSelection({{0, 3}});
+
+        // A move at an unkeyed frame is dropped by a frame change, like the inspector's.
+        session()->setCurrentFrame(5.0);
+        canvas()->moveSelection({0.02, 0.0});
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("changed"));
+        session()->setCurrentFrame(6.0);
+        QCOMPARE(canvas()->pointKeyState({0, 3}), QStringLiteral("animated"));
+    }
+
+    void deletingAnAnimatedPointIsRefusedWithTheReason() {
+        animatedRectangle();
+        QString status;
+        connect(canvas(), &UvCanvas::statusMessage, this, [&](const QString& m) { status = m; });
+        const Document start = session()->document();
+        canvas()->setSelection({{0, 3}});
+        QTest::keyClick(canvas(), Qt::Key_Delete);
+        QVERIFY(session()->document() == start);
+        QVERIFY2(status.contains(QStringLiteral("point #4 is animated ('shape#4.u')")), qPrintable(status));
+        // Another point goes, and the curve stays on #4.
+        canvas()->setSelection({{0, 0}});
+        canvas()->insertPoint(0, 0, {0.5, 0.5625});
+        canvas()->setSelection({{0, 0}});
+        QTest::keyClick(canvas(), Qt::Key_Delete);
+        QCOMPARE(pointIds(), (std::vector<std::uint32_t>{5, 2, 3, 4}));
+        QVERIFY(session()->document().curve("highlight", "shape#4.u") != nullptr);
     }
 };
 

@@ -201,6 +201,58 @@ bool DocumentSession::commitPending(const std::string& owner, const std::string&
     return true;
 }
 
+DocumentSession::AtFrame DocumentSession::setChannelsAtFrame(const QString& text, const std::string& owner,
+                                                             const std::vector<std::pair<std::string, double>>& values,
+                                                             std::uint64_t interaction,
+                                                             const std::function<void(Document&)>& alsoDo) {
+    const double frame = currentFrame_;
+    const std::optional<glm::dvec3> origin = evalContext().defaultOrigin;
+    AtFrame r;
+    std::vector<std::pair<std::string, std::optional<double>>> pending;
+    edit(
+        text,
+        [&](Document& d) {
+            r = {};
+            pending.clear();
+            if (alsoDo) alsoDo(d);
+            std::vector<std::pair<std::string, double>> statics;
+            for (const auto& [channel, value] : values) {
+                const std::string name = d.canonicalChannel(owner, channel);
+                const Curve* c = d.curve(owner, name);
+                if (c && c->findKey(frame)) {
+                    d.setKey(owner, name, frame, value);
+                    r.keyed.push_back(name);
+                } else if (c) {
+                    // Back to the curve's own value: nothing is pending any more.
+                    pending.emplace_back(name, c->evaluate(frame) == value ? std::nullopt : std::optional(value));
+                    if (pending.back().second) r.pending.push_back(name);
+                } else {
+                    statics.emplace_back(name, value);
+                    r.set.push_back(name);
+                }
+            }
+            d.setStaticValues(owner, statics, origin);
+        },
+        interaction);
+    // After the edit: an edit of the document drops the pending values.
+    for (const auto& [name, value] : pending) {
+        if (value) {
+            setPendingValue(owner, name, *value);
+        } else if (pending_.erase({owner, name}) != 0) {
+            touch();
+            emit pendingChanged();
+        }
+    }
+    return r;
+}
+
+std::optional<Shape> DocumentSession::displayedShape(const std::string& node) const {
+    if (!document_.findNode(node)) return std::nullopt;
+    bool pendingHere = false;
+    for (const auto& [key, value] : pending_) pendingHere = pendingHere || key.first == node;
+    return pendingHere ? displayedDocument().shapeAt(node, currentFrame_) : document_.shapeAt(node, currentFrame_);
+}
+
 Document DocumentSession::displayedDocument() const {
     if (pending_.empty()) return document_;
     Document d = document_;

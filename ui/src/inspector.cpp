@@ -168,31 +168,12 @@ Inspector::KeyState Inspector::keyState(const std::string& node, const std::stri
 void Inspector::setChannelValue(const std::string& node, const std::string& channel, double value,
                                 std::uint64_t interaction) {
     const Document& doc = session_->document();
-    const double frame = session_->currentFrame();
     try {
         const Curve* c = doc.curve(node, channel);
-        if (c && c->findKey(frame)) {
-            session_->edit(tr("Set key %1").arg(QString::fromStdString(channel)),
-                           [&](Document& d) { d.setKey(node, channel, frame, value); }, interaction);
-        } else if (c) {
-            session_->setPendingValue(node, channel, value);
-        } else {
-            const auto [param, index] = splitChannel(channel);
-            const EvalContext ctx = session_->evalContext();
-            session_->edit(
-                tr("Set %1").arg(prettyName(session_->document().typeOf(node), param)),
-                [&](Document& d) {
-                    if (index < 0) {
-                        d.setParam(node, param, value);
-                        return;
-                    }
-                    const auto cur = d.param(node, param);
-                    glm::dvec3 v = cur ? std::get<glm::dvec3>(*cur) : ctx.defaultOrigin.value_or(glm::dvec3(0.0));
-                    v[index] = value;
-                    d.setParam(node, param, v);
-                },
-                interaction);
-        }
+        const QString text = c && c->findKey(session_->currentFrame())
+                                 ? tr("Set key %1").arg(QString::fromStdString(channel))
+                                 : tr("Set %1").arg(prettyName(doc.typeOf(node), splitChannel(channel).first));
+        (void)session_->setChannelsAtFrame(text, node, {{channel, value}}, interaction);
     } catch (const InputError& e) {
         refresh();   // back to what the document holds
         emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));

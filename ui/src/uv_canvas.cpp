@@ -20,6 +20,7 @@
 #include <QWheelEvent>
 
 #include "glint/error.hpp"
+#include "glint/graph/edit_ops.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/math/angles.hpp"
 #include "glint/shape/mask.hpp"
@@ -175,8 +176,7 @@ QString UvCanvas::layerId() const {
 Shape UvCanvas::layerShape() const {
     const QString id = layerId();
     if (id.isEmpty()) return {};
-    const auto v = session_->document().param(id.toStdString(), "shape");
-    return v ? std::get<Shape>(*v) : Shape{};
+    return session_->displayedShape(id.toStdString()).value_or(Shape{});
 }
 
 std::vector<UvCanvas::LayerView> UvCanvas::layers() const {
@@ -192,7 +192,7 @@ std::vector<UvCanvas::LayerView> UvCanvas::layers() const {
         LayerView lv;
         lv.id = QString::fromStdString(ids[i]);
         lv.colour = layerColour(static_cast<int>(i));
-        lv.drawn = std::get<Shape>(*doc.param(ids[i], "shape"));
+        lv.drawn = session_->displayedShape(ids[i]).value_or(Shape{});
         if (ev) {
             for (const LayerSpec& l : ev->sphere.layers)
                 if (l.name == ids[i]) {
@@ -247,7 +247,7 @@ std::optional<std::pair<QString, UvCanvas::PointRef>> UvCanvas::otherLayerPointA
     const Document& doc = session_->document();
     for (const std::string& id : highlightLayers(doc)) {
         if (QString::fromStdString(id) == mine) continue;
-        const Shape s = std::get<Shape>(*doc.param(id, "shape"));
+        const Shape s = session_->displayedShape(id).value_or(Shape{});
         if (auto hit = pointAt(p, s)) return std::pair{QString::fromStdString(id), *hit};
     }
     return std::nullopt;
@@ -289,13 +289,38 @@ void UvCanvas::pruneSelection() {
 
 void UvCanvas::editShape(const QString& text, const std::function<void(Shape&)>& fn, std::uint64_t interaction) {
     const std::string current = layerId().toStdString();
+    if (!current.empty()) {
+        // The shape as shown (at this frame, values not keyed yet in): the edit keeps the
+        // curves on their points; an animated coordinate follows the key rule.
+        const Shape before = layerShape();
+        Shape edited = before;
+        fn(edited);
+        const ShapeEditAtFrame split = splitShapeEdit(session_->document(), current, before, edited);
+        DocumentSession::AtFrame done;
+        try {
+            done = session_->setChannelsAtFrame(text, current, split.animated, interaction, [&](Document& d) {
+                d.setParam(current, "shape", split.staticShape);
+            });
+        } catch (const InputError& e) {
+            emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+            return;
+        }
+        if (!done.pending.empty()) {
+            emit statusMessage(tr("%1: animated points changed at frame %2, not keyed (K keys them; changing frame "
+                                  "drops the change)")
+                                   .arg(text)
+                                   .arg(session_->currentFrame()));
+        } else if (!done.keyed.empty()) {
+            emit statusMessage(tr("%1: keys of animated points moved at frame %2").arg(text).arg(session_->currentFrame()));
+        }
+        return;
+    }
     std::string created, origin;
     try {
         session_->edit(
             text,
             [&](Document& d) {
-                std::string id = current;
-                if (id.empty()) id = created = addHighlightLayer(d, "highlight", {}, &origin);
+                const std::string id = created = addHighlightLayer(d, "highlight", {}, &origin);
                 Shape s = std::get<Shape>(*d.param(id, "shape"));
                 fn(s);
                 d.setParam(id, "shape", s);
@@ -408,6 +433,57 @@ void UvCanvas::setSelectionWeight(double weight) {
     });
 }
 
+int UvCanvas::keySelectedPoints() {
+    const std::string id = layerId().toStdString();
+    if (id.empty() || selection_.empty()) {
+        emit statusMessage(tr("Select points to key them"));
+        return 0;
+    }
+    const Shape shown = layerShape();
+    const Node* node = session_->document().findNode(id);
+    const double frame = std::round(session_->currentFrame());
+    std::vector<std::pair<std::string, double>> keys;
+    for (const auto& [o, i] : selection_) {
+        const ControlPoint& cp = shown.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)];
+        keys.emplace_back(pointChannelName("shape", cp.id, 0), cp.uv.x);
+        keys.emplace_back(pointChannelName("shape", cp.id, 1), cp.uv.y);
+        const std::string w = pointChannelName("shape", cp.id, 2);
+        if (node && node->animation.contains(w)) keys.emplace_back(w, cp.weight);
+    }
+    try {
+        session_->edit(tr("Key points"), [&](Document& d) {
+            for (const auto& [channel, value] : keys) d.setKey(id, channel, frame, value);
+        });
+    } catch (const InputError& e) {
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+        return 0;
+    }
+    emit statusMessage(tr("Keyed %n point(s) at frame %1", nullptr, static_cast<int>(selection_.size())).arg(frame));
+    return static_cast<int>(selection_.size());
+}
+
+QString UvCanvas::pointKeyState(const PointRef& ref) const {
+    const std::string id = layerId().toStdString();
+    const Node* node = id.empty() ? nullptr : session_->document().findNode(id);
+    const Shape shown = layerShape();
+    if (!node || ref.first < 0 || static_cast<std::size_t>(ref.first) >= shown.outlines.size()) return {};
+    const auto& pts = shown.outlines[static_cast<std::size_t>(ref.first)].points;
+    if (ref.second < 0 || static_cast<std::size_t>(ref.second) >= pts.size()) return {};
+    const std::uint32_t pid = pts[static_cast<std::size_t>(ref.second)].id;
+    const double frame = session_->currentFrame();
+    bool animated = false, keyed = false, changed = false;
+    for (int f = 0; f < 3; ++f) {
+        const std::string ch = pointChannelName("shape", pid, f);
+        const auto it = node->animation.find(ch);
+        if (it == node->animation.end()) continue;
+        animated = true;
+        keyed = keyed || it->second.findKey(frame).has_value();
+        changed = changed || session_->pendingValues().contains({id, ch});
+    }
+    return changed ? QStringLiteral("changed") : keyed ? QStringLiteral("keyed")
+                   : animated ? QStringLiteral("animated") : QStringLiteral("none");
+}
+
 bool UvCanvas::closePendingOutline() {
     if (drawing_.size() < limits::kMinPointsPerOutline) {
         emit statusMessage(tr("An outline needs at least 3 points"));
@@ -499,33 +575,15 @@ std::optional<QPointF> UvCanvas::gizmoAnglePos() const {
 void UvCanvas::setOperationChannels(const std::string& node, const std::vector<std::pair<std::string, double>>& values,
                                     const QString& text, std::uint64_t interaction) {
     const double frame = session_->currentFrame();
-    std::vector<std::pair<std::string, double>> pending;
-    bool keyed = false;
+    DocumentSession::AtFrame done;
     try {
-        session_->edit(
-            text,
-            [&](Document& d) {
-                for (const auto& [channel, value] : values) {
-                    const Curve* c = d.curve(node, channel);
-                    if (c && c->findKey(frame)) {
-                        d.setKey(node, channel, frame, value);
-                        keyed = true;
-                    } else if (!c) {
-                        d.setParam(node, channel, value);
-                    }
-                }
-            },
-            interaction);
-        for (const auto& [channel, value] : values) {
-            const Curve* c = session_->document().curve(node, channel);
-            if (c && !c->findKey(frame)) pending.emplace_back(channel, value);
-        }
-        // After the edit: an edit of the document drops the pending values.
-        for (const auto& [channel, value] : pending) session_->setPendingValue(node, channel, value);
+        done = session_->setChannelsAtFrame(text, node, values, interaction);
     } catch (const InputError& e) {
         emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
         return;
     }
+    const auto& pending = done.pending;
+    const bool keyed = !done.keyed.empty();
     QStringList parts;
     for (const auto& [channel, value] : values)
         parts << QStringLiteral("%1 %2").arg(QString::fromStdString(channel)).arg(value, 0, 'f', channel == "angle" ? 1 : 4);
@@ -902,6 +960,7 @@ void UvCanvas::keyPressEvent(QKeyEvent* event) {
             case Qt::Key_R: startModal(Modal::Rotate); return;
             case Qt::Key_S: startModal(Modal::Scale); return;
             case Qt::Key_C: toggleSmooth(); return;
+            case Qt::Key_K: keySelectedPoints(); return;
             case Qt::Key_A: selectAll(); return;
             case Qt::Key_P: setTool(Tool::Draw); return;
             case Qt::Key_V: setTool(Tool::Select); return;
@@ -1130,6 +1189,18 @@ void UvCanvas::paintEvent(QPaintEvent*) {
                 const ControlPoint& cp = shape.outlines[o].points[i];
                 const QPointF at = toWidget(cp.uv);
                 const bool sel = selection_.contains({static_cast<int>(o), static_cast<int>(i)});
+                // An animated point has a ring in the inspector's key colours: green animated,
+                // yellow keyed at this frame, orange changed and not keyed.
+                const QString state = pointKeyState({static_cast<int>(o), static_cast<int>(i)});
+                if (state == QLatin1String("animated") || state == QLatin1String("keyed") ||
+                    state == QLatin1String("changed")) {
+                    const QColor ring = state == QLatin1String("changed") ? QColor(0xff, 0x8c, 0x3a)
+                                        : state == QLatin1String("keyed") ? QColor(0xf2, 0xd1, 0x4b)
+                                                                          : QColor(0x6f, 0xd0, 0x8c);
+                    p.setBrush(Qt::NoBrush);
+                    p.setPen(QPen(ring, 2.0));
+                    p.drawEllipse(at, kPointRadius + 4.0, kPointRadius + 4.0);
+                }
                 p.setPen(QPen(sel ? QColor(255, 255, 255) : col.darker(160), 1.2));
                 p.setBrush(sel ? QColor(255, 236, 140) : col);
                 const double r = sel ? kPointRadius + 1.0 : kPointRadius;
@@ -1222,6 +1293,10 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
     frame->setToolTip(tr("Fit the canvas (Home)"));
     connect(frame, &QAction::triggered, canvas_, &UvCanvas::frameAll);
     toolBar_->addSeparator();
+    QAction* key = toolBar_->addAction(tr("Key points"));
+    key->setObjectName(QStringLiteral("keyPointsAction"));
+    key->setToolTip(tr("Key the selected points' u and v at the current frame (K)"));
+    connect(key, &QAction::triggered, canvas_, [this] { canvas_->keySelectedPoints(); });
     QAction* smooth = toolBar_->addAction(tr("Corner/Smooth"));
     smooth->setToolTip(tr("Toggle the selected points between corner and smooth (C)"));
     connect(smooth, &QAction::triggered, canvas_, &UvCanvas::toggleSmooth);

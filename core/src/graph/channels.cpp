@@ -93,10 +93,6 @@ std::vector<std::string> suggestedNames(const NodeType& type, const Shape* shape
 }
 }  // namespace
 
-std::string pointChannelName(std::string_view param, std::uint32_t id, int field) {
-    return std::string(param) + "#" + std::to_string(id) + "." + kPointFields[field];
-}
-
 std::string canonicalName(const NodeChannel& c, std::string_view channel) {
     if (c.part != NodeChannel::Part::Point) return std::string(channel);
     return pointChannelName(c.spec->name, c.pointId, c.index);
@@ -318,3 +314,11 @@ std::optional<std::string> checkSceneValue(std::string_view channel, double valu
 }
 
 }  // namespace glint::detail
+
+namespace glint {
+
+std::string pointChannelName(std::string_view param, std::uint32_t id, int field) {
+    return std::string(param) + "#" + std::to_string(id) + "." + detail::kPointFields[field];
+}
+
+}  // namespace glint

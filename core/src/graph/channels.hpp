@@ -44,9 +44,6 @@ struct NodeChannel {
     std::uint32_t pointId = 0;   // and its id (what the channel's name refers to)
 };
 
-// The name a point channel is stored under: "shape#7.u" (param, point id, field 0 u,
-// 1 v, 2 weight); docs/animation.md, "Point ids".
-std::string pointChannelName(std::string_view param, std::uint32_t id, int field);
 // The name the document keeps a resolved channel under: point channels by id (a name
 // given by position, "shape[0].points[3].u", becomes "shape#<id>.u"), others unchanged.
 std::string canonicalName(const NodeChannel& c, std::string_view channel);

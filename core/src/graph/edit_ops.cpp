@@ -5,6 +5,7 @@
 #include <map>
 
 #include "glint/graph/evaluate.hpp"
+#include "graph/channels.hpp"
 
 namespace glint {
 
@@ -144,6 +145,34 @@ bool insertLayerOperation(Document& doc, std::string_view op, std::string_view a
     }
     doc = std::move(next);
     return true;
+}
+
+ShapeEditAtFrame splitShapeEdit(const Document& doc, std::string_view node, const Shape& before, const Shape& edited) {
+    ShapeEditAtFrame out;
+    out.staticShape = edited;
+    const auto param = doc.param(node, "shape");
+    const Shape* stat = param ? std::get_if<Shape>(&*param) : nullptr;
+    const Node* n = doc.findNode(node);
+    if (!stat || !n || n->animation.empty()) return out;
+    for (auto& o : out.staticShape.outlines) {
+        for (auto& p : o.points) {
+            const auto at = findPoint(*stat, p.id);
+            if (!at) continue;   // new (or given without id): as edited
+            const ControlPoint& s = stat->outlines[at->first].points[at->second];
+            const auto shown = findPoint(before, p.id);
+            const ControlPoint* b = shown ? &before.outlines[shown->first].points[shown->second] : nullptr;
+            double* fields[] = {&p.uv.x, &p.uv.y, &p.weight};
+            const double staticFields[] = {s.uv.x, s.uv.y, s.weight};
+            const double shownFields[] = {b ? b->uv.x : s.uv.x, b ? b->uv.y : s.uv.y, b ? b->weight : s.weight};
+            for (int f = 0; f < 3; ++f) {
+                const std::string channel = pointChannelName("shape", p.id, f);
+                if (!n->animation.contains(channel)) continue;
+                if (*fields[f] != shownFields[f]) out.animated.emplace_back(channel, *fields[f]);
+                *fields[f] = staticFields[f];
+            }
+        }
+    }
+    return out;
 }
 
 }  // namespace glint

@@ -277,9 +277,9 @@ struct Evaluator {
         const Shape* shape = detail::currentShape(*a.type, n);
         for (const auto& [i, j] : a.movedPoints) {
             ControlPoint p = shape->outlines[i].points[j];
-            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 0))) p.uv.x = c->evaluate(t);
-            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 1))) p.uv.y = c->evaluate(t);
-            if (const Curve* c = a.curveOf(detail::pointChannelName("shape", p.id, 2))) p.weight = c->evaluate(t);
+            if (const Curve* c = a.curveOf(pointChannelName("shape", p.id, 0))) p.uv.x = c->evaluate(t);
+            if (const Curve* c = a.curveOf(pointChannelName("shape", p.id, 1))) p.uv.y = c->evaluate(t);
+            if (const Curve* c = a.curveOf(pointChannelName("shape", p.id, 2))) p.weight = c->evaluate(t);
             ext.add(p);
         }
         const auto animated = [&](std::string_view ch) { return n.animation.contains(ch); };

@@ -17,6 +17,7 @@
 // throwing, for live feedback while dragging.
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -109,6 +110,10 @@ struct FrameRange {
 
 // The owner id of the scene's channels in Document's channel operations.
 inline constexpr std::string_view kSceneOwner = "";
+
+// The name a shape point's channel is stored under: "shape#7.u" (the shape parameter,
+// the point's id, field 0 u, 1 v, 2 weight); docs/animation.md, "Point ids".
+std::string pointChannelName(std::string_view param, std::uint32_t id, int field);
 
 // True when `id` matches [A-Za-z_][A-Za-z0-9_]* and is at most limits::kMaxIdLength long.
 bool isValidNodeId(std::string_view id);

@@ -51,4 +51,19 @@ bool isLayerOperation(const NodeType& type);
 // that needs.
 bool insertLayerOperation(Document& doc, std::string_view op, std::string_view after);
 
+// A shape edited as it shows at a frame (its points' curves applied, shapeAt), split into
+// what the edit means for the document (docs/animation.md, "Editing an animated shape"):
+// `staticShape` is the node's shape parameter with the edit applied to everything that
+// isn't animated (structure, smooth flags, unanimated coordinates and weights, new
+// points), animated coordinates keeping their static values; `animated` holds the
+// animated channels ("shape#7.u") whose value at the frame the edit changed, with the
+// new value, for the key rule (a key at the frame moves; else "changed, not keyed").
+// `before` is the shape as shown before the edit; points are matched by id (a point with
+// id 0 is new).
+struct ShapeEditAtFrame {
+    Shape staticShape;
+    std::vector<std::pair<std::string, double>> animated;
+};
+ShapeEditAtFrame splitShapeEdit(const Document& doc, std::string_view node, const Shape& before, const Shape& edited);
+
 }  // namespace glint

@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -101,6 +102,23 @@ public:
     void clearPending();
     // Keys the pending value of a channel at the current frame (one undo step). False if none.
     bool commitPending(const std::string& owner, const std::string& channel);
+
+    // The key rule (docs/studio.md, "Keys"), one place for every panel that edits a value
+    // at the current frame (inspector, UV canvas points and gizmo): each channel of `owner`
+    // keyed at this frame gets its key moved; an animated channel without a key here keeps
+    // its curve and the value becomes pending ("changed, not keyed"); a channel that isn't
+    // animated gets the value as its static value (Document::setStaticValues; an unset
+    // guide-sphere centre starts from the mesh's). `alsoDo`, if given, runs first in the
+    // same edit (the static part of a shape edit). One undo step named `text` (merged by
+    // `interaction` like edit()); throws InputError like edit(), changing nothing.
+    struct AtFrame {
+        std::vector<std::string> keyed, pending, set;   // stored channel names
+    };
+    AtFrame setChannelsAtFrame(const QString& text, const std::string& owner,
+                               const std::vector<std::pair<std::string, double>>& values, std::uint64_t interaction = 0,
+                               const std::function<void(Document&)>& alsoDo = {});
+    // The node's shape as the panels show it: at the current frame, pending values in.
+    std::optional<Shape> displayedShape(const std::string& node) const;
 
     // Where the current highlight differs between the view camera and the shot camera: the
     // first layer whose (du, dv) at the current frame is not the same (within 1e-5) with the

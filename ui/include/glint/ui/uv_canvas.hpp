@@ -84,6 +84,12 @@ public:
     void clearSelection();
     // Edits of the selection; each is one undo step unless `interaction` is given.
     void deleteSelection();
+    // Keys u and v (and weight, when animated) of the selected points at the current
+    // frame, with the values shown (one undo step); returns how many points.
+    int keySelectedPoints();
+    // The key state of a point of the edited layer, as the inspector names it: "none",
+    // "animated", "keyed" (a key at this frame), "changed" (moved, not keyed); "" for none.
+    QString pointKeyState(const PointRef& point) const;
     void toggleSmooth();
     void setSelectionWeight(double weight);
     void moveSelection(const glm::dvec2& delta, std::uint64_t interaction = 0);
