@@ -12,6 +12,7 @@ PACKAGES=(
   qt6-base-dev libqt6opengl6-dev fonts-dejavu-core xvfb xauth
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
   slurm-wlm munge
+  glslang-tools spirv-cross
 )
 
 missing=()

@@ -16,7 +16,8 @@ ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
 
 if [ "${GLINT_SKIP_SANITIZE:-0}" != "1" ]; then
   # The farm tests (label farm, a local Slurm cluster) are left out of this pass: they
-  # test process orchestration, which the first pass covers (tests/CMakeLists.txt).
+  # test process orchestration, which the first pass covers (tests/CMakeLists.txt). So
+  # are the engine-export tests (label engines): exported shaders run by llvmpipe.
   echo "== the same suite under ASan + UBSan =="
   bash "$root/scripts/build.sh" "$root/build-sanitize" -DGLINT_WERROR=ON -DGLINT_SANITIZE=ON \
        -DGLINT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug

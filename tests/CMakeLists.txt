@@ -50,6 +50,27 @@ gtest_discover_tests(glint_gpu_tests
   PROPERTIES LABELS gpu ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
   DISCOVERY_TIMEOUT 60)
 
+# glint export's GLSL and HLSL packages (label engines): the exported shaders compiled as
+# an engine would (HLSL through glslangValidator and spirv-cross, scripts/setup-deps.sh
+# installs both) and rendered in the headless EGL context against Glint's own direct
+# lookup. Not in the sanitizer pass, like the farm tests: the code under test is GLSL run
+# by llvmpipe, and the C++ it goes through (the exporter, the masks, the reference) is
+# covered there by the unit tests.
+if(NOT GLINT_SANITIZE)
+  add_executable(glint_engine_tests engines/test_engines.cpp)
+  target_link_libraries(glint_engine_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY)
+  target_compile_definitions(glint_engine_tests PRIVATE
+    GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+    GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+    GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+  add_dependencies(glint_engine_tests glint glint_resources)
+  glint_set_warnings(glint_engine_tests)
+  gtest_discover_tests(glint_engine_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS engines
+    DISCOVERY_TIMEOUT 60)
+endif()
+
 if(GLINT_BUILD_PLAYER)
   add_executable(glint_player_tests player/test_player.cpp)
   target_link_libraries(glint_player_tests PRIVATE Glint::core GTest::gtest_main)

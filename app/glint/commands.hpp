@@ -120,12 +120,26 @@ struct NodesArgs {
     bool json = false;
 };
 
+// glint export (docs/engines.md).
+struct ExportArgs {
+    std::string preset;
+    std::string target;     // glsl | hlsl
+    std::string out;        // the package folder
+    std::string frames;     // default: the preset's frame
+    std::string mode;       // direct (default) | baked (not built yet)
+    int maskSize = 256;     // mask height H (W = 2H)
+    bool force = false;
+    std::vector<std::string> assetPaths;
+    bool quiet = false;
+};
+
 void addBakeCommand(CLI::App& app, BakeArgs& args);
 void addFarmCommand(CLI::App& app, FarmArgs& args);
 void addValidateCommand(CLI::App& app, ValidateArgs& args);
 void addRenderCommand(CLI::App& app, RenderArgs& args);
 void addImportSceneCommand(CLI::App& app, ImportSceneArgs& args);
 void addNodesCommand(CLI::App& app, NodesArgs& args);
+void addExportCommand(CLI::App& app, ExportArgs& args);
 
 int runBake(const BakeArgs& args);
 int runFarm(const FarmArgs& args);
@@ -133,5 +147,6 @@ int runValidate(const ValidateArgs& args);
 int runRender(const RenderArgs& args);
 int runImportScene(const ImportSceneArgs& args);
 int runNodes(const NodesArgs& args);
+int runExport(const ExportArgs& args);
 
 }  // namespace glint::cli

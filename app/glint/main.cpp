@@ -23,12 +23,14 @@ int main(int argc, char** argv) {
     glint::cli::ImportSceneArgs importScene;
     glint::cli::RenderArgs render;
     glint::cli::FarmArgs farm;
+    glint::cli::ExportArgs exportArgs;
     glint::cli::addBakeCommand(app, bake);
     glint::cli::addValidateCommand(app, validate);
     glint::cli::addNodesCommand(app, nodes);
     glint::cli::addImportSceneCommand(app, importScene);
     glint::cli::addRenderCommand(app, render);
     glint::cli::addFarmCommand(app, farm);
+    glint::cli::addExportCommand(app, exportArgs);
 
     try {
         app.parse(argc, argv);
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("import-scene")) return glint::cli::runImportScene(importScene);
         if (app.got_subcommand("render")) return glint::cli::runRender(render);
         if (app.got_subcommand("farm")) return glint::cli::runFarm(farm);
+        if (app.got_subcommand("export")) return glint::cli::runExport(exportArgs);
     } catch (const glint::InputError& e) {
         for (const auto& d : e.diagnostics()) std::cerr << "glint: " << d.format() << "\n";
         return glint::cli::kExitUsage;

@@ -1,0 +1,86 @@
+// glint export: a package that lets a game engine's shader compute Glint's highlight
+// itself (docs/engines.md). Direct mode only for now: --mode baked is not built yet.
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "glint/bake/frame_range.hpp"
+#include "glint/error.hpp"
+#include "glint/export/engine_export.hpp"
+#include "glint/graph/document.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/graph/node_type.hpp"
+#include "glint/graph/preset.hpp"
+#include "glint/io/asset_access.hpp"
+#include "glint/io/mesh.hpp"
+
+namespace fs = std::filesystem;
+
+namespace glint::cli {
+
+void addExportCommand(CLI::App& app, ExportArgs& a) {
+    CLI::App* c = app.add_subcommand(
+        "export", "Write a package (masks, shader, per-frame parameters) that computes the highlight in an engine's shader");
+    c->add_option("preset", a.preset, "Preset file (JSON)")->required();
+    c->add_option("--target", a.target, "Shader language: glsl or hlsl")->required();
+    c->add_option("--out", a.out, "Output folder (must be new or empty unless --force)")->required();
+    c->add_option("--frames", a.frames, "Frames whose parameters are exported: 1-240, 1-240x2, 1,5,10-20 (default: the preset's frame)");
+    c->add_option("--mode", a.mode, "direct (default: the engine shifts the static masks itself) or baked (not built yet)");
+    c->add_option("--mask-size", a.maskSize, "Mask height H per layer (width 2H; default 256)")->check(CLI::Range(8, 4096));
+    c->add_flag("--force", a.force, "Replace the output folder if it exists and is not empty");
+    c->add_option("--asset-path", a.assetPaths, "More folders the preset's mesh may be in");
+    c->add_flag("-q,--quiet", a.quiet, "Print nothing on success");
+}
+
+int runExport(const ExportArgs& a) {
+    EngineExportOptions options;
+    if (a.target == "glsl") options.target = ShaderTarget::Glsl;
+    else if (a.target == "hlsl") options.target = ShaderTarget::Hlsl;
+    else if (a.target == "godot" || a.target == "blender" || a.target == "three")
+        throw usage("--target", "the " + a.target + " target is not built yet (built: glsl, hlsl)");
+    else throw usage("--target", "unknown target '" + a.target + "' (known: glsl, hlsl)");
+    if (a.mode == "baked") throw usage("--mode", "baked mode is not built yet: use --mode direct (the default)");
+    if (!a.mode.empty() && a.mode != "direct") throw usage("--mode", "unknown mode '" + a.mode + "' (known: direct, baked)");
+    options.maskHeight = a.maskSize;
+    options.force = a.force;
+    std::vector<int> frames;
+    if (!a.frames.empty()) frames = parseFrameRange(a.frames, "--frames");
+    const AssetAccess assets = assetAccessFromFolders(a.assetPaths, "--asset-path");
+
+    const fs::path presetPath = a.preset;
+    const Document doc = loadPreset(presetPath);
+    options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
+    if (frames.empty()) frames = {doc.frame};
+    EvalContext base;
+    base.file = presetPath.string();
+    bool needsMesh = false;
+    for (const Node& n : doc.nodes())
+        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
+    if (needsMesh && doc.mesh)
+        base.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+
+    std::vector<ExportFrame> exported;
+    for (const int f : frames) {
+        EvalContext ctx = base;
+        ctx.frame = f;
+        const Evaluated e = evaluate(doc, ctx);
+        exported.push_back({f, e.sphere, e.shading});
+    }
+    try {
+        const std::vector<fs::path> files = exportEnginePackage(exported, options, a.out);
+        if (!a.quiet)
+            for (const fs::path& p : files) std::cout << (fs::path(a.out) / p).string() << "\n";
+    } catch (const InputError& e) {
+        // Name the preset where the exporter left the file out.
+        std::vector<Diagnostic> all = e.diagnostics();
+        for (Diagnostic& d : all)
+            if (d.file.empty()) d.file = presetPath.string();
+        throw InputError(all);
+    }
+    return kExitOk;
+}
+
+}  // namespace glint::cli

@@ -1,0 +1,59 @@
+#pragma once
+// glint export, direct mode (docs/engines.md): a self-contained package that lets a GLSL
+// or HLSL shader compute Glint's highlight itself, per frame, from the camera and light:
+// the layers' static masks, the shader functions and the preset's parameters per frame.
+//
+// The per-texel rule in the shader is core/src/rule/highlight_rule.glsl, pasted in (one
+// source, docs/operations.md). The du/dv formula and the lat-long mapping are written a
+// second time in the shader (glint/math/angles.hpp computeOffset,
+// glint/math/texture_space.hpp uvFromDirection): tests/engines checks that they agree.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "glint/bake/spec.hpp"
+
+namespace glint {
+
+enum class ShaderTarget { Glsl, Hlsl };
+
+// One frame of the exported range, as the document evaluates at that frame.
+struct ExportFrame {
+    int frame = 1;
+    SphereSpec sphere;
+    ShadingSpec shading;
+};
+
+struct EngineExportOptions {
+    ShaderTarget target = ShaderTarget::Glsl;
+    int maskHeight = 256;    // H of each layer's mask (W = 2H)
+    bool force = false;      // replace an existing non-empty output folder
+    std::string presetName;  // for the README and the parameters file
+};
+
+// The data block the shader reads (glintData, float4s): 4 global vec4s, then per layer
+// 3 + 3 * maxOps (see glint_highlight.* and docs/engines.md, "The data block").
+int exportDataVec4Count(int layerCount, int maxOps);
+
+// The data block of one frame, flattened (exportDataVec4Count * 4 floats). `layers` are
+// the indices in sphere.layers that the package exports, in order.
+std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& shading,
+                                   const std::vector<std::size_t>& layers, int maxOps);
+
+// The shader include for a package with these sizes: the rule (kHighlightRuleGlsl) after
+// the target's prelude, then Glint's lookup functions. GLSL needs a #version 410 core (or
+// later) line before it.
+std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight);
+
+// Writes the package into `dir` (docs/engines.md): masks/layer_NN.png, glint_masks.png,
+// glint_highlight.glsl or .hlsl, glint_params.json, README.txt. Everything is written into
+// a temporary folder next to `dir` that is renamed at the end: on an error nothing is left.
+// Throws InputError for what direct mode cannot export (a layer whose points move with
+// weights other than 1, a shape that changes over the frames), for an existing non-empty
+// `dir` without `force`; RuntimeFailure when writing fails.
+std::vector<std::filesystem::path> exportEnginePackage(const std::vector<ExportFrame>& frames,
+                                                       const EngineExportOptions& options,
+                                                       const std::filesystem::path& dir);
+
+}  // namespace glint

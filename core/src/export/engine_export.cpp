@@ -1,0 +1,480 @@
+// glint export, direct mode: the package for a GLSL or HLSL shader (docs/engines.md).
+#include "glint/export/engine_export.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "glint/bake/layer_masks.hpp"
+#include "glint/bake/layer_ops.hpp"
+#include "glint/error.hpp"
+#include "glint/io/file.hpp"
+#include "glint/io/image.hpp"
+#include "rule/highlight_rule_glsl.hpp"
+
+namespace fs = std::filesystem;
+
+namespace glint {
+
+namespace {
+
+constexpr int kGlobalVec4s = 4;
+constexpr int kLayerHeaderVec4s = 3;
+constexpr int kVec4sPerOp = 3;
+
+// Between the target's prelude and the rule: the data block and the mask atlas.
+constexpr const char* kGlslPrelude = R"GLSL(// GLSL target: include after "#version 410 core" (or later).
+uniform sampler2D glintMasks;                 // glint_masks.png, no filtering needed (texelFetch)
+uniform vec4 glintData[GLINT_DATA_VEC4S];     // one frame of glint_params.json "data"
+#define GLINT_ATAN2(y, x) atan(y, x)
+#define GLINT_MASK_TEXEL(col, row) texelFetch(glintMasks, ivec2(col, row), 0).r
+)GLSL";
+
+constexpr const char* kHlslPrelude = R"HLSL(// HLSL target (Shader Model 5). The GLSL type and function names the rule is written in
+// are defines here, undefined again at the end of this file.
+#define vec2 float2
+#define vec3 float3
+#define vec4 float4
+#define ivec2 int2
+#define mix lerp
+#define fract frac
+Texture2D<float4> glintMasks : register(t0);  // glint_masks.png, read with Load (no sampler)
+cbuffer GlintParams : register(b0) {
+    float4 glintData[GLINT_DATA_VEC4S];       // one frame of glint_params.json "data"
+};
+#define GLINT_ATAN2(y, x) atan2(y, x)
+#define GLINT_MASK_TEXEL(col, row) glintMasks.Load(int3(col, row, 0)).r
+)HLSL";
+
+// Glint's lookup, written in the subset both languages read alike (the rule's own,
+// plus the two macros above). Repeats glint/math/angles.cpp computeOffset,
+// glint/math/texture_space.cpp uvFromDirection, MaskRaster::sample, the renderer's direct
+// lookup (core/src/render/shaders.hpp composeLayers) and toon shading
+// (glint/math/shading.hpp): tests/engines/test_engines.cpp holds them together.
+constexpr const char* kLookupBody = R"GLSL(
+const float GLINT_PI = 3.14159265358979323846f;
+
+// Azimuth atan2(r.x, r.z) and elevation of r (glint/math/angles.hpp anglesOf).
+RULE_FN vec2 glintAngles(vec3 r) {
+    return vec2(GLINT_ATAN2(r.x, r.z), GLINT_ATAN2(r.y, sqrt(r.x * r.x + r.z * r.z)));
+}
+
+// light: (position, 1) for a point light, (direction it travels, 0) for a directional one.
+RULE_FN vec3 glintLightVector(vec4 light, vec3 origin) {
+    vec3 l = vec3(light.x, light.y, light.z);
+    return light.w > 0.5f ? l - origin : -l;
+}
+
+// (du, dv) of one layer: w = (alpha_view, alpha_light, beta_view, beta_light),
+// limits = (dv_min, dv_max); eye, light and origin in model space (computeOffset).
+RULE_FN vec2 glintOffset(vec4 w, vec2 limits, vec3 eye, vec4 light, vec3 origin) {
+    vec2 ve = glintAngles(eye - origin);
+    vec2 li = glintAngles(glintLightVector(light, origin));
+    float du = (w.x * ve.x + w.y * li.x) / (2.0f * GLINT_PI);
+    float dv = (w.z * ve.y + w.w * li.y) / GLINT_PI;
+    dv = max(limits.x, min(dv, limits.y));
+    return vec2(du, dv);
+}
+
+// Texture space of a direction: u = 0.5 + atan2(d.x, d.z) / 2pi (front +Z at 0.5),
+// v = 0.5 + asin(d.y / |d|) / pi (0 at -Y, 1 at +Y), computed as the elevation
+// atan2(d.y, |d.xz|): the same angle, and GPUs' float atan2 is closer than their asin.
+RULE_FN vec2 glintUv(vec3 d) {
+    vec2 a = glintAngles(d);
+    return vec2(0.5f + a.x / (2.0f * GLINT_PI), 0.5f + a.y / GLINT_PI);
+}
+
+// The lookup direction: the pseudonormal (p - O) / |p - O| blended with the unit normal n.
+RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
+    vec3 r = p - origin;
+    float rl = length(r);
+    vec3 pseudo = rl > 0.0f ? r / rl : vec3(0.0f, 0.0f, 1.0f);
+    vec3 bsum = gamma * pseudo + (1.0f - gamma) * n;
+    float bl = length(bsum);
+    return bl > 0.000001f ? bsum / bl : pseudo;
+}
+
+// Row `row` (0 at v = 0) of layer `layer`, between columns c0 and c1. The atlas holds
+// the layers top to bottom, each upright (its first row in the file is v = 1).
+RULE_FN float glintMaskRow(int layer, int row, int c0, int c1, float fx) {
+    if (row < 0 || row >= GLINT_MASK_HEIGHT) return 0.0f;
+    int y = layer * GLINT_MASK_HEIGHT + (GLINT_MASK_HEIGHT - 1 - row);
+    float a = GLINT_MASK_TEXEL(c0, y);
+    float b = GLINT_MASK_TEXEL(c1, y);
+    return a + fx * (b - a);
+}
+
+// Bilinear, texel centres at ((i + 0.5) / W, (j + 0.5) / H), wrapping in u, 0 beyond v.
+RULE_FN float glintSampleMask(int layer, vec2 uv) {
+    float x = uv.x * float(GLINT_MASK_WIDTH) - 0.5f;
+    float y = uv.y * float(GLINT_MASK_HEIGHT) - 0.5f;
+    float xf = floor(x);
+    float yf = floor(y);
+    float fx = x - xf;
+    float fy = y - yf;
+    float w = float(GLINT_MASK_WIDTH);
+    int c0 = int(xf - w * floor(xf / w));
+    if (c0 >= GLINT_MASK_WIDTH) c0 -= GLINT_MASK_WIDTH;
+    if (c0 < 0) c0 += GLINT_MASK_WIDTH;
+    int c1 = c0 + 1;
+    if (c1 == GLINT_MASK_WIDTH) c1 = 0;
+    int r0 = int(yf);
+    float lower = glintMaskRow(layer, r0, c0, c1, fx);
+    float upper = glintMaskRow(layer, r0 + 1, c0, c1, fx);
+    return lower + fy * (upper - lower);
+}
+
+// The layers composed onto transparent black at (u, v) (premultiplied RGBA), each shifted
+// by its (du, dv) for this eye and light and taken back through its operations.
+RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
+    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int i = 0; i < GLINT_LAYERS; ++i) {
+        int base = 4 + i * (3 + 3 * GLINT_MAX_OPS);
+        vec4 head = glintData[base + 1];
+        vec2 shift = glintOffset(glintData[base], vec2(head.x, head.y), eye, light, origin);
+        vec2 q = uv;
+        bool keep = true;
+        for (int k = int(head.w + 0.5f) - 1; k >= 0; --k) {
+            int t = base + 3 + 3 * k;
+            vec4 a = glintData[t];
+            int kind = int(glintData[t + 2].x + 0.5f);
+            if (kind != OP_TRANSLATE) {
+                // Pivots (and the square's centre) travel with the shift.
+                a.x = a.x + shift.x;
+                a.y = a.y + shift.y;
+            }
+            vec3 r = inverseOp(kind, a, glintData[t + 1], q);
+            if (!(r.z > 0.0f)) {
+                keep = false;
+                break;
+            }
+            q = vec2(r.x, r.y);
+        }
+        if (!keep) continue;
+        float m = glintSampleMask(i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
+        if (!(m > 0.0f)) continue;
+        vec4 c = glintData[base + 2];
+        o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(head.z + 0.5f));
+    }
+    return o;
+}
+
+// The highlight term at surface point p (model space) with unit normal n.
+RULE_FN vec4 glintHighlight(vec3 p, vec3 n, vec3 eye, vec4 light) {
+    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+    vec3 d = glintLookupDirection(p, n, origin, glintData[0].w);
+    return glintComposeLayers(glintUv(d), eye, light);
+}
+
+RULE_FN float glintSmoothstep(float e0, float e1, float x) {
+    if (e1 == e0) return x < e0 ? 0.0f : 1.0f;
+    float t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+// Toon diffuse: base * mix(shadow, lit, smoothstep(t - s, t + s, dot(n, l))), l towards
+// the light.
+RULE_FN vec3 glintToon(vec3 p, vec3 n, vec4 light, vec3 baseColor) {
+    vec3 lv = vec3(light.x, light.y, light.z);
+    vec3 l = light.w > 0.5f ? normalize(lv - p) : normalize(-lv);
+    vec4 lit = glintData[1];
+    vec4 shadow = glintData[2];
+    float k = glintSmoothstep(lit.w - shadow.w, lit.w + shadow.w, dot(n, l));
+    vec3 sc = vec3(shadow.x, shadow.y, shadow.z);
+    return baseColor * (sc + (vec3(lit.x, lit.y, lit.z) - sc) * k);
+}
+
+// The final colour: the highlight map put onto the toon diffuse in the sphere's map mode
+// (glintData[3].w: 0 add, 1 screen, 2 over).
+RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
+    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
+    vec3 toon = glintToon(p, n, light, baseColor);
+    vec4 map = glintHighlight(p, n, eye, light);
+    vec3 m = vec3(map.x, map.y, map.z);
+    int mode = int(glintData[3].w + 0.5f);
+    if (mode == BLEND_ADD) return toon + m;
+    if (mode == BLEND_SCREEN) return vec3(1.0f, 1.0f, 1.0f) - (vec3(1.0f, 1.0f, 1.0f) - toon) * (vec3(1.0f, 1.0f, 1.0f) - m);
+    return toon * (1.0f - map.w) + m;
+}
+)GLSL";
+
+constexpr const char* kHlslEpilogue = "#undef vec2\n#undef vec3\n#undef vec4\n#undef ivec2\n#undef mix\n#undef fract\n";
+
+// HLSL reads `const` at global scope as a uniform: the rule's constants become static
+// const there (a text substitution of the lines that start with "const ").
+std::string hlslConstants(std::string text) {
+    std::string out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("const ", 0) == 0) line = "static " + line;
+        out += line;
+        out += '\n';
+    }
+    return out;
+}
+
+Diagnostic problem(const std::string& where, const std::string& message) { return {"", where, message}; }
+
+std::string layerName(const LayerSpec& l, std::size_t index) {
+    return l.name.empty() ? "layer " + std::to_string(index) : "highlight '" + l.name + "'";
+}
+
+const char* blendName(BlendMode m) {
+    switch (m) {
+        case BlendMode::Add: return "add";
+        case BlendMode::Screen: return "screen";
+        case BlendMode::Over: return "over";
+    }
+    return "add";
+}
+
+void put(std::vector<float>& d, std::size_t at, double x, double y, double z, double w) {
+    d[4 * at] = static_cast<float>(x);
+    d[4 * at + 1] = static_cast<float>(y);
+    d[4 * at + 2] = static_cast<float>(z);
+    d[4 * at + 3] = static_cast<float>(w);
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) throw RuntimeFailure("cannot write " + path.string());
+}
+
+// Mask row j (0 at v = 0) as an 8-bit grey value per texel, written RGBA (linear, alpha 1).
+void maskPixels(const MaskRaster& mask, int width, int height, std::vector<float>& rgba, int topRow) {
+    for (int j = 0; j < height; ++j) {
+        const int y = topRow + (height - 1 - j);
+        for (int i = 0; i < width; ++i) {
+            const float m = std::clamp(mask.at(i, j), 0.0f, 1.0f);
+            float* p = &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(i)) * 4];
+            p[0] = p[1] = p[2] = m;
+            p[3] = 1.0f;
+        }
+    }
+}
+
+}  // namespace
+
+int exportDataVec4Count(int layerCount, int maxOps) {
+    return kGlobalVec4s + layerCount * (kLayerHeaderVec4s + kVec4sPerOp * maxOps);
+}
+
+std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& shading,
+                                   const std::vector<std::size_t>& layers, int maxOps) {
+    const int count = exportDataVec4Count(static_cast<int>(layers.size()), maxOps);
+    std::vector<float> d(static_cast<std::size_t>(count) * 4, 0.0f);
+    const ToonParams& t = shading.toon;
+    put(d, 0, sphere.origin.x, sphere.origin.y, sphere.origin.z, shading.gamma);
+    put(d, 1, t.litColor.x, t.litColor.y, t.litColor.z, t.threshold);
+    put(d, 2, t.shadowColor.x, t.shadowColor.y, t.shadowColor.z, t.softness);
+    put(d, 3, shading.baseColor.x, shading.baseColor.y, shading.baseColor.z,
+        static_cast<double>(static_cast<int>(mapBlendMode(sphere))));
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const LayerSpec& l = sphere.layers.at(layers[i]);
+        const std::vector<ResolvedOp> ops = resolveOps(l, Offset{});
+        if (static_cast<int>(ops.size()) > maxOps)
+            throw InputError(problem(layerName(l, layers[i]), "has more operations than the package holds"));
+        const std::size_t base = static_cast<std::size_t>(kGlobalVec4s) +
+                                 i * static_cast<std::size_t>(kLayerHeaderVec4s + kVec4sPerOp * maxOps);
+        const MotionParams& m = l.motion;
+        put(d, base, m.alphaView, m.alphaLight, m.betaView, m.betaLight);
+        put(d, base + 1, m.dvMin, m.dvMax, static_cast<double>(static_cast<int>(l.blend)), static_cast<double>(ops.size()));
+        const glm::dvec3 c = l.color * l.intensity;
+        put(d, base + 2, c.x, c.y, c.z, 0.0);
+        for (std::size_t k = 0; k < ops.size(); ++k) {
+            const std::size_t at = base + kLayerHeaderVec4s + kVec4sPerOp * k;
+            const ResolvedOp& op = ops[k];
+            put(d, at, op.a.x, op.a.y, op.a.z, op.a.w);
+            put(d, at + 1, op.b.x, op.b.y, op.b.z, op.b.w);
+            put(d, at + 2, op.kind, 0.0, 0.0, 0.0);
+        }
+    }
+    return d;
+}
+
+std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight) {
+    std::ostringstream s;
+    s << "// Glint highlight, direct lookup (glint export; docs/engines.md). Generated: do not edit.\n"
+      << "// Model space: +Y up, the character faces +Z, u = 0.5 in front.\n"
+      << "#define GLINT_LAYERS " << layerCount << "\n"
+      << "#define GLINT_MAX_OPS " << maxOps << "\n"
+      << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(layerCount, maxOps) << "\n"
+      << "#define GLINT_MASK_WIDTH " << maskWidth << "\n"
+      << "#define GLINT_MASK_HEIGHT " << maskHeight << "\n";
+    const std::string rule = render::detail::kHighlightRuleGlsl;
+    if (target == ShaderTarget::Glsl) {
+        s << kGlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
+          << "\n// ---- Glint's lookup ----" << kLookupBody;
+    } else {
+        s << kHlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
+          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(kLookupBody) << kHlslEpilogue;
+    }
+    return s.str();
+}
+
+std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames, const EngineExportOptions& options,
+                                          const fs::path& dir) {
+    if (frames.empty()) throw InputError(problem("--frames", "no frames to export"));
+    const int height = options.maskHeight, width = 2 * options.maskHeight;
+    std::error_code ec;
+    if (fs::exists(dir, ec)) {
+        if (!fs::is_directory(dir, ec)) throw InputError({dir.string(), "--out", "exists and is not a folder"});
+        if (!fs::is_empty(dir, ec) && !options.force)
+            throw InputError({dir.string(), "--out", "the folder exists and is not empty (pass --force to replace it)"});
+    }
+
+    // The layers and their masks from the first frame; every frame must draw the same.
+    SceneSpec scene;
+    LayerMaskCache cache;
+    const std::vector<PreparedLayer> prepared = cache.prepare(frames.front().sphere, scene, height);
+    std::vector<std::size_t> layers;
+    std::vector<MaskRaster> masks;
+    int maxOps = 1;
+    for (const PreparedLayer& p : prepared) {
+        const LayerSpec& l = frames.front().sphere.layers[p.layer];
+        if (!p.shifted)
+            throw InputError(problem(layerName(l, p.layer),
+                                     "its points move with weights other than 1, so its shape changes with (du, dv): "
+                                     "direct mode moves the drawn mask as a whole (--mode baked is not built yet)"));
+        layers.push_back(p.layer);
+        masks.push_back(*p.mask);
+    }
+    if (layers.empty()) throw InputError(problem("", "the guide sphere has no non-empty highlight layer to export"));
+    for (const ExportFrame& f : frames) {
+        const SphereSpec& s = f.sphere;
+        const std::string at = "frame " + std::to_string(f.frame);
+        if (s.layers.size() != frames.front().sphere.layers.size())
+            throw InputError(problem(at, "the number of highlight layers changes over the frames"));
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            const LayerSpec& l = s.layers[layers[i]];
+            const LayerSpec& first = frames.front().sphere.layers[layers[i]];
+            if (!(l.shape == first.shape) || l.softness != first.softness)
+                throw InputError(problem(at + ", " + layerName(l, layers[i]),
+                                         "the shape or its softness is animated: direct mode exports one static mask "
+                                         "per layer (animated shapes are not exported yet)"));
+            maxOps = std::max(maxOps, static_cast<int>(resolveOps(l, Offset{}).size()));
+        }
+    }
+
+    // Everything goes into a temporary folder next to `dir`, renamed at the end.
+    const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+    fs::create_directories(parent, ec);
+    const fs::path tmp = parent / ("." + dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    fs::remove_all(tmp, ec);
+    if (!fs::create_directories(tmp / "masks", ec))
+        throw RuntimeFailure("cannot create " + (tmp / "masks").string() + ": " + ec.message());
+    std::vector<fs::path> files;
+    try {
+        ImageWriteOptions png;
+        png.format = ImageFormat::Png;
+        png.depth = SampleDepth::U8;
+        png.encoding = ColorEncoding::Linear;
+        const int count = static_cast<int>(layers.size());
+        std::vector<float> atlas(static_cast<std::size_t>(width) * static_cast<std::size_t>(height * count) * 4, 0.0f);
+        for (int i = 0; i < count; ++i) {
+            std::vector<float> one(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0.0f);
+            maskPixels(masks[static_cast<std::size_t>(i)], width, height, one, 0);
+            maskPixels(masks[static_cast<std::size_t>(i)], width, height, atlas, i * height);
+            char name[32];
+            std::snprintf(name, sizeof name, "layer_%02d.png", i);
+            writeImage(tmp / "masks" / name, width, height, one.data(), png);
+            files.push_back(fs::path("masks") / name);
+        }
+        writeImage(tmp / "glint_masks.png", width, height * count, atlas.data(), png);
+        files.emplace_back("glint_masks.png");
+
+        const std::string shaderName = options.target == ShaderTarget::Glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
+        writeText(tmp / shaderName, exportShaderSource(options.target, count, maxOps, width, height));
+        files.emplace_back(shaderName);
+
+        nlohmann::json j;
+        j["format"] = "glint-engine-export";
+        j["version"] = 1;
+        j["preset"] = options.presetName;
+        j["mode"] = "direct";
+        j["target"] = options.target == ShaderTarget::Glsl ? "glsl" : "hlsl";
+        j["mask"] = {{"width", width}, {"height", height}, {"atlas", "glint_masks.png"}};
+        j["data_vec4s"] = exportDataVec4Count(count, maxOps);
+        j["max_ops"] = maxOps;
+        nlohmann::json jl = nlohmann::json::array();
+        for (int i = 0; i < count; ++i) {
+            const LayerSpec& l = frames.front().sphere.layers[layers[static_cast<std::size_t>(i)]];
+            char name[32];
+            std::snprintf(name, sizeof name, "masks/layer_%02d.png", i);
+            jl.push_back({{"index", i}, {"name", l.name}, {"mask", name}, {"atlas_rows", {i * height, (i + 1) * height}}});
+        }
+        j["layers"] = jl;
+        nlohmann::json jf = nlohmann::json::array();
+        for (const ExportFrame& f : frames) {
+            nlohmann::json fr;
+            fr["frame"] = f.frame;
+            const ShadingSpec& sh = f.shading;
+            fr["origin"] = {f.sphere.origin.x, f.sphere.origin.y, f.sphere.origin.z};
+            fr["gamma"] = sh.gamma;
+            fr["toon"] = {{"lit", {sh.toon.litColor.x, sh.toon.litColor.y, sh.toon.litColor.z}},
+                          {"shadow", {sh.toon.shadowColor.x, sh.toon.shadowColor.y, sh.toon.shadowColor.z}},
+                          {"threshold", sh.toon.threshold}, {"softness", sh.toon.softness},
+                          {"base", {sh.baseColor.x, sh.baseColor.y, sh.baseColor.z}}};
+            fr["map_blend"] = blendName(mapBlendMode(f.sphere));
+            nlohmann::json fl = nlohmann::json::array();
+            for (std::size_t i = 0; i < layers.size(); ++i) {
+                const LayerSpec& l = f.sphere.layers[layers[i]];
+                const glm::dvec3 c = l.color * l.intensity;
+                nlohmann::json ops = nlohmann::json::array();
+                for (const ResolvedOp& op : resolveOps(l, Offset{}))
+                    ops.push_back({{"kind", op.kind}, {"a", {op.a.x, op.a.y, op.a.z, op.a.w}}, {"b", {op.b.x, op.b.y, op.b.z, op.b.w}}});
+                fl.push_back({{"alpha_view", l.motion.alphaView}, {"alpha_light", l.motion.alphaLight},
+                              {"beta_view", l.motion.betaView}, {"beta_light", l.motion.betaLight},
+                              {"dv_min", l.motion.dvMin}, {"dv_max", l.motion.dvMax},
+                              {"color", {c.x, c.y, c.z}}, {"blend", blendName(l.blend)}, {"ops", ops}});
+            }
+            fr["layers"] = fl;
+            fr["data"] = exportFrameData(f.sphere, f.shading, layers, maxOps);
+            jf.push_back(fr);
+        }
+        j["frames"] = jf;
+        writeText(tmp / "glint_params.json", j.dump(1) + "\n");
+        files.emplace_back("glint_params.json");
+
+        std::ostringstream r;
+        r << "Glint engine export (direct mode), preset '" << options.presetName << "', target "
+          << (options.target == ShaderTarget::Glsl ? "GLSL" : "HLSL") << ".\n\n"
+          << shaderName << "\n    The shader functions: glintOffset (du, dv from camera, light and O), the layer\n"
+          << "    operations (inverseOp) and blend (blendLayer) of Glint's per-texel rule, glintSampleMask\n"
+          << "    (wrap in u, 0 beyond v), glintUv (lat-long), glintLookupDirection (pseudonormal and gamma),\n"
+          << "    glintHighlight (the composed highlight, premultiplied RGBA), glintToon and glintShade.\n"
+          << "    Inputs: glintMasks (glint_masks.png) and glintData (" << exportDataVec4Count(count, maxOps)
+          << " float4s: one frame's \"data\" from glint_params.json).\n"
+          << "glint_masks.png\n    Every layer's static mask (as drawn, unshifted), " << width << "x" << height
+          << " each, stacked top to bottom in layer order; 8-bit\n    RGBA, the mask in R, G and B, alpha 1, linear values (no sRGB decoding). Each block is upright:\n"
+          << "    its top row is v = 1 (+Y), its left column u = 0 (behind, -Z), the middle u = 0.5 (front, +Z).\n"
+          << "    Load it so that texel row 0 is the file's top row.\n"
+          << "masks/layer_NN.png\n    The same masks one file per layer (for people and tools).\n"
+          << "glint_params.json\n    Per frame: the values the shader needs (named, and packed as \"data\" for glintData),\n"
+          << "    sampled per frame so that keyed parameters play.\n\n"
+          << "Coordinates: model-local, +Y up, the character faces +Z, +X is its left; u = 0.5 is the front.\n"
+          << "Pass p, n, the camera position and the light in model space: light = (position, 1) for a point\n"
+          << "light, (the direction it travels, 0) for a directional one.\n"
+          << "See docs/engines.md in Glint's documentation.\n";
+        writeText(tmp / "README.txt", r.str());
+        files.emplace_back("README.txt");
+
+        if (fs::exists(dir)) fs::remove_all(dir);
+        fs::rename(tmp, dir);
+    } catch (...) {
+        fs::remove_all(tmp, ec);
+        throw;
+    }
+    return files;
+}
+
+}  // namespace glint

@@ -1,0 +1,588 @@
+// glint export (docs/engines.md), GLSL and HLSL targets: the exported shader, compiled as
+// an engine would (GLSL as is; HLSL through glslangValidator's HLSL front end to SPIR-V and
+// spirv-cross back to GLSL 4.50), rendered in Glint's headless EGL context over a sphere
+// that is ray-cast per pixel, against Glint's own direct lookup computed on the CPU for
+// the same pixels (LayerMaskCache + sampleLayer + composeLayer, blendedNormal,
+// uvFromDirection: the code the baker and the renderer use). Label engines.
+#include <epoxy/gl.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "glint/bake/baker.hpp"
+#include "glint/bake/layer_masks.hpp"
+#include "glint/export/engine_export.hpp"
+#include "glint/graph/evaluate.hpp"
+#include "glint/graph/preset.hpp"
+#include "glint/io/image.hpp"
+#include "glint/io/mesh.hpp"
+#include "glint/math/angles.hpp"
+#include "glint/math/shading.hpp"
+#include "glint/math/texture_space.hpp"
+#include "glint/render/headless.hpp"
+
+namespace fs = std::filesystem;
+
+namespace glint {
+namespace {
+
+constexpr int kSize = 128;       // the test images: kSize x kSize
+constexpr int kMaskHeight = 256;
+
+render::HeadlessContext& glContext() {
+    static render::HeadlessContext ctx;
+    return ctx;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path p = fs::path(GLINT_SCRATCH_DIR) / "engines" / name;
+    fs::remove_all(p);
+    fs::create_directories(p.parent_path());
+    return p;
+}
+
+std::string readText(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+    std::ofstream f(p, std::ios::binary);
+    f << text;
+}
+
+// Runs a shell command; its output goes to `log`. Returns the exit status.
+int run(const std::string& command, const fs::path& log) {
+    const int rc = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+    return rc == -1 ? -1 : WEXITSTATUS(rc);
+}
+
+// The tools must be there (scripts/setup-deps.sh installs them): a missing one fails.
+void requireTool(const std::string& tool) {
+    ASSERT_EQ(std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()), 0)
+        << tool << " is not installed: run scripts/setup-deps.sh (packages glslang-tools, spirv-cross)";
+}
+
+GLuint compileShader(GLenum type, const std::string& source, const std::string& name) {
+    const GLuint s = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(s, 1, &text, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        std::array<char, 8192> log{};
+        glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
+        ADD_FAILURE() << name << " does not compile:\n" << log.data() << "\n--- source ---\n" << source;
+        glDeleteShader(s);
+        return 0;
+    }
+    return s;
+}
+
+// A program from a fragment shader; the vertex shader covers the viewport with one
+// triangle and hands the fragment the pixel position in [-1, 1]^2 (location 0).
+GLuint buildProgram(const std::string& version, const std::string& fragment, const std::string& name) {
+    const std::string vertex = version +
+                               "\nlayout(location = 0) out vec2 vScreen;\n"
+                               "void main() {\n"
+                               "    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;\n"
+                               "    vScreen = p;\n"
+                               "    gl_Position = vec4(p, 0.0, 1.0);\n"
+                               "}\n";
+    const GLuint vs = compileShader(GL_VERTEX_SHADER, vertex, name + " (vertex)");
+    const GLuint fs = compileShader(GL_FRAGMENT_SHADER, fragment, name);
+    if (!vs || !fs) return 0;
+    const GLuint p = glCreateProgram();
+    glAttachShader(p, vs);
+    glAttachShader(p, fs);
+    glLinkProgram(p);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        std::array<char, 8192> log{};
+        glGetProgramInfoLog(p, static_cast<GLsizei>(log.size()), nullptr, log.data());
+        ADD_FAILURE() << name << " does not link:\n" << log.data();
+        glDeleteProgram(p);
+        return 0;
+    }
+    return p;
+}
+
+// One view of the test sphere: a unit sphere around `centre` (not O, so that the
+// pseudonormal differs from the normal), seen orthographically from `eye`.
+struct View {
+    std::string name;
+    glm::dvec3 eye;
+    Light light;
+};
+
+struct Basis {
+    glm::dvec3 right, up, back;
+};
+
+Basis basisFor(const glm::dvec3& eye, const glm::dvec3& centre) {
+    Basis b;
+    b.back = glm::normalize(eye - centre);
+    const glm::dvec3 worldUp = std::fabs(b.back.y) > 0.99 ? glm::dvec3(0.0, 0.0, -1.0) : glm::dvec3(0.0, 1.0, 0.0);
+    b.right = glm::normalize(glm::cross(worldUp, b.back));
+    b.up = glm::cross(b.back, b.right);
+    return b;
+}
+
+std::string vec3Text(const glm::dvec3& v, const char* type) {
+    char s[160];
+    std::snprintf(s, sizeof s, "%s(%.9g, %.9g, %.9g)", type, v.x, v.y, v.z);
+    return s;
+}
+
+std::string lightText(const Light& l, const char* type) {
+    const glm::dvec3 v = l.kind == Light::Kind::Point ? l.position : l.direction;
+    char s[160];
+    std::snprintf(s, sizeof s, "%s(%.9g, %.9g, %.9g, %s)", type, v.x, v.y, v.z, l.kind == Light::Kind::Point ? "1.0" : "0.0");
+    return s;
+}
+
+// The wrapper's main, the same steps in GLSL and HLSL: the sphere point under the pixel,
+// its normal, then the exported glintHighlight.
+std::string glslMain(const View& v, const glm::dvec3& centre) {
+    const Basis b = basisFor(v.eye, centre);
+    std::ostringstream s;
+    s << "layout(location = 0) in vec2 vScreen;\nlayout(location = 0) out vec4 fragColor;\n"
+      << "void main() {\n"
+      << "    float r2 = dot(vScreen, vScreen);\n"
+      << "    if (r2 >= 1.0) { fragColor = vec4(0.0); return; }\n"
+      << "    vec3 n = vScreen.x * " << vec3Text(b.right, "vec3") << " + vScreen.y * " << vec3Text(b.up, "vec3")
+      << " + sqrt(1.0 - r2) * " << vec3Text(b.back, "vec3") << ";\n"
+      << "    vec3 p = " << vec3Text(centre, "vec3") << " + n;\n"
+      << "    vec4 h = glintHighlight(p, n, " << vec3Text(v.eye, "vec3") << ", " << lightText(v.light, "vec4") << ");\n"
+      << "    fragColor = vec4(h.x, h.y, h.z, 1.0);\n"
+      << "}\n";
+    return s.str();
+}
+
+std::string hlslMain(const View& v, const glm::dvec3& centre) {
+    const Basis b = basisFor(v.eye, centre);
+    std::ostringstream s;
+    s << "float4 main(float4 position : SV_Position, float2 screen : TEXCOORD0) : SV_Target {\n"
+      << "    float r2 = dot(screen, screen);\n"
+      << "    if (r2 >= 1.0) return float4(0.0, 0.0, 0.0, 0.0);\n"
+      << "    float3 n = screen.x * " << vec3Text(b.right, "float3") << " + screen.y * " << vec3Text(b.up, "float3")
+      << " + sqrt(1.0 - r2) * " << vec3Text(b.back, "float3") << ";\n"
+      << "    float3 p = " << vec3Text(centre, "float3") << " + n;\n"
+      << "    float4 h = glintHighlight(p, n, " << vec3Text(v.eye, "float3") << ", " << lightText(v.light, "float4") << ");\n"
+      << "    return float4(h.x, h.y, h.z, 1.0);\n"
+      << "}\n";
+    return s.str();
+}
+
+// The exported HLSL with the wrapper, compiled as an engine's HLSL would be, to GLSL 4.50.
+std::string hlslToGlsl(const std::string& hlsl, const fs::path& work, const std::string& stem) {
+    const fs::path src = work / (stem + ".hlsl"), spv = work / (stem + ".spv"), out = work / (stem + ".frag.glsl");
+    const fs::path log = work / (stem + ".log");
+    writeText(src, hlsl);
+    const int rc1 = run("glslangValidator -D -V -S frag -e main -o '" + spv.string() + "' '" + src.string() + "'", log);
+    EXPECT_EQ(rc1, 0) << "glslangValidator (HLSL) failed on " << src << ":\n" << readText(log);
+    if (rc1 != 0) return {};
+    const int rc2 = run("spirv-cross --version 450 --output '" + out.string() + "' '" + spv.string() + "'", log);
+    EXPECT_EQ(rc2, 0) << "spirv-cross failed on " << spv << ":\n" << readText(log);
+    if (rc2 != 0) return {};
+    return readText(out);
+}
+
+// A float RGBA image, rows from the bottom (as GL reads them).
+using Image = std::vector<float>;
+
+struct Gpu {
+    GLuint fbo = 0, color = 0, masks = 0, ubo = 0, vao = 0;
+    Gpu() {
+        glContext().makeCurrent();
+        glGenFramebuffers(1, &fbo);
+        glGenTextures(1, &color);
+        glBindTexture(GL_TEXTURE_2D, color);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kSize, kSize, 0, GL_RGBA, GL_FLOAT, nullptr);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+        glGenTextures(1, &masks);
+        glGenBuffers(1, &ubo);
+        glGenVertexArrays(1, &vao);
+    }
+    ~Gpu() {
+        glDeleteFramebuffers(1, &fbo);
+        glDeleteTextures(1, &color);
+        glDeleteTextures(1, &masks);
+        glDeleteBuffers(1, &ubo);
+        glDeleteVertexArrays(1, &vao);
+    }
+    Gpu(const Gpu&) = delete;
+    Gpu& operator=(const Gpu&) = delete;
+
+    // glint_masks.png as stored (R of each texel), texel row 0 = the file's top row.
+    void loadMasks(const fs::path& png) {
+        const StoredImage img = readStoredImage(png);
+        std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x)
+                r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, masks);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
+    }
+
+    // Draws `program` with one frame's data block: as the uniform array glintData (GLSL)
+    // or as the uniform block at binding 0 (the HLSL cbuffer, 16-byte float4s).
+    Image draw(GLuint program, const std::vector<float>& data, bool uniformBlock) {
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glViewport(0, 0, kSize, kSize);
+        glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glUseProgram(program);
+        if (uniformBlock) {
+            glBindBuffer(GL_UNIFORM_BUFFER, ubo);
+            glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+            glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
+        } else {
+            glUniform4fv(glGetUniformLocation(program, "glintData"), static_cast<GLsizei>(data.size() / 4), data.data());
+            glUniform1i(glGetUniformLocation(program, "glintMasks"), 0);
+        }
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, masks);
+        glBindVertexArray(vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        Image out(static_cast<std::size_t>(kSize) * kSize * 4);
+        glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, out.data());
+        EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+        return out;
+    }
+};
+
+// Glint's own direct lookup for the same pixels: the CPU reference.
+Image referenceImage(const SphereSpec& sphere, const ShadingSpec& shading, const View& v, const glm::dvec3& centre) {
+    SceneSpec scene;
+    scene.eye = v.eye;
+    scene.light = v.light;
+    LayerMaskCache cache;
+    const std::vector<PreparedLayer> layers = cache.prepare(sphere, scene, kMaskHeight);
+    const Basis b = basisFor(v.eye, centre);
+    Image out(static_cast<std::size_t>(kSize) * kSize * 4, 0.0f);
+    for (int j = 0; j < kSize; ++j)
+        for (int i = 0; i < kSize; ++i) {
+            const double sx = (i + 0.5) / kSize * 2.0 - 1.0, sy = (j + 0.5) / kSize * 2.0 - 1.0;
+            const double r2 = sx * sx + sy * sy;
+            if (r2 >= 1.0) continue;
+            const glm::dvec3 n = sx * b.right + sy * b.up + std::sqrt(1.0 - r2) * b.back;
+            const glm::dvec3 p = centre + n;
+            const glm::dvec2 uv = uvFromDirection(blendedNormal(p, n, sphere.origin, shading.gamma));
+            glm::dvec4 o(0.0);
+            for (const PreparedLayer& l : layers) {
+                const float m = sampleLayer(l, uv);
+                if (m > 0.0f) o = composeLayer(l.blend, o, l.color, 1.0, m);
+            }
+            float* px = &out[(static_cast<std::size_t>(j) * kSize + static_cast<std::size_t>(i)) * 4];
+            px[0] = static_cast<float>(o.x);
+            px[1] = static_cast<float>(o.y);
+            px[2] = static_cast<float>(o.z);
+            px[3] = 1.0f;
+        }
+    return out;
+}
+
+struct Comparison {
+    double iou = 0.0;
+    double centroidError = 0.0;   // as a fraction of the width
+    double interiorError = 0.0;   // max |colour difference| in the highlight's interior, x 255
+    int regionPixels = 0;
+    bool passes() const { return iou >= 0.95 && centroidError <= 0.01 && interiorError <= 2.0; }
+};
+
+// The highlight region: pixels whose highlight term exceeds 2/255 in some channel.
+Comparison compare(const Image& got, const Image& want) {
+    const auto at = [](const Image& im, int x, int y, int c) {
+        return im[(static_cast<std::size_t>(y) * kSize + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)];
+    };
+    const auto in = [&](const Image& im, int x, int y) {
+        if (x < 0 || y < 0 || x >= kSize || y >= kSize) return false;
+        return std::max({at(im, x, y, 0), at(im, x, y, 1), at(im, x, y, 2)}) > 2.0f / 255.0f;
+    };
+    Comparison c;
+    int both = 0, either = 0, nGot = 0, nWant = 0;
+    double gx = 0, gy = 0, wx = 0, wy = 0;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const bool a = in(got, x, y), b = in(want, x, y);
+            both += a && b;
+            either += a || b;
+            if (a) ++nGot, gx += x, gy += y;
+            if (b) ++nWant, wx += x, wy += y;
+            // Interior: the pixel and its 8 neighbours in the reference's region.
+            bool interior = b;
+            for (int dy = -1; dy <= 1 && interior; ++dy)
+                for (int dx = -1; dx <= 1 && interior; ++dx) interior = in(want, x + dx, y + dy);
+            if (interior)
+                for (int ch = 0; ch < 3; ++ch)
+                    c.interiorError = std::max(c.interiorError, 255.0 * std::fabs(static_cast<double>(at(got, x, y, ch) - at(want, x, y, ch))));
+        }
+    c.regionPixels = nWant;
+    c.iou = either > 0 ? static_cast<double>(both) / either : 1.0;
+    if (nGot > 0 && nWant > 0)
+        c.centroidError = std::hypot(gx / nGot - wx / nWant, gy / nGot - wy / nWant) / kSize;
+    else
+        c.centroidError = nGot == nWant ? 0.0 : 1.0;
+    return c;
+}
+
+struct Fixture {
+    std::vector<ExportFrame> frames;
+    glm::dvec3 centre;
+    std::vector<View> views;
+};
+
+// The bundled angel ring at its frame (frame 1), and the same ring at "frame 2" with a
+// rotate operation, gamma 0.6 and light weights, so that every part of the shader runs.
+Fixture angelRing() {
+    Fixture f;
+    const fs::path preset = fs::path(GLINT_RESOURCE_DIR) / "angel_ring.json";
+    const Document doc = loadPreset(preset);
+    EvalContext ctx;
+    ctx.file = preset.string();
+    ctx.defaultOrigin = boundingBox(loadMesh(fs::path(GLINT_RESOURCE_DIR) / "hair_sample.obj")).centre();
+    ctx.frame = 1;
+    const Evaluated e = evaluate(doc, ctx);
+    f.frames.push_back({1, e.sphere, e.shading});
+    ExportFrame two{2, e.sphere, e.shading};
+    two.shading.gamma = 0.6;
+    LayerSpec& l = two.sphere.layers.at(0);
+    l.motion.alphaLight = 0.3;
+    l.motion.betaLight = 0.15;
+    l.color = {0.9, 0.7, 0.5};
+    LayerOp rotate;
+    rotate.kind = LayerOpKind::Rotate;
+    rotate.pivot = {0.5, 0.62};
+    rotate.angle = 25.0;
+    l.ops.push_back(rotate);
+    f.frames.push_back(two);
+    const glm::dvec3 o = e.sphere.origin;
+    f.centre = o + glm::dvec3(0.12, 0.05, 0.0);
+    const Light sun = Light::directional({-0.4, -0.6, -0.7});
+    const Light lamp = Light::point(o + glm::dvec3(2.0, 3.0, 1.0));
+    f.views = {{"front", o + glm::dvec3(0.0, 0.3, 4.0), sun},
+               {"side", o + glm::dvec3(4.0, 0.4, 0.2), sun},
+               {"behind", o + glm::dvec3(0.5, 0.6, -4.0), lamp},     // theta near pi: the ring across the u seam
+               {"above", o + glm::dvec3(0.0, 4.0, 0.6), lamp}};      // theta_y near pi/2: dv clamped at dv_max
+    return f;
+}
+
+std::vector<std::size_t> exportedLayers(const SphereSpec& s) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < s.layers.size(); ++i) out.push_back(i);
+    return out;
+}
+
+void printComparison(const std::string& what, const Comparison& c) {
+    std::printf("%-28s IoU %.4f  centroid %.5f W  interior colour %.3f/255  (%d px)\n", what.c_str(), c.iou,
+                c.centroidError, c.interiorError, c.regionPixels);
+}
+
+TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
+    requireTool("glslangValidator");
+    requireTool("spirv-cross");
+    const Fixture fx = angelRing();
+    // The views do what they are named for: from behind the ring's shift takes it across
+    // the seam u = 0 = 1, from above dv is held at dv_max.
+    for (const ExportFrame& f : fx.frames) {
+        const LayerSpec& l = f.sphere.layers.at(0);
+        const Offset behind = computeOffset(l.motion, fx.views[2].eye, fx.views[2].light, f.sphere.origin);
+        EXPECT_GT(std::fabs(behind.du), 0.4) << "frame " << f.frame;
+        const Offset above = computeOffset(l.motion, fx.views[3].eye, fx.views[3].light, f.sphere.origin);
+        EXPECT_EQ(above.dv, l.motion.dvMax) << "frame " << f.frame;
+    }
+    Gpu gpu;
+    for (const ShaderTarget target : {ShaderTarget::Glsl, ShaderTarget::Hlsl}) {
+        const bool hlsl = target == ShaderTarget::Hlsl;
+        const fs::path dir = scratch(hlsl ? "angel_hlsl" : "angel_glsl");
+        EngineExportOptions options;
+        options.target = target;
+        options.maskHeight = kMaskHeight;
+        options.presetName = "angel ring";
+        exportEnginePackage(fx.frames, options, dir);
+        const std::string shader = readText(dir / (hlsl ? "glint_highlight.hlsl" : "glint_highlight.glsl"));
+        ASSERT_FALSE(shader.empty());
+        const nlohmann::json params = nlohmann::json::parse(readText(dir / "glint_params.json"));
+        ASSERT_EQ(params["frames"].size(), fx.frames.size());
+        gpu.loadMasks(dir / "glint_masks.png");
+        for (const View& v : fx.views) {
+            GLuint program = 0;
+            if (hlsl) {
+                const std::string glsl = hlslToGlsl(shader + hlslMain(v, fx.centre), dir, "view_" + v.name);
+                ASSERT_FALSE(glsl.empty());
+                program = buildProgram("#version 450 core", glsl, "HLSL " + v.name);
+            } else {
+                program = buildProgram("#version 410 core", "#version 410 core\n" + shader + glslMain(v, fx.centre), "GLSL " + v.name);
+            }
+            ASSERT_NE(program, 0u);
+            for (std::size_t k = 0; k < fx.frames.size(); ++k) {
+                const std::vector<float> data = params["frames"][k]["data"].get<std::vector<float>>();
+                const Image got = gpu.draw(program, data, hlsl);
+                const Image want = referenceImage(fx.frames[k].sphere, fx.frames[k].shading, v, fx.centre);
+                const Comparison c = compare(got, want);
+                const std::string what = std::string(hlsl ? "hlsl " : "glsl ") + v.name + " frame " + std::to_string(fx.frames[k].frame);
+                printComparison(what, c);
+                EXPECT_GT(c.regionPixels, 20) << what << ": the view shows no highlight";
+                EXPECT_GE(c.iou, 0.95) << what;
+                EXPECT_LE(c.centroidError, 0.01) << what;
+                EXPECT_LE(c.interiorError, 2.0) << what;
+            }
+            glDeleteProgram(program);
+        }
+    }
+}
+
+// The same check on a deliberately wrong export (du's sign flipped in the shader) fails.
+TEST(EngineExport, WrongDuSignFailsTheCheck) {
+    requireTool("glslangValidator");
+    requireTool("spirv-cross");
+    const Fixture fx = angelRing();
+    Gpu gpu;
+    const fs::path dir = scratch("angel_wrong");
+    EngineExportOptions options;
+    options.target = ShaderTarget::Hlsl;
+    options.maskHeight = kMaskHeight;
+    exportEnginePackage(fx.frames, options, dir);
+    std::string shader = readText(dir / "glint_highlight.hlsl");
+    const std::string good = "float du = (";
+    const std::size_t at = shader.find(good);
+    ASSERT_NE(at, std::string::npos);
+    shader.replace(at, good.size(), "float du = -(");
+    gpu.loadMasks(dir / "glint_masks.png");
+    const std::vector<float> data = exportFrameData(fx.frames[0].sphere, fx.frames[0].shading, exportedLayers(fx.frames[0].sphere), 1);
+    int failed = 0;
+    for (const View& v : fx.views) {
+        const std::string glsl = hlslToGlsl(shader + hlslMain(v, fx.centre), dir, "wrong_" + v.name);
+        ASSERT_FALSE(glsl.empty());
+        const GLuint program = buildProgram("#version 450 core", glsl, "wrong HLSL " + v.name);
+        ASSERT_NE(program, 0u);
+        const Comparison c = compare(gpu.draw(program, data, true), referenceImage(fx.frames[0].sphere, fx.frames[0].shading, v, fx.centre));
+        printComparison("wrong du sign, " + v.name, c);
+        failed += !c.passes();
+        glDeleteProgram(program);
+    }
+    // Seen from the front du is 0 whatever its sign; from the side and from behind it is not.
+    EXPECT_GE(failed, 2) << "flipping du's sign must fail the comparison";
+}
+
+// The formulas written twice, in C++ (computeOffset, uvFromDirection) and in the exported
+// shader (glintOffset, glintUv), agree on a spread of inputs.
+TEST(EngineExport, OffsetAndLatLongParity) {
+    glContext().makeCurrent();
+    struct Case {
+        MotionParams m;
+        glm::dvec3 eye, origin;
+        Light light;
+        glm::dvec3 dir;
+    };
+    std::vector<Case> cases;
+    const std::array<glm::dvec3, 8> dirs{glm::dvec3(0, 0, 1), {1, 0.2, 0}, {-0.3, 0.5, -1}, {0.01, -0.2, -1},
+                                         {-0.01, 0.1, -1}, {0.2, 3, 0.1}, {-1, -0.4, 0.3}, {0.6, -2, -0.5}};
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+        Case c;
+        c.m = {1.0, 0.3 * static_cast<double>(i % 3), 1.0 - 0.2 * static_cast<double>(i), 0.25, -0.3, 0.2};
+        c.origin = {0.1 * static_cast<double>(i), 1.5, -0.2};
+        c.eye = c.origin + 4.0 * dirs[i];
+        c.light = i % 2 ? Light::point(c.origin + dirs[(i + 3) % dirs.size()] * 2.0) : Light::directional(-dirs[(i + 5) % dirs.size()]);
+        c.dir = dirs[(i + 1) % dirs.size()];
+        cases.push_back(c);
+    }
+    const std::string lib = exportShaderSource(ShaderTarget::Glsl, 1, 1, 2 * kMaskHeight, kMaskHeight);
+    std::ostringstream s;
+    s << "#version 410 core\n" << lib << "layout(location = 0) in vec2 vScreen;\nlayout(location = 0) out vec4 fragColor;\n"
+      << "uniform vec4 cW[8]; uniform vec2 cL[8]; uniform vec3 cE[8]; uniform vec4 cLight[8]; uniform vec3 cO[8]; uniform vec3 cD[8];\n"
+      << "void main() {\n    int i = int(gl_FragCoord.x);\n"
+      << "    vec2 o = glintOffset(cW[i], cL[i], cE[i], cLight[i], cO[i]);\n"
+      << "    vec2 uv = glintUv(cD[i]);\n    fragColor = vec4(o, uv);\n}\n";
+    const GLuint program = buildProgram("#version 410 core", s.str(), "parity");
+    ASSERT_NE(program, 0u);
+    glUseProgram(program);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        const auto name = [&](const char* n) { return glGetUniformLocation(program, (std::string(n) + "[" + std::to_string(i) + "]").c_str()); };
+        const auto f = [](double x) { return static_cast<float>(x); };
+        glUniform4f(name("cW"), f(c.m.alphaView), f(c.m.alphaLight), f(c.m.betaView), f(c.m.betaLight));
+        glUniform2f(name("cL"), f(c.m.dvMin), f(c.m.dvMax));
+        glUniform3f(name("cE"), f(c.eye.x), f(c.eye.y), f(c.eye.z));
+        const glm::dvec3 lv = c.light.kind == Light::Kind::Point ? c.light.position : c.light.direction;
+        glUniform4f(name("cLight"), f(lv.x), f(lv.y), f(lv.z), c.light.kind == Light::Kind::Point ? 1.0f : 0.0f);
+        glUniform3f(name("cO"), f(c.origin.x), f(c.origin.y), f(c.origin.z));
+        glUniform3f(name("cD"), f(c.dir.x), f(c.dir.y), f(c.dir.z));
+    }
+    GLuint fbo = 0, tex = 0, vao = 0;
+    glGenFramebuffers(1, &fbo);
+    glGenTextures(1, &tex);
+    glGenVertexArrays(1, &vao);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 8, 1, 0, GL_RGBA, GL_FLOAT, nullptr);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+    glViewport(0, 0, 8, 1);
+    glBindVertexArray(vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    std::vector<float> out(32);
+    glReadPixels(0, 0, 8, 1, GL_RGBA, GL_FLOAT, out.data());
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        const Offset want = computeOffset(c.m, c.eye, c.light, c.origin);
+        const glm::dvec2 uv = uvFromDirection(c.dir);
+        EXPECT_NEAR(out[4 * i], want.du, 1e-5) << "du, case " << i;
+        EXPECT_NEAR(out[4 * i + 1], want.dv, 1e-5) << "dv, case " << i;
+        // u is periodic: 0 and 1 are the same seam.
+        const double du = std::fabs(static_cast<double>(out[4 * i + 2]) - uv.x);
+        EXPECT_LT(std::min(du, 1.0 - du), 1e-5) << "u, case " << i;
+        EXPECT_NEAR(out[4 * i + 3], uv.y, 1e-5) << "v, case " << i;
+    }
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteTextures(1, &tex);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteProgram(program);
+}
+
+// glint export on the command line: the package's files, and a refused non-empty folder.
+TEST(EngineExport, CommandWritesThePackage) {
+    const fs::path dir = scratch("cli_package");
+    const fs::path preset = fs::path(GLINT_RESOURCE_DIR) / "angel_ring_animated.json";
+    const std::string cmd = std::string("'") + GLINT_CLI_PATH + "' export '" + preset.string() + "' --target hlsl --frames 1-3 -q --out '" + dir.string() + "'";
+    const fs::path log = dir.string() + ".log";
+    ASSERT_EQ(run(cmd, log), 0) << readText(log);
+    for (const char* f : {"glint_highlight.hlsl", "glint_masks.png", "masks/layer_00.png", "glint_params.json", "README.txt"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    const nlohmann::json j = nlohmann::json::parse(readText(dir / "glint_params.json"));
+    EXPECT_EQ(j["frames"].size(), 3u);
+    EXPECT_EQ(j["frames"][0]["data"].size(), 4u * j["data_vec4s"].get<std::size_t>());
+    // A folder that is not empty is refused (exit 2), and left as it was.
+    EXPECT_EQ(run(cmd, log), 2);
+    EXPECT_NE(readText(log).find("--force"), std::string::npos) << readText(log);
+    EXPECT_EQ(run(cmd + " --force", log), 0) << readText(log);
+    EXPECT_EQ(run(cmd + " --force --mode baked", log), 2);
+    EXPECT_NE(readText(log).find("not built yet"), std::string::npos) << readText(log);
+    // No temporary folder left next to it.
+    for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(".cli_package.tmp"), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace glint
