@@ -22,6 +22,7 @@
 
 #include "glint/bake/baker.hpp"
 #include "glint/bake/layer_masks.hpp"
+#include "glint/error.hpp"
 #include "glint/export/engine_export.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
@@ -378,6 +379,24 @@ Fixture angelRing() {
     rotate.angle = 25.0;
     l.ops.push_back(rotate);
     f.frames.push_back(two);
+    // A second layer on both frames: the ring moved down and split, screened in blue, so
+    // that two layers compose and a translate and a split run too.
+    for (ExportFrame& fr : f.frames) {
+        LayerSpec second = e.sphere.layers.at(0);
+        second.name = "lower";
+        second.blend = BlendMode::Screen;
+        second.color = {0.3, 0.5, 1.0};
+        LayerOp down;
+        down.kind = LayerOpKind::Translate;
+        down.offset = {0.0, -0.16};
+        LayerOp split;
+        split.kind = LayerOpKind::Split;
+        split.pivot = {0.5, 0.46};
+        split.angle = 90.0;
+        split.gap = fr.frame == 1 ? 0.03 : 0.06;
+        second.ops = {down, split};
+        fr.sphere.layers.push_back(second);
+    }
     const glm::dvec3 o = e.sphere.origin;
     f.centre = o + glm::dvec3(0.12, 0.05, 0.0);
     const Light sun = Light::directional({-0.4, -0.6, -0.7});
@@ -471,7 +490,7 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
     ASSERT_NE(at, std::string::npos);
     shader.replace(at, good.size(), "float du = -(");
     gpu.loadMasks(dir / "glint_masks.png");
-    const std::vector<float> data = exportFrameData(fx.frames[0].sphere, fx.frames[0].shading, exportedLayers(fx.frames[0].sphere), 1);
+    const std::vector<float> data = exportFrameData(fx.frames[0].sphere, fx.frames[0].shading, exportedLayers(fx.frames[0].sphere), 2);
     int failed = 0;
     for (const View& v : fx.views) {
         const std::string glsl = hlslToGlsl(shader + hlslMain(v, fx.centre), dir, "wrong_" + v.name);
@@ -559,6 +578,25 @@ TEST(EngineExport, OffsetAndLatLongParity) {
     glDeleteTextures(1, &tex);
     glDeleteVertexArrays(1, &vao);
     glDeleteProgram(program);
+}
+
+// What direct mode cannot export is refused before anything is written.
+TEST(EngineExport, RefusesWhatDirectModeCannotExport) {
+    Fixture fx = angelRing();
+    const fs::path dir = scratch("refused");
+    EngineExportOptions options;
+    options.maskHeight = 64;
+    // Points with weights other than 1: the shape changes with (du, dv).
+    std::vector<ExportFrame> weighted = fx.frames;
+    for (ExportFrame& f : weighted) f.sphere.layers.at(0).shape.outlines.at(0).points.at(0).weight = 0.5;
+    EXPECT_THROW(exportEnginePackage(weighted, options, dir), InputError);
+    // A shape keyed within the frames: one static mask cannot hold it.
+    std::vector<ExportFrame> animated = fx.frames;
+    animated.at(1).sphere.layers.at(0).shape.outlines.at(0).points.at(0).uv.y += 0.01;
+    EXPECT_THROW(exportEnginePackage(animated, options, dir), InputError);
+    EXPECT_FALSE(fs::exists(dir));
+    for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(".refused.tmp"), std::string::npos) << e.path();
 }
 
 // glint export on the command line: the package's files, and a refused non-empty folder.
