@@ -2,12 +2,14 @@
 // Helpers shared by the Studio's Qt Test programs: the GL surface format and a private
 // settings folder set before QApplication, data folders, and a window in a known state.
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include <QApplication>
 #include <QDir>
+#include <QImage>
 #include <QSurfaceFormat>
 #include <QTest>
 
@@ -15,6 +17,21 @@
 #include "glint/ui/main_window.hpp"
 
 namespace glint::test {
+
+// Pixels whose RGB differ by more than a rounding step (6 over the three channels);
+// -1 for images of different sizes.
+inline int differingPixels(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return -1;
+    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
+    int n = 0;
+    for (int r = 0; r < x.height(); ++r) {
+        const uchar* p = x.constScanLine(r);
+        const uchar* q = y.constScanLine(r);
+        for (int c = 0; c < x.width() * 4; c += 4)
+            if (std::abs(p[c] - q[c]) + std::abs(p[c + 1] - q[c + 1]) + std::abs(p[c + 2] - q[c + 2]) > 6) ++n;
+    }
+    return n;
+}
 
 inline std::filesystem::path dataDir() { return GLINT_TEST_DATA_DIR; }
 inline std::filesystem::path resourceDir() { return GLINT_RESOURCE_DIR; }

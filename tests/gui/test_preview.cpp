@@ -12,18 +12,7 @@
 
 namespace {
 
-int differingPixels(const QImage& a, const QImage& b) {
-    if (a.size() != b.size()) return -1;
-    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
-    int n = 0;
-    for (int r = 0; r < x.height(); ++r) {
-        const uchar* p = x.constScanLine(r);
-        const uchar* q = y.constScanLine(r);
-        for (int c = 0; c < x.width() * 4; c += 4)
-            if (std::abs(p[c] - q[c]) + std::abs(p[c + 1] - q[c + 1]) + std::abs(p[c + 2] - q[c + 2]) > 6) ++n;
-    }
-    return n;
-}
+using glint::test::differingPixels;
 
 int distinctColours(const QImage& img) {
     QSet<QRgb> colours;

@@ -338,6 +338,36 @@ private slots:
         shot("scale");
     }
 
+    void amountHandlesDragTheScaleAndTheGap() {
+        canvas()->setSnapToGrid(false);
+        addOperation("scale", "stretch");
+        QVERIFY(canvas()->gizmoAmountPos().has_value());
+        const QPointF c = *canvas()->gizmoPivotPos();
+        // Angle 0: the axis runs along +u; the handle is on the -u end, half an arm out at
+        // scale 1. Dragged to twice as far: scale 2; one undo step.
+        const QPointF at = *canvas()->gizmoAmountPos();
+        QVERIFY(std::abs(at.y() - c.y()) < 1e-9 && at.x() < c.x());
+        const int steps = session()->undoStack()->count();
+        drag(at.toPoint(), (c + 2.0 * (at - c)).toPoint());
+        QVERIFY2(std::abs(number("stretch", "scale") - 2.0) < 0.05, qPrintable(QString::number(number("stretch", "scale"))));
+        QCOMPARE(session()->undoStack()->count(), steps + 1);
+        shot("scale_amount");
+
+        // Split: the handle sits on the gap edge; dragging it across the cut sets the gap.
+        session()->undoStack()->undo();
+        session()->undoStack()->undo();   // the set-up too
+        addOperation("split", "cut");
+        const QPointF sc = *canvas()->gizmoPivotPos();
+        const QPointF g0 = *canvas()->gizmoAmountPos();   // gap 0: on the cut line (angle 0: horizontal)
+        QVERIFY(std::abs(g0.y() - sc.y()) < 1e-9);
+        const QPointF to = g0 + QPointF(0.0, -20.0);   // 20 px across: gap = 2 * 20 px in v units
+        drag(g0.toPoint(), to.toPoint());
+        const double expected = 2.0 * std::abs(canvas()->toUv(to).y - canvas()->toUv(sc).y);
+        QVERIFY2(std::abs(number("cut", "gap") - expected) < 0.01, qPrintable(QString::number(number("cut", "gap"))));
+        QVERIFY(number("cut", "gap") > 0.0);
+        shot("split_amount");
+    }
+
     void gizmoFollowsTheInspectorsKeyRule() {
         canvas()->setSnapToGrid(true);
         addOperation("rotate", "turn");

@@ -51,19 +51,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Pixels whose RGB differ by more than a rounding step (as in test_preview.cpp).
-int differingPixels(const QImage& a, const QImage& b) {
-    if (a.size() != b.size()) return -1;
-    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
-    int n = 0;
-    for (int r = 0; r < x.height(); ++r) {
-        const uchar* p = x.constScanLine(r);
-        const uchar* q = y.constScanLine(r);
-        for (int c = 0; c < x.width() * 4; c += 4)
-            if (std::abs(p[c] - q[c]) + std::abs(p[c + 1] - q[c + 1]) + std::abs(p[c + 2] - q[c + 2]) > 6) ++n;
-    }
-    return n;
-}
+using glint::test::differingPixels;
 
 std::string bytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);

@@ -3,10 +3,22 @@
 
 #include <glm/vec3.hpp>
 
+#include "glint/error.hpp"
 #include "glint/graph/document.hpp"
 #include "glint/graph/node_type.hpp"
 
 namespace glint::test {
+
+// The diagnostic of the InputError `fn` throws; "(no refusal)" when it throws none.
+template <class F>
+Diagnostic refusal(F&& fn) {
+    try {
+        fn();
+    } catch (const InputError& e) {
+        return e.diagnostics().front();
+    }
+    return {"", "", "(no refusal)"};
+}
 
 // highlight "a" -> guide_sphere "sphere" (centre (0, 1.5, 0)) -> toon_shading "shade".
 inline Document chainDocument() {

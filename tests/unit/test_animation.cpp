@@ -70,15 +70,7 @@ std::string describe(const std::vector<Diagnostic>& ds) {
     return ::testing::AssertionSuccess();
 }
 
-template <class F>
-Diagnostic refusal(F&& fn) {
-    try {
-        fn();
-    } catch (const InputError& e) {
-        return e.diagnostics().front();
-    }
-    return {"", "", "(no refusal)"};
-}
+using test::refusal;
 
 Shape square(double u0, double v0, double size) {
     Shape s;

@@ -37,15 +37,7 @@ Curve linear(double t0, double v0, double t1, double v1) {
     return Curve::fromKeys(ks);
 }
 
-template <class F>
-Diagnostic refusal(F&& fn) {
-    try {
-        fn();
-    } catch (const InputError& e) {
-        return e.diagnostics().front();
-    }
-    return {"", "", "(no refusal)"};
-}
+using test::refusal;
 
 std::vector<std::uint32_t> ids(const Shape& s) {
     std::vector<std::uint32_t> out;
@@ -182,33 +174,28 @@ TEST(PointIds, PresetsKeepIdsFromVersionThreeAndStayAtVersionTwoWithoutThem) {
 }
 
 TEST(PointIds, PresetErrorsNameThePlace) {
+    // One diagnostic, at `where`, saying `text`.
+    const auto expectOne = [](const std::string& preset, const std::string& where, const std::string& text) {
+        const auto p = problems(preset);
+        ASSERT_EQ(p.size(), 1u) << preset;
+        EXPECT_EQ(p[0].where, where);
+        EXPECT_THAT(p[0].message, HasSubstr(text));
+    };
+    const std::string triangle = "[[0.4, 0.6], [0.5, 0.6], [0.5, 0.7]]";
     // A point id in a version 2 file, and a channel named by id there.
-    auto p = problems(presetWithPoints(2, R"([{"id": 1, "u": 0.4, "v": 0.6}, [0.5, 0.6], [0.5, 0.7]])"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].params.shape[0].points[0].id");
-    EXPECT_THAT(p[0].message, HasSubstr("new in version 3"));
-    p = problems(presetWithPoints(2, "[[0.4, 0.6], [0.5, 0.6], [0.5, 0.7]]", R"({"shape#1.u": {"keys": [[1, 0.4]]}})"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].animation.shape#1.u");
-    EXPECT_THAT(p[0].message, HasSubstr("new in version 3"));
+    expectOne(presetWithPoints(2, R"([{"id": 1, "u": 0.4, "v": 0.6}, [0.5, 0.6], [0.5, 0.7]])"),
+              "nodes[0].params.shape[0].points[0].id", "new in version 3");
+    expectOne(presetWithPoints(2, triangle, R"({"shape#1.u": {"keys": [[1, 0.4]]}})"), "nodes[0].animation.shape#1.u",
+              "new in version 3");
     // Version 3: a duplicate id, an id out of range, a missing id, the same channel twice.
-    p = problems(presetWithPoints(3, R"([{"id": 2, "u": 0.4, "v": 0.6}, [0.5, 0.6], {"id": 2, "u": 0.5, "v": 0.7}])"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].params.shape[0].points[2]");
-    EXPECT_THAT(p[0].message, HasSubstr("point id 2 is used twice (first at [0].points[0])"));
-    p = problems(presetWithPoints(3, R"([{"id": 0, "u": 0.4, "v": 0.6}, [0.5, 0.6], [0.5, 0.7]])"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].params.shape[0].points[0].id");
-    EXPECT_THAT(p[0].message, HasSubstr("[1, 1000000000]"));
-    p = problems(presetWithPoints(3, "[[0.4, 0.6], [0.5, 0.6], [0.5, 0.7]]", R"({"shape#9.u": {"keys": [[1, 0.4]]}})"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].animation.shape#9.u");
-    EXPECT_THAT(p[0].message, HasSubstr("no point with id 9"));
-    p = problems(presetWithPoints(3, "[[0.4, 0.6], [0.5, 0.6], [0.5, 0.7]]",
-                                  R"({"shape#2.u": {"keys": [[1, 0.5]]}, "shape[0].points[1].u": {"keys": [[1, 0.5]]}})"));
-    ASSERT_EQ(p.size(), 1u);
-    EXPECT_EQ(p[0].where, "nodes[0].animation.shape[0].points[1].u");
-    EXPECT_THAT(p[0].message, HasSubstr("the same channel as 'shape#2.u'"));
+    expectOne(presetWithPoints(3, R"([{"id": 2, "u": 0.4, "v": 0.6}, [0.5, 0.6], {"id": 2, "u": 0.5, "v": 0.7}])"),
+              "nodes[0].params.shape[0].points[2]", "point id 2 is used twice (first at [0].points[0])");
+    expectOne(presetWithPoints(3, R"([{"id": 0, "u": 0.4, "v": 0.6}, [0.5, 0.6], [0.5, 0.7]])"),
+              "nodes[0].params.shape[0].points[0].id", "[1, 1000000000]");
+    expectOne(presetWithPoints(3, triangle, R"({"shape#9.u": {"keys": [[1, 0.4]]}})"), "nodes[0].animation.shape#9.u",
+              "no point with id 9");
+    expectOne(presetWithPoints(3, triangle, R"({"shape#2.u": {"keys": [[1, 0.5]]}, "shape[0].points[1].u": {"keys": [[1, 0.5]]}})"),
+              "nodes[0].animation.shape[0].points[1].u", "the same channel as 'shape#2.u'");
     // Points without an id in a version 3 file take the next free ids, in order.
     const Document d = presetFromJson(presetWithPoints(3, R"([{"id": 7, "u": 0.4, "v": 0.6}, [0.5, 0.6], [0.5, 0.7]])"));
     EXPECT_EQ(ids(shapeOf(d, "a")), (std::vector<std::uint32_t>{7, 8, 9}));

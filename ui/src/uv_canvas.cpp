@@ -572,6 +572,17 @@ std::optional<QPointF> UvCanvas::gizmoAnglePos() const {
     return toWidget(g->pivot) + kGizmoArm * widgetDirection(g->angle);
 }
 
+std::optional<QPointF> UvCanvas::gizmoAmountPos() const {
+    const auto g = gizmo();
+    if (!g || g->type == node_types::kRotate) return std::nullopt;
+    const QPointF c = toWidget(g->pivot);
+    const QPointF dir = widgetDirection(g->angle);
+    if (g->type == node_types::kScale) return c - 0.5 * kGizmoArm * std::clamp(g->scale, 0.0, 3.0) * dir;
+    // Split: on the gap edge at +gap/2 along the normal, on the far side from the knob.
+    const QPointF normal = QPointF(-dir.y(), dir.x()) * -1.0;
+    return c - 1.2 * kGizmoArm * dir + 0.5 * g->gap * scale_ * normal;
+}
+
 void UvCanvas::setOperationChannels(const std::string& node, const std::vector<std::pair<std::string, double>>& values,
                                     const QString& text, std::uint64_t interaction) {
     const double frame = session_->currentFrame();
@@ -652,6 +663,13 @@ void UvCanvas::paintGizmo(QPainter& p, const Gizmo& g, const std::optional<glm::
             const QPointF at = c + sgn * 0.5 * kGizmoArm * std::clamp(g.scale, 0.0, 3.0) * dir;
             p.drawLine(at - 5.0 * normal, at + 5.0 * normal);
         }
+    }
+    // The amount handle (scale or gap), a small square.
+    if (const auto at = gizmoAmountPos()) {
+        p.setPen(QPen(dark, 1.2));
+        p.setBrush(QColor(140, 230, 255));
+        p.drawRect(QRectF(at->x() - 4.0, at->y() - 4.0, 8.0, 8.0));
+        p.setBrush(Qt::NoBrush);
     }
     // The arm and its knob.
     p.setPen(QPen(dark, 3.0));
@@ -785,6 +803,16 @@ void UvCanvas::mousePressEvent(QMouseEvent* event) {
                                                          : tr("Drag to move the pivot of %1").arg(QString::fromStdString(g->node)));
             return;
         }
+        if (const auto at = gizmoAmountPos(); at && pointDistance(p, *at) <= kHandleRadius) {
+            drag_ = Drag::GizmoAmount;
+            gizmoStart_ = g;
+            pressPos_ = p;
+            interaction_ = session_->newInteraction();
+            emit statusMessage(g->type == node_types::kScale
+                                   ? tr("Drag along the axis to set the scale of %1").arg(QString::fromStdString(g->node))
+                                   : tr("Drag across the cut to set the gap of %1").arg(QString::fromStdString(g->node)));
+            return;
+        }
     }
 
     const Shape shape = layerShape();
@@ -870,6 +898,25 @@ void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
             if (snap_) a = std::round(a / 15.0) * 15.0;
             a = std::clamp(a, -3600.0, 3600.0);
             setOperationChannels(gizmoStart_->node, {{"angle", a}}, tr("Set angle"), interaction_);
+            update();
+            return;
+        }
+        case Drag::GizmoAmount: {
+            if (!gizmoStart_) return;
+            // The handle follows the mouse along the axis (scale) or across the cut (gap).
+            const QPointF c = toWidget(gizmoStart_->pivot);
+            const QPointF dir = widgetDirection(gizmoStart_->angle);
+            const QPointF d = p - c;
+            if (gizmoStart_->type == node_types::kScale) {
+                double k = -(d.x() * dir.x() + d.y() * dir.y()) / (0.5 * kGizmoArm);
+                if (snap_) k = std::round(k * 10.0) / 10.0;
+                setOperationChannels(gizmoStart_->node, {{"scale", std::clamp(k, 0.05, 20.0)}}, tr("Set scale"), interaction_);
+            } else {
+                const QPointF normal = QPointF(-dir.y(), dir.x()) * -1.0;
+                double gap = 2.0 * std::abs(d.x() * normal.x() + d.y() * normal.y()) / scale_;
+                if (snap_) gap = std::round(gap / 0.005) * 0.005;
+                setOperationChannels(gizmoStart_->node, {{"gap", std::clamp(gap, 0.0, 0.5)}}, tr("Set gap"), interaction_);
+            }
             update();
             return;
         }

@@ -215,6 +215,9 @@ struct Evaluator {
         std::vector<std::pair<std::size_t, std::size_t>> movedPoints;   // (outline, point)
     };
 
+    static constexpr const char* kMotionParams[] = {"alpha_view", "alpha_light", "beta_view",
+                                                     "beta_light", "dv_min",      "dv_max"};
+
     std::optional<AnimatedNode> prepareAnimated(const Node& n) const {
         AnimatedNode a;
         a.node = &n;
@@ -228,7 +231,11 @@ struct Evaluator {
             if (ch->part == detail::NodeChannel::Part::Point) moved.insert({ch->outline, ch->point});
             a.channels.emplace_back(&name, *ch);
         }
-        if (n.type == kHighlight && shape) {
+        // The drawn span (detail::spanProblem) is checked for a node that draws a shape
+        // with the paper's motion parameters, whatever its type is called.
+        const bool moves = std::all_of(std::begin(kMotionParams), std::end(kMotionParams),
+                                       [&](const char* p) { return a.type->param(p) != nullptr; });
+        if (moves && shape) {
             a.spanMatters = true;
             for (std::size_t i = 0; i < shape->outlines.size(); ++i)
                 for (std::size_t j = 0; j < shape->outlines[i].points.size(); ++j)

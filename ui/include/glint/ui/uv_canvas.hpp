@@ -110,6 +110,9 @@ public:
     // shape is drawn) and the angle knob; absent when the current node has no gizmo.
     std::optional<QPointF> gizmoPivotPos() const;
     std::optional<QPointF> gizmoAnglePos() const;
+    // The gizmo's amount handle: a scale's axis end (drag along the axis: the scale), a
+    // split's gap edge (drag across the cut: the gap); none for rotate.
+    std::optional<QPointF> gizmoAmountPos() const;
     // The knob's distance from the pivot, in pixels.
     static constexpr double kGizmoArm = 72.0;
 
@@ -129,7 +132,7 @@ protected:
     void keyPressEvent(QKeyEvent* event) override;
 
 private:
-    enum class Drag { None, Points, Box, Pan, Modal, GizmoPivot, GizmoAngle };
+    enum class Drag { None, Points, Box, Pan, Modal, GizmoPivot, GizmoAngle, GizmoAmount };
     enum class Modal { None, Grab, Rotate, Scale };
     struct LayerView;
     // The current node's operation gizmo: its values as shown (pending ones included).
