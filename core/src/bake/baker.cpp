@@ -172,8 +172,10 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
 
     // Which chunks each layer reaches: the chunks of the tiles its extent overlaps, with
     // one mask texel of margin (bilinear sampling reaches that far past the extent); for a
-    // layer with operations, the tiles of that extent's image through them (forwardBox,
-    // a conservative rectangle).
+    // layer with operations, the tiles of that extent's image through them. forwardBox
+    // gives a conservative rectangle, so the extent goes through in cells about a tile in
+    // size: the rectangle around a whole rotated band is mostly empty, the rectangles
+    // around its small pieces are not (docs/PERFORMANCE.md, "Operations").
     const std::size_t words = (static_cast<std::size_t>(table.chunkCount()) + 63) / 64;
     impl_->chunkBits.resize(work.size());
     for (std::size_t li = 0; li < work.size(); ++li) {
@@ -182,10 +184,26 @@ void Baker::bakeInto(const DirectionTable& table, int maskHeight, const SphereSp
         bits.assign(words, 0);
         const double mu = 1.0 / w.mask->width, mv = 1.0 / w.mask->height;
         UvBox box{w.mask->uMin + w.du - mu, w.mask->uMax + w.du + mu, w.mask->vMin + w.dv - mv, w.mask->vMax + w.dv + mv};
-        if (!w.ops->empty()) box = forwardBox(*w.ops, box);
-        forEachTile(box.uMin, box.uMax, box.vMin, box.vMax, [&](int tile) {
-            for (const std::uint32_t c : table.chunksInTile(tile)) bits[c >> 6] |= std::uint64_t{1} << (c & 63);
-        });
+        const auto mark = [&](const UvBox& b) {
+            forEachTile(b.uMin, b.uMax, b.vMin, b.vMax, [&](int tile) {
+                for (const std::uint32_t c : table.chunksInTile(tile)) bits[c >> 6] |= std::uint64_t{1} << (c & 63);
+            });
+        };
+        if (w.ops->empty()) {
+            mark(box);
+            continue;
+        }
+        constexpr int TU = DirectionTable::kTilesU, TV = DirectionTable::kTilesV;
+        const double su = std::min(box.uMax - box.uMin, 1.0), sv = box.vMax - box.vMin;
+        const int nu = std::clamp(static_cast<int>(std::ceil(su * TU)), 1, TU);
+        const int nv = std::clamp(static_cast<int>(std::ceil(sv * TV)), 1, TV);
+        for (int iv = 0; iv < nv; ++iv) {
+            for (int iu = 0; iu < nu; ++iu) {
+                const UvBox cell{box.uMin + su * iu / nu, box.uMin + su * (iu + 1) / nu, box.vMin + sv * iv / nv,
+                                 box.vMin + sv * (iv + 1) / nv};
+                mark(forwardBox(*w.ops, cell));
+            }
+        }
     }
     std::vector<std::uint32_t>& visit = impl_->visit;
     visit.clear();
