@@ -218,6 +218,17 @@ BakeJobResult runBakeJob(const Document& original, const EvalContext& context, c
     const int workers = std::max(1, std::min(threads, static_cast<int>(p.frames.size())));
     const int bakeThreads = std::max(1, threads / workers);
 
+    // What the outputs' formats need is loaded here, before the workers (an OpenImageIO
+    // module opened first on a worker thread also trips LeakSanitizer's TLS scan).
+    if (!p.files.empty()) {
+        for (const BakeJobFile& f : p.files.front()) {
+            const ImageWriteOptions* o = f.kind == BakeJobFile::Kind::LatLong   ? &*p.latlongOptions
+                                         : f.kind == BakeJobFile::Kind::Preview ? &*p.previewOptions
+                                                                                : &p.layoutOptions;
+            prepareImageFormat(o->format, f.path);
+        }
+    }
+
     struct Stop {};
     BakeJobResult result;
     std::atomic<std::size_t> next{0};

@@ -400,6 +400,15 @@ void writeTiff(const std::filesystem::path& path, int width, int height, oiio::S
 
 }  // namespace
 
+void prepareImageFormat(ImageFormat format, const std::filesystem::path& file) {
+    if (format != ImageFormat::Tiff) return;   // PNG and OpenEXR: linked in
+    try {
+        (void)oiio::module();
+    } catch (const RuntimeFailure& e) {
+        throw RuntimeFailure(file.string() + ": " + e.what());
+    }
+}
+
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& o) {
     if (const std::string p = o.problem(); !p.empty()) throw RuntimeFailure(path.string() + ": " + p);

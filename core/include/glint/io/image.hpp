@@ -60,6 +60,12 @@ struct ImageWriteOptions {
 void writeImage(const std::filesystem::path& path, int width, int height, const float* rgba,
                 const ImageWriteOptions& options);
 
+// Loads now, on the calling thread, what writing or reading `format` needs later (for
+// TIFF, Glint's OpenImageIO module: io/oiio_module.hpp): a job that writes from worker
+// threads calls it first, so a missing module fails before anything is written and the
+// module is never first opened on a worker. Throws RuntimeFailure naming `file`.
+void prepareImageFormat(ImageFormat format, const std::filesystem::path& file);
+
 // Writes a picture for people: width x height RGBA 8-bit values already sRGB-encoded
 // (a rendered frame), rows from the top, to .png or .tif (from the extension), through a
 // temporary file like writeImage. Throws RuntimeFailure naming the path.
