@@ -57,7 +57,15 @@ struct CliRun {
 
 // Runs a shell command line; its exit code (-1 if it didn't exit) and its output.
 inline CliRun runCommand(const std::string& commandLine) {
-    const std::string cmd = commandLine + " 2>&1";
+    std::string cmd = commandLine + " 2>&1";
+#if defined(__SANITIZE_ADDRESS__)
+    // Under the sanitizer pass, LeakSanitizer (GCC 12's, glibc 2.36) can crash at exit in
+    // its TLS scan of a glint process that opened the OpenImageIO module (a garbage DTLS
+    // entry: "Tracer caught signal 11"), depending on the build's layout. Runs that name a
+    // TIFF file skip the leak check only; ASan's and UBSan's checks stay on.
+    if (commandLine.find(".tif") != std::string::npos)
+        cmd = "export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1; " + cmd;
+#endif
     CliRun r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return r;
