@@ -13,6 +13,8 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
   slurm-wlm munge
   glslang-tools spirv-cross
+  # The real clients of glint export's tests (label engines, docs/engines.md).
+  godot3 blender chromium
 )
 
 missing=()
@@ -22,8 +24,18 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# three.js for the three.js target's tests, from npm at the version package-lock.json pins.
+web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/engines/web"
+install_web() {
+  if [ ! -f "$web/node_modules/three/package.json" ]; then
+    echo "setup-deps: installing three.js into tests/engines/web (npm ci)"
+    (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup-deps: all ${#PACKAGES[@]} packages present"
+  install_web
   exit 0
 fi
 
@@ -33,3 +45,4 @@ echo "setup-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_web

@@ -57,18 +57,30 @@ gtest_discover_tests(glint_gpu_tests
 # by llvmpipe, and the C++ it goes through (the exporter, the masks, the reference) is
 # covered there by the unit tests.
 if(NOT GLINT_SANITIZE)
-  add_executable(glint_engine_tests engines/test_engines.cpp)
-  target_link_libraries(glint_engine_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY)
-  target_compile_definitions(glint_engine_tests PRIVATE
-    GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
-    GLINT_CLI_PATH="$<TARGET_FILE:glint>"
-    GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-  add_dependencies(glint_engine_tests glint glint_resources)
-  glint_set_warnings(glint_engine_tests)
-  gtest_discover_tests(glint_engine_tests
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS engines
-    DISCOVERY_TIMEOUT 60)
+  # One program per target: glint_engine_tests (GLSL, HLSL), and the real clients
+  # glint_godot_tests (godot3), glint_blender_tests (blender -b), glint_three_tests
+  # (chromium --headless with three.js from tests/engines/web).
+  foreach(_t IN ITEMS engine godot blender three)
+    if(_t STREQUAL "engine")
+      set(_src engines/test_engines.cpp)
+    else()
+      set(_src engines/test_${_t}.cpp)
+    endif()
+    add_executable(glint_${_t}_tests ${_src})
+    target_link_libraries(glint_${_t}_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY)
+    target_compile_definitions(glint_${_t}_tests PRIVATE
+      GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+      GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+      GLINT_ENGINE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/data"
+      GLINT_ENGINE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines"
+      GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+    add_dependencies(glint_${_t}_tests glint glint_resources)
+    glint_set_warnings(glint_${_t}_tests)
+    gtest_discover_tests(glint_${_t}_tests
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+      PROPERTIES LABELS engines
+      DISCOVERY_TIMEOUT 60)
+  endforeach()
 endif()
 
 if(GLINT_BUILD_PLAYER)

@@ -72,6 +72,7 @@ struct RenderArgs {
     int cubeSize = 512;
     int samples = 4;
     double fov = 30.0;
+    std::string background;   // R,G,B linear (default: RenderSettings::background)
     bool noOutline = false;
     bool guideSphere = false;
     bool resume = false;
@@ -123,11 +124,13 @@ struct NodesArgs {
 // glint export (docs/engines.md).
 struct ExportArgs {
     std::string preset;
-    std::string target;     // glsl | hlsl
+    std::string target;     // godot | blender | three | hlsl | glsl
     std::string out;        // the package folder
     std::string frames;     // default: the preset's frame
-    std::string mode;       // direct (default) | baked (not built yet)
+    std::string mode;       // direct (default) | baked
+    int cubeSize = 256;     // baked: face size
     int maskSize = 256;     // mask height H (W = 2H)
+    double fov = 30.0;      // the example scene's vertical field of view
     bool force = false;
     std::vector<std::string> assetPaths;
     bool quiet = false;

@@ -1,5 +1,5 @@
 // glint export: a package that lets a game engine's shader compute Glint's highlight
-// itself (docs/engines.md). Direct mode only for now: --mode baked is not built yet.
+// itself (docs/engines.md), or looks up Glint's cube maps (--mode baked).
 #include <filesystem>
 #include <iostream>
 
@@ -25,10 +25,13 @@ void addExportCommand(CLI::App& app, ExportArgs& a) {
     CLI::App* c = app.add_subcommand(
         "export", "Write a package (masks, shader, per-frame parameters) that computes the highlight in an engine's shader");
     c->add_option("preset", a.preset, "Preset file (JSON)")->required();
-    c->add_option("--target", a.target, "Shader language: glsl or hlsl")->required();
+    c->add_option("--target", a.target, "godot, blender, three, hlsl or glsl")->required();
     c->add_option("--out", a.out, "Output folder (must be new or empty unless --force)")->required();
     c->add_option("--frames", a.frames, "Frames whose parameters are exported: 1-240, 1-240x2, 1,5,10-20 (default: the preset's frame)");
-    c->add_option("--mode", a.mode, "direct (default: the engine shifts the static masks itself) or baked (not built yet)");
+    c->add_option("--mode", a.mode, "direct (default: the engine shifts the static masks itself) or baked (Glint's cube maps per frame, a lookup-only shader)");
+    c->add_option("--cube-size", a.cubeSize, "baked: cube face size (default 256)")->check(CLI::Range(8, 4096));
+    c->add_option("--fov", a.fov, "Vertical field of view of the example scene's camera, degrees (default 30, as glint render)")
+        ->check(CLI::Range(1.0, 170.0));
     c->add_option("--mask-size", a.maskSize, "Mask height H per layer (width 2H; default 256)")->check(CLI::Range(8, 4096));
     c->add_flag("--force", a.force, "Replace the output folder if it exists and is not empty");
     c->add_option("--asset-path", a.assetPaths, "More folders the preset's mesh may be in");
@@ -37,13 +40,12 @@ void addExportCommand(CLI::App& app, ExportArgs& a) {
 
 int runExport(const ExportArgs& a) {
     EngineExportOptions options;
-    if (a.target == "glsl") options.target = ShaderTarget::Glsl;
-    else if (a.target == "hlsl") options.target = ShaderTarget::Hlsl;
-    else if (a.target == "godot" || a.target == "blender" || a.target == "three")
-        throw usage("--target", "the " + a.target + " target is not built yet (built: glsl, hlsl)");
-    else throw usage("--target", "unknown target '" + a.target + "' (known: glsl, hlsl)");
-    if (a.mode == "baked") throw usage("--mode", "baked mode is not built yet: use --mode direct (the default)");
-    if (!a.mode.empty() && a.mode != "direct") throw usage("--mode", "unknown mode '" + a.mode + "' (known: direct, baked)");
+    const std::optional<ExportTarget> target = parseExportTarget(a.target);
+    if (!target) throw usage("--target", "unknown target '" + a.target + "' (known: godot, blender, three, hlsl, glsl)");
+    options.target = *target;
+    if (a.mode == "baked") options.mode = ExportMode::Baked;
+    else if (!a.mode.empty() && a.mode != "direct") throw usage("--mode", "unknown mode '" + a.mode + "' (known: direct, baked)");
+    options.cubeSize = a.cubeSize;
     options.maskHeight = a.maskSize;
     options.force = a.force;
     std::vector<int> frames;
@@ -66,8 +68,7 @@ int runExport(const ExportArgs& a) {
     for (const int f : frames) {
         EvalContext ctx = base;
         ctx.frame = f;
-        const Evaluated e = evaluate(doc, ctx);
-        exported.push_back({f, e.sphere, e.shading});
+        exported.push_back(exportFrame(evaluate(doc, ctx), f, a.fov));
     }
     try {
         const std::vector<fs::path> files = exportEnginePackage(exported, options, a.out);

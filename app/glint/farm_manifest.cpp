@@ -48,7 +48,7 @@ json renderOptionsJson(const RenderArgs& a) {
         {"orbit", &a.orbit},         {"camera", &a.camera},         {"light", &a.light},
         {"light_dir", &a.lightDir},  {"scene", &a.scene},           {"scene_camera", &a.sceneCamera},
         {"scene_light", &a.sceneLight}, {"scene_node", &a.sceneNode}, {"lookup", &a.lookup},
-        {"view", &a.view}};
+        {"view", &a.view},           {"background", &a.background}};
     for (const auto& [key, value] : strings)
         if (!value->empty()) o[key] = *value;
     const std::pair<const char*, bool> flags[] = {

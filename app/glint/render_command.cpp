@@ -98,6 +98,7 @@ void addRenderOptions(CLI::App* c, RenderArgs& a, bool outRequired) {
     group(c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192)));
     group(c->add_option("--samples", a.samples, "MSAA samples (default 4; 1 = off)")->check(CLI::Range(1, 32)));
     group(c->add_option("--fov", a.fov, "Vertical field of view in degrees (default 30)")->check(CLI::Range(1.0, 170.0)));
+    group(c->add_option("--background", a.background, "Background colour R,G,B, linear, 0-1 (default 0.2,0.21,0.24)"));
     group(c->add_flag("--no-outline", a.noOutline, "No inverted-hull outline"));
     group(c->add_flag("--guide-sphere", a.guideSphere, "Draw the guide sphere as a wireframe"));
 }
@@ -143,6 +144,12 @@ RenderSetup prepareRender(const RenderArgs& a) {
         if (!f || *f == ImageFormat::Exr) throw usage("--out", "rendered frames are written as .png or .tif, got '" + a.out + "'");
     }
     std::optional<glm::dvec3> eye, lightPos, lightDir;
+    if (!a.background.empty()) {
+        r.background = parseVec3(a.background, "--background");
+        for (int k = 0; k < 3; ++k)
+            if (!((*r.background)[k] >= 0.0 && (*r.background)[k] <= 1.0))
+                throw usage("--background", "each component must be in [0, 1], got '" + a.background + "'");
+    }
     if (!a.camera.empty()) eye = parseVec3(a.camera, "--camera");
     if (!a.light.empty()) lightPos = parseVec3(a.light, "--light");
     if (!a.lightDir.empty()) {
@@ -287,6 +294,7 @@ int runRender(const RenderArgs& a) {
     settings.cubeSize = a.cubeSize;
     settings.samples = a.samples;
     settings.outline = !a.noOutline;
+    if (setup.background) settings.background = *setup.background;
     settings.guideSphere = a.guideSphere;
     settings.highlightSubMesh = setup.subMesh;
 

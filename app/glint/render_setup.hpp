@@ -41,6 +41,7 @@ struct RenderSetup {
     std::optional<std::size_t> subMesh;
     render::HighlightLookup lookup = render::HighlightLookup::CubeMap;
     render::DebugView view = render::DebugView::Final;
+    std::optional<glm::dvec3> background;   // --background
     std::vector<render::FrameInputs> inputs;   // every frame's, evaluated
     std::vector<Diagnostic> warnings;       // the shot's timing warnings
 };

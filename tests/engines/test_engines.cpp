@@ -32,11 +32,14 @@
 #include "glint/math/shading.hpp"
 #include "glint/math/texture_space.hpp"
 #include "glint/render/headless.hpp"
+#include "engine_test_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace glint {
 namespace {
+
+using namespace engines_test;
 
 constexpr int kSize = 128;       // the test images: kSize x kSize
 constexpr int kMaskHeight = 256;
@@ -44,37 +47,6 @@ constexpr int kMaskHeight = 256;
 render::HeadlessContext& glContext() {
     static render::HeadlessContext ctx;
     return ctx;
-}
-
-fs::path scratch(const std::string& name) {
-    const fs::path p = fs::path(GLINT_SCRATCH_DIR) / "engines" / name;
-    fs::remove_all(p);
-    fs::create_directories(p.parent_path());
-    return p;
-}
-
-std::string readText(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-    std::ofstream f(p, std::ios::binary);
-    f << text;
-}
-
-// Runs a shell command; its output goes to `log`. Returns the exit status.
-int run(const std::string& command, const fs::path& log) {
-    const int rc = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
-    return rc == -1 ? -1 : WEXITSTATUS(rc);
-}
-
-// The tools must be there (scripts/setup-deps.sh installs them): a missing one fails.
-void requireTool(const std::string& tool) {
-    ASSERT_EQ(std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()), 0)
-        << tool << " is not installed: run scripts/setup-deps.sh (packages glslang-tools, spirv-cross)";
 }
 
 GLuint compileShader(GLenum type, const std::string& source, const std::string& name) {
@@ -305,50 +277,6 @@ Image referenceImage(const SphereSpec& sphere, const ShadingSpec& shading, const
     return out;
 }
 
-struct Comparison {
-    double iou = 0.0;
-    double centroidError = 0.0;   // as a fraction of the width
-    double interiorError = 0.0;   // max |colour difference| in the highlight's interior, x 255
-    int regionPixels = 0;
-    bool passes() const { return iou >= 0.95 && centroidError <= 0.01 && interiorError <= 2.0; }
-};
-
-// The highlight region: pixels whose highlight term exceeds 2/255 in some channel.
-Comparison compare(const Image& got, const Image& want) {
-    const auto at = [](const Image& im, int x, int y, int c) {
-        return im[(static_cast<std::size_t>(y) * kSize + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)];
-    };
-    const auto in = [&](const Image& im, int x, int y) {
-        if (x < 0 || y < 0 || x >= kSize || y >= kSize) return false;
-        return std::max({at(im, x, y, 0), at(im, x, y, 1), at(im, x, y, 2)}) > 2.0f / 255.0f;
-    };
-    Comparison c;
-    int both = 0, either = 0, nGot = 0, nWant = 0;
-    double gx = 0, gy = 0, wx = 0, wy = 0;
-    for (int y = 0; y < kSize; ++y)
-        for (int x = 0; x < kSize; ++x) {
-            const bool a = in(got, x, y), b = in(want, x, y);
-            both += a && b;
-            either += a || b;
-            if (a) ++nGot, gx += x, gy += y;
-            if (b) ++nWant, wx += x, wy += y;
-            // Interior: the pixel and its 8 neighbours in the reference's region.
-            bool interior = b;
-            for (int dy = -1; dy <= 1 && interior; ++dy)
-                for (int dx = -1; dx <= 1 && interior; ++dx) interior = in(want, x + dx, y + dy);
-            if (interior)
-                for (int ch = 0; ch < 3; ++ch)
-                    c.interiorError = std::max(c.interiorError, 255.0 * std::fabs(static_cast<double>(at(got, x, y, ch) - at(want, x, y, ch))));
-        }
-    c.regionPixels = nWant;
-    c.iou = either > 0 ? static_cast<double>(both) / either : 1.0;
-    if (nGot > 0 && nWant > 0)
-        c.centroidError = std::hypot(gx / nGot - wx / nWant, gy / nGot - wy / nWant) / kSize;
-    else
-        c.centroidError = nGot == nWant ? 0.0 : 1.0;
-    return c;
-}
-
 struct Fixture {
     std::vector<ExportFrame> frames;
     glm::dvec3 centre;
@@ -366,8 +294,8 @@ Fixture angelRing() {
     ctx.defaultOrigin = boundingBox(loadMesh(fs::path(GLINT_RESOURCE_DIR) / "hair_sample.obj")).centre();
     ctx.frame = 1;
     const Evaluated e = evaluate(doc, ctx);
-    f.frames.push_back({1, e.sphere, e.shading});
-    ExportFrame two{2, e.sphere, e.shading};
+    f.frames.push_back(exportFrame(e, 1));
+    ExportFrame two = exportFrame(e, 2);
     two.shading.gamma = 0.6;
     LayerSpec& l = two.sphere.layers.at(0);
     l.motion.alphaLight = 0.3;
@@ -414,11 +342,6 @@ std::vector<std::size_t> exportedLayers(const SphereSpec& s) {
     return out;
 }
 
-void printComparison(const std::string& what, const Comparison& c) {
-    std::printf("%-28s IoU %.4f  centroid %.5f W  interior colour %.3f/255  (%d px)\n", what.c_str(), c.iou,
-                c.centroidError, c.interiorError, c.regionPixels);
-}
-
 TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
     requireTool("glslangValidator");
     requireTool("spirv-cross");
@@ -433,8 +356,8 @@ TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
         EXPECT_EQ(above.dv, l.motion.dvMax) << "frame " << f.frame;
     }
     Gpu gpu;
-    for (const ShaderTarget target : {ShaderTarget::Glsl, ShaderTarget::Hlsl}) {
-        const bool hlsl = target == ShaderTarget::Hlsl;
+    for (const ExportTarget target : {ExportTarget::Glsl, ExportTarget::Hlsl}) {
+        const bool hlsl = target == ExportTarget::Hlsl;
         const fs::path dir = scratch(hlsl ? "angel_hlsl" : "angel_glsl");
         EngineExportOptions options;
         options.target = target;
@@ -460,7 +383,7 @@ TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
                 const std::vector<float> data = params["frames"][k]["data"].get<std::vector<float>>();
                 const Image got = gpu.draw(program, data, hlsl);
                 const Image want = referenceImage(fx.frames[k].sphere, fx.frames[k].shading, v, fx.centre);
-                const Comparison c = compare(got, want);
+                const Comparison c = compareHighlight(got.data(), want.data(), kSize, kSize, 4);
                 const std::string what = std::string(hlsl ? "hlsl " : "glsl ") + v.name + " frame " + std::to_string(fx.frames[k].frame);
                 printComparison(what, c);
                 EXPECT_GT(c.regionPixels, 20) << what << ": the view shows no highlight";
@@ -481,7 +404,7 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
     Gpu gpu;
     const fs::path dir = scratch("angel_wrong");
     EngineExportOptions options;
-    options.target = ShaderTarget::Hlsl;
+    options.target = ExportTarget::Hlsl;
     options.maskHeight = kMaskHeight;
     exportEnginePackage(fx.frames, options, dir);
     std::string shader = readText(dir / "glint_highlight.hlsl");
@@ -497,7 +420,9 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
         ASSERT_FALSE(glsl.empty());
         const GLuint program = buildProgram("#version 450 core", glsl, "wrong HLSL " + v.name);
         ASSERT_NE(program, 0u);
-        const Comparison c = compare(gpu.draw(program, data, true), referenceImage(fx.frames[0].sphere, fx.frames[0].shading, v, fx.centre));
+        const Image got = gpu.draw(program, data, true);
+        const Image want = referenceImage(fx.frames[0].sphere, fx.frames[0].shading, v, fx.centre);
+        const Comparison c = compareHighlight(got.data(), want.data(), kSize, kSize, 4);
         printComparison("wrong du sign, " + v.name, c);
         failed += !c.passes();
         glDeleteProgram(program);
@@ -611,12 +536,20 @@ TEST(EngineExport, CommandWritesThePackage) {
     const nlohmann::json j = nlohmann::json::parse(readText(dir / "glint_params.json"));
     EXPECT_EQ(j["frames"].size(), 3u);
     EXPECT_EQ(j["frames"][0]["data"].size(), 4u * j["data_vec4s"].get<std::size_t>());
+    // The shot of each frame, as glint render draws it: the orbiting camera and the light
+    // (angel_ring_animated.json orbits from azimuth -90 at frame 1: the eye on -X).
+    const nlohmann::json& f1 = j["frames"][0];
+    EXPECT_LT(f1["camera"]["eye"][0].get<double>(), -4.0);
+    EXPECT_EQ(f1["camera"]["target"], nlohmann::json::array({0.0, 1.6, 0.0}));
+    EXPECT_EQ(f1["camera"]["fov_y_deg"], 30.0);
+    EXPECT_EQ(f1["light"]["type"], "directional");
+    EXPECT_EQ(f1["model_matrix"].size(), 16u);
     // A folder that is not empty is refused (exit 2), and left as it was.
     EXPECT_EQ(run(cmd, log), 2);
     EXPECT_NE(readText(log).find("--force"), std::string::npos) << readText(log);
     EXPECT_EQ(run(cmd + " --force", log), 0) << readText(log);
     EXPECT_EQ(run(cmd + " --force --mode baked", log), 2);
-    EXPECT_NE(readText(log).find("not built yet"), std::string::npos) << readText(log);
+    EXPECT_NE(readText(log).find("baked mode is not built for the hlsl target"), std::string::npos) << readText(log);
     // No temporary folder left next to it.
     for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
         EXPECT_EQ(e.path().filename().string().find(".cli_package.tmp"), std::string::npos) << e.path();

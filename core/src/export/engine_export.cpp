@@ -1,4 +1,5 @@
-// glint export, direct mode: the package for a GLSL or HLSL shader (docs/engines.md).
+// glint export, direct mode: the package (docs/engines.md), the GLSL and HLSL targets
+// and what the other targets share (package.hpp).
 #include "glint/export/engine_export.hpp"
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include "glint/error.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
+#include "glint/render/renderer.hpp"
+#include "package.hpp"
 #include "rule/highlight_rule_glsl.hpp"
 
 namespace fs = std::filesystem;
@@ -51,12 +54,14 @@ cbuffer GlintParams : register(b0) {
 #define GLINT_MASK_TEXEL(col, row) glintMasks.Load(int3(col, row, 0)).r
 )HLSL";
 
+}  // namespace
+
 // Glint's lookup, written in the subset both languages read alike (the rule's own,
 // plus the two macros above). Repeats glint/math/angles.cpp computeOffset,
 // glint/math/texture_space.cpp uvFromDirection, MaskRaster::sample, the renderer's direct
 // lookup (core/src/render/shaders.hpp composeLayers) and toon shading
 // (glint/math/shading.hpp): tests/engines/test_engines.cpp holds them together.
-constexpr const char* kLookupBody = R"GLSL(
+const char* const export_detail::kLookupBodyGlsl = R"GLSL(
 const float GLINT_PI = 3.14159265358979323846f;
 
 // Azimuth atan2(r.x, r.z) and elevation of r (glint/math/angles.hpp anglesOf).
@@ -204,6 +209,8 @@ RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
 }
 )GLSL";
 
+namespace {
+
 constexpr const char* kHlslEpilogue = "#undef vec2\n#undef vec3\n#undef vec4\n#undef ivec2\n#undef mix\n#undef fract\n";
 
 // HLSL reads `const` at global scope as a uniform: the rule's constants become static
@@ -262,7 +269,145 @@ void maskPixels(const MaskRaster& mask, int width, int height, std::vector<float
     }
 }
 
+
+nlohmann::json vec3Json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+// glint_params.json (docs/engines.md, "glint_params.json").
+nlohmann::json paramsJson(const export_detail::Package& pkg) {
+    const std::vector<ExportFrame>& frames = pkg.frames;
+    nlohmann::json j;
+    j["format"] = "glint-engine-export";
+    j["version"] = 1;
+    j["preset"] = pkg.options.presetName;
+    j["mode"] = pkg.options.mode == ExportMode::Direct ? "direct" : "baked";
+    j["target"] = exportTargetName(pkg.options.target);
+    j["mask"] = {{"width", pkg.maskWidth}, {"height", pkg.maskHeight}, {"atlas", "glint_masks.png"}};
+    j["data_vec4s"] = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
+    j["max_ops"] = pkg.maxOps;
+    nlohmann::json jl = nlohmann::json::array();
+    for (int i = 0; i < pkg.layerCount(); ++i) {
+        const LayerSpec& l = frames.front().sphere.layers[pkg.layers[static_cast<std::size_t>(i)]];
+        char name[32];
+        std::snprintf(name, sizeof name, "masks/layer_%02d.png", i);
+        jl.push_back({{"index", i}, {"name", l.name}, {"mask", name},
+                      {"atlas_rows", {i * pkg.maskHeight, (i + 1) * pkg.maskHeight}}});
+    }
+    j["layers"] = jl;
+    nlohmann::json jf = nlohmann::json::array();
+    for (const ExportFrame& f : frames) {
+        nlohmann::json fr;
+        fr["frame"] = f.frame;
+        const ShadingSpec& sh = f.shading;
+        fr["origin"] = vec3Json(f.sphere.origin);
+        fr["gamma"] = sh.gamma;
+        fr["toon"] = {{"lit", vec3Json(sh.toon.litColor)}, {"shadow", vec3Json(sh.toon.shadowColor)},
+                      {"threshold", sh.toon.threshold}, {"softness", sh.toon.softness},
+                      {"base", vec3Json(sh.baseColor)}};
+        fr["map_blend"] = blendName(mapBlendMode(f.sphere));
+        nlohmann::json fl = nlohmann::json::array();
+        for (const std::size_t index : pkg.layers) {
+            const LayerSpec& l = f.sphere.layers[index];
+            const glm::dvec3 c = l.color * l.intensity;
+            nlohmann::json ops = nlohmann::json::array();
+            for (const ResolvedOp& op : resolveOps(l, Offset{}))
+                ops.push_back({{"kind", op.kind}, {"a", {op.a.x, op.a.y, op.a.z, op.a.w}}, {"b", {op.b.x, op.b.y, op.b.z, op.b.w}}});
+            fl.push_back({{"alpha_view", l.motion.alphaView}, {"alpha_light", l.motion.alphaLight},
+                          {"beta_view", l.motion.betaView}, {"beta_light", l.motion.betaLight},
+                          {"dv_min", l.motion.dvMin}, {"dv_max", l.motion.dvMax},
+                          {"color", vec3Json(c)}, {"blend", blendName(l.blend)}, {"ops", ops}});
+        }
+        fr["layers"] = fl;
+        // The shot: what glint render would draw this frame with.
+        fr["camera"] = {{"eye", vec3Json(f.camera.eye)}, {"target", vec3Json(f.camera.target)},
+                        {"up", vec3Json(f.camera.up)}, {"fov_y_deg", f.camera.fovYDegrees}};
+        if (f.light.kind == Light::Kind::Point)
+            fr["light"] = {{"type", "point"}, {"position", vec3Json(f.light.position)}};
+        else
+            fr["light"] = {{"type", "directional"}, {"direction", vec3Json(f.light.direction)}};
+        nlohmann::json m = nlohmann::json::array();
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) m.push_back(f.model[c][r]);
+        fr["model_matrix"] = m;
+        fr["data"] = exportFrameData(f.sphere, f.shading, pkg.layers, pkg.maxOps);
+        jf.push_back(fr);
+    }
+    j["frames"] = jf;
+    return j;
+}
+
+// The GLSL and HLSL targets: one include file.
+void writeShaderFiles(export_detail::Package& pkg) {
+    const bool glsl = pkg.options.target == ExportTarget::Glsl;
+    const std::string shaderName = glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
+    pkg.writeText(shaderName, exportShaderSource(glsl ? ShaderTarget::Glsl : ShaderTarget::Hlsl, pkg.layerCount(),
+                                                 pkg.maxOps, pkg.maskWidth, pkg.maskHeight));
+    std::ostringstream r;
+    r << shaderName << "\n    The shader functions: glintOffset (du, dv from camera, light and O), the layer\n"
+      << "    operations (inverseOp) and blend (blendLayer) of Glint's per-texel rule, glintSampleMask\n"
+      << "    (wrap in u, 0 beyond v), glintUv (lat-long), glintLookupDirection (pseudonormal and gamma),\n"
+      << "    glintHighlight (the composed highlight, premultiplied RGBA), glintToon and glintShade.\n"
+      << "    Inputs: glintMasks (glint_masks.png) and glintData (" << exportDataVec4Count(pkg.layerCount(), pkg.maxOps)
+      << " float4s: one frame's \"data\" from glint_params.json).\n";
+    pkg.readme = r.str();
+}
+
+std::string readmeText(const export_detail::Package& pkg) {
+    std::ostringstream r;
+    r << "Glint engine export (" << (pkg.options.mode == ExportMode::Direct ? "direct" : "baked") << " mode), preset '" << pkg.options.presetName << "', target "
+      << exportTargetName(pkg.options.target) << ".\n\n"
+      << pkg.readme
+      << "glint_masks.png\n    Every layer's static mask (as drawn, unshifted), " << pkg.maskWidth << "x" << pkg.maskHeight
+      << " each, stacked top to bottom in layer order; 8-bit\n    RGBA, the mask in R, G and B, alpha 1, linear values (no sRGB decoding). Each block is upright:\n"
+      << "    its top row is v = 1 (+Y), its left column u = 0 (behind, -Z), the middle u = 0.5 (front, +Z).\n"
+      << "    Load it so that texel row 0 is the file's top row.\n"
+      << "masks/layer_NN.png\n    The same masks one file per layer (for people and tools).\n"
+      << "glint_params.json\n    Per frame: the values the shader needs (named, and packed as \"data\" for glintData),\n"
+      << "    sampled per frame so that keyed parameters play, and the shot (camera, light, model matrix).\n\n"
+      << "Coordinates: model-local, +Y up, the character faces +Z, +X is its left; u = 0.5 is the front.\n"
+      << "Pass p, n, the camera position and the light in model space: light = (position, 1) for a point\n"
+      << "light, (the direction it travels, 0) for a directional one.\n"
+      << "See docs/engines.md in Glint's documentation.\n";
+    return r.str();
+}
+
 }  // namespace
+
+const char* exportTargetName(ExportTarget target) {
+    switch (target) {
+        case ExportTarget::Glsl: return "glsl";
+        case ExportTarget::Hlsl: return "hlsl";
+        case ExportTarget::Godot: return "godot";
+        case ExportTarget::Blender: return "blender";
+        case ExportTarget::Three: return "three";
+    }
+    return "glsl";
+}
+
+std::optional<ExportTarget> parseExportTarget(const std::string& name) {
+    for (const ExportTarget t : {ExportTarget::Glsl, ExportTarget::Hlsl, ExportTarget::Godot, ExportTarget::Blender, ExportTarget::Three})
+        if (name == exportTargetName(t)) return t;
+    return std::nullopt;
+}
+
+ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees) {
+    const render::FrameInputs in = render::frameInputs(evaluated, fovYDegrees);
+    ExportFrame f;
+    f.frame = frame;
+    f.sphere = evaluated.sphere;
+    f.shading = evaluated.shading;
+    f.camera = {in.camera.eye, in.camera.target, in.camera.up, in.camera.fovYDegrees};
+    f.light = evaluated.sceneState.light;
+    f.model = evaluated.sceneState.model;
+    return f;
+}
+
+void export_detail::Package::writeText(const fs::path& relative, const std::string& text) {
+    const fs::path path = dir / relative;
+    std::error_code ec;
+    if (relative.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+    glint::writeText(path, text);
+    files.push_back(relative);
+}
 
 int exportDataVec4Count(int layerCount, int maxOps) {
     return kGlobalVec4s + layerCount * (kLayerHeaderVec4s + kVec4sPerOp * maxOps);
@@ -313,10 +458,10 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
     const std::string rule = render::detail::kHighlightRuleGlsl;
     if (target == ShaderTarget::Glsl) {
         s << kGlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
-          << "\n// ---- Glint's lookup ----" << kLookupBody;
+          << "\n// ---- Glint's lookup ----" << export_detail::kLookupBodyGlsl;
     } else {
         s << kHlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
-          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(kLookupBody) << kHlslEpilogue;
+          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::kLookupBodyGlsl) << kHlslEpilogue;
     }
     return s.str();
 }
@@ -324,6 +469,9 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
 std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames, const EngineExportOptions& options,
                                           const fs::path& dir) {
     if (frames.empty()) throw InputError(problem("--frames", "no frames to export"));
+    if (options.mode == ExportMode::Baked && options.target != ExportTarget::Three)
+        throw InputError(problem("--mode", std::string("baked mode is not built for the ") +
+                                               exportTargetName(options.target) + " target (built: three)"));
     const int height = options.maskHeight, width = 2 * options.maskHeight;
     std::error_code ec;
     if (fs::exists(dir, ec)) {
@@ -341,7 +489,7 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
     int maxOps = 1;
     for (const PreparedLayer& p : prepared) {
         const LayerSpec& l = frames.front().sphere.layers[p.layer];
-        if (!p.shifted)
+        if (!p.shifted && options.mode == ExportMode::Direct)
             throw InputError(problem(layerName(l, p.layer),
                                      "its points move with weights other than 1, so its shape changes with (du, dv): "
                                      "direct mode moves the drawn mask as a whole (--mode baked is not built yet)"));
@@ -357,7 +505,7 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
         for (std::size_t i = 0; i < layers.size(); ++i) {
             const LayerSpec& l = s.layers[layers[i]];
             const LayerSpec& first = frames.front().sphere.layers[layers[i]];
-            if (!(l.shape == first.shape) || l.softness != first.softness)
+            if ((!(l.shape == first.shape) || l.softness != first.softness) && options.mode == ExportMode::Direct)
                 throw InputError(problem(at + ", " + layerName(l, layers[i]),
                                          "the shape or its softness is animated: direct mode exports one static mask "
                                          "per layer (animated shapes are not exported yet)"));
@@ -372,13 +520,13 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
     fs::remove_all(tmp, ec);
     if (!fs::create_directories(tmp / "masks", ec))
         throw RuntimeFailure("cannot create " + (tmp / "masks").string() + ": " + ec.message());
-    std::vector<fs::path> files;
+    export_detail::Package pkg{options, frames, layers, maxOps, width, height, {}, tmp, {}, {}};
     try {
         ImageWriteOptions png;
         png.format = ImageFormat::Png;
         png.depth = SampleDepth::U8;
         png.encoding = ColorEncoding::Linear;
-        const int count = static_cast<int>(layers.size());
+        const int count = pkg.layerCount();
         std::vector<float> atlas(static_cast<std::size_t>(width) * static_cast<std::size_t>(height * count) * 4, 0.0f);
         for (int i = 0; i < count; ++i) {
             std::vector<float> one(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0.0f);
@@ -387,86 +535,21 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
             char name[32];
             std::snprintf(name, sizeof name, "layer_%02d.png", i);
             writeImage(tmp / "masks" / name, width, height, one.data(), png);
-            files.push_back(fs::path("masks") / name);
+            pkg.files.push_back(fs::path("masks") / name);
         }
         writeImage(tmp / "glint_masks.png", width, height * count, atlas.data(), png);
-        files.emplace_back("glint_masks.png");
+        pkg.files.emplace_back("glint_masks.png");
 
-        const std::string shaderName = options.target == ShaderTarget::Glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
-        writeText(tmp / shaderName, exportShaderSource(options.target, count, maxOps, width, height));
-        files.emplace_back(shaderName);
-
-        nlohmann::json j;
-        j["format"] = "glint-engine-export";
-        j["version"] = 1;
-        j["preset"] = options.presetName;
-        j["mode"] = "direct";
-        j["target"] = options.target == ShaderTarget::Glsl ? "glsl" : "hlsl";
-        j["mask"] = {{"width", width}, {"height", height}, {"atlas", "glint_masks.png"}};
-        j["data_vec4s"] = exportDataVec4Count(count, maxOps);
-        j["max_ops"] = maxOps;
-        nlohmann::json jl = nlohmann::json::array();
-        for (int i = 0; i < count; ++i) {
-            const LayerSpec& l = frames.front().sphere.layers[layers[static_cast<std::size_t>(i)]];
-            char name[32];
-            std::snprintf(name, sizeof name, "masks/layer_%02d.png", i);
-            jl.push_back({{"index", i}, {"name", l.name}, {"mask", name}, {"atlas_rows", {i * height, (i + 1) * height}}});
+        pkg.params = paramsJson(pkg);
+        switch (options.target) {
+            case ExportTarget::Glsl:
+            case ExportTarget::Hlsl: writeShaderFiles(pkg); break;
+            case ExportTarget::Godot: export_detail::writeGodotFiles(pkg); break;
+            case ExportTarget::Blender: export_detail::writeBlenderFiles(pkg); break;
+            case ExportTarget::Three: export_detail::writeThreeFiles(pkg); break;
         }
-        j["layers"] = jl;
-        nlohmann::json jf = nlohmann::json::array();
-        for (const ExportFrame& f : frames) {
-            nlohmann::json fr;
-            fr["frame"] = f.frame;
-            const ShadingSpec& sh = f.shading;
-            fr["origin"] = {f.sphere.origin.x, f.sphere.origin.y, f.sphere.origin.z};
-            fr["gamma"] = sh.gamma;
-            fr["toon"] = {{"lit", {sh.toon.litColor.x, sh.toon.litColor.y, sh.toon.litColor.z}},
-                          {"shadow", {sh.toon.shadowColor.x, sh.toon.shadowColor.y, sh.toon.shadowColor.z}},
-                          {"threshold", sh.toon.threshold}, {"softness", sh.toon.softness},
-                          {"base", {sh.baseColor.x, sh.baseColor.y, sh.baseColor.z}}};
-            fr["map_blend"] = blendName(mapBlendMode(f.sphere));
-            nlohmann::json fl = nlohmann::json::array();
-            for (std::size_t i = 0; i < layers.size(); ++i) {
-                const LayerSpec& l = f.sphere.layers[layers[i]];
-                const glm::dvec3 c = l.color * l.intensity;
-                nlohmann::json ops = nlohmann::json::array();
-                for (const ResolvedOp& op : resolveOps(l, Offset{}))
-                    ops.push_back({{"kind", op.kind}, {"a", {op.a.x, op.a.y, op.a.z, op.a.w}}, {"b", {op.b.x, op.b.y, op.b.z, op.b.w}}});
-                fl.push_back({{"alpha_view", l.motion.alphaView}, {"alpha_light", l.motion.alphaLight},
-                              {"beta_view", l.motion.betaView}, {"beta_light", l.motion.betaLight},
-                              {"dv_min", l.motion.dvMin}, {"dv_max", l.motion.dvMax},
-                              {"color", {c.x, c.y, c.z}}, {"blend", blendName(l.blend)}, {"ops", ops}});
-            }
-            fr["layers"] = fl;
-            fr["data"] = exportFrameData(f.sphere, f.shading, layers, maxOps);
-            jf.push_back(fr);
-        }
-        j["frames"] = jf;
-        writeText(tmp / "glint_params.json", j.dump(1) + "\n");
-        files.emplace_back("glint_params.json");
-
-        std::ostringstream r;
-        r << "Glint engine export (direct mode), preset '" << options.presetName << "', target "
-          << (options.target == ShaderTarget::Glsl ? "GLSL" : "HLSL") << ".\n\n"
-          << shaderName << "\n    The shader functions: glintOffset (du, dv from camera, light and O), the layer\n"
-          << "    operations (inverseOp) and blend (blendLayer) of Glint's per-texel rule, glintSampleMask\n"
-          << "    (wrap in u, 0 beyond v), glintUv (lat-long), glintLookupDirection (pseudonormal and gamma),\n"
-          << "    glintHighlight (the composed highlight, premultiplied RGBA), glintToon and glintShade.\n"
-          << "    Inputs: glintMasks (glint_masks.png) and glintData (" << exportDataVec4Count(count, maxOps)
-          << " float4s: one frame's \"data\" from glint_params.json).\n"
-          << "glint_masks.png\n    Every layer's static mask (as drawn, unshifted), " << width << "x" << height
-          << " each, stacked top to bottom in layer order; 8-bit\n    RGBA, the mask in R, G and B, alpha 1, linear values (no sRGB decoding). Each block is upright:\n"
-          << "    its top row is v = 1 (+Y), its left column u = 0 (behind, -Z), the middle u = 0.5 (front, +Z).\n"
-          << "    Load it so that texel row 0 is the file's top row.\n"
-          << "masks/layer_NN.png\n    The same masks one file per layer (for people and tools).\n"
-          << "glint_params.json\n    Per frame: the values the shader needs (named, and packed as \"data\" for glintData),\n"
-          << "    sampled per frame so that keyed parameters play.\n\n"
-          << "Coordinates: model-local, +Y up, the character faces +Z, +X is its left; u = 0.5 is the front.\n"
-          << "Pass p, n, the camera position and the light in model space: light = (position, 1) for a point\n"
-          << "light, (the direction it travels, 0) for a directional one.\n"
-          << "See docs/engines.md in Glint's documentation.\n";
-        writeText(tmp / "README.txt", r.str());
-        files.emplace_back("README.txt");
+        pkg.writeText("glint_params.json", pkg.params.dump(1) + "\n");
+        pkg.writeText("README.txt", readmeText(pkg));
 
         if (fs::exists(dir)) fs::remove_all(dir);
         fs::rename(tmp, dir);
@@ -474,7 +557,7 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
         fs::remove_all(tmp, ec);
         throw;
     }
-    return files;
+    return pkg.files;
 }
 
 }  // namespace glint

@@ -1,7 +1,8 @@
 #pragma once
-// glint export, direct mode (docs/engines.md): a self-contained package that lets a GLSL
-// or HLSL shader compute Glint's highlight itself, per frame, from the camera and light:
-// the layers' static masks, the shader functions and the preset's parameters per frame.
+// glint export, direct mode (docs/engines.md): a self-contained package that lets an
+// engine's shader (GLSL, HLSL, Godot, three.js) or a DCC's material (Blender) compute
+// Glint's highlight itself, per frame, from the camera and light: the layers' static
+// masks, the shader functions or material and the preset's parameters per frame.
 //
 // The per-texel rule in the shader is core/src/rule/highlight_rule.glsl, pasted in (one
 // source, docs/operations.md). The du/dv formula and the lat-long mapping are written a
@@ -9,24 +10,58 @@
 // glint/math/texture_space.hpp uvFromDirection): tests/engines checks that they agree.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <glm/mat4x4.hpp>
 
 #include "glint/bake/spec.hpp"
 
 namespace glint {
 
+// The language of exportShaderSource.
 enum class ShaderTarget { Glsl, Hlsl };
+
+// What glint export --target writes for.
+enum class ExportTarget { Glsl, Hlsl, Godot, Blender, Three };
+// "glsl", "hlsl", "godot", "blender", "three".
+const char* exportTargetName(ExportTarget target);
+std::optional<ExportTarget> parseExportTarget(const std::string& name);
+
+// The camera Glint renders a frame with (glint render), model-local.
+struct ExportCamera {
+    glm::dvec3 eye{0.0, 0.0, 5.0};
+    glm::dvec3 target{0.0};
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double fovYDegrees = 30.0;  // vertical
+};
 
 // One frame of the exported range, as the document evaluates at that frame.
 struct ExportFrame {
     int frame = 1;
     SphereSpec sphere;
     ShadingSpec shading;
+    // The shot at this frame, for the example scenes the targets write (and their tests):
+    // the camera and the light model-local, and the model (head bone) transform.
+    ExportCamera camera;
+    Light light = Light::directional({0.0, -1.0, -1.0});
+    glm::dmat4 model{1.0};  // model-local -> world
 };
 
+struct Evaluated;
+// The frame as the document evaluated it, with the camera glint render would use
+// (render::frameInputs, the vertical field of view given).
+ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees = 30.0);
+
+// direct: the engine shifts the static masks itself; baked: Glint's cube maps per frame
+// and a shader that only looks them up (for shots whose camera is fixed).
+enum class ExportMode { Direct, Baked };
+
 struct EngineExportOptions {
-    ShaderTarget target = ShaderTarget::Glsl;
+    ExportTarget target = ExportTarget::Glsl;
+    ExportMode mode = ExportMode::Direct;
+    int cubeSize = 256;      // baked: the face size
     int maskHeight = 256;    // H of each layer's mask (W = 2H)
     bool force = false;      // replace an existing non-empty output folder
     std::string presetName;  // for the README and the parameters file
@@ -47,7 +82,8 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
 std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight);
 
 // Writes the package into `dir` (docs/engines.md): masks/layer_NN.png, glint_masks.png,
-// glint_highlight.glsl or .hlsl, glint_params.json, README.txt. Everything is written into
+// glint_params.json, README.txt and the target's own files (glint_highlight.glsl or
+// .hlsl; the Godot, Blender and three.js files: docs/engines/*.md). Everything is written into
 // a temporary folder next to `dir` that is renamed at the end: on an error nothing is left.
 // Throws InputError for what direct mode cannot export (a layer whose points move with
 // weights other than 1, a shape that changes over the frames), for an existing non-empty

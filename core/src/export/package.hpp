@@ -1,0 +1,43 @@
+#pragma once
+// What the targets of glint export share (docs/engines.md): the package being written and
+// the lookup functions in GLSL. Each target's own files come from its writer
+// (glsl/hlsl in engine_export.cpp, godot_target.cpp, blender_target.cpp, three_target.cpp).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "glint/export/engine_export.hpp"
+
+namespace glint::export_detail {
+
+// Glint's lookup functions (du/dv, mask sampling, lat-long mapping, pseudonormal, the
+// layers composed, toon, shade) in the GLSL subset the rule is written in (RULE_FN, f
+// suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL): engine_export.cpp.
+extern const char* const kLookupBodyGlsl;
+
+// One package while it is written: everything a target's writer needs.
+struct Package {
+    const EngineExportOptions& options;
+    const std::vector<ExportFrame>& frames;
+    std::vector<std::size_t> layers;  // the exported layers: indices in frames[i].sphere.layers
+    int maxOps = 1;
+    int maskWidth = 0, maskHeight = 0;
+    nlohmann::json params;                    // glint_params.json, as it is written
+    std::filesystem::path dir;                // the (temporary) folder being written
+    std::vector<std::filesystem::path> files;  // written so far, relative to dir
+    std::string readme;                       // the target's part of README.txt
+
+    int layerCount() const { return static_cast<int>(layers.size()); }
+    // Writes dir / relative (parent folders created) and lists it; throws RuntimeFailure.
+    void writeText(const std::filesystem::path& relative, const std::string& text);
+};
+
+// The target writers: each adds its files and its README part.
+void writeGodotFiles(Package& package);
+void writeBlenderFiles(Package& package);
+void writeThreeFiles(Package& package);
+
+}  // namespace glint::export_detail
