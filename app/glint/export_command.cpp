@@ -64,12 +64,7 @@ int runExport(const ExportArgs& a) {
     if (needsMesh && doc.mesh)
         base.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
 
-    std::vector<ExportFrame> exported;
-    for (const int f : frames) {
-        EvalContext ctx = base;
-        ctx.frame = f;
-        exported.push_back(exportFrame(evaluate(doc, ctx), f, a.fov));
-    }
+    const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
     try {
         const std::vector<fs::path> files = exportEnginePackage(exported, options, a.out);
         if (!a.quiet)

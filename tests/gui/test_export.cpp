@@ -10,6 +10,7 @@
 
 #include "glint/graph/bake_job.hpp"
 #include "glint/ui/document_session.hpp"
+#include "glint/ui/engine_export_dialog.hpp"
 #include "glint/ui/export_dialog.hpp"
 #include "gui_test_support.hpp"
 
@@ -25,6 +26,15 @@ std::string bytes(const fs::path& p) {
 std::vector<std::string> listing(const fs::path& dir) {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Every file under `dir`, relative, sorted.
+std::vector<std::string> treeListing(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) names.push_back(fs::relative(e.path(), dir).generic_string());
     std::sort(names.begin(), names.end());
     return names;
 }
@@ -131,6 +141,58 @@ private slots:
         job.layout = glint::CubeLayout::HCross;
         compareWithCli("saved", job, QStringLiteral("cross.####.png"),
                        {QStringLiteral("--frames"), QStringLiteral("2"), QStringLiteral("--layout"), QStringLiteral("hcross")});
+    }
+
+    // File ▸ Export to Engine writes what `glint export` writes from the saved file.
+    void engineExportEqualsCli() {
+        const fs::path dir = glint::test::scratchDir("engine_export");
+        glint::ui::EngineExportDialog* dlg = window_->engineExportDialog();
+        QVERIFY(dlg != nullptr);
+        dlg->setTarget(QStringLiteral("hlsl"));
+        dlg->setFrames(QStringLiteral("1-3"));
+        dlg->setFolder(glint::test::qpath(dir / "studio"));
+        QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
+        QVERIFY(dlg->notice().contains(QStringLiteral("byte for byte")));
+        const QString command = dlg->commandLine();
+        QVERIFY(command.startsWith(QStringLiteral("glint export ") + preset_));
+        QVERIFY(command.contains(QStringLiteral("--target hlsl")));
+        QVERIFY(command.contains(QStringLiteral("--frames 1-3")));
+        QCOMPARE(cli({QStringLiteral("export"), preset_, QStringLiteral("--target"), QStringLiteral("hlsl"), QStringLiteral("--frames"),
+                      QStringLiteral("1-3"), QStringLiteral("--out"), glint::test::qpath(dir / "cli"), QStringLiteral("-q")}),
+                 0);
+        const auto studio = treeListing(dir / "studio"), reference = treeListing(dir / "cli");
+        QVERIFY(studio.size() >= 5);
+        QVERIFY(studio == reference);
+        for (const std::string& f : studio)
+            if (bytes(dir / "studio" / f) != bytes(dir / "cli" / f)) QFAIL(("differs from the CLI's: " + f).c_str());
+        QCOMPARE(static_cast<std::size_t>(dlg->writtenFiles().size()), studio.size());
+        dlg->show();
+        QVERIFY(QTest::qWaitForWindowExposed(dlg));
+        QVERIFY(dlg->grab().save(glint::test::qpath(dir / "dialog.png")));   // to look at
+        dlg->hide();
+
+        // Again into the same folder: refused unless Replace is ticked, and left as it was.
+        const std::string params = bytes(dir / "studio" / "glint_params.json");
+        dlg->setFrames(QStringLiteral("2"));
+        QVERIFY(!dlg->exportPackage());
+        QVERIFY(dlg->lastError().contains(QStringLiteral("not empty")));
+        QCOMPARE(bytes(dir / "studio" / "glint_params.json"), params);
+        dlg->setReplace(true);
+        QVERIFY(dlg->commandLine().contains(QStringLiteral("--force")));
+        QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
+        QVERIFY(bytes(dir / "studio" / "glint_params.json") != params);
+
+        // What direct mode cannot export is refused with the reason, nothing written.
+        dlg->setFolder(glint::test::qpath(dir / "baked"));
+        dlg->setMode(QStringLiteral("baked"));
+        QVERIFY(!dlg->exportPackage());
+        QVERIFY(dlg->lastError().contains(QStringLiteral("baked mode is not built for the hlsl target")));
+        QVERIFY(!fs::exists(dir / "baked"));
+
+        // An unsaved edit: exported as shown, and the notice says the command differs.
+        window_->session()->edit(QStringLiteral("edit"), [](glint::Document& d) { d.setParam("ring", "alpha_light", 0.4); });
+        QVERIFY(!dlg->notice().contains(QStringLiteral("byte for byte")));
+        QVERIFY(dlg->notice().contains(QStringLiteral("unsaved")));
     }
 
     void badSettingsWriteNothing() {

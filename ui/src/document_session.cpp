@@ -2,8 +2,11 @@
 
 #include <cmath>
 
+#include <QFileInfo>
 #include <QUndoCommand>
 
+#include "glint/graph/node_type.hpp"
+#include "glint/graph/preset.hpp"
 #include "glint/ui/document_helpers.hpp"
 
 namespace glint::ui {
@@ -145,6 +148,18 @@ void DocumentSession::updateMeshCentre() {
     if (!mesh_) return;
     const Aabb box = highlightSubMesh_ ? boundingBox(*mesh_, *highlightSubMesh_) : boundingBox(*mesh_);
     if (!box.empty()) meshCentre_ = box.centre();
+}
+
+bool DocumentSession::savedFileIsAsShown() const {
+    if (filePath().isEmpty() || isModified()) return false;
+    bool usesMesh = false;   // a guide sphere whose centre comes from the mesh
+    for (const Node& n : document_.nodes())
+        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) usesMesh = true;
+    if (!usesMesh) return true;
+    // The command line takes that centre from the whole mesh the file names.
+    if (!document_.mesh || meshPath().isEmpty() || highlightSubMesh()) return false;
+    const QString named = QString::fromStdString(resolveMeshPath(document_, filePath().toStdString()).string());
+    return QFileInfo(named).absoluteFilePath() == QFileInfo(meshPath()).absoluteFilePath();
 }
 
 EvalContext DocumentSession::evalContext() const {

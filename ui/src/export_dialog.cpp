@@ -319,18 +319,7 @@ void ExportDialog::refreshDefaults() {
     refreshNotice();
 }
 
-bool ExportDialog::bakesSavedFile() const {
-    if (session_->filePath().isEmpty() || session_->isModified()) return false;
-    const Document& d = session_->document();
-    bool usesMesh = false;   // a guide sphere whose centre comes from the mesh
-    for (const Node& n : d.nodes())
-        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) usesMesh = true;
-    if (!usesMesh) return true;
-    // `glint bake` takes that centre from the whole mesh the file names.
-    if (!d.mesh || session_->meshPath().isEmpty() || session_->highlightSubMesh()) return false;
-    const QString named = QString::fromStdString(resolveMeshPath(d, session_->filePath().toStdString()).string());
-    return QFileInfo(named).absoluteFilePath() == QFileInfo(session_->meshPath()).absoluteFilePath();
-}
+bool ExportDialog::bakesSavedFile() const { return session_->savedFileIsAsShown(); }
 
 QString ExportDialog::bakePresetPath() const {
     if (bakesSavedFile()) return session_->filePath();

@@ -51,6 +51,7 @@
 #include "glint/ui/animation_panels.hpp"
 #include "glint/ui/document_helpers.hpp"
 #include "glint/ui/document_session.hpp"
+#include "glint/ui/engine_export_dialog.hpp"
 #include "glint/ui/export_dialog.hpp"
 #include "glint/ui/inspector.hpp"
 #include "glint/ui/preview_widget.hpp"
@@ -151,6 +152,13 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     history_->setObjectName(QStringLiteral("historyView"));
     history_->setEmptyLabel(tr("<opened>"));
     export_ = new ExportDialog(session_, this);
+    engineExport_ = new EngineExportDialog(session_, this);
+    connect(engineExport_, &EngineExportDialog::exported, this, [this](bool ok) {
+        statusBar()->showMessage(ok ? tr("Exported the engine package (%n file(s))", nullptr,
+                                         static_cast<int>(engineExport_->writtenFiles().size()))
+                                    : tr("Engine export failed: %1").arg(engineExport_->lastError()),
+                                 8000);
+    });
     qApp->installEventFilter(new FieldShortcutGuard(this));
 
     buildMenus();
@@ -289,6 +297,7 @@ void MainWindow::buildMenus() {
         if (!path.isEmpty()) importMesh(path);
     });
     fileMenu_->addAction(tr("&Export…"), QKeySequence(QStringLiteral("Ctrl+E")), this, [this] { showExportDialog(); });
+    fileMenu_->addAction(tr("Export to E&ngine…"), this, [this] { showEngineExportDialog(); });
     fileMenu_->addSeparator();
     fileMenu_->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -715,6 +724,12 @@ bool MainWindow::recoverFrom(const QString& file) {
 }
 
 // ---------------------------------------------------------------------------------------
+
+void MainWindow::showEngineExportDialog() {
+    engineExport_->show();
+    engineExport_->raise();
+    engineExport_->activateWindow();
+}
 
 void MainWindow::showExportDialog() {
     export_->show();

@@ -14,6 +14,7 @@
 #include "glint/bake/layer_masks.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
+#include "glint/graph/evaluate.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
 #include "glint/render/renderer.hpp"
@@ -399,6 +400,18 @@ ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegree
     f.light = evaluated.sceneState.light;
     f.model = evaluated.sceneState.model;
     return f;
+}
+
+std::vector<ExportFrame> exportFrames(const Document& doc, const EvalContext& base, const std::vector<int>& frames,
+                                      double fovYDegrees) {
+    std::vector<ExportFrame> out;
+    out.reserve(frames.size());
+    for (const int f : frames) {
+        EvalContext ctx = base;
+        ctx.frame = f;
+        out.push_back(exportFrame(evaluate(doc, ctx), f, fovYDegrees));
+    }
+    return out;
 }
 
 void export_detail::Package::writeText(const fs::path& relative, const std::string& text) {

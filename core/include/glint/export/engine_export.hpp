@@ -50,9 +50,15 @@ struct ExportFrame {
 };
 
 struct Evaluated;
+struct EvalContext;
+class Document;
 // The frame as the document evaluated it, with the camera glint render would use
 // (render::frameInputs, the vertical field of view given).
 ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees = 30.0);
+// The frames of `doc` evaluated in `base` (its file and default centre; frame set per
+// frame): what glint export and the Studio's File ▸ Export to Engine write.
+std::vector<ExportFrame> exportFrames(const Document& doc, const EvalContext& base, const std::vector<int>& frames,
+                                      double fovYDegrees = 30.0);
 
 // direct: the engine shifts the static masks itself; baked: Glint's cube maps per frame
 // and a shader that only looks them up (for shots whose camera is fixed).

@@ -69,6 +69,10 @@ public:
     // The sub-mesh the highlight applies to (absent: all); its bounding-box centre is the
     // default guide-sphere centre.
     std::optional<std::size_t> highlightSubMesh() const { return highlightSubMesh_; }
+    // True when the saved file, read by the command line (glint bake, glint export), gives
+    // what the Studio shows: a file, no unsaved changes, and a guide sphere whose centre
+    // comes from the mesh only when the mesh on show is the whole mesh the file names.
+    bool savedFileIsAsShown() const;
     void setHighlightSubMesh(std::optional<std::size_t> index);
 
     // The evaluation context: default O from the mesh (or sub-mesh), this file, the

@@ -21,6 +21,7 @@ namespace glint::ui {
 
 class DocumentSession;
 class ExportDialog;
+class EngineExportDialog;
 class Inspector;
 class PreviewWidget;
 class PreviewPanel;
@@ -84,6 +85,8 @@ public:
     // Help ▸ User Guide: docs/studio.md rendered in a window (non-modal); the window.
     QWidget* showUserGuide();
     ExportDialog* exportDialog() const { return export_; }
+    void showEngineExportDialog();
+    EngineExportDialog* engineExportDialog() const { return engineExport_; }
 
     // The window as a PNG once everything is drawn (for --screenshot).
     bool saveScreenshot(const QString& path);
@@ -123,6 +126,7 @@ private:
     QUndoView* history_ = nullptr;
     QDockWidget* historyDock_ = nullptr;
     ExportDialog* export_ = nullptr;
+    EngineExportDialog* engineExport_ = nullptr;
     QMenu* fileMenu_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QMenu* viewMenu_ = nullptr;
