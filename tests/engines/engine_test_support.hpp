@@ -77,6 +77,7 @@ inline fs::path prepareShots(const fs::path& dir) {
 // glint export of the shots for `target` into dir / "package" (frames 1-6).
 inline fs::path exportShots(const fs::path& preset, const std::string& target, const fs::path& dir,
                             const std::string& extra = {}) {
+    fs::create_directories(dir);
     const fs::path out = dir / "package";
     const fs::path log = dir / "export.log";
     const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target " + target +
@@ -88,13 +89,15 @@ inline fs::path exportShots(const fs::path& preset, const std::string& target, c
 
 // Glint's picture of the shots: glint render --view highlight --lookup direct, no MSAA, no
 // outline, a black background, 8-bit sRGB PNGs dir / "glint.0001.png" ... "glint.0006.png":
-// the highlight term alone (the mesh black where it is 0), then the sRGB curve.
+// the highlight term alone (the mesh black where it is 0), then the sRGB curve. The masks
+// Glint samples are as tall as the package's (glint export's default --mask-size 256):
+// glint render's direct lookup uses masks 2 x --cube-size tall.
 inline void renderGlintShots(const fs::path& preset, const fs::path& dir) {
     const fs::path log = dir / "render.log";
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
     const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " +
-                           size + " --view highlight --lookup direct --samples 1 --no-outline --background 0,0,0 -q --out '" +
+                           size + " --view highlight --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
                            (dir / "glint.####.png").string() + "'",
                        log);
     EXPECT_EQ(rc, 0) << "glint render failed:\n" << readText(log);

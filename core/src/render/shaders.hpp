@@ -34,9 +34,12 @@ uniform sampler2D uOps;               // RGBA32F, one row: per operation its a, 
 uniform int uOpBegin[MAX_LAYERS];     // index of the layer's first operation
 uniform int uOpCount[MAX_LAYERS];     // how many it has (0: the mask sampled as drawn)
 
+// Texture space of a direction (glint/math/texture_space.hpp uvFromDirection): the
+// elevation asin(d.y / |d|) computed as atan(d.y, |d.xz|), the same angle, because GPUs'
+// float asin is less precise (llvmpipe's by about 1e-4 near the poles); the exported
+// shaders (glintUv, docs/engines.md) compute it the same way.
 vec2 uvOf(vec3 d) {
-    float len = length(d);
-    return vec2(0.5 + atan(d.x, d.z) / (2.0 * PI), 0.5 + asin(clamp(d.y / len, -1.0, 1.0)) / PI);
+    return vec2(0.5 + atan(d.x, d.z) / (2.0 * PI), 0.5 + atan(d.y, length(d.xz)) / PI);
 }
 
 float maskRow(int layer, int row, int c0, int c1, float fx) {
