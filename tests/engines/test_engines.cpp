@@ -664,6 +664,45 @@ TEST(EngineExport, ShotsOnTheHairMatchGlintRender) {
     }
 }
 
+// The Unity wrapper of the HLSL target: its HLSLPROGRAM compiles with glslang's HLSL
+// front end (vertex and fragment), Unity's include stood in for by the declarations it
+// uses. Unity itself does not run here: the wrapper is marked untested.
+TEST(EngineExport, UnityWrapperCompiles) {
+    requireTool("glslangValidator");
+    const fs::path dir = scratch("unity_wrapper");
+    const fs::path preset = prepareShots(dir);
+    const fs::path pkg = exportShots(preset, "hlsl", dir / "export");
+    const std::string shader = readText(pkg / "unity" / "GlintHighlight.shader");
+    const std::string script = readText(pkg / "unity" / "GlintHighlight.cs");
+    ASSERT_FALSE(shader.empty());
+    EXPECT_NE(script.find("SetVectorArray(\"glintData\""), std::string::npos);
+    const std::size_t begin = shader.find("HLSLPROGRAM"), end = shader.find("ENDHLSL");
+    ASSERT_NE(begin, std::string::npos);
+    ASSERT_NE(end, std::string::npos);
+    std::string program = shader.substr(begin + 11, end - begin - 11);
+    const std::string include = "#include \"UnityCG.cginc\"";
+    ASSERT_NE(program.find(include), std::string::npos);
+    program.replace(program.find(include), include.size(),
+                    "float4x4 unity_ObjectToWorld; float4x4 unity_WorldToObject; float4x4 unity_MatrixVP;\n"
+                    "float3 _WorldSpaceCameraPos; float4 _WorldSpaceLightPos0;\n"
+                    "struct appdata_base { float4 vertex : POSITION; float3 normal : NORMAL; };\n"
+                    "float4 UnityObjectToClipPos(float4 v) { return mul(unity_MatrixVP, mul(unity_ObjectToWorld, v)); }\n");
+    // #pragma lines are ShaderLab's; the include resolves next to the package's HLSL.
+    std::string body;
+    std::istringstream in(program);
+    for (std::string line; std::getline(in, line);)
+        if (line.find("#pragma") == std::string::npos) body += line + "\n";
+    writeText(pkg / "unity_program.hlsl", body);
+    const fs::path log = dir / "glslang.log";
+    for (const char* stage : {"vert", "frag"}) {
+        const int rc = run(std::string("glslangValidator -D -V -S ") + stage + " -e " + stage + " -I'" + pkg.string() +
+                               "' -o '" + (dir / (std::string(stage) + ".spv")).string() + "' '" +
+                               (pkg / "unity_program.hlsl").string() + "'",
+                           log);
+        EXPECT_EQ(rc, 0) << "the Unity wrapper's " << stage << " program does not compile:\n" << readText(log);
+    }
+}
+
 // The formulas written twice, in C++ (computeOffset, uvFromDirection) and in the exported
 // shader (glintOffset, glintUv), agree on a spread of inputs.
 TEST(EngineExport, OffsetAndLatLongParity) {

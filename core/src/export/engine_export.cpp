@@ -47,10 +47,12 @@ constexpr const char* kHlslPrelude = R"HLSL(// HLSL target (Shader Model 5). The
 #define ivec2 int2
 #define mix lerp
 #define fract frac
+#ifndef GLINT_INPUTS_DECLARED                 // an engine's wrapper may declare them its own way
 Texture2D<float4> glintMasks : register(t0);  // glint_masks.png, read with Load (no sampler)
 cbuffer GlintParams : register(b0) {
     float4 glintData[GLINT_DATA_VEC4S];       // one frame of glint_params.json "data"
 };
+#endif
 #define GLINT_ATAN2(y, x) atan2(y, x)
 #define GLINT_MASK_TEXEL(col, row) glintMasks.Load(int3(col, row, 0)).r
 )HLSL";
@@ -336,7 +338,110 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
     return j;
 }
 
-// The GLSL and HLSL targets: one include file.
+// The Unity wrapper of the HLSL target (untested in Unity: it does not run here): a
+// ShaderLab shader for the built-in pipeline's forward base pass that includes
+// glint_highlight.hlsl, and a script that feeds one frame's data block. Unity is
+// left-handed and its importers negate x of right-handed files (OBJ, FBX, glTF), so the
+// object-space vectors are mirrored back in x before Glint's functions see them.
+std::string unityShader(int dataVec4s) {
+    std::ostringstream s;
+    s << "// Glint highlight for Unity's built-in render pipeline (glint export --target hlsl;\n"
+      << "// docs/engines.md, \"Unity and Unreal\"). Generated: do not edit. UNTESTED in Unity.\n"
+      << "// Put this file next to glint_highlight.hlsl in the project's Assets; import\n"
+      << "// glint_masks.png with sRGB off, no mipmaps, Point filtering, no compression.\n"
+      << "Shader \"Glint/Highlight\" {\n"
+      << "    Properties {\n"
+      << "        glintMasks (\"Glint masks (glint_masks.png)\", 2D) = \"black\" {}\n"
+      << "        _GlintHighlightOnly (\"Highlight term only\", Float) = 0\n"
+      << "    }\n"
+      << "    SubShader {\n"
+      << "        Tags { \"RenderType\" = \"Opaque\" }\n"
+      << "        Pass {\n"
+      << "            Tags { \"LightMode\" = \"ForwardBase\" }\n"
+      << "            Cull Off\n"
+      << "            HLSLPROGRAM\n"
+      << "            #pragma vertex vert\n"
+      << "            #pragma fragment frag\n"
+      << "            #include \"UnityCG.cginc\"\n"
+      << "            #define GLINT_INPUTS_DECLARED\n"
+      << "            Texture2D<float4> glintMasks;\n"
+      << "            float4 glintData[" << dataVec4s << "];   // set by GlintHighlight.cs (Material.SetVectorArray)\n"
+      << "            float _GlintHighlightOnly;\n"
+      << "            #include \"glint_highlight.hlsl\"\n"
+      << "            // Unity's object space is Glint's model space mirrored in x (see above).\n"
+      << "            float3 glintFromUnity(float3 v) { return float3(-v.x, v.y, v.z); }\n"
+      << "            struct GlintVaryings {\n"
+      << "                float4 position : SV_POSITION;\n"
+      << "                float3 p : TEXCOORD0;   // object space\n"
+      << "                float3 n : TEXCOORD1;\n"
+      << "            };\n"
+      << "            GlintVaryings vert(appdata_base v) {\n"
+      << "                GlintVaryings o;\n"
+      << "                o.position = UnityObjectToClipPos(v.vertex);\n"
+      << "                o.p = v.vertex.xyz;\n"
+      << "                o.n = v.normal;\n"
+      << "                return o;\n"
+      << "            }\n"
+      << "            float4 frag(GlintVaryings i, bool front : SV_IsFrontFace) : SV_Target {\n"
+      << "                float3 n = normalize(i.n);\n"
+      << "                if (!front) n = -n;   // two-sided, as Glint draws hair cards\n"
+      << "                float3 p = glintFromUnity(i.p);\n"
+      << "                n = glintFromUnity(n);\n"
+      << "                float3 eye = glintFromUnity(mul(unity_WorldToObject, float4(_WorldSpaceCameraPos, 1.0)).xyz);\n"
+      << "                // _WorldSpaceLightPos0: (direction towards the light, 0) or (position, 1).\n"
+      << "                float4 light;\n"
+      << "                if (_WorldSpaceLightPos0.w > 0.5)\n"
+      << "                    light = float4(glintFromUnity(mul(unity_WorldToObject, float4(_WorldSpaceLightPos0.xyz, 1.0)).xyz), 1.0);\n"
+      << "                else\n"
+      << "                    light = float4(-glintFromUnity(normalize(mul((float3x3)unity_WorldToObject, _WorldSpaceLightPos0.xyz))), 0.0);\n"
+      << "                if (_GlintHighlightOnly > 0.5) return float4(glintHighlight(p, n, eye, light).xyz, 1.0);\n"
+      << "                return float4(glintShade(p, n, eye, light), 1.0);\n"
+      << "            }\n"
+      << "            ENDHLSL\n"
+      << "        }\n"
+      << "    }\n"
+      << "}\n";
+    return s.str();
+}
+
+constexpr const char* kUnityScript = R"CS(// Glint highlight for Unity (glint export --target hlsl; docs/engines.md). Generated:
+// do not edit. UNTESTED in Unity. Attach to the character's renderer whose material uses
+// the shader "Glint/Highlight"; assign glint_params.json (a TextAsset) to Parameters.
+// Every frame it puts the data block of the shot's frame (the timeline's time x fps, held
+// at the first and last exported frames) into the material's glintData.
+using UnityEngine;
+
+[ExecuteAlways]
+[RequireComponent(typeof(Renderer))]
+public class GlintHighlight : MonoBehaviour {
+    public TextAsset parameters;     // glint_params.json
+    public float framesPerSecond = 24f;
+    public int firstFrameAtTimeZero = 1;
+
+    [System.Serializable] class Frame { public int frame; public float[] data; }
+    [System.Serializable] class Package { public int data_vec4s; public Frame[] frames; }
+
+    Package package;
+    Vector4[] block;
+
+    void OnEnable() {
+        package = parameters != null ? JsonUtility.FromJson<Package>(parameters.text) : null;
+        block = package != null ? new Vector4[package.data_vec4s] : null;
+    }
+
+    void Update() {
+        if (package == null || package.frames == null || package.frames.Length == 0) return;
+        int want = firstFrameAtTimeZero + Mathf.FloorToInt(Time.time * framesPerSecond + 0.5f);
+        Frame f = package.frames[0];
+        foreach (Frame c in package.frames) if (c.frame <= want) f = c;
+        for (int i = 0; i < block.Length; ++i)
+            block[i] = new Vector4(f.data[4 * i], f.data[4 * i + 1], f.data[4 * i + 2], f.data[4 * i + 3]);
+        GetComponent<Renderer>().sharedMaterial.SetVectorArray("glintData", block);
+    }
+}
+)CS";
+
+// The GLSL and HLSL targets: one include file (and for HLSL the Unity wrapper).
 void writeShaderFiles(export_detail::Package& pkg) {
     const bool glsl = pkg.options.target == ExportTarget::Glsl;
     const std::string shaderName = glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
@@ -349,6 +454,14 @@ void writeShaderFiles(export_detail::Package& pkg) {
       << "    glintHighlight (the composed highlight, premultiplied RGBA), glintToon and glintShade.\n"
       << "    Inputs: glintMasks (glint_masks.png) and glintData (" << exportDataVec4Count(pkg.layerCount(), pkg.maxOps)
       << " float4s: one frame's \"data\" from glint_params.json).\n";
+    if (!glsl) {
+        pkg.writeText("unity/GlintHighlight.shader", unityShader(exportDataVec4Count(pkg.layerCount(), pkg.maxOps)));
+        pkg.writeText("unity/GlintHighlight.cs", kUnityScript);
+        r << "unity/GlintHighlight.shader, unity/GlintHighlight.cs\n"
+          << "    A ShaderLab wrapper for Unity's built-in pipeline (forward base pass: the camera and the main light\n"
+          << "    from Unity) and a script that sets glintData per frame. UNTESTED in Unity (it does not run where\n"
+          << "    Glint is built); the HLSL of the shader compiles with glslangValidator's HLSL front end.\n";
+    }
     pkg.readme = r.str();
 }
 
