@@ -33,6 +33,7 @@
 #include "glint/math/shading.hpp"
 #include "glint/math/texture_space.hpp"
 #include "glint/render/headless.hpp"
+#include "engine_gl.hpp"
 #include "engine_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -51,19 +52,9 @@ render::HeadlessContext& glContext() {
 }
 
 GLuint compileShader(GLenum type, const std::string& source, const std::string& name) {
-    const GLuint s = glCreateShader(type);
-    const char* text = source.c_str();
-    glShaderSource(s, 1, &text, nullptr);
-    glCompileShader(s);
-    GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        std::array<char, 8192> log{};
-        glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
-        ADD_FAILURE() << name << " does not compile:\n" << log.data() << "\n--- source ---\n" << source;
-        glDeleteShader(s);
-        return 0;
-    }
+    std::string error;
+    const GLuint s = compileGlShader(type, source, error);
+    if (!s) ADD_FAILURE() << name << " does not compile:\n" << error << "\n--- source ---\n" << source;
     return s;
 }
 
@@ -434,129 +425,13 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
 
 // ---- The shots on the hair, against glint render ------------------------------------
 
-// The package's shaders rasterising a mesh as Glint's renderer does (glint/render: the
-// camera's lookAt and perspective, two-sided normals), into a float target of the shots'
-// size; the picture read back top row first and put through the sRGB curve, as glint
-// render's PNGs are.
-struct MeshGpu {
-    GLuint fbo = 0, color = 0, depth = 0, vao = 0, masks = 0;
-    GLuint buffers[3] = {0, 0, 0};
-    GLsizei indexCount = 0;
-    MeshGpu(const MeshData& mesh) {
-        glContext().makeCurrent();
-        glGenFramebuffers(1, &fbo);
-        glGenTextures(1, &color);
-        glBindTexture(GL_TEXTURE_2D, color);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kShotWidth, kShotHeight, 0, GL_RGBA, GL_FLOAT, nullptr);
-        glGenRenderbuffers(1, &depth);
-        glBindRenderbuffer(GL_RENDERBUFFER, depth);
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, kShotWidth, kShotHeight);
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-        glGenVertexArrays(1, &vao);
-        glBindVertexArray(vao);
-        glGenBuffers(3, buffers);
-        glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(glm::vec3)), mesh.positions.data(), GL_STATIC_DRAW);
-        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(0);
-        glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.normals.size() * sizeof(glm::vec3)), mesh.normals.data(), GL_STATIC_DRAW);
-        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(1);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.triangles.size() * sizeof(glm::uvec3)), mesh.triangles.data(), GL_STATIC_DRAW);
-        indexCount = static_cast<GLsizei>(mesh.triangles.size() * 3);
-        glGenTextures(1, &masks);
-    }
-    ~MeshGpu() {
-        glDeleteFramebuffers(1, &fbo);
-        glDeleteTextures(1, &color);
-        glDeleteTextures(1, &masks);
-        glDeleteRenderbuffers(1, &depth);
-        glDeleteBuffers(3, buffers);
-        glDeleteVertexArrays(1, &vao);
-    }
-    MeshGpu(const MeshGpu&) = delete;
-    MeshGpu& operator=(const MeshGpu&) = delete;
-
-    void loadMasks(const fs::path& png) {
-        const StoredImage img = readStoredImage(png);
-        std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
-        for (int y = 0; y < img.height; ++y)
-            for (int x = 0; x < img.width; ++x)
-                r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
-        glBindTexture(GL_TEXTURE_2D, masks);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
-    }
-
-    // RGB in [0, 1], sRGB-encoded, rows from the top.
-    std::vector<float> draw(GLuint program, const glm::mat4& viewProj, const std::vector<float>& data, bool uniformBlock) {
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glViewport(0, 0, kShotWidth, kShotHeight);
-        glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        glEnable(GL_DEPTH_TEST);
-        glDisable(GL_CULL_FACE);
-        glUseProgram(program);
-        glUniformMatrix4fv(glGetUniformLocation(program, "uViewProj"), 1, GL_FALSE, &viewProj[0][0]);
-        GLuint ubo = 0;
-        if (uniformBlock) {
-            glGenBuffers(1, &ubo);
-            glBindBuffer(GL_UNIFORM_BUFFER, ubo);
-            glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-            glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
-        } else {
-            glUniform4fv(glGetUniformLocation(program, "glintData"), static_cast<GLsizei>(data.size() / 4), data.data());
-            glUniform1i(glGetUniformLocation(program, "glintMasks"), 0);
-        }
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, masks);
-        glBindVertexArray(vao);
-        glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
-        std::vector<float> rgba(static_cast<std::size_t>(kShotWidth) * kShotHeight * 4);
-        glReadPixels(0, 0, kShotWidth, kShotHeight, GL_RGBA, GL_FLOAT, rgba.data());
-        EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
-        glDisable(GL_DEPTH_TEST);
-        if (ubo) glDeleteBuffers(1, &ubo);
-        std::vector<float> out(static_cast<std::size_t>(kShotWidth) * kShotHeight * 3);
-        for (int y = 0; y < kShotHeight; ++y)
-            for (int x = 0; x < kShotWidth; ++x)
-                for (int c = 0; c < 3; ++c) {
-                    const float v = std::clamp(rgba[(static_cast<std::size_t>(kShotHeight - 1 - y) * kShotWidth + static_cast<std::size_t>(x)) * 4 +
-                                                    static_cast<std::size_t>(c)],
-                                               0.0f, 1.0f);
-                    const float e = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-                    out[(static_cast<std::size_t>(y) * kShotWidth + static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(c)] =
-                        std::round(e * 255.0f) / 255.0f;
-                }
-        return out;
-    }
-};
-
-constexpr const char* kMeshVertex =
-    "layout(location = 0) in vec3 aPos;\nlayout(location = 1) in vec3 aNormal;\nuniform mat4 uViewProj;\n"
-    "layout(location = 0) out vec3 vPos;\nlayout(location = 1) out vec3 vNormal;\n"
-    "void main() { vPos = aPos; vNormal = aNormal; gl_Position = uViewProj * vec4(aPos, 1.0); }\n";
-
 GLuint buildMeshProgram(const std::string& version, const std::string& fragment, const std::string& name) {
-    const GLuint vs = compileShader(GL_VERTEX_SHADER, version + "\n" + kMeshVertex, name + " (vertex)");
-    const GLuint fs = compileShader(GL_FRAGMENT_SHADER, fragment, name);
-    if (!vs || !fs) return 0;
-    const GLuint p = glCreateProgram();
-    glAttachShader(p, vs);
-    glAttachShader(p, fs);
-    glLinkProgram(p);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(p, GL_LINK_STATUS, &ok);
-    EXPECT_TRUE(ok) << name << " does not link";
-    return ok ? p : 0;
+    std::string error;
+    const GLuint p = linkGlProgram(version + "\n" + kMeshVertex, fragment, error);
+    EXPECT_NE(p, 0u) << name << ": " << error;
+    return p;
 }
+
 
 // The fragment main of the mesh programs: p and n model-local (model = world here), the
 // normal flipped on back faces as Glint's renderer does, the frame's eye and light.
@@ -584,16 +459,9 @@ Light jsonLight(const nlohmann::json& j) {
     return j["type"] == "point" ? Light::point(jsonVec3(j["position"])) : Light::directional(jsonVec3(j["direction"]));
 }
 
-// The camera of a frame as glint render builds it (Renderer::viewMatrix/projectionMatrix:
-// near and far from the mesh's bounds, which only the depth test sees).
 glm::mat4 viewProjection(const nlohmann::json& camera, const Aabb& bounds) {
-    const glm::dvec3 eye = jsonVec3(camera["eye"]), target = jsonVec3(camera["target"]), up = jsonVec3(camera["up"]);
-    const double radius = 0.5 * glm::length(bounds.size());
-    const double d = glm::length(bounds.centre() - eye);
-    const double farPlane = d + 2.0 * radius, nearPlane = std::max({d - 2.0 * radius, farPlane * 1e-3, 1e-6});
-    const glm::dmat4 proj = glm::perspective(glm::radians(camera["fov_y_deg"].get<double>()),
-                                             static_cast<double>(kShotWidth) / kShotHeight, nearPlane, farPlane);
-    return glm::mat4(proj * glm::lookAt(eye, target, up));
+    return glintViewProjection(jsonVec3(camera["eye"]), jsonVec3(camera["target"]), jsonVec3(camera["up"]),
+                               camera["fov_y_deg"].get<double>(), static_cast<double>(kShotWidth) / kShotHeight, bounds);
 }
 
 // The check: the package's GLSL and HLSL on the bundled hair, the six shots
@@ -607,7 +475,8 @@ TEST(EngineExport, ShotsOnTheHairMatchGlintRender) {
     renderGlintShots(preset, dir);
     const MeshData mesh = loadMesh(dir / "hair_sample.obj");
     const Aabb bounds = boundingBox(mesh);
-    MeshGpu gpu(mesh);
+    glContext().makeCurrent();
+    MeshGpu gpu(mesh, kShotWidth, kShotHeight);
     for (const std::string target : {"glsl", "hlsl"}) {
         const bool hlsl = target == "hlsl";
         const fs::path pkg = exportShots(preset, target, dir / target);
