@@ -56,6 +56,7 @@ int runExport(const ExportArgs& a) {
     const Document doc = loadPreset(presetPath);
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
+    if (doc.mesh) options.mesh = resolveMeshPath(doc, presetPath);
     EvalContext base;
     base.file = presetPath.string();
     bool needsMesh = false;

@@ -65,6 +65,7 @@ struct EngineExportOptions {
     int maskHeight = 256;    // H of each layer's mask (W = 2H)
     bool force = false;      // replace an existing non-empty output folder
     std::string presetName;  // for the README and the parameters file
+    std::filesystem::path mesh;  // the preset's mesh file (for the targets' example scenes); empty: none
 };
 
 // The data block the shader reads (glintData, float4s): 4 global vec4s, then per layer
