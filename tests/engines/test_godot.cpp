@@ -1,4 +1,17 @@
 // glint export --target godot in the real client (docs/engines/godot.md). Label engines.
+//
+// Godot 3.2.3 (Debian's godot3, GLES3 on llvmpipe under xvfb-run) loads the exported
+// package, renders the six shots with the package's cameras at 160x120, the highlight
+// term alone on black (the material's glint_highlight_only), and writes 8-bit sRGB PNGs
+// (Godot's own linear -> sRGB pass, rounded to 8 bits by tests/engines/godot/
+// render_shots.gd); each is compared with glint render of the same frame.
+//
+// The package is exported with --mask-size 1024: glint render samples masks of height
+// 2 x its cube size (512), so the same mask resolution; the script reads glint_masks.f32,
+// the float masks glint render samples (with the 8-bit glint_masks.png the interior
+// colour error is larger on the ring's soft edge: docs/engines/godot.md).
+#include <nlohmann/json.hpp>
+
 #include "engine_test_support.hpp"
 
 namespace glint {
@@ -6,12 +19,125 @@ namespace {
 
 using namespace engines_test;
 
-// The shots render in Glint (the reference every client is compared with).
-TEST(GodotExport, GlintRendersTheShots) {
-    const fs::path dir = scratch("godot_reference");
+const char* const kGodot = "xvfb-run -a godot3 --audio-driver Dummy";
+
+// Runs the test-side script in `package`: shot.NNNN.png into `out`. One Godot start.
+int renderInGodot(const fs::path& package, const fs::path& out, const fs::path& log) {
+    fs::create_directories(out);
+    fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / "render_shots.gd", package / "render_shots.gd",
+                  fs::copy_options::overwrite_existing);
+    return run("GLINT_SHOT_DIR='" + out.string() + "' " + kGodot + " --path '" + package.string() +
+                   "' -s res://render_shots.gd",
+               log);
+}
+
+fs::path godotShot(const fs::path& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "shot.%04d.png", frame);
+    return dir / name;
+}
+
+// The six shots in Godot against glint render; then the same package with du's sign
+// flipped in the shader must fail on at least one shot.
+TEST(GodotExport, ShotsInGodotMatchGlint) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_shots");
     const fs::path preset = prepareShots(dir);
     renderGlintShots(preset, dir);
-    for (int f = 1; f <= kShotFrames; ++f) EXPECT_TRUE(fs::exists(glintShot(dir, f))) << glintShot(dir, f);
+    const fs::path package = exportShots(preset, "godot", dir, "--mask-size 1024");
+    ASSERT_TRUE(fs::exists(package / "glint_highlight.shader"));
+
+    const fs::path shots = dir / "godot";
+    const int rc = renderInGodot(package, shots, dir / "godot.log");
+    ASSERT_EQ(rc, 0) << "godot3 failed:\n" << readText(dir / "godot.log");
+    EXPECT_EQ(readText(dir / "godot.log").find("SHADER ERROR"), std::string::npos) << readText(dir / "godot.log");
+    for (int f = 1; f <= kShotFrames; ++f) {
+        ASSERT_TRUE(fs::exists(godotShot(shots, f))) << godotShot(shots, f) << "\n" << readText(dir / "godot.log");
+        const Comparison c = compareHighlightFiles(godotShot(shots, f), glintShot(dir, f));
+        printComparison(std::string("godot ") + kShotNames[f - 1], c);
+        EXPECT_GT(c.regionPixels, 200) << kShotNames[f - 1];
+        EXPECT_TRUE(c.passes()) << kShotNames[f - 1] << ": IoU " << c.iou << ", centroid " << c.centroidError
+                                << " W, interior " << c.interiorError << "/255";
+    }
+
+    // du's sign flipped in the generated shader: the ring moves the wrong way round.
+    const fs::path wrong = dir / "wrong";
+    fs::copy(package, wrong, fs::copy_options::recursive);
+    std::string shader = readText(wrong / "glint_highlight.shader");
+    const std::string du = "float du = (";
+    ASSERT_NE(shader.find(du), std::string::npos);
+    shader.replace(shader.find(du), du.size(), "float du = -(");
+    writeText(wrong / "glint_highlight.shader", shader);
+    const fs::path wrongShots = dir / "godot_wrong";
+    ASSERT_EQ(renderInGodot(wrong, wrongShots, dir / "godot_wrong.log"), 0) << readText(dir / "godot_wrong.log");
+    int failed = 0;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const Comparison c = compareHighlightFiles(godotShot(wrongShots, f), glintShot(dir, f));
+        printComparison(std::string("godot, du flipped ") + kShotNames[f - 1], c);
+        failed += c.passes() ? 0 : 1;
+    }
+    EXPECT_GE(failed, 1) << "a package with du's sign flipped passed every shot";
+}
+
+// README.txt names each file of the package (a line of its own, then the text indented),
+// and every one is there; every file there is named.
+TEST(GodotExport, PackageHoldsTheFilesItsReadmeLists) {
+    const fs::path dir = scratch("godot_files");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "godot", dir);
+    std::istringstream readme(readText(package / "README.txt"));
+    std::vector<std::string> listed;
+    for (std::string line; std::getline(readme, line);)
+        if (!line.empty() && line[0] != ' ' && line.find(' ') == std::string::npos && line.find('.') != std::string::npos)
+            listed.push_back(line);
+    for (const char* expected : {"project.godot", "glint_highlight.shader", "glint_material.tres", "glint_highlight.gd",
+                                 "glint_obj.gd", "glint_demo.tscn", "glint_demo.gd", "glint_masks.png",
+                                 "glint_masks.f32", "glint_params.json", "hair_sample.obj", "masks/layer_NN.png"})
+        EXPECT_NE(std::find(listed.begin(), listed.end(), expected), listed.end()) << expected << " is not in README.txt";
+    for (const std::string& name : listed) {
+        if (name == "masks/layer_NN.png") {
+            EXPECT_TRUE(fs::exists(package / "masks" / "layer_00.png"));
+            continue;
+        }
+        EXPECT_TRUE(fs::exists(package / name)) << name << " is listed but not written";
+    }
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(package)) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = fs::relative(e.path(), package).generic_string();
+        if (rel == "README.txt" || rel.rfind("masks/layer_", 0) == 0) continue;
+        EXPECT_NE(std::find(listed.begin(), listed.end(), rel), listed.end()) << rel << " is written but not in README.txt";
+    }
+    // The material is a ShaderMaterial of the package's shader; the shader has the switch.
+    EXPECT_NE(readText(package / "glint_material.tres").find("type=\"ShaderMaterial\""), std::string::npos);
+    const std::string shader = readText(package / "glint_highlight.shader");
+    EXPECT_NE(shader.find("uniform bool glint_highlight_only"), std::string::npos);
+    EXPECT_EQ(shader.find("RULE_FN "), std::string::npos);
+    EXPECT_EQ(shader.find("glintData["), std::string::npos);
+    // The float masks: width x height x layers float32s.
+    const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
+    const std::uintmax_t texels = params["mask"]["width"].get<std::uintmax_t>() *
+                                  params["mask"]["height"].get<std::uintmax_t>() * params["layers"].size();
+    EXPECT_EQ(fs::file_size(package / "glint_masks.f32"), 4 * texels);
+}
+
+// A layer whose points move with weights other than 1 changes shape with (du, dv): direct
+// mode refuses it, exit 2, naming the layer.
+TEST(GodotExport, RefusesALayerWithPointWeights) {
+    const fs::path dir = scratch("godot_weights");
+    const fs::path preset = prepareShots(dir);
+    nlohmann::json j = nlohmann::json::parse(readText(preset));
+    for (nlohmann::json& n : j["nodes"])
+        if (n["id"] == "ring") n["params"]["shape"][0]["points"][24]["weight"] = 0.5;
+    writeText(dir / "weights.json", j.dump(1));
+    const fs::path log = dir / "export.log";
+    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + (dir / "weights.json").string() +
+                           "' --target godot --out '" + (dir / "package").string() + "' --frames 1-6",
+                       log);
+    EXPECT_EQ(rc, 2) << readText(log);
+    EXPECT_NE(readText(log).find("highlight 'ring'"), std::string::npos) << readText(log);
+    EXPECT_NE(readText(log).find("weights"), std::string::npos) << readText(log);
+    EXPECT_FALSE(fs::exists(dir / "package"));
 }
 
 }  // namespace

@@ -1,0 +1,105 @@
+# The Godot side of tests/engines/test_godot.cpp: run in an exported package folder as
+#   xvfb-run -a godot3 --audio-driver Dummy --path PACKAGE -s res://render_shots.gd
+# (the test copies this file into the package). It instances the package's demo scene in a
+# 160x120 viewport (no MSAA), and for each frame of glint_params.json puts the camera and
+# the light of the frame's shot (the demo's follow_shot) with the near and far planes
+# glint render uses (the mesh's bounds), renders the highlight term alone and writes
+# shot.NNNN.png: 8-bit sRGB (Godot's own linear -> sRGB pass), rounded, rows from the top.
+# Environment: GLINT_SHOT_DIR (where the PNGs go), GLINT_SHOT_MASKS ("png" to use
+# glint_masks.png instead of glint_masks.f32).
+extends SceneTree
+
+const WIDTH = 160
+const HEIGHT = 120
+const SETTLE = 3   # idle frames between setting a frame and reading it back
+
+var viewport
+var demo
+var hair
+var rows = []
+var row = 0
+var wait = 0
+var out_dir = ""
+
+func _init():
+	out_dir = OS.get_environment("GLINT_SHOT_DIR")
+	if out_dir == "":
+		printerr("render_shots: GLINT_SHOT_DIR is not set")
+		quit(2)
+		return
+	viewport = Viewport.new()
+	viewport.size = Vector2(WIDTH, HEIGHT)
+	viewport.msaa = Viewport.MSAA_DISABLED
+	viewport.hdr = true
+	viewport.render_target_update_mode = Viewport.UPDATE_ALWAYS
+	viewport.render_target_v_flip = false
+	root.add_child(viewport)
+	demo = load("res://glint_demo.tscn").instance()
+	hair = demo.get_node("Hair")
+	if hair == null or hair.get_script() == null or not ("highlight_only" in hair):
+		printerr("render_shots: the package's Hair node has no working glint_highlight.gd")
+		out_dir = ""
+		return
+	hair.highlight_only = true
+	hair.float_masks = OS.get_environment("GLINT_SHOT_MASKS") != "png"
+	viewport.add_child(demo)   # runs the scripts' _ready
+	var env = Environment.new()
+	env.background_mode = Environment.BG_COLOR
+	env.background_color = Color(0, 0, 0)
+	viewport.world = World.new()
+	viewport.world.environment = env
+	for f in hair.frames:
+		rows.append(int(f["frame"]))
+	print("render_shots: ", rows.size(), " frames, ", VisualServer.get_video_adapter_name())
+
+# glint render's planes: around the mesh's bounds seen from the eye (Renderer::projectionMatrix).
+func set_planes():
+	var camera = demo.get_node("Camera")
+	var box = hair.get_aabb()
+	var centre = hair.global_transform.xform(box.position + 0.5 * box.size)
+	var radius = max(0.5 * box.size.length(), 1e-6)
+	var d = centre.distance_to(camera.global_transform.origin)
+	var far = d + 2.0 * radius
+	camera.far = far
+	camera.near = max(max(d - 2.0 * radius, far * 1e-3), 1e-6)
+
+func _idle(_delta):
+	if rows.size() == 0 or out_dir == "":
+		printerr("render_shots: nothing to render")
+		quit(1)
+		return false
+	if row >= rows.size():
+		quit(0)
+		return false
+	if wait == 0:
+		hair.frame = rows[row]
+		demo.place_shot()
+		set_planes()
+	wait += 1
+	if wait < SETTLE:
+		return false
+	var image = viewport.get_texture().get_data()
+	image.flip_y()   # GL's rows start at the bottom
+	image.lock()
+	var out = Image.new()
+	out.create(WIDTH, HEIGHT, false, Image.FORMAT_RGBA8)
+	out.lock()
+	for y in range(HEIGHT):
+		for x in range(WIDTH):
+			var c = image.get_pixel(x, y)
+			# set_pixel truncates c * 255: put each value half a step up so that it rounds.
+			out.set_pixel(x, y, Color(_byte(c.r), _byte(c.g), _byte(c.b), 1.0))
+	out.unlock()
+	image.unlock()
+	var path = "%s/shot.%04d.png" % [out_dir, rows[row]]
+	if out.save_png(path) != OK:
+		printerr("render_shots: cannot write ", path)
+		quit(1)
+		return false
+	print("render_shots: ", path)
+	row += 1
+	wait = 0
+	return false
+
+func _byte(v):
+	return (clamp(round(v * 255.0), 0.0, 255.0) + 0.5) / 255.0
