@@ -34,9 +34,11 @@ uniform sampler2D uOps;               // RGBA32F, one row: per operation its a, 
 uniform int uOpBegin[MAX_LAYERS];     // index of the layer's first operation
 uniform int uOpCount[MAX_LAYERS];     // how many it has (0: the mask sampled as drawn)
 
+// v from the elevation as atan2(d.y, |d.xz|), the same angle as asin(d.y / |d|): float
+// asin is far less accurate on some GPUs (Mesa llvmpipe: up to 4e-4 rad, atan2 3e-6), as
+// the engine exports compute it (kLookupBodyGlsl glintUv).
 vec2 uvOf(vec3 d) {
-    float len = length(d);
-    return vec2(0.5 + atan(d.x, d.z) / (2.0 * PI), 0.5 + asin(clamp(d.y / len, -1.0, 1.0)) / PI);
+    return vec2(0.5 + atan(d.x, d.z) / (2.0 * PI), 0.5 + atan(d.y, length(vec2(d.x, d.z))) / PI);
 }
 
 float maskRow(int layer, int row, int c0, int c1, float fx) {
