@@ -22,13 +22,22 @@ using namespace engines_test;
 const char* const kGodot = "xvfb-run -a godot3 --audio-driver Dummy";
 
 // Runs the test-side script in `package`: shot.NNNN.png into `out`. One Godot start.
-int renderInGodot(const fs::path& package, const fs::path& out, const fs::path& log) {
+// `view`: "highlight" (the highlight term alone) or "final" (the material's default).
+int renderInGodot(const fs::path& package, const fs::path& out, const fs::path& log,
+                  const std::string& view = "highlight") {
     fs::create_directories(out);
     fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / "render_shots.gd", package / "render_shots.gd",
                   fs::copy_options::overwrite_existing);
-    return run("GLINT_SHOT_DIR='" + out.string() + "' " + kGodot + " --path '" + package.string() +
-                   "' -s res://render_shots.gd",
+    return run("GLINT_SHOT_VIEW=" + view + " GLINT_SHOT_DIR='" + out.string() + "' " + kGodot + " --path '" +
+                   package.string() + "' -s res://render_shots.gd",
                log);
+}
+
+// Godot's log shows no script or shader error.
+void expectCleanLog(const fs::path& log) {
+    const std::string text = readText(log);
+    EXPECT_EQ(text.find("SHADER ERROR"), std::string::npos) << text;
+    EXPECT_EQ(text.find("SCRIPT ERROR"), std::string::npos) << text;
 }
 
 fs::path godotShot(const fs::path& dir, int frame) {
@@ -51,7 +60,7 @@ TEST(GodotExport, ShotsInGodotMatchGlint) {
     const fs::path shots = dir / "godot";
     const int rc = renderInGodot(package, shots, dir / "godot.log");
     ASSERT_EQ(rc, 0) << "godot3 failed:\n" << readText(dir / "godot.log");
-    EXPECT_EQ(readText(dir / "godot.log").find("SHADER ERROR"), std::string::npos) << readText(dir / "godot.log");
+    expectCleanLog(dir / "godot.log");
     for (int f = 1; f <= kShotFrames; ++f) {
         ASSERT_TRUE(fs::exists(godotShot(shots, f))) << godotShot(shots, f) << "\n" << readText(dir / "godot.log");
         const Comparison c = compareHighlightFiles(godotShot(shots, f), glintShot(dir, f));
@@ -78,6 +87,52 @@ TEST(GodotExport, ShotsInGodotMatchGlint) {
         failed += c.passes() ? 0 : 1;
     }
     EXPECT_GE(failed, 1) << "a package with du's sign flipped passed every shot";
+}
+
+// The material's default (toon diffuse + highlight, glintShade) against glint render
+// --view final of the same frames: the normals (the OBJ reader's winding, the two-sided
+// flip) and the toon terms. The region compared is the whole mesh.
+TEST(GodotExport, DefaultShadingInGodotMatchesGlint) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_final");
+    const fs::path preset = prepareShots(dir);
+    const fs::path log = dir / "render.log";
+    char size[32];
+    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                      " --view final --lookup direct --samples 1 --no-outline --background 0,0,0 -q --out '" +
+                      (dir / "glint.####.png").string() + "'",
+                  log),
+              0)
+        << readText(log);
+    const fs::path package = exportShots(preset, "godot", dir, "--mask-size 1024");
+    const fs::path shots = dir / "godot";
+    ASSERT_EQ(renderInGodot(package, shots, dir / "godot.log", "final"), 0) << readText(dir / "godot.log");
+    expectCleanLog(dir / "godot.log");
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const Comparison c = compareHighlightFiles(godotShot(shots, f), glintShot(dir, f));
+        printComparison(std::string("godot final ") + kShotNames[f - 1], c);
+        EXPECT_GT(c.regionPixels, 3000) << kShotNames[f - 1];
+        EXPECT_TRUE(c.passes()) << kShotNames[f - 1] << ": IoU " << c.iou << ", centroid " << c.centroidError
+                                << " W, interior " << c.interiorError << "/255";
+    }
+}
+
+// `godot3 --path PACKAGE` plays the demo scene (here one iteration: --quit) without a
+// script or shader error; a broken shader shows as one.
+TEST(GodotExport, DemoSceneRunsWithoutErrors) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_demo");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "godot", dir);
+    ASSERT_EQ(run(std::string(kGodot) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0)
+        << readText(dir / "demo.log");
+    expectCleanLog(dir / "demo.log");
+    writeText(package / "glint_highlight.shader", readText(package / "glint_highlight.shader") + "\nnot a shader\n");
+    run(std::string(kGodot) + " --path '" + package.string() + "' --quit", dir / "broken.log");
+    EXPECT_NE(readText(dir / "broken.log").find("SHADER ERROR"), std::string::npos) << readText(dir / "broken.log");
 }
 
 // README.txt names each file of the package (a line of its own, then the text indented),

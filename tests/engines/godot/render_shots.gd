@@ -6,7 +6,8 @@
 # glint render uses (the mesh's bounds), renders the highlight term alone and writes
 # shot.NNNN.png: 8-bit sRGB (Godot's own linear -> sRGB pass), rounded, rows from the top.
 # Environment: GLINT_SHOT_DIR (where the PNGs go), GLINT_SHOT_MASKS ("png" to use
-# glint_masks.png instead of glint_masks.f32).
+# glint_masks.png instead of glint_masks.f32), GLINT_SHOT_VIEW ("final": the material's
+# default, toon diffuse + highlight, instead of the highlight term alone).
 extends SceneTree
 
 const WIDTH = 160
@@ -40,7 +41,7 @@ func _init():
 		printerr("render_shots: the package's Hair node has no working glint_highlight.gd")
 		out_dir = ""
 		return
-	hair.highlight_only = true
+	hair.highlight_only = OS.get_environment("GLINT_SHOT_VIEW") != "final"
 	hair.float_masks = OS.get_environment("GLINT_SHOT_MASKS") != "png"
 	viewport.add_child(demo)   # runs the scripts' _ready
 	var env = Environment.new()
