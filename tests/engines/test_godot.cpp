@@ -19,7 +19,13 @@ namespace {
 
 using namespace engines_test;
 
-const char* const kGodot = "xvfb-run -a godot3 --audio-driver Dummy";
+// Godot under a virtual X server, no audio; its user data (logs, settings) under the
+// test's scratch folder instead of ~/.local/share/godot.
+std::string godot(const fs::path& dir) {
+    const std::string xdg = (dir / "xdg").string();
+    return "XDG_DATA_HOME='" + xdg + "/data' XDG_CONFIG_HOME='" + xdg + "/config' XDG_CACHE_HOME='" + xdg +
+           "/cache' xvfb-run -a godot3 --audio-driver Dummy";
+}
 
 // Runs the test-side script in `package`: shot.NNNN.png into `out`. One Godot start.
 // `view`: "highlight" (the highlight term alone) or "final" (the material's default).
@@ -28,7 +34,7 @@ int renderInGodot(const fs::path& package, const fs::path& out, const fs::path& 
     fs::create_directories(out);
     fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / "render_shots.gd", package / "render_shots.gd",
                   fs::copy_options::overwrite_existing);
-    return run("GLINT_SHOT_VIEW=" + view + " GLINT_SHOT_DIR='" + out.string() + "' " + kGodot + " --path '" +
+    return run("GLINT_SHOT_VIEW=" + view + " GLINT_SHOT_DIR='" + out.string() + "' " + godot(out.parent_path()) + " --path '" +
                    package.string() + "' -s res://render_shots.gd",
                log);
 }
@@ -127,11 +133,11 @@ TEST(GodotExport, DemoSceneRunsWithoutErrors) {
     const fs::path dir = scratch("godot_demo");
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "godot", dir);
-    ASSERT_EQ(run(std::string(kGodot) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0)
+    ASSERT_EQ(run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0)
         << readText(dir / "demo.log");
     expectCleanLog(dir / "demo.log");
     writeText(package / "glint_highlight.shader", readText(package / "glint_highlight.shader") + "\nnot a shader\n");
-    run(std::string(kGodot) + " --path '" + package.string() + "' --quit", dir / "broken.log");
+    run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "broken.log");
     EXPECT_NE(readText(dir / "broken.log").find("SHADER ERROR"), std::string::npos) << readText(dir / "broken.log");
 }
 
