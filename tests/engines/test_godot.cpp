@@ -6,8 +6,8 @@
 // (Godot's own linear -> sRGB pass, rounded to 8 bits by tests/engines/godot/
 // render_shots.gd); each is compared with glint render of the same frame.
 //
-// The package is exported with --mask-size 1024: glint render samples masks of height
-// 2 x its cube size (512), so the same mask resolution; the script reads glint_masks.f32,
+// The package has the default --mask-size 256 and the reference (renderGlintShots) samples
+// masks of that height (glint render --cube-size 128); the script reads glint_masks.f32,
 // the float masks glint render samples (with the 8-bit glint_masks.png the interior
 // colour error is larger on the ring's soft edge: docs/engines/godot.md).
 #include <nlohmann/json.hpp>
@@ -60,7 +60,7 @@ TEST(GodotExport, ShotsInGodotMatchGlint) {
     const fs::path dir = scratch("godot_shots");
     const fs::path preset = prepareShots(dir);
     renderGlintShots(preset, dir);
-    const fs::path package = exportShots(preset, "godot", dir, "--mask-size 1024");
+    const fs::path package = exportShots(preset, "godot", dir);
     ASSERT_TRUE(fs::exists(package / "glint_highlight.shader"));
 
     const fs::path shots = dir / "godot";
@@ -107,12 +107,12 @@ TEST(GodotExport, DefaultShadingInGodotMatchesGlint) {
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
     ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view final --lookup direct --samples 1 --no-outline --background 0,0,0 -q --out '" +
+                      " --view final --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
                       (dir / "glint.####.png").string() + "'",
                   log),
               0)
         << readText(log);
-    const fs::path package = exportShots(preset, "godot", dir, "--mask-size 1024");
+    const fs::path package = exportShots(preset, "godot", dir);
     const fs::path shots = dir / "godot";
     ASSERT_EQ(renderInGodot(package, shots, dir / "godot.log", "final"), 0) << readText(dir / "godot.log");
     expectCleanLog(dir / "godot.log");
