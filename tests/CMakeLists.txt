@@ -76,9 +76,16 @@ if(NOT GLINT_SANITIZE)
       GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
     add_dependencies(glint_${_t}_tests glint glint_resources)
     glint_set_warnings(glint_${_t}_tests)
+    # Godot, and Blender's EEVEE, run under xvfb-run -a, which races for display numbers
+    # with the other tests that start one (the GUI and player tests): the same lock.
+    if(_t STREQUAL "godot" OR _t STREQUAL "blender")
+      set(_lock RESOURCE_LOCK xvfb)
+    else()
+      set(_lock)
+    endif()
     gtest_discover_tests(glint_${_t}_tests
       WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-      PROPERTIES LABELS engines
+      PROPERTIES LABELS engines ${_lock}
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()
