@@ -77,6 +77,37 @@ inline glm::mat4 glintViewProjection(const glm::dvec3& eye, const glm::dvec3& ta
     return glm::mat4(proj * glm::lookAt(eye, target, up));
 }
 
+// glint_masks.png as stored (R of each texel) into `texture`, texel row 0 = the file's
+// top row, no filtering (the shaders read it with texelFetch).
+inline void uploadMaskAtlas(GLuint texture, const std::filesystem::path& png) {
+    const StoredImage img = readStoredImage(png);
+    std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
+}
+
+// The package's inputs for `program` (in use): the masks at texture unit 0, and one
+// frame's data block as the uniform array glintData (GLSL; ubo 0) or, with a buffer
+// `ubo`, as the uniform block at binding 0 (the HLSL cbuffer: 16-byte float4s).
+inline void bindGlintInputs(GLuint program, GLuint masks, GLuint ubo, const std::vector<float>& data) {
+    if (ubo) {
+        glBindBuffer(GL_UNIFORM_BUFFER, ubo);
+        glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+        glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
+    } else {
+        glUniform4fv(glGetUniformLocation(program, "glintData"), static_cast<GLsizei>(data.size() / 4), data.data());
+        glUniform1i(glGetUniformLocation(program, "glintMasks"), 0);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, masks);
+}
+
 // The package's shaders rasterising a mesh as Glint's renderer does (glint/render: the
 // camera's lookAt and perspective, two-sided normals), into a float target; the picture
 // read back top row first and put through the sRGB curve, as glint render's PNGs are.
@@ -124,17 +155,7 @@ struct MeshGpu {
     MeshGpu(const MeshGpu&) = delete;
     MeshGpu& operator=(const MeshGpu&) = delete;
 
-    void loadMasks(const std::filesystem::path& png) {
-        const StoredImage img = readStoredImage(png);
-        std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
-        for (int y = 0; y < img.height; ++y)
-            for (int x = 0; x < img.width; ++x)
-                r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
-        glBindTexture(GL_TEXTURE_2D, masks);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
-    }
+    void loadMasks(const std::filesystem::path& png) { uploadMaskAtlas(masks, png); }
 
     // Draws the mesh with `program` and one frame's data block: as the uniform array
     // glintData (GLSL) or as the uniform block at binding 0 (the HLSL cbuffer).
@@ -148,17 +169,8 @@ struct MeshGpu {
         glUseProgram(program);
         glUniformMatrix4fv(glGetUniformLocation(program, "uViewProj"), 1, GL_FALSE, &viewProj[0][0]);
         GLuint ubo = 0;
-        if (uniformBlock) {
-            glGenBuffers(1, &ubo);
-            glBindBuffer(GL_UNIFORM_BUFFER, ubo);
-            glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-            glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
-        } else {
-            glUniform4fv(glGetUniformLocation(program, "glintData"), static_cast<GLsizei>(data.size() / 4), data.data());
-            glUniform1i(glGetUniformLocation(program, "glintMasks"), 0);
-        }
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, masks);
+        if (uniformBlock) glGenBuffers(1, &ubo);
+        bindGlintInputs(program, masks, ubo, data);
         glBindVertexArray(vao);
         glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
         glDisable(GL_DEPTH_TEST);

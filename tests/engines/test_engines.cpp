@@ -198,18 +198,7 @@ struct Gpu {
     Gpu& operator=(const Gpu&) = delete;
 
     // glint_masks.png as stored (R of each texel), texel row 0 = the file's top row.
-    void loadMasks(const fs::path& png) {
-        const StoredImage img = readStoredImage(png);
-        std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
-        for (int y = 0; y < img.height; ++y)
-            for (int x = 0; x < img.width; ++x)
-                r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, masks);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
-    }
+    void loadMasks(const fs::path& png) { uploadMaskAtlas(masks, png); }
 
     // Draws `program` with one frame's data block: as the uniform array glintData (GLSL)
     // or as the uniform block at binding 0 (the HLSL cbuffer, 16-byte float4s).
@@ -219,16 +208,7 @@ struct Gpu {
         glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
         glClear(GL_COLOR_BUFFER_BIT);
         glUseProgram(program);
-        if (uniformBlock) {
-            glBindBuffer(GL_UNIFORM_BUFFER, ubo);
-            glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-            glBindBufferBase(GL_UNIFORM_BUFFER, 0, ubo);
-        } else {
-            glUniform4fv(glGetUniformLocation(program, "glintData"), static_cast<GLsizei>(data.size() / 4), data.data());
-            glUniform1i(glGetUniformLocation(program, "glintMasks"), 0);
-        }
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, masks);
+        bindGlintInputs(program, masks, uniformBlock ? ubo : 0, data);
         glBindVertexArray(vao);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         Image out(static_cast<std::size_t>(kSize) * kSize * 4);
