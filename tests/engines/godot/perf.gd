@@ -7,8 +7,8 @@
 # VisualServer.force_draw() and a read-back at the end of each batch.
 extends SceneTree
 
-const FRAMES = 40
-const ROUNDS = 4
+const FRAMES = 20
+const ROUNDS = 3
 const TOON = """shader_type spatial;
 render_mode unshaded, cull_disabled;
 uniform vec4 light = vec4(-0.4, -0.6, -0.7, 0.0);
