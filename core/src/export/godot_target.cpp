@@ -281,7 +281,7 @@ static func load_mesh(path):
 	var smooth = {}   # position index -> summed face normal, for files without vn
 	var corners_of = []
 	for line in lines:
-		var p = line.strip_edges().split(" ", false)
+		var p = line.strip_edges().replace("\t", " ").split(" ", false)
 		if p.size() == 0:
 			continue
 		if p[0] == "v":
@@ -483,7 +483,10 @@ void writeGodotFiles(Package& pkg) {
     const fs::path& mesh = pkg.options.mesh;
     std::string ext = mesh.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (!mesh.empty() && ext == ".obj") {
+    std::error_code ec;
+    // Only a mesh that is where the preset names it (one found through --asset-path is
+    // not copied: the demo then asks for a mesh, README.txt says so).
+    if (!mesh.empty() && ext == ".obj" && fs::is_regular_file(mesh, ec)) {
         meshFile = mesh.filename().string();
         pkg.writeText(meshFile, readFile(mesh));
     }
