@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Serves a folder on localhost, opens tests/engines/three/shots.html in headless Chromium
+(SwiftShader WebGL2) once and writes the frames the page puts into its DOM as PNG files.
+
+  run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
+              --out DIR [--chromium chromium]
+
+URL paths: /harness/ = this folder, /three/ = the three.js package folder, everything else
+= --root. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
+when the page says done and at least one frame came back; the page's error otherwise.
+"""
+import argparse
+import base64
+import functools
+import html
+import http.server
+import os
+import re
+import subprocess
+import sys
+import threading
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Handler(http.server.SimpleHTTPRequestHandler):
+    def __init__(self, *args, root=None, three=None, **kwargs):
+        self.glint_root = root
+        self.glint_three = three
+        super().__init__(*args, directory=root, **kwargs)
+
+    def translate_path(self, path):
+        path = path.split('?', 1)[0].split('#', 1)[0]
+        for prefix, folder in (('/harness/', HERE), ('/three/', self.glint_three)):
+            if path.startswith(prefix):
+                rel = os.path.normpath(path[len(prefix):]).lstrip('/')
+                if rel.startswith('..'):
+                    return os.path.join(folder, 'missing')
+                return os.path.join(folder, rel)
+        return super().translate_path(path)
+
+    def log_message(self, *args):
+        pass
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--root', required=True)
+    ap.add_argument('--three', required=True)
+    ap.add_argument('--query', required=True)
+    ap.add_argument('--out', required=True)
+    ap.add_argument('--chromium', default='chromium')
+    ap.add_argument('--budget-ms', default='60000')
+    ap.add_argument('--angle', default='swiftshader', help='swiftshader (default) or gl-egl (Mesa through EGL)')
+    a = ap.parse_args()
+
+    Handler.extensions_map = dict(Handler.extensions_map, **{'.js': 'text/javascript', '.mjs': 'text/javascript'})
+    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three))
+    server = http.server.ThreadingHTTPServer(('127.0.0.1', 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    url = 'http://127.0.0.1:%d/harness/shots.html?%s' % (server.server_address[1], a.query)
+    profile = os.path.join(os.path.abspath(a.out), 'chromium-profile')
+    os.makedirs(a.out, exist_ok=True)
+    cmd = [a.chromium, '--headless', '--no-sandbox', '--disable-gpu-sandbox', '--use-angle=' + a.angle,
+           '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-first-run', '--disable-extensions',
+           '--user-data-dir=' + profile, '--virtual-time-budget=' + a.budget_ms, '--dump-dom', url]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    server.shutdown()
+    dom = proc.stdout.decode('utf-8', 'replace')
+    with open(os.path.join(a.out, 'dom.html'), 'w') as f:
+        f.write(dom)
+    with open(os.path.join(a.out, 'chromium.log'), 'wb') as f:
+        f.write(proc.stderr)
+    m = re.search(r'<pre id="glint-status">(.*?)</pre>', dom, re.S)
+    state = html.unescape(m.group(1)) if m else 'no page (chromium exit %d)' % proc.returncode
+    r = re.search(r'<pre id="glint-renderer">(.*?)</pre>', dom, re.S)
+    if r:
+        print('renderer:', html.unescape(r.group(1)))
+    frames = re.findall(r'<pre id="glint-frame-(\d+)">data:image/png;base64,([A-Za-z0-9+/=]+)</pre>', dom)
+    for number, data in frames:
+        with open(os.path.join(a.out, 'three.%s.png' % number), 'wb') as f:
+            f.write(base64.b64decode(data))
+    print('page:', state, '| frames:', len(frames))
+    return 0 if state == 'done' and frames else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,70 @@
+// Renders every frame of a glint export --target three package with the package's own
+// module (glint_highlight.js): the shot's camera, light and model matrix, the mesh loaded
+// with three.js's OBJLoader, on black. See shots.html for the query.
+import * as THREE from 'three';
+import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+
+const status = document.getElementById('glint-status');
+const q = new URLSearchParams(location.search);
+
+function put(id, text) {
+    const pre = document.createElement('pre');
+    pre.id = id;
+    pre.textContent = text;
+    document.getElementById('glint-frames').appendChild(pre);
+}
+
+async function main() {
+    const pkgUrl = q.get('pkg');
+    const view = q.get('view') || 'highlight';
+    const width = Number(q.get('w') || 160), height = Number(q.get('h') || 120);
+    const glint = await import(new URL('glint_highlight.js', new URL(pkgUrl, location.href)).href);
+    const pkg = await glint.loadGlintPackage(pkgUrl);
+
+    const canvas = document.createElement('canvas');
+    canvas.width = width;
+    canvas.height = height;
+    const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true, alpha: false });
+    renderer.setPixelRatio(1);
+    renderer.setSize(width, height, false);
+    renderer.setClearColor(0x000000, 1);
+    put('glint-renderer', `${renderer.outputColorSpace} ${glRenderer(renderer.getContext())}`);
+
+    const scene = new THREE.Scene();
+    const camera = new THREE.PerspectiveCamera(30, width / height, 0.05, 100);
+    const light = new THREE.DirectionalLight(0xffffff, 1);
+    scene.add(light, light.target);
+
+    let mesh = null, material = null;
+    if (view !== 'background') {
+        const obj = await new OBJLoader().loadAsync(q.get('obj'));
+        const geometries = [];
+        obj.traverse((o) => { if (o.isMesh) geometries.push(o.geometry); });
+        if (geometries.length !== 1) throw new Error(`${q.get('obj')}: expected one mesh, found ${geometries.length}`);
+        const baked = view.startsWith('baked');
+        material = baked ? new glint.GlintBakedMaterial(pkg) : new glint.GlintHighlightMaterial(pkg);
+        material.highlightOnly = view.endsWith('highlight');
+        mesh = new THREE.Mesh(geometries[0], material);
+        scene.add(mesh);
+    }
+
+    for (const f of pkg.frames) {
+        glint.applyGlintShot(pkg, f.frame, { camera, light, object: mesh });
+        if (view === 'background') {
+            // The frame's cube as three.js's own skybox, from the shot's camera.
+            scene.background = glint.glintCubeTexture(pkg, f.frame);
+        } else {
+            glint.updateGlintMaterial(material, { object: mesh, camera, light, frame: f.frame });
+        }
+        renderer.render(scene, camera);
+        put(`glint-frame-${String(f.frame).padStart(4, '0')}`, canvas.toDataURL('image/png'));
+    }
+    status.textContent = 'done';
+}
+
+main().catch((e) => { status.textContent = `error: ${e && e.stack ? e.stack : e}`; });
+
+function glRenderer(gl) {
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    return gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
+}
