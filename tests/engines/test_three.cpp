@@ -1,16 +1,23 @@
 // glint export --target three in the real client (docs/engines/three.md). Label engines.
 //
-// three.js 0.170.0 (tests/engines/web, npm ci) in headless Chromium with SwiftShader's
-// WebGL2: tests/engines/three/run_page.py serves the scratch folder on localhost, opens
+// three.js 0.170.0 (tests/engines/web, npm ci) in headless Chromium, WebGL2 through ANGLE
+// on Mesa's llvmpipe (--use-angle=gl-egl; the rasterizer glint render's EGL context gets
+// here): tests/engines/three/run_page.py serves the scratch folder on localhost, opens
 // tests/engines/three/shots.html once per check, and writes each frame the page rendered
 // (canvas.toDataURL) as a PNG. The page renders with the package's own module
 // (glint_highlight.js: loadGlintPackage, applyGlintShot, updateGlintMaterial) on the hair
 // loaded by three.js's OBJLoader. Its output is sRGB-encoded in the shader
 // (linearToOutputTexel, three.js's default output colour space) and compared with Glint's
 // 8-bit sRGB PNGs as they are stored.
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
 #include "engine_test_support.hpp"
+#include "glint/math/cube.hpp"
 
 namespace glint {
 namespace {
@@ -34,12 +41,15 @@ void requireClients() {
 }
 
 // One Chromium run of shots.html over `root` (served at /). Pictures: out/three.NNNN.png.
-bool renderInThree(const fs::path& root, const std::string& query, const fs::path& out) {
+// angle: ANGLE's backend, gl-egl (Mesa's llvmpipe through EGL, as glint render draws) or
+// swiftshader (SwiftShader's Vulkan).
+bool renderInThree(const fs::path& root, const std::string& query, const fs::path& out,
+                   const std::string& angle = "gl-egl") {
     fs::remove_all(out);
     fs::create_directories(out);
     const fs::path log = out / "run_page.log";
     const int rc = run("python3 '" + (kHarness / "run_page.py").string() + "' --root '" + root.string() + "' --three '" +
-                           kThree.string() + "' --out '" + out.string() + "' --query '" + query + "'",
+                           kThree.string() + "' --out '" + out.string() + "' --angle " + angle + " --query '" + query + "'",
                        log);
     const std::string text = readText(log);
     std::printf("%s", text.c_str());
@@ -55,15 +65,20 @@ fs::path threeShot(const fs::path& out, int frame) {
 }
 
 // The check for a client picture against Glint's: Comparison::passes() except the
-// interior colour's max, which is 8/255 here (2/255 in passes()), with the mean held at
-// 0.25/255. Why: the highlight's zig-zag edges are sharper than a pixel at 160x120, so a
-// pixel's value there depends on where exactly its centre lands. Measured: Glint against
-// itself with the camera 0.5 mm further away (4.6005 instead of 4.6, 1e-4 relative) gives
-// max 4-9/255 on frames 1, 3, 4, 5; three.js (SwiftShader's WebGL2) against Glint (Mesa)
-// gives max 3-7/255, mean 0.03-0.10/255, IoU 0.986-0.998, centroid <= 0.0007 W on the six
-// shots. A wrong mapping (du's sign flipped) gives IoU 0.00-0.59.
+// interior colour's max, which is 5/255 here (2/255 in passes()), with the mean held at
+// 0.5/255. Why: the highlight's zig-zag edges are sharper than a pixel at 160x120, so a
+// pixel's value there depends on where exactly its centre lands, and the package holds
+// 8-bit masks and cubes where glint render samples float ones. Measured: Glint against
+// itself with the camera 0.5 mm further away (distance 4.6005 instead of 4.6, 1e-4
+// relative) gives max 4-9/255 on frames 1, 3, 4, 5. three.js in Chromium on Mesa's
+// llvmpipe (the default here, ANGLE gl-egl) against Glint: direct max 2-4/255, mean
+// <= 0.08/255, IoU >= 0.985; baked max 2-4/255, mean <= 0.33/255; shade max 2-4/255.
+// On SwiftShader (ANGLE's default software GL) the direct shots give max 3-7/255, the
+// baked ones up to 10/255: its transcendental functions and interpolation differ more
+// from Mesa's, which rendered Glint's pictures. A wrong mapping (du's sign flipped)
+// gives IoU 0.00-0.59.
 bool threePasses(const Comparison& c) {
-    return c.iou >= 0.95 && c.centroidError <= 0.01 && c.interiorError <= 8.0 && c.interiorMean <= 0.25;
+    return c.iou >= 0.95 && c.centroidError <= 0.01 && c.interiorError <= 5.0 && c.interiorMean <= 0.5;
 }
 
 // Each frame of `out` against `reference(frame)`; the number of frames that pass `check`.
@@ -153,10 +168,10 @@ TEST(ThreeExport, DirectShotsMatchGlintInChromium) {
 }
 
 // The default material (toon diffuse + highlight, glintShade) against glint render --view
-// final --lookup direct. The region is the whole hair here; the toon's terminator is a
-// step sharper than a pixel (softness 0.02), so its max is not checked (measured 50-53/255
-// at a few terminator pixels), the mean is: measured 0.09-0.18/255, IoU >= 0.998.
-bool shadeMatches(const Comparison& c) { return c.iou >= 0.99 && c.centroidError <= 0.01 && c.interiorMean <= 0.5; }
+// final --lookup direct: the region is the whole hair here (its toon colour). Checked with
+// threePasses: measured on llvmpipe max 2-4/255, mean <= 0.04/255, IoU 1.0000 (the toon's
+// terminator is a step sharper than a pixel, softness 0.02: on SwiftShader a few pixels
+// there differ by 50/255).
 TEST(ThreeExport, DirectShadeRendersToonAndHighlight) {
     requireClients();
     if (HasFatalFailure()) return;
@@ -177,8 +192,188 @@ TEST(ThreeExport, DirectShadeRendersToonAndHighlight) {
         char name[32];
         std::snprintf(name, sizeof name, "final.%04d.png", f);
         return dir / name;
-    }, shadeMatches);
+    }, threePasses);
     EXPECT_EQ(passing, kShotFrames);
+}
+
+// ---- Baked mode -------------------------------------------------------------------
+
+constexpr int kCubeSize = 256;
+
+fs::path faceFile(const fs::path& dir, const std::string& pattern, int frame, CubeFace face) {
+    char name[128];
+    std::snprintf(name, sizeof name, pattern.c_str(), frame, std::string(faceToken(face)).c_str());
+    return dir / name;
+}
+
+// Glint's cube of one frame (glint bake --layout faces, EXR: premultiplied linear), sampled
+// as a GPU samples a cube map: bilinear on the face, texels beyond its edge taken from the
+// neighbouring face (WebGL2's cube maps are seamless).
+struct GlintCube {
+    int size = 0;
+    std::vector<StoredImage> faces;  // OpenGL order and orientation
+
+    glm::dvec3 texel(CubeFace face, int column, int row) const {
+        if (column < 0 || row < 0 || column >= size || row >= size) {
+            const glm::dvec3 d = directionOf({face, (column + 0.5) / size, (row + 0.5) / size});
+            const CubeTexel t = texelOf(d, size);
+            face = t.face, column = t.column, row = t.row;
+        }
+        const StoredImage& im = faces[static_cast<std::size_t>(face)];
+        return {im.at(column, row, 0), im.at(column, row, 1), im.at(column, row, 2)};
+    }
+    glm::dvec3 sample(const glm::dvec3& d) const {
+        const FaceCoord fc = faceCoordOf(d);
+        const double x = fc.s * size - 0.5, y = fc.t * size - 0.5;
+        const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+        const double fx = x - x0, fy = y - y0;
+        const glm::dvec3 a = glm::mix(texel(fc.face, x0, y0), texel(fc.face, x0 + 1, y0), fx);
+        const glm::dvec3 b = glm::mix(texel(fc.face, x0, y0 + 1), texel(fc.face, x0 + 1, y0 + 1), fx);
+        return glm::mix(a, b, fy);
+    }
+};
+
+GlintCube readGlintCube(const fs::path& dir, int frame) {
+    GlintCube c;
+    for (const CubeFace f : kCubeFaces) c.faces.push_back(readStoredImage(faceFile(dir, "hair_%2$s.%1$04d.exr", frame, f)));
+    c.size = c.faces.front().width;
+    return c;
+}
+
+// The fixed background camera of the test: at the origin, looking along kLook, +Y up,
+// vertical field of view kBackgroundFov, the shot's 160 x 120. Oblique, so that the view
+// crosses the +X, +Y and +Z faces; the ring's teeth are where du puts them.
+const glm::dvec3 kLook{1.0, 0.6, 0.4};
+constexpr double kBackgroundFov = 40.0;
+
+// What three.js's scene.background should show from that camera: Glint's cube looked up
+// along each pixel's view ray (three.js's camera: looking down its -Z, rows from the top),
+// sRGB-encoded 8-bit like the canvas.
+void writeBackgroundReference(const GlintCube& cube, const fs::path& out) {
+    const int w = kShotWidth, h = kShotHeight;
+    const glm::dvec3 forward = glm::normalize(kLook);
+    const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0)));
+    const glm::dvec3 up = glm::cross(right, forward);
+    const double ty = std::tan(kBackgroundFov * 0.5 * 3.14159265358979323846 / 180.0), tx = ty * w / h;
+    std::vector<std::uint8_t> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double nx = 2.0 * (x + 0.5) / w - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / h;
+            const glm::dvec3 c = cube.sample(glm::normalize(forward + nx * tx * right + ny * ty * up));
+            std::uint8_t* q = &px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4];
+            for (int k = 0; k < 3; ++k)
+                q[k] = static_cast<std::uint8_t>(std::lround(std::clamp(srgbEncode(c[k]), 0.0, 1.0) * 255.0));
+            q[3] = 255;
+        }
+    writeDisplayImage(out, w, h, px.data());
+}
+
+// The package's faces put back into Glint's own orientation (+X in px, not mirrored): what
+// an export that did not write them for three.js would hold.
+void unmirrorFaces(const fs::path& package) {
+    for (int f = 1; f <= kShotFrames; ++f) {
+        std::vector<StoredImage> faces;
+        for (const CubeFace face : kCubeFaces)
+            faces.push_back(readStoredImage(faceFile(package, "cubes/frame_%04d_%s.png", f, face)));
+        for (const CubeFace face : kCubeFaces) {
+            const CubeFace from = face == CubeFace::PX ? CubeFace::NX : face == CubeFace::NX ? CubeFace::PX : face;
+            const StoredImage& im = faces[static_cast<std::size_t>(from)];
+            std::vector<std::uint8_t> px(static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4);
+            for (int y = 0; y < im.height; ++y)
+                for (int x = 0; x < im.width; ++x)
+                    for (int c = 0; c < 4; ++c)
+                        px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) * 4 +
+                           static_cast<std::size_t>(c)] =
+                            static_cast<std::uint8_t>(std::lround(im.at(im.width - 1 - x, y, std::min(c, im.channels - 1)) * 255.0f));
+            writeDisplayImage(faceFile(package, "cubes/frame_%04d_%s.png", f, face), im.width, im.height, px.data());
+        }
+    }
+}
+
+// (a) The baked faces in three.js's own scene.background, from a fixed camera, against
+// Glint's cube map (glint bake --layout faces of the same frames) looked up along each
+// pixel's view ray: all six frames pass, so three.js shows the faces unmirrored (its
+// CubeTexture lookup negates x; the export writes them for that). The same faces in
+// Glint's orientation (not mirrored) fail on the frames where du moves the ring off the
+// front meridian (its shape is symmetric about u = 0.5, so frames 1 and 3 cannot tell).
+// This check needs Mesa's llvmpipe (ANGLE gl-egl, the default): SwiftShader draws three.js's
+// background box wrongly where a box face crosses the camera plane (the +Y face seen
+// obliquely comes out a flat grey, 0.55; the same box with a plain ShaderMaterial too,
+// while a finely tessellated sphere samples the same cube right), so its picture says
+// nothing about the faces.
+TEST(ThreeExport, BakedFacesShowUnmirroredAsSceneBackground) {
+    requireClients();
+    if (HasFatalFailure()) return;
+    const fs::path dir = scratch("three_background");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "three", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
+    for (int f = 1; f <= kShotFrames; ++f)
+        for (const CubeFace face : kCubeFaces) ASSERT_TRUE(fs::exists(faceFile(package, "cubes/frame_%04d_%s.png", f, face)));
+    const fs::path log = dir / "bake.log";
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' bake '" + preset.string() + "' --frames 1-6 --size " +
+                      std::to_string(kCubeSize) + " --layout faces --format exr -q --out '" +
+                      (dir / "bake" / "hair_{face}.####.exr").string() + "'",
+                  log),
+              0)
+        << readText(log);
+    for (int f = 1; f <= kShotFrames; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "background.%04d.png", f);
+        writeBackgroundReference(readGlintCube(dir / "bake", f), dir / name);
+    }
+    const auto reference = [&](int f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "background.%04d.png", f);
+        return dir / name;
+    };
+    char look[96];
+    std::snprintf(look, sizeof look, "look=%g,%g,%g&fov=%g", kLook.x, kLook.y, kLook.z, kBackgroundFov);
+    const std::string query = "pkg=/package/&view=background&w=160&h=120&" + std::string(look);
+    ASSERT_TRUE(renderInThree(dir, query, dir / "three"));
+    EXPECT_EQ(compareShots("three background", dir / "three", reference, [](const Comparison& c) { return c.passes(); }), kShotFrames);
+
+    std::vector<fs::path> top, bottom;
+    for (int f = 1; f <= kShotFrames; ++f) top.push_back(reference(f)), bottom.push_back(threeShot(dir / "three", f));
+    writeSideBySide(dir / "background_vs_glint.png", top, bottom);
+
+    unmirrorFaces(package);
+    ASSERT_TRUE(renderInThree(dir, query, dir / "three_unmirrored"));
+    const int unmirrored = compareShots("three bg not mirrored", dir / "three_unmirrored", reference,
+                                        [](const Comparison& c) { return c.passes(); });
+    EXPECT_LT(unmirrored, kShotFrames) << "faces in Glint's orientation showed as they should in scene.background";
+    std::vector<fs::path> wrong;
+    for (int f = 1; f <= kShotFrames; ++f) wrong.push_back(threeShot(dir / "three_unmirrored", f));
+    writeSideBySide(dir / "background_unmirrored_vs_glint.png", top, wrong);
+}
+
+// (b) GlintBakedMaterial on the hair (highlight term alone) against glint render --lookup
+// cube of the same frames and cube size: the baked lookup, with its x flip, finds Glint's
+// texels. Checked with threePasses (see there).
+TEST(ThreeExport, BakedMaterialMatchesGlintCubeLookup) {
+    requireClients();
+    if (HasFatalFailure()) return;
+    const fs::path dir = scratch("three_baked");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "three", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
+    const fs::path log = dir / "render.log";
+    char size[32];
+    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                      " --view highlight --lookup cube --cube-size " + std::to_string(kCubeSize) +
+                      " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
+                  log),
+              0)
+        << readText(log);
+    const auto reference = [&](int f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "cube.%04d.png", f);
+        return dir / name;
+    };
+    ASSERT_TRUE(renderInThree(dir, "pkg=/package/&obj=/hair_sample.obj&view=baked-highlight&w=160&h=120", dir / "three"));
+    EXPECT_EQ(compareShots("three baked", dir / "three", reference, threePasses), kShotFrames);
+    std::vector<fs::path> top, bottom;
+    for (int f = 1; f <= kShotFrames; ++f) top.push_back(reference(f)), bottom.push_back(threeShot(dir / "three", f));
+    writeSideBySide(dir / "baked_vs_glint.png", top, bottom);
 }
 
 }  // namespace

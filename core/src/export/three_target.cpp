@@ -1,9 +1,17 @@
 // glint export --target three (docs/engines/three.md): an ES module for three.js with a
 // ShaderMaterial (GLSL3) whose fragment shader is Glint's rule and lookup, and a loader.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "glint/bake/baker.hpp"
 #include "glint/error.hpp"
+#include "glint/io/image.hpp"
+#include "glint/math/cube.hpp"
 #include "package.hpp"
 #include "rule/highlight_rule_glsl.hpp"
 
@@ -43,6 +51,37 @@ void main() {
 }
 )GLSL";
 
+// The baked material's own part: the gamma-blended pseudonormal looks the frame's cube up.
+// The faces are written for three.js's built-in cube lookups, which negate x
+// (flipEnvMap): the same negation here finds Glint's texel for direction b.
+constexpr const char* kBakedMain = R"GLSL(
+uniform samplerCube glintCube;  // this frame's cubes/frame_NNNN_*.png (RGB: the highlight on black, sRGB; A: coverage)
+uniform vec3 glintEye;          // unused by the lookup (baked for the exported camera); kept for symmetry
+uniform vec4 glintLight;        // the light in model space, for the toon diffuse
+uniform bool glintHighlightOnly;
+in vec3 glintPosition;
+in vec3 glintNormal;
+out highp vec4 glintFragColor;
+
+void main() {
+    vec3 n = normalize(glintNormal);
+    if (!gl_FrontFacing) n = -n;
+    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+    vec3 b = glintLookupDirection(glintPosition, n, origin, glintData[0].w);
+    vec4 map = texture(glintCube, vec3(-b.x, b.y, b.z));
+    vec3 m = map.xyz;
+    vec3 c = m;
+    if (!glintHighlightOnly) {
+        vec3 toon = glintToon(glintPosition, n, glintLight, vec3(glintData[3].x, glintData[3].y, glintData[3].z));
+        int mode = int(glintData[3].w + 0.5);
+        if (mode == BLEND_ADD) c = toon + m;
+        else if (mode == BLEND_SCREEN) c = vec3(1.0) - (vec3(1.0) - toon) * (vec3(1.0) - m);
+        else c = toon * (1.0 - map.w) + m;
+    }
+    glintFragColor = linearToOutputTexel(vec4(clamp(c, 0.0, 1.0), 1.0));
+}
+)GLSL";
+
 constexpr const char* kVertex = R"GLSL(out vec3 glintPosition;
 out vec3 glintNormal;
 void main() {
@@ -75,14 +114,69 @@ std::string defines(const Package& pkg) {
     return s.str();
 }
 
-// The direct-mode fragment shader: the one source (rule + lookup) after the WebGL2 prelude.
-std::string directFragment(const Package& pkg) {
+// A fragment shader: the one source (rule + lookup) after the WebGL2 prelude, then `main`.
+std::string fragment(const Package& pkg, const char* what, const char* main) {
     std::ostringstream s;
-    s << "// Glint highlight, direct lookup (glint export --target three). Generated: do not edit.\n"
+    s << "// Glint highlight, " << what << " (glint export --target three). Generated: do not edit.\n"
       << defines(pkg) << kWebGl2Prelude
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
-      << render::detail::kHighlightRuleGlsl << "\n// ---- Glint's lookup ----" << kLookupBodyGlsl << kDirectMain;
+      << render::detail::kHighlightRuleGlsl << "\n// ---- Glint's lookup ----" << kLookupBodyGlsl << main;
     return s.str();
+}
+
+// Three.js's face k (px nx py ny pz nz) is Glint's face for -x mirrored left to right:
+// three.js's built-in cube lookups (scene.background, envMap) read direction d at
+// (-d.x, d.y, d.z), so face +X holds Glint's -X and every face is mirrored in its image
+// x (for +-Y and +-Z that is x itself; for +-X it is z, which a mirror in x keeps).
+// docs/engines/three.md shows it.
+CubeFace glintFaceFor(CubeFace threeFace) {
+    if (threeFace == CubeFace::PX) return CubeFace::NX;
+    if (threeFace == CubeFace::NX) return CubeFace::PX;
+    return threeFace;
+}
+
+std::uint8_t byte(double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); }
+
+// Baked mode: Glint's cube map of every frame (the frame's camera eye and light) as six
+// PNGs per frame in three.js's orientation. RGB: the premultiplied highlight (how it looks
+// on black), sRGB-encoded; A: its coverage (for the "over" map blend).
+void writeCubes(Package& pkg) {
+    const int n = pkg.options.cubeSize;
+    if (n < 1 || n > 8192) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 8192"});
+    Baker baker;
+    for (std::size_t i = 0; i < pkg.frames.size(); ++i) {
+        const ExportFrame& f = pkg.frames[i];
+        SceneSpec scene;
+        scene.eye = f.camera.eye;
+        scene.light = f.light;
+        const CubeMapImage cube = baker.bakeCube(f.sphere, scene, n);
+        nlohmann::json names = nlohmann::json::array();
+        for (const CubeFace face : kCubeFaces) {
+            const RgbaImage src = cube.face(glintFaceFor(face));
+            std::vector<std::uint8_t> px(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const glm::vec4 v = src.pixel(n - 1 - x, y);
+                    std::uint8_t* q = &px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)) * 4];
+                    for (int c = 0; c < 3; ++c) q[c] = byte(srgbEncode(static_cast<double>(v[c])));
+                    q[3] = byte(static_cast<double>(v[3]));
+                }
+            char name[64];
+            std::snprintf(name, sizeof name, "cubes/frame_%04d_%s.png", f.frame, std::string(faceToken(face)).c_str());
+            std::error_code ec;
+            std::filesystem::create_directories(pkg.dir / "cubes", ec);
+            writeDisplayImage(pkg.dir / name, n, n, px.data());
+            pkg.files.emplace_back(name);
+            names.push_back(name);
+        }
+        pkg.params["frames"][i]["cube"] = names;
+    }
+    pkg.params["cube"] = {{"size", n},
+                          {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
+                          {"orientation", "three.js: each face holds Glint's cube for (-x, y, z), mirrored left to right "
+                                          "(three.js's CubeTexture lookups negate x)"},
+                          {"rgb", "premultiplied highlight, sRGB-encoded"},
+                          {"alpha", "coverage"}};
 }
 
 // The module's JavaScript around the shaders.
@@ -265,9 +359,67 @@ constexpr const char* kNoCubesJs = R"JS(
 async function loadBakedCubes() {}
 )JS";
 
+// Baked packages: one CubeTexture per frame and the lookup-only material.
+constexpr const char* kBakedJs = R"JS(
+// Every frame's six faces as a THREE.CubeTexture (CubeTextureLoader: px nx py ny pz nz),
+// sRGB, bilinear without mipmaps (as glint render samples its cube map).
+async function loadBakedCubes(pkg, paramsUrl) {
+    const loader = new THREE.CubeTextureLoader();
+    pkg.cubes = await Promise.all(pkg.frames.map((f, i) => {
+        const urls = f.cube.map((name) => new URL(name, paramsUrl).href);
+        return loader.loadAsync(urls).catch(() => {
+            throw new Error(`${paramsUrl.href}: frames[${i}].cube: cannot load ${urls.join(', ')}`);
+        });
+    }));
+    for (const t of pkg.cubes) {
+        t.colorSpace = THREE.SRGBColorSpace;
+        t.magFilter = THREE.LinearFilter;
+        t.minFilter = THREE.LinearFilter;
+        t.generateMipmaps = false;
+        t.needsUpdate = true;
+    }
+}
+
+// The CubeTexture of `frame`: usable as scene.background or envMap, where three.js shows
+// Glint's cube unmirrored (the faces are written for its x-negating lookup).
+export function glintCubeTexture(pkg, frame) {
+    return pkg.cubes[pkg.frames.indexOf(glintFrame(pkg, frame))];
+}
+
+// The baked lookup: the gamma-blended pseudonormal into the frame's cube (compensating
+// three.js's x flip), onto the toon diffuse in the preset's map blend; highlightOnly shows
+// the cube's value alone. The cubes were baked for the exported cameras: they hold for a
+// shot whose camera stays as exported. Call updateGlintMaterial every frame (it picks the
+// frame's cube and data block, and the light for the toon diffuse).
+export class GlintBakedMaterial extends THREE.ShaderMaterial {
+    constructor(pkg, { highlightOnly = false } = {}) {
+        super({
+            glslVersion: THREE.GLSL3,
+            vertexShader: glintVertexShader,
+            fragmentShader: glintBakedFragmentShader,
+            side: THREE.DoubleSide,
+            uniforms: {
+                glintCube: { value: pkg.cubes[0] },
+                glintMasks: { value: pkg.masks },
+                glintData: { value: new Float32Array(pkg.frames[0].data) },
+                glintEye: { value: new THREE.Vector3(0, 0, 5) },
+                glintLight: { value: new THREE.Vector4(0, -1, -1, 0) },
+                glintHighlightOnly: { value: highlightOnly },
+            },
+        });
+        this.glintPackage = pkg;
+    }
+    get highlightOnly() { return this.uniforms.glintHighlightOnly.value; }
+    set highlightOnly(v) { this.uniforms.glintHighlightOnly.value = !!v; }
+    update(args) { return updateGlintMaterial(this, args); }
+}
+)JS";
+
 }  // namespace
 
 void writeThreeFiles(Package& pkg) {
+    const bool baked = pkg.options.mode == ExportMode::Baked;
+    if (baked) writeCubes(pkg);
     std::ostringstream js;
     js << "// Glint highlight for three.js (glint export --target three, " << (pkg.options.mode == ExportMode::Baked ? "baked" : "direct")
        << " mode; docs/engines/three.md).\n// Generated: do not edit. Needs three.js (r170) as the module 'three'.\n"
@@ -279,8 +431,11 @@ void writeThreeFiles(Package& pkg) {
        << "// Model-space position and normal for the fragment shader.\n"
        << "export const glintVertexShader = `" << jsTemplate(kVertex) << "`;\n\n"
        << "// Glint's rule and lookup (the one source) in GLSL ES 3.00.\n"
-       << "export const glintFragmentShader = `" << jsTemplate(directFragment(pkg)) << "`;\n"
-       << kModuleJs << kNoCubesJs;
+       << "export const glintFragmentShader = `" << jsTemplate(fragment(pkg, "direct lookup", kDirectMain)) << "`;\n";
+    if (baked)
+        js << "\n// The baked lookup into the frame's cube (GlintBakedMaterial).\n"
+           << "export const glintBakedFragmentShader = `" << jsTemplate(fragment(pkg, "baked cube lookup", kBakedMain)) << "`;\n";
+    js << kModuleJs << (baked ? kBakedJs : kNoCubesJs);
     pkg.writeText("glint_highlight.js", js.str());
 
     std::ostringstream r;
@@ -293,6 +448,16 @@ void writeThreeFiles(Package& pkg) {
       << "    the light in the mesh's local frame and that frame's data block; material.highlightOnly shows\n"
       << "    the highlight term alone; applyGlintShot(pkg, frame, {camera, light, object}) sets up the\n"
       << "    exported shot. Output is sRGB-encoded (linearToOutputTexel), like Glint's PNGs.\n";
+    if (baked)
+        r << "    Baked mode: GlintBakedMaterial looks each frame's cube up (the gamma-blended pseudonormal) and\n"
+          << "    puts it onto the toon diffuse; glintCubeTexture(pkg, frame) gives the frame's CubeTexture for\n"
+          << "    scene.background or envMap. The cubes hold for the exported cameras only.\n"
+          << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png\n"
+          << "    Glint's cube map of each frame (" << pkg.options.cubeSize << "x" << pkg.options.cubeSize
+          << " per face), for THREE.CubeTextureLoader in this order. Written for three.js's\n"
+          << "    built-in cube lookups, which negate x: face px holds Glint's -X face, nx its +X face, and every\n"
+          << "    face is mirrored left to right; three.js then shows Glint's cube unmirrored. RGB: the\n"
+          << "    premultiplied highlight (as on black), sRGB-encoded; A: its coverage.\n";
     pkg.readme = r.str();
 }
 

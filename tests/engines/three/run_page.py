@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Serves a folder on localhost, opens tests/engines/three/shots.html in headless Chromium
-(SwiftShader WebGL2) once and writes the frames the page puts into its DOM as PNG files.
+(WebGL2 through ANGLE: Mesa llvmpipe by default, or SwiftShader) once and writes the frames
+the page puts into its DOM as PNG files.
 
   run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
-              --out DIR [--chromium chromium]
+              --out DIR [--angle gl-egl|swiftshader] [--chromium chromium]
 
 URL paths: /harness/ = this folder, /three/ = the three.js package folder, everything else
 = --root. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
@@ -51,7 +52,7 @@ def main():
     ap.add_argument('--out', required=True)
     ap.add_argument('--chromium', default='chromium')
     ap.add_argument('--budget-ms', default='60000')
-    ap.add_argument('--angle', default='swiftshader', help='swiftshader (default) or gl-egl (Mesa through EGL)')
+    ap.add_argument('--angle', default='gl-egl', help='gl-egl (Mesa llvmpipe through EGL, default) or swiftshader')
     a = ap.parse_args()
 
     Handler.extensions_map = dict(Handler.extensions_map, **{'.js': 'text/javascript', '.mjs': 'text/javascript'})

@@ -24,7 +24,11 @@ async function main() {
     const canvas = document.createElement('canvas');
     canvas.width = width;
     canvas.height = height;
-    const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true, alpha: false });
+    // An opaque drawing buffer (alpha: false): the picture as shown, whatever alpha the
+    // material writes (three.js's background writes the cube's alpha).
+    const context = canvas.getContext('webgl2', { alpha: false, antialias: false, preserveDrawingBuffer: true });
+    if (!context) throw new Error('no WebGL2 context');
+    const renderer = new THREE.WebGLRenderer({ canvas, context, antialias: false, preserveDrawingBuffer: true });
     renderer.setPixelRatio(1);
     renderer.setSize(width, height, false);
     renderer.setClearColor(0x000000, 1);
@@ -49,11 +53,19 @@ async function main() {
     }
 
     for (const f of pkg.frames) {
-        glint.applyGlintShot(pkg, f.frame, { camera, light, object: mesh });
         if (view === 'background') {
-            // The frame's cube as three.js's own skybox, from the shot's camera.
+            // The frame's cube as three.js's own skybox, seen from a fixed camera at the
+            // origin: look = the view direction, fov = the vertical field of view.
+            const look = (q.get('look') || '0,0,-1').split(',').map(Number);
+            camera.fov = Number(q.get('fov') || 40);
+            camera.position.set(0, 0, 0);
+            camera.up.set(0, 1, 0);
+            camera.lookAt(look[0], look[1], look[2]);
+            camera.updateProjectionMatrix();
+            camera.updateMatrixWorld(true);
             scene.background = glint.glintCubeTexture(pkg, f.frame);
         } else {
+            glint.applyGlintShot(pkg, f.frame, { camera, light, object: mesh });
             glint.updateGlintMaterial(material, { object: mesh, camera, light, frame: f.frame });
         }
         renderer.render(scene, camera);
