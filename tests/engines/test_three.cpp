@@ -194,6 +194,13 @@ TEST(ThreeExport, DirectShadeRendersToonAndHighlight) {
         return dir / name;
     }, threePasses);
     EXPECT_EQ(passing, kShotFrames);
+    std::vector<fs::path> top, bottom;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "final.%04d.png", f);
+        top.push_back(dir / name), bottom.push_back(threeShot(dir / "three", f));
+    }
+    writeSideBySide(dir / "shade_vs_glint.png", top, bottom);
 }
 
 // ---- Baked mode -------------------------------------------------------------------

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Frame time of a glint export --target three package's GlintHighlightMaterial (and, for a
+--mode baked package, GlintBakedMaterial) against
+three.js's MeshBasicMaterial and MeshToonMaterial on the same mesh and view, in headless
+Chromium (not a test: no timing is asserted anywhere). Prints the milliseconds per frame
+(median of the rounds) and the ratios.
+
+  perf.py --root DIR --three DIR --pkg /package/ --obj /hair_sample.obj [--angle gl-egl]
+          [--size 640x480] [--frames 60] [--rounds 7]
+
+Real time, not virtual: Chromium runs until the page posts its result (at most --wait
+seconds), then it is ended.
+"""
+import argparse
+import functools
+import http.server
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+
+sys.dont_write_bytecode = True   # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_page  # noqa: E402
+
+
+class Handler(run_page.Handler):
+    result = None
+    done = threading.Event()
+
+    def do_POST(self):
+        n = int(self.headers.get('Content-Length', '0'))
+        Handler.result = self.rfile.read(n).decode('utf-8', 'replace')
+        self.send_response(200)
+        self.end_headers()
+        Handler.done.set()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--root', required=True)
+    ap.add_argument('--three', required=True)
+    ap.add_argument('--pkg', default='/package/')
+    ap.add_argument('--obj', default='/hair_sample.obj')
+    ap.add_argument('--angle', default='gl-egl')
+    ap.add_argument('--size', default='640x480')
+    ap.add_argument('--frames', default='60')
+    ap.add_argument('--rounds', default='7')
+    ap.add_argument('--wait', type=float, default=300)
+    ap.add_argument('--chromium', default='chromium')
+    a = ap.parse_args()
+    w, h = a.size.split('x')
+    Handler.extensions_map = dict(Handler.extensions_map, **{'.js': 'text/javascript'})
+    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three))
+    server = http.server.ThreadingHTTPServer(('127.0.0.1', 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    url = 'http://127.0.0.1:%d/harness/perf.html?pkg=%s&obj=%s&w=%s&h=%s&frames=%s&rounds=%s' % (
+        server.server_address[1], a.pkg, a.obj, w, h, a.frames, a.rounds)
+    with tempfile.TemporaryDirectory() as profile:
+        cmd = [a.chromium, '--headless', '--no-sandbox', '--disable-gpu-sandbox', '--use-angle=' + a.angle,
+               '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-first-run', '--disable-extensions',
+               '--user-data-dir=' + profile, url]
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        finished = Handler.done.wait(a.wait)
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    server.shutdown()
+    if not finished:
+        print('no result from the page within %g s' % a.wait)
+        return 1
+    r = json.loads(Handler.result)
+    if 'error' in r:
+        print('page error:', r['error'])
+        return 1
+    ms = r['ms']
+    print('renderer: %s, %dx%d, %d frames x %d rounds' % (r['renderer'], r['size'][0], r['size'][1], r['frames'], r['rounds']))
+    for k in ms:
+        print('  %-6s %.3f ms/frame  (rounds: %s)' % (k, ms[k], ', '.join('%.2f' % t for t in r['all'][k])))
+    for k in ('glint', 'baked'):
+        if k in ms:
+            print('  %s / toon = %.3f, %s / basic = %.3f' % (k, ms[k] / ms['toon'], k, ms[k] / ms['basic']))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
