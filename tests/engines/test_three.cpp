@@ -55,7 +55,13 @@ bool renderInThree(const fs::path& root, const std::string& query, const fs::pat
     std::printf("%s", text.c_str());
     EXPECT_EQ(rc, 0) << "the three.js page failed (" << query << "):\n" << text << "\nsee " << (out / "dom.html") << " and "
                      << (out / "chromium.log");
-    return rc == 0;
+    // Chromium falls back to another GL when the one asked for does not start: say so.
+    const std::string renderer = readText(out / "renderer.txt");
+    const bool rightGl = angle == "gl-egl" ? renderer.find("llvmpipe") != std::string::npos
+                                           : renderer.find("SwiftShader") != std::string::npos;
+    EXPECT_TRUE(rightGl) << "asked for ANGLE " << angle << ", the page got '" << renderer
+                         << "' (gl-egl needs Mesa's EGL with llvmpipe, as glint render does)";
+    return rc == 0 && rightGl;
 }
 
 fs::path threeShot(const fs::path& out, int frame) {

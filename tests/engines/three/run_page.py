@@ -77,6 +77,8 @@ def main():
     r = re.search(r'<pre id="glint-renderer">(.*?)</pre>', dom, re.S)
     if r:
         print('renderer:', html.unescape(r.group(1)))
+        with open(os.path.join(a.out, 'renderer.txt'), 'w') as f:
+            f.write(html.unescape(r.group(1)) + '\n')
     frames = re.findall(r'<pre id="glint-frame-(\d+)">data:image/png;base64,([A-Za-z0-9+/=]+)</pre>', dom)
     for number, data in frames:
         with open(os.path.join(a.out, 'three.%s.png' % number), 'wb') as f:
