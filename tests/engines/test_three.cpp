@@ -141,7 +141,8 @@ void flipDuSign(const fs::path& package) {
 // The six shots with GlintHighlightMaterial (highlight term alone) against glint render
 // --lookup direct: all pass. The side shot (camera on +X) and the behind shot (the ring
 // across the u seam) pass only if three.js's frame is Glint's model-local frame (+Y up,
-// +Z front, right-handed). Then the same package with du's sign flipped must fail one.
+// +Z front, right-handed). The same with the whole shot moved in the world. Then the same
+// package with du's sign flipped must fail one.
 TEST(ThreeExport, DirectShotsMatchGlintInChromium) {
     requireClients();
     if (HasFatalFailure()) return;
@@ -163,6 +164,13 @@ TEST(ThreeExport, DirectShotsMatchGlintInChromium) {
     std::vector<fs::path> top, bottom;
     for (int f = 1; f <= kShotFrames; ++f) top.push_back(glintShot(dir, f)), bottom.push_back(threeShot(dir / "three", f));
     writeSideBySide(dir / "three_vs_glint.png", top, bottom);
+
+    // The same shots with the mesh, camera and light moved, turned (0.3, 1.2, -0.2 rad) and
+    // scaled (1.5) together in the world: updateGlintMaterial takes camera and light into
+    // the mesh's local frame (object.matrixWorld inverse), so the pictures stay Glint's.
+    ASSERT_TRUE(renderInThree(dir, query + "&world=1", dir / "three_world"));
+    EXPECT_EQ(compareShots("three direct, moved", dir / "three_world", [&](int f) { return glintShot(dir, f); }, threePasses),
+              kShotFrames);
 
     // The wrong export: the checks see it.
     flipDuSign(package);

@@ -297,6 +297,7 @@ export function applyGlintShot(pkg, frame, { camera, light, object }) {
     if (camera) {
         const c = f.camera;
         camera.fov = c.fov_y_deg;
+        camera.scale.set(1, 1, 1);
         camera.position.fromArray(c.eye).applyMatrix4(m);
         camera.up.fromArray(c.up).transformDirection(m);
         camera.lookAt(new THREE.Vector3().fromArray(c.target).applyMatrix4(m));

@@ -52,6 +52,12 @@ async function main() {
         scene.add(mesh);
     }
 
+    // world=1: a transform on top of every shot (see below).
+    const world = q.get('world') === '1'
+        ? new THREE.Matrix4().compose(new THREE.Vector3(0.7, -0.3, 2.0),
+                                      new THREE.Quaternion().setFromEuler(new THREE.Euler(0.3, 1.2, -0.2)),
+                                      new THREE.Vector3(1.5, 1.5, 1.5))
+        : null;
     for (const f of pkg.frames) {
         if (view === 'background') {
             // The frame's cube as three.js's own skybox, seen from a fixed camera at the
@@ -66,6 +72,12 @@ async function main() {
             scene.background = glint.glintCubeTexture(pkg, f.frame);
         } else {
             glint.applyGlintShot(pkg, f.frame, { camera, light, object: mesh });
+            if (world) {
+                // The whole shot moved, turned and scaled in the world: the picture must not
+                // change (updateGlintMaterial works in the mesh's local frame).
+                for (const o of [mesh, camera, light, light.target]) o.applyMatrix4(world);
+                scene.updateMatrixWorld(true);
+            }
             glint.updateGlintMaterial(material, { object: mesh, camera, light, frame: f.frame });
         }
         renderer.render(scene, camera);
