@@ -173,8 +173,8 @@ void writeCubes(Package& pkg) {
     }
     pkg.params["cube"] = {{"size", n},
                           {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
-                          {"orientation", "three.js: each face holds Glint's cube for (-x, y, z), mirrored left to right "
-                                          "(three.js's CubeTexture lookups negate x)"},
+                          {"orientation", "three.js: px is Glint's -X face, nx Glint's +X face, py ny pz nz Glint's own, each "
+                                          "mirrored left to right (three.js's CubeTexture lookups negate x)"},
                           {"rgb", "premultiplied highlight, sRGB-encoded"},
                           {"alpha", "coverage"}};
 }
@@ -455,10 +455,10 @@ void writeThreeFiles(Package& pkg) {
           << "    scene.background or envMap. The cubes hold for the exported cameras only.\n"
           << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png\n"
           << "    Glint's cube map of each frame (" << pkg.options.cubeSize << "x" << pkg.options.cubeSize
-          << " per face), for THREE.CubeTextureLoader in this order. Written for three.js's\n"
-          << "    built-in cube lookups, which negate x: face px holds Glint's -X face, nx its +X face, and every\n"
-          << "    face is mirrored left to right; three.js then shows Glint's cube unmirrored. RGB: the\n"
-          << "    premultiplied highlight (as on black), sRGB-encoded; A: its coverage.\n";
+          << " per face), for THREE.CubeTextureLoader in this order.\n"
+          << "    Written for three.js's built-in cube lookups, which negate x: face px holds Glint's -X face,\n"
+          << "    nx its +X face, and every face is mirrored left to right; three.js then shows Glint's cube\n"
+          << "    unmirrored. RGB: the premultiplied highlight (as on black), sRGB-encoded; A: its coverage.\n";
     pkg.readme = r.str();
 }
 
