@@ -1,0 +1,94 @@
+// Renders every frame of a glint export --target three package with the package's own
+// module (glint_highlight.js): the shot's camera, light and model matrix, the mesh loaded
+// with three.js's OBJLoader, on black. See shots.html for the query.
+import * as THREE from 'three';
+import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+
+const status = document.getElementById('glint-status');
+const q = new URLSearchParams(location.search);
+
+function put(id, text) {
+    const pre = document.createElement('pre');
+    pre.id = id;
+    pre.textContent = text;
+    document.getElementById('glint-frames').appendChild(pre);
+}
+
+async function main() {
+    const pkgUrl = q.get('pkg');
+    const view = q.get('view') || 'highlight';
+    const width = Number(q.get('w') || 160), height = Number(q.get('h') || 120);
+    const glint = await import(new URL('glint_highlight.js', new URL(pkgUrl, location.href)).href);
+    const pkg = await glint.loadGlintPackage(pkgUrl);
+
+    const canvas = document.createElement('canvas');
+    canvas.width = width;
+    canvas.height = height;
+    // An opaque drawing buffer (alpha: false): the picture as shown, whatever alpha the
+    // material writes (three.js's background writes the cube's alpha).
+    const context = canvas.getContext('webgl2', { alpha: false, antialias: false, preserveDrawingBuffer: true });
+    if (!context) throw new Error('no WebGL2 context');
+    const renderer = new THREE.WebGLRenderer({ canvas, context, antialias: false, preserveDrawingBuffer: true });
+    renderer.setPixelRatio(1);
+    renderer.setSize(width, height, false);
+    renderer.setClearColor(0x000000, 1);
+    put('glint-renderer', `${renderer.outputColorSpace} ${glRenderer(renderer.getContext())}`);
+
+    const scene = new THREE.Scene();
+    const camera = new THREE.PerspectiveCamera(30, width / height, 0.05, 100);
+    const light = new THREE.DirectionalLight(0xffffff, 1);
+    scene.add(light, light.target);
+
+    let mesh = null, material = null;
+    if (view !== 'background') {
+        const obj = await new OBJLoader().loadAsync(q.get('obj'));
+        const geometries = [];
+        obj.traverse((o) => { if (o.isMesh) geometries.push(o.geometry); });
+        if (geometries.length !== 1) throw new Error(`${q.get('obj')}: expected one mesh, found ${geometries.length}`);
+        const baked = view.startsWith('baked');
+        material = baked ? new glint.GlintBakedMaterial(pkg) : new glint.GlintHighlightMaterial(pkg);
+        material.highlightOnly = view.endsWith('highlight');
+        mesh = new THREE.Mesh(geometries[0], material);
+        scene.add(mesh);
+    }
+
+    // world=1: a transform on top of every shot (see below).
+    const world = q.get('world') === '1'
+        ? new THREE.Matrix4().compose(new THREE.Vector3(0.7, -0.3, 2.0),
+                                      new THREE.Quaternion().setFromEuler(new THREE.Euler(0.3, 1.2, -0.2)),
+                                      new THREE.Vector3(1.5, 1.5, 1.5))
+        : null;
+    for (const f of pkg.frames) {
+        if (view === 'background') {
+            // The frame's cube as three.js's own skybox, seen from a fixed camera at the
+            // origin: look = the view direction, fov = the vertical field of view.
+            const look = (q.get('look') || '0,0,-1').split(',').map(Number);
+            camera.fov = Number(q.get('fov') || 40);
+            camera.position.set(0, 0, 0);
+            camera.up.set(0, 1, 0);
+            camera.lookAt(look[0], look[1], look[2]);
+            camera.updateProjectionMatrix();
+            camera.updateMatrixWorld(true);
+            scene.background = glint.glintCubeTexture(pkg, f.frame);
+        } else {
+            glint.applyGlintShot(pkg, f.frame, { camera, light, object: mesh });
+            if (world) {
+                // The whole shot moved, turned and scaled in the world: the picture must not
+                // change (updateGlintMaterial works in the mesh's local frame).
+                for (const o of [mesh, camera, light, light.target]) o.applyMatrix4(world);
+                scene.updateMatrixWorld(true);
+            }
+            glint.updateGlintMaterial(material, { object: mesh, camera, light, frame: f.frame });
+        }
+        renderer.render(scene, camera);
+        put(`glint-frame-${String(f.frame).padStart(4, '0')}`, canvas.toDataURL('image/png'));
+    }
+    status.textContent = 'done';
+}
+
+main().catch((e) => { status.textContent = `error: ${e && e.stack ? e.stack : e}`; });
+
+function glRenderer(gl) {
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    return gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
+}
