@@ -148,7 +148,9 @@ inline Comparison compareHighlight(const float* got, const float* want, int widt
             if (!interior) continue;
             ++nInterior;
             for (int ch = 0; ch < 3; ++ch) {
-                const double e = 255.0 * std::fabs(static_cast<double>(at(got, x, y, ch) - at(want, x, y, ch)));
+                // Rounded to 1e-3: 8-bit pictures differ by whole steps, which float
+                // arithmetic would put a hair above (2/255 as 2.0000150).
+                const double e = std::round(255000.0 * std::fabs(static_cast<double>(at(got, x, y, ch) - at(want, x, y, ch)))) / 1000.0;
                 c.interiorError = std::max(c.interiorError, e);
                 sum += e;
             }

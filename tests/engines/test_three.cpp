@@ -27,11 +27,9 @@ using namespace engines_test;
 const fs::path kHarness = fs::path(GLINT_ENGINE_SOURCE_DIR) / "three";
 const fs::path kThree = fs::path(GLINT_ENGINE_SOURCE_DIR) / "web" / "node_modules" / "three";
 
-// glint render samples masks of height 2 x its cube size (512 by default): 1024. The
-// package is exported at that resolution so that both sample the same mask (at the
-// export's default 256 the bilinear edge of a 4x coarser mask spreads the highlight by
-// about a pixel: IoU 0.935-0.948, interior max 11-20/255 measured).
-const std::string kMaskSize = "--mask-size 1024";
+// The package at the export's default mask height (256); the references sample masks of
+// that height (glint render --cube-size 128: its masks are 2 x the cube size).
+const std::string kMaskSize;
 
 void requireClients() {
     requireTool("chromium");
@@ -70,22 +68,15 @@ fs::path threeShot(const fs::path& out, int frame) {
     return out / name;
 }
 
-// The check for a client picture against Glint's: Comparison::passes() except the
-// interior colour's max, which is 5/255 here (2/255 in passes()), with the mean held at
-// 0.5/255. Why: the highlight's zig-zag edges are sharper than a pixel at 160x120, so a
-// pixel's value there depends on where exactly its centre lands, and the package holds
-// 8-bit masks and cubes where glint render samples float ones. Measured: Glint against
-// itself with the camera 0.5 mm further away (distance 4.6005 instead of 4.6, 1e-4
-// relative) gives max 4-9/255 on frames 1, 3, 4, 5. three.js in Chromium on Mesa's
-// llvmpipe (the default here, ANGLE gl-egl) against Glint: direct max 2-4/255, mean
-// <= 0.08/255, IoU >= 0.985; baked max 2-4/255, mean <= 0.33/255; shade max 2-4/255.
-// On SwiftShader (ANGLE's default software GL) the direct shots give max 3-7/255, the
-// baked ones up to 10/255: its transcendental functions and interpolation differ more
-// from Mesa's, which rendered Glint's pictures. A wrong mapping (du's sign flipped)
-// gives IoU 0.00-0.59.
-bool threePasses(const Comparison& c) {
-    return c.iou >= 0.95 && c.centroidError <= 0.01 && c.interiorError <= 5.0 && c.interiorMean <= 0.5;
-}
+// The check for a client picture against Glint's: Comparison::passes() (IoU >= 0.95,
+// centroid within 1% of the width, interior colour within 2/255). Measured on Mesa's
+// llvmpipe (ANGLE gl-egl, as glint render draws): direct IoU 0.990-0.998, interior max
+// 1/255; shade IoU 1.0000, max 1/255; baked max 1-2/255. Before glint render computed v
+// with atan2 (llvmpipe's asin is ~4e-4 rad off) and sampled masks of the package's height,
+// the same shots measured max 2-9/255. On SwiftShader (ANGLE's default software GL) the
+// direct shots gave max 3-7/255, the baked ones up to 10/255. A wrong mapping (du's sign
+// flipped) gives IoU 0.00-0.61.
+bool threePasses(const Comparison& c) { return c.passes(); }
 
 // Each frame of `out` against `reference(frame)`; the number of frames that pass `check`.
 template <class Ref, class Check>
@@ -196,7 +187,7 @@ TEST(ThreeExport, DirectShadeRendersToonAndHighlight) {
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
     ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view final --lookup direct --samples 1 --no-outline --background 0,0,0 -q --out '" +
+                      " --view final --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
                       (dir / "final.####.png").string() + "'",
                   log),
               0)
