@@ -1,4 +1,19 @@
 // glint export --target blender in the real client (docs/engines/blender.md). Label engines.
+//
+// One Blender process (blender -b --factory-startup, tests/engines/blender/render_shots.py)
+// imports the bundled hair with Blender's OBJ importer, runs the package's glint_blender.py
+// (setup_shot: the material node group, its keyed inputs, the camera and light of
+// glint_params.json keyed per frame, the drivers), and renders the six shots at 160x120
+// with Cycles on the CPU (1 sample at each pixel's centre, no denoising, view transform
+// Standard: 8-bit sRGB PNGs like Glint's), the highlight term alone ("Highlight Only").
+// It renders three packages on the same scene: the shots, the same with du's sign flipped
+// in the generated script (must fail), and the shots with two layers and the four
+// operations the target builds (rotate, split; translate, scale on a screened layer).
+// Each picture is compared with `glint render --lookup direct --view highlight` of the
+// same frame. The side shot (camera on +X) and the one from behind only pass if Glint's
+// model-local frame lands in Blender as docs/engines/blender.md says.
+#include <nlohmann/json.hpp>
+
 #include "engine_test_support.hpp"
 
 namespace glint {
@@ -6,12 +21,124 @@ namespace {
 
 using namespace engines_test;
 
-// The shots render in Glint (the reference every client is compared with).
-TEST(BlenderExport, GlintRendersTheShots) {
-    const fs::path dir = scratch("blender_reference");
+// glint render draws the masks at height 2 x --cube-size (1024 by default), glint export
+// at --mask-size (256 by default): the package gets Glint's resolution, so that both
+// sample the same masks (at 256 the edges of the soft ring move by a fraction of a pixel:
+// IoU 0.935-0.946, interior up to 17/255).
+const char* const kSameMasks = "--mask-size 1024";
+
+fs::path shotFile(const fs::path& dir, const std::string& prefix, int frame) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s.%04d.png", prefix.c_str(), frame);
+    return dir / name;
+}
+
+// The shots with operations: the ring turned by 25 degrees and split across (gap 0.03),
+// and a second copy of it, screened in blue, moved down by a translate and widened by a
+// scale along u.
+fs::path prepareOpsShots(const fs::path& dir) {
+    const fs::path preset = prepareShots(dir);
+    nlohmann::json j = nlohmann::json::parse(readText(preset));
+    nlohmann::json& nodes = j["nodes"];
+    nlohmann::json ring2 = nodes[0];
+    ring2["id"] = "ring2";
+    ring2["params"]["blend"] = "screen";
+    ring2["params"]["color"] = {0.3, 0.55, 1.0};
+    ring2["animation"] = nlohmann::json::object();
+    nodes.push_back(ring2);
+    nodes.push_back({{"id", "turn"}, {"type", "rotate"}, {"params", {{"pivot_u", 0.5}, {"pivot_v", 0.62}, {"angle", 25}}},
+                     {"inputs", {{"layer", "ring"}}}});
+    nodes.push_back({{"id", "cut"}, {"type", "split"},
+                     {"params", {{"pivot_u", 0.5}, {"pivot_v", 0.62}, {"angle", 90}, {"gap", 0.03}}},
+                     {"inputs", {{"layer", "turn"}}}});
+    nodes.push_back({{"id", "down"}, {"type", "translate"}, {"params", {{"du", 0.03}, {"dv", -0.12}}},
+                     {"inputs", {{"layer", "ring2"}}}});
+    nodes.push_back({{"id", "wide"}, {"type", "scale"},
+                     {"params", {{"pivot_u", 0.5}, {"pivot_v", 0.5}, {"angle", 0}, {"scale", 1.3}}},
+                     {"inputs", {{"layer", "down"}}}});
+    for (nlohmann::json& n : nodes)
+        if (n["id"] == "sphere") n["inputs"]["layers"] = {"cut", "wide"};
+    writeText(preset, j.dump(1));
+    return preset;
+}
+
+TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
+    requireTool("blender");
+    const fs::path dir = scratch("blender_shots");
     const fs::path preset = prepareShots(dir);
     renderGlintShots(preset, dir);
-    for (int f = 1; f <= kShotFrames; ++f) EXPECT_TRUE(fs::exists(glintShot(dir, f))) << glintShot(dir, f);
+    const fs::path package = exportShots(preset, "blender", dir, kSameMasks);
+    ASSERT_TRUE(fs::exists(package / "glint_blender.py"));
+
+    // The wrong export: du's sign flipped in the generated node builder.
+    const fs::path wrong = dir / "wrong";
+    fs::copy(package, wrong, fs::copy_options::recursive);
+    std::string script = readText(wrong / "glint_blender.py");
+    const std::string du = "b.div(du_num, TWO_PI)  # du";
+    const std::size_t at = script.find(du);
+    ASSERT_NE(at, std::string::npos) << "the du line is not in glint_blender.py";
+    script.replace(at, du.size(), "b.div(du_num, -TWO_PI)  # du");
+    writeText(wrong / "glint_blender.py", script);
+
+    // The shots with operations, in Glint and exported.
+    const fs::path opsDir = dir / "ops";
+    const fs::path opsPreset = prepareOpsShots(opsDir);
+    renderGlintShots(opsPreset, opsDir);
+    const fs::path opsPackage = exportShots(opsPreset, "blender", opsDir, kSameMasks);
+
+    const fs::path log = dir / "blender.log";
+    const std::string job = " --job '";
+    const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
+                           "/blender/render_shots.py' -- --mesh '" + (dir / "hair_sample.obj").string() + "'" + job +
+                           package.string() + "' '" + (dir / "blender.####").string() + "'" + job + wrong.string() +
+                           "' '" + (dir / "wrong.####").string() + "'" + job + opsPackage.string() + "' '" +
+                           (opsDir / "blender.####").string() + "'",
+                       log);
+    const std::string out = readText(log);
+    ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
+    // The drivers (camera and light into the group) run without Python auto-exec.
+    EXPECT_NE(out.find("all simple expressions: True"), std::string::npos) << out;
+    EXPECT_EQ(out.find("all simple expressions: False"), std::string::npos) << out;
+
+    int wrongFailed = 0;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string name = std::string(kShotNames[f - 1]);
+        const Comparison c = compareHighlightFiles(shotFile(dir, "blender", f), glintShot(dir, f));
+        printComparison("blender " + name, c);
+        EXPECT_TRUE(c.passes()) << "frame " << f << " (" << name << ")";
+        EXPECT_GT(c.regionPixels, 50) << "frame " << f << ": the reference shows no highlight";
+        const Comparison w = compareHighlightFiles(shotFile(dir, "wrong", f), glintShot(dir, f));
+        printComparison("wrong du sign, " + name, w);
+        wrongFailed += !w.passes();
+        const Comparison o = compareHighlightFiles(shotFile(opsDir, "blender", f), glintShot(opsDir, f));
+        printComparison("operations, " + name, o);
+        EXPECT_TRUE(o.passes()) << "operations, frame " << f << " (" << name << ")";
+        EXPECT_GT(o.regionPixels, 50) << "operations, frame " << f << ": the reference shows no highlight";
+    }
+    // From the front du is 0 whatever its sign; from the side and behind it is not.
+    EXPECT_GE(wrongFailed, 1) << "flipping du's sign must fail the comparison";
+}
+
+// A square operation has no node form in this target: refused, naming the layer and the
+// operation, exit 2, nothing written.
+TEST(BlenderExport, RefusesASquareOperation) {
+    const fs::path dir = scratch("blender_square");
+    const fs::path preset = prepareShots(dir);
+    nlohmann::json j = nlohmann::json::parse(readText(preset));
+    j["nodes"].push_back({{"id", "boxy"}, {"type", "square"}, {"params", {{"amount", 0.5}}}, {"inputs", {{"layer", "ring"}}}});
+    for (nlohmann::json& n : j["nodes"])
+        if (n["id"] == "sphere") n["inputs"]["layers"] = {"boxy"};
+    writeText(preset, j.dump(1));
+    const fs::path log = dir / "export.log";
+    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --out '" +
+                           (dir / "package").string() + "' --frames 1-6",
+                       log);
+    const std::string msg = readText(log);
+    EXPECT_EQ(rc, 2) << msg;
+    EXPECT_NE(msg.find("highlight 'ring'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("square"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("boxy"), std::string::npos) << msg;
+    EXPECT_FALSE(fs::exists(dir / "package"));
 }
 
 }  // namespace
