@@ -28,11 +28,13 @@ using namespace engines_test;
 const char* const kSameMasks = "--mask-size 1024";
 
 // The interior colour check differs from Comparison::passes() (2/255): measured 2-4/255
-// (mean <= 0.09/255) on a few pixels of the ring's soft edge (softness 0.004, about a
-// pixel wide here), where a sub-pixel move of the sample changes the colour: Cycles' pixel
-// filter cannot be narrower than 0.01 px (each sample lands within +-0.005 px of the
-// centre) and the rasteriser snaps vertices to its sub-pixel grid; moving Blender's camera
-// by 0.005 px alone changes such pixels by 2/255. IoU and centroid keep their thresholds.
+// (mean <= 0.09/255) on a handful of pixels of the ring's soft edge (softness 0.004, about
+// a pixel wide here). The cause is sub-pixel registration between Glint's GL rasteriser
+// and Cycles' camera rays, not colour or masks: Blender's camera moved down by 0.02 px
+// brings five of the six shots to 1/255 (the sixth, the ring near the image centre, to
+// 5/255); a linear EXR from Blender put through the exact sRGB curve has the same maximum
+// (not Blender's sRGB LUT); Cycles' seed changes no pixel (its 0.01 px filter is not the
+// jitter); both sample the same 1024-row masks. IoU and centroid keep their thresholds.
 constexpr double kInteriorMax = 4.0;
 constexpr double kInteriorMeanMax = 0.25;
 
@@ -131,6 +133,30 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
     }
     // From the front du is 0 whatever its sign; from the side and behind it is not.
     EXPECT_GE(wrongFailed, 1) << "flipping du's sign must fail the comparison";
+}
+
+// The same material in EEVEE (Blender's GL rasteriser: Mesa's llvmpipe under xvfb-run),
+// one process, the six shots: 1 TAA sample, pixel filter 0.
+TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
+    requireTool("blender");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("blender_eevee");
+    const fs::path preset = prepareShots(dir);
+    renderGlintShots(preset, dir);
+    const fs::path package = exportShots(preset, "blender", dir, kSameMasks);
+    const fs::path log = dir / "blender.log";
+    const int rc = run("xvfb-run -a -s '-screen 0 640x480x24' blender -b --factory-startup --python-exit-code 1 -P '" +
+                           std::string(GLINT_ENGINE_SOURCE_DIR) + "/blender/render_shots.py' -- --engine BLENDER_EEVEE --mesh '" +
+                           (dir / "hair_sample.obj").string() + "' --job '" + package.string() + "' '" +
+                           (dir / "eevee.####").string() + "'",
+                       log);
+    ASSERT_EQ(rc, 0) << "blender (EEVEE) failed:\n" << readText(log);
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string name = std::string(kShotNames[f - 1]);
+        const Comparison c = compareHighlightFiles(shotFile(dir, "eevee", f), glintShot(dir, f));
+        printComparison("eevee " + name, c);
+        EXPECT_TRUE(matches(c)) << "frame " << f << " (" << name << ")";
+    }
 }
 
 // A square operation has no node form in this target: refused, naming the layer and the

@@ -22,8 +22,14 @@ def load_package(folder, index):
     return mod
 
 
-def configure(scene, width, height):
-    scene.render.engine = 'CYCLES'
+def configure(scene, width, height, engine='CYCLES'):
+    scene.render.engine = engine
+    if engine == 'BLENDER_EEVEE':
+        scene.eevee.taa_render_samples = 1
+        scene.render.filter_size = 0.0
+        scene.eevee.use_bloom = False
+        scene.eevee.use_ssr = False
+        scene.eevee.use_gtao = False
     scene.cycles.device = 'CPU'
     scene.cycles.samples = 1
     scene.cycles.use_adaptive_sampling = False
@@ -64,10 +70,11 @@ def main(argv):
     ap.add_argument("--mesh", required=True)
     ap.add_argument("--job", nargs=2, action="append", required=True, metavar=("PACKAGE", "OUT"))
     ap.add_argument("--size", nargs=2, type=int, default=[160, 120])
+    ap.add_argument("--engine", default='CYCLES', choices=['CYCLES', 'BLENDER_EEVEE'])
     args = ap.parse_args(argv)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
-    configure(scene, args.size[0], args.size[1])
+    configure(scene, args.size[0], args.size[1], args.engine)
     obj = camera = light = None
     for index, (folder, out) in enumerate(args.job):
         mod = load_package(folder, index)
