@@ -656,6 +656,9 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
         if not new:
             raise RuntimeError("setup_shot: no mesh imported from " + mesh_path)
         obj = new[0]
+        # Glint shades with the interpolated vertex normals.
+        for poly in obj.data.polygons:
+            poly.use_smooth = True
     frames = GLINT["frames"]
     worlds = [GLINT_TO_BLENDER @ Matrix([f["model_matrix"][c * 4:c * 4 + 4] for c in range(4)]).transposed()
               for f in frames]
@@ -690,6 +693,14 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     for ob in (camera, cam_data, light):
         _interpolation(ob, 'CONSTANT')
     scene.camera = camera
+    # Glint's look: plain sRGB (Filmic would change the colours), glint render's default
+    # size; no denoising (the material is an emission; Debian's Blender has no OIDN).
+    scene.view_settings.view_transform = 'Standard'
+    scene.view_settings.look = 'None'
+    scene.render.resolution_x, scene.render.resolution_y = 960, 540
+    if hasattr(scene, "cycles"):
+        scene.cycles.use_denoising = False
+        scene.cycles.samples = 16
     scene.frame_start = frames[0]["frame"]
     scene.frame_end = frames[-1]["frame"]
 
@@ -702,15 +713,19 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
 
 
 def main(argv):
-    """Run as a script: build the material; --setup MESH.obj also builds the example shot;
-    --highlight-only turns the highlight-only switch on. Without --setup the material goes
+    """Run as a script: build the material; --setup MESH.obj also builds the example shot
+    (--clean: in an emptied scene); --highlight-only turns the highlight-only switch on. Without --setup the material goes
     onto the selected meshes and its drivers onto the scene's camera and the first light."""
     import argparse
     ap = argparse.ArgumentParser(prog="glint_blender.py")
     ap.add_argument("--setup", metavar="MESH", help="import MESH (OBJ) and build the package's shot")
     ap.add_argument("--highlight-only", action="store_true")
+    ap.add_argument("--clean", action="store_true", help="with --setup: remove the scene's objects first")
     args = ap.parse_args(argv)
     if args.setup:
+        if args.clean:
+            for ob in list(bpy.context.scene.objects):
+                bpy.data.objects.remove(ob, do_unlink=True)
         setup_shot(mesh_path=args.setup, highlight_only=args.highlight_only)
         return
     mat = build_material(args.highlight_only)
