@@ -6,9 +6,10 @@
 // glint_params.json keyed per frame, the drivers), and renders the six shots at 160x120
 // with Cycles on the CPU (1 sample at each pixel's centre, no denoising, view transform
 // Standard: 8-bit sRGB PNGs like Glint's), the highlight term alone ("Highlight Only").
-// It renders three packages on the same scene: the shots, the same with du's sign flipped
-// in the generated script (must fail), and the shots with two layers and the four
-// operations the target builds (rotate, split; translate, scale on a screened layer).
+// It renders four packages on the same scene: the shots, the same with du's sign flipped
+// in the generated script (must fail), the shots with two layers and the four operations
+// the target builds (rotate, split; translate, scale on a screened layer moved by the
+// light), and those with gamma 0.7 (the normals count).
 // Each picture is compared with `glint render --lookup direct --view highlight` of the
 // same frame. The side shot (camera on +X) and the one from behind only pass if Glint's
 // model-local frame lands in Blender as docs/engines/blender.md says.
@@ -51,8 +52,9 @@ fs::path shotFile(const fs::path& dir, const std::string& prefix, int frame) {
 
 // The shots with operations: the ring turned by 25 degrees and split across (gap 0.03),
 // and a second copy of it, screened in blue, moved down by a translate and widened by a
-// scale along u.
-fs::path prepareOpsShots(const fs::path& dir) {
+// scale along u, moved by the light too (alpha_light 0.3, beta_light 0.25: the sun's
+// driver). With `gamma` below 1 the normal (Geometry > Normal to object space) counts.
+fs::path prepareOpsShots(const fs::path& dir, double gamma) {
     const fs::path preset = prepareShots(dir);
     nlohmann::json j = nlohmann::json::parse(readText(preset));
     nlohmann::json& nodes = j["nodes"];
@@ -61,6 +63,8 @@ fs::path prepareOpsShots(const fs::path& dir) {
     ring2["params"]["blend"] = "screen";
     ring2["params"]["color"] = {0.3, 0.55, 1.0};
     ring2["animation"] = nlohmann::json::object();
+    ring2["params"]["alpha_light"] = 0.3;  // the light's angles drive this layer too
+    ring2["params"]["beta_light"] = 0.25;
     nodes.push_back(ring2);
     nodes.push_back({{"id", "turn"}, {"type", "rotate"}, {"params", {{"pivot_u", 0.5}, {"pivot_v", 0.62}, {"angle", 25}}},
                      {"inputs", {{"layer", "ring"}}}});
@@ -72,8 +76,10 @@ fs::path prepareOpsShots(const fs::path& dir) {
     nodes.push_back({{"id", "wide"}, {"type", "scale"},
                      {"params", {{"pivot_u", 0.5}, {"pivot_v", 0.5}, {"angle", 0}, {"scale", 1.3}}},
                      {"inputs", {{"layer", "down"}}}});
-    for (nlohmann::json& n : nodes)
+    for (nlohmann::json& n : nodes) {
         if (n["id"] == "sphere") n["inputs"]["layers"] = {"cut", "wide"};
+        if (n["id"] == "shade") n["params"]["gamma"] = gamma;
+    }
     writeText(preset, j.dump(1));
     return preset;
 }
@@ -96,11 +102,15 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
     script.replace(at, du.size(), "b.div(du_num, -TWO_PI)  # du");
     writeText(wrong / "glint_blender.py", script);
 
-    // The shots with operations, in Glint and exported.
+    // The shots with operations, in Glint and exported; and the same with gamma 0.7.
     const fs::path opsDir = dir / "ops";
-    const fs::path opsPreset = prepareOpsShots(opsDir);
+    const fs::path opsPreset = prepareOpsShots(opsDir, 1.0);
     renderGlintShots(opsPreset, opsDir);
     const fs::path opsPackage = exportShots(opsPreset, "blender", opsDir, kSameMasks);
+    const fs::path gammaDir = dir / "gamma";
+    const fs::path gammaPreset = prepareOpsShots(gammaDir, 0.7);
+    renderGlintShots(gammaPreset, gammaDir);
+    const fs::path gammaPackage = exportShots(gammaPreset, "blender", gammaDir, kSameMasks);
 
     const fs::path log = dir / "blender.log";
     const std::string job = " --job '";
@@ -108,7 +118,8 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
                            "/blender/render_shots.py' -- --mesh '" + (dir / "hair_sample.obj").string() + "'" + job +
                            package.string() + "' '" + (dir / "blender.####").string() + "'" + job + wrong.string() +
                            "' '" + (dir / "wrong.####").string() + "'" + job + opsPackage.string() + "' '" +
-                           (opsDir / "blender.####").string() + "'",
+                           (opsDir / "blender.####").string() + "'" + job + gammaPackage.string() + "' '" +
+                           (gammaDir / "blender.####").string() + "'",
                        log);
     const std::string out = readText(log);
     ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
@@ -130,6 +141,15 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
         printComparison("operations, " + name, o);
         EXPECT_TRUE(matches(o)) << "operations, frame " << f << " (" << name << ")";
         EXPECT_GT(o.regionPixels, 50) << "operations, frame " << f << ": the reference shows no highlight";
+        // gamma 0.7: the highlight follows the normals of the hair strands and breaks into
+        // strands a pixel or two wide, where a slightly different normal turns single pixels
+        // (Blender keeps custom normals in a compressed form; measured: IoU >= 0.994, interior
+        // mean <= 0.12/255, max up to 26/255 on one pixel). The maximum is printed, not held.
+        const Comparison g = compareHighlightFiles(shotFile(gammaDir, "blender", f), glintShot(gammaDir, f));
+        printComparison("gamma 0.7, " + name, g);
+        EXPECT_GE(g.iou, 0.95) << "gamma 0.7, frame " << f;
+        EXPECT_LE(g.centroidError, 0.01) << "gamma 0.7, frame " << f;
+        EXPECT_LE(g.interiorMean, kInteriorMeanMax) << "gamma 0.7, frame " << f;
     }
     // From the front du is 0 whatever its sign; from the side and behind it is not.
     EXPECT_GE(wrongFailed, 1) << "flipping du's sign must fail the comparison";

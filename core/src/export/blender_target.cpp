@@ -641,9 +641,38 @@ def _camera_matrix(cam, world):
     return m
 
 
+def glint_normals(mesh):
+    """Smooth shading with the vertex normals Glint computes from the faces (glint/io/mesh
+    computeVertexNormals: each triangle's unit normal weighted by its area times the corner's
+    angle), as custom normals. Glint's render of the bundled hair uses these, not the OBJ's
+    vn; Blender's own smooth normals weight by the angle alone."""
+    acc = [Vector((0.0, 0.0, 0.0)) for _ in mesh.vertices]
+    co = [v.co.copy() for v in mesh.vertices]
+    mesh.calc_loop_triangles()
+    for tri in mesh.loop_triangles:
+        idx = tri.vertices
+        p = [co[i] for i in idx]
+        cross = (p[1] - p[0]).cross(p[2] - p[0])
+        twice_area = cross.length
+        if not twice_area > 0.0:
+            continue
+        normal = cross / twice_area
+        for k in range(3):
+            a = p[(k + 1) % 3] - p[k]
+            b = p[(k + 2) % 3] - p[k]
+            if a.length > 0.0 and b.length > 0.0:
+                acc[idx[k]] += normal * (0.5 * twice_area * a.angle(b))
+    normals = [n.normalized() if n.length > 0.0 else Vector((0.0, 0.0, 1.0)) for n in acc]
+    for poly in mesh.polygons:
+        poly.use_smooth = True
+    mesh.use_auto_smooth = True
+    mesh.auto_smooth_angle = math.pi
+    mesh.normals_split_custom_set_from_vertices(normals)
+
+
 def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     """The example scene of the package's shot: the mesh (imported from mesh_path with the
-    OBJ importer's default axes, or `obj`), the material on it, a camera and a light placed
+    OBJ importer's default axes and Glint's normals, glint_normals; or `obj`), the material on it, a camera and a light placed
     from glint_params.json's shot and keyed per frame, the drivers connected.
     Returns (object, camera, light, material)."""
     scene = bpy.context.scene
@@ -656,9 +685,7 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
         if not new:
             raise RuntimeError("setup_shot: no mesh imported from " + mesh_path)
         obj = new[0]
-        # Glint shades with the interpolated vertex normals.
-        for poly in obj.data.polygons:
-            poly.use_smooth = True
+        glint_normals(obj.data)
     frames = GLINT["frames"]
     worlds = [GLINT_TO_BLENDER @ Matrix([f["model_matrix"][c * 4:c * 4 + 4] for c in range(4)]).transposed()
               for f in frames]

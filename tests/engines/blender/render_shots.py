@@ -74,12 +74,13 @@ def main(argv):
     args = ap.parse_args(argv)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
-    configure(scene, args.size[0], args.size[1], args.engine)
     obj = camera = light = None
     for index, (folder, out) in enumerate(args.job):
         mod = load_package(folder, index)
         if obj is None:
             obj, camera, light, mat = mod.setup_shot(mesh_path=args.mesh, highlight_only=True)
+            # After the setup, which sets its own render defaults.
+            configure(scene, args.size[0], args.size[1], args.engine)
         else:
             mat = mod.build_material(highlight_only=True)
             obj.data.materials.clear()
