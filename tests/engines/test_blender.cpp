@@ -143,8 +143,9 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
         EXPECT_GT(o.regionPixels, 50) << "operations, frame " << f << ": the reference shows no highlight";
         // gamma 0.7: the highlight follows the normals of the hair strands and breaks into
         // strands a pixel or two wide, where a slightly different normal turns single pixels
-        // (Blender keeps custom normals in a compressed form; measured: IoU >= 0.994, interior
-        // mean <= 0.12/255, max up to 26/255 on one pixel). The maximum is printed, not held.
+        // (Blender's custom normals, its own encoding, agree with the file's to 3e-5 on
+        // average, 9e-3 at worst; measured: IoU >= 0.995, interior mean <= 0.08/255, max up to
+        // 26/255 on one pixel of the shot from behind). The maximum is printed, not held.
         const Comparison g = compareHighlightFiles(shotFile(gammaDir, "blender", f), glintShot(gammaDir, f));
         printComparison("gamma 0.7, " + name, g);
         EXPECT_GE(g.iou, 0.95) << "gamma 0.7, frame " << f;

@@ -642,10 +642,21 @@ def _camera_matrix(cam, world):
 
 
 def glint_normals(mesh):
-    """Smooth shading with the vertex normals Glint computes from the faces (glint/io/mesh
-    computeVertexNormals: each triangle's unit normal weighted by its area times the corner's
-    angle), as custom normals. Glint's render of the bundled hair uses these, not the OBJ's
-    vn; Blender's own smooth normals weight by the angle alone."""
+    """Smooth shading with Glint's vertex normals: the file's normals where it has them (the
+    OBJ importer keeps them as custom normals on flat faces; turning the faces smooth
+    would reinterpret them, so they are read first and set again), else the normals Glint
+    computes from the faces (glint/io/mesh computeVertexNormals: each triangle's unit
+    normal weighted by its area times the corner's angle; Blender's own weight by the
+    angle alone)."""
+    if mesh.has_custom_normals:
+        mesh.calc_normals_split()
+        corner = [loop.normal.copy() for loop in mesh.loops]
+        for poly in mesh.polygons:
+            poly.use_smooth = True
+        mesh.use_auto_smooth = True
+        mesh.auto_smooth_angle = math.pi
+        mesh.normals_split_custom_set(corner)
+        return
     acc = [Vector((0.0, 0.0, 0.0)) for _ in mesh.vertices]
     co = [v.co.copy() for v in mesh.vertices]
     mesh.calc_loop_triangles()
