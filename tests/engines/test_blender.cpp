@@ -9,7 +9,8 @@
 // It renders four packages on the same scene: the shots, the same with du's sign flipped
 // in the generated script (must fail), the shots with two layers and the four operations
 // the target builds (rotate, split; translate, scale on a screened layer moved by the
-// light), and those with gamma 0.7 (the normals count).
+// light), and those with gamma 0.7 (the normals count), also with the full shade (the toon
+// diffuse and the map on it) against glint render --view final.
 // Each picture is compared with `glint render --lookup direct --view highlight` of the
 // same frame. The side shot (camera on +X) and the one from behind only pass if Glint's
 // model-local frame lands in Blender as docs/engines/blender.md says.
@@ -111,6 +112,13 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
     const fs::path gammaPreset = prepareOpsShots(gammaDir, 0.7);
     renderGlintShots(gammaPreset, gammaDir);
     const fs::path gammaPackage = exportShots(gammaPreset, "blender", gammaDir, kSameMasks);
+    // Glint's full shade of those (toon diffuse, the map on it), for the group with
+    // Highlight Only off.
+    const int finalRc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + gammaPreset.string() +
+                                "' --frames 1-6 --size 160x120 --view final --lookup direct --samples 1 --no-outline "
+                                "--background 0,0,0 -q --out '" + (gammaDir / "final.####.png").string() + "'",
+                            gammaDir / "final.log");
+    ASSERT_EQ(finalRc, 0) << readText(gammaDir / "final.log");
 
     const fs::path log = dir / "blender.log";
     const std::string job = " --job '";
@@ -119,7 +127,8 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
                            package.string() + "' '" + (dir / "blender.####").string() + "'" + job + wrong.string() +
                            "' '" + (dir / "wrong.####").string() + "'" + job + opsPackage.string() + "' '" +
                            (opsDir / "blender.####").string() + "'" + job + gammaPackage.string() + "' '" +
-                           (gammaDir / "blender.####").string() + "'",
+                           (gammaDir / "blender.####").string() + "' --full '" + (gammaDir / "blender_final.####").string() +
+                           "'",
                        log);
     const std::string out = readText(log);
     ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
@@ -151,6 +160,13 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
         EXPECT_GE(g.iou, 0.95) << "gamma 0.7, frame " << f;
         EXPECT_LE(g.centroidError, 0.01) << "gamma 0.7, frame " << f;
         EXPECT_LE(g.interiorMean, kInteriorMeanMax) << "gamma 0.7, frame " << f;
+        // The full shade: the region is the whole hair (measured: IoU 1.000, interior mean
+        // <= 0.07/255; single pixels up to 50/255 where the highlight's strands turn, as above).
+        const Comparison full = compareHighlightFiles(shotFile(gammaDir, "blender_final", f), gammaDir / shotFile({}, "final", f));
+        printComparison("full shade, " + name, full);
+        EXPECT_GE(full.iou, 0.95) << "full shade, frame " << f;
+        EXPECT_LE(full.centroidError, 0.01) << "full shade, frame " << f;
+        EXPECT_LE(full.interiorMean, kInteriorMeanMax) << "full shade, frame " << f;
     }
     // From the front du is 0 whatever its sign; from the side and behind it is not.
     EXPECT_GE(wrongFailed, 1) << "flipping du's sign must fail the comparison";

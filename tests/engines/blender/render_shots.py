@@ -1,6 +1,7 @@
 # Renders the engine test shots in Blender (tests/engines/test_blender.cpp), in one process:
 #   blender -b --factory-startup --python-exit-code 1 -P render_shots.py -- \
 #       --mesh hair_sample.obj --job PACKAGE_DIR OUT_PATTERN [--job PACKAGE_DIR OUT_PATTERN ...]
+#       [--full OUT_PATTERN]
 # The first job imports the mesh and builds the package's shot (setup_shot: camera, light,
 # keyed per frame, drivers); each later job rebuilds only the material from its package
 # and renders the same scene again. Cycles on the CPU, 1 sample, a box pixel filter of
@@ -69,6 +70,8 @@ def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("--mesh", required=True)
     ap.add_argument("--job", nargs=2, action="append", required=True, metavar=("PACKAGE", "OUT"))
+    ap.add_argument("--full", action="append", default=[], metavar="OUT",
+                    help="after the jobs, the last package's full shade (Highlight Only off) to OUT")
     ap.add_argument("--size", nargs=2, type=int, default=[160, 120])
     ap.add_argument("--engine", default='CYCLES', choices=['CYCLES', 'BLENDER_EEVEE'])
     args = ap.parse_args(argv)
@@ -99,6 +102,10 @@ def main(argv):
                    tuple(round(x, 4) for x in node.inputs["Eye"].default_value),
                    tuple(round(x, 4) for x in node.inputs["Light"].default_value),
                    node.inputs["L1 Alpha View"].default_value))
+        scene.render.filepath = out
+        bpy.ops.render.render(animation=True)
+    for out in args.full:
+        node.inputs["Highlight Only"].default_value = 0.0
         scene.render.filepath = out
         bpy.ops.render.render(animation=True)
 
