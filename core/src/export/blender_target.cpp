@@ -84,7 +84,7 @@ nlohmann::json scriptData(const Package& pkg) {
                 throw InputError(Diagnostic{"", layerLabel(l, index) + ", operation " + std::to_string(k + 1) + " (square" +
                                                     (l.ops[k].node.empty() ? std::string() : ", node '" + l.ops[k].node + "'") + ")",
                                             "the blender target builds translate, rotate, scale and split as nodes; a square "
-                                            "operation is not supported there (export it with --target glsl, hlsl, godot or three)"});
+                                            "operation is not supported there (the glsl and hlsl targets run the rule itself)"});
             ops.push_back(opName(kind));
         }
         char mask[32];
