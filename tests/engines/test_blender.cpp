@@ -23,25 +23,26 @@ namespace {
 
 using namespace engines_test;
 
-// glint render draws the masks at height 2 x --cube-size (1024 by default), glint export
-// at --mask-size (256 by default): the package gets Glint's resolution, so that both
-// sample the same masks (at 256 the edges of the soft ring move by a fraction of a pixel:
-// IoU 0.935-0.946, interior up to 17/255).
-const char* const kSameMasks = "--mask-size 1024";
+// The package at the export's default mask height (256); the references sample masks of
+// that height (glint render --cube-size 128: its masks are 2 x the cube size).
+const char* const kSameMasks = "";
 
-// The interior colour check differs from Comparison::passes() (2/255): measured 2-4/255
-// (mean <= 0.09/255) on a handful of pixels of the ring's soft edge (softness 0.004, about
-// a pixel wide here). The cause is sub-pixel registration between Glint's GL rasteriser
-// and Cycles' camera rays, not colour or masks: Blender's camera moved down by 0.02 px
-// brings five of the six shots to 1/255 (the sixth, the ring near the image centre, to
-// 5/255); a linear EXR from Blender put through the exact sRGB curve has the same maximum
-// (not Blender's sRGB LUT); Cycles' seed changes no pixel (its 0.01 px filter is not the
-// jitter); both sample the same 1024-row masks. IoU and centroid keep their thresholds.
-constexpr double kInteriorMax = 4.0;
+// The six shots are held to Comparison::passes() (IoU >= 0.95, centroid within 1% of the
+// width, interior colour within 2/255): measured in Cycles and EEVEE IoU 0.990-0.998,
+// interior max 1/255, mean <= 0.022/255. (Before glint render computed v with atan2 —
+// llvmpipe's asin is ~4e-4 rad off — the same shots measured 2-4/255, which looked like a
+// 0.02 px registration offset between Glint's rasteriser and Blender's camera.)
+// The operations shots (four operations, two layers, a light-driven shift) measure
+// interior max 2-3/255, mean <= 0.03/255, on the pixels where a rotated or split edge
+// crosses a pixel centre: they are held at 3/255 (kOpsInteriorMax), IoU and centroid as
+// passes().
+constexpr double kOpsInteriorMax = 3.0;
 constexpr double kInteriorMeanMax = 0.25;
 
-bool matches(const Comparison& c) {
-    return c.iou >= 0.95 && c.centroidError <= 0.01 && c.interiorError <= kInteriorMax &&
+bool matches(const Comparison& c) { return c.passes(); }
+
+bool matchesOps(const Comparison& c) {
+    return c.iou >= 0.95 && c.centroidError <= 0.01 && c.interiorError <= kOpsInteriorMax &&
            c.interiorMean <= kInteriorMeanMax;
 }
 
@@ -115,7 +116,7 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
     // Glint's full shade of those (toon diffuse, the map on it), for the group with
     // Highlight Only off.
     const int finalRc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + gammaPreset.string() +
-                                "' --frames 1-6 --size 160x120 --view final --lookup direct --samples 1 --no-outline "
+                                "' --frames 1-6 --size 160x120 --view final --lookup direct --cube-size 128 --samples 1 --no-outline "
                                 "--background 0,0,0 -q --out '" + (gammaDir / "final.####.png").string() + "'",
                             gammaDir / "final.log");
     ASSERT_EQ(finalRc, 0) << readText(gammaDir / "final.log");
@@ -148,7 +149,7 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
         wrongFailed += w.iou < 0.95;  // fails on the shape, not on the colour tolerance
         const Comparison o = compareHighlightFiles(shotFile(opsDir, "blender", f), glintShot(opsDir, f));
         printComparison("operations, " + name, o);
-        EXPECT_TRUE(matches(o)) << "operations, frame " << f << " (" << name << ")";
+        EXPECT_TRUE(matchesOps(o)) << "operations, frame " << f << " (" << name << ")";
         EXPECT_GT(o.regionPixels, 50) << "operations, frame " << f << ": the reference shows no highlight";
         // gamma 0.7: the highlight follows the normals of the hair strands and breaks into
         // strands a pixel or two wide, where a slightly different normal turns single pixels
