@@ -143,7 +143,25 @@ private slots:
                        {QStringLiteral("--frames"), QStringLiteral("2"), QStringLiteral("--layout"), QStringLiteral("hcross")});
     }
 
-    // File ▸ Export to Engine writes what `glint export` writes from the saved file.
+    // File ▸ Export to Engine writes what `glint export` writes from the saved file: for
+    // Godot (whose demo project copies the preset's mesh) and for HLSL.
+    void engineExportGodotEqualsCli() {
+        const fs::path dir = glint::test::scratchDir("engine_export_godot");
+        glint::ui::EngineExportDialog* dlg = window_->engineExportDialog();
+        dlg->setTarget(QStringLiteral("godot"));
+        dlg->setFrames(QStringLiteral("1,4"));
+        dlg->setFolder(glint::test::qpath(dir / "studio"));
+        QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
+        QCOMPARE(cli({QStringLiteral("export"), preset_, QStringLiteral("--target"), QStringLiteral("godot"), QStringLiteral("--frames"),
+                      QStringLiteral("1,4"), QStringLiteral("--out"), glint::test::qpath(dir / "cli"), QStringLiteral("-q")}),
+                 0);
+        const auto studio = treeListing(dir / "studio"), reference = treeListing(dir / "cli");
+        QVERIFY(std::find(studio.begin(), studio.end(), "glint_highlight.shader") != studio.end());
+        QVERIFY(studio == reference);
+        for (const std::string& f : studio)
+            if (bytes(dir / "studio" / f) != bytes(dir / "cli" / f)) QFAIL(("differs from the CLI's: " + f).c_str());
+    }
+
     void engineExportEqualsCli() {
         const fs::path dir = glint::test::scratchDir("engine_export");
         glint::ui::EngineExportDialog* dlg = window_->engineExportDialog();

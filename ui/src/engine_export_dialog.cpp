@@ -25,6 +25,7 @@
 #include "glint/error.hpp"
 #include "glint/export/engine_export.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/preset.hpp"
 #include "glint/ui/document_session.hpp"
 
 namespace glint::ui {
@@ -197,6 +198,10 @@ bool EngineExportDialog::exportPackage() {
         options.force = replace_->isChecked();
         const Document& doc = session_->document();
         const QString file = session_->filePath();
+        // The mesh the example scenes show: the one the file names (as glint export takes
+        // it), else the mesh on show.
+        if (doc.mesh && !file.isEmpty()) options.mesh = resolveMeshPath(doc, file.toStdString());
+        else if (!session_->meshPath().isEmpty()) options.mesh = session_->meshPath().toStdString();
         options.presetName = !doc.name.empty() ? doc.name
                              : file.isEmpty()  ? std::string("untitled")
                                                : std::filesystem::path(file.toStdString()).stem().string();
