@@ -92,6 +92,32 @@ inline void uploadMaskAtlas(GLuint texture, const std::filesystem::path& png) {
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
 }
 
+// Six faces (px nx py ny pz nz: 8-bit RGBA files, sRGB-encoded RGB, rows from the top as
+// glTexImage2D takes them) into the cube map `texture`: GL_SRGB8_ALPHA8, linear filtering,
+// no mipmaps, as an engine would load baked mode's faces.
+inline void uploadCubeFaces(GLuint texture, const std::vector<std::filesystem::path>& faces) {
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, texture);
+    for (std::size_t f = 0; f < faces.size() && f < 6; ++f) {
+        const StoredImage img = readStoredImage(faces[f]);
+        std::vector<unsigned char> px(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4);
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x)
+                for (int c = 0; c < 4; ++c)
+                    px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 4 +
+                       static_cast<std::size_t>(c)] = static_cast<unsigned char>(
+                        std::lround(std::clamp(c < img.channels ? img.at(x, y, c) : 1.0f, 0.0f, 1.0f) * 255.0f));
+        glTexImage2D(static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_SRGB8_ALPHA8, img.width, img.height, 0,
+                     GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+    }
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    glActiveTexture(GL_TEXTURE0);
+}
+
 // The package's inputs for `program` (in use): the masks at texture unit 0, and one
 // frame's data block as the uniform array glintData (GLSL; ubo 0) or, with a buffer
 // `ubo`, as the uniform block at binding 0 (the HLSL cbuffer: 16-byte float4s).
@@ -108,11 +134,24 @@ inline void bindGlintInputs(GLuint program, GLuint masks, GLuint ubo, const std:
     glBindTexture(GL_TEXTURE_2D, masks);
 }
 
+// Points every samplerCube uniform of `program` (in use) at texture unit 1.
+inline void bindCubeSamplers(GLuint program) {
+    GLint count = 0;
+    glGetProgramiv(program, GL_ACTIVE_UNIFORMS, &count);
+    for (GLint i = 0; i < count; ++i) {
+        char name[256];
+        GLint size = 0;
+        GLenum type = 0;
+        glGetActiveUniform(program, static_cast<GLuint>(i), sizeof name, nullptr, &size, &type, name);
+        if (type == GL_SAMPLER_CUBE) glUniform1i(glGetUniformLocation(program, name), 1);
+    }
+}
+
 // The package's shaders rasterising a mesh as Glint's renderer does (glint/render: the
 // camera's lookAt and perspective, two-sided normals), into a float target; the picture
 // read back top row first and put through the sRGB curve, as glint render's PNGs are.
 struct MeshGpu {
-    GLuint fbo = 0, color = 0, depth = 0, vao = 0, masks = 0;
+    GLuint fbo = 0, color = 0, depth = 0, vao = 0, masks = 0, cube = 0;
     GLuint buffers[3] = {0, 0, 0};
     GLsizei indexCount = 0;
     int width = 0, height = 0;
@@ -143,11 +182,13 @@ struct MeshGpu {
         glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.triangles.size() * sizeof(glm::uvec3)), mesh.triangles.data(), GL_STATIC_DRAW);
         indexCount = static_cast<GLsizei>(mesh.triangles.size() * 3);
         glGenTextures(1, &masks);
+        glGenTextures(1, &cube);
     }
     ~MeshGpu() {
         glDeleteFramebuffers(1, &fbo);
         glDeleteTextures(1, &color);
         glDeleteTextures(1, &masks);
+        glDeleteTextures(1, &cube);
         glDeleteRenderbuffers(1, &depth);
         glDeleteBuffers(3, buffers);
         glDeleteVertexArrays(1, &vao);
@@ -156,6 +197,8 @@ struct MeshGpu {
     MeshGpu& operator=(const MeshGpu&) = delete;
 
     void loadMasks(const std::filesystem::path& png) { uploadMaskAtlas(masks, png); }
+    // Baked mode: the frame's faces, at texture unit 1 (every samplerCube uniform).
+    void loadCube(const std::vector<std::filesystem::path>& faces) { uploadCubeFaces(cube, faces); }
 
     // Draws the mesh with `program` and one frame's data block: as the uniform array
     // glintData (GLSL) or as the uniform block at binding 0 (the HLSL cbuffer).
@@ -171,6 +214,10 @@ struct MeshGpu {
         GLuint ubo = 0;
         if (uniformBlock) glGenBuffers(1, &ubo);
         bindGlintInputs(program, masks, ubo, data);
+        bindCubeSamplers(program);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, cube);
+        glActiveTexture(GL_TEXTURE0);
         glBindVertexArray(vao);
         glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
         glDisable(GL_DEPTH_TEST);

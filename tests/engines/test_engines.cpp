@@ -513,6 +513,87 @@ TEST(EngineExport, ShotsOnTheHairMatchGlintRender) {
     }
 }
 
+// Baked mode: the package's GLSL and HLSL look the frame's exported cube faces up (loaded
+// as an engine would: sRGB texture, linear filtering, seamless) on the hair, against
+// glint render --lookup cube of the same frames with faces of the same size.
+TEST(EngineExport, BakedShotsOnTheHairMatchGlintRender) {
+    requireTool("glslangValidator");
+    requireTool("spirv-cross");
+    constexpr int kCube = 128;
+    const fs::path dir = scratch("shots_baked");
+    const fs::path preset = prepareShots(dir);
+    {
+        char size[32];
+        std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+        const fs::path log = dir / "render.log";
+        ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                          " --view highlight --lookup cube --cube-size " + std::to_string(kCube) +
+                          " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "glint.####.png").string() + "'",
+                      log),
+                  0)
+            << readText(log);
+    }
+    const MeshData mesh = loadMesh(dir / "hair_sample.obj");
+    const Aabb bounds = boundingBox(mesh);
+    glContext().makeCurrent();
+    MeshGpu gpu(mesh, kShotWidth, kShotHeight);
+    for (const std::string target : {"glsl", "hlsl"}) {
+        const bool hlsl = target == "hlsl";
+        const fs::path pkg = exportShots(preset, target, dir / target, "--mode baked --cube-size " + std::to_string(kCube));
+        const std::string shader = readText(pkg / ("glint_highlight." + target));
+        ASSERT_NE(shader.find("glintBakedHighlight"), std::string::npos);
+        const nlohmann::json params = nlohmann::json::parse(readText(pkg / "glint_params.json"));
+        ASSERT_EQ(params["mode"], "baked");
+        std::ostringstream mainText;
+        if (hlsl)
+            mainText << "float4 main(float4 position : SV_Position, float3 p : TEXCOORD0, float3 nIn : TEXCOORD1, bool front : SV_IsFrontFace) : SV_Target {\n"
+                     << "    float3 n = normalize(nIn);\n    if (!front) n = -n;\n"
+                     << "    float4 h = glintBakedHighlight(p, n);\n    return float4(h.x, h.y, h.z, 1.0);\n}\n";
+        else
+            mainText << "layout(location = 0) in vec3 vPos;\nlayout(location = 1) in vec3 vNormal;\nlayout(location = 0) out vec4 fragColor;\n"
+                     << "void main() {\n    vec3 n = normalize(vNormal);\n    if (!gl_FrontFacing) n = -n;\n"
+                     << "    vec4 h = glintBakedHighlight(vPos, n);\n    fragColor = vec4(h.x, h.y, h.z, 1.0);\n}\n";
+        GLuint program = 0;
+        if (hlsl) {
+            const std::string glsl = hlslToGlsl(shader + mainText.str(), dir / target, "baked");
+            ASSERT_FALSE(glsl.empty());
+            program = buildMeshProgram("#version 450 core", glsl, "baked HLSL");
+        } else {
+            program = buildMeshProgram("#version 410 core", "#version 410 core\n" + shader + mainText.str(), "baked GLSL");
+        }
+        ASSERT_NE(program, 0u);
+        int wrongFailed = 0;
+        for (int k = 0; k < kShotFrames; ++k) {
+            const nlohmann::json& f = params["frames"][static_cast<std::size_t>(k)];
+            std::vector<fs::path> faces;
+            for (const auto& name : f["cube"]) faces.push_back(pkg / name.get<std::string>());
+            ASSERT_EQ(faces.size(), 6u);
+            gpu.loadCube(faces);
+            const std::vector<float> got = gpu.draw(program, viewProjection(f["camera"], bounds), f["data"].get<std::vector<float>>(), hlsl);
+            const StoredImage want = readStoredImage(glintShot(dir, f["frame"].get<int>()));
+            std::vector<float> wantRgb;
+            for (int y = 0; y < want.height; ++y)
+                for (int x = 0; x < want.width; ++x)
+                    for (int c = 0; c < 3; ++c) wantRgb.push_back(want.at(x, y, c));
+            const Comparison c = compareHighlight(got.data(), wantRgb.data(), kShotWidth, kShotHeight, 3);
+            const std::string name = target + " baked " + kShotNames[k];
+            printComparison(name, c);
+            EXPECT_GT(c.regionPixels, 40) << name << ": the shot shows no highlight";
+            EXPECT_TRUE(c.passes()) << name;
+            // The faces loaded wrongly (+X and -X swapped) fail where the ring is on a side.
+            std::swap(faces[0], faces[1]);
+            gpu.loadCube(faces);
+            const std::vector<float> swapped =
+                gpu.draw(program, viewProjection(f["camera"], bounds), f["data"].get<std::vector<float>>(), hlsl);
+            const Comparison w = compareHighlight(swapped.data(), wantRgb.data(), kShotWidth, kShotHeight, 3);
+            printComparison(name + " (+X/-X swapped)", w);
+            wrongFailed += !w.passes();
+        }
+        EXPECT_GE(wrongFailed, 1) << target << ": faces swapped must fail the comparison";
+        glDeleteProgram(program);
+    }
+}
+
 // The Unity wrapper of the HLSL target: its HLSLPROGRAM compiles with glslang's HLSL
 // front end (vertex and fragment), Unity's include stood in for by the declarations it
 // uses. Unity itself does not run here: the wrapper is marked untested.
@@ -669,8 +750,18 @@ TEST(EngineExport, CommandWritesThePackage) {
     EXPECT_EQ(run(cmd, log), 2);
     EXPECT_NE(readText(log).find("--force"), std::string::npos) << readText(log);
     EXPECT_EQ(run(cmd + " --force", log), 0) << readText(log);
-    EXPECT_EQ(run(cmd + " --force --mode baked", log), 2);
-    EXPECT_NE(readText(log).find("baked mode is not built for the hlsl target"), std::string::npos) << readText(log);
+    // Baked: the cubes of the three frames, listed per frame; a target without baked mode
+    // is refused.
+    EXPECT_EQ(run(cmd + " --force --mode baked --cube-size 16", log), 0) << readText(log);
+    const nlohmann::json baked = nlohmann::json::parse(readText(dir / "glint_params.json"));
+    EXPECT_EQ(baked["mode"], "baked");
+    ASSERT_EQ(baked["frames"][2]["cube"].size(), 6u);
+    EXPECT_TRUE(fs::exists(dir / baked["frames"][2]["cube"][5].get<std::string>()));
+    EXPECT_EQ(readStoredImage(dir / "cubes" / "frame_0003_nz.png").width, 16);
+    std::string godot = cmd;
+    godot.replace(godot.find("--target hlsl"), 13, "--target godot");
+    EXPECT_EQ(run(godot + " --force --mode baked", log), 2);
+    EXPECT_NE(readText(log).find("baked mode is not built for the godot target"), std::string::npos) << readText(log);
     // No temporary folder left next to it.
     for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
         EXPECT_EQ(e.path().filename().string().find(".cli_package.tmp"), std::string::npos) << e.path();

@@ -200,11 +200,12 @@ private slots:
         QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
         QVERIFY(bytes(dir / "studio" / "glint_params.json") != params);
 
-        // What direct mode cannot export is refused with the reason, nothing written.
+        // What a target cannot export is refused with the reason, nothing written.
         dlg->setFolder(glint::test::qpath(dir / "baked"));
         dlg->setMode(QStringLiteral("baked"));
+        dlg->setTarget(QStringLiteral("blender"));
         QVERIFY(!dlg->exportPackage());
-        QVERIFY(dlg->lastError().contains(QStringLiteral("baked mode is not built for the hlsl target")));
+        QVERIFY(dlg->lastError().contains(QStringLiteral("baked mode is not built for the blender target")));
         QVERIFY(!fs::exists(dir / "baked"));
 
         // An unsaved edit: exported as shown, and the notice says the command differs.

@@ -3,6 +3,8 @@
 #include "glint/export/engine_export.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -11,12 +13,14 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "glint/bake/baker.hpp"
 #include "glint/bake/layer_masks.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
+#include "glint/math/cube.hpp"
 #include "glint/render/renderer.hpp"
 #include "package.hpp"
 #include "rule/highlight_rule_glsl.hpp"
@@ -198,19 +202,50 @@ RULE_FN vec3 glintToon(vec3 p, vec3 n, vec4 light, vec3 baseColor) {
     return baseColor * (sc + (vec3(lit.x, lit.y, lit.z) - sc) * k);
 }
 
-// The final colour: the highlight map put onto the toon diffuse in the sphere's map mode
-// (glintData[3].w: 0 add, 1 screen, 2 over).
-RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
-    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    vec3 toon = glintToon(p, n, light, baseColor);
-    vec4 map = glintHighlight(p, n, eye, light);
+// The highlight map (premultiplied RGBA) put onto the toon diffuse in the sphere's map
+// mode (glintData[3].w: 0 add, 1 screen, 2 over).
+RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
     vec3 m = vec3(map.x, map.y, map.z);
     int mode = int(glintData[3].w + 0.5f);
     if (mode == BLEND_ADD) return toon + m;
     if (mode == BLEND_SCREEN) return vec3(1.0f, 1.0f, 1.0f) - (vec3(1.0f, 1.0f, 1.0f) - toon) * (vec3(1.0f, 1.0f, 1.0f) - m);
     return toon * (1.0f - map.w) + m;
 }
+
+// The final colour: the highlight on the toon diffuse.
+RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
+    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
+    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlight(p, n, eye, light));
+}
 )GLSL";
+
+// Baked mode (GLSL and HLSL): the frame's cube map (GLINT_CUBE_SAMPLE) looked up with the
+// gamma-blended pseudonormal, and put onto the toon diffuse.
+constexpr const char* kBakedBody = R"GLSL(
+// ---- Baked mode: Glint's cube map of the frame ----
+// The highlight term at p: this frame's cube map (cubes/frame_NNNN_*.png) at the
+// gamma-blended pseudonormal. The eye is baked in (the exported frame's camera).
+RULE_FN vec4 glintBakedHighlight(vec3 p, vec3 n) {
+    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+    return GLINT_CUBE_SAMPLE(glintLookupDirection(p, n, origin, glintData[0].w));
+}
+
+RULE_FN vec3 glintBakedShade(vec3 p, vec3 n, vec4 light) {
+    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
+    return glintApplyMap(glintToon(p, n, light, baseColor), glintBakedHighlight(p, n));
+}
+)GLSL";
+
+constexpr const char* kGlslBakedPrelude = R"GLSL(uniform samplerCube glintCube;                // this frame's six faces: sRGB texture (GL_SRGB8_ALPHA8), linear filtering
+#define GLINT_CUBE_SAMPLE(d) texture(glintCube, d)
+)GLSL";
+
+constexpr const char* kHlslBakedPrelude = R"HLSL(#ifndef GLINT_INPUTS_DECLARED
+TextureCube<float4> glintCube : register(t1);    // this frame's six faces: an _SRGB format, linear filtering
+SamplerState glintCubeSampler : register(s1);
+#endif
+#define GLINT_CUBE_SAMPLE(d) glintCube.Sample(glintCubeSampler, d)
+)HLSL";
 
 namespace {
 
@@ -445,8 +480,10 @@ public class GlintHighlight : MonoBehaviour {
 void writeShaderFiles(export_detail::Package& pkg) {
     const bool glsl = pkg.options.target == ExportTarget::Glsl;
     const std::string shaderName = glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
+    const bool baked = pkg.options.mode == ExportMode::Baked;
     pkg.writeText(shaderName, exportShaderSource(glsl ? ShaderTarget::Glsl : ShaderTarget::Hlsl, pkg.layerCount(),
-                                                 pkg.maxOps, pkg.maskWidth, pkg.maskHeight));
+                                                 pkg.maxOps, pkg.maskWidth, pkg.maskHeight, baked));
+    if (baked) export_detail::writeBakedCubes(pkg, export_detail::CubeOrientation::OpenGl);
     std::ostringstream r;
     r << shaderName << "\n    The shader functions: glintOffset (du, dv from camera, light and O), the layer\n"
       << "    operations (inverseOp) and blend (blendLayer) of Glint's per-texel rule, glintSampleMask\n"
@@ -454,7 +491,12 @@ void writeShaderFiles(export_detail::Package& pkg) {
       << "    glintHighlight (the composed highlight, premultiplied RGBA), glintToon and glintShade.\n"
       << "    Inputs: glintMasks (glint_masks.png) and glintData (" << exportDataVec4Count(pkg.layerCount(), pkg.maxOps)
       << " float4s: one frame's \"data\" from glint_params.json).\n";
-    if (!glsl) {
+    if (baked)
+        r << "    Baked: glintBakedHighlight(p, n) and glintBakedShade(p, n, light) look up glintCube, the frame's\n"
+          << "    cube map (cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png: RGB the highlight on black, sRGB-encoded,\n"
+          << "    A its coverage; faces as glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i) takes them, row 0 the\n"
+          << "    file's top row), baked for the exported frame's camera; the shift is in the cube.\n";
+    if (!glsl && !baked) {   // the Unity wrapper does the direct lookup
         pkg.writeText("unity/GlintHighlight.shader", unityShader(exportDataVec4Count(pkg.layerCount(), pkg.maxOps)));
         pkg.writeText("unity/GlintHighlight.cs", kUnityScript);
         r << "unity/GlintHighlight.shader, unity/GlintHighlight.cs\n"
@@ -502,6 +544,73 @@ std::optional<ExportTarget> parseExportTarget(const std::string& name) {
         if (name == exportTargetName(t)) return t;
     return std::nullopt;
 }
+
+namespace export_detail {
+
+namespace {
+
+// Three.js's face k (px nx py ny pz nz) is Glint's face for -x mirrored left to right:
+// three.js's built-in cube lookups (scene.background, envMap) read direction d at
+// (-d.x, d.y, d.z), so face +X holds Glint's -X and every face is mirrored in its image
+// x (for +-Y and +-Z that is x itself; for +-X it is z, which a mirror in x keeps).
+// docs/engines/three.md shows it.
+CubeFace glintFaceFor(CubeFace threeFace) {
+    if (threeFace == CubeFace::PX) return CubeFace::NX;
+    if (threeFace == CubeFace::NX) return CubeFace::PX;
+    return threeFace;
+}
+
+std::uint8_t byte(double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); }
+
+}  // namespace
+
+// Baked mode: Glint's cube map of every frame (the frame's camera eye and light) as six
+// PNGs per frame, in OpenGL's orientation or three.js's. RGB: the premultiplied highlight
+// (how it looks on black), sRGB-encoded; A: its coverage (for the "over" map blend).
+void writeBakedCubes(Package& pkg, CubeOrientation orientation) {
+    const bool three = orientation == CubeOrientation::ThreeJs;
+    const int n = pkg.options.cubeSize;
+    if (n < 1 || n > 8192) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 8192"});
+    Baker baker;
+    for (std::size_t i = 0; i < pkg.frames.size(); ++i) {
+        const ExportFrame& f = pkg.frames[i];
+        SceneSpec scene;
+        scene.eye = f.camera.eye;
+        scene.light = f.light;
+        const CubeMapImage cube = baker.bakeCube(f.sphere, scene, n);
+        nlohmann::json names = nlohmann::json::array();
+        for (const CubeFace face : kCubeFaces) {
+            const RgbaImage src = cube.face(three ? glintFaceFor(face) : face);
+            std::vector<std::uint8_t> px(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const glm::vec4 v = src.pixel(three ? n - 1 - x : x, y);
+                    std::uint8_t* q = &px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)) * 4];
+                    for (int c = 0; c < 3; ++c) q[c] = byte(srgbEncode(static_cast<double>(v[c])));
+                    q[3] = byte(static_cast<double>(v[3]));
+                }
+            char name[64];
+            std::snprintf(name, sizeof name, "cubes/frame_%04d_%s.png", f.frame, std::string(faceToken(face)).c_str());
+            std::error_code ec;
+            std::filesystem::create_directories(pkg.dir / "cubes", ec);
+            writeDisplayImage(pkg.dir / name, n, n, px.data());
+            pkg.files.emplace_back(name);
+            names.push_back(name);
+        }
+        pkg.params["frames"][i]["cube"] = names;
+    }
+    pkg.params["cube"] = {{"size", n},
+                          {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
+                          {"orientation", three ? "three.js: px is Glint's -X face, nx Glint's +X face, py ny pz nz Glint's own, each "
+                                                  "mirrored left to right (three.js's CubeTexture lookups negate x)"
+                                                : "OpenGL: the faces as glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i) takes them, "
+                                                  "row 0 the file's top row (docs/layouts.md, faces)"},
+                          {"rgb", "premultiplied highlight, sRGB-encoded"},
+                          {"alpha", "coverage"}};
+}
+
+
+}  // namespace export_detail
 
 ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees) {
     const render::FrameInputs in = render::frameInputs(evaluated, fovYDegrees);
@@ -572,7 +681,7 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
     return d;
 }
 
-std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight) {
+std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight, bool baked) {
     std::ostringstream s;
     s << "// Glint highlight, direct lookup (glint export; docs/engines.md). Generated: do not edit.\n"
       << "// Model space: +Y up, the character faces +Z, u = 0.5 in front.\n"
@@ -583,11 +692,14 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
       << "#define GLINT_MASK_HEIGHT " << maskHeight << "\n";
     const std::string rule = render::detail::kHighlightRuleGlsl;
     if (target == ShaderTarget::Glsl) {
-        s << kGlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
-          << "\n// ---- Glint's lookup ----" << export_detail::kLookupBodyGlsl;
+        s << kGlslPrelude << (baked ? kGlslBakedPrelude : "")
+          << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
+          << "\n// ---- Glint's lookup ----" << export_detail::kLookupBodyGlsl << (baked ? kBakedBody : "");
     } else {
-        s << kHlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
-          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::kLookupBodyGlsl) << kHlslEpilogue;
+        s << kHlslPrelude << (baked ? kHlslBakedPrelude : "")
+          << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
+          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::kLookupBodyGlsl)
+          << (baked ? kBakedBody : "") << kHlslEpilogue;
     }
     return s.str();
 }
@@ -595,9 +707,9 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
 std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames, const EngineExportOptions& options,
                                           const fs::path& dir) {
     if (frames.empty()) throw InputError(problem("--frames", "no frames to export"));
-    if (options.mode == ExportMode::Baked && options.target != ExportTarget::Three)
+    if (options.mode == ExportMode::Baked && (options.target == ExportTarget::Godot || options.target == ExportTarget::Blender))
         throw InputError(problem("--mode", std::string("baked mode is not built for the ") +
-                                               exportTargetName(options.target) + " target (built: three)"));
+                                               exportTargetName(options.target) + " target (built: three, hlsl, glsl)"));
     const int height = options.maskHeight, width = 2 * options.maskHeight;
     std::error_code ec;
     if (fs::exists(dir, ec)) {

@@ -35,6 +35,14 @@ struct Package {
     void writeText(const std::filesystem::path& relative, const std::string& text);
 };
 
+// Baked mode: every frame's cube map (Baker::bakeCube with the frame's camera eye and
+// light, options.cubeSize) as cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png, listed in
+// params "frames"[i]["cube"] and described in params "cube". OpenGL: the faces as
+// glTexImage2D takes them (docs/layouts.md); ThreeJs: as three.js's built-in cube lookups
+// show them unmirrored (px holds Glint's -X, every face mirrored left to right).
+enum class CubeOrientation { OpenGl, ThreeJs };
+void writeBakedCubes(Package& package, CubeOrientation orientation);
+
 // The target writers: each adds its files and its README part.
 void writeGodotFiles(Package& package);
 void writeBlenderFiles(Package& package);

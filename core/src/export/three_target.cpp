@@ -69,15 +69,9 @@ void main() {
     vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
     vec3 b = glintLookupDirection(glintPosition, n, origin, glintData[0].w);
     vec4 map = texture(glintCube, vec3(-b.x, b.y, b.z));
-    vec3 m = map.xyz;
-    vec3 c = m;
-    if (!glintHighlightOnly) {
-        vec3 toon = glintToon(glintPosition, n, glintLight, vec3(glintData[3].x, glintData[3].y, glintData[3].z));
-        int mode = int(glintData[3].w + 0.5);
-        if (mode == BLEND_ADD) c = toon + m;
-        else if (mode == BLEND_SCREEN) c = vec3(1.0) - (vec3(1.0) - toon) * (vec3(1.0) - m);
-        else c = toon * (1.0 - map.w) + m;
-    }
+    vec3 c = map.xyz;
+    if (!glintHighlightOnly)
+        c = glintApplyMap(glintToon(glintPosition, n, glintLight, vec3(glintData[3].x, glintData[3].y, glintData[3].z)), map);
     glintFragColor = linearToOutputTexel(vec4(clamp(c, 0.0, 1.0), 1.0));
 }
 )GLSL";
@@ -122,61 +116,6 @@ std::string fragment(const Package& pkg, const char* what, const char* main) {
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
       << render::detail::kHighlightRuleGlsl << "\n// ---- Glint's lookup ----" << kLookupBodyGlsl << main;
     return s.str();
-}
-
-// Three.js's face k (px nx py ny pz nz) is Glint's face for -x mirrored left to right:
-// three.js's built-in cube lookups (scene.background, envMap) read direction d at
-// (-d.x, d.y, d.z), so face +X holds Glint's -X and every face is mirrored in its image
-// x (for +-Y and +-Z that is x itself; for +-X it is z, which a mirror in x keeps).
-// docs/engines/three.md shows it.
-CubeFace glintFaceFor(CubeFace threeFace) {
-    if (threeFace == CubeFace::PX) return CubeFace::NX;
-    if (threeFace == CubeFace::NX) return CubeFace::PX;
-    return threeFace;
-}
-
-std::uint8_t byte(double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); }
-
-// Baked mode: Glint's cube map of every frame (the frame's camera eye and light) as six
-// PNGs per frame in three.js's orientation. RGB: the premultiplied highlight (how it looks
-// on black), sRGB-encoded; A: its coverage (for the "over" map blend).
-void writeCubes(Package& pkg) {
-    const int n = pkg.options.cubeSize;
-    if (n < 1 || n > 8192) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 8192"});
-    Baker baker;
-    for (std::size_t i = 0; i < pkg.frames.size(); ++i) {
-        const ExportFrame& f = pkg.frames[i];
-        SceneSpec scene;
-        scene.eye = f.camera.eye;
-        scene.light = f.light;
-        const CubeMapImage cube = baker.bakeCube(f.sphere, scene, n);
-        nlohmann::json names = nlohmann::json::array();
-        for (const CubeFace face : kCubeFaces) {
-            const RgbaImage src = cube.face(glintFaceFor(face));
-            std::vector<std::uint8_t> px(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
-            for (int y = 0; y < n; ++y)
-                for (int x = 0; x < n; ++x) {
-                    const glm::vec4 v = src.pixel(n - 1 - x, y);
-                    std::uint8_t* q = &px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)) * 4];
-                    for (int c = 0; c < 3; ++c) q[c] = byte(srgbEncode(static_cast<double>(v[c])));
-                    q[3] = byte(static_cast<double>(v[3]));
-                }
-            char name[64];
-            std::snprintf(name, sizeof name, "cubes/frame_%04d_%s.png", f.frame, std::string(faceToken(face)).c_str());
-            std::error_code ec;
-            std::filesystem::create_directories(pkg.dir / "cubes", ec);
-            writeDisplayImage(pkg.dir / name, n, n, px.data());
-            pkg.files.emplace_back(name);
-            names.push_back(name);
-        }
-        pkg.params["frames"][i]["cube"] = names;
-    }
-    pkg.params["cube"] = {{"size", n},
-                          {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
-                          {"orientation", "three.js: px is Glint's -X face, nx Glint's +X face, py ny pz nz Glint's own, each "
-                                          "mirrored left to right (three.js's CubeTexture lookups negate x)"},
-                          {"rgb", "premultiplied highlight, sRGB-encoded"},
-                          {"alpha", "coverage"}};
 }
 
 // The module's JavaScript around the shaders.
@@ -420,7 +359,7 @@ export class GlintBakedMaterial extends THREE.ShaderMaterial {
 
 void writeThreeFiles(Package& pkg) {
     const bool baked = pkg.options.mode == ExportMode::Baked;
-    if (baked) writeCubes(pkg);
+    if (baked) writeBakedCubes(pkg, CubeOrientation::ThreeJs);
     std::ostringstream js;
     js << "// Glint highlight for three.js (glint export --target three, " << (pkg.options.mode == ExportMode::Baked ? "baked" : "direct")
        << " mode; docs/engines/three.md).\n// Generated: do not edit. Needs three.js (r170) as the module 'three'.\n"

@@ -86,7 +86,9 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
 // The shader include for a package with these sizes: the rule (kHighlightRuleGlsl) after
 // the target's prelude, then Glint's lookup functions. GLSL needs a #version 410 core (or
 // later) line before it.
-std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight);
+// `baked`: also glintCube and glintBakedHighlight / glintBakedShade (--mode baked).
+std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight,
+                               bool baked = false);
 
 // Writes the package into `dir` (docs/engines.md): masks/layer_NN.png, glint_masks.png,
 // glint_params.json, README.txt and the target's own files (glint_highlight.glsl or
