@@ -413,24 +413,25 @@ GLuint buildMeshProgram(const std::string& version, const std::string& fragment,
 }
 
 
-// The fragment main of the mesh programs: p and n model-local (model = world here), the
-// normal flipped on back faces as Glint's renderer does, the frame's eye and light.
-std::string glslMeshMain(const glm::dvec3& eye, const Light& light) {
+// The fragment main of the mesh programs in GLSL or HLSL: p and n model-local (model =
+// world here), the normal flipped on back faces as Glint's renderer does, then `call` (an
+// expression of p and n giving the highlight, premultiplied RGBA) as the colour.
+std::string meshMain(bool hlsl, const std::string& call) {
     std::ostringstream s;
-    s << "layout(location = 0) in vec3 vPos;\nlayout(location = 1) in vec3 vNormal;\nlayout(location = 0) out vec4 fragColor;\n"
-      << "void main() {\n    vec3 n = normalize(vNormal);\n    if (!gl_FrontFacing) n = -n;\n"
-      << "    vec4 h = glintHighlight(vPos, n, " << vec3Text(eye, "vec3") << ", " << lightText(light, "vec4") << ");\n"
-      << "    fragColor = vec4(h.x, h.y, h.z, 1.0);\n}\n";
+    if (hlsl)
+        s << "float4 main(float4 position : SV_Position, float3 p : TEXCOORD0, float3 nIn : TEXCOORD1, bool front : SV_IsFrontFace) : SV_Target {\n"
+          << "    float3 n = normalize(nIn);\n    if (!front) n = -n;\n"
+          << "    float4 h = " << call << ";\n    return float4(h.x, h.y, h.z, 1.0);\n}\n";
+    else
+        s << "layout(location = 0) in vec3 vPos;\nlayout(location = 1) in vec3 vNormal;\nlayout(location = 0) out vec4 fragColor;\n"
+          << "void main() {\n    vec3 p = vPos;\n    vec3 n = normalize(vNormal);\n    if (!gl_FrontFacing) n = -n;\n"
+          << "    vec4 h = " << call << ";\n    fragColor = vec4(h.x, h.y, h.z, 1.0);\n}\n";
     return s.str();
 }
 
-std::string hlslMeshMain(const glm::dvec3& eye, const Light& light) {
-    std::ostringstream s;
-    s << "float4 main(float4 position : SV_Position, float3 p : TEXCOORD0, float3 nIn : TEXCOORD1, bool front : SV_IsFrontFace) : SV_Target {\n"
-      << "    float3 n = normalize(nIn);\n    if (!front) n = -n;\n"
-      << "    float4 h = glintHighlight(p, n, " << vec3Text(eye, "float3") << ", " << lightText(light, "float4") << ");\n"
-      << "    return float4(h.x, h.y, h.z, 1.0);\n}\n";
-    return s.str();
+// The direct lookup's call for a frame's eye and light.
+std::string directCall(bool hlsl, const glm::dvec3& eye, const Light& light) {
+    return "glintHighlight(p, n, " + vec3Text(eye, hlsl ? "float3" : "vec3") + ", " + lightText(light, hlsl ? "float4" : "vec4") + ")";
 }
 
 glm::dvec3 jsonVec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
@@ -485,12 +486,12 @@ TEST(EngineExport, ShotsOnTheHairMatchGlintRender) {
                 const std::string name = target + " " + kShotNames[k] + (flipped ? " (du flipped)" : "");
                 GLuint program = 0;
                 if (hlsl) {
-                    const std::string glsl = hlslToGlsl(text + hlslMeshMain(eye, light), dir / target,
+                    const std::string glsl = hlslToGlsl(text + meshMain(true, directCall(true, eye, light)), dir / target,
                                                         std::string("shot_") + kShotNames[k] + (flipped ? "_wrong" : ""));
                     ASSERT_FALSE(glsl.empty());
                     program = buildMeshProgram("#version 450 core", glsl, name);
                 } else {
-                    program = buildMeshProgram("#version 410 core", "#version 410 core\n" + text + glslMeshMain(eye, light), name);
+                    program = buildMeshProgram("#version 410 core", "#version 410 core\n" + text + meshMain(false, directCall(false, eye, light)), name);
                 }
                 ASSERT_NE(program, 0u);
                 const std::vector<float> got = gpu.draw(program, viewProjection(f["camera"], bounds),
@@ -544,22 +545,14 @@ TEST(EngineExport, BakedShotsOnTheHairMatchGlintRender) {
         ASSERT_NE(shader.find("glintBakedHighlight"), std::string::npos);
         const nlohmann::json params = nlohmann::json::parse(readText(pkg / "glint_params.json"));
         ASSERT_EQ(params["mode"], "baked");
-        std::ostringstream mainText;
-        if (hlsl)
-            mainText << "float4 main(float4 position : SV_Position, float3 p : TEXCOORD0, float3 nIn : TEXCOORD1, bool front : SV_IsFrontFace) : SV_Target {\n"
-                     << "    float3 n = normalize(nIn);\n    if (!front) n = -n;\n"
-                     << "    float4 h = glintBakedHighlight(p, n);\n    return float4(h.x, h.y, h.z, 1.0);\n}\n";
-        else
-            mainText << "layout(location = 0) in vec3 vPos;\nlayout(location = 1) in vec3 vNormal;\nlayout(location = 0) out vec4 fragColor;\n"
-                     << "void main() {\n    vec3 n = normalize(vNormal);\n    if (!gl_FrontFacing) n = -n;\n"
-                     << "    vec4 h = glintBakedHighlight(vPos, n);\n    fragColor = vec4(h.x, h.y, h.z, 1.0);\n}\n";
+        const std::string mainText = meshMain(hlsl, "glintBakedHighlight(p, n)");
         GLuint program = 0;
         if (hlsl) {
-            const std::string glsl = hlslToGlsl(shader + mainText.str(), dir / target, "baked");
+            const std::string glsl = hlslToGlsl(shader + mainText, dir / target, "baked");
             ASSERT_FALSE(glsl.empty());
             program = buildMeshProgram("#version 450 core", glsl, "baked HLSL");
         } else {
-            program = buildMeshProgram("#version 410 core", "#version 410 core\n" + shader + mainText.str(), "baked GLSL");
+            program = buildMeshProgram("#version 410 core", "#version 410 core\n" + shader + mainText, "baked GLSL");
         }
         ASSERT_NE(program, 0u);
         int wrongFailed = 0;
