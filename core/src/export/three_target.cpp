@@ -269,16 +269,17 @@ export function applyGlintShot(pkg, frame, { camera, light, object }) {
     return f;
 }
 
-// Glint's highlight on a mesh: toon diffuse + highlight (glintShade) by default, the
-// highlight term alone with `highlightOnly = true`. Call updateGlintMaterial every frame.
-export class GlintHighlightMaterial extends THREE.ShaderMaterial {
-    constructor(pkg, { highlightOnly = false } = {}) {
+// What both materials share: the package's shaders, two-sided, its uniforms (the masks,
+// frame 0's data block, the eye, the light, the highlight-only switch) and `extra` ones.
+class GlintMaterialBase extends THREE.ShaderMaterial {
+    constructor(pkg, fragmentShader, highlightOnly, extra) {
         super({
             glslVersion: THREE.GLSL3,
             vertexShader: glintVertexShader,
-            fragmentShader: glintFragmentShader,
+            fragmentShader,
             side: THREE.DoubleSide,
             uniforms: {
+                ...extra,
                 glintMasks: { value: pkg.masks },
                 glintData: { value: new Float32Array(pkg.frames[0].data) },
                 glintEye: { value: new THREE.Vector3(0, 0, 5) },
@@ -292,6 +293,15 @@ export class GlintHighlightMaterial extends THREE.ShaderMaterial {
     set highlightOnly(v) { this.uniforms.glintHighlightOnly.value = !!v; }
     update(args) { return updateGlintMaterial(this, args); }
 }
+
+// Glint's highlight on a mesh: toon diffuse + highlight (glintShade) by default, the
+// highlight term alone with `highlightOnly = true`. Call updateGlintMaterial every frame.
+export class GlintHighlightMaterial extends GlintMaterialBase {
+    constructor(pkg, { highlightOnly = false } = {}) {
+        super(pkg, glintFragmentShader, highlightOnly, {});
+    }
+}
+
 )JS";
 
 // Direct packages load no cubes.
@@ -331,27 +341,10 @@ export function glintCubeTexture(pkg, frame) {
 // the cube's value alone. The cubes were baked for the exported cameras: they hold for a
 // shot whose camera stays as exported. Call updateGlintMaterial every frame (it picks the
 // frame's cube and data block, and the light for the toon diffuse).
-export class GlintBakedMaterial extends THREE.ShaderMaterial {
+export class GlintBakedMaterial extends GlintMaterialBase {
     constructor(pkg, { highlightOnly = false } = {}) {
-        super({
-            glslVersion: THREE.GLSL3,
-            vertexShader: glintVertexShader,
-            fragmentShader: glintBakedFragmentShader,
-            side: THREE.DoubleSide,
-            uniforms: {
-                glintCube: { value: pkg.cubes[0] },
-                glintMasks: { value: pkg.masks },
-                glintData: { value: new Float32Array(pkg.frames[0].data) },
-                glintEye: { value: new THREE.Vector3(0, 0, 5) },
-                glintLight: { value: new THREE.Vector4(0, -1, -1, 0) },
-                glintHighlightOnly: { value: highlightOnly },
-            },
-        });
-        this.glintPackage = pkg;
+        super(pkg, glintBakedFragmentShader, highlightOnly, { glintCube: { value: pkg.cubes[0] } });
     }
-    get highlightOnly() { return this.uniforms.glintHighlightOnly.value; }
-    set highlightOnly(v) { this.uniforms.glintHighlightOnly.value = !!v; }
-    update(args) { return updateGlintMaterial(this, args); }
 }
 )JS";
 
