@@ -308,12 +308,6 @@ Fixture angelRing() {
     return f;
 }
 
-std::vector<std::size_t> exportedLayers(const SphereSpec& s) {
-    std::vector<std::size_t> out;
-    for (std::size_t i = 0; i < s.layers.size(); ++i) out.push_back(i);
-    return out;
-}
-
 TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
     requireTool("glslangValidator");
     requireTool("spirv-cross");
@@ -385,7 +379,7 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
     ASSERT_NE(at, std::string::npos);
     shader.replace(at, good.size(), "float du = -(");
     gpu.loadMasks(dir / "glint_masks.png");
-    const std::vector<float> data = exportFrameData(fx.frames[0].sphere, fx.frames[0].shading, exportedLayers(fx.frames[0].sphere), 2);
+    const std::vector<float> data = nlohmann::json::parse(readText(dir / "glint_params.json"))["frames"][0]["data"].get<std::vector<float>>();
     int failed = 0;
     for (const View& v : fx.views) {
         const std::string glsl = hlslToGlsl(shader + hlslMain(v, fx.centre), dir, "wrong_" + v.name);

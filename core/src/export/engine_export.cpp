@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -32,7 +33,7 @@ namespace glint {
 namespace {
 
 constexpr int kGlobalVec4s = 4;
-constexpr int kLayerHeaderVec4s = 3;
+constexpr int kLayerHeaderVec4s = 4;
 constexpr int kVec4sPerOp = 3;
 
 // Between the target's prelude and the rule: the data block and the mask atlas.
@@ -82,15 +83,29 @@ RULE_FN vec3 glintLightVector(vec4 light, vec3 origin) {
     return light.w > 0.5f ? l - origin : -l;
 }
 
-// (du, dv) of one layer: w = (alpha_view, alpha_light, beta_view, beta_light),
-// limits = (dv_min, dv_max); eye, light and origin in model space (computeOffset).
-RULE_FN vec2 glintOffset(vec4 w, vec2 limits, vec3 eye, vec4 light, vec3 origin) {
-    vec2 ve = glintAngles(eye - origin);
-    vec2 li = glintAngles(glintLightVector(light, origin));
+// (du, dv) of one layer from the angles of the view (ve) and light (li) vectors:
+// w = (alpha_view, alpha_light, beta_view, beta_light), limits = (dv_min, dv_max).
+RULE_FN vec2 glintShift(vec4 w, vec2 limits, vec2 ve, vec2 li) {
     float du = (w.x * ve.x + w.y * li.x) / (2.0f * GLINT_PI);
     float dv = (w.z * ve.y + w.w * li.y) / GLINT_PI;
     dv = max(limits.x, min(dv, limits.y));
     return vec2(du, dv);
+}
+
+// (du, dv) of one layer; eye, light and origin in model space (computeOffset).
+RULE_FN vec2 glintOffset(vec4 w, vec2 limits, vec3 eye, vec4 light, vec3 origin) {
+    return glintShift(w, limits, glintAngles(eye - origin), glintAngles(glintLightVector(light, origin)));
+}
+
+// The frame's view and light angles: (azimuth, elevation) of e - O, then of the light
+// vector; eye and light in model space. The same for every pixel of a frame, so a vertex
+// stage (or the host) can compute them once and pass them on, flat, to the ...Angles
+// functions below: the fragments then compute no du, dv of their own.
+RULE_FN vec4 glintFrameAngles(vec3 eye, vec4 light) {
+    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+    vec2 ve = glintAngles(eye - origin);
+    vec2 li = glintAngles(glintLightVector(light, origin));
+    return vec4(ve.x, ve.y, li.x, li.y);
 }
 
 // Texture space of a direction: u = 0.5 + atan2(d.x, d.z) / 2pi (front +Z at 0.5),
@@ -142,18 +157,32 @@ RULE_FN float glintSampleMask(int layer, vec2 uv) {
 }
 
 // The layers composed onto transparent black at (u, v) (premultiplied RGBA), each shifted
-// by its (du, dv) for this eye and light and taken back through its operations.
-RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+// by its (du, dv) for the frame's angles (glintFrameAngles) and taken back through its
+// operations. A package
+// whose layers have no operations (GLINT_MAX_OPS 0) is written without the operations
+// loop (the lines between the GLINT_OPERATIONS markers): software rasterizers run a
+// loop's body at least once, masked, even when no pixel iterates.
+RULE_FN vec4 glintComposeLayersAngles(vec2 uv, vec4 angles) {
+    vec2 ve = vec2(angles.x, angles.y);
+    vec2 li = vec2(angles.z, angles.w);
     vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     for (int i = 0; i < GLINT_LAYERS; ++i) {
-        int base = 4 + i * (3 + 3 * GLINT_MAX_OPS);
+        int base = 4 + i * (4 + 3 * GLINT_MAX_OPS);
         vec4 head = glintData[base + 1];
-        vec2 shift = glintOffset(glintData[base], vec2(head.x, head.y), eye, light, origin);
+        vec2 shift = glintShift(glintData[base], vec2(head.x, head.y), ve, li);
+        // Outside the layer's reach (where its mask, shifted and through its operations,
+        // can be non-zero: u centre, u half-width, v min, v max at zero shift) it adds
+        // nothing: skip the operations and the mask taps.
+        vec4 reach = glintData[base + 3];
+        float ru = uv.x - shift.x - reach.x;
+        ru = ru - floor(ru + 0.5f);
+        float rv = uv.y - shift.y;
+        if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) continue;
         vec2 q = uv;
+        // GLINT_OPERATIONS_BEGIN
         bool keep = true;
         for (int k = int(head.w + 0.5f) - 1; k >= 0; --k) {
-            int t = base + 3 + 3 * k;
+            int t = base + 4 + 3 * k;
             vec4 a = glintData[t];
             int kind = int(glintData[t + 2].x + 0.5f);
             if (kind != OP_TRANSLATE) {
@@ -169,6 +198,7 @@ RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
             q = vec2(r.x, r.y);
         }
         if (!keep) continue;
+        // GLINT_OPERATIONS_END
         float m = glintSampleMask(i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
         if (!(m > 0.0f)) continue;
         vec4 c = glintData[base + 2];
@@ -177,11 +207,19 @@ RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
     return o;
 }
 
+RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
+    return glintComposeLayersAngles(uv, glintFrameAngles(eye, light));
+}
+
 // The highlight term at surface point p (model space) with unit normal n.
-RULE_FN vec4 glintHighlight(vec3 p, vec3 n, vec3 eye, vec4 light) {
+RULE_FN vec4 glintHighlightAngles(vec3 p, vec3 n, vec4 angles) {
     vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
     vec3 d = glintLookupDirection(p, n, origin, glintData[0].w);
-    return glintComposeLayers(glintUv(d), eye, light);
+    return glintComposeLayersAngles(glintUv(d), angles);
+}
+
+RULE_FN vec4 glintHighlight(vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintHighlightAngles(p, n, glintFrameAngles(eye, light));
 }
 
 RULE_FN float glintSmoothstep(float e0, float e1, float x) {
@@ -213,11 +251,24 @@ RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
 }
 
 // The final colour: the highlight on the toon diffuse.
-RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
+RULE_FN vec3 glintShadeAngles(vec3 p, vec3 n, vec4 angles, vec4 light) {
     vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlight(p, n, eye, light));
+    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlightAngles(p, n, angles));
+}
+
+RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintShadeAngles(p, n, glintFrameAngles(eye, light), light);
 }
 )GLSL";
+
+std::string export_detail::lookupBody(int maxOps) {
+    std::string body = kLookupBodyGlsl;
+    if (maxOps > 0) return body;
+    const std::string begin = "        // GLINT_OPERATIONS_BEGIN\n", end = "        // GLINT_OPERATIONS_END\n";
+    const std::size_t a = body.find(begin), b = body.find(end);
+    if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup body: no operations markers");
+    return body.erase(a, b + end.size() - a);
+}
 
 // Baked mode (GLSL and HLSL): the frame's cube map (GLINT_CUBE_SAMPLE) looked up with the
 // gamma-blended pseudonormal, and put onto the toon diffuse.
@@ -366,7 +417,7 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r) m.push_back(f.model[c][r]);
         fr["model_matrix"] = m;
-        fr["data"] = exportFrameData(f.sphere, f.shading, pkg.layers, pkg.maxOps);
+        fr["data"] = exportFrameData(f.sphere, f.shading, pkg.layers, pkg.maxOps, pkg.extents);
         jf.push_back(fr);
     }
     j["frames"] = jf;
@@ -644,12 +695,18 @@ void export_detail::Package::writeText(const fs::path& relative, const std::stri
     files.push_back(relative);
 }
 
+UvBox exportMaskExtent(const MaskRaster& mask, int width, int height) {
+    const double mu = 2.0 / width, mv = 2.0 / height;   // bilinear reach, and then some
+    return {mask.uMin - mu, mask.uMax + mu, mask.vMin - mv, mask.vMax + mv};
+}
+
 int exportDataVec4Count(int layerCount, int maxOps) {
     return kGlobalVec4s + layerCount * (kLayerHeaderVec4s + kVec4sPerOp * maxOps);
 }
 
 std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& shading,
-                                   const std::vector<std::size_t>& layers, int maxOps) {
+                                   const std::vector<std::size_t>& layers, int maxOps, const std::vector<UvBox>& extents) {
+    if (extents.size() != layers.size()) throw std::logic_error("exportFrameData: one mask extent per layer");
     const int count = exportDataVec4Count(static_cast<int>(layers.size()), maxOps);
     std::vector<float> d(static_cast<std::size_t>(count) * 4, 0.0f);
     const ToonParams& t = shading.toon;
@@ -670,6 +727,11 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
         put(d, base + 1, m.dvMin, m.dvMax, static_cast<double>(static_cast<int>(l.blend)), static_cast<double>(ops.size()));
         const glm::dvec3 c = l.color * l.intensity;
         put(d, base + 2, c.x, c.y, c.z, 0.0);
+        // The layer's reach at zero shift (at shift s it is this plus s: the pivots travel
+        // with the shift), as the renderer's layerReaches bounds it.
+        const UvBox reach = ops.empty() ? extents[i] : forwardBox(ops, extents[i]);
+        const double half = 0.5 * (reach.uMax - reach.uMin);
+        put(d, base + 3, 0.5 * (reach.uMin + reach.uMax), half < 0.5 ? half : 1.0, reach.vMin, reach.vMax);
         for (std::size_t k = 0; k < ops.size(); ++k) {
             const std::size_t at = base + kLayerHeaderVec4s + kVec4sPerOp * k;
             const ResolvedOp& op = ops[k];
@@ -694,11 +756,11 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
     if (target == ShaderTarget::Glsl) {
         s << kGlslPrelude << (baked ? kGlslBakedPrelude : "")
           << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
-          << "\n// ---- Glint's lookup ----" << export_detail::kLookupBodyGlsl << (baked ? kBakedBody : "");
+          << "\n// ---- Glint's lookup ----" << export_detail::lookupBody(maxOps) << (baked ? kBakedBody : "");
     } else {
         s << kHlslPrelude << (baked ? kHlslBakedPrelude : "")
           << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
-          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::kLookupBodyGlsl)
+          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::lookupBody(maxOps))
           << (baked ? kBakedBody : "") << kHlslEpilogue;
     }
     return s.str();
@@ -724,7 +786,7 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
     const std::vector<PreparedLayer> prepared = cache.prepare(frames.front().sphere, scene, height);
     std::vector<std::size_t> layers;
     std::vector<MaskRaster> masks;
-    int maxOps = 1;
+    int maxOps = 0;   // 0: no layer has operations in any frame (the shaders have no operations loop)
     for (const PreparedLayer& p : prepared) {
         const LayerSpec& l = frames.front().sphere.layers[p.layer];
         if (!p.shifted && options.mode == ExportMode::Direct)
@@ -758,7 +820,8 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
     fs::remove_all(tmp, ec);
     if (!fs::create_directories(tmp / "masks", ec))
         throw RuntimeFailure("cannot create " + (tmp / "masks").string() + ": " + ec.message());
-    export_detail::Package pkg{options, frames, layers, maxOps, width, height, {}, tmp, {}, {}};
+    export_detail::Package pkg{options, frames, layers, maxOps, width, height, {}, tmp, {}, {}, {}};
+    for (const MaskRaster& m : masks) pkg.extents.push_back(exportMaskExtent(m, width, height));
     try {
         ImageWriteOptions png;
         png.format = ImageFormat::Png;

@@ -88,7 +88,7 @@ std::string shaderSource(const Package& pkg) {
       << "vec4 glintDataAt(int i) { return texelFetch(glint_data, ivec2(i, 0), 0); }\n"
       << "float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }\n\n"
       << "// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
-      << godotText(render::detail::kHighlightRuleGlsl) << "\n// ---- Glint's lookup ----" << godotText(kLookupBodyGlsl)
+      << godotText(render::detail::kHighlightRuleGlsl) << "\n// ---- Glint's lookup ----" << godotText(lookupBody(pkg.maxOps))
       << R"GD(
 // ---- Godot's entry points ----
 void vertex() {

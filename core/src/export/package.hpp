@@ -18,6 +18,10 @@ namespace glint::export_detail {
 // suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL): engine_export.cpp.
 extern const char* const kLookupBodyGlsl;
 
+// kLookupBodyGlsl for a package whose layers hold at most `maxOps` operations: with 0,
+// without the operations loop (the lines between its GLINT_OPERATIONS markers).
+std::string lookupBody(int maxOps);
+
 // One package while it is written: everything a target's writer needs.
 struct Package {
     const EngineExportOptions& options;
@@ -29,6 +33,7 @@ struct Package {
     std::filesystem::path dir;                // the (temporary) folder being written
     std::vector<std::filesystem::path> files;  // written so far, relative to dir
     std::string readme;                       // the target's part of README.txt
+    std::vector<UvBox> extents;               // per exported layer: exportMaskExtent of its mask
 
     int layerCount() const { return static_cast<int>(layers.size()); }
     // Writes dir / relative (parent folders created) and lists it; throws RuntimeFailure.

@@ -114,7 +114,7 @@ std::string fragment(const Package& pkg, const char* what, const char* main) {
     s << "// Glint highlight, " << what << " (glint export --target three). Generated: do not edit.\n"
       << defines(pkg) << kWebGl2Prelude
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
-      << render::detail::kHighlightRuleGlsl << "\n// ---- Glint's lookup ----" << kLookupBodyGlsl << main;
+      << render::detail::kHighlightRuleGlsl << "\n// ---- Glint's lookup ----" << lookupBody(pkg.maxOps) << main;
     return s.str();
 }
 

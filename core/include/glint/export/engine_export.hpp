@@ -16,7 +16,9 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "glint/bake/layer_ops.hpp"
 #include "glint/bake/spec.hpp"
+#include "glint/shape/mask.hpp"
 
 namespace glint {
 
@@ -75,13 +77,19 @@ struct EngineExportOptions {
 };
 
 // The data block the shader reads (glintData, float4s): 4 global vec4s, then per layer
-// 3 + 3 * maxOps (see glint_highlight.* and docs/engines.md, "The data block").
+// 4 + 3 * maxOps (maxOps may be 0; see glint_highlight.* and docs/engines.md, "The data block").
 int exportDataVec4Count(int layerCount, int maxOps);
 
+// Where a layer's exported mask (width x height texels) can be non-zero when sampled
+// bilinearly: its extent (MaskRaster::uMin ... vMax) widened by two texels.
+UvBox exportMaskExtent(const MaskRaster& mask, int width, int height);
+
 // The data block of one frame, flattened (exportDataVec4Count * 4 floats). `layers` are
-// the indices in sphere.layers that the package exports, in order.
+// the indices in sphere.layers that the package exports, in order; `extents` their masks'
+// exportMaskExtent, from which each layer's reach through its operations is written.
 std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& shading,
-                                   const std::vector<std::size_t>& layers, int maxOps);
+                                   const std::vector<std::size_t>& layers, int maxOps,
+                                   const std::vector<UvBox>& extents);
 
 // The shader include for a package with these sizes: the rule (kHighlightRuleGlsl) after
 // the target's prelude, then Glint's lookup functions. GLSL needs a #version 410 core (or
