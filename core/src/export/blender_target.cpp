@@ -786,6 +786,9 @@ if __name__ == "__main__":
 }  // namespace
 
 void writeBlenderFiles(Package& pkg) {
+    if (pkg.options.mode == ExportMode::Baked)
+        throw InputError(Diagnostic{"", "--mode", std::string("baked mode is not built for the ") +
+                                                      exportTargetName(pkg.options.target) + " target (built: three, hlsl, glsl)"});
     std::string data = scriptData(pkg).dump();
     // Inside a Python r'''...''' string: no quote can close it early (JSON's own escape).
     std::string safe;

@@ -769,9 +769,6 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
 std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames, const EngineExportOptions& options,
                                           const fs::path& dir) {
     if (frames.empty()) throw InputError(problem("--frames", "no frames to export"));
-    if (options.mode == ExportMode::Baked && (options.target == ExportTarget::Godot || options.target == ExportTarget::Blender))
-        throw InputError(problem("--mode", std::string("baked mode is not built for the ") +
-                                               exportTargetName(options.target) + " target (built: three, hlsl, glsl)"));
     const int height = options.maskHeight, width = 2 * options.maskHeight;
     std::error_code ec;
     if (fs::exists(dir, ec)) {

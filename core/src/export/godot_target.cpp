@@ -474,6 +474,9 @@ std::string readFile(const fs::path& p) {
 }  // namespace
 
 void writeGodotFiles(Package& pkg) {
+    if (pkg.options.mode == ExportMode::Baked)
+        throw InputError(Diagnostic{"", "--mode", std::string("baked mode is not built for the ") +
+                                                      exportTargetName(pkg.options.target) + " target (built: three, hlsl, glsl)"});
     pkg.writeText("glint_highlight.shader", shaderSource(pkg));
     pkg.writeText("glint_material.tres", kMaterial);
     pkg.writeText("glint_highlight.gd", kHighlightScript);
