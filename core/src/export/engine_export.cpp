@@ -272,7 +272,7 @@ std::string export_detail::lookupBody(int maxOps) {
 
 // Baked mode (GLSL and HLSL): the frame's cube map (GLINT_CUBE_SAMPLE) looked up with the
 // gamma-blended pseudonormal, and put onto the toon diffuse.
-constexpr const char* kBakedBody = R"GLSL(
+const char* const export_detail::kBakedBodyGlsl = R"GLSL(
 // ---- Baked mode: Glint's cube map of the frame ----
 // The highlight term at p: this frame's cube map (cubes/frame_NNNN_*.png) at the
 // gamma-blended pseudonormal. The eye is baked in (the exported frame's camera).
@@ -756,12 +756,12 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
     if (target == ShaderTarget::Glsl) {
         s << kGlslPrelude << (baked ? kGlslBakedPrelude : "")
           << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
-          << "\n// ---- Glint's lookup ----" << export_detail::lookupBody(maxOps) << (baked ? kBakedBody : "");
+          << "\n// ---- Glint's lookup ----" << export_detail::lookupBody(maxOps) << (baked ? export_detail::kBakedBodyGlsl : "");
     } else {
         s << kHlslPrelude << (baked ? kHlslBakedPrelude : "")
           << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
           << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::lookupBody(maxOps))
-          << (baked ? kBakedBody : "") << kHlslEpilogue;
+          << (baked ? export_detail::kBakedBodyGlsl : "") << kHlslEpilogue;
     }
     return s.str();
 }

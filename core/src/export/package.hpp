@@ -18,6 +18,10 @@ namespace glint::export_detail {
 // suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL): engine_export.cpp.
 extern const char* const kLookupBodyGlsl;
 
+// Baked mode's lookup (glintBakedHighlight, glintBakedShade), after kLookupBodyGlsl: the
+// frame's cube map read through GLINT_CUBE_SAMPLE(direction), which the target defines.
+extern const char* const kBakedBodyGlsl;
+
 // kLookupBodyGlsl for a package whose layers hold at most `maxOps` operations: with 0,
 // without the operations loop (the lines between its GLINT_OPERATIONS markers).
 std::string lookupBody(int maxOps);
