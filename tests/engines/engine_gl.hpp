@@ -134,8 +134,10 @@ inline void bindGlintInputs(GLuint program, GLuint masks, GLuint ubo, const std:
     glBindTexture(GL_TEXTURE_2D, masks);
 }
 
-// Points every samplerCube uniform of `program` (in use) at texture unit 1.
-inline void bindCubeSamplers(GLuint program) {
+// Points every sampler uniform of `program` (in use) that `pick(name, type)` chooses at
+// texture unit `unit`, whatever names the compiler (or spirv-cross) gave them.
+template <typename Pick>
+void pointSamplers(GLuint program, Pick pick, GLint unit) {
     GLint count = 0;
     glGetProgramiv(program, GL_ACTIVE_UNIFORMS, &count);
     for (GLint i = 0; i < count; ++i) {
@@ -143,8 +145,13 @@ inline void bindCubeSamplers(GLuint program) {
         GLint size = 0;
         GLenum type = 0;
         glGetActiveUniform(program, static_cast<GLuint>(i), sizeof name, nullptr, &size, &type, name);
-        if (type == GL_SAMPLER_CUBE) glUniform1i(glGetUniformLocation(program, name), 1);
+        if (pick(std::string(name), type)) glUniform1i(glGetUniformLocation(program, name), unit);
     }
+}
+
+// Points every samplerCube uniform of `program` (in use) at texture unit 1.
+inline void bindCubeSamplers(GLuint program) {
+    pointSamplers(program, [](const std::string&, GLenum type) { return type == GL_SAMPLER_CUBE; }, 1);
 }
 
 // The package's shaders rasterising a mesh as Glint's renderer does (glint/render: the

@@ -141,7 +141,8 @@ std::string glslMain(const View& v, const glm::dvec3& centre) {
     return s.str();
 }
 
-std::string hlslMain(const View& v, const glm::dvec3& centre) {
+// `call`: the float4 the pixel shows, from p and n; empty: glintHighlight for the view.
+std::string hlslMain(const View& v, const glm::dvec3& centre, const std::string& call = "") {
     const Basis b = basisFor(v.eye, centre);
     std::ostringstream s;
     s << "float4 main(float4 position : SV_Position, float2 screen : TEXCOORD0) : SV_Target {\n"
@@ -150,7 +151,9 @@ std::string hlslMain(const View& v, const glm::dvec3& centre) {
       << "    float3 n = screen.x * " << vec3Text(b.right, "float3") << " + screen.y * " << vec3Text(b.up, "float3")
       << " + sqrt(1.0 - r2) * " << vec3Text(b.back, "float3") << ";\n"
       << "    float3 p = " << vec3Text(centre, "float3") << " + n;\n"
-      << "    float4 h = glintHighlight(p, n, " << vec3Text(v.eye, "float3") << ", " << lightText(v.light, "float4") << ");\n"
+      << "    float4 h = "
+      << (call.empty() ? "glintHighlight(p, n, " + vec3Text(v.eye, "float3") + ", " + lightText(v.light, "float4") + ")" : call)
+      << ";\n"
       << "    return float4(h.x, h.y, h.z, 1.0);\n"
       << "}\n";
     return s.str();
@@ -360,6 +363,93 @@ TEST(EngineExport, GlslAndHlslMatchGlintsDirectLookup) {
             glDeleteProgram(program);
         }
     }
+}
+
+// Unreal's Custom node (docs/engines.md, "Unreal"): unreal/GlintHighlight.ush and the
+// node's Code in a stand-in for the function Unreal's material compiler writes around it
+// (the inputs as parameters, each Texture Object as a Texture2D and its SamplerState),
+// compiled as HLSL and drawn; the data block comes from unreal/glint_data.exr, one row per
+// exported frame, chosen by the node's Frame input. Each row against Glint's own lookup of
+// its frame. Not a test in Unreal (which does not run here).
+TEST(EngineExport, UnrealCustomNodeMatchesGlintsDirectLookup) {
+    requireTool("glslangValidator");
+    requireTool("spirv-cross");
+    const Fixture fx = angelRing();
+    const fs::path dir = scratch("angel_unreal");
+    EngineExportOptions options;
+    options.target = ExportTarget::Hlsl;
+    options.maskHeight = kMaskHeight;
+    exportEnginePackage(fx.frames, options, dir);
+    const std::string include = readText(dir / "unreal" / "GlintHighlight.ush");
+    const std::string code = readText(dir / "unreal" / "GlintCustomNode.hlsl");
+    ASSERT_FALSE(include.empty());
+    ASSERT_FALSE(code.empty());
+    // The data texture holds exactly the frames' data blocks, in order.
+    const nlohmann::json params = nlohmann::json::parse(readText(dir / "glint_params.json"));
+    const StoredImage table = readStoredImage(dir / "unreal" / "glint_data.exr");
+    ASSERT_EQ(table.channels, 4);
+    ASSERT_EQ(table.width, params["data_vec4s"].get<int>());
+    ASSERT_EQ(table.height, static_cast<int>(fx.frames.size()));
+    for (std::size_t k = 0; k < fx.frames.size(); ++k) {
+        const std::vector<float> data = params["frames"][k]["data"].get<std::vector<float>>();
+        ASSERT_EQ(data.size(), static_cast<std::size_t>(table.width) * 4);
+        for (std::size_t i = 0; i < data.size(); ++i)
+            ASSERT_EQ(table.pixels[k * data.size() + i], data[i]) << "glint_data.exr row " << k << " float " << i;
+    }
+    Gpu gpu;
+    gpu.loadMasks(dir / "glint_masks.png");
+    GLuint dataTexture = 0;
+    glGenTextures(1, &dataTexture);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, dataTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, table.width, table.height, 0, GL_RGBA, GL_FLOAT, table.pixels.data());
+    glActiveTexture(GL_TEXTURE0);
+    const std::string standIn =
+        "Texture2D<float4> glintMasksTex : register(t0);\n"
+        "Texture2D<float4> glintDataTex : register(t2);\n"
+        "SamplerState glintStandInSampler : register(s0);\n"
+        "float3 CustomExpression0(float3 Position, float3 Normal, float3 Eye, float4 Light, float Frame, float HighlightOnly,\n"
+        "                         Texture2D Masks, SamplerState MasksSampler, Texture2D Data, SamplerState DataSampler) {\n" +
+        code + "}\n";
+    // Frame 1's row for the front and behind views, frame 2's for the side and above ones;
+    // and once frame 2's row against frame 1's picture, which must not pass.
+    struct Draw {
+        std::size_t view, row, reference;
+    };
+    for (const Draw d : {Draw{0, 0, 0}, Draw{1, 1, 1}, Draw{2, 0, 0}, Draw{3, 1, 1}, Draw{0, 1, 0}}) {
+        const View& v = fx.views.at(d.view);
+        const bool wrong = d.row != d.reference;
+        const std::string call = "float4(CustomExpression0(p, n, " + vec3Text(v.eye, "float3") + ", " + lightText(v.light, "float4") +
+                                 ", " + std::to_string(d.row) + ".0, 1.0, glintMasksTex, glintStandInSampler, glintDataTex, "
+                                 "glintStandInSampler), 1.0)";
+        const std::string what = "unreal " + v.name + " row " + std::to_string(d.row) + " vs frame " +
+                                 std::to_string(fx.frames[d.reference].frame) + (wrong ? " (wrong row)" : "");
+        const std::string glsl = hlslToGlsl(include + standIn + hlslMain(v, fx.centre, call), dir,
+                                            "unreal_" + v.name + "_" + std::to_string(d.row));
+        ASSERT_FALSE(glsl.empty()) << what;
+        const GLuint program = buildProgram("#version 450 core", glsl, what);
+        ASSERT_NE(program, 0u);
+        // The data texture at unit 2, whatever name spirv-cross gave its sampler.
+        glUseProgram(program);
+        pointSamplers(program, [](const std::string& name, GLenum) { return name.find("glintDataTex") != std::string::npos; }, 2);
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D, dataTexture);
+        glActiveTexture(GL_TEXTURE0);
+        const Image got = gpu.draw(program, {}, true);
+        const Image want = referenceImage(fx.frames[d.reference].sphere, fx.frames[d.reference].shading, v, fx.centre);
+        const Comparison c = compareHighlight(got.data(), want.data(), kSize, kSize, 4);
+        printComparison(what, c);
+        if (wrong) {
+            EXPECT_FALSE(c.passes()) << what << ": the Frame input does not choose the row";
+        } else {
+            EXPECT_GT(c.regionPixels, 20) << what << ": the view shows no highlight";
+            EXPECT_TRUE(c.passes()) << what;
+        }
+        glDeleteProgram(program);
+    }
+    glDeleteTextures(1, &dataTexture);
 }
 
 // The same check on a deliberately wrong export (du's sign flipped in the shader) fails.

@@ -128,7 +128,7 @@ RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
 
 // Row `row` (0 at v = 0) of layer `layer`, between columns c0 and c1. The atlas holds
 // the layers top to bottom, each upright (its first row in the file is v = 1).
-RULE_FN float glintMaskRow(int layer, int row, int c0, int c1, float fx) {
+RULE_FN float glintMaskRow(GLINT_MASKS_IN int layer, int row, int c0, int c1, float fx) {
     if (row < 0 || row >= GLINT_MASK_HEIGHT) return 0.0f;
     int y = layer * GLINT_MASK_HEIGHT + (GLINT_MASK_HEIGHT - 1 - row);
     float a = GLINT_MASK_TEXEL(c0, y);
@@ -137,7 +137,7 @@ RULE_FN float glintMaskRow(int layer, int row, int c0, int c1, float fx) {
 }
 
 // Bilinear, texel centres at ((i + 0.5) / W, (j + 0.5) / H), wrapping in u, 0 beyond v.
-RULE_FN float glintSampleMask(int layer, vec2 uv) {
+RULE_FN float glintSampleMask(GLINT_MASKS_IN int layer, vec2 uv) {
     float x = uv.x * float(GLINT_MASK_WIDTH) - 0.5f;
     float y = uv.y * float(GLINT_MASK_HEIGHT) - 0.5f;
     float xf = floor(x);
@@ -151,8 +151,8 @@ RULE_FN float glintSampleMask(int layer, vec2 uv) {
     int c1 = c0 + 1;
     if (c1 == GLINT_MASK_WIDTH) c1 = 0;
     int r0 = int(yf);
-    float lower = glintMaskRow(layer, r0, c0, c1, fx);
-    float upper = glintMaskRow(layer, r0 + 1, c0, c1, fx);
+    float lower = glintMaskRow(GLINT_MASKS layer, r0, c0, c1, fx);
+    float upper = glintMaskRow(GLINT_MASKS layer, r0 + 1, c0, c1, fx);
     return lower + fy * (upper - lower);
 }
 
@@ -162,7 +162,7 @@ RULE_FN float glintSampleMask(int layer, vec2 uv) {
 // whose layers have no operations (GLINT_MAX_OPS 0) is written without the operations
 // loop (the lines between the GLINT_OPERATIONS markers): software rasterizers run a
 // loop's body at least once, masked, even when no pixel iterates.
-RULE_FN vec4 glintComposeLayersAngles(vec2 uv, vec4 angles) {
+RULE_FN vec4 glintComposeLayersAngles(GLINT_MASKS_IN vec2 uv, vec4 angles) {
     vec2 ve = vec2(angles.x, angles.y);
     vec2 li = vec2(angles.z, angles.w);
     vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
@@ -199,7 +199,7 @@ RULE_FN vec4 glintComposeLayersAngles(vec2 uv, vec4 angles) {
         }
         if (!keep) continue;
         // GLINT_OPERATIONS_END
-        float m = glintSampleMask(i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
+        float m = glintSampleMask(GLINT_MASKS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
         if (!(m > 0.0f)) continue;
         vec4 c = glintData[base + 2];
         o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(head.z + 0.5f));
@@ -207,19 +207,19 @@ RULE_FN vec4 glintComposeLayersAngles(vec2 uv, vec4 angles) {
     return o;
 }
 
-RULE_FN vec4 glintComposeLayers(vec2 uv, vec3 eye, vec4 light) {
-    return glintComposeLayersAngles(uv, glintFrameAngles(eye, light));
+RULE_FN vec4 glintComposeLayers(GLINT_MASKS_IN vec2 uv, vec3 eye, vec4 light) {
+    return glintComposeLayersAngles(GLINT_MASKS uv, glintFrameAngles(eye, light));
 }
 
 // The highlight term at surface point p (model space) with unit normal n.
-RULE_FN vec4 glintHighlightAngles(vec3 p, vec3 n, vec4 angles) {
+RULE_FN vec4 glintHighlightAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles) {
     vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
     vec3 d = glintLookupDirection(p, n, origin, glintData[0].w);
-    return glintComposeLayersAngles(glintUv(d), angles);
+    return glintComposeLayersAngles(GLINT_MASKS glintUv(d), angles);
 }
 
-RULE_FN vec4 glintHighlight(vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintHighlightAngles(p, n, glintFrameAngles(eye, light));
+RULE_FN vec4 glintHighlight(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintHighlightAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light));
 }
 
 RULE_FN float glintSmoothstep(float e0, float e1, float x) {
@@ -251,18 +251,30 @@ RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
 }
 
 // The final colour: the highlight on the toon diffuse.
-RULE_FN vec3 glintShadeAngles(vec3 p, vec3 n, vec4 angles, vec4 light) {
+RULE_FN vec3 glintShadeAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles, vec4 light) {
     vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlightAngles(p, n, angles));
+    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlightAngles(GLINT_MASKS p, n, angles));
 }
 
-RULE_FN vec3 glintShade(vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintShadeAngles(p, n, glintFrameAngles(eye, light), light);
+RULE_FN vec3 glintShade(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintShadeAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light), light);
 }
 )GLSL";
 
-std::string export_detail::lookupBody(int maxOps) {
+namespace {
+void replaceAll(std::string& text, const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+}
+}  // namespace
+
+std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
     std::string body = kLookupBodyGlsl;
+    // The mask atlas: a global (GLINT_MASK_TEXEL reads it), or the first parameter of the
+    // functions that reach it.
+    replaceAll(body, "GLINT_MASKS_IN ", masksAsParameter ? "Texture2D<float4> glintMasks, " : "");
+    replaceAll(body, "GLINT_MASKS ", masksAsParameter ? "glintMasks, " : "");
+    if (body.find("GLINT_MASKS") != std::string::npos) throw std::logic_error("lookup body: a GLINT_MASKS token is left");
     if (maxOps > 0) return body;
     const std::string begin = "        // GLINT_OPERATIONS_BEGIN\n", end = "        // GLINT_OPERATIONS_END\n";
     const std::size_t a = body.find(begin), b = body.find(end);
@@ -527,7 +539,73 @@ public class GlintHighlight : MonoBehaviour {
 }
 )CS";
 
-// The GLSL and HLSL targets: one include file (and for HLSL the Unity wrapper).
+// Unreal (docs/engines.md, "Unreal"): a material Custom node can neither take an array
+// nor see a global texture, so its include reads the masks from a parameter and the data
+// block from a texture that holds every exported frame, one row each.
+constexpr const char* kUnrealNodeCode = R"HLSL(// Glint highlight: the Code of an Unreal material Custom node (glint export --target hlsl;
+// docs/engines.md, "Unreal"). UNTESTED IN UNREAL: only compiled and run as HLSL elsewhere.
+//   Output Type: CMOT Float 3.  Include File Paths: the virtual path of GlintHighlight.ush
+//   (e.g. /Project/Glint/GlintHighlight.ush after mapping a shader folder).
+//   Inputs, all in the mesh's Glint model frame (+Y up, the character faces +Z):
+//     Position (float3), Normal (float3), Eye (float3: the camera position),
+//     Light (float4: (position, 1) point or (direction it travels, 0) directional),
+//     Frame (float: the row of glint_data.exr, 0 = the first exported frame),
+//     HighlightOnly (float: > 0.5 gives the highlight term alone),
+//     Masks (Texture Object: glint_masks.png), Data (Texture Object: glint_data.exr).
+glintLoadFrame(Data, Frame);
+float3 n = normalize(Normal);
+if (HighlightOnly > 0.5) return glintHighlight(Masks, Position, n, Eye, Light).rgb;
+return glintShade(Masks, Position, n, Eye, Light);
+)HLSL";
+
+std::string unrealInclude(const export_detail::Package& pkg) {
+    const int vec4s = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
+    std::ostringstream s;
+    s << "// Glint highlight for Unreal material Custom nodes (glint export --target hlsl; docs/engines.md,\n"
+      << "// \"Unreal\"). Generated: do not edit. UNTESTED IN UNREAL: compiled and run only as HLSL elsewhere.\n"
+      << "// Model space: +Y up, the character faces +Z, u = 0.5 in front.\n"
+      << "#pragma once\n"
+      << "#define GLINT_LAYERS " << pkg.layerCount() << "\n"
+      << "#define GLINT_MAX_OPS " << pkg.maxOps << "\n"
+      << "#define GLINT_DATA_VEC4S " << vec4s << "\n"
+      << "#define GLINT_FRAMES " << pkg.frames.size() << "\n"
+      << "#define GLINT_MASK_WIDTH " << pkg.maskWidth << "\n"
+      << "#define GLINT_MASK_HEIGHT " << pkg.maskHeight << "\n"
+      << "#define GLINT_INPUTS_DECLARED\n"
+      << "// The current frame's data block, copied from the data texture by glintLoadFrame.\n"
+      << "static float4 glintData[GLINT_DATA_VEC4S];\n"
+      << kHlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
+      << hlslConstants(render::detail::kHighlightRuleGlsl) << "\n// ---- Glint's lookup (the masks a parameter) ----"
+      << hlslConstants(export_detail::lookupBody(pkg.maxOps, true))
+      << "\n// Row `frame` of glint_data.exr (GLINT_DATA_VEC4S RGBA float texels per row, one row per exported\n"
+      << "// frame) into glintData.\n"
+      << "void glintLoadFrame(Texture2D<float4> data, float frame) {\n"
+      << "    int row = clamp(int(frame + 0.5f), 0, GLINT_FRAMES - 1);\n"
+      << "    for (int i = 0; i < GLINT_DATA_VEC4S; ++i) glintData[i] = data.Load(int3(i, row, 0));\n"
+      << "}\n"
+      << kHlslEpilogue;
+    return s.str();
+}
+
+// Every frame's data block, one row per frame: float32 RGBA, linear.
+void writeUnrealData(export_detail::Package& pkg, const nlohmann::json& frames) {
+    const int vec4s = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
+    const int rows = static_cast<int>(frames.size());
+    std::vector<float> texels;
+    texels.reserve(static_cast<std::size_t>(vec4s) * static_cast<std::size_t>(rows) * 4);
+    for (const nlohmann::json& f : frames)
+        for (const nlohmann::json& x : f.at("data")) texels.push_back(x.get<float>());
+    ImageWriteOptions exr;
+    exr.format = ImageFormat::Exr;
+    exr.depth = SampleDepth::Float;
+    exr.encoding = ColorEncoding::Linear;
+    std::error_code ec;
+    fs::create_directories(pkg.dir / "unreal", ec);
+    writeImage(pkg.dir / "unreal" / "glint_data.exr", vec4s, rows, texels.data(), exr);
+    pkg.files.emplace_back("unreal/glint_data.exr");
+}
+
+// The GLSL and HLSL targets: one include file (and for HLSL the Unity and Unreal wrappers).
 void writeShaderFiles(export_detail::Package& pkg) {
     const bool glsl = pkg.options.target == ExportTarget::Glsl;
     const std::string shaderName = glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
@@ -554,6 +632,15 @@ void writeShaderFiles(export_detail::Package& pkg) {
           << "    A ShaderLab wrapper for Unity's built-in pipeline (forward base pass: the camera and the main light\n"
           << "    from Unity) and a script that sets glintData per frame. UNTESTED in Unity (it does not run where\n"
           << "    Glint is built); the HLSL of the shader compiles with glslangValidator's HLSL front end.\n";
+        pkg.writeText("unreal/GlintHighlight.ush", unrealInclude(pkg));
+        pkg.writeText("unreal/GlintCustomNode.hlsl", kUnrealNodeCode);
+        writeUnrealData(pkg, pkg.params.at("frames"));
+        r << "unreal/GlintHighlight.ush, unreal/GlintCustomNode.hlsl, unreal/glint_data.exr\n"
+          << "    For an Unreal material Custom node: the include (the masks a parameter, the data block read from\n"
+          << "    a texture), the node's Code and inputs, and every exported frame's data block as one float32\n"
+          << "    RGBA row each (import without sRGB, compression HDR High Precision (RGBA32F), no mipmaps).\n"
+          << "    UNTESTED in Unreal; the include and the Code, in a stand-in for the function Unreal writes,\n"
+          << "    compile with glslangValidator and draw what Glint draws in Glint's tests.\n";
     }
     pkg.readme = r.str();
 }

@@ -24,7 +24,9 @@ extern const char* const kBakedBodyGlsl;
 
 // kLookupBodyGlsl for a package whose layers hold at most `maxOps` operations: with 0,
 // without the operations loop (the lines between its GLINT_OPERATIONS markers).
-std::string lookupBody(int maxOps);
+// `masksAsParameter` (HLSL for Unreal, whose material functions cannot see a global
+// texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.
+std::string lookupBody(int maxOps, bool masksAsParameter = false);
 
 // One package while it is written: everything a target's writer needs.
 struct Package {
