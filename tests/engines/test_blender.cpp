@@ -197,6 +197,93 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
     }
 }
 
+// Baked mode: the six shots exported --mode baked --cube-size 128 (lat-long images 512 x
+// 256, one per frame), the group reading them at the lookup direction, rendered in Cycles
+// as above (one process: this package, then the same package with every image mirrored
+// left to right), against glint render --lookup cube --cube-size 128: the cube map of the
+// same size (N-texel faces: 4N texels around the equator, as the lat-long's 4N columns),
+// sampled bilinearly like the images, masks 2N tall in both.
+constexpr int kBakedCube = 1024;
+
+TEST(BlenderExport, BakedCyclesMatchesGlintCubeLookup) {
+    requireTool("blender");
+    requireTool("oiiotool");
+    const fs::path dir = scratch("blender_baked");
+    const fs::path preset = prepareShots(dir);
+    {
+        char size[32];
+        std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+        const fs::path log = dir / "render.log";
+        ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                          " --view highlight --lookup cube --cube-size " + std::to_string(kBakedCube) +
+                          " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "glint.####.png").string() + "'",
+                      log),
+                  0)
+            << readText(log);
+    }
+    const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size " + std::to_string(kBakedCube));
+    const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
+    ASSERT_EQ(params["mode"], "baked");
+    ASSERT_EQ(params["latlong"]["width"], 4 * kBakedCube);
+    ASSERT_EQ(params["latlong"]["height"], 2 * kBakedCube);
+    ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
+
+    // The wrong package: every lat-long image mirrored in u (left to right).
+    const fs::path wrong = dir / "mirrored";
+    fs::copy(package, wrong, fs::copy_options::recursive);
+    for (const auto& f : params["frames"]) {
+        const fs::path img = wrong / f["latlong"].get<std::string>();
+        ASSERT_TRUE(fs::exists(package / f["latlong"].get<std::string>())) << f["latlong"];
+        ASSERT_EQ(run("oiiotool '" + img.string() + "' --flop -o '" + img.string() + "'", dir / "flop.log"), 0)
+            << readText(dir / "flop.log");
+    }
+
+    const fs::path log = dir / "blender.log";
+    const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
+                           "/blender/render_shots.py' -- --mesh '" + (dir / "hair_sample.obj").string() + "' --job '" +
+                           package.string() + "' '" + (dir / "blender.####").string() + "' --job '" + wrong.string() + "' '" +
+                           (dir / "mirrored.####").string() + "'",
+                       log);
+    const std::string out = readText(log);
+    ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
+    // Frame k reads the k-th image (the image users' keyed offsets, k - 1).
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string o = std::to_string(f - 1);
+        EXPECT_NE(out.find("GLINT frame " + std::to_string(f) + " "), std::string::npos) << out;
+        EXPECT_NE(out.find("baked image offsets [" + o + ", " + o + ", " + o + ", " + o + "]"), std::string::npos) << out;
+    }
+    int wrongFailed = 0;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string name = std::string(kShotNames[f - 1]);
+        const Comparison c = compareHighlightFiles(shotFile(dir, "blender", f), glintShot(dir, f));
+        printComparison("baked " + name, c);
+        EXPECT_TRUE(matches(c)) << "baked, frame " << f << " (" << name << ")";
+        EXPECT_GT(c.regionPixels, 50) << "frame " << f << ": the reference shows no highlight";
+        const Comparison w = compareHighlightFiles(shotFile(dir, "mirrored", f), glintShot(dir, f));
+        printComparison("baked, images mirrored, " + name, w);
+        wrongFailed += !w.passes();
+    }
+    EXPECT_GE(wrongFailed, 1) << "the lat-long images mirrored in u must fail the comparison";
+}
+
+// A baked package missing one of its images: the script stops when it builds the group,
+// naming the file (and the frame it was for).
+TEST(BlenderExport, BakedScriptNamesAMissingImage) {
+    requireTool("blender");
+    const fs::path dir = scratch("blender_baked_missing");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size 8");
+    const fs::path gone = package / "latlong" / "latlong_0003.png";
+    ASSERT_TRUE(fs::remove(gone));
+    const fs::path log = dir / "blender.log";
+    const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + (package / "glint_blender.py").string() +
+                           "' -- --setup '" + (dir / "hair_sample.obj").string() + "' --clean",
+                       log);
+    const std::string out = readText(log);
+    EXPECT_NE(rc, 0) << out;
+    EXPECT_NE(out.find("the baked image " + gone.string() + " is missing (frame 3 of the package)"), std::string::npos) << out;
+}
+
 // A square operation has no node form in this target: refused, naming the layer and the
 // operation, exit 2, nothing written.
 TEST(BlenderExport, RefusesASquareOperation) {

@@ -7,15 +7,28 @@
 // split): Blender's shader nodes cannot run that text, so the rule is written again in
 // the node builder below; tests/engines/test_blender.cpp renders it in Blender against
 // Glint's own render. A square operation has no exact node form here and is refused.
+//
+// Baked mode (--mode baked): Blender's shader nodes have no cube-map texture, so every
+// frame's highlight is baked as a lat-long image (writeBakedLatLongs, 4N x 2N for
+// --cube-size N) that the same node group reads at the lookup direction's (u, v) in place
+// of the layers; the script keys which image plays at each exported frame.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "glint/bake/baker.hpp"
+#include "glint/bake/direction_table.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
+#include "glint/io/image.hpp"
 #include "package.hpp"
 
 namespace glint::export_detail {
@@ -66,15 +79,25 @@ nlohmann::json vec3(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 // What the script needs, checked: the node structure (layers, their blend modes and
 // operations, the map mode, the light's kind) is one for all frames.
+// In baked mode the layers are in the images: no layer is listed (the group has no layer
+// nodes), and any operation the baker runs (square too) is fine.
 nlohmann::json scriptData(const Package& pkg) {
+    const bool baked = pkg.options.mode == ExportMode::Baked;
+    const int layerCount = baked ? 0 : pkg.layerCount();
     const ExportFrame& first = pkg.frames.front();
     nlohmann::json j;
     j["preset"] = pkg.options.presetName;
+    j["mode"] = baked ? "baked" : "direct";
     j["mask"] = {{"width", pkg.maskWidth}, {"height", pkg.maskHeight}};
     j["map_blend"] = blendText(mapBlendMode(first.sphere));
     j["light_type"] = first.light.kind == Light::Kind::Point ? "point" : "directional";
+    if (baked) {
+        nlohmann::json files = nlohmann::json::array();
+        for (const nlohmann::json& f : pkg.params["frames"]) files.push_back(f["latlong"]);
+        j["latlong"] = {{"width", pkg.params["latlong"]["width"]}, {"height", pkg.params["latlong"]["height"]}, {"files", files}};
+    }
     nlohmann::json layers = nlohmann::json::array();
-    for (int i = 0; i < pkg.layerCount(); ++i) {
+    for (int i = 0; i < layerCount; ++i) {
         const std::size_t index = pkg.layers[static_cast<std::size_t>(i)];
         const LayerSpec& l = first.sphere.layers[index];
         nlohmann::json ops = nlohmann::json::array();
@@ -107,7 +130,7 @@ nlohmann::json scriptData(const Package& pkg) {
         fr["toon"] = {{"lit", vec3(t.litColor)}, {"shadow", vec3(t.shadowColor)}, {"threshold", t.threshold},
                       {"softness", t.softness}, {"base", vec3(f.shading.baseColor)}};
         nlohmann::json fl = nlohmann::json::array();
-        for (int i = 0; i < pkg.layerCount(); ++i) {
+        for (int i = 0; i < layerCount; ++i) {
             const std::size_t index = pkg.layers[static_cast<std::size_t>(i)];
             const LayerSpec& l = f.sphere.layers[index];
             const LayerSpec& l0 = first.sphere.layers[index];
@@ -141,10 +164,63 @@ nlohmann::json scriptData(const Package& pkg) {
     return j;
 }
 
+// Baked mode's images: every frame's highlight (Baker::bakeInto with the frame's camera eye
+// and light, as writeBakedCubes bakes cubes) as latlong/latlong_KKKK.png, K = 1, 2, ... the
+// exported frames in order (Blender's image sequences number files from 1; the script
+// keys which one plays at each frame). W x H = 4N x 2N for --cube-size N: about one pixel
+// per cube texel around the equator. The pixels are in Glint's texture space as Blender's
+// Image Texture node reads it: pixel (x, y) (row 0 the file's top row) holds the direction
+// of u = (x + 0.5) / W, v = 1 - (y + 0.5) / H, its centre (Baker::bakeLatLong's grid is
+// OpenEXR's, samples on the edges at x / (W - 1) and mirrored in u, so it is not used).
+// RGB the premultiplied highlight sRGB-encoded, A its coverage; the masks 2N tall, as the
+// cube's and glint render --cube-size N's.
+void writeBakedLatLongs(Package& pkg) {
+    const int n = pkg.options.cubeSize;
+    if (n < 1 || n > 4096) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 4096"});
+    const int w = 4 * n, h = 2 * n;
+    const std::size_t count = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    std::vector<double> us(count), vs(count);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+            us[i] = (x + 0.5) / w;
+            vs[i] = 1.0 - (y + 0.5) / h;
+        }
+    const DirectionTable table(w, us, vs);
+    Baker baker;
+    std::vector<float> rgba(count * 4);
+    std::vector<std::uint8_t> px(count * 4);
+    std::error_code ec;
+    std::filesystem::create_directories(pkg.dir / "latlong", ec);
+    const auto byte = [](double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); };
+    for (std::size_t k = 0; k < pkg.frames.size(); ++k) {
+        const ExportFrame& f = pkg.frames[k];
+        SceneSpec scene;
+        scene.eye = f.camera.eye;
+        scene.light = f.light;
+        baker.bakeInto(table, 2 * n, f.sphere, scene, rgba.data());
+        for (std::size_t i = 0; i < count * 4; ++i)
+            px[i] = byte(i % 4 == 3 ? static_cast<double>(rgba[i]) : srgbEncode(static_cast<double>(rgba[i])));
+        char name[64];
+        std::snprintf(name, sizeof name, "latlong/latlong_%04d.png", static_cast<int>(k + 1));
+        writeDisplayImage(pkg.dir / name, w, h, px.data());
+        pkg.files.emplace_back(name);
+        pkg.params["frames"][k]["latlong"] = name;
+    }
+    pkg.params["latlong"] = {{"width", w},
+                             {"height", h},
+                             {"orientation", "Glint's texture space: pixel (x, y), row 0 the file's top row, is u = (x + 0.5) / W "
+                                             "(u = 0.5 the front, +Z; u = 0.75 +X), v = 1 - (y + 0.5) / H (v = 1 the top, +Y)"},
+                             {"numbering", "latlong_KKKK.png is the K-th exported frame (K from 1), listed in frames[i].latlong"},
+                             {"rgb", "premultiplied highlight, sRGB-encoded"},
+                             {"alpha", "coverage"}};
+}
+
 // The script after its header (GLINT, the package data): the node builder.
 constexpr const char* kBlenderScriptBody = R"PYTHON(GROUP_NAME = "Glint Highlight"
 MATERIAL_NAME = "Glint Highlight Material"
 TWO_PI = 2.0 * math.pi
+BAKED = GLINT["mode"] == "baked"   # the layers baked per frame into latlong/ (docs/engines/blender.md)
 
 # Frames. Glint's model-local frame (+Y up, the character faces +Z, +X its left) is the
 # mesh object's own space: Blender's OBJ importer (bpy.ops.wm.obj_import, default axes)
@@ -167,11 +243,13 @@ def package_dir():
         if text.filepath and os.path.basename(text.filepath) == "glint_blender.py":
             candidates.append(os.path.dirname(bpy.path.abspath(text.filepath)))
     candidates.append(os.getcwd())
+    anchor = GLINT["latlong"]["files"][0] if GLINT["mode"] == "baked" else GLINT["layers"][0]["mask"]
     for c in candidates:
-        if os.path.isfile(os.path.join(c, GLINT["layers"][0]["mask"])):
+        if os.path.isfile(os.path.join(c, anchor)):
             return c
-    raise RuntimeError("glint_blender.py: cannot find the package's masks (%s) next to the script; "
-                       "run the script from its package folder" % GLINT["layers"][0]["mask"])
+    raise RuntimeError("glint_blender.py: cannot find the package's %s (%s) next to the script; "
+                       "run the script from its package folder" %
+                       ("baked images" if GLINT["mode"] == "baked" else "masks", anchor))
 
 
 class _Nodes:
@@ -254,8 +332,9 @@ class _Nodes:
         self._relocate(n, self.depth.get(v.node.name, 0) + 1)
         return n.outputs[0]
 
-    def texel(self, image, u, v):
-        """Texel of `image` at (u, v), Closest (the caller asks at texel centres), wrapping."""
+    def image_node(self, image, u, v):
+        """An Image Texture node reading `image` at (u, v), Closest (the caller asks at texel
+        centres), wrapping."""
         n = self.tree.nodes.new('ShaderNodeTexImage')
         n.image = image
         n.interpolation = 'Closest'
@@ -264,6 +343,11 @@ class _Nodes:
         uv = self.combine(u, v)
         self.tree.links.new(uv, n.inputs['Vector'])
         self._relocate(n, self.depth.get(uv.node.name, 0) + 1)
+        return n
+
+    def texel(self, image, u, v):
+        """The red channel of `image` at (u, v) (image_node)."""
+        n = self.image_node(image, u, v)
         s = self.tree.nodes.new('ShaderNodeSeparateColor')
         s.mode = 'RGB'
         self.tree.links.new(n.outputs['Color'], s.inputs[0])
@@ -278,9 +362,12 @@ def _angles(b, v):
     return b.atan2(x, z), b.atan2(y, horizontal)
 
 
-def _sample_mask(b, image, u, v, width, height):
-    """glintSampleMask: bilinear between texel centres ((i + 0.5) / W, (j + 0.5) / H),
-    wrapping in u, 0 beyond v. Four Closest lookups at texel centres, weighted here."""
+def _bilinear(b, fetch, lerp, u, v, width, height, clamp_rows):
+    """Bilinear between texel centres ((i + 0.5) / W, (j + 0.5) / H) of a W x H image,
+    wrapping in u: four Closest lookups fetch(u, v) at texel centres (the image node's
+    Repeat wraps), weighted here by lerp(a, b, t). Rows beyond [0, H) are 0 (a mask) or,
+    with clamp_rows, the nearest row (a lat-long image: its top and bottom rows are the
+    poles)."""
     x = b.sub(b.mul(u, float(width)), 0.5)
     y = b.sub(b.mul(v, float(height)), 0.5)
     xf = b.floor(x)
@@ -289,14 +376,26 @@ def _sample_mask(b, image, u, v, width, height):
     fy = b.sub(y, yf)
     u0 = b.div(b.add(xf, 0.5), float(width))
     u1 = b.div(b.add(xf, 1.5), float(width))
-    v0 = b.div(b.add(yf, 0.5), float(height))
-    v1 = b.div(b.add(yf, 1.5), float(height))
-    # Rows outside [0, H) are 0.
-    in0 = b.mul(b.greater(yf, -0.5), b.less(yf, float(height) - 0.5))
-    in1 = b.mul(b.greater(yf, -1.5), b.less(yf, float(height) - 1.5))
-    lower = b.mul(b.lerp(b.texel(image, u0, v0), b.texel(image, u1, v0), fx), in0)
-    upper = b.mul(b.lerp(b.texel(image, u0, v1), b.texel(image, u1, v1), fx), in1)
-    return b.lerp(lower, upper, fy)
+    if clamp_rows:
+        v0 = b.div(b.add(b.math('MAXIMUM', yf, 0.0), 0.5), float(height))
+        v1 = b.div(b.add(b.math('MINIMUM', yf, float(height) - 2.0), 1.5), float(height))
+    else:
+        v0 = b.div(b.add(yf, 0.5), float(height))
+        v1 = b.div(b.add(yf, 1.5), float(height))
+        # Rows outside [0, H) are 0.
+        in0 = b.mul(b.greater(yf, -0.5), b.less(yf, float(height) - 0.5))
+        in1 = b.mul(b.greater(yf, -1.5), b.less(yf, float(height) - 1.5))
+    lower = lerp(fetch(u0, v0), fetch(u1, v0), fx)
+    upper = lerp(fetch(u0, v1), fetch(u1, v1), fx)
+    if not clamp_rows:
+        lower = b.mul(lower, in0)
+        upper = b.mul(upper, in1)
+    return lerp(lower, upper, fy)
+
+
+def _sample_mask(b, image, u, v, width, height):
+    """glintSampleMask: bilinear between texel centres, wrapping in u, 0 beyond v."""
+    return _bilinear(b, lambda x, y: b.texel(image, x, y), b.lerp, u, v, width, height, False)
 
 
 def _inverse_op(b, kind, names, gin, q, du, dv):
@@ -362,7 +461,8 @@ def _op_values(kind, a, bb):
 
 def group_inputs():
     """(name, socket type) of every input of the group, in order."""
-    ins = [("Highlight Only", 'NodeSocketFloat'), ("Eye", 'NodeSocketVector'), ("Light", 'NodeSocketVector'),
+    ins = [("Highlight Only", 'NodeSocketFloat')] + ([] if BAKED else [("Eye", 'NodeSocketVector')]) + [
+           ("Light", 'NodeSocketVector'),
            ("Light Is Point", 'NodeSocketFloat'), ("Origin", 'NodeSocketVector'), ("Gamma", 'NodeSocketFloat'),
            ("Lit", 'NodeSocketColor'), ("Shadow", 'NodeSocketColor'), ("Threshold", 'NodeSocketFloat'),
            ("Softness", 'NodeSocketFloat'), ("Base", 'NodeSocketColor')]
@@ -396,49 +496,74 @@ def frame_values(frame):
     return vals
 
 
-def build_node_group():
-    """The node group "Glint Highlight" (replaced if it exists): Glint's direct lookup."""
-    old = bpy.data.node_groups.get(GROUP_NAME)
-    if old is not None:
-        bpy.data.node_groups.remove(old)
-    tree = bpy.data.node_groups.new(GROUP_NAME, 'ShaderNodeTree')
-    for name, kind in group_inputs():
-        s = tree.inputs.new(kind, name)
-        if kind == 'NodeSocketFloat':
-            s.min_value, s.max_value = -1.0e9, 1.0e9
-    tree.outputs.new('NodeSocketShader', "Emission")
-    tree.outputs.new('NodeSocketColor', "Color")
-    tree.outputs.new('NodeSocketColor', "Highlight")
-    tree.outputs.new('NodeSocketFloat', "Alpha")
-    b = _Nodes(tree)
-    gi = tree.nodes.new('NodeGroupInput')
-    gi.location = (0.0, 0.0)
-    gin = {s.name: s for s in gi.outputs if s.name}
-    mw, mh = GLINT["mask"]["width"], GLINT["mask"]["height"]
+# An image user's first frame far below any scene frame: with a sequence length of 1 the
+# image shown is then always 1 + the node's frame offset (keyed per frame, baked_images).
+SEQUENCE_START = -1048574
+BAKED_NODE = "Glint Baked"
 
-    # The shading point in object space (= Glint model-local) and its unit normal.
-    tc = tree.nodes.new('ShaderNodeTexCoord')
-    geo = tree.nodes.new('ShaderNodeNewGeometry')
-    tc.location = geo.location = (0.0, 300.0)
-    p = tc.outputs['Object']
-    n = b.vmath('NORMALIZE', b.to_object(geo.outputs['Normal'], 'NORMAL'))
-    origin = gin["Origin"]
 
-    # The lookup direction: the pseudonormal blended with n by gamma (glintLookupDirection).
-    pseudo = b.vmath('NORMALIZE', b.vmath('SUBTRACT', p, origin))
-    gamma = gin["Gamma"]
-    blended = b.vmath('ADD', b.vmath('SCALE', pseudo, scale=gamma), b.vmath('SCALE', n, scale=b.sub(1.0, gamma)))
-    d = b.vmath('NORMALIZE', blended)
-    # Lat-long (glintUv): u = 0.5 + atan2(d.x, d.z) / 2pi, v = 0.5 + atan2(d.y, |d.xz|) / pi.
-    az, el = _angles(b, d)
-    u = b.add(0.5, b.div(az, TWO_PI))
-    v = b.add(0.5, b.div(el, math.pi))
+def _baked_image(folder):
+    """The lat-long images as one Blender image sequence (latlong_0001.png, ...), every
+    file checked first; sRGB, RGB and A independent (RGB is premultiplied already)."""
+    files = GLINT["latlong"]["files"]
+    for name in files:
+        path = os.path.join(folder, name)
+        if not os.path.isfile(path):
+            raise RuntimeError("glint_blender.py: the baked image %s is missing (frame %d of the package)" %
+                               (path, GLINT["frames"][files.index(name)]["frame"]))
+    image = bpy.data.images.load(os.path.join(folder, files[0]), check_existing=False)
+    image.source = 'SEQUENCE' if len(files) > 1 else 'FILE'
+    image.colorspace_settings.name = 'sRGB'
+    image.alpha_mode = 'CHANNEL_PACKED'
+    return image
 
+
+def _baked_highlight(b, folder, u, v):
+    """The frame's baked highlight (premultiplied RGB, A) at (u, v): bilinear between the
+    lat-long image's texel centres, wrapping in u, clamped at the poles."""
+    image = _baked_image(folder)
+    w, h = GLINT["latlong"]["width"], GLINT["latlong"]["height"]
+
+    def fetch(x, y):
+        n = b.image_node(image, x, y)
+        n.name = n.label = BAKED_NODE + " %d" % (len(baked_images(b.tree)) + 1)
+        iu = n.image_user
+        iu.frame_start = SEQUENCE_START
+        iu.frame_duration = 1
+        iu.frame_offset = 0
+        iu.use_cyclic = False
+        iu.use_auto_refresh = True
+        return n.outputs['Color'], n.outputs['Alpha']
+
+    def lerp(a, c, t):
+        rgb = b.vmath('ADD', a[0], b.vmath('SCALE', b.vmath('SUBTRACT', c[0], a[0]), scale=t))
+        return rgb, b.lerp(a[1], c[1], t)
+
+    return _bilinear(b, fetch, lerp, u, v, w, h, True)
+
+
+def baked_images(tree):
+    """The Image Texture nodes of the baked images in `tree` (the group)."""
+    return [n for n in tree.nodes if n.name.startswith(BAKED_NODE)]
+
+
+def _key_baked_images(tree):
+    """Which image plays: the K-th exported frame's from that frame on (constant keys of
+    the image user's frame offset, K - 1)."""
+    for n in baked_images(tree):
+        iu = n.image_user
+        for k, f in enumerate(GLINT["frames"]):
+            iu.frame_offset = k
+            if len(GLINT["frames"]) > 1:
+                iu.keyframe_insert("frame_offset", frame=f["frame"])
+        iu.frame_offset = 0
+    _interpolation(tree, 'CONSTANT')
+
+
+def _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_point):
+    """Glint's direct lookup of the layers at (u, v): premultiplied RGB and A."""
     # The eye and the light in object space (the drivers feed them in world space).
     eye = b.vmath('SUBTRACT', b.to_object(gin["Eye"], 'POINT'), origin)
-    light_point = b.to_object(gin["Light"], 'POINT')
-    light_dir = b.to_object(gin["Light"], 'VECTOR')
-    is_point = gin["Light Is Point"]
     to_light_point = b.vmath('SUBTRACT', light_point, origin)
     to_light_dir = b.vmath('SCALE', light_dir, scale=-1.0)
     light_vec = b.vmath('ADD', to_light_dir,
@@ -446,7 +571,7 @@ def build_node_group():
     eye_az, eye_el = _angles(b, eye)
     light_az, light_el = _angles(b, light_vec)
 
-    folder = package_dir()
+    mw, mh = GLINT["mask"]["width"], GLINT["mask"]["height"]
     rgb = b.combine(0.0, 0.0, 0.0)
     alpha = 0.0
     for i, layer in enumerate(GLINT["layers"]):
@@ -482,6 +607,58 @@ def build_node_group():
         else:
             rgb = b.vmath('ADD', rgb, b.vmath('SCALE', b.vmath('SUBTRACT', c, rgb), scale=m))
         alpha = m if alpha == 0.0 else b.sub(b.add(alpha, m), b.mul(alpha, m))
+    return rgb, alpha
+
+
+def build_node_group():
+    """The node group "Glint Highlight" (replaced if it exists): Glint's direct lookup, or
+    in baked mode the frame's baked image at the same lookup direction; both onto the same
+    toon diffuse."""
+    old = bpy.data.node_groups.get(GROUP_NAME)
+    if old is not None:
+        bpy.data.node_groups.remove(old)
+    tree = bpy.data.node_groups.new(GROUP_NAME, 'ShaderNodeTree')
+    for name, kind in group_inputs():
+        s = tree.inputs.new(kind, name)
+        if kind == 'NodeSocketFloat':
+            s.min_value, s.max_value = -1.0e9, 1.0e9
+    tree.outputs.new('NodeSocketShader', "Emission")
+    tree.outputs.new('NodeSocketColor', "Color")
+    tree.outputs.new('NodeSocketColor', "Highlight")
+    tree.outputs.new('NodeSocketFloat', "Alpha")
+    b = _Nodes(tree)
+    gi = tree.nodes.new('NodeGroupInput')
+    gi.location = (0.0, 0.0)
+    gin = {s.name: s for s in gi.outputs if s.name}
+
+    # The shading point in object space (= Glint model-local) and its unit normal.
+    tc = tree.nodes.new('ShaderNodeTexCoord')
+    geo = tree.nodes.new('ShaderNodeNewGeometry')
+    tc.location = geo.location = (0.0, 300.0)
+    p = tc.outputs['Object']
+    n = b.vmath('NORMALIZE', b.to_object(geo.outputs['Normal'], 'NORMAL'))
+    origin = gin["Origin"]
+
+    # The lookup direction: the pseudonormal blended with n by gamma (glintLookupDirection).
+    pseudo = b.vmath('NORMALIZE', b.vmath('SUBTRACT', p, origin))
+    gamma = gin["Gamma"]
+    blended = b.vmath('ADD', b.vmath('SCALE', pseudo, scale=gamma), b.vmath('SCALE', n, scale=b.sub(1.0, gamma)))
+    d = b.vmath('NORMALIZE', blended)
+    # Lat-long (glintUv): u = 0.5 + atan2(d.x, d.z) / 2pi, v = 0.5 + atan2(d.y, |d.xz|) / pi.
+    az, el = _angles(b, d)
+    u = b.add(0.5, b.div(az, TWO_PI))
+    v = b.add(0.5, b.div(el, math.pi))
+
+    # The light in object space (the driver feeds it in world space).
+    light_point = b.to_object(gin["Light"], 'POINT')
+    light_dir = b.to_object(gin["Light"], 'VECTOR')
+    is_point = gin["Light Is Point"]
+
+    folder = package_dir()
+    if BAKED:
+        rgb, alpha = _baked_highlight(b, folder, u, v)
+    else:
+        rgb, alpha = _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_point)
 
     # Toon diffuse (glintToon): base * mix(shadow, lit, smoothstep(t - s, t + s, n.l)).
     l_point = b.vmath('NORMALIZE', b.vmath('SUBTRACT', light_point, p))
@@ -562,10 +739,12 @@ def _driver(socket, index, expression, variables):
 
 
 def connect(group_node, camera, light):
-    """Drives the group node's Eye from `camera` and Light from `light` (world space)."""
-    eye = group_node.inputs["Eye"]
-    for j, axis in enumerate("XYZ"):
-        _driver(eye, j, "c", [("c", camera, 'LOC_' + axis)])
+    """Drives the group node's Eye from `camera` and Light from `light` (world space). A
+    baked group has no Eye (its camera is in the images)."""
+    if "Eye" in group_node.inputs:
+        eye = group_node.inputs["Eye"]
+        for j, axis in enumerate("XYZ"):
+            _driver(eye, j, "c", [("c", camera, 'LOC_' + axis)])
     lin = group_node.inputs["Light"]
     point = light.data.type != 'SUN'
     group_node.inputs["Light Is Point"].default_value = 1.0 if point else 0.0
@@ -584,6 +763,8 @@ def build_material(highlight_only=False):
     """The material "Glint Highlight Material" (replaced if it exists): the group's Emission
     as the surface, its inputs keyed from the package's frames."""
     group = build_node_group()
+    if BAKED:
+        _key_baked_images(group)
     old = bpy.data.materials.get(MATERIAL_NAME)
     if old is not None:
         bpy.data.materials.remove(old)
@@ -786,9 +967,8 @@ if __name__ == "__main__":
 }  // namespace
 
 void writeBlenderFiles(Package& pkg) {
-    if (pkg.options.mode == ExportMode::Baked)
-        throw InputError(Diagnostic{"", "--mode", std::string("baked mode is not built for the ") +
-                                                      exportTargetName(pkg.options.target) + " target (built: three, hlsl, glsl)"});
+    const bool baked = pkg.options.mode == ExportMode::Baked;
+    if (baked) writeBakedLatLongs(pkg);
     std::string data = scriptData(pkg).dump();
     // Inside a Python r'''...''' string: no quote can close it early (JSON's own escape).
     std::string safe;
@@ -816,6 +996,15 @@ void writeBlenderFiles(Package& pkg) {
         "    no Python auto-run needed) feed the camera and light. --setup also imports the mesh and keys\n"
         "    the package's camera and light per frame. The parameters are in the script (from the same\n"
         "    frames as glint_params.json).\n";
+    if (baked)
+        pkg.readme +=
+            "    Baked: the group reads latlong/latlong_KKKK.png (the K-th exported frame's highlight, baked for\n"
+            "    its camera) at the lookup direction's (u, v) instead of the layers' masks; the image that\n"
+            "    plays is keyed per frame. Layer inputs, Eye and its driver are not in the group.\n"
+            "latlong/latlong_KKKK.png\n"
+            "    Per exported frame, in order: the highlight as a lat-long image in Glint's texture space (u = 0.5\n"
+            "    the front in the middle column, v = 1 the top row), 4N x 2N for --cube-size N; RGB the\n"
+            "    premultiplied highlight sRGB-encoded, A its coverage (listed in glint_params.json).\n";
 }
 
 }  // namespace glint::export_detail

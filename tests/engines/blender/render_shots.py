@@ -95,8 +95,15 @@ def main(argv):
               (len(drivers), all(fc.driver.is_simple_expression and fc.driver.is_valid for fc in drivers)))
         print("GLINT object space: rotation %s, first vertex %s" %
               (tuple(round(x, 6) for x in obj.rotation_euler), tuple(round(x, 6) for x in obj.data.vertices[0].co)))
+        baked = mod.baked_images(node.node_tree) if mod.BAKED else []
         for f in range(scene.frame_start, scene.frame_end + 1):
             scene.frame_set(f)
+            if baked:  # baked: which image each lookup node reads (no Eye, no layer inputs)
+                print("GLINT frame %d camera %s light %s baked image offsets %s" %
+                      (f, tuple(round(x, 4) for x in camera.matrix_world.translation),
+                       tuple(round(x, 4) for x in node.inputs["Light"].default_value),
+                       [n.image_user.frame_offset for n in baked]))
+                continue
             print("GLINT frame %d camera %s eye %s light %s alpha_view %.4f" %
                   (f, tuple(round(x, 4) for x in camera.matrix_world.translation),
                    tuple(round(x, 4) for x in node.inputs["Eye"].default_value),
