@@ -205,9 +205,10 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
 // sampled bilinearly like the images, masks 2N tall in both.
 constexpr int kBakedCube = 1024;
 
-TEST(BlenderExport, BakedCyclesMatchesGlintCubeLookup) {
+TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
     requireTool("blender");
     requireTool("oiiotool");
+    requireTool("xvfb-run");
     const fs::path dir = scratch("blender_baked");
     const fs::path preset = prepareShots(dir);
     {
@@ -252,12 +253,24 @@ TEST(BlenderExport, BakedCyclesMatchesGlintCubeLookup) {
         EXPECT_NE(out.find("GLINT frame " + std::to_string(f) + " "), std::string::npos) << out;
         EXPECT_NE(out.find("baked image offsets [" + o + ", " + o + ", " + o + ", " + o + "]"), std::string::npos) << out;
     }
+    // The same package in EEVEE (Mesa llvmpipe), a second process: its textures are GPU
+    // textures, read here with Closest (no filtering, no mipmaps) as in Cycles.
+    const fs::path eeveeLog = dir / "eevee.log";
+    const int eeveeRc = run("xvfb-run -a -s '-screen 0 640x480x24' blender -b --factory-startup --python-exit-code 1 -P '" +
+                                std::string(GLINT_ENGINE_SOURCE_DIR) + "/blender/render_shots.py' -- --engine BLENDER_EEVEE --mesh '" +
+                                (dir / "hair_sample.obj").string() + "' --job '" + package.string() + "' '" +
+                                (dir / "eevee.####").string() + "'",
+                            eeveeLog);
+    ASSERT_EQ(eeveeRc, 0) << "blender (EEVEE) failed:\n" << readText(eeveeLog);
     int wrongFailed = 0;
     for (int f = 1; f <= kShotFrames; ++f) {
         const std::string name = std::string(kShotNames[f - 1]);
         const Comparison c = compareHighlightFiles(shotFile(dir, "blender", f), glintShot(dir, f));
         printComparison("baked " + name, c);
         EXPECT_TRUE(matches(c)) << "baked, frame " << f << " (" << name << ")";
+        const Comparison e = compareHighlightFiles(shotFile(dir, "eevee", f), glintShot(dir, f));
+        printComparison("baked, EEVEE, " + name, e);
+        EXPECT_TRUE(matches(e)) << "baked, EEVEE, frame " << f << " (" << name << ")";
         EXPECT_GT(c.regionPixels, 50) << "frame " << f << ": the reference shows no highlight";
         const Comparison w = compareHighlightFiles(shotFile(dir, "mirrored", f), glintShot(dir, f));
         printComparison("baked, images mirrored, " + name, w);
