@@ -298,7 +298,7 @@ TEST(BlenderExport, BakedScriptNamesAMissingImage) {
 }
 
 // A square operation has no node form in this target: refused, naming the layer and the
-// operation, exit 2, nothing written.
+// operation, exit 2, nothing written (direct mode); baked mode bakes it.
 TEST(BlenderExport, RefusesASquareOperation) {
     const fs::path dir = scratch("blender_square");
     const fs::path preset = prepareShots(dir);
@@ -317,6 +317,13 @@ TEST(BlenderExport, RefusesASquareOperation) {
     EXPECT_NE(msg.find("square"), std::string::npos) << msg;
     EXPECT_NE(msg.find("boxy"), std::string::npos) << msg;
     EXPECT_FALSE(fs::exists(dir / "package"));
+    // Baked, the baker runs the square: the package is written, the layer in its images.
+    const int bakedRc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --mode baked --cube-size 8 --out '" +
+                                (dir / "baked").string() + "' --frames 1-6",
+                            log);
+    EXPECT_EQ(bakedRc, 0) << readText(log);
+    EXPECT_TRUE(fs::exists(dir / "baked" / "latlong" / "latlong_0006.png"));
+    EXPECT_EQ(readText(dir / "baked" / "glint_blender.py").find("boxy"), std::string::npos);
 }
 
 }  // namespace
