@@ -985,26 +985,32 @@ void writeBlenderFiles(Package& pkg) {
       << "GLINT = json.loads(r'''" << safe << "''')\n\n"
       << kBlenderScriptBody;
     pkg.writeText("glint_blender.py", s.str());
-    pkg.readme =
-        "glint_blender.py\n"
-        "    A Blender 3.4 script (Text editor > Run Script, or blender -P glint_blender.py -- --setup MESH.obj).\n"
-        "    It builds the material node group \"Glint Highlight\" (Glint's direct lookup in nodes: the\n"
-        "    pseudonormal blended by gamma, the lat-long mapping, each layer's (du, dv) from the camera and\n"
-        "    light, its operations, its mask from masks/layer_NN.png, the blend modes and the toon diffuse,\n"
-        "    out as Emission; input \"Highlight Only\" shows the highlight term alone) and the material\n"
-        "    \"Glint Highlight Material\" with the parameters keyed per frame; drivers (simple expressions,\n"
-        "    no Python auto-run needed) feed the camera and light. --setup also imports the mesh and keys\n"
-        "    the package's camera and light per frame. The parameters are in the script (from the same\n"
-        "    frames as glint_params.json).\n";
-    if (baked)
+    pkg.readme = "glint_blender.py\n"
+                 "    A Blender 3.4 script (Text editor > Run Script, or blender -P glint_blender.py -- --setup MESH.obj).\n";
+    if (!baked)
         pkg.readme +=
-            "    Baked: the group reads latlong/latlong_KKKK.png (the K-th exported frame's highlight, baked for\n"
-            "    its camera) at the lookup direction's (u, v) instead of the layers' masks; the image that\n"
-            "    plays is keyed per frame. Layer inputs, Eye and its driver are not in the group.\n"
+            "    It builds the material node group \"Glint Highlight\" (Glint's direct lookup in nodes: the\n"
+            "    pseudonormal blended by gamma, the lat-long mapping, each layer's (du, dv) from the camera and\n"
+            "    light, its operations, its mask from masks/layer_NN.png, the blend modes and the toon diffuse,\n"
+            "    out as Emission; input \"Highlight Only\" shows the highlight term alone) and the material\n"
+            "    \"Glint Highlight Material\" with the parameters keyed per frame; drivers (simple expressions,\n"
+            "    no Python auto-run needed) feed the camera and light. --setup also imports the mesh and keys\n"
+            "    the package's camera and light per frame. The parameters are in the script (from the same\n"
+            "    frames as glint_params.json).\n";
+    else
+        pkg.readme +=
+            "    Baked mode: it builds the material node group \"Glint Highlight\" that reads the frame's baked\n"
+            "    image, latlong/latlong_KKKK.png, at the lookup direction's lat-long (u, v) (the pseudonormal\n"
+            "    blended by gamma) and puts it on the toon diffuse, out as Emission (input \"Highlight Only\":\n"
+            "    the highlight term alone); the image that plays is keyed per frame (the K-th from the K-th\n"
+            "    exported frame on). The camera is in the images: a camera other than the exported shot's keeps\n"
+            "    the frame's picture. A driver (a simple expression) feeds the light to the toon diffuse.\n"
+            "    --setup also imports the mesh and keys the package's camera and light per frame.\n"
             "latlong/latlong_KKKK.png\n"
             "    Per exported frame, in order: the highlight as a lat-long image in Glint's texture space (u = 0.5\n"
-            "    the front in the middle column, v = 1 the top row), 4N x 2N for --cube-size N; RGB the\n"
-            "    premultiplied highlight sRGB-encoded, A its coverage (listed in glint_params.json).\n";
+            "    the front in the middle column, v = 1 the top row, pixel centres at ((x + 0.5) / W, 1 - (y + 0.5) / H)),\n"
+            "    4N x 2N for --cube-size N; RGB the premultiplied highlight sRGB-encoded, A its coverage\n"
+            "    (listed in glint_params.json frames[i].latlong). The masks below are not read in baked mode.\n";
 }
 
 }  // namespace glint::export_detail
