@@ -8,7 +8,8 @@
 # 0.01 px (each pixel sampled at its centre, as Glint's rasteriser does), no denoising,
 # the view transform Standard (plain sRGB, as Glint's PNGs), no dither, a black world,
 # the highlight term alone ("Highlight Only" on). It prints, per job, what the drivers
-# are (simple expressions) and the Eye input at every frame.
+# are (simple expressions) and the Eye input at every frame (for a baked package, which has
+# no Eye: the frame offset of each baked image node, i.e. which image it reads).
 import argparse
 import importlib.util
 import sys
