@@ -199,15 +199,14 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
 
 // Baked mode: the six shots exported --mode baked --cube-size 128 (lat-long images 512 x
 // 256, one per frame), the group reading them at the lookup direction, rendered in Cycles
-// as above (one process: this package, then the same package with every image mirrored
-// left to right), against glint render --lookup cube --cube-size 128: the cube map of the
+// as above (one process: this package, then the same package reading every image mirrored
+// left to right) and in EEVEE, against glint render --lookup cube --cube-size 128: the cube map of the
 // same size (N-texel faces: 4N texels around the equator, as the lat-long's 4N columns),
 // sampled bilinearly like the images, masks 2N tall in both.
 constexpr int kBakedCube = 1024;
 
 TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
     requireTool("blender");
-    requireTool("oiiotool");
     requireTool("xvfb-run");
     const fs::path dir = scratch("blender_baked");
     const fs::path preset = prepareShots(dir);
@@ -229,15 +228,21 @@ TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
     ASSERT_EQ(params["latlong"]["height"], 2 * kBakedCube);
     ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
 
-    // The wrong package: every lat-long image mirrored in u (left to right).
+    // The wrong package: the images read mirrored in u (left to right). Its script looks
+    // them up at 1 - u, which reads pixel W - 1 - x where the package reads x (the texel
+    // centres (x + 0.5) / W are symmetric about 0.5): the same picture as every image
+    // mirrored left to right, without writing six 4096 x 2048 files again (oiiotool
+    // --flop would also change RGB where A < 1: it premultiplies on reading).
     const fs::path wrong = dir / "mirrored";
     fs::copy(package, wrong, fs::copy_options::recursive);
-    for (const auto& f : params["frames"]) {
-        const fs::path img = wrong / f["latlong"].get<std::string>();
+    for (const auto& f : params["frames"])
         ASSERT_TRUE(fs::exists(package / f["latlong"].get<std::string>())) << f["latlong"];
-        ASSERT_EQ(run("oiiotool '" + img.string() + "' --flop -o '" + img.string() + "'", dir / "flop.log"), 0)
-            << readText(dir / "flop.log");
-    }
+    std::string script = readText(wrong / "glint_blender.py");
+    const std::string uLine = "u = b.add(0.5, b.div(az, TWO_PI))";
+    const std::size_t at = script.find(uLine);
+    ASSERT_NE(at, std::string::npos) << "the u line is not in glint_blender.py";
+    script.replace(at, uLine.size(), "u = b.sub(0.5, b.div(az, TWO_PI))");
+    writeText(wrong / "glint_blender.py", script);
 
     const fs::path log = dir / "blender.log";
     const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
