@@ -12,7 +12,7 @@
 // light), and those with gamma 0.7 (the normals count), also with the full shade (the toon
 // diffuse and the map on it) against glint render --view final.
 // Each picture is compared with `glint render --lookup direct --view highlight` of the
-// same frame. The side shot (camera on +X) and the one from behind only pass if Glint's
+// same frame. Baked mode (--mode baked: lat-long images per frame) has its own tests below. The side shot (camera on +X) and the one from behind only pass if Glint's
 // model-local frame lands in Blender as docs/engines/blender.md says.
 #include <nlohmann/json.hpp>
 
@@ -202,7 +202,11 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
 // as above (one process: this package, then the same package reading every image mirrored
 // left to right) and in EEVEE, against glint render --lookup cube --cube-size 128: the cube map of the
 // same size (N-texel faces: 4N texels around the equator, as the lat-long's 4N columns),
-// sampled bilinearly like the images, masks 2N tall in both.
+// sampled bilinearly like the images, masks 2N tall in both. The two grids differ (cube
+// faces, lat-long rows), so a sharp mask edge lands a fraction of a texel apart in them;
+// measured against the cube of the same N: N = 128 interior max 16-90/255 (IoU
+// 0.94-0.99), N = 512 1-3/255 (3 from above), N = 1024 1/255 on all six (IoU >= 0.994):
+// the shots are held to passes() at 1024.
 constexpr int kBakedCube = 1024;
 
 TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
