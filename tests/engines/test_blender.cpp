@@ -12,7 +12,7 @@
 // light), and those with gamma 0.7 (the normals count), also with the full shade (the toon
 // diffuse and the map on it) against glint render --view final.
 // Each picture is compared with `glint render --lookup direct --view highlight` of the
-// same frame. The side shot (camera on +X) and the one from behind only pass if Glint's
+// same frame. Baked mode (--mode baked: lat-long images per frame) has its own tests below. The side shot (camera on +X) and the one from behind only pass if Glint's
 // model-local frame lands in Blender as docs/engines/blender.md says.
 #include <nlohmann/json.hpp>
 
@@ -197,8 +197,117 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
     }
 }
 
+// Baked mode: the six shots exported --mode baked --cube-size 128 (lat-long images 512 x
+// 256, one per frame), the group reading them at the lookup direction, rendered in Cycles
+// as above (one process: this package, then the same package reading every image mirrored
+// left to right) and in EEVEE, against glint render --lookup cube --cube-size 128: the cube map of the
+// same size (N-texel faces: 4N texels around the equator, as the lat-long's 4N columns),
+// sampled bilinearly like the images, masks 2N tall in both. The two grids differ (cube
+// faces, lat-long rows), so a sharp mask edge lands a fraction of a texel apart in them;
+// measured against the cube of the same N: N = 128 interior max 16-90/255 (IoU
+// 0.94-0.99), N = 512 1-3/255 (3 from above), N = 1024 1/255 on all six (IoU >= 0.994):
+// the shots are held to passes() at 1024.
+constexpr int kBakedCube = 1024;
+
+TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
+    requireTool("blender");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("blender_baked");
+    const fs::path preset = prepareShots(dir);
+    {
+        char size[32];
+        std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+        const fs::path log = dir / "render.log";
+        ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                          " --view highlight --lookup cube --cube-size " + std::to_string(kBakedCube) +
+                          " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "glint.####.png").string() + "'",
+                      log),
+                  0)
+            << readText(log);
+    }
+    const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size " + std::to_string(kBakedCube));
+    const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
+    ASSERT_EQ(params["mode"], "baked");
+    ASSERT_EQ(params["latlong"]["width"], 4 * kBakedCube);
+    ASSERT_EQ(params["latlong"]["height"], 2 * kBakedCube);
+    ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
+
+    // The wrong package: the images read mirrored in u (left to right). Its script looks
+    // them up at 1 - u, which reads pixel W - 1 - x where the package reads x (the texel
+    // centres (x + 0.5) / W are symmetric about 0.5): the same picture as every image
+    // mirrored left to right, without writing six 4096 x 2048 files again (oiiotool
+    // --flop would also change RGB where A < 1: it premultiplies on reading).
+    const fs::path wrong = dir / "mirrored";
+    fs::copy(package, wrong, fs::copy_options::recursive);
+    for (const auto& f : params["frames"])
+        ASSERT_TRUE(fs::exists(package / f["latlong"].get<std::string>())) << f["latlong"];
+    std::string script = readText(wrong / "glint_blender.py");
+    const std::string uLine = "u = b.add(0.5, b.div(az, TWO_PI))";
+    const std::size_t at = script.find(uLine);
+    ASSERT_NE(at, std::string::npos) << "the u line is not in glint_blender.py";
+    script.replace(at, uLine.size(), "u = b.sub(0.5, b.div(az, TWO_PI))");
+    writeText(wrong / "glint_blender.py", script);
+
+    const fs::path log = dir / "blender.log";
+    const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
+                           "/blender/render_shots.py' -- --mesh '" + (dir / "hair_sample.obj").string() + "' --job '" +
+                           package.string() + "' '" + (dir / "blender.####").string() + "' --job '" + wrong.string() + "' '" +
+                           (dir / "mirrored.####").string() + "'",
+                       log);
+    const std::string out = readText(log);
+    ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
+    // Frame k reads the k-th image (the image users' keyed offsets, k - 1).
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string o = std::to_string(f - 1);
+        EXPECT_NE(out.find("GLINT frame " + std::to_string(f) + " "), std::string::npos) << out;
+        EXPECT_NE(out.find("baked image offsets [" + o + ", " + o + ", " + o + ", " + o + "]"), std::string::npos) << out;
+    }
+    // The same package in EEVEE (Mesa llvmpipe), a second process: its textures are GPU
+    // textures, read here with Closest (no filtering, no mipmaps) as in Cycles.
+    const fs::path eeveeLog = dir / "eevee.log";
+    const int eeveeRc = run("xvfb-run -a -s '-screen 0 640x480x24' blender -b --factory-startup --python-exit-code 1 -P '" +
+                                std::string(GLINT_ENGINE_SOURCE_DIR) + "/blender/render_shots.py' -- --engine BLENDER_EEVEE --mesh '" +
+                                (dir / "hair_sample.obj").string() + "' --job '" + package.string() + "' '" +
+                                (dir / "eevee.####").string() + "'",
+                            eeveeLog);
+    ASSERT_EQ(eeveeRc, 0) << "blender (EEVEE) failed:\n" << readText(eeveeLog);
+    int wrongFailed = 0;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const std::string name = std::string(kShotNames[f - 1]);
+        const Comparison c = compareHighlightFiles(shotFile(dir, "blender", f), glintShot(dir, f));
+        printComparison("baked " + name, c);
+        EXPECT_TRUE(matches(c)) << "baked, frame " << f << " (" << name << ")";
+        const Comparison e = compareHighlightFiles(shotFile(dir, "eevee", f), glintShot(dir, f));
+        printComparison("baked, EEVEE, " + name, e);
+        EXPECT_TRUE(matches(e)) << "baked, EEVEE, frame " << f << " (" << name << ")";
+        EXPECT_GT(c.regionPixels, 50) << "frame " << f << ": the reference shows no highlight";
+        const Comparison w = compareHighlightFiles(shotFile(dir, "mirrored", f), glintShot(dir, f));
+        printComparison("baked, images mirrored, " + name, w);
+        wrongFailed += !w.passes();
+    }
+    EXPECT_GE(wrongFailed, 1) << "the lat-long images mirrored in u must fail the comparison";
+}
+
+// A baked package missing one of its images: the script stops when it builds the group,
+// naming the file (and the frame it was for).
+TEST(BlenderExport, BakedScriptNamesAMissingImage) {
+    requireTool("blender");
+    const fs::path dir = scratch("blender_baked_missing");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size 8");
+    const fs::path gone = package / "latlong" / "latlong_0003.png";
+    ASSERT_TRUE(fs::remove(gone));
+    const fs::path log = dir / "blender.log";
+    const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + (package / "glint_blender.py").string() +
+                           "' -- --setup '" + (dir / "hair_sample.obj").string() + "' --clean",
+                       log);
+    const std::string out = readText(log);
+    EXPECT_NE(rc, 0) << out;
+    EXPECT_NE(out.find("the baked image " + gone.string() + " is missing (frame 3 of the package)"), std::string::npos) << out;
+}
+
 // A square operation has no node form in this target: refused, naming the layer and the
-// operation, exit 2, nothing written.
+// operation, exit 2, nothing written (direct mode); baked mode bakes it.
 TEST(BlenderExport, RefusesASquareOperation) {
     const fs::path dir = scratch("blender_square");
     const fs::path preset = prepareShots(dir);
@@ -217,6 +326,13 @@ TEST(BlenderExport, RefusesASquareOperation) {
     EXPECT_NE(msg.find("square"), std::string::npos) << msg;
     EXPECT_NE(msg.find("boxy"), std::string::npos) << msg;
     EXPECT_FALSE(fs::exists(dir / "package"));
+    // Baked, the baker runs the square: the package is written, the layer in its images.
+    const int bakedRc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --mode baked --cube-size 8 --out '" +
+                                (dir / "baked").string() + "' --frames 1-6",
+                            log);
+    EXPECT_EQ(bakedRc, 0) << readText(log);
+    EXPECT_TRUE(fs::exists(dir / "baked" / "latlong" / "latlong_0006.png"));
+    EXPECT_EQ(readText(dir / "baked" / "glint_blender.py").find("boxy"), std::string::npos);
 }
 
 }  // namespace
