@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine_test_support.hpp"
+#include "glint/io/image.hpp"
 
 namespace glint {
 namespace {
@@ -199,6 +200,145 @@ TEST(GodotExport, RefusesALayerWithPointWeights) {
     EXPECT_NE(readText(log).find("highlight 'ring'"), std::string::npos) << readText(log);
     EXPECT_NE(readText(log).find("weights"), std::string::npos) << readText(log);
     EXPECT_FALSE(fs::exists(dir / "package"));
+}
+
+// ---- Baked mode -------------------------------------------------------------------
+constexpr int kCubeSize = 256;
+
+// glint render --lookup cube of the six shots (faces of kCubeSize, as the package's):
+// dir / "cube.NNNN.png".
+fs::path renderGlintCubeShots(const fs::path& preset, const fs::path& dir) {
+    char size[32];
+    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                           " --view highlight --lookup cube --cube-size " + std::to_string(kCubeSize) +
+                           " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
+                       dir / "render.log");
+    EXPECT_EQ(rc, 0) << readText(dir / "render.log");
+    return dir;
+}
+
+fs::path cubeShot(const fs::path& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "cube.%04d.png", frame);
+    return dir / name;
+}
+
+// The shots of `package` rendered in Godot, compared with glint render --lookup cube: how
+// many pass.
+int bakedShotsPassing(const fs::path& package, const fs::path& dir, const std::string& label) {
+    const fs::path shots = dir / ("godot_" + label);
+    const fs::path log = dir / ("godot_" + label + ".log");
+    EXPECT_EQ(renderInGodot(package, shots, log), 0) << readText(log);
+    expectCleanLog(log);
+    int passing = 0;
+    for (int f = 1; f <= kShotFrames; ++f) {
+        if (!fs::exists(godotShot(shots, f))) {
+            ADD_FAILURE() << godotShot(shots, f) << " was not written\n" << readText(log);
+            continue;
+        }
+        const Comparison c = compareHighlightFiles(godotShot(shots, f), cubeShot(dir, f));
+        printComparison("godot baked, " + label + " " + kShotNames[f - 1], c);
+        EXPECT_GT(c.regionPixels, 200) << kShotNames[f - 1];
+        passing += c.passes() ? 1 : 0;
+    }
+    return passing;
+}
+
+// Every face PNG of the package's cubes mirrored top to bottom (rows reversed).
+void flipFaceRows(const fs::path& package) {
+    for (const fs::directory_entry& e : fs::directory_iterator(package / "cubes")) {
+        const StoredImage im = readStoredImage(e.path());
+        ASSERT_EQ(im.channels, 4) << e.path();
+        std::vector<float> rgba(im.pixels.size());
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x)
+                for (int c = 0; c < 4; ++c)
+                    rgba[(static_cast<std::size_t>(im.height - 1 - y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) * 4 +
+                         static_cast<std::size_t>(c)] = im.at(x, y, c);
+        ImageWriteOptions png;
+        png.format = ImageFormat::Png;
+        png.depth = SampleDepth::U8;
+        png.encoding = ColorEncoding::Linear;   // the stored values, as they are
+        writeImage(e.path(), im.width, im.height, rgba.data(), png);
+    }
+}
+
+// The six shots exported --mode baked, the hair drawn in Godot with the package's baked
+// material (highlight term alone), against glint render --lookup cube: all pass. That is
+// what shows the faces' mapping (OpenGL's px..nz to CubeMap SIDE_RIGHT, LEFT, TOP, BOTTOM,
+// BACK, FRONT, rows as the files hold them) and the sRGB decode (hint_albedo). Then the
+// same package with the +X and -X files swapped, and with every face's rows reversed,
+// must each fail at least one shot.
+TEST(GodotExport, BakedShotsInGodotMatchGlintCubeLookup) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_baked");
+    const fs::path preset = prepareShots(dir);
+    renderGlintCubeShots(preset, dir);
+    const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
+    ASSERT_TRUE(fs::exists(package / "glint_baked.shader"));
+    ASSERT_TRUE(fs::exists(package / "cubes" / "frame_0001_px.png"));
+    EXPECT_FALSE(fs::exists(package / "glint_highlight.shader"));
+    const std::string shader = readText(package / "glint_baked.shader");
+    EXPECT_NE(shader.find("uniform samplerCube glint_cube"), std::string::npos);
+    EXPECT_NE(shader.find("glintBakedHighlight(glint_p, n)"), std::string::npos);
+    EXPECT_EQ(shader.find("GLINT_CUBE_SAMPLE"), std::string::npos);
+    EXPECT_EQ(bakedShotsPassing(package, dir, "baked"), kShotFrames);
+
+    // +X and -X swapped: the side shot (camera on +X) looks at the wrong face.
+    const fs::path swapped = dir / "swapped";
+    fs::copy(package, swapped, fs::copy_options::recursive);
+    for (int f = 1; f <= kShotFrames; ++f) {
+        char px[64], nx[64];
+        std::snprintf(px, sizeof px, "cubes/frame_%04d_px.png", f);
+        std::snprintf(nx, sizeof nx, "cubes/frame_%04d_nx.png", f);
+        fs::rename(swapped / px, swapped / "cubes" / "tmp.png");
+        fs::rename(swapped / nx, swapped / px);
+        fs::rename(swapped / "cubes" / "tmp.png", swapped / nx);
+    }
+    EXPECT_LT(bakedShotsPassing(swapped, dir, "swapped"), kShotFrames) << "a package with +X and -X swapped passed every shot";
+
+    // Every face upside down: the rows' order matters.
+    const fs::path flipped = dir / "flipped";
+    fs::copy(package, flipped, fs::copy_options::recursive);
+    flipFaceRows(flipped);
+    EXPECT_LT(bakedShotsPassing(flipped, dir, "flipped"), kShotFrames) << "a package with its faces' rows reversed passed every shot";
+}
+
+// The baked demo plays (`godot3 --path PACKAGE --quit`) without an error; with a face file
+// missing, the script's error names the file.
+TEST(GodotExport, BakedDemoRunsAndNamesAMissingFace) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_baked_demo");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size 32");
+    ASSERT_EQ(run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0) << readText(dir / "demo.log");
+    expectCleanLog(dir / "demo.log");
+    EXPECT_EQ(readText(dir / "demo.log").find("glint:"), std::string::npos) << readText(dir / "demo.log");
+    fs::remove(package / "cubes" / "frame_0001_py.png");
+    run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "missing.log");
+    const std::string log = readText(dir / "missing.log");
+    EXPECT_NE(log.find("glint: cannot open res://cubes/frame_0001_py.png (frame 1's cube face py)"), std::string::npos) << log;
+}
+
+// A baked package's README names its files, and they are there.
+TEST(GodotExport, BakedPackageHoldsTheFilesItsReadmeLists) {
+    const fs::path dir = scratch("godot_baked_files");
+    const fs::path preset = prepareShots(dir);
+    const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size 16");
+    const std::string readme = readText(package / "README.txt");
+    for (const char* name : {"glint_baked.shader", "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png", "glint_material.tres", "glint_highlight.gd"})
+        EXPECT_NE(readme.find(std::string("\n") + name + "\n"), std::string::npos) << name << " is not in README.txt";
+    EXPECT_EQ(readme.find("glint_masks.f32"), std::string::npos);
+    EXPECT_NE(readText(package / "glint_material.tres").find("res://glint_baked.shader"), std::string::npos);
+    const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
+    ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
+    for (const nlohmann::json& f : params["frames"]) {
+        ASSERT_EQ(f["cube"].size(), 6u);
+        for (const nlohmann::json& name : f["cube"]) EXPECT_TRUE(fs::exists(package / name.get<std::string>())) << name;
+    }
 }
 
 }  // namespace

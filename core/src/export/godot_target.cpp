@@ -56,23 +56,30 @@ std::string godotText(std::string text) {
     replaceAll(text, "RULE_FN ", "");
     replaceAll(text, "GLINT_ATAN2(", "atan(");
     replaceAll(text, "GLINT_MASK_TEXEL(", "glintMaskTexel(");
+    replaceAll(text, "GLINT_CUBE_SAMPLE(", "glintCubeSample(");
     indexToCall(text, "glintData", "glintDataAt");
-    for (const char* left : {"RULE_FN vec", "RULE_FN float", "RULE_FN bool", "RULE_FN int", "GLINT_ATAN2", "GLINT_MASK_TEXEL", "glintData["})
+    for (const char* left : {"RULE_FN vec", "RULE_FN float", "RULE_FN bool", "RULE_FN int", "GLINT_ATAN2", "GLINT_MASK_TEXEL",
+                             "GLINT_CUBE_SAMPLE", "glintData["})
         if (text.find(left) != std::string::npos) throw std::logic_error(std::string("godot shader: ") + left + " left");
     if (text.find("\n#") != std::string::npos || text.rfind('#', 0) == 0)
         throw std::logic_error("godot shader: a preprocessor line is left (Godot 3 has no preprocessor)");
     return text;
 }
 
-std::string shaderSource(const Package& pkg) {
+// Direct mode: Glint's lookup every fragment. Baked mode: the same text with the baked
+// lookup after it (kBakedBodyGlsl), the frame's cube map in glint_cube.
+std::string shaderSource(const Package& pkg, bool baked) {
     std::ostringstream s;
-    s << "// Glint highlight, direct lookup, for Godot 3 (glint export --target godot; docs/engines/godot.md).\n"
+    s << "// Glint highlight, " << (baked ? "baked (the frame's cube map)" : "direct lookup")
+      << ", for Godot 3 (glint export --target godot; docs/engines/godot.md).\n"
       << "// Generated from Glint's one source (the per-texel rule and the lookup): do not edit.\n"
       << "// Model space = the MeshInstance's local frame: +Y up, the character faces +Z, u = 0.5 in front.\n"
       << "shader_type spatial;\n"
       << "render_mode unshaded, cull_disabled;\n\n"
       << "// Set by glint_highlight.gd.\n"
-      << "uniform sampler2D glint_masks;     // glint_masks.png (or glint_masks.f32), flags 0, read with texelFetch\n"
+      << (baked ? "uniform samplerCube glint_cube : hint_albedo;   // this frame's cubes/frame_NNNN_*.png: sRGB decoded, linear filter, no mipmaps\n"
+                  "uniform sampler2D glint_masks;     // not set in baked mode (the direct lookup's functions are compiled, not called)\n"
+                : "uniform sampler2D glint_masks;     // glint_masks.png (or glint_masks.f32), flags 0, read with texelFetch\n")
       << "uniform sampler2D glint_data;      // one row of " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps)
       << " RGBA float texels: a frame's \"data\" (glint_params.json)\n"
       << "uniform vec3 glint_eye = vec3(0.0, 1.55, 4.6);     // camera position, model-local\n"
@@ -86,9 +93,11 @@ std::string shaderSource(const Package& pkg) {
       << "const int GLINT_MASK_WIDTH = " << pkg.maskWidth << ";\n"
       << "const int GLINT_MASK_HEIGHT = " << pkg.maskHeight << ";\n\n"
       << "vec4 glintDataAt(int i) { return texelFetch(glint_data, ivec2(i, 0), 0); }\n"
-      << "float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }\n\n"
+      << "float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }\n"
+      << (baked ? "vec4 glintCubeSample(vec3 d) { return texture(glint_cube, d); }\n" : "") << "\n"
       << "// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
       << godotText(render::detail::kHighlightRuleGlsl) << "\n// ---- Glint's lookup ----" << godotText(lookupBody(pkg.maxOps))
+      << (baked ? godotText(kBakedBodyGlsl) : "")
       << R"GD(
 // ---- Godot's entry points ----
 void vertex() {
@@ -100,29 +109,24 @@ void fragment() {
     vec3 n = normalize(glint_n);
     if (!FRONT_FACING) n = -n;   // two-sided: hair cards are seen from both sides
     if (glint_highlight_only) {
-        vec4 map = glintHighlight(glint_p, n, glint_eye, glint_light);
-        ALBEDO = vec3(map.x, map.y, map.z);
-    } else {
-        ALBEDO = glintShade(glint_p, n, glint_eye, glint_light);
-    }
-}
-)GD";
+)GD" << (baked ? "        vec4 map = glintBakedHighlight(glint_p, n);\n" : "        vec4 map = glintHighlight(glint_p, n, glint_eye, glint_light);\n")
+      << "        ALBEDO = vec3(map.x, map.y, map.z);\n    } else {\n"
+      << (baked ? "        ALBEDO = glintBakedShade(glint_p, n, glint_light);\n" : "        ALBEDO = glintShade(glint_p, n, glint_eye, glint_light);\n")
+      << "    }\n}\n";
     return s.str();
 }
 
-constexpr const char* kMaterial = R"TRES([gd_resource type="ShaderMaterial" load_steps=2 format=2]
-
-[ext_resource path="res://glint_highlight.shader" type="Shader" id=1]
-
-[resource]
-shader = ExtResource( 1 )
-shader_param/glint_highlight_only = false
-)TRES";
+std::string materialText(const std::string& shaderFile) {
+    return "[gd_resource type=\"ShaderMaterial\" load_steps=2 format=2]\n\n"
+           "[ext_resource path=\"res://" + shaderFile + "\" type=\"Shader\" id=1]\n\n"
+           "[resource]\nshader = ExtResource( 1 )\nshader_param/glint_highlight_only = false\n";
+}
 
 // The MeshInstance's script: the package's data, the per-frame uniforms.
 constexpr const char* kHighlightScript = R"GD(# Glint highlight on a MeshInstance (glint export --target godot; docs/engines/godot.md).
 # Every frame: the camera and the light in the mesh's local frame, the frame's row of
-# glint_params.json ("data") into the shader's data texture.
+# glint_params.json ("data") into the shader's data texture; in a baked package (params
+# "mode" = "baked") also the frame's six cube faces (frames[i].cube) into glint_cube.
 extends MeshInstance
 
 const GlintObj = preload("res://glint_obj.gd")
@@ -145,20 +149,34 @@ var data_image = Image.new()
 var data_texture = ImageTexture.new()
 var mask_texture = ImageTexture.new()
 var glint_material = null
+var baked = false            # a baked package: the frame's cube map instead of the direct lookup
+var cube = CubeMap.new()     # baked: the shown frame's six faces
+var cube_error = ""          # baked: the face file that could not be read, if any
+
+# Glint's face tokens (glTexImage2D's +X -X +Y -Y +Z -Z) as Godot's CubeMap sides
+# (Godot 3 uploads SIDE_LEFT .. SIDE_BACK to GL's -X +X -Y +Y -Z +Z, rows as they are).
+const CUBE_SIDES = {"px": CubeMap.SIDE_RIGHT, "nx": CubeMap.SIDE_LEFT, "py": CubeMap.SIDE_TOP,
+		"ny": CubeMap.SIDE_BOTTOM, "pz": CubeMap.SIDE_BACK, "nz": CubeMap.SIDE_FRONT}
 
 func _ready():
 	params = _read_json(package_dir + "glint_params.json")
 	frames = params["frames"]
+	baked = params.get("mode", "direct") == "baked"
 	if mesh == null and mesh_obj != "":
 		mesh = GlintObj.load_mesh(mesh_obj)
 	glint_material = load(package_dir + "glint_material.tres").duplicate()
 	material_override = glint_material
-	mask_texture.create_from_image(_load_masks(), 0)   # flags 0: no filter, mipmaps, repeat or sRGB
-	glint_material.set_shader_param("glint_masks", mask_texture)
+	if baked:
+		cube.flags = CubeMap.FLAG_FILTER   # bilinear, no mipmaps (as glint render samples its cube)
+	else:
+		mask_texture.create_from_image(_load_masks(), 0)   # flags 0: no filter, mipmaps, repeat or sRGB
+		glint_material.set_shader_param("glint_masks", mask_texture)
 	data_image.create(int(params["data_vec4s"]), 1, false, Image.FORMAT_RGBAF)
 	_show_row(row_of(current_frame()))
 	data_texture.create_from_image(data_image, 0)
 	glint_material.set_shader_param("glint_data", data_texture)
+	if baked:
+		glint_material.set_shader_param("glint_cube", cube)
 	update_uniforms()
 
 func _process(delta):
@@ -221,7 +239,31 @@ func _show_row(row):
 	for i in range(data_image.get_width()):
 		data_image.set_pixel(i, 0, Color(d[4 * i], d[4 * i + 1], d[4 * i + 2], d[4 * i + 3]))
 	data_image.unlock()
+	if baked:
+		_load_cube(row)
 	shown_row = row
+
+# Baked: frames[row].cube (six PNGs, in params "cube" "faces" order) into the CubeMap.
+func _load_cube(row):
+	var names = frames[row]["cube"]
+	var tokens = params["cube"]["faces"]
+	for k in range(6):
+		var path = package_dir + names[k]
+		var image = Image.new()
+		var f = File.new()
+		if f.open(path, File.READ) != OK:
+			cube_error = path
+			push_error("glint: cannot open " + path + " (frame %d's cube face %s)" % [int(frames[row]["frame"]), tokens[k]])
+			continue
+		var err = image.load_png_from_buffer(f.get_buffer(f.get_len()))
+		f.close()
+		if err != OK:
+			cube_error = path
+			push_error("glint: " + path + " is not a PNG (frame %d's cube face %s)" % [int(frames[row]["frame"]), tokens[k]])
+			continue
+		if image.get_format() != Image.FORMAT_RGBA8:
+			image.convert(Image.FORMAT_RGBA8)
+		cube.set_side(CUBE_SIDES[tokens[k]], image)
 
 func _read_json(path):
 	var f = File.new()
@@ -474,14 +516,16 @@ std::string readFile(const fs::path& p) {
 }  // namespace
 
 void writeGodotFiles(Package& pkg) {
-    if (pkg.options.mode == ExportMode::Baked)
-        throw InputError(Diagnostic{"", "--mode", std::string("baked mode is not built for the ") +
-                                                      exportTargetName(pkg.options.target) + " target (built: three, hlsl, glsl)"});
-    pkg.writeText("glint_highlight.shader", shaderSource(pkg));
-    pkg.writeText("glint_material.tres", kMaterial);
+    const bool baked = pkg.options.mode == ExportMode::Baked;
+    // Godot 3's CubeMap sides go to GL's faces and its images' rows are uploaded as they
+    // are (tested: docs/engines/godot.md, Baked mode), so OpenGL's orientation is Godot's.
+    if (baked) writeBakedCubes(pkg, CubeOrientation::OpenGl);
+    const std::string shaderFile = baked ? "glint_baked.shader" : "glint_highlight.shader";
+    pkg.writeText(shaderFile, shaderSource(pkg, baked));
+    pkg.writeText("glint_material.tres", materialText(shaderFile));
     pkg.writeText("glint_highlight.gd", kHighlightScript);
     pkg.writeText("glint_obj.gd", kObjScript);
-    pkg.writeText("glint_masks.f32", floatMasks(pkg));
+    if (!baked) pkg.writeText("glint_masks.f32", floatMasks(pkg));
     std::string meshFile;
     const fs::path& mesh = pkg.options.mesh;
     std::string ext = mesh.extension().string();
@@ -499,21 +543,36 @@ void writeGodotFiles(Package& pkg) {
 
     std::ostringstream r;
     const int vec4s = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
-    r << "project.godot\n    A Godot 3 project (3.2 or later, GLES3): `godot3 --path THIS_FOLDER` plays glint_demo.tscn.\n"
-      << "glint_highlight.shader\n    The spatial shader (unshaded, two-sided): Glint's per-texel rule and lookup (glintOffset,\n"
-      << "    inverseOp, blendLayer, glintSampleMask, glintUv, glintLookupDirection, glintHighlight,\n"
-      << "    glintToon, glintShade) in Godot's shading language. Uniforms: glint_masks (the mask atlas,\n"
-      << "    texelFetch), glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\"), glint_eye\n"
-      << "    and glint_light (model-local), glint_highlight_only (the highlight term alone on black).\n"
-      << "glint_material.tres\n    A ShaderMaterial with that shader (toon diffuse + highlight by default).\n"
-      << "glint_highlight.gd\n    The MeshInstance's script: loads glint_params.json and the masks, and every frame puts the\n"
+    r << "project.godot\n    A Godot 3 project (3.2 or later, GLES3): `godot3 --path THIS_FOLDER` plays glint_demo.tscn.\n";
+    if (baked) {
+        r << "glint_baked.shader\n    The baked spatial shader (unshaded, two-sided): the frame's cube map (glint_cube, sRGB\n"
+          << "    decoded, bilinear) looked up at the gamma-blended pseudonormal (glintBakedHighlight), on the\n"
+          << "    toon diffuse (glintBakedShade); Glint's lookup functions in Godot's shading language.\n"
+          << "    Uniforms: glint_cube, glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\",\n"
+          << "    for O, gamma and the toon colours), glint_light (model-local), glint_highlight_only.\n"
+          << "    The camera is baked into the cubes: the picture is right from the exported shot's camera.\n"
+          << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png\n    Each frame's cube map (glint_params.json frames[i].cube): RGB the highlight on black,\n"
+          << "    sRGB-encoded, A its coverage; OpenGL's faces, which glint_highlight.gd gives Godot's CubeMap\n"
+          << "    as px SIDE_RIGHT, nx SIDE_LEFT, py SIDE_TOP, ny SIDE_BOTTOM, pz SIDE_BACK, nz SIDE_FRONT.\n";
+    } else {
+        r << "glint_highlight.shader\n    The spatial shader (unshaded, two-sided): Glint's per-texel rule and lookup (glintOffset,\n"
+          << "    inverseOp, blendLayer, glintSampleMask, glintUv, glintLookupDirection, glintHighlight,\n"
+          << "    glintToon, glintShade) in Godot's shading language. Uniforms: glint_masks (the mask atlas,\n"
+          << "    texelFetch), glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\"), glint_eye\n"
+          << "    and glint_light (model-local), glint_highlight_only (the highlight term alone on black).\n";
+    }
+    r << "glint_material.tres\n    A ShaderMaterial with that shader (toon diffuse + highlight by default).\n"
+      << "glint_highlight.gd\n    The MeshInstance's script: loads glint_params.json and " << (baked ? "each frame's cube faces" : "the masks")
+      << ", and every frame puts the\n"
       << "    camera position and the light (DirectionalLight direction or OmniLight position) into the\n"
-      << "    mesh's local frame and the frame's \"data\" row into glint_data (frame: `frame`, or the time\n"
+      << "    mesh's local frame and the frame's \"data\" row into glint_data" << (baked ? " and its cube into glint_cube" : "")
+      << " (frame: `frame`, or the time\n"
       << "    * fps, or an AnimationPlayer's position), so keyed parameters play as sampled.\n"
-      << "glint_obj.gd\n    A small OBJ reader (the mesh is loaded at run time, no import step).\n"
-      << "glint_masks.f32\n    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
-      << "    (" << pkg.maskWidth << " x " << pkg.maskHeight * pkg.layerCount() << ", row 0 = the top row). The script uses it (float_masks) before the PNG.\n"
-      << "glint_demo.tscn\n    The demo scene: the hair" << (meshFile.empty() ? " (the preset names no OBJ mesh: set Hair's mesh or mesh_obj)" : "")
+      << "glint_obj.gd\n    A small OBJ reader (the mesh is loaded at run time, no import step).\n";
+    if (!baked)
+        r << "glint_masks.f32\n    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
+          << "    (" << pkg.maskWidth << " x " << pkg.maskHeight * pkg.layerCount() << ", row 0 = the top row). The script uses it (float_masks) before the PNG.\n";
+    r << "glint_demo.tscn\n    The demo scene: the hair" << (meshFile.empty() ? " (the preset names no OBJ mesh: set Hair's mesh or mesh_obj)" : "")
       << " with the material, a Camera and the light.\n"
       << "glint_demo.gd\n    Places the camera and the light from each frame's \"camera\" and \"light\" (glint_params.json).\n";
     if (!meshFile.empty()) r << meshFile << "\n    The preset's mesh (model-local), as the preset names it.\n";
