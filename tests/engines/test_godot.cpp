@@ -306,6 +306,34 @@ TEST(GodotExport, BakedShotsInGodotMatchGlintCubeLookup) {
     EXPECT_LT(bakedShotsPassing(flipped, dir, "flipped"), kShotFrames) << "a package with its faces' rows reversed passed every shot";
 }
 
+// The baked material's default (toon diffuse + the frame's cube, glintBakedShade) against
+// glint render --view final --lookup cube of the same frames, over the whole mesh.
+TEST(GodotExport, BakedDefaultShadingMatchesGlint) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("godot_baked_final");
+    const fs::path preset = prepareShots(dir);
+    char size[32];
+    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                      " --view final --lookup cube --cube-size " + std::to_string(kCubeSize) +
+                      " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
+                  dir / "render.log"),
+              0)
+        << readText(dir / "render.log");
+    const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
+    const fs::path shots = dir / "godot";
+    ASSERT_EQ(renderInGodot(package, shots, dir / "godot.log", "final"), 0) << readText(dir / "godot.log");
+    expectCleanLog(dir / "godot.log");
+    for (int f = 1; f <= kShotFrames; ++f) {
+        const Comparison c = compareHighlightFiles(godotShot(shots, f), cubeShot(dir, f));
+        printComparison(std::string("godot baked final ") + kShotNames[f - 1], c);
+        EXPECT_GT(c.regionPixels, 3000) << kShotNames[f - 1];
+        EXPECT_TRUE(c.passes()) << kShotNames[f - 1] << ": IoU " << c.iou << ", centroid " << c.centroidError
+                                << " W, interior " << c.interiorError << "/255";
+    }
+}
+
 // The baked demo plays (`godot3 --path PACKAGE --quit`) without an error; with a face file
 // missing, the script's error names the file.
 TEST(GodotExport, BakedDemoRunsAndNamesAMissingFace) {
