@@ -105,14 +105,15 @@ void vertex() {
     glint_n = NORMAL;
 }
 
+// The highlight once, then the switch picks (a software rasterizer runs both sides of an
+// if on a uniform, so an if with glintShade in one side computed the highlight twice):
+// the toon diffuse with it is glint)GD" << (baked ? "BakedShade" : "Shade") << R"GD('s composition.
 void fragment() {
     vec3 n = normalize(glint_n);
     if (!FRONT_FACING) n = -n;   // two-sided: hair cards are seen from both sides
-    if (glint_highlight_only) {
-)GD" << (baked ? "        vec4 map = glintBakedHighlight(glint_p, n);\n" : "        vec4 map = glintHighlight(glint_p, n, glint_eye, glint_light);\n")
-      << "        ALBEDO = vec3(map.x, map.y, map.z);\n    } else {\n"
-      << (baked ? "        ALBEDO = glintBakedShade(glint_p, n, glint_light);\n" : "        ALBEDO = glintShade(glint_p, n, glint_eye, glint_light);\n")
-      << "    }\n}\n";
+)GD" << (baked ? "    vec4 map = glintBakedHighlight(glint_p, n);\n" : "    vec4 map = glintHighlight(glint_p, n, glint_eye, glint_light);\n")
+      << "    vec3 toon = glintToon(glint_p, n, glint_light, vec3(glintDataAt(3).x, glintDataAt(3).y, glintDataAt(3).z));\n"
+      << "    ALBEDO = glint_highlight_only ? vec3(map.x, map.y, map.z) : glintApplyMap(toon, map);\n}\n";
     return s.str();
 }
 

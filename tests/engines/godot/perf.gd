@@ -4,7 +4,12 @@
 #   xvfb-run -a godot3 --audio-driver Dummy --path . -s res://perf.gd
 # Renders the demo scene into a 640x480 viewport, frame 1's shot; each round draws FRAMES
 # frames with one material then the other (alternating, ROUNDS times), timed with
-# VisualServer.force_draw() and a read-back at the end of each batch.
+# VisualServer.force_draw() and a read-back at the end of each batch. Printed: the mean
+# and the fastest batch per material (on a machine shared with other jobs the fastest is
+# the steadier number).
+# GLINT_PERF_SHADER=FILE (a .shader file, any path) adds a third material, the package's
+# with that shader text, to the same alternation: an edited shader against the exported
+# one in one run. GLINT_PERF_ROUNDS and GLINT_PERF_FRAMES override ROUNDS and FRAMES.
 extends SceneTree
 
 const FRAMES = 20
@@ -27,6 +32,7 @@ var viewport
 var demo
 var hair
 var started = false
+var frames = FRAMES
 
 func _init():
 	OS.vsync_enabled = false
@@ -39,32 +45,57 @@ func _init():
 	hair = demo.get_node("Hair")
 	hair.frame = 1
 	viewport.add_child(demo)
+	if OS.get_environment("GLINT_PERF_FRAMES") != "":
+		frames = int(OS.get_environment("GLINT_PERF_FRAMES"))
 
 func batch(material):
 	hair.material_override = material
 	VisualServer.force_draw()
 	viewport.get_texture().get_data()
 	var t0 = OS.get_ticks_usec()
-	for i in range(FRAMES):
+	for i in range(frames):
 		VisualServer.force_draw()
 	viewport.get_texture().get_data()
-	return (OS.get_ticks_usec() - t0) / 1000.0 / FRAMES
+	return (OS.get_ticks_usec() - t0) / 1000.0 / frames
 
 func _idle(_delta):
 	if started:
 		return false
 	started = true
-	var glint = hair.glint_material
-	var toon = ShaderMaterial.new()
-	toon.shader = Shader.new()
-	toon.shader.code = TOON
-	var tg = 0.0
-	var tt = 0.0
-	for r in range(ROUNDS):
-		tg += batch(glint)
-		tt += batch(toon)
-	tg /= ROUNDS
-	tt /= ROUNDS
-	print("perf: %s, 640x480, %d triangles: glint material %.2f ms/frame, plain toon %.2f ms/frame, ratio %.3f" % [VisualServer.get_video_adapter_name(), hair.mesh.get_faces().size() / 3, tg, tt, tg / tt])
+	var rounds = int(OS.get_environment("GLINT_PERF_ROUNDS")) if OS.get_environment("GLINT_PERF_ROUNDS") != "" else ROUNDS
+	var names = ["glint material", "plain toon"]
+	var materials = [hair.glint_material, ShaderMaterial.new()]
+	materials[1].shader = Shader.new()
+	materials[1].shader.code = TOON
+	var other = OS.get_environment("GLINT_PERF_SHADER")
+	if other != "":
+		var f = File.new()
+		if f.open(other, File.READ) != OK:
+			printerr("perf: cannot open ", other)
+			quit(1)
+			return false
+		var m = hair.glint_material.duplicate()
+		m.shader = Shader.new()
+		m.shader.code = f.get_as_text()
+		f.close()
+		names.append(other.get_file())
+		materials.append(m)
+	var sums = []
+	var mins = []
+	for k in range(materials.size()):
+		sums.append(0.0)
+		mins.append(1e30)
+	for r in range(rounds):
+		for k in range(materials.size()):
+			var t = batch(materials[k])
+			sums[k] += t
+			mins[k] = min(mins[k], t)
+	var line = "perf: %s, 640x480, %d triangles, %d rounds x %d frames:" % [VisualServer.get_video_adapter_name(), hair.mesh.get_faces().size() / 3, rounds, frames]
+	for k in range(materials.size()):
+		line += " %s %.2f ms/frame (fastest %.2f)," % [names[k], sums[k] / rounds, mins[k]]
+	line += " ratio to the plain toon %.3f (fastest %.3f)" % [sums[0] / sums[1], mins[0] / mins[1]]
+	if materials.size() > 2:
+		line += ", %s %.3f (fastest %.3f)" % [names[2], sums[2] / sums[1], mins[2] / mins[1]]
+	print(line)
 	quit(0)
 	return false
