@@ -86,7 +86,9 @@ std::string shaderSource(const Package& pkg, bool baked) {
       << "uniform vec4 glint_light = vec4(-0.4, -0.6, -0.7, 0.0);  // (position, 1) point, (direction it travels, 0) directional\n"
       << "uniform bool glint_highlight_only = false;   // true: the highlight term alone (on black); false: toon + highlight\n\n"
       << "varying vec3 glint_p;\n"
-      << "varying vec3 glint_n;\n\n"
+      << "varying vec3 glint_n;\n"
+      << (baked ? "" : "varying flat vec4 glint_angles;   // the frame's view and light angles (glintFrameAngles): the same at every vertex\n")
+      << "\n"
       << "const int GLINT_LAYERS = " << pkg.layerCount() << ";\n"
       << "const int GLINT_MAX_OPS = " << pkg.maxOps << ";\n"
       << "const int GLINT_DATA_VEC4S = " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps) << ";\n"
@@ -103,7 +105,7 @@ std::string shaderSource(const Package& pkg, bool baked) {
 void vertex() {
     glint_p = VERTEX;   // model-local (no world_vertex_coords)
     glint_n = NORMAL;
-}
+)GD" << (baked ? "" : "    glint_angles = glintFrameAngles(glint_eye, glint_light);   // per vertex, not per fragment\n") << R"GD(}
 
 // The highlight once, then the switch picks (a software rasterizer runs both sides of an
 // if on a uniform, so an if with glintShade in one side computed the highlight twice):
@@ -111,7 +113,7 @@ void vertex() {
 void fragment() {
     vec3 n = normalize(glint_n);
     if (!FRONT_FACING) n = -n;   // two-sided: hair cards are seen from both sides
-)GD" << (baked ? "    vec4 map = glintBakedHighlight(glint_p, n);\n" : "    vec4 map = glintHighlight(glint_p, n, glint_eye, glint_light);\n")
+)GD" << (baked ? "    vec4 map = glintBakedHighlight(glint_p, n);\n" : "    vec4 map = glintHighlightAngles(glint_p, n, glint_angles);\n")
       << "    vec3 toon = glintToon(glint_p, n, glint_light, vec3(glintDataAt(3).x, glintDataAt(3).y, glintDataAt(3).z));\n"
       << "    ALBEDO = glint_highlight_only ? vec3(map.x, map.y, map.z) : glintApplyMap(toon, map);\n}\n";
     return s.str();
