@@ -794,6 +794,14 @@ TEST_F(AssetSafety, JpegIptcBlocksAreCheckedBeforeOpenImageIOReadsThem) {
     writeBytes(p, stray);
     d = inputError(p, [&] { (void)readStoredImage(p); });
     EXPECT_TRUE(contains(d.message, "(APP13 segment at byte 10) runs past its segment")) << d.message;
+    // An APP0 segment whose length (0) counts less than its own two bytes: libjpeg reads it
+    // as empty and goes on after them, to the APP13, and so does the check (found by
+    // fuzz_image: regress-jpeg-iptc-after-bogus-length.jpg).
+    std::string bogus = withIptc(97, std::string("\x1C\x02\x41", 3) + be16(92) + "short");
+    bogus.insert(2, std::string("\xFF\xE0\x00\x00", 4));
+    writeBytes(p, bogus);
+    d = inputError(p, [&] { (void)readStoredImage(p); });
+    EXPECT_TRUE(contains(d.message, "(APP13 segment at byte 6) runs past its segment")) << d.message;
     // A segment that ends inside the "Photoshop 3.0" signature or the resource header.
     std::string cut = jpeg.substr(0, 2) + "\xFF\xED" + be16(2 + 9) + "Photoshop" + jpeg.substr(2);
     writeBytes(p, cut);

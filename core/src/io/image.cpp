@@ -678,7 +678,14 @@ std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t 
         if (hi < 0 || lo < 0) return {};
         const std::uintmax_t length = static_cast<std::uintmax_t>((hi << 8) | lo);
         const std::uintmax_t dataAt = codeAt + 3;
-        if (length < 2 || length - 2 > fileBytes - std::min(fileBytes, dataAt)) return {};   // libjpeg reports it
+        // A length below 2 counts less than itself: libjpeg reads an APPn or COM segment as
+        // empty and goes on right after the length bytes (found by fuzz_image:
+        // regress-jpeg-iptc-after-bogus-length.jpg, an APP0 of length 0 before the APP13).
+        if (length < 2) {
+            at = dataAt;
+            continue;
+        }
+        if (length - 2 > fileBytes - std::min(fileBytes, dataAt)) return {};   // libjpeg reports it
         const std::size_t n = static_cast<std::size_t>(length - 2);
         if (code == 0xED) {
             std::vector<unsigned char> data(n);
