@@ -87,20 +87,27 @@ inline fs::path exportShots(const fs::path& preset, const std::string& target, c
     return out;
 }
 
-// Glint's picture of the shots: glint render --view highlight --lookup direct, no MSAA, no
-// outline, a black background, 8-bit sRGB PNGs dir / "glint.0001.png" ... "glint.0006.png":
-// the highlight term alone (the mesh black where it is 0), then the sRGB curve. The masks
-// Glint samples are as tall as the package's (glint export's default --mask-size 256):
-// glint render's direct lookup uses masks 2 x --cube-size tall.
-inline void renderGlintShots(const fs::path& preset, const fs::path& dir) {
-    const fs::path log = dir / "render.log";
+// glint render of the six shots as the clients draw them: the shots' size, one sample, no
+// outline, a black background, 8-bit sRGB PNGs dir / "STEM.0001.png" ... "STEM.0006.png"
+// (its log: dir / "STEM.log"). `view`: highlight (the highlight term alone, the mesh
+// black where it is 0) or final; `lookup`: direct or cube (faces of `cubeSize`; the direct
+// lookup samples masks 2 x cubeSize tall). Returns glint render's exit status.
+inline int renderShots(const fs::path& preset, const fs::path& dir, const std::string& stem, const std::string& view,
+                       const std::string& lookup, int cubeSize) {
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " +
-                           size + " --view highlight --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
-                           (dir / "glint.####.png").string() + "'",
-                       log);
-    EXPECT_EQ(rc, 0) << "glint render failed:\n" << readText(log);
+    return run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
+                   " --view " + view + " --lookup " + lookup + " --cube-size " + std::to_string(cubeSize) +
+                   " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / (stem + ".####.png")).string() + "'",
+               dir / (stem + ".log"));
+}
+
+// Glint's picture of the shots: the highlight term, direct lookup, dir / "glint.0001.png"
+// ... "glint.0006.png". The masks Glint samples are as tall as the package's (glint
+// export's default --mask-size 256): --cube-size 128.
+inline void renderGlintShots(const fs::path& preset, const fs::path& dir) {
+    EXPECT_EQ(renderShots(preset, dir, "glint", "highlight", "direct", 128), 0) << "glint render failed:\n"
+                                                                                  << readText(dir / "glint.log");
 }
 
 inline fs::path glintShot(const fs::path& dir, int frame) {

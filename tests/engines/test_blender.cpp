@@ -115,11 +115,7 @@ TEST(BlenderExport, CyclesMatchesGlintOnTheShots) {
     const fs::path gammaPackage = exportShots(gammaPreset, "blender", gammaDir, kSameMasks);
     // Glint's full shade of those (toon diffuse, the map on it), for the group with
     // Highlight Only off.
-    const int finalRc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + gammaPreset.string() +
-                                "' --frames 1-6 --size 160x120 --view final --lookup direct --cube-size 128 --samples 1 --no-outline "
-                                "--background 0,0,0 -q --out '" + (gammaDir / "final.####.png").string() + "'",
-                            gammaDir / "final.log");
-    ASSERT_EQ(finalRc, 0) << readText(gammaDir / "final.log");
+    ASSERT_EQ(renderShots(gammaPreset, gammaDir, "final", "final", "direct", 128), 0) << readText(gammaDir / "final.log");
 
     const fs::path log = dir / "blender.log";
     const std::string job = " --job '";
@@ -214,17 +210,7 @@ TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
     requireTool("xvfb-run");
     const fs::path dir = scratch("blender_baked");
     const fs::path preset = prepareShots(dir);
-    {
-        char size[32];
-        std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-        const fs::path log = dir / "render.log";
-        ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                          " --view highlight --lookup cube --cube-size " + std::to_string(kBakedCube) +
-                          " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "glint.####.png").string() + "'",
-                      log),
-                  0)
-            << readText(log);
-    }
+    ASSERT_EQ(renderShots(preset, dir, "glint", "highlight", "cube", kBakedCube), 0) << readText(dir / "glint.log");
     const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size " + std::to_string(kBakedCube));
     const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
     ASSERT_EQ(params["mode"], "baked");

@@ -607,17 +607,7 @@ TEST(EngineExport, BakedShotsOnTheHairMatchGlintRender) {
     constexpr int kCube = 128;
     const fs::path dir = scratch("shots_baked");
     const fs::path preset = prepareShots(dir);
-    {
-        char size[32];
-        std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-        const fs::path log = dir / "render.log";
-        ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                          " --view highlight --lookup cube --cube-size " + std::to_string(kCube) +
-                          " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "glint.####.png").string() + "'",
-                      log),
-                  0)
-            << readText(log);
-    }
+    ASSERT_EQ(renderShots(preset, dir, "glint", "highlight", "cube", kCube), 0) << readText(dir / "glint.log");
     const MeshData mesh = loadMesh(dir / "hair_sample.obj");
     const Aabb bounds = boundingBox(mesh);
     glContext().makeCurrent();
@@ -827,18 +817,20 @@ TEST(EngineExport, CommandWritesThePackage) {
     EXPECT_EQ(run(cmd, log), 2);
     EXPECT_NE(readText(log).find("--force"), std::string::npos) << readText(log);
     EXPECT_EQ(run(cmd + " --force", log), 0) << readText(log);
-    // Baked: the cubes of the three frames, listed per frame; a target without baked mode
-    // is refused.
+    // Baked: the cubes of the three frames, listed per frame; a bad cube size is refused
+    // and the package written before is left as it was.
     EXPECT_EQ(run(cmd + " --force --mode baked --cube-size 16", log), 0) << readText(log);
     const nlohmann::json baked = nlohmann::json::parse(readText(dir / "glint_params.json"));
     EXPECT_EQ(baked["mode"], "baked");
     ASSERT_EQ(baked["frames"][2]["cube"].size(), 6u);
     EXPECT_TRUE(fs::exists(dir / baked["frames"][2]["cube"][5].get<std::string>()));
     EXPECT_EQ(readStoredImage(dir / "cubes" / "frame_0003_nz.png").width, 16);
+    const std::string before = readText(dir / "glint_params.json");
     std::string godot = cmd;
     godot.replace(godot.find("--target hlsl"), 13, "--target godot");
-    EXPECT_EQ(run(godot + " --force --mode baked", log), 2);
-    EXPECT_NE(readText(log).find("baked mode is not built for the godot target"), std::string::npos) << readText(log);
+    EXPECT_EQ(run(godot + " --force --mode baked --cube-size 0", log), 2);
+    EXPECT_NE(readText(log).find("--cube-size"), std::string::npos) << readText(log);
+    EXPECT_EQ(readText(dir / "glint_params.json"), before);
     // No temporary folder left next to it.
     for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
         EXPECT_EQ(e.path().filename().string().find(".cli_package.tmp"), std::string::npos) << e.path();

@@ -104,15 +104,7 @@ TEST(GodotExport, DefaultShadingInGodotMatchesGlint) {
     requireTool("xvfb-run");
     const fs::path dir = scratch("godot_final");
     const fs::path preset = prepareShots(dir);
-    const fs::path log = dir / "render.log";
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view final --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
-                      (dir / "glint.####.png").string() + "'",
-                  log),
-              0)
-        << readText(log);
+    ASSERT_EQ(renderShots(preset, dir, "glint", "final", "direct", 128), 0) << readText(dir / "glint.log");
     const fs::path package = exportShots(preset, "godot", dir);
     const fs::path shots = dir / "godot";
     ASSERT_EQ(renderInGodot(package, shots, dir / "godot.log", "final"), 0) << readText(dir / "godot.log");
@@ -208,13 +200,7 @@ constexpr int kCubeSize = 256;
 // glint render --lookup cube of the six shots (faces of kCubeSize, as the package's):
 // dir / "cube.NNNN.png".
 fs::path renderGlintCubeShots(const fs::path& preset, const fs::path& dir) {
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                           " --view highlight --lookup cube --cube-size " + std::to_string(kCubeSize) +
-                           " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
-                       dir / "render.log");
-    EXPECT_EQ(rc, 0) << readText(dir / "render.log");
+    EXPECT_EQ(renderShots(preset, dir, "cube", "highlight", "cube", kCubeSize), 0) << readText(dir / "cube.log");
     return dir;
 }
 
@@ -313,14 +299,7 @@ TEST(GodotExport, BakedDefaultShadingMatchesGlint) {
     requireTool("xvfb-run");
     const fs::path dir = scratch("godot_baked_final");
     const fs::path preset = prepareShots(dir);
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view final --lookup cube --cube-size " + std::to_string(kCubeSize) +
-                      " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
-                  dir / "render.log"),
-              0)
-        << readText(dir / "render.log");
+    ASSERT_EQ(renderShots(preset, dir, "cube", "final", "cube", kCubeSize), 0) << readText(dir / "cube.log");
     const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
     const fs::path shots = dir / "godot";
     ASSERT_EQ(renderInGodot(package, shots, dir / "godot.log", "final"), 0) << readText(dir / "godot.log");

@@ -183,15 +183,7 @@ TEST(ThreeExport, DirectShadeRendersToonAndHighlight) {
     const fs::path dir = scratch("three_shade");
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "three", dir, kMaskSize);
-    const fs::path log = dir / "render_final.log";
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view final --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
-                      (dir / "final.####.png").string() + "'",
-                  log),
-              0)
-        << readText(log);
+    ASSERT_EQ(renderShots(preset, dir, "final", "final", "direct", 128), 0) << readText(dir / "final.log");
     ASSERT_TRUE(renderInThree(dir, "pkg=/package/&obj=/hair_sample.obj&view=shade&w=160&h=120", dir / "three"));
     const int passing = compareShots("three shade", dir / "three", [&](int f) {
         char name[32];
@@ -367,15 +359,7 @@ TEST(ThreeExport, BakedMaterialMatchesGlintCubeLookup) {
     const fs::path dir = scratch("three_baked");
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "three", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
-    const fs::path log = dir / "render.log";
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kShotWidth, kShotHeight);
-    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + preset.string() + "' --frames 1-6 --size " + size +
-                      " --view highlight --lookup cube --cube-size " + std::to_string(kCubeSize) +
-                      " --samples 1 --no-outline --background 0,0,0 -q --out '" + (dir / "cube.####.png").string() + "'",
-                  log),
-              0)
-        << readText(log);
+    ASSERT_EQ(renderShots(preset, dir, "cube", "highlight", "cube", kCubeSize), 0) << readText(dir / "cube.log");
     const auto reference = [&](int f) {
         char name[32];
         std::snprintf(name, sizeof name, "cube.%04d.png", f);
