@@ -29,7 +29,7 @@ void addExportCommand(CLI::App& app, ExportArgs& a) {
     c->add_option("--out", a.out, "Output folder (must be new or empty unless --force)")->required();
     c->add_option("--frames", a.frames, "Frames whose parameters are exported: 1-240, 1-240x2, 1,5,10-20 (default: the preset's frame)");
     c->add_option("--mode", a.mode, "direct (default: the engine shifts the static masks itself) or baked (Glint's cube maps per frame, a lookup-only shader)");
-    c->add_option("--cube-size", a.cubeSize, "baked: cube face size (default 256)")->check(CLI::Range(8, 4096));
+    c->add_option("--cube-size", a.cubeSize, "baked: cube face size N (default 256; blender: lat-long images of 4N x 2N)")->check(CLI::Range(8, 4096));
     c->add_option("--fov", a.fov, "Vertical field of view of the example scene's camera, degrees (default 30, as glint render)")
         ->check(CLI::Range(1.0, 170.0));
     c->add_option("--mask-size", a.maskSize, "Mask height H per layer (width 2H; default 256)")->check(CLI::Range(8, 4096));

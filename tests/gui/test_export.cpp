@@ -200,13 +200,21 @@ private slots:
         QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
         QVERIFY(bytes(dir / "studio" / "glint_params.json") != params);
 
-        // What a target cannot export is refused with the reason, nothing written.
+        // Baked mode for Blender: the frame's lat-long image and the baked node group.
         dlg->setFolder(glint::test::qpath(dir / "baked"));
         dlg->setMode(QStringLiteral("baked"));
         dlg->setTarget(QStringLiteral("blender"));
+        QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
+        QVERIFY(fs::is_regular_file(dir / "baked" / "latlong" / "latlong_0001.png"));
+        QVERIFY(dlg->commandLine().contains(QStringLiteral("--mode baked")));
+
+        // Bad settings are refused with the reason, nothing written.
+        dlg->setFolder(glint::test::qpath(dir / "bad_frames"));
+        dlg->setFrames(QStringLiteral("9-3"));
         QVERIFY(!dlg->exportPackage());
-        QVERIFY(dlg->lastError().contains(QStringLiteral("baked mode is not built for the blender target")));
-        QVERIFY(!fs::exists(dir / "baked"));
+        QVERIFY2(dlg->lastError().contains(QStringLiteral("descending")), qPrintable(dlg->lastError()));
+        QVERIFY(!fs::exists(dir / "bad_frames"));
+        dlg->setFrames(QStringLiteral("2"));
 
         // An unsaved edit: exported as shown, and the notice says the command differs.
         window_->session()->edit(QStringLiteral("edit"), [](glint::Document& d) { d.setParam("ring", "alpha_light", 0.4); });
