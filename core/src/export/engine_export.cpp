@@ -250,10 +250,18 @@ RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
     return toon * (1.0f - map.w) + m;
 }
 
+// The final colour from the highlight map at p (premultiplied RGBA: glintHighlight's,
+// or a baked one): the map on the toon diffuse. A shader with a highlight-only switch
+// computes the map once and picks between it and this: a software rasterizer runs both
+// sides of an if on a uniform, so glintShade on one side would compute the map twice.
+RULE_FN vec3 glintShadeMap(vec3 p, vec3 n, vec4 light, vec4 map) {
+    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
+    return glintApplyMap(glintToon(p, n, light, baseColor), map);
+}
+
 // The final colour: the highlight on the toon diffuse.
 RULE_FN vec3 glintShadeAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles, vec4 light) {
-    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), glintHighlightAngles(GLINT_MASKS p, n, angles));
+    return glintShadeMap(p, n, light, glintHighlightAngles(GLINT_MASKS p, n, angles));
 }
 
 RULE_FN vec3 glintShade(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
@@ -294,8 +302,7 @@ RULE_FN vec4 glintBakedHighlight(vec3 p, vec3 n) {
 }
 
 RULE_FN vec3 glintBakedShade(vec3 p, vec3 n, vec4 light) {
-    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), glintBakedHighlight(p, n));
+    return glintShadeMap(p, n, light, glintBakedHighlight(p, n));
 }
 )GLSL";
 
@@ -492,8 +499,8 @@ std::string unityShader(int dataVec4s) {
       << "                    light = float4(glintFromUnity(mul(unity_WorldToObject, float4(_WorldSpaceLightPos0.xyz, 1.0)).xyz), 1.0);\n"
       << "                else\n"
       << "                    light = float4(-glintFromUnity(normalize(mul((float3x3)unity_WorldToObject, _WorldSpaceLightPos0.xyz))), 0.0);\n"
-      << "                if (_GlintHighlightOnly > 0.5) return float4(glintHighlight(p, n, eye, light).xyz, 1.0);\n"
-      << "                return float4(glintShade(p, n, eye, light), 1.0);\n"
+      << "                float4 map = glintHighlight(p, n, eye, light);   // once (glintShadeMap)\n"
+      << "                return float4(_GlintHighlightOnly > 0.5 ? map.xyz : glintShadeMap(p, n, light, map), 1.0);\n"
       << "            }\n"
       << "            ENDHLSL\n"
       << "        }\n"
@@ -554,8 +561,8 @@ constexpr const char* kUnrealNodeCode = R"HLSL(// Glint highlight: the Code of a
 //     Masks (Texture Object: glint_masks.png), Data (Texture Object: glint_data.exr).
 glintLoadFrame(Data, Frame);
 float3 n = normalize(Normal);
-if (HighlightOnly > 0.5) return glintHighlight(Masks, Position, n, Eye, Light).rgb;
-return glintShade(Masks, Position, n, Eye, Light);
+float4 map = glintHighlight(Masks, Position, n, Eye, Light);   // once: see glintShadeMap
+return HighlightOnly > 0.5 ? map.rgb : glintShadeMap(Position, n, Light, map);
 )HLSL";
 
 std::string unrealInclude(const export_detail::Package& pkg) {

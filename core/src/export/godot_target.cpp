@@ -107,15 +107,14 @@ void vertex() {
     glint_n = NORMAL;
 )GD" << (baked ? "" : "    glint_angles = glintFrameAngles(glint_eye, glint_light);   // per vertex, not per fragment\n") << R"GD(}
 
-// The highlight once, then the switch picks (a software rasterizer runs both sides of an
-// if on a uniform, so an if with glintShade in one side computed the highlight twice):
-// the toon diffuse with it is glint)GD" << (baked ? "BakedShade" : "Shade") << R"GD('s composition.
+// The highlight once, then the switch picks (glintShadeMap: a software rasterizer runs
+// both sides of an if on a uniform, so an if with glintShade in one side computed the
+// highlight twice).
 void fragment() {
     vec3 n = normalize(glint_n);
     if (!FRONT_FACING) n = -n;   // two-sided: hair cards are seen from both sides
 )GD" << (baked ? "    vec4 map = glintBakedHighlight(glint_p, n);\n" : "    vec4 map = glintHighlightAngles(glint_p, n, glint_angles);\n")
-      << "    vec3 toon = glintToon(glint_p, n, glint_light, vec3(glintDataAt(3).x, glintDataAt(3).y, glintDataAt(3).z));\n"
-      << "    ALBEDO = glint_highlight_only ? vec3(map.x, map.y, map.z) : glintApplyMap(toon, map);\n}\n";
+      << "    ALBEDO = glint_highlight_only ? vec3(map.x, map.y, map.z) : glintShadeMap(glint_p, n, glint_light, map);\n}\n";
     return s.str();
 }
 

@@ -43,8 +43,9 @@ out highp vec4 glintFragColor;
 void main() {
     vec3 n = normalize(glintNormal);
     if (!gl_FrontFacing) n = -n;   // two-sided, as Glint draws hair cards
-    vec3 c = glintHighlightOnly ? glintHighlight(glintPosition, n, glintEye, glintLight).xyz
-                                : glintShade(glintPosition, n, glintEye, glintLight);
+    // The highlight once, then the switch picks (glintShadeMap: llvmpipe runs both sides).
+    vec4 map = glintHighlight(glintPosition, n, glintEye, glintLight);
+    vec3 c = glintHighlightOnly ? map.xyz : glintShadeMap(glintPosition, n, glintLight, map);
     // ShaderMaterial output is not converted by three.js: encode for the renderer's output
     // colour space here (sRGB by default), as Glint writes its 8-bit PNGs.
     glintFragColor = linearToOutputTexel(vec4(clamp(c, 0.0, 1.0), 1.0));
@@ -69,9 +70,7 @@ void main() {
     vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
     vec3 b = glintLookupDirection(glintPosition, n, origin, glintData[0].w);
     vec4 map = texture(glintCube, vec3(-b.x, b.y, b.z));
-    vec3 c = map.xyz;
-    if (!glintHighlightOnly)
-        c = glintApplyMap(glintToon(glintPosition, n, glintLight, vec3(glintData[3].x, glintData[3].y, glintData[3].z)), map);
+    vec3 c = glintHighlightOnly ? map.xyz : glintShadeMap(glintPosition, n, glintLight, map);
     glintFragColor = linearToOutputTexel(vec4(clamp(c, 0.0, 1.0), 1.0));
 }
 )GLSL";
