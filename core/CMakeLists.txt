@@ -2,18 +2,28 @@
 file(GLOB_RECURSE GLINT_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB_RECURSE GLINT_CORE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp")
 
+# GLSL files embedded as C++ strings (core/src/rule/embed_glsl.cmake): OUT_VAR gets the
+# generated header, which defines NAME from INPUT (relative to core/src).
+function(glint_embed_glsl OUT_VAR INPUT NAME)
+  get_filename_component(_stem "${INPUT}" NAME_WE)
+  get_filename_component(_dir "${INPUT}" DIRECTORY)
+  set(_in "${CMAKE_CURRENT_SOURCE_DIR}/src/${INPUT}")
+  set(_out "${CMAKE_CURRENT_BINARY_DIR}/generated/${_dir}/${_stem}_glsl.hpp")
+  add_custom_command(OUTPUT "${_out}"
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${_in} -DINPUT_NAME=core/src/${INPUT} -DOUTPUT=${_out} -DNAME=${NAME}
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
+    DEPENDS "${_in}" "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
+    COMMENT "Embedding core/src/${INPUT}")
+  set(${OUT_VAR} "${_out}" PARENT_SCOPE)
+endfunction()
 # The per-texel rule (core/src/rule/highlight_rule.glsl) is C++ and GLSL at once: the
 # baker includes it as code, the renderer takes it as this generated string.
-set(GLINT_RULE_GLSL "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/highlight_rule.glsl")
-set(GLINT_RULE_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/rule/highlight_rule_glsl.hpp")
-add_custom_command(OUTPUT "${GLINT_RULE_HEADER}"
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${GLINT_RULE_GLSL} -DINPUT_NAME=core/src/rule/highlight_rule.glsl
-          -DOUTPUT=${GLINT_RULE_HEADER} -DNAME=kHighlightRuleGlsl
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
-  DEPENDS "${GLINT_RULE_GLSL}" "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
-  COMMENT "Embedding the per-texel highlight rule")
+glint_embed_glsl(GLINT_RULE_HEADER rule/highlight_rule.glsl kHighlightRuleGlsl)
+# The renderer's vertex deformation (core/src/render/skinning.glsl).
+glint_embed_glsl(GLINT_SKINNING_HEADER render/skinning.glsl kSkinningGlsl)
 
-add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} "${GLINT_RULE_HEADER}")
+add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} "${GLINT_RULE_HEADER}"
+            "${GLINT_SKINNING_HEADER}")
 add_library(Glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                       PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src"

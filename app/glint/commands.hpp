@@ -55,6 +55,10 @@ struct RenderArgs {
     std::string out;
     std::string mesh;       // default: the preset's mesh
     std::string submesh;    // highlight on this sub-mesh only
+    std::string head;       // the head joint (default: the preset's scene.head, a VRM's humanoid head)
+    std::string hair;       // glob patterns of the hair sub-meshes (default: scene.hair, names containing "hair")
+    std::string front;      // the head frame's front axis (default: scene.front, +Z, -Z for VRM 0.x)
+    std::string animation;  // the mesh file's animation to play (default: each node's first)
     std::string size;       // WxH
     std::optional<int> frame;
     std::string frames;
@@ -71,7 +75,7 @@ struct RenderArgs {
     std::string view;       // final | highlight | diffuse | normals | pseudonormals | blended
     int cubeSize = 512;
     int samples = 4;
-    double fov = 30.0;
+    std::optional<double> fov;   // default: the shot camera's lens, else 30
     std::string background;   // R,G,B linear (default: RenderSettings::background)
     bool noOutline = false;
     bool guideSphere = false;

@@ -44,7 +44,9 @@ json renderOptionsJson(const RenderArgs& a) {
     o["out"] = a.out;
     o["size"] = a.size.empty() ? "960x540" : a.size;
     const std::pair<const char*, const std::string*> strings[] = {
-        {"mesh", &a.mesh},           {"submesh", &a.submesh},       {"turntable_frames", &a.turntableFrames},
+        {"mesh", &a.mesh},           {"submesh", &a.submesh},       {"head", &a.head},
+        {"hair", &a.hair},           {"front", &a.front},           {"animation", &a.animation},
+        {"turntable_frames", &a.turntableFrames},
         {"orbit", &a.orbit},         {"camera", &a.camera},         {"light", &a.light},
         {"light_dir", &a.lightDir},  {"scene", &a.scene},           {"scene_camera", &a.sceneCamera},
         {"scene_light", &a.sceneLight}, {"scene_node", &a.sceneNode}, {"lookup", &a.lookup},
@@ -59,7 +61,7 @@ json renderOptionsJson(const RenderArgs& a) {
     if (a.sceneFrameOffset) o["scene_frame_offset"] = *a.sceneFrameOffset;
     o["cube_size"] = a.cubeSize;
     o["samples"] = a.samples;
-    o["fov"] = a.fov;
+    if (a.fov) o["fov"] = *a.fov;
     // The mesh and the shot are inputs like the preset: their bytes are part of the images.
     if (!a.mesh.empty()) o["mesh_sha256"] = sha256OfFile(a.mesh);
     if (!a.scene.empty()) o["scene_sha256"] = sha256OfFile(a.scene);

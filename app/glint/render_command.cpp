@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <glm/trigonometric.hpp>
@@ -22,6 +23,7 @@
 #include "glint/bake/pattern.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/bake_job.hpp"
+#include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
@@ -80,6 +82,15 @@ void addRenderOptions(CLI::App* c, RenderArgs& a, bool outRequired) {
     group(c->add_option("--out", a.out, "Output pattern: frames/hair.####.png (.png or .tif; #### = frame number)")->required(outRequired));
     group(c->add_option("--mesh", a.mesh, "Mesh to render (default: the preset's mesh)"));
     group(c->add_option("--submesh", a.submesh, "Apply the highlight to this sub-mesh only; its bounding-box centre is the default O"));
+    group(c->add_option("--head", a.head,
+                        "The mesh file's head joint: its world transform is the model frame, O rides it "
+                        "(default: the preset's scene.head; a VRM's humanoid head)"));
+    group(c->add_option("--hair", a.hair,
+                        "The sub-meshes that get the highlight: glob patterns on sub-mesh, node or material names, "
+                        "comma-separated (default: scene.hair, else names containing \"hair\")")
+              ->excludes("--submesh"));
+    group(c->add_option("--front", a.front, "Which axis of the head frame the character faces: +Z (default), -Z, +X, -X, +Y, -Y"));
+    group(c->add_option("--animation", a.animation, "The mesh file's animation to play (default: each node's first)"));
     group(c->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default 960x540)"));
     group(c->add_flag("--turntable", a.turntable, "Orbit the camera once around its target over the frames (keeps distance and elevation)"));
     group(c->add_option("--turntable-frames", a.turntableFrames,
@@ -97,7 +108,8 @@ void addRenderOptions(CLI::App* c, RenderArgs& a, bool outRequired) {
     group(c->add_option("--view", a.view, "final (default), highlight, diffuse, normals, pseudonormals or blended"));
     group(c->add_option("--cube-size", a.cubeSize, "Cube map face size N (default 512)")->check(CLI::Range(1, 8192)));
     group(c->add_option("--samples", a.samples, "MSAA samples (default 4; 1 = off)")->check(CLI::Range(1, 32)));
-    group(c->add_option("--fov", a.fov, "Vertical field of view in degrees (default 30)")->check(CLI::Range(1.0, 170.0)));
+    group(c->add_option("--fov", a.fov, "Vertical field of view in degrees (default: the --scene camera's lens, else 30)")
+              ->check(CLI::Range(1.0, 170.0)));
     group(c->add_option("--background", a.background, "Background colour R,G,B, linear, 0-1 (default 0.2,0.21,0.24)"));
     group(c->add_flag("--no-outline", a.noOutline, "No inverted-hull outline"));
     group(c->add_flag("--guide-sphere", a.guideSphere, "Draw the guide sphere as a wireframe"));
@@ -120,9 +132,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
 RenderSetup prepareRender(const RenderArgs& a) {
     RenderSetup r;
     // Usage first, before anything is read or written.
-    const auto [width, height] = a.size.empty() ? std::pair<int, int>{960, 540} : parseSize(a.size);
-    r.width = width;
-    r.height = height;
+    if (!a.size.empty()) std::tie(r.width, r.height) = parseSize(a.size);
     const std::optional<render::HighlightLookup> lookup = a.lookup.empty() ? render::HighlightLookup::CubeMap
                                                                              : render::lookupFromName(a.lookup);
     if (!lookup) throw usage("--lookup", "unknown lookup '" + a.lookup + "' (known: cube, direct)");
@@ -136,6 +146,13 @@ RenderSetup prepareRender(const RenderArgs& a) {
         throw usage("--turntable", "--turntable moves the camera itself: leave out --orbit and --camera");
     if (!a.turntableFrames.empty() && !a.turntable) throw usage("--turntable-frames", "needs --turntable");
     if (!a.orbit.empty() && !a.camera.empty()) throw usage("--orbit", "give --orbit or --camera, not both");
+    std::optional<FrontAxis> front;
+    if (!a.front.empty()) {
+        front = frontAxisFromName(a.front);
+        if (!front) throw usage("--front", "unknown axis '" + a.front + "' (known: +Z, -Z, +X, -X, +Y, -Y)");
+    }
+    if (!a.head.empty() && !a.sceneNode.empty())
+        throw usage("--head", "--head and --scene-node both choose the model frame: give one");
     if (!a.manifest.empty()) checkManifestPath(a.manifest, "--manifest");
     const OutputPattern pattern = OutputPattern::parse(a.out, "--out");
     if (pattern.hasFace()) throw usage("--out", "a render is one image per frame: remove {face} from the pattern");
@@ -185,53 +202,82 @@ RenderSetup prepareRender(const RenderArgs& a) {
     if (!a.mesh.empty()) r.meshPath = a.mesh;
     else if (doc.mesh) r.meshPath = resolveMeshPath(doc, presetPath);
     else throw usage("--mesh", a.preset + " names no mesh: pass --mesh FILE");
-    r.mesh = loadMesh(r.meshPath, assets);
-    const MeshData& mesh = r.mesh;
-    std::optional<std::size_t>& sub = r.subMesh;
-    if (!a.submesh.empty()) {
-        sub = findSubMesh(mesh, a.submesh);
-        if (!sub) {
-            std::string names;
-            for (const SubMesh& s : mesh.subMeshes) names += (names.empty() ? "" : ", ") + s.name;
-            throw usage("--submesh", "'" + a.submesh + "' is not a sub-mesh of " + r.meshPath.string() + " (it has: " + names + ")");
-        }
-    }
+    r.character = std::make_shared<const Character>(loadCharacter(r.meshPath, assets));
+    const Character& character = *r.character;
+    r.mesh = &character.mesh;
+    RigOptions cli;
+    if (!a.head.empty()) cli.head = a.head;
+    cli.front = front;
+    if (!a.hair.empty()) cli.hair = a.hair;
+    if (!a.submesh.empty()) cli.subMesh = a.submesh;
+    cli.animation.animation = a.animation;
+    const RigOptions options = rigOptions(doc, cli);
+    if (options.head && !a.sceneNode.empty())
+        throw usage("--scene-node", "the preset's scene.head already chooses the model frame: leave out --scene-node");
+    // The character's clock before the shot changes the document's frame range.
+    const ShotClock clock = characterClock(character, doc, a.sceneFrameOffset, options.animation);
+    r.rig = std::make_shared<const CharacterRig>(r.character, options, clock);
+    const CharacterRig& rig = *r.rig;
+    r.highlight = rig.hair();
+    // Drawn deformed when something moves it: a head bone (the model frame follows it) or an
+    // animation. A still file without a head keeps its coordinates as the model frame.
+    r.deform = !character.skin.empty() && (rig.headNode() || rig.animated());
+    std::optional<CameraLens> lens;
     if (!a.scene.empty()) {
         SceneImportOptions so;
         so.camera = a.sceneCamera;
         so.light = a.sceneLight;
         so.node = a.sceneNode;
         setShotTiming(so, doc, a.sceneFrameOffset);
+        // One file for the character and the shot: one timeline (the character's earliest key).
+        std::error_code ec;
+        if (!a.sceneFrameOffset && rig.animated() && fs::equivalent(a.scene, r.meshPath, ec)) so.startTime = clock.startTime;
+        so.animation = a.animation;
         so.assets = assets;
         so.firstFrame = *std::min_element(frames.begin(), frames.end());
         so.lastFrame = *std::max_element(frames.begin(), frames.end());
         so.wholeShot = true;   // as glint bake: every chunk sees the same scene
         const ImportedScene shot = importScene(a.scene, so);
         r.warnings = shot.warnings;
+        lens = shot.lens;
         applyImportedScene(doc, shot);
     } else if (a.sceneFrameOffset) {
         throw usage("--scene-frame-offset", "needs --scene");
     }
+    for (const std::string& line : rig.choices()) r.notes.push_back(r.meshPath.string() + ": " + line);
+    // The lens: --fov, else the shot camera's; the image keeps the camera's aspect unless --size.
+    const double fov = a.fov ? *a.fov : lens ? lens->fovYDegrees : 30.0;
+    if (r.width == 0) {
+        r.width = 960;
+        r.height = lens && lens->aspect ? std::clamp(static_cast<int>(std::lround(960.0 / *lens->aspect)), 1, 16384) : 540;
+    }
     EvalContext baseCtx;
     baseCtx.file = presetPath.string();
-    baseCtx.defaultOrigin = (sub ? boundingBox(mesh, *sub) : boundingBox(mesh)).centre();
+    baseCtx.defaultOrigin = rig.defaultOrigin();
+    if (rig.headNode()) baseCtx.modelFrame = r.rig;
 
     // Every frame's inputs up front: a bad curve value at frame 200 is bad input, found
     // before the first file is written.
     const auto inputsAt = [&](std::size_t index) {
         EvalContext ctx = baseCtx;
         ctx.frame = frames[index];
-        render::FrameInputs in = render::frameInputs(evaluate(doc, ctx), a.fov);
+        const Evaluated evaluated = evaluate(doc, ctx);
+        render::FrameInputs in = render::frameInputs(evaluated, fov);
+        if (lens && !a.fov && lens->nearPlane) {
+            in.camera.nearPlane = *lens->nearPlane;
+            in.camera.farPlane = lens->farPlane.value_or(0.0);
+        }
+        if (r.deform) in.deformation = rig.deformationAt(static_cast<double>(frames[index]), evaluated.sceneState.model);
         if (a.gamma) in.shading.gamma = *a.gamma;
         if (lightPos) in.scene.light = Light::point(*lightPos);
         if (lightDir) in.scene.light = Light::directional(*lightDir);
         if (a.fit) {
             // The same direction, aimed at the box centre, far enough for the bounding sphere.
-            const Aabb box = boundingBox(mesh);
+            const Aabb box = r.deform && !in.deformation.bounds.empty() ? in.deformation.bounds : boundingBox(character.mesh);
             glm::dvec3 dir = in.camera.eye - in.camera.target;
             if (glm::length(dir) < 1e-12) dir = {0.0, 0.0, 1.0};
             const double radius = std::max(0.5 * glm::length(box.size()), 1e-6);
-            const double distance = 1.1 * radius / std::sin(glm::radians(a.fov) * 0.5);
+            const double distance = 1.1 * radius / std::sin(glm::radians(fov) * 0.5);
             in.camera.target = box.centre();
             in.camera.eye = box.centre() + glm::normalize(dir) * distance;
             in.scene.eye = in.camera.eye;
@@ -275,6 +321,8 @@ int runRender(const RenderArgs& a) {
     const StopSignals signals;
     const RenderSetup setup = prepareRender(a);
     printWarnings(setup.warnings);
+    if (!a.quiet)
+        for (const std::string& note : setup.notes) std::cerr << "glint: " << note << "\n";
     const std::vector<int>& frames = setup.frames;
     const std::vector<render::FrameInputs>& inputs = setup.inputs;
     const int width = setup.width, height = setup.height;
@@ -285,7 +333,7 @@ int runRender(const RenderArgs& a) {
 
     render::HeadlessContext context;
     render::Renderer renderer;
-    renderer.setMesh(setup.mesh);
+    renderer.setMesh(*setup.mesh, setup.deform ? &setup.character->skin : nullptr);
     for (const std::string& w : renderer.warnings()) std::cerr << "glint: warning: " << meshPath.string() << ": " << w << "\n";
     render::OffscreenTarget target(width, height);
     render::RenderSettings settings;
@@ -296,7 +344,7 @@ int runRender(const RenderArgs& a) {
     settings.outline = !a.noOutline;
     if (setup.background) settings.background = *setup.background;
     settings.guideSphere = a.guideSphere;
-    settings.highlightSubMesh = setup.subMesh;
+    settings.highlightSubMeshes = setup.highlight;
 
     const auto start = std::chrono::steady_clock::now();
     std::size_t done = 0, skipped = 0;

@@ -4,12 +4,14 @@
 // each option).
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "glint/error.hpp"
+#include "glint/graph/character_rig.hpp"
 #include "glint/graph/document.hpp"
 #include "glint/io/mesh.hpp"
 #include "glint/render/renderer.hpp"
@@ -37,13 +39,17 @@ struct RenderSetup {
     std::vector<std::filesystem::path> folders;   // their folders (created)
     int width = 0, height = 0;
     std::filesystem::path meshPath;
-    MeshData mesh;
-    std::optional<std::size_t> subMesh;
+    std::shared_ptr<const Character> character;   // the mesh file: meshes, skins, animation
+    std::shared_ptr<const CharacterRig> rig;      // its head, front, hair and clock
+    const MeshData* mesh = nullptr;               // character->mesh
+    std::vector<std::size_t> highlight;           // the hair sub-meshes; empty: all
+    bool deform = false;                          // drawn with inputs[i].deformation
     render::HighlightLookup lookup = render::HighlightLookup::CubeMap;
     render::DebugView view = render::DebugView::Final;
     std::optional<glm::dvec3> background;   // --background
     std::vector<render::FrameInputs> inputs;   // every frame's, evaluated
     std::vector<Diagnostic> warnings;       // the shot's timing warnings
+    std::vector<std::string> notes;         // the automatic choices made (head, front, hair), to print
 };
 
 // Every option checked, the preset, mesh and shot loaded and every frame evaluated:

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "glint/error.hpp"
+#include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
@@ -146,11 +148,16 @@ std::pair<int, int> parseSize(const std::string& text) {
 
 int run(int argc, char** argv) {
     CLI::App app{"glint-player: plays a Glint preset on a mesh in real time (GLFW, OpenGL 4.1)"};
-    std::string preset, meshFile, submesh, size = "960x720", screenshot;
+    std::string preset, meshFile, submesh, head, hair, front, animation, size = "960x720", screenshot;
     int frames = 0;
     app.add_option("preset", preset, "Preset file (JSON)")->required();
     app.add_option("--mesh", meshFile, "Mesh to show (default: the preset's mesh)");
     app.add_option("--submesh", submesh, "Apply the highlight to this sub-mesh only");
+    app.add_option("--head", head, "The mesh file's head joint, the model frame (default: the preset's scene.head, a VRM's head)");
+    app.add_option("--hair", hair, "Glob patterns of the hair sub-meshes (default: scene.hair, else names containing \"hair\")")
+        ->excludes("--submesh");
+    app.add_option("--front", front, "Which axis of the head frame the character faces (default +Z; VRM 0.x: -Z)");
+    app.add_option("--animation", animation, "The mesh file's animation to play (default: each node's first)");
     app.add_option("--size", size, "Window size WIDTHxHEIGHT (default 960x720)");
     app.add_option("--frames", frames, "Render this many frames, then quit (with --screenshot: save the last one)")
         ->check(CLI::Range(1, 1000000));
@@ -182,19 +189,33 @@ int run(int argc, char** argv) {
         }
         meshPath = glint::resolveMeshPath(p.doc, preset);
     }
-    const glint::MeshData mesh = glint::loadMesh(meshPath);
-    std::optional<std::size_t> sub;
-    if (!submesh.empty()) {
-        sub = glint::findSubMesh(mesh, submesh);
-        if (!sub) {
-            std::cerr << "glint-player: --submesh: '" << submesh << "' is not a sub-mesh of " << meshPath.string() << "\n";
+    const auto character = std::make_shared<const glint::Character>(glint::loadCharacter(meshPath));
+    const glint::MeshData& mesh = character->mesh;
+    glint::RigOptions cli;
+    if (!head.empty()) cli.head = head;
+    if (!hair.empty()) cli.hair = hair;
+    if (!submesh.empty()) cli.subMesh = submesh;
+    if (!front.empty()) {
+        cli.front = glint::frontAxisFromName(front);
+        if (!cli.front) {
+            std::cerr << "glint-player: --front: unknown axis '" << front << "' (known: +Z, -Z, +X, -X, +Y, -Y)\n";
             return kExitUsage;
         }
     }
+    cli.animation.animation = animation;
+    const glint::RigOptions options = glint::rigOptions(p.doc, cli);
+    const auto rig = std::make_shared<const glint::CharacterRig>(character, options,
+                                                                  glint::characterClock(*character, p.doc, std::nullopt, options.animation));
+    for (const std::string& line : rig->choices()) std::cerr << "glint-player: " << meshPath.string() << ": " << line << "\n";
+    const bool deform = !character->skin.empty() && (rig->headNode() || rig->animated());
     p.ctx.file = preset;
-    p.ctx.defaultOrigin = (sub ? glint::boundingBox(mesh, *sub) : glint::boundingBox(mesh)).centre();
-    p.settings.highlightSubMesh = sub;
-    const glint::FrameRange range = p.doc.frameRange();
+    p.ctx.defaultOrigin = rig->defaultOrigin();
+    if (rig->headNode()) p.ctx.modelFrame = rig;
+    p.settings.highlightSubMeshes = rig->hair();
+    glint::FrameRange range = p.doc.frameRange();
+    // A preset without a range of its own plays the character's animation through.
+    if (!p.doc.explicitFrameRange() && rig->animated())
+        range.end = std::max(range.end, static_cast<int>(std::ceil(rig->clock().frameAt(rig->span().end) - 1e-6)));
     p.frame = range.start;
     (void)glint::evaluate(p.doc, p.ctx);   // bad input is reported before a window opens
 
@@ -226,7 +247,7 @@ int run(int argc, char** argv) {
     int status = kExitOk;
     {
         glint::render::Renderer renderer;
-        renderer.setMesh(mesh);
+        renderer.setMesh(mesh, deform ? &character->skin : nullptr);
         for (const std::string& w : renderer.warnings()) std::cerr << "glint-player: warning: " << w << "\n";
         std::cerr << "glint-player: " << glint::render::Renderer::contextDescription() << "\n";
         double last = glfwGetTime(), fpsTime = last, shownFps = 0.0, shownMs = 0.0;
@@ -244,7 +265,9 @@ int run(int argc, char** argv) {
             last = now;
             glint::EvalContext ctx = p.ctx;
             ctx.frame = p.frame;
-            glint::render::FrameInputs in = glint::render::frameInputs(glint::evaluate(p.doc, ctx));
+            const glint::Evaluated evaluated = glint::evaluate(p.doc, ctx);
+            glint::render::FrameInputs in = glint::render::frameInputs(evaluated);
+            if (deform) in.deformation = rig->deformationAt(p.frame, evaluated.sceneState.model);
             p.lastCamera = in.camera;
             if (p.camera.user) {
                 in.camera.target = p.camera.target;

@@ -48,7 +48,7 @@ TEST(MeshBounds, AHitGivesTheBoxOfTheLoadedMeshExactly) {
     const auto stored = entries(dir / "cache");
     ASSERT_EQ(stored.size(), 1u);
     EXPECT_EQ(stored[0].extension(), ".obj");
-    EXPECT_EQ(stored[0].parent_path().filename(), "9.9.9-r1");
+    EXPECT_EQ(stored[0].parent_path().filename(), "9.9.9-r2");
     expectSameBox(meshBounds(mesh, {}, cache), loaded);   // a hit: the same numbers, bit for bit
     // The entry is what a hit reads: another (valid) box in it is what comes back.
     write(stored[0], "glint-mesh-bounds 1\n0x1p+0\n0x1p+1\n0x1p+2\n0x1p+3\n0x1p+4\n0x1p+5\n");

@@ -320,11 +320,11 @@ TEST(PresetErrors, FormatAndVersion) {
     EXPECT_TRUE(only(problemsOf(j), "format", "expected a string, got number"));
     j = minimalJson();
     j.erase("version");
-    EXPECT_TRUE(only(problemsOf(j), "version", "missing field 'version' (supported versions: 1, 2, 3)"));
+    EXPECT_TRUE(only(problemsOf(j), "version", "missing field 'version' (supported versions: 1, 2, 3, 4)"));
     j["version"] = "1";
     EXPECT_TRUE(only(problemsOf(j), "version", "expected an integer, got string"));
     const fs::path path = presetData() / "bad_version.json";
-    EXPECT_TRUE(only(validatePreset(path), "version", "unsupported version 7 (supported versions: 1, 2, 3)", path.string()));
+    EXPECT_TRUE(only(validatePreset(path), "version", "unsupported version 7 (supported versions: 1, 2, 3, 4)", path.string()));
 }
 
 TEST(PresetErrors, WrongTypes) {
@@ -702,7 +702,8 @@ TEST(PresetSchema, CoversVersionTwo) {
     };
     EXPECT_EQ(schema.at("properties").at("version").at("enum").get<std::vector<int>>(),
               std::vector<int>(std::begin(kSupportedPresetVersions), std::end(kSupportedPresetVersions)));
-    EXPECT_EQ(keys(defs.at("scene").at("properties")), (std::set<std::string>{"camera", "light", "model", "animation"}));
+    EXPECT_EQ(keys(defs.at("scene").at("properties")),
+              (std::set<std::string>{"camera", "light", "model", "animation", "head", "front", "hair"}));
     EXPECT_EQ(keys(defs.at("camera").at("properties")), (std::set<std::string>{"eye", "target", "up", "orbit"}));
     EXPECT_EQ(keys(defs.at("orbit").at("properties")), (std::set<std::string>{"azimuth", "elevation", "distance"}));
     EXPECT_EQ(keys(defs.at("model").at("properties")), (std::set<std::string>{"translation", "rotation", "scale"}));

@@ -391,7 +391,10 @@ TEST(GpuFrame, AssimpModelsMatchShadingFunctions) {
         const std::filesystem::path file = std::filesystem::path("/usr/share/assimp/models") / name;
         ASSERT_TRUE(std::filesystem::exists(file)) << file << " missing: run scripts/setup-deps.sh (assimp-testmodels)";
         MeshData mesh = loadMesh(file);
-        for (SubMesh& s : mesh.subMeshes) s.baseColorTexture.clear();   // the reference has no texture sampler
+        for (SubMesh& s : mesh.subMeshes) {
+            s.baseColorTexture.clear();     // the reference has no texture sampler
+            s.baseColor = glm::dvec4(1.0);  // nor the materials' colours (tests/unit/test_render_character.cpp has them)
+        }
         expectFrameMatches(mesh, ringOn(mesh, {0.2, 0.5, 1.0}, 0.9), name);
     }
 }
@@ -464,7 +467,7 @@ TEST(GpuFrame, HighlightOnlyOnTheChosenSubMesh) {
     }
     if (two.hasUvs() || !preset.mesh.uvs.empty()) two.uvs.insert(two.uvs.end(), preset.mesh.uvs.begin(), preset.mesh.uvs.end());
     for (std::size_t i = 0; i < t; ++i) two.triangles.push_back(preset.mesh.triangles[i] + glm::uvec3(static_cast<unsigned>(n)));
-    two.subMeshes = {SubMesh{"left", 0, t, {}, {}}, SubMesh{"right", t, t, {}, {}}};
+    two.subMeshes = {SubMesh{"left", 0, t, {}, {}, {}, glm::dvec4(1.0)}, SubMesh{"right", t, t, {}, {}, {}, glm::dvec4(1.0)}};
     render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
     in.camera.target = boundingBox(two).centre();
     in.camera.eye = in.camera.target + glm::dvec3(0.0, 1.5, 9.0);

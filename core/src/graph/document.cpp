@@ -32,7 +32,8 @@ std::string portList(const std::vector<PortSpec>& ports) {
 }  // namespace
 
 bool Scene::operator==(const Scene& o) const {
-    if (!(camera == o.camera) || light.kind != o.light.kind || !(model == o.model) || animation != o.animation) {
+    if (!(camera == o.camera) || light.kind != o.light.kind || !(model == o.model) || animation != o.animation ||
+        head != o.head || front != o.front || hair != o.hair) {
         return false;
     }
     return light.kind == Light::Kind::Point ? light.position == o.light.position

@@ -13,6 +13,12 @@ namespace glint {
 
 namespace {
 
+// The model frame a context's source gives at `t` (none: the scene's own `model`).
+std::optional<glm::dmat4> modelAt(const EvalContext& ctx, double t) {
+    if (!ctx.modelFrame) return std::nullopt;
+    return ctx.modelFrame->modelAt(t);
+}
+
 using namespace node_types;
 
 using Params = std::map<std::string, ParamValue, std::less<>>;
@@ -305,7 +311,7 @@ struct Evaluator {
         const PortSpec* port = shadingPort ? shadingPort : outputPortOf(*type, PortType::Cubemap);
         Evaluated e;
         e.frame = t;
-        e.sceneState = evaluateScene(doc.scene, t, ctx.file);
+        e.sceneState = evaluateScene(doc.scene, t, ctx.file, modelAt(ctx, t));
         e.scene.eye = e.sceneState.eye;
         e.scene.light = e.sceneState.light;
         NodeValue v = evaluateNode(out.output, port->name);
@@ -467,7 +473,7 @@ std::vector<Diagnostic> checkFrames(const Document& doc, const EvalContext& ctx,
         const Evaluator e{doc, at};
         if (!doc.scene.animation.empty()) {
             try {
-                (void)evaluateScene(doc.scene, e.t, ctx.file);
+                (void)evaluateScene(doc.scene, e.t, ctx.file, modelAt(ctx, e.t));
             } catch (const InputError& err) {
                 add(err);
             }

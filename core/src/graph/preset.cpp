@@ -7,6 +7,7 @@
 // [SECTION] nodes and connections
 // [SECTION] entry points
 #include "glint/graph/preset.hpp"
+#include "glint/graph/scene.hpp"
 
 #include "glint/graph/evaluate.hpp"
 
@@ -31,13 +32,14 @@ using Json = nlohmann::ordered_json;
 constexpr std::string_view kTopLevelFields[] = {"$schema", "format", "version", "name",   "mesh",        "fps",
                                                 "frame_range", "scene", "frame", "output", "nodes"};
 constexpr std::string_view kNodeFields[] = {"id", "type", "params", "animation", "inputs", "position"};
-constexpr std::string_view kSceneFields[] = {"camera", "light", "model", "animation"};
+constexpr std::string_view kSceneFields[] = {"camera", "light", "model", "animation", "head", "front", "hair"};
 constexpr std::string_view kCameraFields[] = {"eye", "target", "up", "orbit"};
 constexpr std::string_view kOrbitFields[] = {"azimuth", "elevation", "distance"};
 constexpr std::string_view kModelFields[] = {"translation", "rotation", "scale"};
 constexpr std::string_view kCurveFields[] = {"keys", "before", "after"};
 constexpr std::string_view kKeyFields[] = {"time", "value", "interpolation", "tangent", "left", "right"};
 constexpr std::string_view kNewIn2[] = {"fps", "frame_range", "animation", "model", "orbit"};
+constexpr std::string_view kNewIn4[] = {"head", "front", "hair"};   // scene fields of the character
 constexpr std::string_view kLightFields[] = {"type", "position", "direction"};
 constexpr std::string_view kOutlineFields[] = {"points"};
 constexpr std::string_view kPointFields[] = {"id", "u", "v", "smooth", "weight"};
@@ -875,6 +877,31 @@ struct Reader {
         if (const Json* c = field(j, "camera")) camera(*c, key(path, "camera"), s.camera);
         if (const Json* l = field(j, "light")) light(*l, key(path, "light"), s.light);
         if (has(j, "model")) model(j["model"], key(path, "model"), s.model);
+        character(j, path, s);
+    }
+
+    // scene.head / front / hair (version 4; docs/characters.md).
+    void character(const Json& j, const std::string& path, Scene& s) {
+        for (const std::string_view k : kNewIn4) {
+            if (j.contains(k) && version < 4) {
+                error(key(path, k), "the character's " + ticked(k) + " is new in version 4 (write \"version\": 4)");
+                return;
+            }
+        }
+        if (const Json* h = field(j, "head")) {
+            if (auto v = string(*h, key(path, "head"), true)) s.head = *v;
+        }
+        if (const Json* f = field(j, "front")) {
+            if (auto v = named<FrontAxis>(*f, key(path, "front"), "front axis", frontAxisFromName,
+                                          {"+Z", "-Z", "+X", "-X", "+Y", "-Y"}))
+                s.front = *v;
+        }
+        if (const Json* h = field(j, "hair")) {
+            if (auto v = string(*h, key(path, "hair"), true)) s.hair = *v;
+        }
+        if (s.head && j.contains("model"))
+            error(key(path, "model"), "the scene has a head bone (scene.head), whose transform is the model frame: "
+                                      "leave out scene.model");
     }
 
     // -----------------------------------------------------------------------------------
@@ -1110,6 +1137,11 @@ struct Reader {
         if (const Json* s = field(root, "scene")) {
             scene(*s, "scene", doc.scene);
             if (s->is_object() && has(*s, "animation")) animation((*s)["animation"], "scene.animation", doc, kSceneOwner);
+            if (doc.scene.head)
+                for (const auto& [channel, curve] : doc.scene.animation)
+                    if (channel.rfind("model.", 0) == 0)
+                        error("scene.animation." + channel, "the scene has a head bone (scene.head), whose transform is "
+                                                            "the model frame: the model transform is not animated");
         }
 
         const Json* nodes = field(root, "nodes");

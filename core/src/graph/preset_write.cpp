@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "glint/graph/preset.hpp"
+#include "glint/graph/scene.hpp"
 #include "glint/io/file.hpp"
 #include "graph/channels.hpp"
 
@@ -139,6 +140,9 @@ Json documentJson(const Document& doc) {
         scene["model"] = Json{{"translation", vec(m.translation)}, {"rotation", vec(m.rotation)}, {"scale", vec(m.scale)}};
     }
     if (!doc.scene.animation.empty()) scene["animation"] = animationJson(doc.scene.animation, doc.channels(kSceneOwner));
+    if (doc.scene.head) scene["head"] = *doc.scene.head;
+    if (doc.scene.front) scene["front"] = std::string(frontAxisName(*doc.scene.front));
+    if (doc.scene.hair) scene["hair"] = *doc.scene.hair;
     root["scene"] = std::move(scene);
     if (doc.frame != 1) root["frame"] = doc.frame;
     if (doc.output) root["output"] = *doc.output;
@@ -251,6 +255,7 @@ private:
 }  // namespace
 
 int presetVersionFor(const Document& doc) {
+    if (doc.scene.head || doc.scene.front || doc.scene.hair) return 4;
     for (const auto& n : doc.nodes()) {
         for (const auto& [name, v] : n.params) {
             if (needsIds(v)) return 3;

@@ -2,6 +2,7 @@
 #include "glint/graph/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 
@@ -97,7 +98,41 @@ glm::dvec3 orbitEye(const glm::dvec3& target, const Orbit& o) {
     return target + o.distance * glm::dvec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
 }
 
-SceneState evaluateScene(const Scene& scene, double frame, const std::string& file) {
+std::string_view frontAxisName(FrontAxis axis) {
+    switch (axis) {
+        case FrontAxis::PlusZ: return "+Z";
+        case FrontAxis::MinusZ: return "-Z";
+        case FrontAxis::PlusX: return "+X";
+        case FrontAxis::MinusX: return "-X";
+        case FrontAxis::PlusY: return "+Y";
+        case FrontAxis::MinusY: return "-Y";
+    }
+    return "+Z";
+}
+
+std::optional<FrontAxis> frontAxisFromName(std::string_view name) {
+    std::string n(name);
+    for (char& c : n) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (n.size() == 1) n = "+" + n;
+    for (const FrontAxis a : {FrontAxis::PlusZ, FrontAxis::MinusZ, FrontAxis::PlusX, FrontAxis::MinusX, FrontAxis::PlusY,
+                              FrontAxis::MinusY})
+        if (frontAxisName(a) == n) return a;
+    return std::nullopt;
+}
+
+glm::dmat3 frontRotation(FrontAxis axis) {
+    switch (axis) {
+        case FrontAxis::PlusZ: return glm::dmat3(1.0);
+        case FrontAxis::MinusZ: return eulerXyzMatrix({0.0, 180.0, 0.0});
+        case FrontAxis::PlusX: return fromRows({0, 0, 1}, {0, 1, 0}, {-1, 0, 0});
+        case FrontAxis::MinusX: return fromRows({0, 0, -1}, {0, 1, 0}, {1, 0, 0});
+        case FrontAxis::PlusY: return fromRows({1, 0, 0}, {0, 0, 1}, {0, -1, 0});
+        case FrontAxis::MinusY: return fromRows({1, 0, 0}, {0, 0, -1}, {0, 1, 0});
+    }
+    return glm::dmat3(1.0);
+}
+
+SceneState evaluateScene(const Scene& scene, double frame, const std::string& file, const std::optional<glm::dmat4>& model) {
     SceneState st;
     st.frame = frame;
     st.scene = scene;
@@ -126,14 +161,14 @@ SceneState evaluateScene(const Scene& scene, double frame, const std::string& fi
     st.worldEye = s.camera.orbit ? orbitEye(s.camera.target.value_or(glm::dvec3(0.0)), *s.camera.orbit) : s.camera.eye;
     st.worldLight = s.light;
     const glm::dvec3 worldUp = s.camera.up.value_or(glm::dvec3(0.0, 1.0, 0.0));
-    if (s.model == ModelTransform{}) {   // the identity: values pass through exactly
+    if (!model && s.model == ModelTransform{}) {   // the identity: values pass through exactly
         st.eye = st.worldEye;
         st.light = st.worldLight;
         st.target = s.camera.target;
         st.up = glm::normalize(worldUp);
         return st;
     }
-    st.model = modelMatrix(s.model);
+    st.model = model ? *model : modelMatrix(s.model);
     const glm::dmat4 inv = glm::inverse(st.model);
     const glm::dmat3 invLinear = glm::inverse(glm::dmat3(st.model));
     auto toLocal = [&](const glm::dvec3& p) { return glm::dvec3(inv * glm::dvec4(p, 1.0)); };

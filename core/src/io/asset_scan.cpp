@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -159,7 +160,12 @@ public:
         animations();
         cameras();
         lights();
+        // The values a skinned, morphing character is drawn from (docs/characters.md).
+        skinValues();
+        morphCounts();
     }
+
+    json takeJson() { return std::move(root_); }
 
 private:
     const fs::path& file_;
@@ -738,7 +744,7 @@ private:
             std::size_t k = i;
             while (k != kNone && !known[k]) {
                 chain.push_back(k);
-                if (chain.size() > n) bad(at("nodes", i), "the node hierarchy has a cycle through this node");
+                if (chain.size() > n) bad(at("nodes", i), "the node hierarchy has a cycle through this node" + jointOf(i));
                 k = parent[k];
             }
             std::size_t d = k == kNone ? 0 : depth[k] + 1;
@@ -750,6 +756,20 @@ private:
                                               " levels here");
             }
         }
+    }
+
+    // " (a joint of skins[k])" when node `n` is one, for messages about the hierarchy.
+    std::string jointOf(std::size_t n) const {
+        const json& skinsJson = top("skins");
+        for (std::size_t s = 0; s < skinsJson.size(); ++s) {
+            if (!skinsJson[s].is_object()) continue;
+            const auto joints = skinsJson[s].find("joints");
+            if (joints == skinsJson[s].end() || !joints->is_array()) continue;
+            for (std::size_t j = 0; j < joints->size(); ++j)
+                if ((*joints)[j].is_number_unsigned() && (*joints)[j].get<std::size_t>() == n)
+                    return " (a joint of skins[" + std::to_string(s) + "], joints[" + std::to_string(j) + "]: the skin's joints form a cycle)";
+        }
+        return {};
     }
 
     void scenes() const {
@@ -833,6 +853,230 @@ private:
         }
     }
 
+    // ---- the values of skins and morph targets ----
+
+    // The accessor's elements as numbers (count x components, row by row): the view's data
+    // with its stride, normalized integers mapped to [0, 1] / [-1, 1], sparse values put in.
+    std::vector<double> values(std::size_t i) {
+        const Accessor& a = accessors_[i];
+        const std::size_t comps = componentCount(a.type), cs = componentSize(a.componentType);
+        const json& aj = top("accessors")[i];
+        const bool normalized = aj.value("normalized", false);
+        const auto decode = [&](std::string_view bytes, std::uint64_t at) {
+            const std::uint64_t raw = readUnsigned(bytes, at, cs);
+            switch (a.componentType) {
+                case 5126: {
+                    float f = 0.0f;
+                    const auto bits = static_cast<std::uint32_t>(raw);
+                    std::memcpy(&f, &bits, sizeof f);
+                    return static_cast<double>(f);
+                }
+                case 5120: { const auto v = static_cast<double>(static_cast<std::int8_t>(raw)); return normalized ? std::max(v / 127.0, -1.0) : v; }
+                case 5122: { const auto v = static_cast<double>(static_cast<std::int16_t>(raw)); return normalized ? std::max(v / 32767.0, -1.0) : v; }
+                case 5121: return normalized ? static_cast<double>(raw) / 255.0 : static_cast<double>(raw);
+                case 5123: return normalized ? static_cast<double>(raw) / 65535.0 : static_cast<double>(raw);
+                default: return normalized ? static_cast<double>(raw) / 4294967295.0 : static_cast<double>(raw);
+            }
+        };
+        const auto count = static_cast<std::size_t>(a.count);
+        std::vector<double> out(count * comps, 0.0);
+        if (a.bufferView) {
+            const std::string_view bytes = viewBytes(*a.bufferView);
+            const std::uint64_t stride = views_[*a.bufferView].byteStride != 0 ? views_[*a.bufferView].byteStride : a.elementSize;
+            for (std::size_t k = 0; k < count; ++k)
+                for (std::size_t c = 0; c < comps; ++c)
+                    out[k * comps + c] = decode(bytes, a.byteOffset + k * stride + c * cs);
+        }
+        if (const auto sparse = aj.find("sparse"); sparse != aj.end()) {
+            const json& ind = (*sparse)["indices"];
+            const json& val = (*sparse)["values"];
+            const auto n = sparse->at("count").get<std::uint64_t>();
+            const std::size_t isz = componentSize(ind.at("componentType").get<std::int64_t>());
+            const std::string_view ib = viewBytes(ind.at("bufferView").get<std::size_t>());
+            const std::string_view vb = viewBytes(val.at("bufferView").get<std::size_t>());
+            const std::uint64_t io = ind.value("byteOffset", std::uint64_t{0}), vo = val.value("byteOffset", std::uint64_t{0});
+            for (std::uint64_t k = 0; k < n; ++k) {
+                const auto idx = static_cast<std::size_t>(readUnsigned(ib, io + k * isz, isz));
+                for (std::size_t c = 0; c < comps; ++c) out[idx * comps + c] = decode(vb, vo + k * a.elementSize + c * cs);
+            }
+        }
+        return out;
+    }
+
+    // The nodes reachable from the scene Assimp imports (root.scene, else scenes[0]).
+    std::vector<bool> inScene() const {
+        const json& nodesJson = top("nodes");
+        std::vector<bool> reached(nodesJson.size(), false);
+        const json& sc = top("scenes");
+        if (sc.empty()) return std::vector<bool>(nodesJson.size(), true);
+        const std::size_t which = root_.contains("scene") ? root_["scene"].get<std::size_t>() : 0;
+        std::vector<std::size_t> stack;
+        if (const auto roots = sc[which].find("nodes"); roots != sc[which].end())
+            for (const json& r : *roots) stack.push_back(r.get<std::size_t>());
+        while (!stack.empty()) {
+            const std::size_t n = stack.back();
+            stack.pop_back();
+            if (reached[n]) continue;
+            reached[n] = true;
+            if (const auto ch = nodesJson[n].find("children"); ch != nodesJson[n].end())
+                for (const json& c : *ch) stack.push_back(c.get<std::size_t>());
+        }
+        return reached;
+    }
+
+    static std::string nodeLabel(const json& nodesJson, std::size_t n) {
+        std::string label = "nodes[" + std::to_string(n) + "]";
+        if (const auto name = nodesJson[n].find("name"); name != nodesJson[n].end() && name->is_string())
+            label += " " + quotedForMessage(name->get<std::string>(), 60);
+        return label;
+    }
+
+    // Skins: joints in the scene, inverse bind matrices finite, affine and invertible;
+    // every vertex of a skinned primitive: joint indices inside the skin, weights finite,
+    // not negative, and not all 0.
+    void skinValues() {
+        const json& nodesJson = top("nodes");
+        const json& skinsJson = top("skins");
+        const json& meshesJson = top("meshes");
+        if (skinsJson.empty()) return;
+        const std::vector<bool> reached = inScene();
+        for (std::size_t s = 0; s < skinsJson.size(); ++s) {
+            const std::string where = at("skins", s);
+            const json& joints = skinsJson[s]["joints"];
+            for (std::size_t j = 0; j < joints.size(); ++j) {
+                const auto n = joints[j].get<std::size_t>();
+                if (!reached[n])
+                    bad(at(dot(where, "joints"), j), nodeLabel(nodesJson, n) +
+                                                         " is not in the scene (no path to it from the scene's root nodes)");
+            }
+            const auto ibm = skinsJson[s].find("inverseBindMatrices");
+            if (ibm == skinsJson[s].end()) continue;   // identity matrices (glTF's default)
+            const std::vector<double> m = values(ibm->get<std::size_t>());
+            const std::string iw = dot(where, "inverseBindMatrices");
+            for (std::size_t j = 0; j < joints.size(); ++j) {
+                const double* e = m.data() + 16 * j;   // column-major
+                const std::string which = "matrix " + std::to_string(j) + " (joint " +
+                                          nodeLabel(nodesJson, joints[j].get<std::size_t>()) + ")";
+                if (!std::all_of(e, e + 16, [](double x) { return std::isfinite(x); }))
+                    bad(iw, which + " has a value that is not finite");
+                if (std::abs(e[3]) > 1e-6 || std::abs(e[7]) > 1e-6 || std::abs(e[11]) > 1e-6 || std::abs(e[15] - 1.0) > 1e-6)
+                    bad(iw, which + " is not affine (its last row must be 0, 0, 0, 1)");
+                const double det = e[0] * (e[5] * e[10] - e[9] * e[6]) - e[4] * (e[1] * e[10] - e[9] * e[2]) +
+                                   e[8] * (e[1] * e[6] - e[5] * e[2]);
+                double scale = 0.0;
+                for (int c = 0; c < 3; ++c)
+                    scale = std::max(scale, std::sqrt(e[4 * c] * e[4 * c] + e[4 * c + 1] * e[4 * c + 1] + e[4 * c + 2] * e[4 * c + 2]));
+                if (!(std::abs(det) > 1e-12 * scale * scale * scale) || scale == 0.0)
+                    bad(iw, which + " is singular (determinant " + std::to_string(det) + "): it cannot be the inverse of a bind pose");
+            }
+        }
+        std::vector<std::pair<std::size_t, std::size_t>> checked;   // (mesh, skin) pairs done
+        for (std::size_t n = 0; n < nodesJson.size(); ++n) {
+            const auto mesh = nodesJson[n].find("mesh");
+            const auto skin = nodesJson[n].find("skin");
+            if (mesh == nodesJson[n].end() || skin == nodesJson[n].end()) continue;
+            const auto mi = mesh->get<std::size_t>(), si = skin->get<std::size_t>();
+            if (std::find(checked.begin(), checked.end(), std::make_pair(mi, si)) != checked.end()) continue;
+            checked.emplace_back(mi, si);
+            const std::size_t jointCount = skinsJson[si]["joints"].size();
+            const json& prims = meshesJson[mi]["primitives"];
+            for (std::size_t p = 0; p < prims.size(); ++p) {
+                const std::string aw = dot(at(dot(at("meshes", mi), "primitives"), p), "attributes");
+                const json& attrs = prims[p]["attributes"];
+                std::vector<double> sum;
+                for (int set = 0;; ++set) {
+                    const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
+                    const auto ja = attrs.find(jn), wa = attrs.find(wn);
+                    if (ja == attrs.end() && wa == attrs.end()) break;
+                    if (ja == attrs.end() || wa == attrs.end())
+                        bad(dot(aw, ja == attrs.end() ? wn.c_str() : jn.c_str()),
+                            "has no " + (ja == attrs.end() ? jn : wn) + " beside it (joints and weights come in pairs)");
+                    const std::vector<double> jv = values(ja->get<std::size_t>());
+                    const std::vector<double> wv = values(wa->get<std::size_t>());
+                    if (sum.empty()) sum.assign(jv.size() / 4, 0.0);
+                    for (std::size_t v = 0; v < sum.size() && 4 * v + 3 < jv.size() && 4 * v + 3 < wv.size(); ++v)
+                        for (std::size_t c = 0; c < 4; ++c) {
+                            const double w = wv[4 * v + c];
+                            const auto joint = static_cast<std::size_t>(jv[4 * v + c]);
+                            if (!std::isfinite(w))
+                                bad(dot(aw, wn.c_str()), "vertex " + std::to_string(v) + ": weight " + std::to_string(c) + " is not finite");
+                            if (w < 0.0)
+                                bad(dot(aw, wn.c_str()), "vertex " + std::to_string(v) + ": weight " + std::to_string(c) + " is negative (" +
+                                                             std::to_string(w) + ")");
+                            if (joint >= jointCount)
+                                bad(dot(aw, jn.c_str()), "vertex " + std::to_string(v) + " refers to joint " + std::to_string(joint) +
+                                                             " but skins[" + std::to_string(si) + "] (the skin of " +
+                                                             nodeLabel(nodesJson, n) + ") has " + std::to_string(jointCount) +
+                                                             " joints (index out of range)");
+                            sum[v] += w;
+                        }
+                }
+                for (std::size_t v = 0; v < sum.size(); ++v)
+                    if (!(sum[v] > 0.0))
+                        bad(dot(aw, "WEIGHTS_0"), "vertex " + std::to_string(v) +
+                                                      ": its weights sum to 0 (a skinned vertex needs a joint to follow)");
+            }
+        }
+    }
+
+    // Morph targets: every primitive of a mesh has the same number, mesh.weights one per
+    // target, their values finite; an animation's weights output one value per target and key.
+    void morphCounts() {
+        const json& meshesJson = top("meshes");
+        std::vector<std::size_t> targetCount(meshesJson.size(), 0);
+        for (std::size_t m = 0; m < meshesJson.size(); ++m) {
+            const std::string where = at("meshes", m);
+            const json& prims = meshesJson[m]["primitives"];
+            for (std::size_t p = 0; p < prims.size(); ++p) {
+                const std::size_t n = prims[p].contains("targets") ? prims[p]["targets"].size() : 0;
+                if (p == 0) targetCount[m] = n;
+                else if (n != targetCount[m])
+                    bad(dot(at(dot(where, "primitives"), p), "targets"),
+                        "has " + std::to_string(n) + " morph targets but primitives[0] has " + std::to_string(targetCount[m]) +
+                            " (every primitive of a mesh has the same targets)");
+                for (std::size_t t = 0; t < n; ++t)
+                    for (const auto& [name, value] : prims[p]["targets"][t].items()) {
+                        const std::vector<double> d = values(value.get<std::size_t>());
+                        if (!std::all_of(d.begin(), d.end(), [](double x) { return std::isfinite(x); }))
+                            bad(at(dot(at(dot(where, "primitives"), p), "targets"), t) + "." + name, "has a value that is not finite");
+                    }
+            }
+            if (const auto w = meshesJson[m].find("weights"); w != meshesJson[m].end()) {
+                if (!w->is_array() || !std::all_of(w->begin(), w->end(), [](const json& x) { return x.is_number() && std::isfinite(x.get<double>()); }))
+                    bad(dot(where, "weights"), "must be an array of finite numbers");
+                if (w->size() != targetCount[m])
+                    bad(dot(where, "weights"), "has " + std::to_string(w->size()) + " weights for " +
+                                                   std::to_string(targetCount[m]) + " morph targets");
+            }
+        }
+        const json& nodesJson = top("nodes");
+        const json& all = top("animations");
+        for (std::size_t i = 0; i < all.size(); ++i) {
+            const std::string where = at("animations", i);
+            const json& channels = array(all[i], "channels", dot(where, "channels"));
+            for (std::size_t c = 0; c < channels.size(); ++c) {
+                const json& target = channels[c]["target"];
+                if (target["path"] != "weights" || !target.contains("node")) continue;
+                const std::string cw = at(dot(where, "channels"), c);
+                const auto n = target["node"].get<std::size_t>();
+                const auto mesh = nodesJson[n].find("mesh");
+                if (mesh == nodesJson[n].end() || targetCount[mesh->get<std::size_t>()] == 0)
+                    bad(dot(cw, "target.node"), nodeLabel(nodesJson, n) + " has no mesh with morph targets to weigh");
+                const std::size_t targets = targetCount[mesh->get<std::size_t>()];
+                const auto s = channels[c]["sampler"].get<std::size_t>();
+                const json& sampler = all[i]["samplers"][s];
+                const bool cubic = sampler.value("interpolation", std::string("LINEAR")) == "CUBICSPLINE";
+                const auto keys = static_cast<std::uint64_t>(accessors_[sampler["input"].get<std::size_t>()].count);
+                const auto out = static_cast<std::uint64_t>(accessors_[sampler["output"].get<std::size_t>()].count);
+                const std::uint64_t need = keys * targets * (cubic ? 3u : 1u);
+                if (out != need)
+                    bad(dot(at(dot(where, "samplers"), s), "output"),
+                        "has " + std::to_string(out) + " values but " + std::to_string(keys) + " keys of " +
+                            std::to_string(targets) + " morph weights need " + std::to_string(need) + " (the counts do not match)");
+            }
+        }
+    }
+
     void cameras() const {
         const json& all = top("cameras");
         for (std::size_t i = 0; i < all.size(); ++i) needObject(all[i], at("cameras", i));
@@ -885,7 +1129,7 @@ void checkContentMatchesExtension(const fs::path& file, const std::string& ext) 
     const std::string found = sniffFormat(head);
     std::vector<std::string> accepted;
     std::string expected;
-    if (ext == ".glb") accepted = {"glTF binary (GLB)"}, expected = "a glTF binary file (starting with 'glTF')";
+    if (ext == ".glb" || ext == ".vrm") accepted = {"glTF binary (GLB)"}, expected = "a glTF binary file (starting with 'glTF')";
     else if (ext == ".gltf") accepted = {"JSON"}, expected = "glTF JSON text";
     else if (ext == ".fbx") accepted = {"binary FBX", "ASCII FBX"}, expected = "an FBX file";
     else if (ext == ".dae") accepted = {"Collada"}, expected = "a Collada XML file (with a <COLLADA> element)";
@@ -901,5 +1145,11 @@ void checkContentMatchesExtension(const fs::path& file, const std::string& ext) 
 }
 
 void prescanGltf(const fs::path& file, const AssetAccess& access) { Prescan(file, access).run(); }
+
+nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access) {
+    Prescan scan(file, access);
+    scan.run();
+    return scan.takeJson();
+}
 
 }  // namespace glint::detail

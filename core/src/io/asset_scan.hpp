@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "glint/io/asset_access.hpp"
 
 namespace glint::detail {
@@ -32,5 +34,11 @@ void checkContentMatchesExtension(const std::filesystem::path& file, const std::
 // hierarchy (one parent per node, no cycle, depth at most kMaxNodeDepth). Throws
 // InputError with the JSON path of the first problem.
 void prescanGltf(const std::filesystem::path& file, const AssetAccess& access);
+// The same, giving the file's JSON (the GLB's JSON chunk) for what Assimp does not pass
+// on (VRM's humanoid, glTF camera lenses). Also checks the values skinned and morphing
+// meshes are drawn from: joints in the scene, inverse bind matrices finite and invertible,
+// joint indices inside their skin, weights finite, not negative and not all 0, morph
+// target counts that agree (docs/characters.md).
+nlohmann::json prescanGltfJson(const std::filesystem::path& file, const AssetAccess& access);
 
 }  // namespace glint::detail

@@ -33,14 +33,15 @@
 #include "asset_scan.hpp"
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/sha256.hpp"
 
 namespace glint {
 
 namespace detail {
-// mesh_assimp.cpp: glTF 2.0, FBX, Collada, DirectX .x, MD2, PMX.
-MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
+// mesh_assimp.cpp: glTF 2.0 (and VRM), FBX, Collada, DirectX .x, MD2, PMX.
+Character loadCharacterWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
 }  // namespace detail
 
 void Aabb::extend(const glm::dvec3& p) {
@@ -902,7 +903,7 @@ MeshData fromOpenMesh(const fs::path& file, OmPolyMesh& om, const OpenMesh::IO::
     } else {
         m.normals = computeVertexNormals(m.positions, m.triangles);
     }
-    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size(), {}, {}});
+    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size(), {}, {}, {}, glm::dvec4(1.0)});
     return m;
 }
 
@@ -917,17 +918,17 @@ const char* formatName(const std::string& ext) {
 }  // namespace
 
 const std::vector<std::string>& supportedMeshExtensions() {
-    static const std::vector<std::string> exts{".obj",  ".off", ".ply", ".stl", ".om",  ".gltf",
-                                               ".glb", ".fbx", ".dae", ".x",   ".md2", ".pmx"};
+    static const std::vector<std::string> exts{".obj", ".off", ".ply", ".stl", ".om",  ".gltf", ".glb",
+                                               ".vrm", ".fbx", ".dae", ".x",   ".md2", ".pmx"};
     return exts;
 }
 
-namespace {
+namespace detail {
 bool isAssimpMeshExtension(const std::string& ext) {
-    static const std::vector<std::string> exts{".gltf", ".glb", ".fbx", ".dae", ".x", ".md2", ".pmx"};
+    static const std::vector<std::string> exts{".gltf", ".glb", ".vrm", ".fbx", ".dae", ".x", ".md2", ".pmx"};
     return std::find(exts.begin(), exts.end(), ext) != exts.end();
 }
-}  // namespace
+}  // namespace detail
 
 std::optional<std::size_t> findSubMesh(const MeshData& mesh, std::string_view name) {
     for (std::size_t i = 0; i < mesh.subMeshes.size(); ++i)
@@ -960,9 +961,13 @@ CheckedMeshFile checkMeshFile(const fs::path& file) {
 
 }  // namespace
 
+namespace detail {
+void checkMeshFileForCharacter(const std::filesystem::path& file) { (void)checkMeshFile(file); }
+}  // namespace detail
+
 MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access) {
     const auto [size, ext] = checkMeshFile(file);
-    if (isAssimpMeshExtension(ext)) return detail::loadMeshWithAssimp(file, access);
+    if (detail::isAssimpMeshExtension(ext)) return restMesh(detail::loadCharacterWithAssimp(file, access));
 
     std::string offText;  // OFF is handed to OpenMesh as checked text (prescanOff)
     if (ext == ".obj") prescanObj(file, access);
@@ -1146,7 +1151,7 @@ namespace {
 
 // Bumped when loading can give another box for the same bytes (a change to the importers
 // or the pre-scans that keeps or drops other triangles): older entries are then not found.
-constexpr int kMeshBoundsRevision = 1;
+constexpr int kMeshBoundsRevision = 2;   // 2: skinned meshes at their rest pose, morph default weights
 
 // The cache file of `file`'s bytes: FOLDER/mesh-bounds/VERSION-rN/SHA256.EXT (the version
 // reduced to letters, digits, '.', '_' and '-').

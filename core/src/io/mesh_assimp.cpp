@@ -1,15 +1,25 @@
 // Mesh files through Assimp: glTF 2.0, FBX, Collada, DirectX .x, MD2 and MMD's PMX
 // (docs/meshes.md). OpenMesh keeps OBJ/OFF/PLY/STL/OM (mesh.cpp).
 //
-// How the scene becomes one MeshData:
+// How the scene becomes one Character (glint/io/character.hpp; loadMesh takes its rest pose):
 // - Post-processing: Triangulate, JoinIdenticalVertices, SortByPType with points and
 //   lines removed, ValidateDataStructure. Not PreTransformVertices: it merges meshes
 //   that share a material, which would lose the sub-mesh names the user picks the hair by.
-// - Instead the node tree is walked from the root, depth first in child order; every
-//   mesh reference of a node becomes one sub-mesh, with the node's world transform
-//   (root included, so any axis or unit conversion Assimp puts in the root node applies)
-//   baked into its positions and (inverse-transpose) normals. A mirroring transform
-//   flips the triangle winding so that counter-clockwise stays the front.
+//   Not LimitBoneWeights: up to kMaxInfluences (8) weights per vertex are kept.
+// - The node tree becomes Character::nodes (depth first, in child order, parents first).
+//   Every mesh reference of a node becomes one sub-mesh. A skinned mesh (one with bone
+//   weights) keeps its vertices in its bind space, and its bones (aiBone: the joint node
+//   by name, the offset matrix as the inverse bind matrix) become palette entries; a
+//   rigid mesh gets its node's rest world transform (root included, so any axis or unit
+//   conversion Assimp puts in the root node applies) baked into its positions and
+//   (inverse-transpose) normals, and one influence: that node with the inverse of that
+//   transform. A mirroring transform flips the triangle winding so that
+//   counter-clockwise stays the front. Morph targets (aiAnimMesh, absolute in Assimp)
+//   are stored as offsets in the same frame as the vertices.
+// - Animations: node channels (aiNodeAnim) and morph weight channels (aiMeshMorphAnim,
+//   named after the node in glTF) with key times in seconds.
+// - glTF / GLB / VRM: the JSON the pre-scan read gives each node its glTF index and the
+//   VRM humanoid's head (Assimp passes neither on).
 // - Each sub-mesh gets its own copy of the vertices (an instanced mesh appears once per
 //   node that uses it). Sub-mesh names: the aiMesh name, else the node name, else
 //   "mesh_N" (N its index in the file); repeats get "_2", "_3", ... appended.
@@ -31,6 +41,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <new>
 #include <set>
 #include <string>
@@ -50,15 +61,18 @@
 #include "assimp_confined_io.hpp"
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
+#include "node_animation.hpp"
 
 namespace glint::detail {
 
-MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
+Character loadCharacterWithAssimp(const std::filesystem::path& file, const AssetAccess& access);
 
 namespace {
 
 namespace fs = std::filesystem;
+using json = nlohmann::json;
 
 [[noreturn]] void failAssimp(const fs::path& file, std::string where, std::string message) {
     throw InputError(Diagnostic{file.string(), std::move(where), std::move(message)});
@@ -164,15 +178,52 @@ void prescanTextX(const fs::path& file) {
     if (depth != 0 || inString) failAssimp(file, "", "the DirectX file ends inside a block (truncated?)");
 }
 
+// A node's name for messages: "'Head'" or "(unnamed)".
+std::string nodeText(const aiNode& node) {
+    const std::string n = node.mName.C_Str();
+    return n.empty() ? std::string("(unnamed)") : "'" + n + "'";
+}
+
+double linearScale(const glm::dmat4& m) {
+    double s = 0.0;
+    for (int c = 0; c < 3; ++c) s = std::max(s, glm::length(glm::dvec3(m[c])));
+    return s;
+}
+
+// Invertible enough to be a bind pose: finite, affine and with a determinant that is not
+// lost in rounding against its scale.
+bool invertible(const glm::dmat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    const double s = linearScale(m);
+    return s > 0.0 && std::abs(glm::determinant(glm::dmat3(m))) > 1e-12 * s * s * s;
+}
+
+glm::dvec4 baseColorOf(const aiMaterial* mat) {
+    if (mat == nullptr) return glm::dvec4(1.0);
+    aiColor4D c;
+    if (mat->Get(AI_MATKEY_BASE_COLOR, c) != aiReturn_SUCCESS && mat->Get(AI_MATKEY_COLOR_DIFFUSE, c) != aiReturn_SUCCESS)
+        return glm::dvec4(1.0);
+    glm::dvec4 out{double(c.r), double(c.g), double(c.b), double(c.a)};
+    for (int k = 0; k < 4; ++k)
+        if (!std::isfinite(out[k]) || out[k] < 0.0) out[k] = 1.0;
+    return out;
+}
+
 struct Builder {
     const fs::path& file;
     const aiScene& scene;
     const AssetAccess& access;
-    MeshData out;
+    Character out;
     std::vector<bool> hasNormal;   // per output vertex: a usable normal from the file
     bool anyUvs = false;
     std::vector<bool> hasUv;
     std::set<std::string> names;
+    std::vector<const aiNode*> aiNodes;            // Character::nodes order
+    std::vector<glm::dmat4> restWorld;             // per node
+    std::map<std::string, std::size_t> byName;     // the first node (depth first) of each name
+    std::size_t unweighted = 0, overfull = 0;      // vertices without a weight / with more than 8
 
     std::string uniqueName(std::string base) {
         if (names.insert(base).second) return base;
@@ -182,17 +233,54 @@ struct Builder {
         }
     }
 
-    void addMesh(unsigned meshIndex, const aiNode& node, const glm::dmat4& world) {
+    // Every node, parents before children (depth first, in child order).
+    void collectNodes(const aiNode& node, int parent, unsigned depth) {
+        if (depth > 1000) failAssimp(file, "node " + nodeText(node), "node tree is too deep");
+        if (out.nodes.size() >= 0xFFFF) failAssimp(file, "node " + nodeText(node), "the file has more than 65535 nodes");
+        CharacterNode n;
+        n.name = node.mName.C_Str();
+        n.parent = parent;
+        n.rest = toGlm(node.mTransformation);
+        const std::size_t index = out.nodes.size();
+        restWorld.push_back(parent < 0 ? n.rest : restWorld[static_cast<std::size_t>(parent)] * n.rest);
+        byName.emplace(n.name, index);
+        out.nodes.push_back(std::move(n));
+        aiNodes.push_back(&node);
+        for (unsigned c = 0; c < node.mNumChildren; ++c)
+            if (node.mChildren[c] != nullptr) collectNodes(*node.mChildren[c], static_cast<int>(index), depth + 1);
+    }
+
+    // The palette entry of (node, inverse bind matrix), added when new.
+    std::uint16_t joint(std::size_t node, const glm::dmat4& inverseBind, bool fromSkin) {
+        auto& joints = out.skin.joints;
+        for (std::size_t j = 0; j < joints.size(); ++j)
+            if (joints[j].node == node && joints[j].inverseBind == inverseBind && joints[j].fromSkin == fromSkin)
+                return static_cast<std::uint16_t>(j);
+        if (joints.size() >= 0xFFFF) failAssimp(file, "", "the file's skins have more than 65535 joints");
+        joints.push_back(SkinJoint{node, inverseBind, fromSkin});
+        return static_cast<std::uint16_t>(joints.size() - 1);
+    }
+
+    void addMesh(unsigned meshIndex, std::size_t nodeIndex) {
         const aiMesh& mesh = *scene.mMeshes[meshIndex];
+        const aiNode& node = *aiNodes[nodeIndex];
         const std::string where = "mesh " + std::to_string(meshIndex);
         std::size_t faces = 0;
         for (unsigned f = 0; f < mesh.mNumFaces; ++f)
             if (mesh.mFaces[f].mNumIndices == 3) ++faces;
         if (faces == 0 || mesh.mNumVertices == 0 || mesh.mVertices == nullptr) return;
-        if (out.positions.size() + mesh.mNumVertices > 0xFFFFFFFFull) failAssimp(file, where, "too many vertices");
+        if (out.mesh.positions.size() + mesh.mNumVertices > 0xFFFFFFFFull) failAssimp(file, where, "too many vertices");
 
-        const auto base = static_cast<unsigned>(out.positions.size());
-        const glm::dmat3 linear(world);
+        // A skinned mesh's vertices are in its bind space (the joints place them; glTF
+        // ignores the mesh node's transform); a rigid mesh's are put at its node's rest
+        // world transform, and it follows that node. A node whose rest transform can't be
+        // inverted (scaled to 0 until animated) keeps the file's vertices.
+        bool skinned = false;
+        for (unsigned b = 0; b < mesh.mNumBones; ++b)
+            if (mesh.mBones[b] != nullptr && mesh.mBones[b]->mNumWeights > 0) skinned = true;
+        const glm::dmat4 storage = skinned || !invertible(restWorld[nodeIndex]) ? glm::dmat4(1.0) : restWorld[nodeIndex];
+        const auto base = static_cast<unsigned>(out.mesh.positions.size());
+        const glm::dmat3 linear(storage);
         const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
         const bool mirrored = glm::determinant(linear) < 0.0;
         for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
@@ -200,9 +288,9 @@ struct Builder {
             const glm::dvec3 local{double(p.x), double(p.y), double(p.z)};
             if (!finite(local))
                 failAssimp(file, where + ", vertex " + std::to_string(v), "non-finite coordinate");
-            const glm::dvec3 q = glm::dvec3(world * glm::dvec4(local, 1.0));
+            const glm::dvec3 q = glm::dvec3(storage * glm::dvec4(local, 1.0));
             if (!finite(q)) failAssimp(file, where + ", vertex " + std::to_string(v), "non-finite coordinate after the node transform");
-            out.positions.emplace_back(q);
+            out.mesh.positions.emplace_back(q);
 
             glm::vec3 n(0.0f);
             bool good = false;
@@ -215,7 +303,7 @@ struct Builder {
                     good = true;
                 }
             }
-            out.normals.push_back(n);
+            out.mesh.normals.push_back(n);
             hasNormal.push_back(good);
 
             glm::vec2 uv(0.0f);
@@ -228,12 +316,12 @@ struct Builder {
                 }
                 anyUvs = true;
             }
-            out.uvs.push_back(uv);
+            out.mesh.uvs.push_back(uv);
             hasUv.push_back(uvGood);
         }
 
         SubMesh sub;
-        sub.firstTriangle = out.triangles.size();
+        sub.firstTriangle = out.mesh.triangles.size();
         for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
             const aiFace& face = mesh.mFaces[f];
             if (face.mNumIndices != 3 || face.mIndices == nullptr) continue;
@@ -243,57 +331,367 @@ struct Builder {
                                "refers to vertex " + std::to_string(face.mIndices[k]) + " but the mesh has " +
                                    std::to_string(mesh.mNumVertices) + " (index out of range)");
             const glm::uvec3 t{base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]};
-            out.triangles.push_back(mirrored ? glm::uvec3(t.x, t.z, t.y) : t);
+            out.mesh.triangles.push_back(mirrored ? glm::uvec3(t.x, t.z, t.y) : t);
         }
-        sub.triangleCount = out.triangles.size() - sub.firstTriangle;
+        sub.triangleCount = out.mesh.triangles.size() - sub.firstTriangle;
 
         std::string name(mesh.mName.C_Str());
         if (name.empty()) name = node.mName.C_Str();
         if (name.empty()) name = "mesh_" + std::to_string(meshIndex);
         sub.name = uniqueName(std::move(name));
+        sub.node = node.mName.C_Str();
         const aiMaterial* mat = mesh.mMaterialIndex < scene.mNumMaterials ? scene.mMaterials[mesh.mMaterialIndex] : nullptr;
         sub.material = materialName(mat);
+        sub.baseColor = baseColorOf(mat);
         std::string refused;
         sub.baseColorTexture = baseColorTexture(file, mat, access, refused);
-        if (!refused.empty()) out.warnings.push_back("sub-mesh '" + sub.name + "': " + refused + "; not used");
-        out.subMeshes.push_back(std::move(sub));
+        if (!refused.empty()) out.mesh.warnings.push_back("sub-mesh '" + sub.name + "': " + refused + "; not used");
+        const std::size_t subIndex = out.mesh.subMeshes.size();
+        out.mesh.subMeshes.push_back(std::move(sub));
+        out.subMeshNodes.push_back(nodeIndex);
+
+        influences(mesh, where, nodeIndex, skinned, storage);
+        morphTargets(mesh, where, nodeIndex, subIndex, base, storage);
     }
 
-    void walk(const aiNode& node, const glm::dmat4& parent, unsigned depth) {
-        if (depth > 1000) failAssimp(file, "node " + std::string(node.mName.C_Str()), "node tree is too deep");
-        const glm::dmat4 world = parent * toGlm(node.mTransformation);
-        for (unsigned i = 0; i < node.mNumMeshes; ++i) {
-            const unsigned m = node.mMeshes[i];
-            if (m >= scene.mNumMeshes || scene.mMeshes[m] == nullptr)
-                failAssimp(file, "node " + std::string(node.mName.C_Str()), "refers to a mesh that does not exist");
-            addMesh(m, node, world);
+    void influences(const aiMesh& mesh, const std::string& where, std::size_t nodeIndex, bool skinned,
+                    const glm::dmat4& storage) {
+        const std::size_t count = mesh.mNumVertices;
+        if (!skinned) {
+            VertexInfluences one;
+            one.joints[0] = joint(nodeIndex, glm::inverse(storage), false);
+            one.weights[0] = 1.0f;
+            out.skin.influences.insert(out.skin.influences.end(), count, one);
+            return;
         }
-        for (unsigned c = 0; c < node.mNumChildren; ++c)
-            if (node.mChildren[c] != nullptr) walk(*node.mChildren[c], world, depth + 1);
+        std::vector<std::vector<std::pair<float, std::uint16_t>>> per(count);
+        const std::uint16_t own = joint(nodeIndex, glm::dmat4(1.0), false);
+        for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+            const aiBone* bone = mesh.mBones[b];
+            if (bone == nullptr || bone->mNumWeights == 0) continue;
+            const std::string bw = where + ", bone '" + std::string(bone->mName.C_Str()) + "'";
+            const auto found = byName.find(bone->mName.C_Str());
+            const glm::dmat4 offset = toGlm(bone->mOffsetMatrix);
+            if (found != byName.end() && !invertible(offset))
+                failAssimp(file, bw, "its inverse bind (offset) matrix is singular or not finite");
+            // glTF's joints are checked in the JSON (a joint outside the scene is refused
+            // there); a bone of another format without its node follows the mesh's node.
+            if (found == byName.end())
+                out.mesh.warnings.push_back(bw + " names no node of the scene; its vertices follow the mesh's node");
+            const std::uint16_t j = found == byName.end() ? own : joint(found->second, offset, true);
+            for (unsigned k = 0; k < bone->mNumWeights; ++k) {
+                const aiVertexWeight& w = bone->mWeights[k];
+                if (w.mVertexId >= count)
+                    failAssimp(file, bw, "weight " + std::to_string(k) + " refers to vertex " + std::to_string(w.mVertexId) +
+                                             " but the mesh has " + std::to_string(count) + " (index out of range)");
+                if (!std::isfinite(w.mWeight))
+                    failAssimp(file, bw + ", vertex " + std::to_string(w.mVertexId), "the weight is not finite");
+                if (w.mWeight < 0.0f)
+                    failAssimp(file, bw + ", vertex " + std::to_string(w.mVertexId), "the weight is negative");
+                if (w.mWeight == 0.0f) continue;
+                auto& list = per[w.mVertexId];
+                const auto same = std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.second == j; });
+                if (same != list.end()) same->first += w.mWeight;
+                else list.emplace_back(w.mWeight, j);
+            }
+        }
+        for (std::size_t v = 0; v < count; ++v) {
+            auto& list = per[v];
+            std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) {
+                return a.first != b.first ? a.first > b.first : a.second < b.second;
+            });
+            if (list.size() > static_cast<std::size_t>(kMaxInfluences)) {
+                ++overfull;
+                list.resize(kMaxInfluences);
+            }
+            double sum = 0.0;
+            for (const auto& e : list) sum += double(e.first);
+            VertexInfluences vi;
+            if (!(sum > 0.0) || !std::isfinite(sum)) {
+                // No weight (FBX meshes skinned in part): the vertex follows the mesh's node.
+                ++unweighted;
+                vi.joints[0] = own;
+                vi.weights[0] = 1.0f;
+            } else {
+                for (std::size_t k = 0; k < list.size(); ++k) {
+                    vi.joints[k] = list[k].second;
+                    vi.weights[k] = static_cast<float>(double(list[k].first) / sum);
+                }
+            }
+            out.skin.influences.push_back(vi);
+        }
+    }
+
+    void morphTargets(const aiMesh& mesh, const std::string& where, std::size_t nodeIndex, std::size_t subIndex,
+                      std::size_t firstVertex, const glm::dmat4& storage) {
+        const glm::dmat3 linear(storage);
+        const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
+        for (unsigned k = 0; k < mesh.mNumAnimMeshes; ++k) {
+            const aiAnimMesh* anim = mesh.mAnimMeshes[k];
+            if (anim == nullptr) continue;
+            const std::string tw = where + ", morph target " + std::to_string(k);
+            if (anim->mNumVertices != mesh.mNumVertices)
+                failAssimp(file, tw, "has " + std::to_string(anim->mNumVertices) + " vertices but the mesh has " +
+                                         std::to_string(mesh.mNumVertices) + " (the counts do not match)");
+            MorphTarget t;
+            t.name = anim->mName.length > 0 ? std::string(anim->mName.C_Str()) : "target_" + std::to_string(k);
+            t.subMesh = subIndex;
+            t.firstVertex = firstVertex;
+            t.vertexCount = mesh.mNumVertices;
+            t.node = nodeIndex;
+            t.slot = k;
+            t.defaultWeight = std::isfinite(anim->mWeight) ? anim->mWeight : 0.0f;
+            t.positionDeltas.assign(mesh.mNumVertices, glm::vec3(0.0f));
+            const bool normals = anim->mNormals != nullptr && mesh.mNormals != nullptr;
+            if (normals) t.normalDeltas.assign(mesh.mNumVertices, glm::vec3(0.0f));
+            for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+                if (anim->mVertices != nullptr) {
+                    const aiVector3D d = anim->mVertices[v] - mesh.mVertices[v];
+                    const glm::dvec3 dp = linear * glm::dvec3(double(d.x), double(d.y), double(d.z));
+                    if (!finite(dp)) failAssimp(file, tw + ", vertex " + std::to_string(v), "non-finite position offset");
+                    t.positionDeltas[v] = glm::vec3(dp);
+                }
+                if (normals) {
+                    const aiVector3D& n0 = mesh.mNormals[v];
+                    const aiVector3D d = anim->mNormals[v] - n0;
+                    const double len = glm::length(normalMatrix * glm::dvec3(double(n0.x), double(n0.y), double(n0.z)));
+                    const glm::dvec3 dn = normalMatrix * glm::dvec3(double(d.x), double(d.y), double(d.z)) / (len > 1e-20 ? len : 1.0);
+                    if (finite(dn)) t.normalDeltas[v] = glm::vec3(dn);
+                }
+            }
+            out.skin.morphs.push_back(std::move(t));
+        }
+    }
+
+    void walk() {
+        for (std::size_t n = 0; n < aiNodes.size(); ++n) {
+            const aiNode& node = *aiNodes[n];
+            for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+                const unsigned m = node.mMeshes[i];
+                if (m >= scene.mNumMeshes || scene.mMeshes[m] == nullptr)
+                    failAssimp(file, "node " + nodeText(node), "refers to a mesh that does not exist");
+                addMesh(m, n);
+            }
+        }
+    }
+
+    // The node a morph channel names: a node of that name, else the node carrying a mesh
+    // of that name.
+    std::optional<std::size_t> morphNode(const std::string& name) const {
+        if (const auto it = byName.find(name); it != byName.end()) return it->second;
+        for (std::size_t n = 0; n < aiNodes.size(); ++n)
+            for (unsigned i = 0; i < aiNodes[n]->mNumMeshes; ++i) {
+                const unsigned m = aiNodes[n]->mMeshes[i];
+                if (m < scene.mNumMeshes && name == scene.mMeshes[m]->mName.C_Str()) return n;
+            }
+        return std::nullopt;
+    }
+
+    void animations() {
+        for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
+            const aiAnimation* anim = scene.mAnimations[a];
+            if (anim == nullptr) continue;
+            CharacterAnimation ca;
+            ca.name = anim->mName.C_Str();
+            if (ca.name.empty()) ca.name = "animation_" + std::to_string(a);
+            const double tps = anim->mTicksPerSecond > 0.0 ? anim->mTicksPerSecond : 25.0;
+            const std::string aw = "animation '" + ca.name + "'";
+            for (unsigned c = 0; c < anim->mNumChannels; ++c) {
+                const aiNodeAnim* ch = anim->mChannels[c];
+                if (ch == nullptr) continue;
+                const auto node = byName.find(ch->mNodeName.C_Str());
+                if (node == byName.end()) {
+                    out.mesh.warnings.push_back(aw + " animates '" + std::string(ch->mNodeName.C_Str()) +
+                                                "', which is not a node of the scene; that channel is left out");
+                    continue;
+                }
+                NodeChannel nc = channelFromAssimp(*ch, tps, node->second);
+                if (!channelFinite(nc))
+                    failAssimp(file, aw + ", node '" + std::string(ch->mNodeName.C_Str()) + "'", "a key is not finite");
+                ca.nodes.push_back(std::move(nc));
+            }
+            for (unsigned c = 0; c < anim->mNumMorphMeshChannels; ++c) {
+                const aiMeshMorphAnim* ch = anim->mMorphMeshChannels[c];
+                if (ch == nullptr || ch->mNumKeys == 0) continue;
+                const std::string name = ch->mName.C_Str();
+                const auto node = morphNode(name);
+                if (!node) {
+                    out.mesh.warnings.push_back(aw + " weighs the morph targets of '" + name +
+                                                "', which is not a node of the scene; that channel is left out");
+                    continue;
+                }
+                MorphChannel mc;
+                mc.node = *node;
+                for (unsigned k = 0; k < ch->mNumKeys; ++k) {
+                    const aiMeshMorphKey& key = ch->mKeys[k];
+                    const double t = key.mTime / tps;
+                    if (!std::isfinite(t)) failAssimp(file, aw + ", morph weights of '" + name + "'", "a key time is not finite");
+                    std::vector<float> w;
+                    for (unsigned q = 0; q < key.mNumValuesAndWeights; ++q) {
+                        const unsigned slot = key.mValues[q];
+                        if (slot >= 4096) continue;
+                        if (w.size() <= slot) w.resize(slot + 1, 0.0f);
+                        const double x = key.mWeights[q];
+                        if (!std::isfinite(x)) failAssimp(file, aw + ", morph weights of '" + name + "'", "a weight is not finite");
+                        w[slot] = static_cast<float>(x);
+                    }
+                    mc.times.push_back(t);
+                    mc.weights.push_back(std::move(w));
+                }
+                ca.morphs.push_back(std::move(mc));
+            }
+            out.animations.push_back(std::move(ca));
+        }
     }
 };
 
+// glTF node index -> Character node, by walking the file's scene beside Assimp's tree
+// (Assimp keeps the hierarchy and child order; with several root nodes it adds "ROOT"
+// above them). Where the two trees differ, nodes are matched by name.
+void mapGltfNodes(const json& root, Builder& b) {
+    const auto nodesIt = root.find("nodes");
+    if (nodesIt == root.end() || !nodesIt->is_array()) return;
+    const json& nodes = *nodesIt;
+    const auto nameOf = [&](std::size_t i) {
+        const auto n = nodes[i].find("name");
+        return n != nodes[i].end() && n->is_string() ? n->get<std::string>() : std::string();
+    };
+    bool exact = true;
+    std::function<void(std::size_t, std::size_t)> pair = [&](std::size_t ours, std::size_t gltf) {
+        CharacterNode& n = b.out.nodes[ours];
+        const std::string name = nameOf(gltf);
+        if (!name.empty() && name != n.name) exact = false;
+        n.gltfIndex = gltf;
+        std::vector<std::size_t> children;
+        if (const auto c = nodes[gltf].find("children"); c != nodes[gltf].end())
+            for (const json& x : *c) children.push_back(x.get<std::size_t>());
+        std::vector<std::size_t> mine;
+        for (std::size_t k = ours + 1; k < b.out.nodes.size(); ++k)
+            if (b.out.nodes[k].parent == static_cast<int>(ours)) mine.push_back(k);
+        if (mine.size() != children.size()) {
+            exact = false;
+            return;
+        }
+        for (std::size_t k = 0; k < mine.size(); ++k) pair(mine[k], children[k]);
+    };
+    std::vector<std::size_t> roots;
+    const auto scenes = root.find("scenes");
+    if (scenes != root.end() && scenes->is_array() && !scenes->empty()) {
+        const std::size_t which = root.contains("scene") ? root["scene"].get<std::size_t>() : 0;
+        if (const auto r = (*scenes)[which].find("nodes"); r != (*scenes)[which].end())
+            for (const json& x : *r) roots.push_back(x.get<std::size_t>());
+    }
+    if (b.out.nodes.empty() || roots.empty()) return;
+    if (roots.size() == 1) {
+        pair(0, roots[0]);
+    } else {
+        std::vector<std::size_t> top;
+        for (std::size_t k = 1; k < b.out.nodes.size(); ++k)
+            if (b.out.nodes[k].parent == 0) top.push_back(k);
+        if (top.size() == roots.size())
+            for (std::size_t k = 0; k < top.size(); ++k) pair(top[k], roots[k]);
+        else
+            exact = false;
+    }
+    if (exact) return;
+    for (CharacterNode& n : b.out.nodes) n.gltfIndex.reset();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const auto it = b.byName.find(nameOf(i));
+        if (it != b.byName.end() && !b.out.nodes[it->second].gltfIndex) b.out.nodes[it->second].gltfIndex = i;
+    }
+}
+
+// VRM 1.0: extensions.VRMC_vrm.humanoid.humanBones.head.node; VRM 0.x:
+// extensions.VRM.humanoid.humanBones[k] with "bone": "head".
+void readVrm(const fs::path& file, const json& root, Builder& b) {
+    const auto ext = root.find("extensions");
+    if (ext == root.end() || !ext->is_object()) return;
+    const auto v1 = ext->find("VRMC_vrm");
+    const auto v0 = ext->find("VRM");
+    if (v1 == ext->end() && v0 == ext->end()) return;
+    VrmInfo info;
+    info.version = v1 != ext->end() ? 1 : 0;
+    const std::string base = info.version == 1 ? "extensions.VRMC_vrm" : "extensions.VRM";
+    const json& vrm = info.version == 1 ? *v1 : *v0;
+    const auto bad = [&](const std::string& where, const std::string& why) { failAssimp(file, where, why); };
+    if (!vrm.is_object()) bad(base, "must be an object");
+    const auto humanoid = vrm.find("humanoid");
+    if (humanoid == vrm.end()) {
+        b.out.mesh.warnings.push_back(base + " has no humanoid: no head bone is chosen automatically (--head)");
+        b.out.vrm = info;
+        return;
+    }
+    if (!humanoid->is_object()) bad(base + ".humanoid", "must be an object");
+    const auto bones = humanoid->find("humanBones");
+    const std::string bw = base + ".humanoid.humanBones";
+    std::optional<std::pair<std::string, const json*>> head;   // path, node value
+    if (bones == humanoid->end()) {
+        bad(bw, "missing (a VRM humanoid lists its bones)");
+    } else if (info.version == 1) {
+        if (!bones->is_object()) bad(bw, "must be an object (VRM 1.0: bone name -> {\"node\": index})");
+        if (const auto h = bones->find("head"); h != bones->end()) {
+            if (!h->is_object() || !h->contains("node")) bad(bw + ".head", "must be an object with a \"node\"");
+            head.emplace(bw + ".head.node", &(*h)["node"]);
+        }
+    } else {
+        if (!bones->is_array()) bad(bw, "must be an array (VRM 0.x: [{\"bone\": name, \"node\": index}, ...])");
+        for (std::size_t k = 0; k < bones->size() && !head; ++k) {
+            const json& e = (*bones)[k];
+            const std::string ew = bw + "[" + std::to_string(k) + "]";
+            if (!e.is_object()) bad(ew, "must be an object");
+            const auto bone = e.find("bone");
+            if (bone == e.end() || !bone->is_string()) bad(ew + ".bone", "must be a bone name");
+            if (*bone != "head") continue;
+            if (!e.contains("node")) bad(ew, "has no \"node\"");
+            head.emplace(ew + ".node", &e["node"]);
+        }
+    }
+    if (!head) {
+        b.out.mesh.warnings.push_back(bw + " has no head bone: none is chosen automatically (--head)");
+    } else {
+        const json& n = *head->second;
+        const std::size_t count = root.contains("nodes") ? root["nodes"].size() : 0;
+        if (!n.is_number_unsigned() && !n.is_number_integer()) bad(head->first, "must be an index into nodes");
+        const std::int64_t idx = n.is_number_unsigned() ? static_cast<std::int64_t>(std::min<std::uint64_t>(n.get<std::uint64_t>(), INT64_MAX))
+                                                         : n.get<std::int64_t>();
+        if (idx < 0 || static_cast<std::uint64_t>(idx) >= count)
+            bad(head->first, "refers to nodes[" + std::to_string(idx) + "] but the file has " + std::to_string(count) +
+                                 " (index out of range)");
+        for (std::size_t k = 0; k < b.out.nodes.size(); ++k)
+            if (b.out.nodes[k].gltfIndex == static_cast<std::size_t>(idx)) info.headNode = k;
+        if (!info.headNode) bad(head->first, "nodes[" + std::to_string(idx) + "] is not in the scene");
+        info.headPath = head->first;
+    }
+    b.out.vrm = info;
+}
+
 }  // namespace
 
-MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess& access) {
+Character loadCharacterWithAssimp(const std::filesystem::path& file, const AssetAccess& access) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".x") prescanTextX(file);
-    if (ext == ".gltf" || ext == ".glb") prescanGltf(file, access);
+    json gltf;
+    const bool isGltf = ext == ".gltf" || ext == ".glb" || ext == ".vrm";
+    if (isGltf) gltf = prescanGltfJson(file, access);
 
-    MeshData result;
+    Character result;
     runWithLargeStack([&] {
         std::vector<std::string> refusals;
         Assimp::Importer importer;
-        importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals));
+        // A .vrm is glTF binary: Assimp reads it under a name ending in .glb (the same file).
+        const fs::path readAs = ext == ".vrm" ? fs::path(file.string() + ".glb") : file;
+        importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals, readAs));
         // Points and lines are dropped: only triangles are kept.
         importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        // FBX: no "$AssimpFbx$" helper nodes for pivots; the joints are the file's nodes.
+        importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
         const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                                aiProcess_ValidateDataStructure;
         const aiScene* scene = nullptr;
         try {
-            scene = importer.ReadFile(file.string(), flags);
+            scene = importer.ReadFile(readAs.string(), flags);
         } catch (const std::bad_alloc&) {
             failAssimp(file, "", "the file announces more data than fits in memory");
         } catch (const std::exception& e) {
@@ -309,17 +707,31 @@ MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess
         if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
             failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-        Builder b{file, *scene, access, {}, {}, false, {}, {}};
-        b.walk(*scene->mRootNode, glm::dmat4(1.0), 0);
-        if (b.out.triangles.empty()) failAssimp(file, "", "mesh has no faces");
-
-        if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
-            const auto computed = computeVertexNormals(b.out.positions, b.out.triangles);
-            for (std::size_t i = 0; i < b.out.normals.size(); ++i)
-                if (!b.hasNormal[i]) b.out.normals[i] = computed[i];
+        Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0};
+        b.out.file = file;
+        b.collectNodes(*scene->mRootNode, -1, 0);
+        b.walk();
+        if (b.out.mesh.triangles.empty()) failAssimp(file, "", "mesh has no faces");
+        b.animations();
+        if (isGltf) {
+            mapGltfNodes(gltf, b);
+            readVrm(file, gltf, b);
         }
-        if (!b.anyUvs) b.out.uvs.clear();
-        for (const std::string& r : refusals) b.out.warnings.push_back(r + "; not read");
+
+        MeshData& m = b.out.mesh;
+        if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
+            const auto computed = computeVertexNormals(m.positions, m.triangles);
+            for (std::size_t i = 0; i < m.normals.size(); ++i)
+                if (!b.hasNormal[i]) m.normals[i] = computed[i];
+        }
+        if (!b.anyUvs) m.uvs.clear();
+        for (const std::string& r : refusals) m.warnings.push_back(r + "; not read");
+        if (b.overfull > 0)
+            m.warnings.push_back(std::to_string(b.overfull) + " vertices have more than " + std::to_string(kMaxInfluences) +
+                                 " joint weights; the " + std::to_string(kMaxInfluences) + " largest are kept, renormalised");
+        if (b.unweighted > 0)
+            m.warnings.push_back(std::to_string(b.unweighted) +
+                                 " vertices of skinned meshes have no joint weight; they follow their mesh's node");
         result = std::move(b.out);
     });
     return result;

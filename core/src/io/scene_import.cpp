@@ -30,10 +30,12 @@
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <nlohmann/json.hpp>
 
 #include "asset_scan.hpp"
 #include "assimp_confined_io.hpp"
 #include "glint/error.hpp"
+#include "node_animation.hpp"
 
 namespace glint {
 
@@ -68,14 +70,6 @@ std::string nameList(const std::vector<std::string>& names) {
 
 glm::dvec3 toGlm(const aiVector3D& v) { return {double(v.x), double(v.y), double(v.z)}; }
 
-glm::dquat toGlm(const aiQuaternion& q) {
-    glm::dquat r;
-    r.w = double(q.w);
-    r.x = double(q.x);
-    r.y = double(q.y);
-    r.z = double(q.z);
-    return r;
-}
 
 // aiMatrix4x4 is row-major (a1..a4 is the first row); glm is column-major.
 glm::dmat4 toGlm(const aiMatrix4x4& m) {
@@ -95,74 +89,14 @@ bool finite(const glm::dmat4& m) {
     return true;
 }
 
-// Shortest-path spherical interpolation of unit quaternions.
-glm::dquat slerp(glm::dquat a, glm::dquat b, double t) {
-    double d = glm::dot(a, b);
-    if (d < 0.0) {
-        b = -b;
-        d = -d;
-    }
-    if (d > 0.9995) return glm::normalize(a * (1.0 - t) + b * t);
-    const double angle = std::acos(std::min(d, 1.0));
-    const double s = std::sin(angle);
-    return a * (std::sin((1.0 - t) * angle) / s) + b * (std::sin(t * angle) / s);
-}
-
-// The segment of `keys` around `ticks`: index i and weight w in [0,1] between keys i and
-// i+1 (w = 0 and i = first/last outside the keyed range: glTF clamps).
-template <class Key>
-std::pair<unsigned, double> segment(const Key* keys, unsigned count, double ticks) {
-    if (count <= 1 || ticks <= keys[0].mTime) return {0u, 0.0};
-    if (ticks >= keys[count - 1].mTime) return {count - 1, 0.0};
-    const Key* next = std::upper_bound(keys, keys + count, ticks,
-                                       [](double t, const Key& k) { return t < k.mTime; });
-    const auto i = static_cast<unsigned>(next - keys - 1);
-    const double dt = keys[i + 1].mTime - keys[i].mTime;
-    const double w = dt > 0.0 ? (ticks - keys[i].mTime) / dt : 0.0;
-    return {i, std::clamp(w, 0.0, 1.0)};
-}
-
-glm::dvec3 sampleVector(const aiVectorKey* keys, unsigned count, double ticks) {
-    const auto [i, w] = segment(keys, count, ticks);
-    const glm::dvec3 a = toGlm(keys[i].mValue);
-    if (w == 0.0) return a;
-    return glm::mix(a, toGlm(keys[i + 1].mValue), w);
-}
-
-glm::dquat sampleRotation(const aiQuatKey* keys, unsigned count, double ticks) {
-    const auto [i, w] = segment(keys, count, ticks);
-    const glm::dquat a = glm::normalize(toGlm(keys[i].mValue));
-    if (w == 0.0) return a;
-    return glm::normalize(slerp(a, glm::normalize(toGlm(keys[i + 1].mValue)), w));
-}
-
-// One node's animation: the channel and its animation's ticks per second.
+// One node's animation, key times in seconds.
 struct Track {
-    const aiNodeAnim* channel = nullptr;
-    double ticksPerSecond = 25.0;
+    NodeChannel channel;
 };
 
 glm::dmat4 localTransform(const aiNode* node, const Track* track, double seconds) {
     if (track == nullptr) return toGlm(node->mTransformation);
-    const aiNodeAnim* ch = track->channel;
-    const double ticks = seconds * track->ticksPerSecond;
-
-    aiVector3D staticScale(1.0f, 1.0f, 1.0f), staticPosition(0.0f, 0.0f, 0.0f);
-    aiQuaternion staticRotation;
-    if (ch->mNumPositionKeys == 0 || ch->mNumRotationKeys == 0 || ch->mNumScalingKeys == 0)
-        node->mTransformation.Decompose(staticScale, staticRotation, staticPosition);
-
-    const glm::dvec3 t = ch->mNumPositionKeys > 0
-                             ? sampleVector(ch->mPositionKeys, ch->mNumPositionKeys, ticks)
-                             : toGlm(staticPosition);
-    const glm::dquat r = ch->mNumRotationKeys > 0
-                             ? sampleRotation(ch->mRotationKeys, ch->mNumRotationKeys, ticks)
-                             : glm::normalize(toGlm(staticRotation));
-    const glm::dvec3 s = ch->mNumScalingKeys > 0
-                             ? sampleVector(ch->mScalingKeys, ch->mNumScalingKeys, ticks)
-                             : toGlm(staticScale);
-    return glm::translate(glm::dmat4(1.0), t) * glm::dmat4(glm::mat3_cast(r)) *
-           glm::scale(glm::dmat4(1.0), s);
+    return detail::sampleNodeLocal(track->channel, toGlm(node->mTransformation), seconds);
 }
 
 void collectNodeNames(const aiNode* node, std::vector<std::string>& out) {
@@ -188,16 +122,20 @@ glm::dvec3 unitOr(const glm::dvec3& v, const glm::dvec3& fallback) {
 // The shot file through the checks of docs/security.md, then Assimp: a regular file
 // within the size limit whose content is glTF / GLB, the glTF pre-scan (asset_scan.hpp),
 // and an IOSystem that opens only files the asset rules allow. Never null.
-const aiScene* readCheckedShot(Assimp::Importer& importer, const fs::path& file, const AssetAccess& access) {
+const aiScene* readCheckedShot(Assimp::Importer& importer, const fs::path& file, const AssetAccess& access,
+                               nlohmann::json& gltf) {
     (void)checkedAssetFileSize(file);
-    detail::checkContentMatchesExtension(file, lowerExtension(file));
-    detail::prescanGltf(file, access);
+    const std::string ext = lowerExtension(file);
+    detail::checkContentMatchesExtension(file, ext);
+    gltf = detail::prescanGltfJson(file, access);
     std::vector<std::string> refusals;
-    importer.SetIOHandler(new detail::ConfinedIOSystem(file, access, refusals));
+    // A .vrm is glTF binary: Assimp reads it under a name ending in .glb (the same file).
+    const fs::path readAs = ext == ".vrm" ? fs::path(file.string() + ".glb") : file;
+    importer.SetIOHandler(new detail::ConfinedIOSystem(file, access, refusals, readAs));
     const aiScene* scene = nullptr;
     try {
         // No post-processing: only the node tree, cameras, lights and animations are used.
-        scene = importer.ReadFile(file.string(), 0u);
+        scene = importer.ReadFile(readAs.string(), 0u);
     } catch (const std::bad_alloc&) {
         fail(file, "", "the file announces more data than fits in memory");
     } catch (const std::exception& e) {
@@ -210,6 +148,46 @@ const aiScene* readCheckedShot(Assimp::Importer& importer, const fs::path& file,
         fail(file, "", std::string("cannot read the scene (Assimp: ") + importer.GetErrorString() + ")");
     if (scene->mRootNode == nullptr) fail(file, "", "the scene has no nodes");
     return scene;
+}
+
+// The lens of the glTF camera on the node called `nodeName` (Assimp names its cameras after
+// their nodes): cameras[i].perspective, read from the JSON; absent for an orthographic one.
+std::optional<CameraLens> gltfLens(const fs::path& file, const nlohmann::json& gltf, const std::string& nodeName) {
+    const auto nodes = gltf.find("nodes");
+    const auto cameras = gltf.find("cameras");
+    if (nodes == gltf.end() || cameras == gltf.end()) return std::nullopt;
+    for (std::size_t i = 0; i < nodes->size(); ++i) {
+        const nlohmann::json& n = (*nodes)[i];
+        const auto cam = n.find("camera");
+        if (cam == n.end() || n.value("name", std::string()) != nodeName) continue;
+        const auto index = cam->get<std::size_t>();
+        const nlohmann::json& c = (*cameras)[index];
+        const std::string where = "cameras[" + std::to_string(index) + "].perspective";
+        const auto p = c.find("perspective");
+        if (p == c.end()) return std::nullopt;
+        if (!p->is_object()) fail(file, where, "must be an object");
+        const auto number = [&](const char* key, bool required) -> std::optional<double> {
+            const auto v = p->find(key);
+            if (v == p->end()) {
+                if (required) fail(file, where + "." + key, "missing (a perspective camera has a vertical field of view)");
+                return std::nullopt;
+            }
+            if (!v->is_number() || !std::isfinite(v->get<double>()) || !(v->get<double>() > 0.0))
+                fail(file, where + "." + key, "must be a positive number");
+            return v->get<double>();
+        };
+        CameraLens lens;
+        const double yfov = *number("yfov", true);
+        if (!(yfov < kPi)) fail(file, where + ".yfov", "must be below pi radians (180 degrees)");
+        lens.fovYDegrees = yfov * 180.0 / kPi;
+        lens.aspect = number("aspectRatio", false);
+        lens.nearPlane = number("znear", false);
+        lens.farPlane = number("zfar", false);
+        if (lens.nearPlane && lens.farPlane && !(*lens.farPlane > *lens.nearPlane))
+            fail(file, where + ".zfar", "must be greater than znear");
+        return lens;
+    }
+    return std::nullopt;
 }
 
 }  // namespace
@@ -234,10 +212,11 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
 
     // ---- the file ---------------------------------------------------------------------
     const std::string ext = lowerExtension(file);
-    if (ext != ".gltf" && ext != ".glb")
-        fail(file, "", "expected a glTF 2.0 scene (.gltf or .glb), got a \"" + ext + "\" file");
+    if (ext != ".gltf" && ext != ".glb" && ext != ".vrm")
+        fail(file, "", "expected a glTF 2.0 scene (.gltf, .glb or .vrm), got a \"" + ext + "\" file");
     Assimp::Importer importer;
-    const aiScene* scene = readCheckedShot(importer, file, options.assets);
+    nlohmann::json gltf;
+    const aiScene* scene = readCheckedShot(importer, file, options.assets, gltf);
 
     ImportedScene result;
 
@@ -255,6 +234,7 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
             fail(file, "", "no camera named " + inQuotes(options.camera) + "; the scene has " + nameList(cameraNames));
     }
     result.cameraName = camera->mName.C_Str();
+    result.lens = gltfLens(file, gltf, result.cameraName);
     const aiNode* cameraNode = scene->mRootNode->FindNode(camera->mName);
 
     // ---- the light --------------------------------------------------------------------
@@ -326,26 +306,26 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
                 for (unsigned c = 0; c < anim->mNumChannels && found == nullptr; ++c)
                     if (anim->mChannels[c]->mNodeName == node->mName) found = anim->mChannels[c];
                 if (found == nullptr) continue;
-                Track track{found, anim->mTicksPerSecond > 0.0 ? anim->mTicksPerSecond : 25.0};
+                Track track{detail::channelFromAssimp(*found, anim->mTicksPerSecond > 0.0 ? anim->mTicksPerSecond : 25.0, 0)};
+                if (!detail::channelFinite(track.channel)) fail(file, "", "an animation key is not finite");
                 // Every key's time; single keys are the static values Assimp fills in for
                 // unanimated paths and are left out.
-                const auto extend = [&](const auto* keys, unsigned count) {
-                    if (count <= 1) return;
-                    for (unsigned k = 0; k < count; ++k) {
-                        const double seconds = keys[k].mTime / track.ticksPerSecond;
-                        if (!std::isfinite(seconds)) fail(file, "", "an animation key has a time that is not finite");
+                const auto extend = [&](const auto& keys) {
+                    if (keys.size() <= 1) return;
+                    for (std::size_t k = 0; k < keys.size(); ++k) {
+                        const double seconds = keys[k].time;
                         firstKey = std::min(firstKey, seconds);
                         lastKey = std::max(lastKey, seconds);
                         keyTimes.push_back(seconds);
                         if (k > 0) {
-                            const double gap = seconds - keys[k - 1].mTime / track.ticksPerSecond;
+                            const double gap = seconds - keys[k - 1].time;
                             if (gap > 0.0) keySpacing = std::min(keySpacing, gap);
                         }
                     }
                 };
-                extend(found->mPositionKeys, found->mNumPositionKeys);
-                extend(found->mRotationKeys, found->mNumRotationKeys);
-                extend(found->mScalingKeys, found->mNumScalingKeys);
+                extend(track.channel.position);
+                extend(track.channel.rotation);
+                extend(track.channel.scale);
                 tracks.emplace(node, track);
                 const std::string animName = anim->mName.C_Str();
                 if (std::find(result.animations.begin(), result.animations.end(), animName) ==

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -15,6 +16,7 @@
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 #include "gl.hpp"
+#include "render/skinning_glsl.hpp"
 #include "rule/highlight_rule_glsl.hpp"
 #include "shaders.hpp"
 
@@ -203,6 +205,19 @@ struct DrawRange {
     std::size_t firstIndex = 0;
     std::size_t count = 0;
     GLuint texture = 0;   // base colour, linear RGBA16F; 0 = none
+    glm::dvec3 baseColor{1.0};   // the sub-mesh's material base colour factor
+};
+
+// Skinning data (core/src/render/skinning.glsl): joint matrices, 4 texels each, in rows of
+// kJointTexelsPerRow; morph offsets, 2 texels per target and vertex, in rows of
+// kMorphTexelsPerRow; the targets with a weight this frame, 2 texels each, in one row.
+constexpr int kJointTexelsPerRow = 1024;
+constexpr int kMorphTexelsPerRow = 4096;
+constexpr int kJointsUnit = 5, kMorphDeltasUnit = 6, kMorphActiveUnit = 7;
+
+struct MorphSlot {
+    long long firstTexel = 0;
+    std::size_t firstVertex = 0, vertexCount = 0;
 };
 
 // A square block of texels of one cube face and the part of texture space it sees:
@@ -345,6 +360,7 @@ struct ModelUniforms {
     LayerUniforms layers;
     GLint mvp, inflate, flat, flatColor, origin, gamma, lightType, light, lit, shadow, threshold, softness, base, hasTexture,
         baseTexture, highlight, lookup, environment, mapMode, view, shading, matcap, viewRotation, matcapColor;
+    GLint skinned, jointMatrices, morphDeltas, morphActive, morphCount;
 
     explicit ModelUniforms(GLuint p)
         : layers(p), mvp(uniform(p, "uMvp")), inflate(uniform(p, "uInflate")), flat(uniform(p, "uFlat")),
@@ -354,7 +370,9 @@ struct ModelUniforms {
           base(uniform(p, "uBase")), hasTexture(uniform(p, "uHasTexture")), baseTexture(uniform(p, "uBaseTexture")),
           highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")), environment(uniform(p, "uEnvironment")),
           mapMode(uniform(p, "uMapMode")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
-          matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")) {}
+          matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")),
+          skinned(uniform(p, "uSkinned")), jointMatrices(uniform(p, "uJointMatrices")), morphDeltas(uniform(p, "uMorphDeltas")),
+          morphActive(uniform(p, "uMorphActive")), morphCount(uniform(p, "uMorphCount")) {}
 };
 
 struct LineUniforms {
@@ -431,6 +449,13 @@ struct Renderer::Impl {
     std::vector<DrawRange> ranges;
     std::vector<GLuint> textures;
     Aabb bounds;
+    Aabb drawnBounds;          // of the mesh as last drawn (posed), for the clip planes
+    // Skinning (setMesh with a skin).
+    GLuint skinVbo = 0, jointTexture = 0, morphTexture = 0, morphActiveTexture = 0;
+    bool skinned = false;
+    std::size_t jointCount = 0, vertexCount = 0;
+    int jointTextureRows = 0, morphActiveWidth = 0;
+    std::vector<MorphSlot> morphSlots;
     double meanRadius = 0.0;   // mean distance of the vertices from the bounding-box centre
     bool hasMesh = false;
     std::vector<std::string> warnings;
@@ -563,6 +588,120 @@ struct Renderer::Impl {
             glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(texels), 1, GL_RGBA, GL_FLOAT, data.data());
     }
 
+    // The skin's weights as vertex attributes 3-6 of the mesh VAO (bound) and its morph
+    // offsets into morphTexture; no skin: the attributes off, the mesh drawn as uploaded.
+    void uploadSkin(const MeshData& mesh, const Skin* skin) {
+        skinned = skin != nullptr && !skin->empty();
+        morphSlots.clear();
+        jointCount = skinned ? skin->joints.size() : 0;
+        vertexCount = mesh.positions.size();
+        for (GLuint a = 3; a <= 6; ++a) glDisableVertexAttribArray(a);
+        if (!skinned) return;
+        if (skin->influences.size() != mesh.positions.size())
+            throw InputError(Diagnostic{"", "skin", "the skin has " + std::to_string(skin->influences.size()) +
+                                                        " weighted vertices but the mesh has " +
+                                                        std::to_string(mesh.positions.size())});
+        // Per vertex: 8 joint indices (uint16) then 8 weights (float), 48 bytes.
+        constexpr std::size_t kStride = 8 * sizeof(std::uint16_t) + 8 * sizeof(float);
+        std::vector<unsigned char> data(skin->influences.size() * kStride);
+        for (std::size_t v = 0; v < skin->influences.size(); ++v) {
+            const VertexInfluences& vi = skin->influences[v];
+            for (std::size_t k = 0; k < 8; ++k)
+                if (vi.weights[k] != 0.0f && vi.joints[k] >= jointCount)
+                    throw InputError(Diagnostic{"", "skin", "vertex " + std::to_string(v) + " refers to joint " +
+                                                                std::to_string(vi.joints[k]) + " of " + std::to_string(jointCount)});
+            std::memcpy(data.data() + v * kStride, vi.joints.data(), 8 * sizeof(std::uint16_t));
+            std::memcpy(data.data() + v * kStride + 8 * sizeof(std::uint16_t), vi.weights.data(), 8 * sizeof(float));
+        }
+        if (!skinVbo) glGenBuffers(1, &skinVbo);
+        glBindBuffer(GL_ARRAY_BUFFER, skinVbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size()), data.data(), GL_STATIC_DRAW);
+        const auto at = [](std::size_t bytes) { return reinterpret_cast<const void*>(bytes); };
+        for (GLuint a = 3; a <= 6; ++a) glEnableVertexAttribArray(a);
+        glVertexAttribIPointer(3, 4, GL_UNSIGNED_SHORT, kStride, at(0));
+        glVertexAttribIPointer(4, 4, GL_UNSIGNED_SHORT, kStride, at(4 * sizeof(std::uint16_t)));
+        glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, kStride, at(8 * sizeof(std::uint16_t)));
+        glVertexAttribPointer(6, 4, GL_FLOAT, GL_FALSE, kStride, at(8 * sizeof(std::uint16_t) + 4 * sizeof(float)));
+
+        long long texels = 0;
+        for (const MorphTarget& t : skin->morphs) {
+            if (t.firstVertex + t.vertexCount > mesh.positions.size() || t.positionDeltas.size() != t.vertexCount ||
+                (!t.normalDeltas.empty() && t.normalDeltas.size() != t.vertexCount))
+                throw InputError(Diagnostic{"", "skin", "morph target '" + t.name + "' does not fit the mesh's vertices"});
+            morphSlots.push_back(MorphSlot{texels, t.firstVertex, t.vertexCount});
+            texels += 2 * static_cast<long long>(t.vertexCount);
+        }
+        const long long rows = (texels + kMorphTexelsPerRow - 1) / kMorphTexelsPerRow;
+        if (rows > maxTextureSize)
+            throw RuntimeFailure("renderer: the morph targets need " + std::to_string(rows) + " rows of " +
+                                 std::to_string(kMorphTexelsPerRow) + " texels, more than this GL's limit of " +
+                                 std::to_string(maxTextureSize));
+        std::vector<float> deltas(static_cast<std::size_t>(std::max(rows, 1LL) * kMorphTexelsPerRow) * 4, 0.0f);
+        for (std::size_t i = 0; i < skin->morphs.size(); ++i) {
+            const MorphTarget& t = skin->morphs[i];
+            float* out = deltas.data() + static_cast<std::size_t>(morphSlots[i].firstTexel) * 4;
+            for (std::size_t v = 0; v < t.vertexCount; ++v) {
+                std::memcpy(out + 8 * v, &t.positionDeltas[v], 3 * sizeof(float));
+                if (!t.normalDeltas.empty()) std::memcpy(out + 8 * v + 4, &t.normalDeltas[v], 3 * sizeof(float));
+            }
+        }
+        glBindTexture(GL_TEXTURE_2D, morphTexture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kMorphTexelsPerRow, static_cast<GLsizei>(std::max(rows, 1LL)), 0, GL_RGBA,
+                     GL_FLOAT, deltas.data());
+    }
+
+    // The frame's joint matrices and weighted morph targets for the model program (in use).
+    void bindDeformation(const ModelUniforms& u, const MeshDeformation* d) {
+        glUniform1i(u.skinned, d != nullptr ? 1 : 0);
+        glUniform1i(u.jointMatrices, kJointsUnit);
+        glUniform1i(u.morphDeltas, kMorphDeltasUnit);
+        glUniform1i(u.morphActive, kMorphActiveUnit);
+        glUniform1i(u.morphCount, 0);
+        if (d == nullptr) return;
+        if (d->joints.size() != jointCount)
+            throw InputError(Diagnostic{"", "deformation", "the frame has " + std::to_string(d->joints.size()) +
+                                                               " joint matrices but the skin has " + std::to_string(jointCount)});
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        const int rows = static_cast<int>((4 * jointCount + kJointTexelsPerRow - 1) / kJointTexelsPerRow);
+        std::vector<float> joints(static_cast<std::size_t>(std::max(rows, 1)) * kJointTexelsPerRow * 4, 0.0f);
+        for (std::size_t j = 0; j < jointCount; ++j) std::memcpy(joints.data() + 16 * j, &d->joints[j][0][0], 16 * sizeof(float));
+        glActiveTexture(GL_TEXTURE0 + kJointsUnit);
+        glBindTexture(GL_TEXTURE_2D, jointTexture);
+        if (rows != jointTextureRows) {
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kJointTexelsPerRow, std::max(rows, 1), 0, GL_RGBA, GL_FLOAT, joints.data());
+            jointTextureRows = rows;
+        } else {
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kJointTexelsPerRow, std::max(rows, 1), GL_RGBA, GL_FLOAT, joints.data());
+        }
+        std::vector<float> active;
+        for (std::size_t t = 0; t < morphSlots.size() && t < d->morphWeights.size(); ++t) {
+            const float w = d->morphWeights[t];
+            if (w == 0.0f || !std::isfinite(w)) continue;
+            const MorphSlot& slot = morphSlots[t];
+            for (const float x : {static_cast<float>(slot.firstTexel), static_cast<float>(slot.firstVertex),
+                                  static_cast<float>(slot.vertexCount), w, 0.0f, 0.0f, 0.0f, 0.0f})
+                active.push_back(x);
+        }
+        const int count = static_cast<int>(active.size() / 8);
+        if (2 * count > maxTextureSize)
+            throw RuntimeFailure("renderer: " + std::to_string(count) + " morph targets weighted at once; this GL takes " +
+                                 std::to_string(maxTextureSize / 2));
+        glActiveTexture(GL_TEXTURE0 + kMorphActiveUnit);
+        glBindTexture(GL_TEXTURE_2D, morphActiveTexture);
+        if (count > 0) {
+            if (2 * count > morphActiveWidth) {
+                morphActiveWidth = std::min(maxTextureSize, std::max(2 * count, 2 * morphActiveWidth));
+                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, morphActiveWidth, 1, 0, GL_RGBA, GL_FLOAT, nullptr);
+            }
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 2 * count, 1, GL_RGBA, GL_FLOAT, active.data());
+        }
+        glActiveTexture(GL_TEXTURE0 + kMorphDeltasUnit);
+        glBindTexture(GL_TEXTURE_2D, morphTexture);
+        glUniform1i(u.morphCount, count);
+        glActiveTexture(GL_TEXTURE0);
+    }
+
     CubeKey keyOf(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) const {
         CubeKey k;
         k.faceSize = faceSize;
@@ -648,7 +787,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", detail::kModelVertex, highlight + detail::kModelFragment);
+    m.modelProgram = buildProgram("model", std::string(detail::kSkinningGlsl) + detail::kModelVertex,
+                                  highlight + detail::kModelFragment);
     m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
     m.lineLoc.emplace(m.lineProgram);
@@ -668,6 +808,13 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     const float noOp[4] = {0, 0, 0, 0};
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 1, 1, 0, GL_RGBA, GL_FLOAT, noOp);
+    for (GLuint* t : {&m.jointTexture, &m.morphTexture, &m.morphActiveTexture}) {
+        glGenTextures(1, t);
+        glBindTexture(GL_TEXTURE_2D, *t);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 1, 1, 0, GL_RGBA, GL_FLOAT, noOp);
+    }
     glGenTextures(1, &m.cubeTexture);
     glGenFramebuffers(1, &m.cubeFbo);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -745,6 +892,10 @@ Renderer::~Renderer() {
     glDeleteVertexArrays(1, &m.meshVao);
     glDeleteBuffers(1, &m.meshVbo);
     glDeleteBuffers(1, &m.meshEbo);
+    if (m.skinVbo) glDeleteBuffers(1, &m.skinVbo);
+    glDeleteTextures(1, &m.jointTexture);
+    glDeleteTextures(1, &m.morphTexture);
+    glDeleteTextures(1, &m.morphActiveTexture);
     glDeleteVertexArrays(1, &m.sphereVao);
     glDeleteBuffers(1, &m.sphereVbo);
     glDeleteTextures(1, &m.maskTexture);
@@ -764,7 +915,7 @@ std::string Renderer::contextDescription() {
     return std::string(r ? r : "(no renderer)") + " / OpenGL " + (v ? v : "(no version)");
 }
 
-void Renderer::setMesh(const MeshData& mesh) {
+void Renderer::setMesh(const MeshData& mesh, const Skin* skin) {
     Impl& m = *impl_;
     m.warnings = mesh.warnings;   // what loadMesh left out (a refused texture path, ...)
     if (!m.textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.textures.size()), m.textures.data());
@@ -807,14 +958,16 @@ void Renderer::setMesh(const MeshData& mesh) {
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(6 * sizeof(float)));
+    m.uploadSkin(mesh, skin);
     glBindVertexArray(0);
 
     std::vector<SubMesh> subs = mesh.subMeshes;
-    if (subs.empty() && !mesh.triangles.empty()) subs.push_back(SubMesh{"mesh", 0, mesh.triangles.size(), {}, {}});
+    if (subs.empty() && !mesh.triangles.empty()) subs.push_back(SubMesh{"mesh", 0, mesh.triangles.size(), {}, {}, {}, glm::dvec4(1.0)});
     for (const SubMesh& s : subs) {
         DrawRange r;
         r.firstIndex = s.firstTriangle * 3;
         r.count = s.triangleCount * 3;
+        r.baseColor = glm::dvec3(s.baseColor);
         if (!s.baseColorTexture.empty() && uvs) {
             try {
                 const StoredImage img = readStoredImage(s.baseColorTexture);
@@ -853,6 +1006,7 @@ void Renderer::setMesh(const MeshData& mesh) {
         m.ranges.push_back(r);
     }
     m.bounds = boundingBox(mesh);
+    m.drawnBounds = m.bounds;
     m.meanRadius = 0.0;
     if (!m.bounds.empty() && !mesh.positions.empty()) {
         double sum = 0.0;
@@ -886,7 +1040,7 @@ glm::dmat4 Renderer::viewMatrix(const ViewCamera& camera) const {
 glm::dmat4 Renderer::projectionMatrix(const ViewCamera& camera, double aspect) const {
     double nearPlane = camera.nearPlane, farPlane = camera.farPlane;
     if (nearPlane <= 0.0 || farPlane <= nearPlane) {
-        const Aabb& b = impl_->bounds;
+        const Aabb& b = impl_->drawnBounds;
         const glm::dvec3 centre = b.empty() ? camera.target : b.centre();
         const double radius = b.empty() ? 1.0 : std::max(0.5 * glm::length(b.size()), 1e-6);
         const double d = glm::length(centre - camera.eye);
@@ -953,6 +1107,8 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
     glClearBufferfv(GL_COLOR, 0, bg);
     glClear(GL_DEPTH_BUFFER_BIT);
 
+    const bool deform = m.skinned && !frame.deformation.empty();
+    m.drawnBounds = deform && !frame.deformation.bounds.empty() ? frame.deformation.bounds : m.bounds;
     const double aspect = static_cast<double>(target.width) / target.height;
     const glm::dmat4 view = viewMatrix(frame.camera);
     const glm::dmat4 mvp = projectionMatrix(frame.camera, aspect) * view;
@@ -978,8 +1134,8 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         setVec3(u.shadow, toon.shadowColor);
         glUniform1f(u.threshold, static_cast<float>(toon.threshold));
         glUniform1f(u.softness, static_cast<float>(toon.softness));
-        setVec3(u.base, frame.shading.baseColor);
         glUniform1i(u.lookup, cube ? 0 : 1);
+        m.bindDeformation(u, deform ? &frame.deformation : nullptr);
         glUniform1i(u.mapMode, blendCode(mapBlendMode(frame.sphere)));
         glUniform1i(u.view, static_cast<int>(settings.view));
         glUniform1i(u.shading, static_cast<int>(settings.shading));
@@ -1015,8 +1171,11 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         glUniform1f(u.inflate, 0.0f);
         for (std::size_t i = 0; i < m.ranges.size(); ++i) {
             const DrawRange& r = m.ranges[i];
-            const bool highlight = !settings.highlightSubMesh || *settings.highlightSubMesh == i;
+            const auto& chosen = settings.highlightSubMeshes;
+            const bool highlight = (chosen.empty() && !settings.highlightSubMesh) ||
+                                   std::find(chosen.begin(), chosen.end(), i) != chosen.end() || settings.highlightSubMesh == i;
             glUniform1i(u.highlight, highlight ? 1 : 0);
+            setVec3(u.base, frame.shading.baseColor * r.baseColor);
             glUniform1i(u.hasTexture, r.texture ? 1 : 0);
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, r.texture ? r.texture : m.whiteTexture);

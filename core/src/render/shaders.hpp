@@ -139,6 +139,7 @@ void main() {
 }
 )GLSL";
 
+// Needs kSkinningGlsl (skinVertex; core/src/render/skinning.glsl) before it.
 inline constexpr const char* kModelVertex = R"GLSL(
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
@@ -150,10 +151,12 @@ out vec3 vNormal;
 out vec2 vUv;
 
 void main() {
-    vPos = aPos;
-    vNormal = aNormal;
+    vec3 p, n;
+    skinVertex(aPos, aNormal, p, n);
+    vPos = p;
+    vNormal = n;
     vUv = aUv;
-    gl_Position = uMvp * vec4(aPos + aNormal * uInflate, 1.0);
+    gl_Position = uMvp * vec4(p + n * uInflate, 1.0);
 }
 )GLSL";
 

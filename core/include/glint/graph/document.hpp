@@ -90,12 +90,25 @@ struct ModelTransform {
 // Camera and light in WORLD space and the model transform that places the character in
 // it (DESIGN.md section 1). With the identity model transform (version 1 presets) world
 // and model-local are the same. evaluateScene (glint/graph/scene.hpp) gives them at a frame.
+// Which axis of the head frame the character faces (docs/characters.md): θ_v and θ_l are
+// measured from it. Glint's model-local frame faces +Z; frontRotation (glint/graph/scene.hpp)
+// turns that frame onto the head's.
+enum class FrontAxis { PlusZ, MinusZ, PlusX, MinusX, PlusY, MinusY };
+
 struct Scene {
     Camera camera;
     Light light = Light::directional({0.0, -1.0, -1.0});
     ModelTransform model;
     // Curves of the animated scene channels ("camera.eye.x", "light.direction.y", ...).
     std::map<std::string, Curve, std::less<>> animation;
+    // The character in the mesh file (version 4; docs/characters.md): the joint whose world
+    // transform, animated by the file, is the model frame (instead of `model`); which of its
+    // axes is the front (absent: +Z, or what the file's VRM version says); which sub-meshes
+    // get the highlight (glob patterns on sub-mesh, node or material names, comma-separated;
+    // absent: the automatic choice).
+    std::optional<std::string> head;
+    std::optional<FrontAxis> front;
+    std::optional<std::string> hair;
 
     bool operator==(const Scene& o) const;
 };

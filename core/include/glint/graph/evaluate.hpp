@@ -15,11 +15,13 @@
 // (where = "nodes[i].animation.<channel>"). The scene tracks are evaluated at the same
 // frame and brought into the model-local frame (glint/graph/scene.hpp).
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include "glint/bake/spec.hpp"
@@ -29,6 +31,14 @@
 
 namespace glint {
 
+// A model frame that moves by itself: a character's head bone (glint/graph/character_rig.hpp).
+// model -> world at a (fractional) frame.
+class ModelFrameSource {
+public:
+    virtual ~ModelFrameSource() = default;
+    virtual glm::dmat4 modelAt(double frame) const = 0;
+};
+
 struct EvalContext {
     // O for a guide_sphere whose `center` isn't set: the bounding-box centre of the
     // preset's mesh, which the caller loads. Without it such a sphere can't evaluate.
@@ -37,6 +47,9 @@ struct EvalContext {
     std::string file;
     // The time to evaluate at, in frames (fractional allowed); absent: the document's frame.
     std::optional<double> frame;
+    // When set, the model frame at each frame (the scene's `model` transform and its curves
+    // are not used): the head bone of the character the document is drawn on.
+    std::shared_ptr<const ModelFrameSource> modelFrame;
 };
 
 struct Evaluated {

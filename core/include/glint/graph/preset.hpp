@@ -26,11 +26,13 @@ inline constexpr std::string_view kPresetFormat = "glint-preset";
 // Version 2 adds animation: "fps", "frame_range", per node and scene "animation", the
 // scene's "model" transform and orbit cameras (docs/presets.md, docs/animation.md).
 // Version 3 adds point ids: a point's "id" and channels named by id ("shape#7.u").
-inline constexpr int kPresetVersion = 3;             // the newest version
-inline constexpr int kSupportedPresetVersions[] = {1, 2, 3};
+// Version 4 adds the character: the scene's "head", "front" and "hair" (docs/characters.md).
+inline constexpr int kPresetVersion = 4;             // the newest version
+inline constexpr int kSupportedPresetVersions[] = {1, 2, 3, 4};
 
 // The version presetToJson writes for `doc`, the lowest that holds it, so that presets
-// stay readable by older Glint: 3 when some shape's point ids are not 1, 2, 3, ... in
+// stay readable by older Glint: 4 when the scene names a head, front or hair; 3 when some
+// shape's point ids are not 1, 2, 3, ... in
 // order (points were inserted or deleted); else 2 when it uses anything of version 2;
 // else 1 (no curves, fps 24, no explicit frame range, identity model transform, no orbit
 // camera).

@@ -31,6 +31,16 @@ glm::dmat3 eulerXyzMatrix(const glm::dvec3& degrees);
 ModelTransform decomposeModelMatrix(const glm::dmat4& m, const std::string& where = {},
                                     double shearTolerance = 1e-6);
 
+// "+Z", "-Z", "+X", "-X", "+Y", "-Y".
+std::string_view frontAxisName(FrontAxis axis);
+// The same names, case-insensitive; a bare "Z" is "+Z".
+std::optional<FrontAxis> frontAxisFromName(std::string_view name);
+// F: the rotation from Glint's model-local frame (front +Z, up +Y) into the head frame
+// whose front is `axis`: F (0, 0, 1) = the axis. About Y for the X and Z fronts (up stays
+// +Y), about X for the Y fronts (+Y front: up -Z; -Y front: up +Z). The model frame of a
+// character with a head is head world * F.
+glm::dmat3 frontRotation(FrontAxis axis);
+
 // eye = target + distance * (cos(el) sin(az), sin(el), cos(el) cos(az)), angles in degrees.
 glm::dvec3 orbitEye(const glm::dvec3& target, const Orbit& orbit);
 
@@ -53,7 +63,10 @@ struct SceneState {
 // frame. Throws InputError (file = `file`, where = "scene.animation.<channel>" or the
 // static field) for values that don't work at that frame: a zero light direction, an
 // orbit distance <= 0, a zero scale, a non-finite value.
-SceneState evaluateScene(const Scene& scene, double frame, const std::string& file = {});
+// With `model`, that matrix is the model transform at this frame instead of the scene's
+// `model` (a character's head bone, glint/graph/character_rig.hpp).
+SceneState evaluateScene(const Scene& scene, double frame, const std::string& file = {},
+                         const std::optional<glm::dmat4>& model = std::nullopt);
 
 // How a shot's time maps to the document's frames, for every command that imports one
 // (glint bake / render / import-scene, Studio's export): fps is the document's; without

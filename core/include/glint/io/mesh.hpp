@@ -17,6 +17,7 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "glint/io/asset_access.hpp"
 
@@ -43,6 +44,9 @@ struct SubMesh {
     std::string material;           // the file's material name for it; empty when none
     std::string baseColorTexture;   // base colour / diffuse texture file, resolved against the
                                     // mesh file's folder; empty when none or embedded
+    std::string node;               // the name of the node that carries it; empty when none
+    glm::dvec4 baseColor{1.0};      // the material's base colour factor (linear RGBA; glTF
+                                    // baseColorFactor, else the diffuse colour), 1 when none
 };
 
 struct MeshData {

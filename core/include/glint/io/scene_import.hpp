@@ -53,8 +53,19 @@ struct SceneSample {
     glm::dmat4 model{1.0};              // the chosen node's world transform (model-local -> world)
 };
 
+// The lens and clip planes of the shot's camera: glTF "perspective" (yfov, aspectRatio,
+// znear, zfar), or for other formats what Assimp gives (FBX: the field of view from the
+// focal length and film size).
+struct CameraLens {
+    double fovYDegrees = 30.0;         // vertical field of view
+    std::optional<double> aspect;      // width / height, when the file gives it
+    std::optional<double> nearPlane;   // when the file gives them
+    std::optional<double> farPlane;
+};
+
 struct ImportedScene {
     std::string cameraName, lightName, nodeName;   // what was picked (names as in the file)
+    std::optional<CameraLens> lens;                // the camera's lens; absent for an orthographic camera
     std::vector<SceneSample> samples;              // one per frame, firstFrame..lastFrame
                                                    // (widened to the shot's with wholeShot)
     std::vector<std::string> animations;           // the animations whose channels were used

@@ -32,6 +32,7 @@
 #include "glint/bake/baker.hpp"
 #include "glint/bake/spec.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
 
 namespace glint {
@@ -78,6 +79,9 @@ struct FrameInputs {
     ShadingSpec shading;    // gamma, toon colours, base colour
     SceneSpec scene;        // eye and light that drive du, dv and the diffuse light
     ViewCamera camera;      // the view drawn (usually its eye is scene.eye)
+    // A skinned mesh's joint matrices (model-local) and morph weights at this frame
+    // (glint/io/character.hpp); empty: the mesh as uploaded.
+    MeshDeformation deformation;
 };
 
 // The inputs of an evaluated document: the camera looks from the scene's eye at its
@@ -97,7 +101,9 @@ struct RenderSettings {
     double guideSphereRadius = 0.0;              // 0: the mean distance of the mesh's vertices from its box centre
     ShadingModel shading = ShadingModel::Glint;
     glm::dvec3 background{0.20, 0.21, 0.24};     // linear RGB
-    // Apply the highlight to this sub-mesh only (the hair); absent: to every sub-mesh.
+    // Apply the highlight to these sub-meshes only (the hair); empty: to every sub-mesh
+    // (highlightSubMesh, when set, is one more).
+    std::vector<std::size_t> highlightSubMeshes;
     std::optional<std::size_t> highlightSubMesh;
 };
 
@@ -127,10 +133,13 @@ public:
     // "renderer / version" of the current context, for status bars and logs.
     static std::string contextDescription();
 
-    // Uploads the mesh (positions, normals, UVs, sub-meshes) and its sub-meshes'
-    // base-colour textures (OpenImageIO). A texture that can't be read is skipped and
-    // reported in warnings(). Replaces the previous mesh.
-    void setMesh(const MeshData& mesh);
+    // Uploads the mesh (positions, normals, UVs, sub-meshes), its sub-meshes' base colours
+    // and base-colour textures (OpenImageIO) and, with `skin`, the joint weights and morph
+    // targets that FrameInputs::deformation moves it by (linear blend skinning in the
+    // vertex stage, docs/rendering.md). A texture that can't be read is skipped and
+    // reported in warnings(). Replaces the previous mesh. Throws InputError when the skin
+    // does not fit the mesh (another vertex count, a target past its vertices).
+    void setMesh(const MeshData& mesh, const Skin* skin = nullptr);
     bool hasMesh() const;
     const Aabb& meshBounds() const;
     // Problems that didn't stop the renderer (an unreadable texture, ...), from setMesh.
