@@ -14,7 +14,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
-#include "glint/ui/gl_driver_pin.hpp"
+#include "glint/ui/preview/gl_driver_pin.hpp"
 #include "glint/ui/main_window.hpp"
 #include "glint/ui/style.hpp"
 

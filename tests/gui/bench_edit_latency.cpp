@@ -15,11 +15,11 @@
 #include <QThread>
 
 
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/inspector.hpp"
-#include "glint/ui/preview_widget.hpp"
-#include "glint/ui/uv_canvas.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/preview/preview_widget.hpp"
+#include "glint/ui/canvas/uv_canvas.hpp"
 #include "gui_test_support.hpp"
 
 using Clock = std::chrono::steady_clock;

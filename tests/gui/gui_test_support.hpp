@@ -13,7 +13,7 @@
 #include <QSurfaceFormat>
 #include <QTest>
 
-#include "glint/ui/gl_driver_pin.hpp"
+#include "glint/ui/preview/gl_driver_pin.hpp"
 #include "glint/ui/main_window.hpp"
 
 namespace glint::test {

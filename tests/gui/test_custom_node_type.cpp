@@ -11,9 +11,9 @@
 #include "glint/bake/baker.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/inspector.hpp"
-#include "glint/ui/node_editor.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
 #include "gui_test_support.hpp"
 
 using namespace glint;

@@ -9,9 +9,9 @@
 #include <QtTest>
 
 #include "glint/graph/bake_job.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/engine_export_dialog.hpp"
-#include "glint/ui/export_dialog.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/dialogs/engine_export_dialog.hpp"
+#include "glint/ui/dialogs/export_dialog.hpp"
 #include "gui_test_support.hpp"
 
 namespace fs = std::filesystem;

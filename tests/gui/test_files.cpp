@@ -10,7 +10,7 @@
 #include <signal.h>
 
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 #include "gui_test_support.hpp"
 
 using glint::Document;

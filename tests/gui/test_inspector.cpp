@@ -8,8 +8,8 @@
 #include <QtTest>
 
 #include "glint/graph/document.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/inspector.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/inspector.hpp"
 #include "gui_test_support.hpp"
 
 using glint::Document;

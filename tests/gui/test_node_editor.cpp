@@ -13,9 +13,9 @@
 
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/node_editor.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
 #include "test_node_editor_support.hpp"
 
 using namespace glint;

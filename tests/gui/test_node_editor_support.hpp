@@ -10,7 +10,7 @@
 #include "glint/bake/baker.hpp"
 #include "glint/graph/document.hpp"
 #include "glint/shape/shape.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::test {
 

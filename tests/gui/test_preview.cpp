@@ -4,10 +4,10 @@
 #include <QDoubleSpinBox>
 #include <QtTest>
 
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/inspector.hpp"
-#include "glint/ui/preview_widget.hpp"
-#include "glint/ui/uv_canvas.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/preview/preview_widget.hpp"
+#include "glint/ui/canvas/uv_canvas.hpp"
 #include "gui_test_support.hpp"
 
 namespace {

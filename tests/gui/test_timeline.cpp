@@ -17,10 +17,10 @@
 #include "glint/graph/preset.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/curve_editor.hpp"
-#include "glint/ui/node_editor.hpp"
-#include "glint/ui/timeline.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/animation/curve_editor.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
+#include "glint/ui/animation/timeline.hpp"
 #include "test_node_editor_support.hpp"
 
 using namespace glint;

@@ -8,8 +8,8 @@
 #include "glint/graph/edit_ops.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/math/angles.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/uv_canvas.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/canvas/uv_canvas.hpp"
 #include "gui_test_support.hpp"
 
 using glint::ControlPoint;

@@ -39,11 +39,11 @@
 #include "glint/graph/edit_ops.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/export_dialog.hpp"
-#include "glint/ui/inspector.hpp"
-#include "glint/ui/node_editor.hpp"
-#include "glint/ui/preview_widget.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/dialogs/export_dialog.hpp"
+#include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
+#include "glint/ui/preview/preview_widget.hpp"
 #include "gui_test_support.hpp"
 
 using namespace glint;

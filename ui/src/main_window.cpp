@@ -48,14 +48,14 @@
 #include "glint/error.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/io/mesh.hpp"
-#include "glint/ui/animation_panels.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/engine_export_dialog.hpp"
-#include "glint/ui/export_dialog.hpp"
-#include "glint/ui/inspector.hpp"
-#include "glint/ui/preview_widget.hpp"
-#include "glint/ui/uv_canvas.hpp"
+#include "glint/ui/animation/animation_panels.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/dialogs/engine_export_dialog.hpp"
+#include "glint/ui/dialogs/export_dialog.hpp"
+#include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/preview/preview_widget.hpp"
+#include "glint/ui/canvas/uv_canvas.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "glint/ui/node_editor.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
 
 #include <algorithm>
 #include <map>
@@ -26,8 +26,8 @@
 #include "glint/graph/edit_ops.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
 #include "node_editor/node_graph_view.hpp"
 #include "node_editor/node_items.hpp"
 

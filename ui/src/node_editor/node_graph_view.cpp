@@ -11,7 +11,7 @@
 #include <QScrollBar>
 #include <QWheelEvent>
 
-#include "glint/ui/node_editor.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
 #include "node_editor/node_items.hpp"
 
 namespace glint::ui::node_editor {

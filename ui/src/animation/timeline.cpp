@@ -1,4 +1,4 @@
-#include "glint/ui/timeline.hpp"
+#include "glint/ui/animation/timeline.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 

@@ -1,4 +1,4 @@
-#include "glint/ui/curve_editor.hpp"
+#include "glint/ui/animation/curve_editor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,7 @@
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 

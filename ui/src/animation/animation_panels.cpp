@@ -1,11 +1,11 @@
-#include "glint/ui/animation_panels.hpp"
+#include "glint/ui/animation/animation_panels.hpp"
 
 #include <QDockWidget>
 
-#include "glint/ui/curve_editor.hpp"
+#include "glint/ui/animation/curve_editor.hpp"
 #include "glint/ui/main_window.hpp"
-#include "glint/ui/node_editor.hpp"
-#include "glint/ui/timeline.hpp"
+#include "glint/ui/node_editor/node_editor.hpp"
+#include "glint/ui/animation/timeline.hpp"
 
 namespace glint::ui {
 

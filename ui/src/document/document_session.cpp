@@ -1,4 +1,4 @@
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 
 #include "glint/graph/node_type.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_helpers.hpp"
+#include "glint/ui/document/document_helpers.hpp"
 
 namespace glint::ui {
 

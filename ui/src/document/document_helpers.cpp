@@ -1,4 +1,4 @@
-#include "glint/ui/document_helpers.hpp"
+#include "glint/ui/document/document_helpers.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-// File ▸ Export to Engine (glint/ui/engine_export_dialog.hpp).
-#include "glint/ui/engine_export_dialog.hpp"
+// File ▸ Export to Engine (glint/ui/dialogs/engine_export_dialog.hpp).
+#include "glint/ui/dialogs/engine_export_dialog.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -26,7 +26,7 @@
 #include "glint/export/engine_export.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 

@@ -36,7 +36,7 @@
 #include <glm/vec2.hpp>
 
 #include "glint/graph/document.hpp"
-#include "glint/ui/document_helpers.hpp"
+#include "glint/ui/document/document_helpers.hpp"
 #include "glint/shape/shape.hpp"
 
 class QComboBox;

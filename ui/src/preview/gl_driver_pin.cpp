@@ -1,4 +1,4 @@
-#include "glint/ui/gl_driver_pin.hpp"
+#include "glint/ui/preview/gl_driver_pin.hpp"
 
 #include <cstring>
 #include <string>

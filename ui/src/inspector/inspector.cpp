@@ -1,5 +1,5 @@
-// The inspector (glint/ui/inspector.hpp).
-#include "glint/ui/inspector.hpp"
+// The inspector (glint/ui/inspector/inspector.hpp).
+#include "glint/ui/inspector/inspector.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,8 +23,8 @@
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/io/image.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 

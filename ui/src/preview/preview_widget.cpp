@@ -1,5 +1,5 @@
-// The 3D preview (glint/ui/preview_widget.hpp).
-#include "glint/ui/preview_widget.hpp"
+// The 3D preview (glint/ui/preview/preview_widget.hpp).
+#include "glint/ui/preview/preview_widget.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,9 +23,9 @@
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/math/angles.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
-#include "glint/ui/light_widget.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
+#include "glint/ui/preview/light_widget.hpp"
 
 namespace glint::ui {
 

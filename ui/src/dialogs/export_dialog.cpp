@@ -1,5 +1,5 @@
-// The export dialog (glint/ui/export_dialog.hpp).
-#include "glint/ui/export_dialog.hpp"
+// The export dialog (glint/ui/dialogs/export_dialog.hpp).
+#include "glint/ui/dialogs/export_dialog.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -28,8 +28,8 @@
 #include "glint/bake/frame_range.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/preset.hpp"
-#include "glint/ui/document_helpers.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_helpers.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 

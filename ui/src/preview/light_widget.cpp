@@ -1,5 +1,5 @@
-// The light-direction ball (glint/ui/light_widget.hpp).
-#include "glint/ui/light_widget.hpp"
+// The light-direction ball (glint/ui/preview/light_widget.hpp).
+#include "glint/ui/preview/light_widget.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "glint/error.hpp"
-#include "glint/ui/document_session.hpp"
+#include "glint/ui/document/document_session.hpp"
 
 namespace glint::ui {
 
