@@ -2,18 +2,39 @@
 file(GLOB_RECURSE GLINT_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB_RECURSE GLINT_CORE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp")
 
-# The per-texel rule (core/src/rule/highlight_rule.glsl) is C++ and GLSL at once: the
-# baker includes it as code, the renderer takes it as this generated string.
-set(GLINT_RULE_GLSL "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/highlight_rule.glsl")
-set(GLINT_RULE_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/rule/highlight_rule_glsl.hpp")
-add_custom_command(OUTPUT "${GLINT_RULE_HEADER}"
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${GLINT_RULE_GLSL} -DINPUT_NAME=core/src/rule/highlight_rule.glsl
-          -DOUTPUT=${GLINT_RULE_HEADER} -DNAME=kHighlightRuleGlsl
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
-  DEPENDS "${GLINT_RULE_GLSL}" "${CMAKE_CURRENT_SOURCE_DIR}/src/rule/embed_glsl.cmake"
-  COMMENT "Embedding the per-texel highlight rule")
+# Text files built in as string constants (cmake/EmbedText.cmake): `glint_embed_text(HEADER
+# NAMESPACE DIR FILES...)` writes generated/HEADER from DIR/FILES (relative to DIR).
+function(glint_embed_text header namespace dir)
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/generated/${header}")
+  set(inputs)
+  foreach(f IN LISTS ARGN)
+    list(APPEND inputs "${dir}/${f}")
+  endforeach()
+  string(REPLACE ";" "," files "${ARGN}")
+  file(RELATIVE_PATH source "${PROJECT_SOURCE_DIR}" "${dir}")
+  add_custom_command(OUTPUT "${out}"
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${out} -DNAMESPACE=${namespace} -DROOT=${dir} -DFILES=${files}
+            -DSOURCE=${source} -P "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+    DEPENDS ${inputs} "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+    COMMENT "Embedding ${source}" VERBATIM)
+  set(GLINT_EMBEDDED_HEADERS ${GLINT_EMBEDDED_HEADERS} "${out}" PARENT_SCOPE)
+endfunction()
 
-add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} "${GLINT_RULE_HEADER}")
+# The per-texel rule (core/src/rule/highlight_rule.glsl) is C++ and GLSL at once: the
+# baker includes it as code, the renderer and the exports take it, and Glint's lookup
+# (lookup.glsl), as text (rule/rule_glsl.hpp).
+glint_embed_text(rule/rule_text.hpp glint::rule::text "${CMAKE_CURRENT_SOURCE_DIR}/src/rule" highlight_rule.glsl lookup.glsl)
+
+# The engine templates: the code of the export packages in the engines' own languages
+# (core/src/export/templates/, docs/architecture.md "Engine templates"). Every file there
+# is built in; the writers in core/src/export put the package's values into them.
+file(GLOB_RECURSE GLINT_TEMPLATE_FILES CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates"
+     "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates/*")
+list(FILTER GLINT_TEMPLATE_FILES EXCLUDE REGEX "__pycache__|\\.pyc$")
+glint_embed_text(export/export_templates.hpp glint::export_detail::templates
+                 "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates" ${GLINT_TEMPLATE_FILES})
+
+add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} ${GLINT_EMBEDDED_HEADERS})
 add_library(Glint::core ALIAS glint_core)
 target_include_directories(glint_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                       PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src"

@@ -57,12 +57,13 @@ gtest_discover_tests(glint_gpu_tests
 # by llvmpipe, and the C++ it goes through (the exporter, the masks, the reference) is
 # covered there by the unit tests.
 if(NOT GLINT_SANITIZE)
-  # One program per target: glint_engine_tests (GLSL, HLSL), and the real clients
+  # One program per target: glint_engine_tests (GLSL, HLSL, and the engine templates
+  # checked by their languages' tools: test_templates.cpp), and the real clients
   # glint_godot_tests (godot3), glint_blender_tests (blender -b), glint_three_tests
   # (chromium --headless with three.js from tests/engines/web).
   foreach(_t IN ITEMS engine godot blender three)
     if(_t STREQUAL "engine")
-      set(_src engines/test_engines.cpp)
+      set(_src engines/test_engines.cpp engines/test_templates.cpp)
     else()
       set(_src engines/test_${_t}.cpp)
     endif()
@@ -73,6 +74,7 @@ if(NOT GLINT_SANITIZE)
       GLINT_CLI_PATH="$<TARGET_FILE:glint>"
       GLINT_ENGINE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/data"
       GLINT_ENGINE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines"
+      GLINT_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/core/src/export/templates"
       GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
     add_dependencies(glint_${_t}_tests glint glint_resources)
     glint_set_warnings(glint_${_t}_tests)

@@ -24,7 +24,8 @@
 #include "glint/math/cube.hpp"
 #include "glint/render/renderer.hpp"
 #include "package.hpp"
-#include "rule/highlight_rule_glsl.hpp"
+#include "rule/rule_glsl.hpp"
+#include "templates.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,240 +37,6 @@ constexpr int kGlobalVec4s = 4;
 constexpr int kLayerHeaderVec4s = 4;
 constexpr int kVec4sPerOp = 3;
 
-// Between the target's prelude and the rule: the data block and the mask atlas.
-constexpr const char* kGlslPrelude = R"GLSL(// GLSL target: include after "#version 410 core" (or later).
-uniform sampler2D glintMasks;                 // glint_masks.png, no filtering needed (texelFetch)
-uniform vec4 glintData[GLINT_DATA_VEC4S];     // one frame of glint_params.json "data"
-#define GLINT_ATAN2(y, x) atan(y, x)
-#define GLINT_MASK_TEXEL(col, row) texelFetch(glintMasks, ivec2(col, row), 0).r
-)GLSL";
-
-constexpr const char* kHlslPrelude = R"HLSL(// HLSL target (Shader Model 5). The GLSL type and function names the rule is written in
-// are defines here, undefined again at the end of this file.
-#define vec2 float2
-#define vec3 float3
-#define vec4 float4
-#define ivec2 int2
-#define mix lerp
-#define fract frac
-#ifndef GLINT_INPUTS_DECLARED                 // an engine's wrapper may declare them its own way
-Texture2D<float4> glintMasks : register(t0);  // glint_masks.png, read with Load (no sampler)
-cbuffer GlintParams : register(b0) {
-    float4 glintData[GLINT_DATA_VEC4S];       // one frame of glint_params.json "data"
-};
-#endif
-#define GLINT_ATAN2(y, x) atan2(y, x)
-#define GLINT_MASK_TEXEL(col, row) glintMasks.Load(int3(col, row, 0)).r
-)HLSL";
-
-}  // namespace
-
-// Glint's lookup, written in the subset both languages read alike (the rule's own,
-// plus the two macros above). Repeats glint/math/angles.cpp computeOffset,
-// glint/math/texture_space.cpp uvFromDirection, MaskRaster::sample, the renderer's direct
-// lookup (core/src/render/shaders.hpp composeLayers) and toon shading
-// (glint/math/shading.hpp): tests/engines/test_engines.cpp holds them together.
-const char* const export_detail::kLookupBodyGlsl = R"GLSL(
-const float GLINT_PI = 3.14159265358979323846f;
-
-// Azimuth atan2(r.x, r.z) and elevation of r (glint/math/angles.hpp anglesOf).
-RULE_FN vec2 glintAngles(vec3 r) {
-    return vec2(GLINT_ATAN2(r.x, r.z), GLINT_ATAN2(r.y, sqrt(r.x * r.x + r.z * r.z)));
-}
-
-// light: (position, 1) for a point light, (direction it travels, 0) for a directional one.
-RULE_FN vec3 glintLightVector(vec4 light, vec3 origin) {
-    vec3 l = vec3(light.x, light.y, light.z);
-    return light.w > 0.5f ? l - origin : -l;
-}
-
-// (du, dv) of one layer from the angles of the view (ve) and light (li) vectors:
-// w = (alpha_view, alpha_light, beta_view, beta_light), limits = (dv_min, dv_max).
-RULE_FN vec2 glintShift(vec4 w, vec2 limits, vec2 ve, vec2 li) {
-    float du = (w.x * ve.x + w.y * li.x) / (2.0f * GLINT_PI);
-    float dv = (w.z * ve.y + w.w * li.y) / GLINT_PI;
-    dv = max(limits.x, min(dv, limits.y));
-    return vec2(du, dv);
-}
-
-// (du, dv) of one layer; eye, light and origin in model space (computeOffset).
-RULE_FN vec2 glintOffset(vec4 w, vec2 limits, vec3 eye, vec4 light, vec3 origin) {
-    return glintShift(w, limits, glintAngles(eye - origin), glintAngles(glintLightVector(light, origin)));
-}
-
-// The frame's view and light angles: (azimuth, elevation) of e - O, then of the light
-// vector; eye and light in model space. The same for every pixel of a frame, so a vertex
-// stage (or the host) can compute them once and pass them on, flat, to the ...Angles
-// functions below: the fragments then compute no du, dv of their own.
-RULE_FN vec4 glintFrameAngles(vec3 eye, vec4 light) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
-    vec2 ve = glintAngles(eye - origin);
-    vec2 li = glintAngles(glintLightVector(light, origin));
-    return vec4(ve.x, ve.y, li.x, li.y);
-}
-
-// Texture space of a direction: u = 0.5 + atan2(d.x, d.z) / 2pi (front +Z at 0.5),
-// v = 0.5 + asin(d.y / |d|) / pi (0 at -Y, 1 at +Y), computed as the elevation
-// atan2(d.y, |d.xz|): the same angle, and GPUs' float atan2 is closer than their asin.
-RULE_FN vec2 glintUv(vec3 d) {
-    vec2 a = glintAngles(d);
-    return vec2(0.5f + a.x / (2.0f * GLINT_PI), 0.5f + a.y / GLINT_PI);
-}
-
-// The lookup direction: the pseudonormal (p - O) / |p - O| blended with the unit normal n.
-RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
-    vec3 r = p - origin;
-    float rl = length(r);
-    vec3 pseudo = rl > 0.0f ? r / rl : vec3(0.0f, 0.0f, 1.0f);
-    vec3 bsum = gamma * pseudo + (1.0f - gamma) * n;
-    float bl = length(bsum);
-    return bl > 0.000001f ? bsum / bl : pseudo;
-}
-
-// Row `row` (0 at v = 0) of layer `layer`, between columns c0 and c1. The atlas holds
-// the layers top to bottom, each upright (its first row in the file is v = 1).
-RULE_FN float glintMaskRow(GLINT_MASKS_IN int layer, int row, int c0, int c1, float fx) {
-    if (row < 0 || row >= GLINT_MASK_HEIGHT) return 0.0f;
-    int y = layer * GLINT_MASK_HEIGHT + (GLINT_MASK_HEIGHT - 1 - row);
-    float a = GLINT_MASK_TEXEL(c0, y);
-    float b = GLINT_MASK_TEXEL(c1, y);
-    return a + fx * (b - a);
-}
-
-// Bilinear, texel centres at ((i + 0.5) / W, (j + 0.5) / H), wrapping in u, 0 beyond v.
-RULE_FN float glintSampleMask(GLINT_MASKS_IN int layer, vec2 uv) {
-    float x = uv.x * float(GLINT_MASK_WIDTH) - 0.5f;
-    float y = uv.y * float(GLINT_MASK_HEIGHT) - 0.5f;
-    float xf = floor(x);
-    float yf = floor(y);
-    float fx = x - xf;
-    float fy = y - yf;
-    float w = float(GLINT_MASK_WIDTH);
-    int c0 = int(xf - w * floor(xf / w));
-    if (c0 >= GLINT_MASK_WIDTH) c0 -= GLINT_MASK_WIDTH;
-    if (c0 < 0) c0 += GLINT_MASK_WIDTH;
-    int c1 = c0 + 1;
-    if (c1 == GLINT_MASK_WIDTH) c1 = 0;
-    int r0 = int(yf);
-    float lower = glintMaskRow(GLINT_MASKS layer, r0, c0, c1, fx);
-    float upper = glintMaskRow(GLINT_MASKS layer, r0 + 1, c0, c1, fx);
-    return lower + fy * (upper - lower);
-}
-
-// The layers composed onto transparent black at (u, v) (premultiplied RGBA), each shifted
-// by its (du, dv) for the frame's angles (glintFrameAngles) and taken back through its
-// operations. A package
-// whose layers have no operations (GLINT_MAX_OPS 0) is written without the operations
-// loop (the lines between the GLINT_OPERATIONS markers): software rasterizers run a
-// loop's body at least once, masked, even when no pixel iterates.
-RULE_FN vec4 glintComposeLayersAngles(GLINT_MASKS_IN vec2 uv, vec4 angles) {
-    vec2 ve = vec2(angles.x, angles.y);
-    vec2 li = vec2(angles.z, angles.w);
-    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int i = 0; i < GLINT_LAYERS; ++i) {
-        int base = 4 + i * (4 + 3 * GLINT_MAX_OPS);
-        vec4 head = glintData[base + 1];
-        vec2 shift = glintShift(glintData[base], vec2(head.x, head.y), ve, li);
-        // Outside the layer's reach (where its mask, shifted and through its operations,
-        // can be non-zero: u centre, u half-width, v min, v max at zero shift) it adds
-        // nothing: skip the operations and the mask taps.
-        vec4 reach = glintData[base + 3];
-        float ru = uv.x - shift.x - reach.x;
-        ru = ru - floor(ru + 0.5f);
-        float rv = uv.y - shift.y;
-        if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) continue;
-        vec2 q = uv;
-        // GLINT_OPERATIONS_BEGIN
-        bool keep = true;
-        for (int k = int(head.w + 0.5f) - 1; k >= 0; --k) {
-            int t = base + 4 + 3 * k;
-            vec4 a = glintData[t];
-            int kind = int(glintData[t + 2].x + 0.5f);
-            if (kind != OP_TRANSLATE) {
-                // Pivots (and the square's centre) travel with the shift.
-                a.x = a.x + shift.x;
-                a.y = a.y + shift.y;
-            }
-            vec3 r = inverseOp(kind, a, glintData[t + 1], q);
-            if (!(r.z > 0.0f)) {
-                keep = false;
-                break;
-            }
-            q = vec2(r.x, r.y);
-        }
-        if (!keep) continue;
-        // GLINT_OPERATIONS_END
-        float m = glintSampleMask(GLINT_MASKS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
-        if (!(m > 0.0f)) continue;
-        vec4 c = glintData[base + 2];
-        o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(head.z + 0.5f));
-    }
-    return o;
-}
-
-RULE_FN vec4 glintComposeLayers(GLINT_MASKS_IN vec2 uv, vec3 eye, vec4 light) {
-    return glintComposeLayersAngles(GLINT_MASKS uv, glintFrameAngles(eye, light));
-}
-
-// The highlight term at surface point p (model space) with unit normal n.
-RULE_FN vec4 glintHighlightAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
-    vec3 d = glintLookupDirection(p, n, origin, glintData[0].w);
-    return glintComposeLayersAngles(GLINT_MASKS glintUv(d), angles);
-}
-
-RULE_FN vec4 glintHighlight(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintHighlightAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light));
-}
-
-RULE_FN float glintSmoothstep(float e0, float e1, float x) {
-    if (e1 == e0) return x < e0 ? 0.0f : 1.0f;
-    float t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-    return t * t * (3.0f - 2.0f * t);
-}
-
-// Toon diffuse: base * mix(shadow, lit, smoothstep(t - s, t + s, dot(n, l))), l towards
-// the light.
-RULE_FN vec3 glintToon(vec3 p, vec3 n, vec4 light, vec3 baseColor) {
-    vec3 lv = vec3(light.x, light.y, light.z);
-    vec3 l = light.w > 0.5f ? normalize(lv - p) : normalize(-lv);
-    vec4 lit = glintData[1];
-    vec4 shadow = glintData[2];
-    float k = glintSmoothstep(lit.w - shadow.w, lit.w + shadow.w, dot(n, l));
-    vec3 sc = vec3(shadow.x, shadow.y, shadow.z);
-    return baseColor * (sc + (vec3(lit.x, lit.y, lit.z) - sc) * k);
-}
-
-// The highlight map (premultiplied RGBA) put onto the toon diffuse in the sphere's map
-// mode (glintData[3].w: 0 add, 1 screen, 2 over).
-RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
-    vec3 m = vec3(map.x, map.y, map.z);
-    int mode = int(glintData[3].w + 0.5f);
-    if (mode == BLEND_ADD) return toon + m;
-    if (mode == BLEND_SCREEN) return vec3(1.0f, 1.0f, 1.0f) - (vec3(1.0f, 1.0f, 1.0f) - toon) * (vec3(1.0f, 1.0f, 1.0f) - m);
-    return toon * (1.0f - map.w) + m;
-}
-
-// The final colour from the highlight map at p (premultiplied RGBA: glintHighlight's,
-// or a baked one): the map on the toon diffuse. A shader with a highlight-only switch
-// computes the map once and picks between it and this: a software rasterizer runs both
-// sides of an if on a uniform, so glintShade on one side would compute the map twice.
-RULE_FN vec3 glintShadeMap(vec3 p, vec3 n, vec4 light, vec4 map) {
-    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), map);
-}
-
-// The final colour: the highlight on the toon diffuse.
-RULE_FN vec3 glintShadeAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles, vec4 light) {
-    return glintShadeMap(p, n, light, glintHighlightAngles(GLINT_MASKS p, n, angles));
-}
-
-RULE_FN vec3 glintShade(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintShadeAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light), light);
-}
-)GLSL";
-
-namespace {
 void replaceAll(std::string& text, const std::string& from, const std::string& to) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
         text.replace(at, from.size(), to);
@@ -277,7 +44,7 @@ void replaceAll(std::string& text, const std::string& from, const std::string& t
 }  // namespace
 
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
-    std::string body = kLookupBodyGlsl;
+    std::string body(rule::text::kLookupGlsl);
     // The mask atlas: a global (GLINT_MASK_TEXEL reads it), or the first parameter of the
     // functions that reach it.
     replaceAll(body, "GLINT_MASKS_IN ", masksAsParameter ? "Texture2D<float4> glintMasks, " : "");
@@ -290,36 +57,8 @@ std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
     return body.erase(a, b + end.size() - a);
 }
 
-// Baked mode (GLSL and HLSL): the frame's cube map (GLINT_CUBE_SAMPLE) looked up with the
-// gamma-blended pseudonormal, and put onto the toon diffuse.
-const char* const export_detail::kBakedBodyGlsl = R"GLSL(
-// ---- Baked mode: Glint's cube map of the frame ----
-// The highlight term at p: this frame's cube map (cubes/frame_NNNN_*.png) at the
-// gamma-blended pseudonormal. The eye is baked in (the exported frame's camera).
-RULE_FN vec4 glintBakedHighlight(vec3 p, vec3 n) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
-    return GLINT_CUBE_SAMPLE(glintLookupDirection(p, n, origin, glintData[0].w));
-}
-
-RULE_FN vec3 glintBakedShade(vec3 p, vec3 n, vec4 light) {
-    return glintShadeMap(p, n, light, glintBakedHighlight(p, n));
-}
-)GLSL";
-
-constexpr const char* kGlslBakedPrelude = R"GLSL(uniform samplerCube glintCube;                // this frame's six faces: sRGB texture (GL_SRGB8_ALPHA8), linear filtering
-#define GLINT_CUBE_SAMPLE(d) texture(glintCube, d)
-)GLSL";
-
-constexpr const char* kHlslBakedPrelude = R"HLSL(#ifndef GLINT_INPUTS_DECLARED
-TextureCube<float4> glintCube : register(t1);    // this frame's six faces: an _SRGB format, linear filtering
-SamplerState glintCubeSampler : register(s1);
-#endif
-#define GLINT_CUBE_SAMPLE(d) glintCube.Sample(glintCubeSampler, d)
-)HLSL";
 
 namespace {
-
-constexpr const char* kHlslEpilogue = "#undef vec2\n#undef vec3\n#undef vec4\n#undef ivec2\n#undef mix\n#undef fract\n";
 
 // HLSL reads `const` at global scope as a uniform: the rule's constants become static
 // const there (a text substitution of the lines that start with "const ").
@@ -443,155 +182,23 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
     return j;
 }
 
-// The Unity wrapper of the HLSL target (untested in Unity: it does not run here): a
-// ShaderLab shader for the built-in pipeline's forward base pass that includes
-// glint_highlight.hlsl, and a script that feeds one frame's data block. Unity is
-// left-handed and its importers negate x of right-handed files (OBJ, FBX, glTF), so the
-// object-space vectors are mirrored back in x before Glint's functions see them.
-std::string unityShader(int dataVec4s) {
-    std::ostringstream s;
-    s << "// Glint highlight for Unity's built-in render pipeline (glint export --target hlsl;\n"
-      << "// docs/engines.md, \"Unity and Unreal\"). Generated: do not edit. UNTESTED in Unity.\n"
-      << "// Put this file next to glint_highlight.hlsl in the project's Assets; import\n"
-      << "// glint_masks.png with sRGB off, no mipmaps, Point filtering, no compression.\n"
-      << "Shader \"Glint/Highlight\" {\n"
-      << "    Properties {\n"
-      << "        glintMasks (\"Glint masks (glint_masks.png)\", 2D) = \"black\" {}\n"
-      << "        _GlintHighlightOnly (\"Highlight term only\", Float) = 0\n"
-      << "    }\n"
-      << "    SubShader {\n"
-      << "        Tags { \"RenderType\" = \"Opaque\" }\n"
-      << "        Pass {\n"
-      << "            Tags { \"LightMode\" = \"ForwardBase\" }\n"
-      << "            Cull Off\n"
-      << "            HLSLPROGRAM\n"
-      << "            #pragma vertex vert\n"
-      << "            #pragma fragment frag\n"
-      << "            #include \"UnityCG.cginc\"\n"
-      << "            #define GLINT_INPUTS_DECLARED\n"
-      << "            Texture2D<float4> glintMasks;\n"
-      << "            float4 glintData[" << dataVec4s << "];   // set by GlintHighlight.cs (Material.SetVectorArray)\n"
-      << "            float _GlintHighlightOnly;\n"
-      << "            #include \"glint_highlight.hlsl\"\n"
-      << "            // Unity's object space is Glint's model space mirrored in x (see above).\n"
-      << "            float3 glintFromUnity(float3 v) { return float3(-v.x, v.y, v.z); }\n"
-      << "            struct GlintVaryings {\n"
-      << "                float4 position : SV_POSITION;\n"
-      << "                float3 p : TEXCOORD0;   // object space\n"
-      << "                float3 n : TEXCOORD1;\n"
-      << "            };\n"
-      << "            GlintVaryings vert(appdata_base v) {\n"
-      << "                GlintVaryings o;\n"
-      << "                o.position = UnityObjectToClipPos(v.vertex);\n"
-      << "                o.p = v.vertex.xyz;\n"
-      << "                o.n = v.normal;\n"
-      << "                return o;\n"
-      << "            }\n"
-      << "            float4 frag(GlintVaryings i, bool front : SV_IsFrontFace) : SV_Target {\n"
-      << "                float3 n = normalize(i.n);\n"
-      << "                if (!front) n = -n;   // two-sided, as Glint draws hair cards\n"
-      << "                float3 p = glintFromUnity(i.p);\n"
-      << "                n = glintFromUnity(n);\n"
-      << "                float3 eye = glintFromUnity(mul(unity_WorldToObject, float4(_WorldSpaceCameraPos, 1.0)).xyz);\n"
-      << "                // _WorldSpaceLightPos0: (direction towards the light, 0) or (position, 1).\n"
-      << "                float4 light;\n"
-      << "                if (_WorldSpaceLightPos0.w > 0.5)\n"
-      << "                    light = float4(glintFromUnity(mul(unity_WorldToObject, float4(_WorldSpaceLightPos0.xyz, 1.0)).xyz), 1.0);\n"
-      << "                else\n"
-      << "                    light = float4(-glintFromUnity(normalize(mul((float3x3)unity_WorldToObject, _WorldSpaceLightPos0.xyz))), 0.0);\n"
-      << "                float4 map = glintHighlight(p, n, eye, light);   // once (glintShadeMap)\n"
-      << "                return float4(_GlintHighlightOnly > 0.5 ? map.xyz : glintShadeMap(p, n, light, map), 1.0);\n"
-      << "            }\n"
-      << "            ENDHLSL\n"
-      << "        }\n"
-      << "    }\n"
-      << "}\n";
-    return s.str();
-}
-
-constexpr const char* kUnityScript = R"CS(// Glint highlight for Unity (glint export --target hlsl; docs/engines.md). Generated:
-// do not edit. UNTESTED in Unity. Attach to the character's renderer whose material uses
-// the shader "Glint/Highlight"; assign glint_params.json (a TextAsset) to Parameters.
-// Every frame it puts the data block of the shot's frame (the timeline's time x fps, held
-// at the first and last exported frames) into the material's glintData.
-using UnityEngine;
-
-[ExecuteAlways]
-[RequireComponent(typeof(Renderer))]
-public class GlintHighlight : MonoBehaviour {
-    public TextAsset parameters;     // glint_params.json
-    public float framesPerSecond = 24f;
-    public int firstFrameAtTimeZero = 1;
-
-    [System.Serializable] class Frame { public int frame; public float[] data; }
-    [System.Serializable] class Package { public int data_vec4s; public Frame[] frames; }
-
-    Package package;
-    Vector4[] block;
-
-    void OnEnable() {
-        package = parameters != null ? JsonUtility.FromJson<Package>(parameters.text) : null;
-        block = package != null ? new Vector4[package.data_vec4s] : null;
-    }
-
-    void Update() {
-        if (package == null || package.frames == null || package.frames.Length == 0) return;
-        int want = firstFrameAtTimeZero + Mathf.FloorToInt(Time.time * framesPerSecond + 0.5f);
-        Frame f = package.frames[0];
-        foreach (Frame c in package.frames) if (c.frame <= want) f = c;
-        for (int i = 0; i < block.Length; ++i)
-            block[i] = new Vector4(f.data[4 * i], f.data[4 * i + 1], f.data[4 * i + 2], f.data[4 * i + 3]);
-        GetComponent<Renderer>().sharedMaterial.SetVectorArray("glintData", block);
-    }
-}
-)CS";
 
 // Unreal (docs/engines.md, "Unreal"): a material Custom node can neither take an array
 // nor see a global texture, so its include reads the masks from a parameter and the data
 // block from a texture that holds every exported frame, one row each.
-constexpr const char* kUnrealNodeCode = R"HLSL(// Glint highlight: the Code of an Unreal material Custom node (glint export --target hlsl;
-// docs/engines.md, "Unreal"). UNTESTED IN UNREAL: only compiled and run as HLSL elsewhere.
-//   Output Type: CMOT Float 3.  Include File Paths: the virtual path of GlintHighlight.ush
-//   (e.g. /Project/Glint/GlintHighlight.ush after mapping a shader folder).
-//   Inputs, all in the mesh's Glint model frame (+Y up, the character faces +Z):
-//     Position (float3), Normal (float3), Eye (float3: the camera position),
-//     Light (float4: (position, 1) point or (direction it travels, 0) directional),
-//     Frame (float: the row of glint_data.exr, 0 = the first exported frame),
-//     HighlightOnly (float: > 0.5 gives the highlight term alone),
-//     Masks (Texture Object: glint_masks.png), Data (Texture Object: glint_data.exr).
-glintLoadFrame(Data, Frame);
-float3 n = normalize(Normal);
-float4 map = glintHighlight(Masks, Position, n, Eye, Light);   // once: see glintShadeMap
-return HighlightOnly > 0.5 ? map.rgb : glintShadeMap(Position, n, Light, map);
-)HLSL";
-
 std::string unrealInclude(const export_detail::Package& pkg) {
-    const int vec4s = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
-    std::ostringstream s;
-    s << "// Glint highlight for Unreal material Custom nodes (glint export --target hlsl; docs/engines.md,\n"
-      << "// \"Unreal\"). Generated: do not edit. UNTESTED IN UNREAL: compiled and run only as HLSL elsewhere.\n"
-      << "// Model space: +Y up, the character faces +Z, u = 0.5 in front.\n"
-      << "#pragma once\n"
-      << "#define GLINT_LAYERS " << pkg.layerCount() << "\n"
-      << "#define GLINT_MAX_OPS " << pkg.maxOps << "\n"
-      << "#define GLINT_DATA_VEC4S " << vec4s << "\n"
-      << "#define GLINT_FRAMES " << pkg.frames.size() << "\n"
-      << "#define GLINT_MASK_WIDTH " << pkg.maskWidth << "\n"
-      << "#define GLINT_MASK_HEIGHT " << pkg.maskHeight << "\n"
-      << "#define GLINT_INPUTS_DECLARED\n"
-      << "// The current frame's data block, copied from the data texture by glintLoadFrame.\n"
-      << "static float4 glintData[GLINT_DATA_VEC4S];\n"
-      << kHlslPrelude << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
-      << hlslConstants(render::detail::kHighlightRuleGlsl) << "\n// ---- Glint's lookup (the masks a parameter) ----"
-      << hlslConstants(export_detail::lookupBody(pkg.maxOps, true))
-      << "\n// Row `frame` of glint_data.exr (GLINT_DATA_VEC4S RGBA float texels per row, one row per exported\n"
-      << "// frame) into glintData.\n"
-      << "void glintLoadFrame(Texture2D<float4> data, float frame) {\n"
-      << "    int row = clamp(int(frame + 0.5f), 0, GLINT_FRAMES - 1);\n"
-      << "    for (int i = 0; i < GLINT_DATA_VEC4S; ++i) glintData[i] = data.Load(int3(i, row, 0));\n"
-      << "}\n"
-      << kHlslEpilogue;
-    return s.str();
+    using namespace export_detail;
+    return fillTemplate("unreal/GlintHighlight.ush", templates::kUnrealGlintHighlightUsh,
+                        {{"LAYERS", std::to_string(pkg.layerCount())},
+                         {"MAX_OPS", std::to_string(pkg.maxOps)},
+                         {"DATA_VEC4S", std::to_string(exportDataVec4Count(pkg.layerCount(), pkg.maxOps))},
+                         {"FRAMES", std::to_string(pkg.frames.size())},
+                         {"MASK_WIDTH", std::to_string(pkg.maskWidth)},
+                         {"MASK_HEIGHT", std::to_string(pkg.maskHeight)},
+                         {"HLSL_PRELUDE", chomp(templates::kHlslPreludeHlsl)},
+                         {"RULE", chomp(hlslConstants(rule::highlightRuleGlsl()))},
+                         {"LOOKUP", chomp(hlslConstants(lookupBody(pkg.maxOps, true)))},
+                         {"HLSL_EPILOGUE", chomp(templates::kHlslEpilogueHlsl)}});
 }
 
 // Every frame's data block, one row per frame: float32 RGBA, linear.
@@ -633,14 +240,16 @@ void writeShaderFiles(export_detail::Package& pkg) {
           << "    A its coverage; faces as glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i) takes them, row 0 the\n"
           << "    file's top row), baked for the exported frame's camera; the shift is in the cube.\n";
     if (!glsl && !baked) {   // the Unity wrapper does the direct lookup
-        pkg.writeText("unity/GlintHighlight.shader", unityShader(exportDataVec4Count(pkg.layerCount(), pkg.maxOps)));
-        pkg.writeText("unity/GlintHighlight.cs", kUnityScript);
+        pkg.writeText("unity/GlintHighlight.shader",
+                      export_detail::fillTemplate("unity/GlintHighlight.shader", export_detail::templates::kUnityGlintHighlightShader,
+                                                  {{"DATA_VEC4S", std::to_string(exportDataVec4Count(pkg.layerCount(), pkg.maxOps))}}));
+        pkg.writeText("unity/GlintHighlight.cs", std::string(export_detail::templates::kUnityGlintHighlightCs));
         r << "unity/GlintHighlight.shader, unity/GlintHighlight.cs\n"
           << "    A ShaderLab wrapper for Unity's built-in pipeline (forward base pass: the camera and the main light\n"
           << "    from Unity) and a script that sets glintData per frame. UNTESTED in Unity (it does not run where\n"
           << "    Glint is built); the HLSL of the shader compiles with glslangValidator's HLSL front end.\n";
         pkg.writeText("unreal/GlintHighlight.ush", unrealInclude(pkg));
-        pkg.writeText("unreal/GlintCustomNode.hlsl", kUnrealNodeCode);
+        pkg.writeText("unreal/GlintCustomNode.hlsl", std::string(export_detail::templates::kUnrealGlintCustomNodeHlsl));
         writeUnrealData(pkg, pkg.params.at("frames"));
         r << "unreal/GlintHighlight.ush, unreal/GlintCustomNode.hlsl, unreal/glint_data.exr\n"
           << "    For an Unreal material Custom node: the include (the masks a parameter, the data block read from\n"
@@ -838,26 +447,32 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
 }
 
 std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight, bool baked) {
-    std::ostringstream s;
-    s << "// Glint highlight, direct lookup (glint export; docs/engines.md). Generated: do not edit.\n"
-      << "// Model space: +Y up, the character faces +Z, u = 0.5 in front.\n"
-      << "#define GLINT_LAYERS " << layerCount << "\n"
-      << "#define GLINT_MAX_OPS " << maxOps << "\n"
-      << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(layerCount, maxOps) << "\n"
-      << "#define GLINT_MASK_WIDTH " << maskWidth << "\n"
-      << "#define GLINT_MASK_HEIGHT " << maskHeight << "\n";
-    const std::string rule = render::detail::kHighlightRuleGlsl;
-    if (target == ShaderTarget::Glsl) {
-        s << kGlslPrelude << (baked ? kGlslBakedPrelude : "")
-          << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n" << rule
-          << "\n// ---- Glint's lookup ----" << export_detail::lookupBody(maxOps) << (baked ? export_detail::kBakedBodyGlsl : "");
-    } else {
-        s << kHlslPrelude << (baked ? kHlslBakedPrelude : "")
-          << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl (const -> static const) ----\n"
-          << hlslConstants(rule) << "\n// ---- Glint's lookup ----" << hlslConstants(export_detail::lookupBody(maxOps))
-          << (baked ? export_detail::kBakedBodyGlsl : "") << kHlslEpilogue;
-    }
-    return s.str();
+    using namespace export_detail;
+    std::ostringstream defines;
+    defines << "#define GLINT_LAYERS " << layerCount << "\n"
+            << "#define GLINT_MAX_OPS " << maxOps << "\n"
+            << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(layerCount, maxOps) << "\n"
+            << "#define GLINT_MASK_WIDTH " << maskWidth << "\n"
+            << "#define GLINT_MASK_HEIGHT " << maskHeight;
+    const std::string rule = rule::highlightRuleGlsl();
+    if (target == ShaderTarget::Glsl)
+        return fillTemplate("glsl/glint_highlight.glsl", templates::kGlslGlintHighlightGlsl,
+                            {{"DEFINES", defines.str()},
+                             {"GLSL_PRELUDE", chomp(templates::kGlslPreludeGlsl)},
+                             {"GLSL_BAKED_PRELUDE", chomp(templates::kGlslBakedPreludeGlsl)},
+                             {"RULE", chomp(rule)},
+                             {"LOOKUP", chomp(lookupBody(maxOps))},
+                             {"BAKED_LOOKUP", chomp(templates::kSharedBakedLookupGlsl)}},
+                            {{"BAKED", baked}});
+    return fillTemplate("hlsl/glint_highlight.hlsl", templates::kHlslGlintHighlightHlsl,
+                        {{"DEFINES", defines.str()},
+                         {"HLSL_PRELUDE", chomp(templates::kHlslPreludeHlsl)},
+                         {"HLSL_BAKED_PRELUDE", chomp(templates::kHlslBakedPreludeHlsl)},
+                         {"RULE", chomp(hlslConstants(rule))},
+                         {"LOOKUP", chomp(hlslConstants(lookupBody(maxOps)))},
+                         {"BAKED_LOOKUP", chomp(templates::kSharedBakedLookupGlsl)},
+                         {"HLSL_EPILOGUE", chomp(templates::kHlslEpilogueHlsl)}},
+                        {{"BAKED", baked}});
 }
 
 std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames, const EngineExportOptions& options,

@@ -14,15 +14,9 @@
 namespace glint::export_detail {
 
 // Glint's lookup functions (du/dv, mask sampling, lat-long mapping, pseudonormal, the
-// layers composed, toon, shade) in the GLSL subset the rule is written in (RULE_FN, f
-// suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL): engine_export.cpp.
-extern const char* const kLookupBodyGlsl;
-
-// Baked mode's lookup (glintBakedHighlight, glintBakedShade), after kLookupBodyGlsl: the
-// frame's cube map read through GLINT_CUBE_SAMPLE(direction), which the target defines.
-extern const char* const kBakedBodyGlsl;
-
-// kLookupBodyGlsl for a package whose layers hold at most `maxOps` operations: with 0,
+// layers composed, toon, shade: core/src/rule/lookup.glsl, in the GLSL subset the rule is
+// written in: RULE_FN, f suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL) for a package whose
+// layers hold at most `maxOps` operations: with 0,
 // without the operations loop (the lines between its GLINT_OPERATIONS markers).
 // `masksAsParameter` (HLSL for Unreal, whose material functions cannot see a global
 // texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.

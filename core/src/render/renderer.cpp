@@ -15,7 +15,7 @@
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 #include "gl.hpp"
-#include "rule/highlight_rule_glsl.hpp"
+#include "rule/rule_glsl.hpp"
 #include "shaders.hpp"
 
 namespace glint::render {
@@ -638,7 +638,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    const std::string highlight = std::string(detail::kHighlightRuleGlsl) + detail::kHighlightGlsl;
+    const std::string highlight = rule::highlightRuleGlsl() + detail::kHighlightGlsl;
     m.cubeProgram = buildProgram("cube", detail::kTileVertex, highlight + detail::kCubeFragment);
     m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);

@@ -2,8 +2,8 @@
 // GLSL 4.10 sources of the renderer's programs. The mask sampling repeats, operation for
 // operation, MaskRaster::sample (glint/shape/mask.hpp) so that the GPU cube map equals the
 // CPU bake; the layer operations' inverse maps and the blend are not repeated here but
-// pasted in from the per-texel rule the CPU baker runs too (kHighlightRuleGlsl, generated
-// from core/src/rule/highlight_rule.glsl; docs/operations.md, "One source"), ahead of
+// pasted in from the per-texel rule the CPU baker runs too (rule::highlightRuleGlsl(), from
+// core/src/rule/highlight_rule.glsl; docs/operations.md, "One source"), ahead of
 // kHighlightGlsl. The model pass repeats glint/math/shading.hpp.
 
 namespace glint::render::detail {
@@ -13,7 +13,7 @@ inline constexpr int kMaxLayers = 16;
 // Texels per layer operation in the operations texture (a, b, then the kind in .r).
 inline constexpr int kTexelsPerOp = 3;
 
-// Shared by the cube pass and the direct-lookup model pass; needs kHighlightRuleGlsl
+// Shared by the cube pass and the direct-lookup model pass; needs rule::highlightRuleGlsl()
 // (inverseOp, blendLayer) before it.
 inline constexpr const char* kHighlightGlsl = R"GLSL(
 const int MAX_LAYERS = 16;

@@ -91,7 +91,7 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
                                    const std::vector<std::size_t>& layers, int maxOps,
                                    const std::vector<UvBox>& extents);
 
-// The shader include for a package with these sizes: the rule (kHighlightRuleGlsl) after
+// The shader include for a package with these sizes: the rule (core/src/rule/) after
 // the target's prelude, then Glint's lookup functions. GLSL needs a #version 410 core (or
 // later) line before it.
 // `baked`: also glintCube and glintBakedHighlight / glintBakedShade (--mode baked).

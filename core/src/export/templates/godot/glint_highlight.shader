@@ -1,0 +1,66 @@
+// Glint highlight, GLINT_TEMPLATE_WHAT, for Godot 3 (glint export --target godot; docs/engines/godot.md).
+// Generated from Glint's one source (the per-texel rule and the lookup): do not edit.
+// Model space = the MeshInstance's local frame: +Y up, the character faces +Z, u = 0.5 in front.
+shader_type spatial;
+render_mode unshaded, cull_disabled;
+
+// Set by glint_highlight.gd.
+// GLINT_TEMPLATE_BEGIN_BAKED
+uniform samplerCube glint_cube : hint_albedo;   // this frame's cubes/frame_NNNN_*.png: sRGB decoded, linear filter, no mipmaps
+uniform sampler2D glint_masks;     // not set in baked mode (the direct lookup's functions are compiled, not called)
+// GLINT_TEMPLATE_END_BAKED
+// GLINT_TEMPLATE_BEGIN_DIRECT
+uniform sampler2D glint_masks;     // glint_masks.png (or glint_masks.f32), flags 0, read with texelFetch
+// GLINT_TEMPLATE_END_DIRECT
+uniform sampler2D glint_data;      // one row of GLINT_TEMPLATE_DATA_VEC4S RGBA float texels: a frame's "data" (glint_params.json)
+uniform vec3 glint_eye = vec3(0.0, 1.55, 4.6);     // camera position, model-local
+uniform vec4 glint_light = vec4(-0.4, -0.6, -0.7, 0.0);  // (position, 1) point, (direction it travels, 0) directional
+uniform bool glint_highlight_only = false;   // true: the highlight term alone (on black); false: toon + highlight
+
+varying vec3 glint_p;
+varying vec3 glint_n;
+// GLINT_TEMPLATE_BEGIN_DIRECT
+varying flat vec4 glint_angles;   // the frame's view and light angles (glintFrameAngles): the same at every vertex
+// GLINT_TEMPLATE_END_DIRECT
+
+const int GLINT_LAYERS = GLINT_TEMPLATE_LAYERS;
+const int GLINT_MAX_OPS = GLINT_TEMPLATE_MAX_OPS;
+const int GLINT_DATA_VEC4S = GLINT_TEMPLATE_DATA_VEC4S;
+const int GLINT_MASK_WIDTH = GLINT_TEMPLATE_MASK_WIDTH;
+const int GLINT_MASK_HEIGHT = GLINT_TEMPLATE_MASK_HEIGHT;
+
+vec4 glintDataAt(int i) { return texelFetch(glint_data, ivec2(i, 0), 0); }
+float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }
+// GLINT_TEMPLATE_BEGIN_BAKED
+vec4 glintCubeSample(vec3 d) { return texture(glint_cube, d); }
+// GLINT_TEMPLATE_END_BAKED
+
+// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----
+GLINT_TEMPLATE_RULE
+
+// ---- Glint's lookup ----
+GLINT_TEMPLATE_LOOKUP
+
+// ---- Godot's entry points ----
+void vertex() {
+    glint_p = VERTEX;   // model-local (no world_vertex_coords)
+    glint_n = NORMAL;
+// GLINT_TEMPLATE_BEGIN_DIRECT
+    glint_angles = glintFrameAngles(glint_eye, glint_light);   // per vertex, not per fragment
+// GLINT_TEMPLATE_END_DIRECT
+}
+
+// The highlight once, then the switch picks (glintShadeMap: a software rasterizer runs
+// both sides of an if on a uniform, so an if with glintShade in one side computed the
+// highlight twice).
+void fragment() {
+    vec3 n = normalize(glint_n);
+    if (!FRONT_FACING) n = -n;   // two-sided: hair cards are seen from both sides
+// GLINT_TEMPLATE_BEGIN_BAKED
+    vec4 map = glintBakedHighlight(glint_p, n);
+// GLINT_TEMPLATE_END_BAKED
+// GLINT_TEMPLATE_BEGIN_DIRECT
+    vec4 map = glintHighlightAngles(glint_p, n, glint_angles);
+// GLINT_TEMPLATE_END_DIRECT
+    ALBEDO = glint_highlight_only ? vec3(map.x, map.y, map.z) : glintShadeMap(glint_p, n, glint_light, map);
+}

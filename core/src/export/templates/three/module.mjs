@@ -1,0 +1,183 @@
+
+// The package: glint_params.json and the mask atlas as a texture. `url` is the package
+// folder (or its glint_params.json).
+export async function loadGlintPackage(url) {
+    const where = typeof document !== 'undefined' ? document.baseURI : globalThis.location?.href;
+    let base = new URL(url, where);
+    if (!base.pathname.endsWith('/') && !base.pathname.endsWith('.json')) base = new URL(base.href + '/');
+    const paramsUrl = base.pathname.endsWith('.json') ? base : new URL('glint_params.json', base);
+    const response = await fetch(paramsUrl);
+    if (!response.ok) throw new Error(`${paramsUrl.href}: cannot read it (HTTP ${response.status})`);
+    let params;
+    try {
+        params = await response.json();
+    } catch (e) {
+        throw new Error(`${paramsUrl.href}: not JSON (${e.message})`);
+    }
+    checkParams(params, paramsUrl.href);
+    const atlasUrl = new URL(params.mask.atlas, paramsUrl);
+    const masks = await new THREE.TextureLoader().loadAsync(atlasUrl.href).catch(() => {
+        throw new Error(`${atlasUrl.href}: cannot load the mask atlas`);
+    });
+    // Texel row 0 = the file's top row; values as stored (linear); texelFetch reads it.
+    masks.flipY = false;
+    masks.colorSpace = THREE.NoColorSpace;
+    masks.magFilter = THREE.NearestFilter;
+    masks.minFilter = THREE.NearestFilter;
+    masks.generateMipmaps = false;
+    masks.needsUpdate = true;
+    const pkg = { url: paramsUrl.href, params, frames: params.frames, masks };
+    await loadBakedCubes(pkg, paramsUrl);
+    return pkg;
+}
+
+function checkParams(p, file) {
+    const fail = (where, what) => { throw new Error(`${file}: ${where}: ${what}`); };
+    if (p === null || typeof p !== 'object') fail('(top)', 'not an object');
+    if (p.format !== 'glint-engine-export') fail('format', `expected "glint-engine-export", found ${JSON.stringify(p.format)}`);
+    if (p.version !== 1) fail('version', `expected 1, found ${JSON.stringify(p.version)}`);
+    if (p.target !== 'three') fail('target', `expected "three", found ${JSON.stringify(p.target)}`);
+    if (p.data_vec4s !== GLINT_DATA_VEC4S) fail('data_vec4s', `expected ${GLINT_DATA_VEC4S} (this module's shader), found ${JSON.stringify(p.data_vec4s)}`);
+    if (!p.mask || p.mask.width !== GLINT_MASK_WIDTH || p.mask.height !== GLINT_MASK_HEIGHT || typeof p.mask.atlas !== 'string')
+        fail('mask', `expected ${GLINT_MASK_WIDTH}x${GLINT_MASK_HEIGHT} and an atlas file name`);
+    if (!Array.isArray(p.frames) || p.frames.length === 0) fail('frames', 'expected a non-empty array');
+    p.frames.forEach((f, i) => {
+        if (!Number.isInteger(f.frame)) fail(`frames[${i}].frame`, 'expected an integer');
+        if (!Array.isArray(f.data) || f.data.length !== 4 * GLINT_DATA_VEC4S || f.data.some((x) => typeof x !== 'number'))
+            fail(`frames[${i}].data`, `expected ${4 * GLINT_DATA_VEC4S} numbers`);
+        if (p.mode === 'baked' && (!Array.isArray(f.cube) || f.cube.length !== 6 || f.cube.some((x) => typeof x !== 'string')))
+            fail(`frames[${i}].cube`, 'expected six face file names (+X -X +Y -Y +Z -Z)');
+    });
+}
+
+// The exported frame for `frame` (Glint's frame number): the nearest one in the range.
+export function glintFrame(pkg, frame) {
+    const frames = pkg.frames;
+    let best = frames[0];
+    for (const f of frames) if (Math.abs(f.frame - frame) < Math.abs(best.frame - frame)) best = f;
+    return best;
+}
+
+const scratch = { inverse: new THREE.Matrix4(), a: new THREE.Vector3(), b: new THREE.Vector3() };
+
+// Camera and light in `object`'s local frame (the mesh's model space): eye (Vector3) and
+// the light as (position, 1) for a PointLight, (direction it travels, 0) for a
+// DirectionalLight (position towards target). `light` may also be a model-space light as
+// glint_params.json writes it ({type: 'directional', direction} or {type: 'point', position}).
+export function glintLocalEyeAndLight(object, camera, light, eye, lightVec) {
+    object.updateWorldMatrix(true, false);
+    camera.updateWorldMatrix(true, false);
+    const inv = scratch.inverse.copy(object.matrixWorld).invert();
+    eye.setFromMatrixPosition(camera.matrixWorld).applyMatrix4(inv);
+    if (light.isPointLight) {
+        light.updateWorldMatrix(true, false);
+        const p = scratch.a.setFromMatrixPosition(light.matrixWorld).applyMatrix4(inv);
+        lightVec.set(p.x, p.y, p.z, 1);
+    } else if (light.isDirectionalLight) {
+        light.updateWorldMatrix(true, false);
+        light.target.updateWorldMatrix(true, false);
+        const from = scratch.a.setFromMatrixPosition(light.matrixWorld).applyMatrix4(inv);
+        const to = scratch.b.setFromMatrixPosition(light.target.matrixWorld).applyMatrix4(inv);
+        to.sub(from).normalize();
+        lightVec.set(to.x, to.y, to.z, 0);
+    } else if (light.type === 'point' && Array.isArray(light.position)) {
+        lightVec.set(light.position[0], light.position[1], light.position[2], 1);
+    } else if (light.type === 'directional' && Array.isArray(light.direction)) {
+        const d = scratch.a.fromArray(light.direction).normalize();
+        lightVec.set(d.x, d.y, d.z, 0);
+    } else {
+        throw new Error('glint: the light must be a THREE.DirectionalLight, a THREE.PointLight or a glint_params.json light');
+    }
+}
+
+// Per frame, before rendering: the camera and light in the mesh's local frame and that
+// frame's data block (keyed parameters play, sampled per frame).
+export function updateGlintMaterial(material, { object, camera, light, frame }) {
+    const u = material.uniforms;
+    glintLocalEyeAndLight(object, camera, light, u.glintEye.value, u.glintLight.value);
+    const f = glintFrame(material.glintPackage, frame);
+    u.glintData.value.set(f.data);
+    if (u.glintCube) u.glintCube.value = material.glintPackage.cubes[material.glintPackage.frames.indexOf(f)];
+    return f;
+}
+
+// The exported shot of `frame` on a three.js camera, light and mesh: the model matrix
+// (model-local -> world), and the camera and light (model-local in the file) put in world.
+export function applyGlintShot(pkg, frame, { camera, light, object }) {
+    const f = glintFrame(pkg, frame);
+    const m = new THREE.Matrix4().fromArray(f.model_matrix);   // column-major, like three.js
+    if (object) {
+        object.matrixAutoUpdate = false;
+        object.matrix.copy(m);
+        object.matrixWorldNeedsUpdate = true;
+        object.updateMatrixWorld(true);
+    }
+    if (camera) {
+        const c = f.camera;
+        camera.fov = c.fov_y_deg;
+        camera.scale.set(1, 1, 1);
+        camera.position.fromArray(c.eye).applyMatrix4(m);
+        camera.up.fromArray(c.up).transformDirection(m);
+        camera.lookAt(new THREE.Vector3().fromArray(c.target).applyMatrix4(m));
+        // Near and far fitted to the mesh's bounds as glint render fits them (the same
+        // depth precision, so the same hair card wins where cards lie close together).
+        const geometry = object && object.geometry;
+        if (geometry) {
+            if (!geometry.boundingBox) geometry.computeBoundingBox();
+            const box = geometry.boundingBox.clone().applyMatrix4(m);
+            const radius = Math.max(0.5 * box.getSize(new THREE.Vector3()).length(), 1e-6);
+            const d = box.getCenter(new THREE.Vector3()).distanceTo(camera.position);
+            camera.far = d + 2 * radius;
+            camera.near = Math.max(d - 2 * radius, camera.far * 1e-3, 1e-6);
+        }
+        camera.updateProjectionMatrix();
+        camera.updateMatrixWorld(true);
+    }
+    if (light) {
+        const l = f.light;
+        if (l.type === 'point') {
+            light.position.fromArray(l.position).applyMatrix4(m);
+        } else {
+            const d = new THREE.Vector3().fromArray(l.direction).transformDirection(m);
+            light.position.set(0, 0, 0).addScaledVector(d, -10);
+            light.target.position.set(0, 0, 0);
+            light.target.updateMatrixWorld(true);
+        }
+        light.updateMatrixWorld(true);
+    }
+    return f;
+}
+
+// What both materials share: the package's shaders, two-sided, its uniforms (the masks,
+// frame 0's data block, the eye, the light, the highlight-only switch) and `extra` ones.
+class GlintMaterialBase extends THREE.ShaderMaterial {
+    constructor(pkg, fragmentShader, highlightOnly, extra) {
+        super({
+            glslVersion: THREE.GLSL3,
+            vertexShader: glintVertexShader,
+            fragmentShader,
+            side: THREE.DoubleSide,
+            uniforms: {
+                ...extra,
+                glintMasks: { value: pkg.masks },
+                glintData: { value: new Float32Array(pkg.frames[0].data) },
+                glintEye: { value: new THREE.Vector3(0, 0, 5) },
+                glintLight: { value: new THREE.Vector4(0, -1, -1, 0) },
+                glintHighlightOnly: { value: highlightOnly },
+            },
+        });
+        this.glintPackage = pkg;
+    }
+    get highlightOnly() { return this.uniforms.glintHighlightOnly.value; }
+    set highlightOnly(v) { this.uniforms.glintHighlightOnly.value = !!v; }
+    update(args) { return updateGlintMaterial(this, args); }
+}
+
+// Glint's highlight on a mesh: toon diffuse + highlight (glintShade) by default, the
+// highlight term alone with `highlightOnly = true`. Call updateGlintMaterial every frame.
+export class GlintHighlightMaterial extends GlintMaterialBase {
+    constructor(pkg, { highlightOnly = false } = {}) {
+        super(pkg, glintFragmentShader, highlightOnly, {});
+    }
+}
+

@@ -1,0 +1,144 @@
+// The engine templates (core/src/export/templates/, docs/architecture.md "Engine
+// templates") checked by their languages' own tools, as files and as glint export writes
+// them into packages: Python by py_compile, the three.js modules by node --check, GDScript
+// by Godot's own parser (godot3 --check-only), the shaders by glslangValidator. What they
+// draw is held by the real clients' tests (test_godot.cpp, test_blender.cpp,
+// test_three.cpp, test_engines.cpp). Label engines.
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine_test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace glint {
+namespace {
+
+using namespace engines_test;
+
+const fs::path kTemplates = GLINT_TEMPLATE_DIR;
+
+std::vector<fs::path> templatesEndingIn(const std::string& ext) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::recursive_directory_iterator(kTemplates))
+        if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// Python's compiler on `file`, the byte code written into `work` (never next to the file).
+void expectPythonCompiles(const fs::path& file, const fs::path& work) {
+    const fs::path log = work / (file.stem().string() + ".py.log");
+    const int rc = run("python3 -c 'import py_compile, sys; py_compile.compile(sys.argv[1], cfile=sys.argv[2], doraise=True)' '" +
+                           file.string() + "' '" + (work / (file.stem().string() + ".pyc")).string() + "'",
+                       log);
+    EXPECT_EQ(rc, 0) << file << " does not compile as Python:\n" << readText(log);
+}
+
+// node --check on `file` as an ES module (copied to .mjs when it is not one).
+void expectModuleParses(const fs::path& file, const fs::path& work) {
+    fs::path mjs = file;
+    if (file.extension() != ".mjs") {
+        mjs = work / (file.stem().string() + ".mjs");
+        fs::copy_file(file, mjs, fs::copy_options::overwrite_existing);
+    }
+    const fs::path log = work / (file.filename().string() + ".node.log");
+    EXPECT_EQ(run("node --check '" + mjs.string() + "'", log), 0) << file << " does not parse as an ES module:\n" << readText(log);
+}
+
+TEST(EngineTemplates, PythonAndJavaScriptTemplatesPassTheirTools) {
+    requireTool("python3");
+    requireTool("node");
+    const fs::path work = scratch("templates_tools");
+    fs::create_directories(work);
+    const std::vector<fs::path> python = templatesEndingIn(".py"), modules = templatesEndingIn(".mjs");
+    ASSERT_FALSE(python.empty());
+    ASSERT_FALSE(modules.empty());
+    for (const fs::path& f : python) expectPythonCompiles(f, work);
+    for (const fs::path& f : modules) expectModuleParses(f, work);
+
+    // A broken one fails: the checks see what they are given.
+    writeText(work / "broken.py", "def f(:\n    pass\n");
+    const int py = run("python3 -c 'import py_compile, sys; py_compile.compile(sys.argv[1], cfile=sys.argv[2], doraise=True)' '" +
+                           (work / "broken.py").string() + "' '" + (work / "broken.pyc").string() + "'",
+                       work / "broken.py.log");
+    EXPECT_NE(py, 0);
+    writeText(work / "broken.mjs", "export const x = ;\n");
+    EXPECT_NE(run("node --check '" + (work / "broken.mjs").string() + "'", work / "broken.node.log"), 0);
+}
+
+// One Godot start loads every script (tests/engines/godot/check_scripts.gd): Godot's
+// GDScript parser and compiler, as --check-only runs them, and a broken script fails.
+TEST(EngineTemplates, GodotScriptsParseInGodot) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path project = scratch("templates_godot");
+    fs::create_directories(project);
+    writeText(project / "project.godot", "config_version=4\n");
+    fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / "check_scripts.gd", project / "check_scripts.gd");
+    std::string args;
+    std::vector<std::string> scripts;
+    for (const fs::path& f : templatesEndingIn(".gd")) {
+        fs::copy_file(f, project / f.filename());
+        scripts.push_back("res://" + f.filename().string());
+        args += " '" + scripts.back() + "'";
+    }
+    ASSERT_EQ(scripts.size(), 3u);   // glint_demo.gd, glint_highlight.gd, glint_obj.gd
+    writeText(project / "broken.gd", "extends Reference\nfunc f():\n\tvar x = = 1\n");
+    const fs::path log = project / "check.log";
+    const int rc = run("xvfb-run -a godot3 --no-window --path '" + project.string() + "' -s res://check_scripts.gd --" + args +
+                           " res://broken.gd",
+                       log);
+    const std::string out = readText(log);
+    EXPECT_EQ(rc, 1) << out;   // broken.gd
+    for (const std::string& s : scripts) EXPECT_NE(out.find("PARSED " + s + "\n"), std::string::npos) << s << ":\n" << out;
+    EXPECT_NE(out.find("FAILED res://broken.gd"), std::string::npos) << out;
+}
+
+// The files glint export writes from the templates, for every target and both modes.
+TEST(EngineTemplates, ExportedPackagesPassTheirTools) {
+    requireTool("python3");
+    requireTool("node");
+    requireTool("glslangValidator");
+    const fs::path dir = scratch("templates_packages");
+    const fs::path preset = prepareShots(dir);
+    for (const char* mode : {"direct", "baked"}) {
+        const std::string m = mode;
+        const fs::path work = dir / m;
+        fs::create_directories(work);
+        const fs::path blender = exportShots(preset, "blender", work / "blender", "--mode " + m + " --mask-size 64 --cube-size 16");
+        expectPythonCompiles(blender / "glint_blender.py", work);
+        const fs::path three = exportShots(preset, "three", work / "three", "--mode " + m + " --mask-size 64 --cube-size 16");
+        expectModuleParses(three / "glint_highlight.js", work);
+        const fs::path glsl = exportShots(preset, "glsl", work / "glsl", "--mode " + m + " --mask-size 64 --cube-size 16");
+        // The include as a GLSL 4.10 fragment shader of its own (glslang's GLSL front end).
+        const std::string call = m == "baked" ? "glintBakedShade(vec3(0.0, 1.5, 0.5), vec3(0.0, 0.0, 1.0), vec4(0.0, -1.0, -1.0, 0.0))"
+                                              : "glintShade(vec3(0.0, 1.5, 0.5), vec3(0.0, 0.0, 1.0), vec3(0.0, 1.5, 4.0), "
+                                                "vec4(0.0, -1.0, -1.0, 0.0))";
+        writeText(work / "glsl.frag", "#version 410 core\n" + readText(glsl / "glint_highlight.glsl") +
+                                          "out vec4 color;\nvoid main() { color = vec4(" + call + ", 1.0); }\n");
+        EXPECT_EQ(run("glslangValidator '" + (work / "glsl.frag").string() + "'", work / "glsl.log"), 0)
+            << "the exported GLSL does not compile:\n" << readText(work / "glsl.log");
+        const fs::path hlsl = exportShots(preset, "hlsl", work / "hlsl", "--mode " + m + " --mask-size 64 --cube-size 16");
+        std::string hcall = call;
+        for (const auto& [from, to] : {std::pair<std::string, std::string>{"vec3(", "float3("}, {"vec4(", "float4("}}) {
+            for (std::size_t at = hcall.find(from); at != std::string::npos; at = hcall.find(from, at + to.size()))
+                hcall.replace(at, from.size(), to);
+        }
+        writeText(work / "hlsl.hlsl", readText(hlsl / "glint_highlight.hlsl") +
+                                          "float4 main() : SV_Target { return float4(" + hcall + ", 1.0); }\n");
+        EXPECT_EQ(run("glslangValidator -D -V -S frag -e main -o '" + (work / "hlsl.spv").string() + "' '" +
+                          (work / "hlsl.hlsl").string() + "'",
+                      work / "hlsl.log"),
+                  0)
+            << "the exported HLSL does not compile:\n" << readText(work / "hlsl.log");
+    }
+}
+
+}  // namespace
+}  // namespace glint
