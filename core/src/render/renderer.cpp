@@ -16,8 +16,8 @@
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 #include "gl.hpp"
-#include "render/skinning_glsl.hpp"
-#include "rule/highlight_rule_glsl.hpp"
+#include "render/render_text.hpp"
+#include "rule/rule_glsl.hpp"
 #include "shaders.hpp"
 
 namespace glint::render {
@@ -777,7 +777,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    const std::string highlight = std::string(detail::kHighlightRuleGlsl) + detail::kHighlightGlsl;
+    const std::string highlight = rule::highlightRuleGlsl() + detail::kHighlightGlsl;
     m.cubeProgram = buildProgram("cube", detail::kTileVertex, highlight + detail::kCubeFragment);
     m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);
@@ -787,7 +787,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", std::string(detail::kSkinningGlsl) + detail::kModelVertex,
+    m.modelProgram = buildProgram("model", std::string(text::kSkinningGlsl) + detail::kModelVertex,
                                   highlight + detail::kModelFragment);
     m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
