@@ -13,8 +13,9 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
   slurm-wlm munge
   glslang-tools spirv-cross
-  # The real clients of glint export's tests (label engines, docs/engines.md).
-  godot3 blender chromium
+  # The real clients of glint export's tests (label engines, docs/engines.md); Blender's
+  # glTF exporter needs numpy (the tests' Blender character, tests/characters/).
+  godot3 blender chromium python3-numpy
 )
 
 missing=()

@@ -110,6 +110,24 @@ if(GLINT_BUILD_PLAYER)
     DISCOVERY_TIMEOUT 60)
 endif()
 
+# The tests' Blender character (tests/characters/make_character.py) in Glint (label
+# engines: Blender is a real client). Not in the sanitizer pass, like the engine tests: the
+# loader it goes through is covered there by the unit tests on the tests' own glTF.
+if(NOT GLINT_SANITIZE)
+  add_executable(glint_character_tests characters/test_characters.cpp)
+  target_link_libraries(glint_character_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(glint_character_tests PRIVATE
+    GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+    GLINT_CHARACTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/characters"
+    GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+  add_dependencies(glint_character_tests glint)
+  glint_set_warnings(glint_character_tests)
+  gtest_discover_tests(glint_character_tests
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS engines
+    DISCOVERY_TIMEOUT 60)
+endif()
+
 # glint farm on a local Slurm cluster (label farm). Not in the sanitizer pass: these
 # tests orchestrate processes (sbatch, array tasks, verify), which the regular pass
 # covers; the bake code they run is the one the unit tests check under ASan + UBSan.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "character_fixture.hpp"
+#include "character_measure.hpp"
 #include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
@@ -46,42 +47,6 @@ KitShot kitShot(const std::string& name, double alphaView, const std::string& sc
     k.preset = k.dir / "kit.json";
     test::writeFileBytes(k.preset, p.dump(1));
     return k;
-}
-
-std::string frameFile(const fs::path& dir, const std::string& stem, int f) {
-    char name[64];
-    std::snprintf(name, sizeof name, "%s.%04d.png", stem.c_str(), f);
-    return (dir / name).string();
-}
-
-double linear(float srgb) { return srgbDecode(static_cast<double>(srgb)); }
-
-// The mean direction, in the head frame, of the highlight's pixels: the pseudonormal view's
-// colour (p - O) / |p - O| * 0.5 + 0.5 (linear, then sRGB-encoded) where the highlight view
-// is bright. Its azimuth about +Y in degrees (0 = the front, +Z).
-struct Measured {
-    int pixels = 0;
-    double azimuth = 0.0;
-    double elevation = 0.0;
-};
-
-Measured highlightDirection(const std::string& highlightPng, const std::string& pseudoPng) {
-    const StoredImage h = readStoredImage(highlightPng);
-    const StoredImage n = readStoredImage(pseudoPng);
-    glm::dvec3 sum(0.0);
-    Measured m;
-    for (int y = 0; y < h.height; ++y)
-        for (int x = 0; x < h.width; ++x) {
-            if (!(h.at(x, y, 0) > 0.5f)) continue;
-            const glm::dvec3 d(2.0 * linear(n.at(x, y, 0)) - 1.0, 2.0 * linear(n.at(x, y, 1)) - 1.0, 2.0 * linear(n.at(x, y, 2)) - 1.0);
-            sum += glm::normalize(d);
-            ++m.pixels;
-        }
-    if (m.pixels == 0) return m;
-    const glm::dvec3 d = glm::normalize(sum);
-    m.azimuth = std::atan2(d.x, d.z) * 180.0 / kPiD;
-    m.elevation = std::asin(d.y) * 180.0 / kPiD;
-    return m;
 }
 
 }  // namespace
@@ -150,9 +115,9 @@ TEST(RenderCharacter, TheHighlightRidesTheTurningHead) {
         ASSERT_EQ(h.code, 0) << h.output;
         const auto n = runGlint("render" + common + " --view pseudonormals --out " + (k.dir / "n.####.png").string());
         ASSERT_EQ(n.code, 0) << n.output;
-        std::vector<Measured> m;
+        std::vector<test::HighlightDirection> m;
         for (const int f : {1, 6, 12}) {
-            m.push_back(highlightDirection(frameFile(k.dir, "h", f), frameFile(k.dir, "n", f)));
+            m.push_back(test::highlightDirection(test::frameFile(k.dir, "h", f), test::frameFile(k.dir, "n", f)));
             ASSERT_GT(m.back().pixels, 20) << "frame " << f;
         }
         for (std::size_t i = 0; i < m.size(); ++i) {
@@ -233,15 +198,15 @@ TEST(RenderCharacter, OneFileForCharacterAndShotChunksEqualTheWhole) {
     ASSERT_EQ(runGlint(base + (dir / "chunks" / "k.####.png").string() + " --frames 1-2 -q").code, 0);
     ASSERT_EQ(runGlint(base + (dir / "chunks" / "k.####.png").string() + " --frames 3-4 -q").code, 0);
     for (int f = 1; f <= 4; ++f)
-        EXPECT_EQ(test::readFileBytes(frameFile(dir / "whole", "k", f)), test::readFileBytes(frameFile(dir / "chunks", "k", f)))
+        EXPECT_EQ(test::readFileBytes(test::frameFile(dir / "whole", "k", f)), test::readFileBytes(test::frameFile(dir / "chunks", "k", f)))
             << "frame " << f;
     // The lens is the file's camera's (yfov 0.5 rad): the same picture as --fov 28.6479.
     const double fov = 0.5 * 180.0 / kPiD;
     char fovArg[64];
     std::snprintf(fovArg, sizeof fovArg, " --fov %.10f", fov);
     ASSERT_EQ(runGlint(base + (dir / "fov" / "k.####.png").string() + " --frames 2 -q" + fovArg).code, 0);
-    const StoredImage a = readStoredImage(frameFile(dir / "whole", "k", 2));
-    const StoredImage b = readStoredImage(frameFile(dir / "fov", "k", 2));
+    const StoredImage a = readStoredImage(test::frameFile(dir / "whole", "k", 2));
+    const StoredImage b = readStoredImage(test::frameFile(dir / "fov", "k", 2));
     ASSERT_EQ(a.width, b.width);
     int differ = 0;
     for (int y = 0; y < a.height; ++y)

@@ -234,13 +234,15 @@ CharacterRig::CharacterRig(std::shared_ptr<const Character> character, const Rig
         hairChoice_ = "every sub-mesh";
     }
 
-    // ---- O ----
+    // ---- O: the hair's box at the rest pose (the bind pose of files exported at rest), in
+    // the world, then in the head's frame at that pose ----
+    const MeshData rest = restMesh(c);
     Aabb box;
     if (hair_.empty()) {
-        box = boundingBox(mesh);
+        box = boundingBox(rest);
     } else {
         for (const std::size_t s : hair_) {
-            const Aabb b = boundingBox(mesh, s);
+            const Aabb b = boundingBox(rest, s);
             if (!b.empty()) {
                 box.extend(b.min);
                 box.extend(b.max);
@@ -249,8 +251,8 @@ CharacterRig::CharacterRig(std::shared_ptr<const Character> character, const Rig
     }
     const glm::dvec3 centre = box.empty() ? glm::dvec3(0.0) : box.centre();
     if (head_) {
-        const glm::dmat4 headBind = bindWorld(c, *head_);
-        const glm::dvec3 inHead = glm::dvec3(glm::inverse(headBind) * glm::dvec4(centre, 1.0));
+        const glm::dmat4 headRest = restPose(c).world[*head_];
+        const glm::dvec3 inHead = glm::dvec3(glm::inverse(headRest) * glm::dvec4(centre, 1.0));
         origin_ = glm::transpose(frontMatrix()) * inHead;
     } else {
         origin_ = centre;

@@ -49,6 +49,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
 
 #include <assimp/DefaultIOSystem.h>
@@ -477,7 +478,10 @@ struct Builder {
 
     // The node a morph channel names: a node of that name, else the node carrying a mesh
     // of that name.
-    std::optional<std::size_t> morphNode(const std::string& name) const {
+    std::optional<std::size_t> morphNode(std::string name) const {
+        if (const auto it = byName.find(name); it != byName.end()) return it->second;
+        // Assimp's FBX reader names the channel "MESH*K" (the blend shape channel K).
+        if (const auto star = name.rfind('*'); star != std::string::npos) name.resize(star);
         if (const auto it = byName.find(name); it != byName.end()) return it->second;
         for (std::size_t n = 0; n < aiNodes.size(); ++n)
             for (unsigned i = 0; i < aiNodes[n]->mNumMeshes; ++i) {
@@ -710,6 +714,20 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
         Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0};
         b.out.file = file;
         b.collectNodes(*scene->mRootNode, -1, 0);
+        // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
+        // write 1, centimetres): the root is scaled to metres, glTF's unit, so a character
+        // from FBX and one from glTF share a scene (Assimp 5.2 does not convert them).
+        if (ext == ".fbx" && scene->mMetaData != nullptr) {
+            double unit = 0.0;
+            float unitF = 0.0f;
+            if (scene->mMetaData->Get("UnitScaleFactor", unitF)) unit = double(unitF);
+            else if (!scene->mMetaData->Get("UnitScaleFactor", unit)) unit = 0.0;
+            if (std::isfinite(unit) && unit > 0.0 && unit != 100.0) {
+                const glm::dmat4 toMetres = glm::scale(glm::dmat4(1.0), glm::dvec3(unit / 100.0));
+                b.out.nodes[0].rest = toMetres * b.out.nodes[0].rest;
+                for (glm::dmat4& w : b.restWorld) w = toMetres * w;
+            }
+        }
         b.walk();
         if (b.out.mesh.triangles.empty()) failAssimp(file, "", "mesh has no faces");
         b.animations();

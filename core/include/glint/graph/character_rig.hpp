@@ -92,9 +92,10 @@ public:
     const std::string& hairChoice() const { return hairChoice_; }
     bool isHair(std::size_t subMesh) const;
 
-    // O by default, in the model frame: the centre of the hair's bind-pose bounds (every
-    // sub-mesh's when the hair is everything), taken into the head's bind-pose frame (then
-    // by F^-1) so that it rides the head; the world centre without a head.
+    // O by default, in the model frame: the centre of the hair's bounds at the rest pose
+    // (the bind pose of a file exported at rest; every sub-mesh's when the hair is
+    // everything), taken into the head's frame at that pose (then by F^-1) so that it rides
+    // the head; that world centre without a head.
     glm::dvec3 defaultOrigin() const { return origin_; }
 
     // The head's world transform times F at frame `frame` (identity without a head).

@@ -1,0 +1,178 @@
+// The tests' Blender character (tests/characters/make_character.py, run once by Blender 3.4
+// for the whole program) in Glint: its GLB and FBX read alike, `glint render` on it with the
+// hair's highlight riding the turning head (measured in the head frame), and VRM copies of
+// it (the VRMC_vrm and the VRM 0.x humanoid added to the GLB) whose head and hair Glint
+// finds by itself. Label engines (a real client); not in the sanitizer pass, where the
+// unit tests cover the same loader on the tests' own glTF (tests/unit/test_character.cpp).
+//
+// The engine packages on this character (Blender, Godot, three.js following the head bone)
+// are docs/characters.md's next step, not tested here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../unit/character_fixture.hpp"
+#include "../unit/character_measure.hpp"
+#include "glint/graph/character_rig.hpp"
+#include "glint/io/character.hpp"
+#include "glint/io/image.hpp"
+
+namespace fs = std::filesystem;
+using namespace glint;
+
+namespace {
+
+int run(const std::string& command, std::string* output = nullptr) {
+    const std::string cmd = command + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (pipe == nullptr) return -1;
+    std::string out;
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+    const int status = pclose(pipe);
+    if (output) *output = out;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path dir() { return fs::path(GLINT_SCRATCH_DIR) / "blender_character"; }
+fs::path glb() { return dir() / "kit.glb"; }
+fs::path fbx() { return dir() / "kit.fbx"; }
+
+// make_character.py: the head's yaw at Blender frame f (linear keys 0 at 1, 60 at 12, 0 at 24).
+double headYaw(int f) { return f <= 12 ? 60.0 * (f - 1) / 11.0 : 60.0 * (24 - f) / 12.0; }
+
+class BlenderCharacter : public testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        fs::remove_all(dir());
+        fs::create_directories(dir());
+        std::string out;
+        const int code = run("blender -b --factory-startup --python " + std::string(GLINT_CHARACTER_SOURCE_DIR) +
+                                 "/make_character.py -- " + glb().string() + " " + fbx().string(),
+                             &out);
+        ASSERT_EQ(code, 0) << out;
+        ASSERT_TRUE(fs::exists(glb())) << out;
+        ASSERT_TRUE(fs::exists(fbx())) << out;
+    }
+};
+
+std::string runGlint(const std::string& args, int* code = nullptr) {
+    std::string out;
+    const int c = run(std::string(GLINT_CLI_PATH) + " " + args, &out);
+    if (code) *code = c;
+    return out;
+}
+
+// A preset for the character in `file` with a small spot at the front of the guide sphere
+// that follows the view by alpha (and beta) = `alpha`, frames 1-24 at 24 fps.
+fs::path preset(const std::string& name, const std::string& file, double alpha, const std::string& scene = {}) {
+    test::Json p = test::Json::parse(test::testCharacterPreset(file, alpha, scene));
+    p["nodes"][0]["params"]["shape"] =
+        test::Json::array({{{"points", test::Json::array({{0.46, 0.58}, {0.54, 0.58}, {0.54, 0.68}, {0.46, 0.68}})}}});
+    const fs::path out = dir() / name;
+    std::ofstream(out) << p.dump(1);
+    return out;
+}
+
+}  // namespace
+
+// Blender's glTF and FBX exports of one character: the same meshes, materials, rest pose
+// and head motion in Glint (FBX's centimetres in metres, its keys on the same frames).
+TEST_F(BlenderCharacter, GlbAndFbxReadAlike) {
+    const Character g = loadCharacter(glb());
+    const Character f = loadCharacter(fbx());
+    for (const Character* c : {&g, &f}) {
+        ASSERT_EQ(c->mesh.subMeshes.size(), 3u) << c->file;
+        EXPECT_TRUE(c->isSkinned());
+        EXPECT_TRUE(c->findNode("Head").has_value());
+        EXPECT_EQ(c->skin.morphs.size(), 1u);
+        EXPECT_EQ(c->mesh.subMeshes[2].material, "HairMat");
+    }
+    const Aabb a = boundingBox(restMesh(g)), b = boundingBox(restMesh(f));
+    EXPECT_NEAR(glm::length(a.min - b.min), 0.0, 1e-4);
+    EXPECT_NEAR(glm::length(a.max - b.max), 0.0, 1e-4);
+    EXPECT_NEAR(a.max.y, 1.785, 1e-4);
+    Document doc;
+    doc.setFps(24.0);
+    doc.setFrameRange(FrameRange{1, 24});
+    const ShotClock cg = characterClock(g, doc, std::nullopt), cf = characterClock(f, doc, std::nullopt);
+    for (const int frame : {1, 6, 12, 18}) {
+        const glm::dmat4 hg = nodeWorldAt(g, *g.findNode("Head"), cg.seconds(frame));
+        const glm::dmat4 hf = nodeWorldAt(f, *f.findNode("Head"), cf.seconds(frame));
+        EXPECT_NEAR(std::atan2(hg[2].x, hg[2].z) * 180.0 / 3.14159265358979323846, headYaw(frame), 0.01) << "frame " << frame;
+        for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(hg[c] - hf[c]), 0.0, 1e-4) << "frame " << frame << ", column " << c;
+        EXPECT_NEAR(poseAt(g, cg.seconds(frame)).morphWeights[0], poseAt(f, cf.seconds(frame)).morphWeights[0], 1e-4);
+    }
+}
+
+// glint render on Blender's GLB with --head Head: a spot that follows nothing stays at the
+// front of the head frame while the head turns by 60 degrees; one that follows the view
+// turns by -yaw in the head frame (it keeps facing the still camera). VRM copies (1.0 and
+// 0.x's humanoid on the same GLB) find the head and hair themselves and draw the same bytes.
+TEST_F(BlenderCharacter, TheRingRidesTheTurningHeadAndVrmCopiesFindTheirHead) {
+    test::writeVrmCopy(glb(), dir() / "kit.vrm", 1);
+    for (const double alpha : {0.0, 1.0}) {
+        const std::string tag = alpha == 0.0 ? "fixed" : "view";
+        const fs::path p = preset("kit_" + tag + ".json", "kit.glb", alpha);
+        const std::string common = " " + p.string() + " --head Head --size 192x144 --fov 12 --samples 1 --lookup direct "
+                                   "--frames 1,6,12 -q --no-outline";
+        int code = 0;
+        std::string out = runGlint("render" + common + " --view highlight --out " + (dir() / (tag + "_h.####.png")).string(), &code);
+        ASSERT_EQ(code, 0) << out;
+        out = runGlint("render" + common + " --view pseudonormals --out " + (dir() / (tag + "_n.####.png")).string(), &code);
+        ASSERT_EQ(code, 0) << out;
+        std::vector<test::HighlightDirection> m;
+        for (const int f : {1, 6, 12}) {
+            m.push_back(test::highlightDirection(test::frameFile(dir(), tag + "_h", f), test::frameFile(dir(), tag + "_n", f)));
+            ASSERT_GT(m.back().pixels, 20) << tag << " frame " << f;
+        }
+        EXPECT_NEAR(m[0].azimuth, 0.0, 3.0);
+        const int frames[] = {1, 6, 12};
+        for (std::size_t i = 0; i < 3; ++i)
+            EXPECT_NEAR(m[i].azimuth, m[0].azimuth - alpha * headYaw(frames[i]), 3.0) << tag << " frame " << frames[i];
+    }
+    // The VRM copy: the same picture without --head (its humanoid names the head).
+    const fs::path pg = preset("kit_glb.json", "kit.glb", 1.0);
+    const fs::path pv = preset("kit_vrm.json", "kit.vrm", 1.0);
+    int code = 0;
+    std::string out = runGlint("render " + pg.string() + " --head Head --size 96x72 --samples 1 --frame 9 --out " +
+                                (dir() / "glb.png").string(),
+                            &code);
+    ASSERT_EQ(code, 0) << out;
+    out = runGlint("render " + pv.string() + " --size 96x72 --samples 1 --frame 9 --out " + (dir() / "vrm.png").string(), &code);
+    ASSERT_EQ(code, 0) << out;
+    EXPECT_NE(out.find("head: 'Head', the VRM 1.0 humanoid's head bone"), std::string::npos) << out;
+    const StoredImage a = readStoredImage(dir() / "glb.png"), b = readStoredImage(dir() / "vrm.png");
+    ASSERT_EQ(a.width, b.width);
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) ASSERT_EQ(a.pixels[i], b.pixels[i]) << "sample " << i;
+}
+
+// The FBX export drawn by glint render: the same picture as the GLB within rasterization.
+TEST_F(BlenderCharacter, FbxRendersLikeGlb) {
+    const fs::path pg = preset("fbx_glb.json", "kit.glb", 1.0, R"({"head": "Head"})");
+    const fs::path pf = preset("fbx_fbx.json", "kit.fbx", 1.0, R"({"head": "Head"})");
+    int code = 0;
+    std::string out = runGlint("render " + pg.string() + " --size 96x72 --samples 1 --frame 10 -q --view highlight --out " +
+                                (dir() / "fbx_g.png").string(),
+                            &code);
+    ASSERT_EQ(code, 0) << out;
+    out = runGlint("render " + pf.string() + " --size 96x72 --samples 1 --frame 10 -q --view highlight --out " +
+                    (dir() / "fbx_f.png").string(),
+                &code);
+    ASSERT_EQ(code, 0) << out;
+    const StoredImage a = readStoredImage(dir() / "fbx_g.png"), b = readStoredImage(dir() / "fbx_f.png");
+    int both = 0, either = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            const bool ha = a.at(x, y, 0) > 0.5f, hb = b.at(x, y, 0) > 0.5f;
+            both += ha && hb;
+            either += ha || hb;
+        }
+    ASSERT_GT(either, 10);
+    EXPECT_GE(double(both) / either, 0.9) << "highlight IoU of the FBX against the GLB";
+}
