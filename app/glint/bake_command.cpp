@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <mutex>
@@ -22,6 +23,8 @@
 #include "farm_manifest.hpp"
 #include "commands.hpp"
 #include "glint/graph/bake_job.hpp"
+#include "glint/graph/character_rig.hpp"
+#include "glint/io/character.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/layout.hpp"
 #include "glint/bake/pattern.hpp"
@@ -40,17 +43,39 @@ namespace fs = std::filesystem;
 namespace glint::cli {
 namespace {
 
-// The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
-// only when some guide_sphere leaves its centre unset.
-EvalContext contextFor(const Document& doc, const fs::path& presetPath, const AssetAccess& assets) {
+// The guide_sphere centre default and the model frame. A character file (glTF, VRM, FBX,
+// ... read through Assimp) is loaded as glint render loads it (docs/characters.md): its head
+// (scene.head, a VRM's humanoid head) is the model frame, O is the hair's centre in it. Other
+// meshes (OBJ, PLY, ...) give only the centre of their bounding box, loaded only when some
+// guide_sphere leaves its centre unset and then from the bounds cache when these bytes were
+// loaded before.
+EvalContext contextFor(const Document& doc, const fs::path& presetPath, BakeJob& job) {
     EvalContext ctx;
     ctx.file = presetPath.string();
     bool needsMesh = false;
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
-    if (needsMesh && doc.mesh) {
+    if (!doc.mesh) return ctx;
+    const fs::path mesh = resolveMeshPath(doc, presetPath);
+    std::string ext = mesh.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool character = ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".om";
+    if (character && (needsMesh || doc.scene.head || ext == ".vrm")) {
+        const auto c = std::make_shared<const Character>(loadCharacter(mesh, job.assets));
+        const RigOptions options = rigOptions(doc, {});
+        const ShotClock clock = characterClock(*c, doc, job.sceneFrameOffset, options.animation);
+        const auto rig = std::make_shared<const CharacterRig>(c, options, clock);
+        ctx.defaultOrigin = rig->defaultOrigin();
+        if (rig->headNode()) {
+            if (!job.sceneNode.empty())
+                throw usage("--scene-node", "the character's head bone (" + rig->headChoice() + ") already chooses the model frame: leave out --scene-node");
+            ctx.modelFrame = rig;
+        }
+        std::error_code ec;
+        if (!job.scene.empty() && rig->animated() && fs::equivalent(job.scene, mesh, ec)) job.sceneStartTime = clock.startTime;
+    } else if (needsMesh) {
         // Only the bounding box is needed: from the bounds cache when these bytes were loaded before.
-        ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+        ctx.defaultOrigin = meshBounds(mesh, job.assets, meshBoundsCache()).centre();
     }
     return ctx;
 }
@@ -204,7 +229,7 @@ BakeSetup prepareBake(const BakeArgs& a) {
 
     const fs::path presetPath = a.preset;
     Document doc = loadPreset(presetPath);
-    EvalContext ctx = contextFor(doc, presetPath, job.assets);
+    EvalContext ctx = contextFor(doc, presetPath, job);
     PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
     return {std::move(doc), std::move(ctx), std::move(prepared)};
 }

@@ -17,6 +17,7 @@
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
 #include "glint/io/character.hpp"
+#include "glint/io/image.hpp"
 #include "glint/io/scene_import.hpp"
 #include "test_support.hpp"
 
@@ -578,4 +579,28 @@ TEST(Character, MorphTargetsWhoseCountsDoNotMatchAreRefused) {
         EXPECT_NE(e.find("meshes[1].primitives[0].targets[0].POSITION"), std::string::npos) << e;
         EXPECT_NE(e.find("elements but POSITION has"), std::string::npos) << e;
     }
+}
+
+// ---- glint bake follows the head ---------------------------------------------------------------
+
+TEST(Character, BakeTakesTheViewInTheHeadFrame) {
+    const fs::path file = kit("character_bake");
+    const fs::path dir = file.parent_path();
+    test::writeFileBytes(dir / "head.json", test::testCharacterPreset("kit.glb", 1.0, R"({"head": "Head"})"));
+    test::writeFileBytes(dir / "still.json", test::testCharacterPreset("kit.glb", 1.0));
+    const auto bake = [&](const std::string& preset, const std::string& extra) {
+        return test::runCommand(std::string(GLINT_CLI_PATH) + " bake " + (dir / preset).string() +
+                                " --size 32 --layout hcross -q --frames 1,12 " + extra);
+    };
+    ASSERT_EQ(bake("head.json", "--out " + (dir / "h.####.png").string()).code, 0);
+    ASSERT_EQ(bake("still.json", "--out " + (dir / "s.####.png").string()).code, 0);
+    // The head turns by 60 degrees between frames 1 and 12: the eye's direction in the head
+    // frame turns, and the spot that follows it moves on the cube map.
+    const auto pixels = [&](const char* name) { return readStoredImage(dir / name).pixels; };
+    EXPECT_TRUE(pixels("h.0001.png") != pixels("h.0012.png"));
+    // Without the head the world is the model frame: nothing moves in it.
+    EXPECT_TRUE(pixels("s.0001.png") == pixels("s.0012.png"));
+    const auto both = bake("head.json", "--scene " + file.string() + " --scene-node Neck --out " + (dir / "x.####.png").string());
+    EXPECT_EQ(both.code, 2) << both.output;
+    EXPECT_NE(both.output.find("--scene-node"), std::string::npos) << both.output;
 }

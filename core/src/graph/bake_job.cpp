@@ -125,6 +125,7 @@ PreparedBakeJob prepareBakeJob(const Document& original, const EvalContext& cont
         so.light = job.sceneLight;
         so.node = job.sceneNode;
         setShotTiming(so, original, job.sceneFrameOffset);
+        if (job.sceneStartTime && !job.sceneFrameOffset) so.startTime = job.sceneStartTime;
         so.assets = job.assets;
         so.firstFrame = *std::min_element(p.frames.begin(), p.frames.end());
         so.lastFrame = *std::max_element(p.frames.begin(), p.frames.end());

@@ -55,6 +55,9 @@ struct BakeJob {
     // [--scene-frame-offset] the file's time t is frame t * fps + offset; absent: the
     // shot's first key is the document's first frame (setShotTiming, glint/graph/scene.hpp).
     std::optional<double> sceneFrameOffset;
+    // The shot's start time when it is the character's own file (the character's clock,
+    // glint/graph/character_rig.hpp): one timeline for both. Unset: the shot's own rule.
+    std::optional<double> sceneStartTime;
     AssetAccess assets;                      // [--asset-path] more folders the shot's buffers may be in
 };
 
