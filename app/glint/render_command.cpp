@@ -232,7 +232,6 @@ RenderSetup prepareRender(const RenderArgs& a) {
         // One file for the character and the shot: one timeline (the character's earliest key).
         std::error_code ec;
         if (!a.sceneFrameOffset && rig.animated() && fs::equivalent(a.scene, r.meshPath, ec)) so.startTime = clock.startTime;
-        so.animation = a.animation;
         so.assets = assets;
         so.firstFrame = *std::min_element(frames.begin(), frames.end());
         so.lastFrame = *std::max_element(frames.begin(), frames.end());

@@ -2,7 +2,7 @@ find_package(benchmark CONFIG REQUIRED)
 # Google Benchmark programs: bench_*.cpp.
 file(GLOB GLINT_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 add_executable(glint_bench ${GLINT_BENCH_SOURCES})
-target_link_libraries(glint_bench PRIVATE Glint::core benchmark::benchmark PkgConfig::EPOXY)
+target_link_libraries(glint_bench PRIVATE Glint::core benchmark::benchmark PkgConfig::EPOXY assimp::assimp nlohmann_json::nlohmann_json)
 target_compile_definitions(glint_bench PRIVATE GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}")
 add_dependencies(glint_bench glint_resources)
 glint_set_warnings(glint_bench)

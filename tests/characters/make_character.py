@@ -94,9 +94,19 @@ body = skinned_mesh(
     material("Cloth", (0.3, 0.35, 0.6, 1.0)),
     lambda co: {"Hips": 1.0} if co.z < 1.2 else {"Spine": 1.0},
 )
+def sphere_with_nose():
+    """The face: a sphere with a small cone for a nose (so the head's turn shows)."""
+    bpy.ops.mesh.primitive_cone_add(vertices=8, radius1=0.018, depth=0.05, location=(0, -0.105, 1.63),
+                                    rotation=(math.radians(90.0), 0.0, 0.0))
+    nose = bpy.context.object
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=0.1, location=(0, 0, 1.65))
+    nose.select_set(True)
+    bpy.ops.object.join()
+
+
 face = skinned_mesh(
     "Face",
-    lambda: bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=0.1, location=(0, 0, 1.65)),
+    sphere_with_nose,
     material("Skin", (0.95, 0.8, 0.7, 1.0)),
     lambda co: {"Head": 1.0},
 )

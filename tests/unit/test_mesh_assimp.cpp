@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "glint/error.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
 #include "mesh_test_support.hpp"
 #include "test_support.hpp"
@@ -336,6 +337,12 @@ TEST(MeshAssimp, Pmx) {
     EXPECT_EQ(m.subMeshes[1].triangleCount, 1u);
     const Aabb box = boundingBox(m);
     EXPECT_NEAR(glm::length(box.size()), std::sqrt(2.0), 1e-5);
+    // As a character: the bone and its weights come through Assimp, the materials name the
+    // sub-meshes' hair (docs/characters.md).
+    const Character c = loadCharacter(file);
+    EXPECT_TRUE(c.isSkinned());
+    EXPECT_EQ(c.jointNames(), std::vector<std::string>{"root"});
+    EXPECT_EQ(c.mesh.subMeshes[0].material, "hair");
     // A truncated PMX is refused with the file named.
     const fs::path cut = dir / "cut.pmx";
     {

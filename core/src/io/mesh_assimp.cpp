@@ -366,7 +366,12 @@ struct Builder {
             return;
         }
         std::vector<std::vector<std::pair<float, std::uint16_t>>> per(count);
-        const std::uint16_t own = joint(nodeIndex, glm::dmat4(1.0), false);
+        // The mesh's own node, for vertices no bone moves (added to the palette when needed).
+        std::optional<std::uint16_t> ownJoint;
+        const auto own = [&] {
+            if (!ownJoint) ownJoint = joint(nodeIndex, glm::dmat4(1.0), false);
+            return *ownJoint;
+        };
         for (unsigned b = 0; b < mesh.mNumBones; ++b) {
             const aiBone* bone = mesh.mBones[b];
             if (bone == nullptr || bone->mNumWeights == 0) continue;
@@ -379,7 +384,7 @@ struct Builder {
             // there); a bone of another format without its node follows the mesh's node.
             if (found == byName.end())
                 out.mesh.warnings.push_back(bw + " names no node of the scene; its vertices follow the mesh's node");
-            const std::uint16_t j = found == byName.end() ? own : joint(found->second, offset, true);
+            const std::uint16_t j = found == byName.end() ? own() : joint(found->second, offset, true);
             for (unsigned k = 0; k < bone->mNumWeights; ++k) {
                 const aiVertexWeight& w = bone->mWeights[k];
                 if (w.mVertexId >= count)
@@ -411,7 +416,7 @@ struct Builder {
             if (!(sum > 0.0) || !std::isfinite(sum)) {
                 // No weight (FBX meshes skinned in part): the vertex follows the mesh's node.
                 ++unweighted;
-                vi.joints[0] = own;
+                vi.joints[0] = own();
                 vi.weights[0] = 1.0f;
             } else {
                 for (std::size_t k = 0; k < list.size(); ++k) {
