@@ -108,15 +108,18 @@ GLuint compile(const char* name, GLenum stage, const std::string& source) {
 
 }  // namespace
 
-GLuint buildProgram(const char* name, const std::string& vertex, const std::string& fragment) {
+GLuint buildProgram(const char* name, const std::string& vertex, const std::string& fragment,
+                    const std::vector<const char*>& feedback) {
     const GLuint vs = compile(name, GL_VERTEX_SHADER, vertex);
-    const GLuint fs = compile(name, GL_FRAGMENT_SHADER, fragment);
+    const GLuint fs = fragment.empty() ? 0 : compile(name, GL_FRAGMENT_SHADER, fragment);
     const GLuint p = glCreateProgram();
     glAttachShader(p, vs);
-    glAttachShader(p, fs);
+    if (fs) glAttachShader(p, fs);
+    if (!feedback.empty())
+        glTransformFeedbackVaryings(p, static_cast<GLsizei>(feedback.size()), feedback.data(), GL_INTERLEAVED_ATTRIBS);
     glLinkProgram(p);
     glDeleteShader(vs);
-    glDeleteShader(fs);
+    if (fs) glDeleteShader(fs);
     GLint ok = 0;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
@@ -360,7 +363,6 @@ struct ModelUniforms {
     LayerUniforms layers;
     GLint mvp, inflate, flat, flatColor, origin, gamma, lightType, light, lit, shadow, threshold, softness, base, hasTexture,
         baseTexture, highlight, lookup, environment, mapMode, view, shading, matcap, viewRotation, matcapColor;
-    GLint skinned, jointMatrices, morphDeltas, morphActive, morphCount;
 
     explicit ModelUniforms(GLuint p)
         : layers(p), mvp(uniform(p, "uMvp")), inflate(uniform(p, "uInflate")), flat(uniform(p, "uFlat")),
@@ -370,8 +372,14 @@ struct ModelUniforms {
           base(uniform(p, "uBase")), hasTexture(uniform(p, "uHasTexture")), baseTexture(uniform(p, "uBaseTexture")),
           highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")), environment(uniform(p, "uEnvironment")),
           mapMode(uniform(p, "uMapMode")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
-          matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")),
-          skinned(uniform(p, "uSkinned")), jointMatrices(uniform(p, "uJointMatrices")), morphDeltas(uniform(p, "uMorphDeltas")),
+          matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")) {}
+};
+
+// The skinning pass (core/src/render/skinning.glsl).
+struct SkinUniforms {
+    GLint jointMatrices, morphDeltas, morphActive, morphCount;
+    explicit SkinUniforms(GLuint p)
+        : jointMatrices(uniform(p, "uJointMatrices")), morphDeltas(uniform(p, "uMorphDeltas")),
           morphActive(uniform(p, "uMorphActive")), morphCount(uniform(p, "uMorphCount")) {}
 };
 
@@ -425,7 +433,7 @@ struct MaskSlot {
 // [SECTION] renderer
 
 struct Renderer::Impl {
-    GLuint cubeProgram = 0, modelProgram = 0, lineProgram = 0, encodeProgram = 0;
+    GLuint cubeProgram = 0, modelProgram = 0, lineProgram = 0, encodeProgram = 0, skinProgram = 0;
     GLuint emptyVao = 0;
     GLuint meshVao = 0, meshVbo = 0, meshEbo = 0;
     GLuint sphereVao = 0, sphereVbo = 0;
@@ -452,6 +460,7 @@ struct Renderer::Impl {
     Aabb drawnBounds;          // of the mesh as last drawn (posed), for the clip planes
     // Skinning (setMesh with a skin).
     GLuint skinVbo = 0, jointTexture = 0, morphTexture = 0, morphActiveTexture = 0;
+    GLuint skinnedVao = 0, skinnedVbo = 0;   // the skinning pass's output: position, normal per vertex
     bool skinned = false;
     std::size_t jointCount = 0, vertexCount = 0;
     int jointTextureRows = 0, morphActiveWidth = 0;
@@ -463,6 +472,7 @@ struct Renderer::Impl {
     // The programs' uniform locations (set right after each program is linked).
     std::optional<CubeUniforms> cubeLoc;
     std::optional<ModelUniforms> modelLoc;
+    std::optional<SkinUniforms> skinLoc;
     std::optional<LineUniforms> lineLoc;
     std::optional<EncodeUniforms> encodeLoc;
 
@@ -623,6 +633,25 @@ struct Renderer::Impl {
         glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, kStride, at(8 * sizeof(std::uint16_t)));
         glVertexAttribPointer(6, 4, GL_FLOAT, GL_FALSE, kStride, at(8 * sizeof(std::uint16_t) + 4 * sizeof(float)));
 
+        // The skinned vertices (the skinning pass writes them each frame) with the mesh's UVs
+        // and triangles: what the model program draws, as from a rigid mesh.
+        if (!skinnedVao) {
+            glGenVertexArrays(1, &skinnedVao);
+            glGenBuffers(1, &skinnedVbo);
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, skinnedVbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.positions.size() * 6 * sizeof(float)), nullptr, GL_DYNAMIC_COPY);
+        glBindVertexArray(skinnedVao);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, meshEbo);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), at(3 * sizeof(float)));
+        glBindBuffer(GL_ARRAY_BUFFER, meshVbo);
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 8 * sizeof(float), at(6 * sizeof(float)));
+        glBindVertexArray(meshVao);
+
         long long texels = 0;
         for (const MorphTarget& t : skin->morphs) {
             if (t.firstVertex + t.vertexCount > mesh.positions.size() || t.positionDeltas.size() != t.vertexCount ||
@@ -651,14 +680,15 @@ struct Renderer::Impl {
                      GL_FLOAT, deltas.data());
     }
 
-    // The frame's joint matrices and weighted morph targets for the model program (in use).
-    void bindDeformation(const ModelUniforms& u, const MeshDeformation* d) {
-        glUniform1i(u.skinned, d != nullptr ? 1 : 0);
+    // The skinning pass: the frame's joint matrices and weighted morph targets applied to
+    // every vertex once, by transform feedback into skinnedVbo (rasterization off), which
+    // the model program then draws like a rigid mesh (both the outline and the surface).
+    void skin(const MeshDeformation* d) {
+        const SkinUniforms& u = *skinLoc;
+        glUseProgram(skinProgram);
         glUniform1i(u.jointMatrices, kJointsUnit);
         glUniform1i(u.morphDeltas, kMorphDeltasUnit);
         glUniform1i(u.morphActive, kMorphActiveUnit);
-        glUniform1i(u.morphCount, 0);
-        if (d == nullptr) return;
         if (d->joints.size() != jointCount)
             throw InputError(Diagnostic{"", "deformation", "the frame has " + std::to_string(d->joints.size()) +
                                                                " joint matrices but the skin has " + std::to_string(jointCount)});
@@ -700,6 +730,15 @@ struct Renderer::Impl {
         glBindTexture(GL_TEXTURE_2D, morphTexture);
         glUniform1i(u.morphCount, count);
         glActiveTexture(GL_TEXTURE0);
+        glBindVertexArray(meshVao);
+        glEnable(GL_RASTERIZER_DISCARD);
+        glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, skinnedVbo);
+        glBeginTransformFeedback(GL_POINTS);
+        glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(vertexCount));
+        glEndTransformFeedback();
+        glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+        glDisable(GL_RASTERIZER_DISCARD);
+        glBindVertexArray(0);
     }
 
     CubeKey keyOf(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) const {
@@ -787,8 +826,9 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", std::string(text::kSkinningGlsl) + detail::kModelVertex,
-                                  highlight + detail::kModelFragment);
+    m.modelProgram = buildProgram("model", detail::kModelVertex, highlight + detail::kModelFragment);
+    m.skinProgram = buildProgram("skinning", std::string(text::kSkinningGlsl), "", {"tfPosition", "tfNormal"});
+    m.skinLoc.emplace(m.skinProgram);
     m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
     m.lineLoc.emplace(m.lineProgram);
@@ -886,6 +926,9 @@ Renderer::~Renderer() {
     glDeleteProgram(m.modelProgram);
     glDeleteProgram(m.lineProgram);
     glDeleteProgram(m.encodeProgram);
+    glDeleteProgram(m.skinProgram);
+    if (m.skinnedVao) glDeleteVertexArrays(1, &m.skinnedVao);
+    if (m.skinnedVbo) glDeleteBuffers(1, &m.skinnedVbo);
     glDeleteVertexArrays(1, &m.emptyVao);
     glDeleteVertexArrays(1, &m.tileVao);
     glDeleteBuffers(1, &m.tileVbo);
@@ -1113,6 +1156,7 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
     const glm::dmat4 view = viewMatrix(frame.camera);
     const glm::dmat4 mvp = projectionMatrix(frame.camera, aspect) * view;
 
+    if (m.hasMesh && deform) m.skin(&frame.deformation);   // before the model program's uniforms
     if (m.hasMesh) {
         const GLuint p = m.modelProgram;
         const ModelUniforms& u = *m.modelLoc;
@@ -1135,7 +1179,6 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         glUniform1f(u.threshold, static_cast<float>(toon.threshold));
         glUniform1f(u.softness, static_cast<float>(toon.softness));
         glUniform1i(u.lookup, cube ? 0 : 1);
-        m.bindDeformation(u, deform ? &frame.deformation : nullptr);
         glUniform1i(u.mapMode, blendCode(mapBlendMode(frame.sphere)));
         glUniform1i(u.view, static_cast<int>(settings.view));
         glUniform1i(u.shading, static_cast<int>(settings.shading));
@@ -1151,7 +1194,7 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         glBindTexture(GL_TEXTURE_2D, m.matcapTexture);
         glUniform1i(u.matcap, 3);
         glUniform1i(u.baseTexture, 2);
-        glBindVertexArray(m.meshVao);
+        glBindVertexArray(deform ? m.skinnedVao : m.meshVao);
 
         // Inverted hull: the mesh pushed out along its normals, only its back faces drawn.
         if (settings.outline && settings.outlineWidth > 0.0 && settings.view == DebugView::Final) {

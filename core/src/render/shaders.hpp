@@ -139,7 +139,8 @@ void main() {
 }
 )GLSL";
 
-// Needs kSkinningGlsl (skinVertex; core/src/render/skinning.glsl) before it.
+// A skinned mesh is drawn from the skinning pass's output (core/src/render/skinning.glsl)
+// through the same attributes.
 inline constexpr const char* kModelVertex = R"GLSL(
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
@@ -151,12 +152,10 @@ out vec3 vNormal;
 out vec2 vUv;
 
 void main() {
-    vec3 p, n;
-    skinVertex(aPos, aNormal, p, n);
-    vPos = p;
-    vNormal = n;
+    vPos = aPos;
+    vNormal = aNormal;
     vUv = aUv;
-    gl_Position = uMvp * vec4(p + n * uInflate, 1.0);
+    gl_Position = uMvp * vec4(aPos + aNormal * uInflate, 1.0);
 }
 )GLSL";
 

@@ -1,14 +1,17 @@
-// The model pass's vertex deformation: morph targets, then linear blend skinning
+// The skinning pass: morph targets, then linear blend skinning, once per vertex and frame
 // (glint/io/character.hpp has the formula; deformMesh in core/src/io/character.cpp is its
-// CPU reference and computes the same in double precision). Embedded by core/CMakeLists.txt
-// into the model vertex shader, ahead of its main().
+// CPU reference and computes the same in double precision). A vertex shader alone, drawn
+// as points with rasterization off; transform feedback writes tfPosition and tfNormal,
+// which the model pass draws like a rigid mesh's (the outline and the surface share one
+// skinning). Embedded by core/CMakeLists.txt (render/render_text.hpp).
 
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aNormal;
 layout(location = 3) in uvec4 aJoints0;    // palette indices, largest weight first
 layout(location = 4) in uvec4 aJoints1;
 layout(location = 5) in vec4 aWeights0;    // their weights (sum 1; 0 for unused slots)
 layout(location = 6) in vec4 aWeights1;
 
-uniform bool uSkinned;                 // false: the vertices as uploaded (a rigid mesh)
 uniform sampler2D uJointMatrices;      // RGBA32F: matrix i's columns in texels 4i .. 4i + 3
 uniform sampler2D uMorphDeltas;        // RGBA32F: per target and vertex, (dp, 0) then (dn, 0)
 uniform sampler2D uMorphActive;        // RGBA32F, one row: per target with a weight, 2 texels
@@ -34,12 +37,12 @@ mat3 normalTransform(mat3 a) {
     return determinant(a) < 0.0 ? -c : c;
 }
 
-void skinVertex(vec3 p, vec3 n, out vec3 sp, out vec3 sn) {
-    if (!uSkinned) {
-        sp = p;
-        sn = n;
-        return;
-    }
+out vec3 tfPosition;
+out vec3 tfNormal;
+
+void main() {
+    vec3 p = aPos;
+    vec3 n = aNormal;
     int v = gl_VertexID;
     for (int k = 0; k < uMorphCount; ++k) {
         vec4 target = texelFetch(uMorphActive, ivec2(2 * k, 0), 0);   // (first texel, first vertex, count, weight)
@@ -55,8 +58,9 @@ void skinVertex(vec3 p, vec3 n, out vec3 sp, out vec3 sn) {
         if (w == 0.0) break;
         m += w * jointMatrix(i < 4 ? aJoints0[i] : aJoints1[i - 4]);
     }
-    sp = (m * vec4(p, 1.0)).xyz;
+    tfPosition = (m * vec4(p, 1.0)).xyz;
     vec3 q = normalTransform(mat3(m)) * n;
     float len = length(q);
-    sn = len > 0.0 ? q / len : n;
+    tfNormal = len > 0.0 ? q / len : n;
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
