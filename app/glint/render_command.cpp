@@ -344,6 +344,8 @@ int runRender(const RenderArgs& a) {
     if (setup.background) settings.background = *setup.background;
     settings.guideSphere = a.guideSphere;
     settings.highlightSubMeshes = setup.highlight;
+    // A character's guide sphere is drawn around its hair, not its whole body.
+    if (!setup.highlight.empty() || setup.rig->headNode()) settings.guideSphereRadius = setup.rig->hairRadius();
 
     const auto start = std::chrono::steady_clock::now();
     std::size_t done = 0, skipped = 0;

@@ -212,6 +212,7 @@ int run(int argc, char** argv) {
     p.ctx.defaultOrigin = rig->defaultOrigin();
     if (rig->headNode()) p.ctx.modelFrame = rig;
     p.settings.highlightSubMeshes = rig->hair();
+    if (!rig->hair().empty() || rig->headNode()) p.settings.guideSphereRadius = rig->hairRadius();
     glint::FrameRange range = p.doc.frameRange();
     // A preset without a range of its own plays the character's animation through.
     if (!p.doc.explicitFrameRange() && rig->animated())

@@ -3,7 +3,7 @@
 # together, hence the shared RESOURCE_LOCK.
 find_program(GLINT_XVFB_RUN xvfb-run)
 set(GLINT_GUI_TEST_SOURCES)
-foreach(_area IN ITEMS uv_canvas inspector files export preview usability custom_node_type walkthrough_operations)
+foreach(_area IN ITEMS uv_canvas inspector files export preview usability custom_node_type walkthrough_operations character)
   list(APPEND GLINT_GUI_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_${_area}.cpp")
 endforeach()
 set(GLINT_GUI_ENV

@@ -1,6 +1,8 @@
 // Glint Studio's main window (glint/ui/main_window.hpp).
 #include "glint/ui/main_window.hpp"
 
+#include <cmath>
+
 #include <filesystem>
 
 #include <signal.h>
@@ -47,12 +49,15 @@
 
 #include "glint/error.hpp"
 #include "glint/graph/preset.hpp"
+#include "glint/graph/character_rig.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
 #include "glint/ui/animation/animation_panels.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
 #include "glint/ui/dialogs/engine_export_dialog.hpp"
 #include "glint/ui/dialogs/export_dialog.hpp"
+#include "glint/ui/inspector/character_panel.hpp"
 #include "glint/ui/inspector/inspector.hpp"
 #include "glint/ui/preview/preview_widget.hpp"
 #include "glint/ui/canvas/uv_canvas.hpp"
@@ -166,6 +171,8 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     makeDock(inspector_, tr("Inspector"), QStringLiteral("inspectorDock"), Qt::RightDockWidgetArea);
     historyDock_ = makeDock(history_, tr("History"), QStringLiteral("historyDock"), Qt::RightDockWidgetArea);
     historyDock_->hide();
+    characterPanel_ = new CharacterPanel(session_, this);
+    makeDock(characterPanel_, tr("Character"), QStringLiteral("characterDock"), Qt::RightDockWidgetArea);
 
     frameTime_ = new QLabel(tr("—"), this);
     frameTime_->setObjectName(QStringLiteral("frameTime"));
@@ -296,6 +303,14 @@ void MainWindow::buildMenus() {
                                                           tr("Meshes (%1);;All files (*)").arg(patterns.join(QLatin1Char(' '))));
         if (!path.isEmpty()) importMesh(path);
     });
+    fileMenu_->addAction(tr("Open &Character…"), this, [this] {
+        QStringList patterns;
+        for (const std::string& e : supportedMeshExtensions()) patterns << QStringLiteral("*") + QString::fromStdString(e);
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open character"), QString(),
+                                                          tr("Characters (*.glb *.gltf *.vrm *.fbx *.pmx *.dae);;Meshes (%1);;All files (*)")
+                                                              .arg(patterns.join(QLatin1Char(' '))));
+        if (!path.isEmpty()) openCharacter(path);
+    });
     fileMenu_->addAction(tr("&Export…"), QKeySequence(QStringLiteral("Ctrl+E")), this, [this] { showExportDialog(); });
     fileMenu_->addAction(tr("Export to E&ngine…"), this, [this] { showEngineExportDialog(); });
     fileMenu_->addSeparator();
@@ -418,7 +433,7 @@ bool MainWindow::openFile(const QString& path) {
 bool MainWindow::openPreset(const QString& path) {
     const QString name = QFileInfo(path).fileName();
     Document doc;
-    std::optional<MeshData> mesh;
+    std::shared_ptr<const Character> mesh;
     QString meshPath;
     try {
         doc = loadPreset(path.toStdString());
@@ -430,7 +445,7 @@ bool MainWindow::openPreset(const QString& path) {
     if (doc.mesh) {
         const fs::path mp = resolveMeshPath(doc, path.toStdString());
         try {
-            mesh = loadMesh(mp);
+            mesh = std::make_shared<const Character>(loadCharacter(mp));
             meshPath = QString::fromStdString(mp.string());
         } catch (const std::exception& e) {
             // The preset is fine; the mesh it names isn't there: open it on the mesh on show.
@@ -443,7 +458,7 @@ bool MainWindow::openPreset(const QString& path) {
     const bool namesMesh = doc.mesh.has_value();
     session_->reset(std::move(doc), QFileInfo(path).absoluteFilePath());
     // A preset without a mesh keeps the mesh on show.
-    if (namesMesh && mesh) session_->setMesh(std::move(mesh), meshPath);
+    if (namesMesh && mesh) showMesh(std::move(mesh), meshPath);
     if (!meshProblem.isEmpty()) showError(tr("Mesh not found"), meshProblem);
     const auto layers = highlightLayers(session_->document());
     session_->setCurrentNode(layers.empty() ? QString() : QString::fromStdString(layers.front()));
@@ -481,10 +496,54 @@ void MainWindow::syncMeshWithDocument() {
     const QString wanted = QFileInfo(QString::fromStdString(p.string())).absoluteFilePath();
     if (wanted == QFileInfo(session_->meshPath()).absoluteFilePath() || !QFileInfo::exists(wanted)) return;
     try {
-        session_->setMesh(loadMesh(wanted.toStdString()), wanted);
+        showMesh(std::make_shared<const Character>(loadCharacter(wanted.toStdString())), wanted);
     } catch (const std::exception& e) {
         statusBar()->showMessage(tr("The document's mesh %1 could not be loaded: %2").arg(wanted, QString::fromUtf8(e.what())), 8000);
     }
+}
+
+// A file that moves (skinned, animated, or a VRM with its humanoid) is shown as a
+// character, posed at every frame (docs/characters.md); others as a plain mesh.
+void MainWindow::showMesh(std::shared_ptr<const Character> c, const QString& path) {
+    const bool moves = c->isSkinned() || animationSpan(*c).animated || c->vrm.has_value() || !c->skin.morphs.empty();
+    if (moves) session_->setCharacter(std::move(c), path);
+    else session_->setMesh(c->mesh, path);
+}
+
+bool MainWindow::openCharacter(const QString& path) {
+    std::shared_ptr<const Character> c;
+    try {
+        c = std::make_shared<const Character>(loadCharacter(path.toStdString()));
+    } catch (const std::exception& e) {
+        showError(tr("Can't open %1").arg(QFileInfo(path).fileName()),
+                  tr("%1 was not opened as a character:\n\n%2").arg(path, formatProblems(e)));
+        return false;
+    }
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    const AnimationSpan span = animationSpan(*c);
+    session_->setCharacter(c, absolute);
+    // The document names the file, and a document without a frame range of its own gets
+    // the character's keyed frames, so the timeline plays its animation.
+    try {
+        session_->edit(tr("Open character"), [&](Document& d) {
+            d.mesh = meshPathFor(absolute, session_->filePath());
+            if (span.animated && !d.explicitFrameRange() && !d.isAnimated()) {
+                const ShotClock clock = characterClock(*c, d, std::nullopt);
+                const int first = d.frameRange().start;
+                const int last = std::max(first, static_cast<int>(std::ceil(clock.frameAt(span.end) - 1e-6)));
+                d.setFrameRange(FrameRange{first, last});
+            }
+        });
+    } catch (const InputError& e) {
+        statusBar()->showMessage(QString::fromStdString(e.diagnostics().front().format()), 8000);
+    }
+    std::string said;
+    if (const CharacterRig* rig = session_->rig())
+        for (const std::string& line : rig->choices()) said += (said.empty() ? "" : "; ") + line;
+    statusBar()->showMessage(tr("Opened the character %1%2").arg(QFileInfo(path).fileName(),
+                                                                  said.empty() ? QString() : QStringLiteral(": ") + QString::fromStdString(said)),
+                             10000);
+    return true;
 }
 
 bool MainWindow::importMesh(const QString& path, std::optional<QString> subMesh) {

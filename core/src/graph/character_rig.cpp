@@ -250,6 +250,7 @@ CharacterRig::CharacterRig(std::shared_ptr<const Character> character, const Rig
         }
     }
     const glm::dvec3 centre = box.empty() ? glm::dvec3(0.0) : box.centre();
+    hairRadius_ = box.empty() ? 0.0 : 0.5 * glm::length(box.size());
     if (head_) {
         const glm::dmat4 headRest = restPose(c).world[*head_];
         const glm::dvec3 inHead = glm::dvec3(glm::inverse(headRest) * glm::dvec4(centre, 1.0));

@@ -97,6 +97,7 @@ void DocumentSession::restore(const Document& doc) {
 }
 
 void DocumentSession::announce(const DocumentChange& change) {
+    updateRig();
     emit documentEdited(change);
     emit documentChanged();
 }
@@ -125,11 +126,63 @@ void DocumentSession::setFilePath(const QString& path) {
 void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path) {
     mesh_ = std::move(mesh);
     meshPath_ = path;
+    character_.reset();
+    rig_.reset();
+    rigProblem_.clear();
+    rigKey_.clear();
     highlightSubMesh_.reset();
     updateMeshCentre();
     touch();
     emit meshChanged();
     announce(DocumentChange::contextOnly());   // the default O may have moved
+}
+
+void DocumentSession::setCharacter(std::shared_ptr<const Character> character, const QString& path) {
+    mesh_ = character->mesh;
+    meshPath_ = path;
+    character_ = std::move(character);
+    highlightSubMesh_.reset();
+    rigKey_.clear();
+    updateRig();
+    touch();
+    emit meshChanged();
+    announce(DocumentChange::contextOnly());
+}
+
+// The rig from the document's scene.head / front / hair and timing, made again only when
+// one of them (or the character) changed: making it poses the character once.
+void DocumentSession::updateRig() {
+    if (!character_) return;
+    const Scene& sc = document_.scene;
+    const std::string key = sc.head.value_or("\x01") + '\n' + (sc.front ? std::string(frontAxisName(*sc.front)) : "") + '\n' +
+                            sc.hair.value_or("\x01") + '\n' + std::to_string(document_.fps()) + '\n' +
+                            std::to_string(document_.frameRange().start) + '\n' +
+                            (highlightSubMesh_ ? std::to_string(*highlightSubMesh_) : std::string("-"));
+    if (rig_ && key == rigKey_) return;
+    rigKey_ = key;
+    RigOptions cli;
+    if (highlightSubMesh_) cli.subMesh = character_->mesh.subMeshes[*highlightSubMesh_].name;
+    const RigOptions options = rigOptions(document_, cli);
+    const ShotClock clock = characterClock(*character_, document_, std::nullopt, options.animation);
+    rigProblem_.clear();
+    try {
+        rig_ = std::make_shared<const CharacterRig>(character_, options, clock);
+    } catch (const InputError& e) {
+        // A head or hair the character lacks (typed in the preset): shown, and the automatic
+        // choices are used meanwhile.
+        rigProblem_ = QString::fromUtf8(e.what());
+        rig_ = std::make_shared<const CharacterRig>(character_, RigOptions{}, clock);
+    }
+    meshCentre_ = rig_->defaultOrigin();
+}
+
+bool DocumentSession::drawsDeformed() const {
+    return rig_ && character_ && !character_->skin.empty() && (rig_->headNode() || rig_->animated());
+}
+
+MeshDeformation DocumentSession::deformationNow(const Evaluated& evaluated) const {
+    if (!drawsDeformed()) return {};
+    return rig_->deformationAt(evaluated.frame, evaluated.sceneState.model);
 }
 
 void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
@@ -146,6 +199,11 @@ void DocumentSession::setHighlightSubMesh(std::optional<std::size_t> index) {
 void DocumentSession::updateMeshCentre() {
     meshCentre_.reset();
     if (!mesh_) return;
+    if (rig_) {   // a character: O from its hair, in the head's frame when it has one
+        rigKey_.clear();
+        updateRig();
+        return;
+    }
     const Aabb box = highlightSubMesh_ ? boundingBox(*mesh_, *highlightSubMesh_) : boundingBox(*mesh_);
     if (!box.empty()) meshCentre_ = box.centre();
 }
@@ -165,6 +223,7 @@ bool DocumentSession::savedFileIsAsShown() const {
 EvalContext DocumentSession::evalContext() const {
     EvalContext ctx;
     ctx.defaultOrigin = meshCentre_;
+    if (rig_ && rig_->headNode()) ctx.modelFrame = rig_;
     ctx.file = filePath_.toStdString();
     ctx.frame = currentFrame_;
     return ctx;

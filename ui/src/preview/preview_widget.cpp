@@ -345,7 +345,9 @@ void PreviewWidget::paintGL() {
         meshDirty_ = false;
         if (const MeshData* mesh = session_->mesh()) {
             try {
-                renderer_->setMesh(*mesh);
+                // A character moving at this frame is skinned by the renderer (docs/characters.md).
+                const Character* c = session_->character();
+                renderer_->setMesh(*mesh, c && !c->skin.empty() ? &c->skin : nullptr);
                 for (const std::string& w : renderer_->warnings()) emit statusMessage(QString::fromStdString(w));
             } catch (const std::exception& e) {
                 emit statusMessage(tr("The preview can't show the mesh: %1").arg(QString::fromUtf8(e.what())));
@@ -373,8 +375,13 @@ void PreviewWidget::paintGL() {
         const Evaluated& ev = *evaluated;
         render::FrameInputs in = render::frameInputs(ev, orbit_.fovY);
         in.camera = viewCamera();
+        in.deformation = session_->deformationNow(ev);
         render::RenderSettings s = settings_;
         s.highlightSubMesh = session_->highlightSubMesh();
+        if (const CharacterRig* rig = session_->rig()) {
+            s.highlightSubMeshes = rig->hair();
+            if (s.guideSphereRadius <= 0.0) s.guideSphereRadius = rig->hairRadius();   // around the hair, not the body
+        }
         // While a drag is in progress: the direct lookup on masks at the UV canvas's
         // resolution (the canvas has rasterized them already, into the same store); the
         // full frame follows when the drag settles.

@@ -97,6 +97,8 @@ public:
     // everything), taken into the head's frame at that pose (then by F^-1) so that it rides
     // the head; that world centre without a head.
     glm::dvec3 defaultOrigin() const { return origin_; }
+    // Half the diagonal of that box: the size of a guide sphere drawn around the hair.
+    double hairRadius() const { return hairRadius_; }
 
     // The head's world transform times F at frame `frame` (identity without a head).
     glm::dmat4 modelAt(double frame) const override;
@@ -125,6 +127,7 @@ private:
     std::vector<std::size_t> hair_;
     std::string hairChoice_;
     glm::dvec3 origin_{0.0};
+    double hairRadius_ = 0.0;
     std::vector<std::string> choices_;
 };
 

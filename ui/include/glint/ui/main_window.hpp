@@ -4,6 +4,7 @@
 // the status bar, files (new, open, recent, save, save as, import mesh, drag and drop),
 // autosave with crash recovery, and the export dialog. docs/studio.md is the user guide.
 
+#include <memory>
 #include <optional>
 
 #include <QMainWindow>
@@ -17,8 +18,13 @@ class QTimer;
 class QUndoView;
 class QUrl;
 
+namespace glint {
+struct Character;
+}
+
 namespace glint::ui {
 
+class CharacterPanel;
 class DocumentSession;
 class ExportDialog;
 class EngineExportDialog;
@@ -62,6 +68,9 @@ public:
     // Imports a mesh; with several sub-meshes, `subMesh` picks the hair (absent: ask;
     // empty string: all of them).
     bool importMesh(const QString& path, std::optional<QString> subMesh = std::nullopt);
+    // File ▸ Open Character…: a skinned, animated GLB/VRM/FBX/PMX on show, named by the
+    // document, its keyed frames on the timeline (docs/characters.md).
+    bool openCharacter(const QString& path);
     bool loadSample();                       // the bundled hair with its angel-ring preset
     // What a drop of files does: meshes are imported, presets opened. False if none was.
     bool openDropped(const QList<QUrl>& urls);
@@ -110,6 +119,8 @@ private:
     void buildMenus();
     // Loads the mesh the document names when it differs from the one on show.
     void syncMeshWithDocument();
+    void showMesh(std::shared_ptr<const Character> character, const QString& path);
+    CharacterPanel* characterPanel_ = nullptr;
     void showError(const QString& title, const QString& text);
     void addRecent(const QString& path);
     void refreshRecentMenu();

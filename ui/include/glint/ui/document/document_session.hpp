@@ -33,6 +33,8 @@
 #include "glint/graph/document.hpp"
 #include "glint/graph/document_diff.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/character_rig.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
 
 namespace glint::ui {
@@ -66,6 +68,19 @@ public:
     const MeshData* mesh() const { return mesh_ ? &*mesh_ : nullptr; }
     QString meshPath() const { return meshPath_; }
     void setMesh(std::optional<MeshData> mesh, const QString& path);
+    // A character (docs/characters.md): its mesh is the mesh on show, skinned and posed at
+    // the current frame; its rig (head, front, hair from the document's scene.head / front /
+    // hair, else the automatic choices) gives the model frame and O. setMesh drops it.
+    void setCharacter(std::shared_ptr<const Character> character, const QString& path);
+    const Character* character() const { return character_.get(); }
+    const CharacterRig* rig() const { return rig_.get(); }
+    // Why the document's head or hair could not be used (the rig then uses the automatic
+    // choices); empty when they could.
+    const QString& rigProblem() const { return rigProblem_; }
+    // The character's joint matrices and morph weights at the current frame, in the model
+    // frame of `evaluated` (empty without a character that moves).
+    MeshDeformation deformationNow(const Evaluated& evaluated) const;
+    bool drawsDeformed() const;
     // The sub-mesh the highlight applies to (absent: all); its bounding-box centre is the
     // default guide-sphere centre.
     std::optional<std::size_t> highlightSubMesh() const { return highlightSubMesh_; }
@@ -193,6 +208,11 @@ private:
     QUndoStack undo_;
     QString filePath_;
     std::optional<MeshData> mesh_;
+    std::shared_ptr<const Character> character_;
+    std::shared_ptr<const CharacterRig> rig_;
+    QString rigProblem_;
+    std::string rigKey_;   // the document's values the rig was made from
+    void updateRig();
     QString meshPath_;
     std::optional<std::size_t> highlightSubMesh_;
     std::optional<glm::dvec3> meshCentre_;   // of the mesh or the highlight sub-mesh
