@@ -21,6 +21,7 @@
 #include "bake_setup.hpp"
 #include "farm_manifest.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "glint/graph/bake_job.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/layout.hpp"
@@ -56,59 +57,6 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath, const As
 }
 
 // [SECTION] sequences
-
-enum class ProgressMode { Text, Json, None };
-
-// Progress on stderr: a line per frame ("frame 1003 (3/10) 0.41 s, ETA 3 s"), or one
-// JSON object per line with --progress json.
-class Progress {
-public:
-    Progress(ProgressMode mode, std::size_t count) : mode_(mode), count_(count), start_(Clock::now()) {}
-
-    void skipped(int frame) {
-        const std::lock_guard lock(mutex_);
-        ++skipped_;
-        if (mode_ == ProgressMode::Json)
-            std::cerr << nlohmann::json{{"event", "skip"}, {"frame", frame}, {"reason", "complete"}}.dump() << std::endl;
-        else if (mode_ == ProgressMode::Text)
-            std::cerr << "frame " << frame << ": already complete, skipped (--resume)" << std::endl;
-    }
-
-    void frame(int frame, const std::vector<std::string>& files, double seconds) {
-        const std::lock_guard lock(mutex_);
-        ++done_;
-        const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-        const std::size_t finished = done_ + skipped_;
-        const double eta = done_ > 0 ? elapsed / static_cast<double>(done_) * static_cast<double>(count_ - finished) : 0.0;
-        if (mode_ == ProgressMode::Json) {
-            std::cerr << nlohmann::json{{"event", "frame"}, {"frame", frame}, {"index", finished}, {"count", count_},
-                                        {"files", files}, {"seconds", seconds}, {"eta_s", eta}}
-                             .dump()
-                      << std::endl;
-        } else if (mode_ == ProgressMode::Text) {
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "frame %d (%zu/%zu) %.2f s, ETA %.0f s", frame, finished, count_, seconds, eta);
-            std::cerr << buf << std::endl;
-        }
-    }
-
-    void done() {
-        const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-        if (mode_ == ProgressMode::Json)
-            std::cerr << nlohmann::json{{"event", "done"}, {"frames", done_}, {"skipped", skipped_}, {"seconds", elapsed}}.dump()
-                      << std::endl;
-        else if (mode_ == ProgressMode::Text && count_ > 1)
-            std::cerr << "baked " << done_ << " frame" << (done_ == 1 ? "" : "s") << " (" << skipped_ << " skipped) in "
-                      << elapsed << " s" << std::endl;
-    }
-
-private:
-    using Clock = std::chrono::steady_clock;
-    ProgressMode mode_;
-    std::size_t count_, done_ = 0, skipped_ = 0;
-    Clock::time_point start_;
-    std::mutex mutex_;
-};
 
 }  // namespace
 
@@ -150,7 +98,7 @@ void addBakeCommand(CLI::App& app, BakeArgs& a) {
     c->add_option("--frame", a.frame, "One frame to bake (same as --frames F)")->excludes("--frames");
     addBakeOptions(c, a);
     c->add_flag("--resume", a.resume, "Skip frames whose files all exist (and clear temporaries of killed runs)");
-    c->add_option("--progress", a.progress, "text (default), json (one object per line) or none; on stderr");
+    c->add_option("--progress", a.progress, kProgressHelp);
     c->add_flag("-q,--quiet", a.quiet, "Print no file list and no progress (warnings still go to stderr)");
     c->add_option("--manifest", a.manifest,
                   "When every frame is done, write a JSON manifest: preset hash, Glint version, options, frames and "
@@ -213,17 +161,14 @@ int runBake(const BakeArgs& a) {
     // From the start: a SIGINT/SIGTERM while the preset, the mesh or the shot loads or the
     // frames are checked stops the bake before its first image, with the documented exit 1.
     const StopSignals signals;
-    ProgressMode progressMode = ProgressMode::Text;
-    if (a.progress == "json") progressMode = ProgressMode::Json;
-    else if (a.progress == "none" || a.quiet) progressMode = ProgressMode::None;
-    else if (a.progress != "text") throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
+    const ProgressMode progressMode = progressModeFor(a.progress, a.quiet);
     if (!a.manifest.empty()) checkManifestPath(a.manifest, "--manifest");
 
     const BakeSetup setup = prepareBake(a);
     const PreparedBakeJob& prepared = setup.prepared;
     printWarnings(prepared.warnings);
 
-    Progress progress(progressMode, prepared.frames.size());
+    ProgressReporter progress(progressMode, "baked", prepared.frames.size(), a.out, listFilesFor(progressMode, a.quiet));
     const BakeJobResult result = runBakeJob(
         setup.doc, setup.ctx, prepared,
         [&](const BakeJobProgress& p) {
@@ -232,11 +177,7 @@ int runBake(const BakeArgs& a) {
                 return;
             }
             for (const std::string& why : p.redone)
-                std::cerr << "glint: " << why << "; frame " << p.frame << " baked again (--resume)" << std::endl;
-            if (!a.quiet) {
-                for (const std::string& f : p.files) std::cout << f << "\n";
-                std::cout.flush();
-            }
+                progress.note("glint: " + why + "; frame " + std::to_string(p.frame) + " baked again (--resume)");
             progress.frame(p.frame, p.files, p.seconds);
         },
         &gStopRequested);

@@ -32,7 +32,7 @@ struct BakeArgs {
     std::string frames;     // OIIO-style range: 1-240, 1-240x2, 1,5,10-20
     std::string layout;     // faces | exr-cube | hcross | vcross | row | latlong
     bool resume = false;    // skip frames whose files all exist
-    std::string progress = "text";   // text | json | none
+    std::string progress = "auto";   // auto | line | text | json | none (progress.hpp)
     std::string scene;      // glTF/GLB with the shot's camera, light and head node
     std::string sceneCamera, sceneLight, sceneNode;
     std::optional<double> sceneFrameOffset;   // file time t is frame t * fps + offset
@@ -76,7 +76,7 @@ struct RenderArgs {
     bool noOutline = false;
     bool guideSphere = false;
     bool resume = false;
-    std::string progress = "text";
+    std::string progress = "auto";
     bool quiet = false;
     std::string manifest;   // write a manifest (docs/farm.md) when every frame is done
 };

@@ -16,6 +16,7 @@
 #include "cli_support.hpp"
 #include "cli_warnings.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "farm_manifest.hpp"
 #include "render_setup.hpp"
 #include "glint/bake/frame_range.hpp"
@@ -110,7 +111,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& a) {
     c->add_option("--frame", a.frame, "One frame (same as --frames F)")->excludes("--frames");
     addRenderOptions(c, a);
     c->add_flag("--resume", a.resume, "Skip frames whose file exists and decodes whole (and clear temporaries of killed runs)");
-    c->add_option("--progress", a.progress, "text (default), json or none; on stderr");
+    c->add_option("--progress", a.progress, kProgressHelp);
     c->add_flag("-q,--quiet", a.quiet, "Print nothing on success");
     c->add_option("--manifest", a.manifest,
                   "When every frame is done, write a JSON manifest: preset hash, Glint version, options, frames and "
@@ -130,8 +131,7 @@ RenderSetup prepareRender(const RenderArgs& a) {
     if (!view) throw usage("--view", "unknown view '" + a.view + "' (known: final, highlight, diffuse, normals, pseudonormals, blended)");
     r.lookup = *lookup;
     r.view = *view;
-    if (a.progress != "text" && a.progress != "json" && a.progress != "none")
-        throw usage("--progress", "unknown progress mode '" + a.progress + "' (known: text, json, none)");
+    (void)progressModeFor(a.progress, a.quiet);   // a bad --progress is a usage error before anything is read
     if (a.turntable && (!a.orbit.empty() || !a.camera.empty()))
         throw usage("--turntable", "--turntable moves the camera itself: leave out --orbit and --camera");
     if (!a.turntableFrames.empty() && !a.turntable) throw usage("--turntable-frames", "needs --turntable");
@@ -298,8 +298,8 @@ int runRender(const RenderArgs& a) {
     settings.guideSphere = a.guideSphere;
     settings.highlightSubMesh = setup.subMesh;
 
-    const auto start = std::chrono::steady_clock::now();
-    std::size_t done = 0, skipped = 0;
+    const ProgressMode progressMode = progressModeFor(a.progress, a.quiet);
+    ProgressReporter progress(progressMode, "rendered", frames.size(), a.out, listFilesFor(progressMode, a.quiet));
     for (std::size_t i = 0; i < frames.size(); ++i) {
         if (gStopRequested.load())
             throw Interrupted("interrupted: finished frames are in place; rerun with --resume to complete the render");
@@ -308,10 +308,10 @@ int runRender(const RenderArgs& a) {
             // Kept only when it decodes whole, at this size, as this frame; else rendered again.
             const std::string why = imageFileProblem(file, width, height, {{"glint:frame", std::to_string(frames[i])}});
             if (why.empty()) {
-                ++skipped;
+                progress.skipped(frames[i]);
                 continue;
             }
-            if (!a.quiet) std::cerr << "glint: " << file << ": " << why << "; rendering it again" << std::endl;
+            if (!a.quiet) progress.note("glint: " + file + ": " + why + "; rendering it again");
         }
         const auto t0 = std::chrono::steady_clock::now();
         renderer.render(inputs[i], settings, target.target());
@@ -320,28 +320,15 @@ int runRender(const RenderArgs& a) {
                           {{"glint:frame", std::to_string(frames[i])}, {"glint:preset", doc.name},
                            {"glint:view", std::string(render::debugViewName(setup.view))},
                            {"glint:lookup", std::string(render::lookupName(setup.lookup))}});
-        ++done;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (!a.quiet) std::cout << file << std::endl;
-        if (a.progress == "json" && !a.quiet)
-            std::cerr << nlohmann::json{{"event", "frame"}, {"frame", frames[i]}, {"index", i + 1}, {"count", frames.size()},
-                                        {"files", {file}}, {"seconds", seconds}}
-                             .dump()
-                      << std::endl;
-        else if (a.progress == "text" && !a.quiet && frames.size() > 1)
-            std::cerr << "frame " << frames[i] << " (" << i + 1 << "/" << frames.size() << ") " << seconds << " s" << std::endl;
+        progress.frame(frames[i], {file}, seconds);
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!a.quiet && a.progress == "text" && frames.size() > 1)
-        std::cerr << "rendered " << done << " frames (" << skipped << " skipped) in " << elapsed << " s on "
-                  << render::Renderer::contextDescription() << std::endl;
     if (!a.manifest.empty()) {
         std::vector<ManifestEntry> entries;
         for (std::size_t i = 0; i < frames.size(); ++i) entries.push_back({frames[i], setup.files[i]});
         writeManifest(a.manifest, a.preset, renderOptionsJson(a), frames, entries);
     }
-    if (!a.quiet && a.progress == "json")
-        std::cerr << nlohmann::json{{"event", "done"}, {"frames", done}, {"skipped", skipped}, {"seconds", elapsed}}.dump() << std::endl;
+    progress.done(" on " + render::Renderer::contextDescription());
     return kExitOk;
 }
 

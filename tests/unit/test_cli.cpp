@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 #include <fstream>
 #include <map>
 #include <string>
@@ -350,6 +351,45 @@ TEST(CliSequence, EveryLayoutHasItsSizeAndEnvmapAttribute) {
     }
     const std::string cube = readBytes(dir / "exr-cube.0007.exr");
     EXPECT_NE(cube.find("envmap"), std::string::npos);
+}
+
+// On a terminal: one line redrawn in place (carriage returns, no newline until the end),
+// no file list, and a summary that says how many frames and files, where, and how fast.
+TEST(CliSequence, ProgressOnATerminalIsOneLineUpdatedInPlace) {
+    const fs::path dir = test::scratchDir("cli_progress_tty");
+    const CliRun r = test::runOnTerminal(std::string(GLINT_CLI_PATH) + " bake " + animated() +
+                                         " --frames 1-6 --size 8 --threads 1 --out " + (dir / "{face}.####.png").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;   // the summary alone
+    EXPECT_NE(r.output.find('\r'), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find(".0003.png\r\n"), std::string::npos) << "no file list on a terminal:\n" << r.output;
+    EXPECT_NE(r.output.find("baked 6/6 frames (100%)"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(frames/s|s a frame)"))) << r.output;
+    const std::regex summary(R"(baked 6 frames \(36 files\) to \S+\{face\}\.####\.png in [0-9]+\.[0-9]{2} s)");
+    EXPECT_TRUE(std::regex_search(r.output, summary)) << r.output;
+    for (int f = 1; f <= 6; ++f) EXPECT_TRUE(fs::exists(dir / ("px.000" + std::to_string(f) + ".png")));
+}
+
+// Not a terminal (a log, a pipe): the files one per line on stdout and a line per frame
+// on stderr, with its time in two decimals and the time left.
+TEST(CliSequence, ProgressTextListsTheFilesWhenNotATerminal) {
+    const fs::path dir = test::scratchDir("cli_progress_text");
+    const std::string out = (dir / "{face}.####.png").string();
+    const std::string base = std::string(GLINT_CLI_PATH) + " bake " + animated() + " --frames 1-3 --size 8 --out " + out;
+    const CliRun files = test::runCommand("{ " + base + " 2>/dev/null; }");
+    ASSERT_EQ(files.code, 0) << files.output;
+    EXPECT_EQ(std::count(files.output.begin(), files.output.end(), '\n'), 18) << files.output;   // 3 frames x 6 faces
+    EXPECT_NE(files.output.find((dir / "nz.0002.png").string() + "\n"), std::string::npos) << files.output;
+    const CliRun lines = test::runCommand("{ " + base + " 2>&1 >/dev/null; }");
+    ASSERT_EQ(lines.code, 0) << lines.output;
+    EXPECT_TRUE(std::regex_search(lines.output, std::regex(R"(frame [1-3] \(2/3\) [0-9]+\.[0-9]{2} s, [0-9]+\.[0-9]{2} s left\n)")))
+        << lines.output;
+    EXPECT_TRUE(std::regex_search(lines.output, std::regex(R"(baked 3 frames \(18 files\) in [0-9]+\.[0-9]{2} s)"))) << lines.output;
+    EXPECT_EQ(lines.output.find('\r'), std::string::npos) << lines.output;
+    // --progress line asks for the in-place line even in a log; stdout still lists the files.
+    const CliRun forced = test::runCommand("{ " + base + " --progress line 2>&1 >/dev/null; }");
+    EXPECT_NE(forced.output.find('\r'), std::string::npos) << forced.output;
+    EXPECT_EQ(runGlint("bake " + animated() + " --progress loud --size 8 --out " + out).code, 2);
 }
 
 TEST(CliSequence, ProgressJsonIsOneObjectPerLine) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <fstream>
 #include <random>
 #include <vector>
@@ -49,6 +50,10 @@ TEST(RenderCli, TurntableKeepsTheRingFacingTheCamera) {
     const auto r = runGlint("render " + angelRing() + " --size 160x120 --cube-size 128 --frames 1-4 --turntable --out " +
                             (dir / "tt.####.png").string());
     ASSERT_EQ(r.code, 0) << r.output;
+    // Not a terminal: a line per frame, its time in two decimals (not 0.0851694 s).
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\nframe 3 \(3/4\) [0-9]+\.[0-9]{2} s, [0-9.:]+ s? ?left\n)")))
+        << r.output;
+    EXPECT_FALSE(std::regex_search(r.output, std::regex(R"([0-9]\.[0-9]{4,} s)"))) << r.output;
     std::vector<StoredImage> frames;
     for (int f = 1; f <= 4; ++f) {
         char name[32];
@@ -127,8 +132,12 @@ TEST(RenderCli, ResumeSkipsFinishedFramesAndSubMeshIsChecked) {
     const std::string base = "render " + angelRing() + " --size 64x48 --cube-size 32 --samples 1 --out " + (dir / "r.####.png").string();
     ASSERT_EQ(runGlint(base + " --frames 1-2").code, 0);
     const auto before = fs::last_write_time(dir / "r.0001.png");
-    const auto r = runGlint(base + " --frames 1-3 --resume");
+    // On a terminal: the in-place line and a summary that counts the frames kept.
+    const auto r = test::runOnTerminal(std::string(GLINT_CLI_PATH) + " " + base + " --frames 1-3 --resume");
     ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("\rrendered 3/3 frames (100%), 2 skipped"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(rendered 1 frame to \S+r\.####\.png, 2 skipped \(already complete\) in )")))
+        << r.output;
     EXPECT_EQ(fs::last_write_time(dir / "r.0001.png"), before);
     EXPECT_TRUE(fs::exists(dir / "r.0003.png"));
     const auto views = runGlint("render " + angelRing() + " --size 64x48 --cube-size 32 --view highlight --lookup direct --out " +

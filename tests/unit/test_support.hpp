@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the unit tests: paths to test data and the design's reference values.
 
+#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -73,6 +74,33 @@ inline CliRun runCommand(const std::string& commandLine) {
     std::size_t n = 0;
     while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
     const int status = ::pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+// Runs a shell command line with stdout and stderr on a pseudo-terminal, as a person at
+// a terminal runs it (isatty is true for both); everything it wrote, as the terminal got it.
+inline CliRun runOnTerminal(const std::string& commandLine) {
+    CliRun r;
+    int master = -1;
+    winsize ws{};
+    ws.ws_col = 160;
+    ws.ws_row = 40;
+    const pid_t pid = ::forkpty(&master, nullptr, nullptr, &ws);
+    if (pid < 0) return r;
+    if (pid == 0) {
+        ::execl("/bin/sh", "sh", "-c", commandLine.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    char buf[4096];
+    for (;;) {
+        const ssize_t n = ::read(master, buf, sizeof buf);
+        if (n <= 0) break;   // EIO once the child has closed the terminal
+        r.output.append(buf, static_cast<std::size_t>(n));
+    }
+    ::close(master);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
