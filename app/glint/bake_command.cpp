@@ -50,7 +50,7 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath, const As
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
     if (needsMesh && doc.mesh) {
         // Only the bounding box is needed: from the bounds cache when these bytes were loaded before.
-        ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+        ctx.defaultOrigin = meshBounds(confinedMeshPath(doc, presetPath, assets), assets, meshBoundsCache()).centre();
     }
     return ctx;
 }
@@ -280,13 +280,19 @@ int runImportScene(const ImportSceneArgs& a) {
         so.firstFrame = *std::min_element(f.begin(), f.end());
         so.lastFrame = *std::max_element(f.begin(), f.end());
     }
-    // The preset written holds one key per frame and curve; refuse a range that Glint would
-    // then refuse to read (limits::kMaxFrameRangeLength, docs/security.md) before sampling it.
+    // The preset written holds one key per frame and curve; refuse a range that would make
+    // a preset Glint cannot save or read back (maxImportedSceneFrames: its frame range and
+    // its file size, docs/security.md) before sampling the shot.
     const long long sampled = static_cast<long long>(so.lastFrame) - so.firstFrame + 1;
-    if (sampled > limits::kMaxFrameRangeLength)
+    if (const int most = maxImportedSceneFrames(doc); sampled > most)
         throw usage("--frames", "frames " + std::to_string(so.firstFrame) + "-" + std::to_string(so.lastFrame) + " (" +
-                                    std::to_string(sampled) + ") are more than a preset's frame range may hold (" +
-                                    std::to_string(limits::kMaxFrameRangeLength) + ")");
+                                    std::to_string(sampled) + ") are more than a preset can hold as scene tracks: at most " +
+                                    std::to_string(most) + " frames (" +
+                                    (most == limits::kMaxFrameRangeLength
+                                         ? std::string("a preset's frame range")
+                                         : "21 curves of one key per frame in the " +
+                                               std::to_string(limits::kMaxPresetFileBytes >> 20) + " MiB a preset may have") +
+                                    "); sample fewer frames");
     const ImportedScene imported = importScene(a.scene, so);
     printWarnings(imported.warnings);
     applyImportedScene(doc, imported);
@@ -297,6 +303,18 @@ int runImportScene(const ImportSceneArgs& a) {
         std::error_code ec;
         const fs::path rel = fs::relative(mesh, fs::absolute(fs::path(a.out)).parent_path(), ec);
         doc.mesh = (ec || rel.empty() ? mesh : rel).string();
+    }
+    // The command-line tools read a preset's mesh only inside the preset's folder or an
+    // --asset-path folder (confinedMeshPath, docs/security.md): say so when it lies elsewhere.
+    if (doc.mesh) {
+        const fs::path mesh = fs::absolute(fs::path(a.out).parent_path()) / *doc.mesh;
+        std::error_code ec;
+        const fs::path folder = fs::weakly_canonical(fs::absolute(a.out).parent_path(), ec);
+        const fs::path rel = fs::weakly_canonical(mesh, ec).lexically_relative(folder);
+        if (rel.empty() || *rel.begin() == "..")
+            printWarnings({Diagnostic{a.out, "mesh", "names " + *doc.mesh + ", outside the preset's folder: glint bake, "
+                                                     "render and export read it with --asset-path " +
+                                                     fs::weakly_canonical(mesh, ec).parent_path().string()}});
     }
     savePreset(doc, a.out);
     std::cout << a.out << ": camera '" << imported.cameraName << "'"

@@ -56,14 +56,14 @@ int runExport(const ExportArgs& a) {
     const Document doc = loadPreset(presetPath);
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
-    if (doc.mesh) options.mesh = resolveMeshPath(doc, presetPath);
+    if (doc.mesh) options.mesh = confinedMeshPath(doc, presetPath, assets);   // docs/security.md
     EvalContext base;
     base.file = presetPath.string();
     bool needsMesh = false;
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
     if (needsMesh && doc.mesh)
-        base.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+        base.defaultOrigin = meshBounds(options.mesh, assets, meshBoundsCache()).centre();
 
     const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
     try {

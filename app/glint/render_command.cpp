@@ -183,7 +183,7 @@ RenderSetup prepareRender(const RenderArgs& a) {
     for (const int f : frames) r.files.push_back(pattern.expand(f));
 
     if (!a.mesh.empty()) r.meshPath = a.mesh;
-    else if (doc.mesh) r.meshPath = resolveMeshPath(doc, presetPath);
+    else if (doc.mesh) r.meshPath = confinedMeshPath(doc, presetPath, assets);   // docs/security.md
     else throw usage("--mesh", a.preset + " names no mesh: pass --mesh FILE");
     r.mesh = loadMesh(r.meshPath, assets);
     const MeshData& mesh = r.mesh;

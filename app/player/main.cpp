@@ -147,10 +147,13 @@ std::pair<int, int> parseSize(const std::string& text) {
 int run(int argc, char** argv) {
     CLI::App app{"glint-player: plays a Glint preset on a mesh in real time (GLFW, OpenGL 4.1)"};
     std::string preset, meshFile, submesh, size = "960x720", screenshot;
+    std::vector<std::string> assetPaths;
     int frames = 0;
     app.add_option("preset", preset, "Preset file (JSON)")->required();
     app.add_option("--mesh", meshFile, "Mesh to show (default: the preset's mesh)");
     app.add_option("--submesh", submesh, "Apply the highlight to this sub-mesh only");
+    app.add_option("--asset-path", assetPaths,
+                   "Folder besides the preset's and the mesh's own whose files they may name (repeatable; docs/security.md)");
     app.add_option("--size", size, "Window size WIDTHxHEIGHT (default 960x720)");
     app.add_option("--frames", frames, "Render this many frames, then quit (with --screenshot: save the last one)")
         ->check(CLI::Range(1, 1000000));
@@ -180,9 +183,11 @@ int run(int argc, char** argv) {
             std::cerr << "glint-player: " << preset << " names no mesh: pass --mesh FILE\n";
             return kExitUsage;
         }
-        meshPath = glint::resolveMeshPath(p.doc, preset);
     }
-    const glint::MeshData mesh = glint::loadMesh(meshPath);
+    const glint::AssetAccess assets = glint::assetAccessFromFolders(assetPaths, "--asset-path");
+    // The preset's mesh is confined like an asset's references (docs/security.md); --mesh is the user's own choice.
+    if (meshPath.empty()) meshPath = glint::confinedMeshPath(p.doc, preset, assets);
+    const glint::MeshData mesh = glint::loadMesh(meshPath, assets);
     std::optional<std::size_t> sub;
     if (!submesh.empty()) {
         sub = glint::findSubMesh(mesh, submesh);

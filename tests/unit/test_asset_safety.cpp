@@ -816,6 +816,45 @@ TEST_F(AssetSafety, JpegIptcBlocksAreCheckedBeforeOpenImageIOReadsThem) {
     EXPECT_EQ(readStoredImage(p).width, 8);
 }
 
+// An absolute buffer URI inside an --asset-path folder passed the confinement check and
+// then failed with two paths glued together ("assets//.../shared.bin does not exist").
+TEST_F(AssetSafety, AbsoluteReferencesInsideAssetFoldersResolveAsWritten) {
+    fs::create_directories(dir / "assets");
+    fs::create_directories(dir / "shared");
+    writeBytes(dir / "shared" / "shared.bin", triangleBuffer());
+    const fs::path shared = fs::canonical(dir / "shared");
+    const fs::path gltf = dir / "assets" / "tri.gltf";
+    writeBytes(gltf, triangleGltf((shared / "shared.bin").string()).dump());
+    AssetAccess access;
+    access.extraFolders = {shared};
+    const MeshData mesh = loadMesh(gltf, access);
+    EXPECT_EQ(mesh.triangles.size(), 1u);
+    // From a relative asset path too (Assimp glues the folder as given).
+    const fs::path cwd = fs::current_path();
+    fs::current_path(dir);
+    EXPECT_EQ(loadMesh("assets/tri.gltf", access).triangles.size(), 1u);
+    fs::current_path(cwd);
+    // Without the folder named, refused as outside the folders assets may read.
+    try {
+        (void)loadMesh(gltf);
+        ADD_FAILURE() << "an absolute buffer URI outside the asset's folder was read";
+    } catch (const InputError& e) {
+        EXPECT_TRUE(contains(e.what(), "outside the folders assets may read")) << e.what();
+    }
+    // An absolute path to a file in the asset's own folder is refused as what it is.
+    writeBytes(dir / "assets" / "own.bin", triangleBuffer());
+    const fs::path own = fs::canonical(dir / "assets") / "own.bin";
+    writeBytes(gltf, triangleGltf(own.string()).dump());
+    try {
+        (void)loadMesh(gltf);
+        ADD_FAILURE() << "an absolute buffer URI was read without --asset-path";
+    } catch (const InputError& e) {
+        EXPECT_TRUE(contains(e.what(), "lies in the asset's own folder but is absolute")) << e.what();
+        EXPECT_TRUE(contains(e.what(), "write it relative to the asset ('own.bin')")) << e.what();
+        EXPECT_FALSE(contains(e.what(), "outside the folders")) << e.what();
+    }
+}
+
 // ---- the CLI ----------------------------------------------------------------------------------
 
 TEST_F(AssetSafety, ImportSceneRefusesAHostileShotWithExitTwoAndWritesNothing) {

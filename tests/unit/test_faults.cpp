@@ -110,6 +110,21 @@ TEST(FullDisk, PngFacesSequenceFailsWithExitOneAndNoBrokenFile) {
     expectOnlyCompleteImages(disk.dir());
 }
 
+// TIFF is written by OpenImageIO (libtiff), whose message on a full disk was only
+// "TIFFWriteScanline failed ... (Write error at scanline 160)": the disk is named full as
+// for PNG and OpenEXR.
+TEST(FullDisk, TiffSaysTheDiskIsFull) {
+    const SmallDisk disk("fault_tiff", "size=256k");
+    if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << disk.why();
+    const test::CliRun r = runGlint("bake " + animated() + " --frames 1-200 --size 64 --progress none -q --out " +
+                                    (disk.dir() / "f_{face}.####.tif").string());
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(disk.dir().string()), std::string::npos) << r.output;
+    ASSERT_FALSE(filesIn(disk.dir()).empty());
+    expectOnlyCompleteImages(disk.dir());
+}
+
 TEST(FullDisk, ExrCubeFailsAndResumeOnAFreedDiskCompletesTheShot) {
     const fs::path ref = test::scratchDir("fault_exr_ref");
     const std::string args = " --frames 1-60 --size 64 --layout exr-cube --threads 1 --progress none -q --out ";

@@ -565,8 +565,9 @@ TEST_F(SceneImport, CliBakeWithSceneEqualsImportedPreset) {
                   (dir / "direct" / "{face}.####.exr").string()), 0);
     ASSERT_EQ(run(glint + " import-scene " + preset + " --scene " + shot.string() +
                   " --camera CamMoving --node Head --frames 1-12 --out " + (dir / "imported" / "shot.json").string()), 0);
+    // The written preset names the sample's mesh outside its own folder: read with --asset-path.
     ASSERT_EQ(run(glint + " bake " + (dir / "imported" / "shot.json").string() + " --frames 1-12x11 --size 16 -q --out " +
-                  (dir / "via_preset" / "{face}.####.exr").string()), 0);
+                  (dir / "via_preset" / "{face}.####.exr").string() + " --asset-path " + glint::test::resourceDir().string()), 0);
     int compared = 0;
     for (const auto& e : fs::directory_iterator(dir / "direct")) {
         const fs::path other = dir / "via_preset" / e.path().filename();

@@ -10,10 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -295,23 +297,58 @@ TEST_F(SceneTiming, CliChunksImportSceneAndFpsWarning) {
     EXPECT_NE(warned.output.find("glint: warning: " + shot.string()), std::string::npos) << warned.output;
 }
 
-// glint import-scene writes one key per frame and curve: a range longer than a preset may
-// hold (limits::kMaxFrameRangeLength) is refused before the shot is sampled, exit 2,
-// nothing written (it used to sample 100,001+ frames and write a preset Glint refused).
+// glint import-scene writes 21 curves of one key per frame: a range longer than a preset
+// may hold is refused before the shot is sampled, exit 2, nothing written. `--frames
+// 1-100000` (the frame range's limit) used 1.28 GB and 7.7 s, then refused a 152 MB
+// preset: the bound is now what fits in the file limit (maxImportedSceneFrames).
 TEST_F(SceneTiming, ImportSceneRefusesMoreFramesThanAPresetHolds) {
     const std::string glint = GLINT_CLI_PATH;
     const fs::path preset = dir / "timing.json";
     savePreset(shotPreset(kShotFps), preset);
+    const int most = maxImportedSceneFrames(loadPreset(preset));
+    EXPECT_GT(most, 15000);
+    EXPECT_LT(most, limits::kMaxFrameRangeLength);
     const fs::path out = dir / "long.json";
+    const auto start = std::chrono::steady_clock::now();
     const test::CliRun r = test::runCommand(glint + " import-scene " + preset.string() + " --scene " + shot.string() +
-                                            " --frames 1-100001 --out " + out.string());
+                                            " --frames 1-100000 --out " + out.string());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("100000"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--frames: frames 1-100000 (100000) are more than a preset can hold as scene tracks: at most " +
+                            std::to_string(most) + " frames"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("64 MiB"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
+    std::cout << "import-scene refused 100000 frames in " << seconds << " s\n";   // it sampled none
     const test::CliRun ok = test::runCommand(glint + " import-scene " + preset.string() + " --scene " + shot.string() +
                                              " --frames 1-30 --out " + out.string());
     EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
+// The bound holds for the longest keys the writer prints: frames of ten digits and values
+// of seventeen significant digits with an exponent, for every curve the import writes.
+TEST_F(SceneTiming, MaxImportedSceneFramesBoundsThePresetsSize) {
+    Document doc = shotPreset(kShotFps);
+    const int most = maxImportedSceneFrames(doc);
+    const std::size_t before = presetToJson(doc).size();
+    ImportedScene imported;
+    constexpr int kFrames = 40;
+    for (int i = 0; i < kFrames; ++i) {
+        SceneSample s;
+        s.frame = -999'999'000 + i;
+        const double v = -1.2345678901234567e-300 * (1.0 + 1e-15 * i);
+        s.eye = {v, 3.0 + v, v};
+        s.target = {v, v, -v};
+        s.up = {v, 1.0, v};
+        s.light = Light::point({v, -v, 7.0 + v});
+        s.model = glm::dmat4(1.0);
+        s.model[3] = glm::dvec4(-1.2345678901234567e+300, 2.2345678901234567e+299, v, 1.0);
+        imported.samples.push_back(s);
+    }
+    applyImportedScene(doc, imported);
+    const double perFrame = static_cast<double>(presetToJson(doc).size() - before) / kFrames;
+    // What the bound allows per frame: the room it assumes, spread over its frames.
+    const double allowed = static_cast<double>(limits::kMaxPresetFileBytes - before) / most;
+    EXPECT_LE(perFrame, allowed) << "a frame of keys takes " << perFrame << " bytes, the bound allows " << allowed;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "glint/io/text_file.hpp"
 #include "graph/channels.hpp"
 
 namespace glint {
@@ -48,7 +49,9 @@ std::string key(const std::string& path, std::string_view k) {
     return path.empty() ? std::string(k) : path + "." + std::string(k);
 }
 std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
-std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
+// A name or value from the file, quoted for a message: at most 80 bytes, escaped (a
+// 4096-byte key or a control character never reaches the terminal whole).
+std::string ticked(std::string_view s) { return excerptForMessage(s, 80); }
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] JSON parsing
@@ -56,7 +59,7 @@ std::string ticked(std::string_view s) { return "'" + std::string(s) + "'"; }
 // Builds the DOM like nlohmann's own parser, and also knows the JSON path of the value
 // being read, so that duplicate keys and numbers too large for a double get a path.
 // Bounded: it refuses strings and keys over limits::kMaxStringLength and nesting deeper
-// than limits::kMaxJsonDepth (scanDepth finds that first, with its place), and adds an
+// than limits::kMaxJsonDepth (jsonNestingTooDeep finds that first, with its place), and adds an
 // object's members in constant time (nlohmann's ordered_json searches the object for
 // each key it adds, quadratic in the number of members).
 class SaxBuilder {
@@ -171,7 +174,7 @@ private:
         return true;
     }
     bool open(Json v) {
-        if (frames_.size() >= limits::kMaxJsonDepth) {   // scanDepth stops such text first
+        if (frames_.size() >= limits::kMaxJsonDepth) {   // jsonNestingTooDeep stops such text first
             return refuse(nextPath(), "nested deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
         }
         frames_.push_back({place(std::move(v)), {}, {}});
@@ -183,69 +186,14 @@ private:
     }
 };
 
-// The byte offset of the first '[' or '{' nested deeper than `maxDepth`, if any: one pass
-// over the text that skips strings, so that the parser never sees such nesting (a
-// megabyte of '[' costs one pass and one message, not a megabyte-deep stack of frames).
-std::optional<std::size_t> scanDepth(std::string_view text, std::size_t maxDepth) {
-    std::size_t depth = 0;
-    bool inString = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
-            continue;
-        }
-        switch (c) {
-            case '"': inString = true; break;
-            case '[':
-            case '{':
-                if (++depth > maxDepth) return i;
-                break;
-            case ']':
-            case '}':
-                if (depth > 0) --depth;
-                break;
-            default: break;
-        }
-    }
-    return std::nullopt;
-}
-
-struct LineColumn {
-    std::size_t line = 1;
-    std::size_t column = 1;
-};
-
 // `position` is nlohmann's count of bytes read: the 1-based index of the last one.
-LineColumn lineColumnOf(std::string_view text, std::size_t position) {
-    const std::size_t idx = std::min(position == 0 ? 0 : position - 1, text.size());
-    LineColumn lc;
-    std::size_t lineStart = 0;
-    for (std::size_t i = 0; i < idx; ++i) {
-        if (text[i] == '\n') {
-            ++lc.line;
-            lineStart = i + 1;
-        }
-    }
-    lc.column = idx - lineStart + 1;
-    return lc;
-}
-
-// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..."
-// -> "syntax error ..."
-std::string cleanParseMessage(const std::string& what) {
-    std::string m = what;
-    if (auto b = m.find("] "); b != std::string::npos) m = m.substr(b + 2);
-    if (m.rfind("parse error", 0) == 0) {
-        if (auto c = m.find(": "); c != std::string::npos) m = m.substr(c + 2);
-    }
-    return m;
+TextPosition lineColumnOf(std::string_view text, std::size_t position) {
+    return textPositionOf(text, position == 0 ? 0 : position - 1);
 }
 
 std::optional<Json> parseJson(std::string_view text, const std::string& file, std::vector<Diagnostic>& diags) {
-    if (const auto at = scanDepth(text, limits::kMaxJsonDepth)) {
-        const LineColumn lc = lineColumnOf(text, *at + 1);
+    if (const auto at = jsonNestingTooDeep(text, limits::kMaxJsonDepth)) {
+        const TextPosition lc = lineColumnOf(text, *at + 1);
         diags.push_back({file, "line " + std::to_string(lc.line) + ", column " + std::to_string(lc.column),
                          "arrays and objects nested deeper than " + std::to_string(limits::kMaxJsonDepth) +
                              " levels (a preset needs fewer than 10)"});
@@ -259,14 +207,14 @@ std::optional<Json> parseJson(std::string_view text, const std::string& file, st
     }
     if (!ok || b.error) {
         const SaxBuilder::Error e = b.error.value_or(SaxBuilder::Error{});
-        const LineColumn lc = lineColumnOf(text, e.position);
+        const TextPosition lc = lineColumnOf(text, e.position);
         const std::string at = "line " + std::to_string(lc.line) + ", column " + std::to_string(lc.column);
         if (e.id == 406) {   // out_of_range: number overflow, e.g. 1e999
             diags.push_back({file, e.path.empty() ? at : e.path,
-                             "number " + e.lastToken + " is out of range (not a finite double), at " + at});
+                             "number " + excerptForMessage(e.lastToken) + " is out of range (not a finite double), at " + at});
             return std::nullopt;
         }
-        std::string message = "invalid JSON: " + cleanParseMessage(e.what);
+        std::string message = "invalid JSON: " + jsonParseErrorMessage(e.what);
         // A trailing comma is the commonest slip in hand-written JSON.
         if (e.position > 0 && e.position <= text.size()) {
             const char last = text[e.position - 1];
@@ -1153,26 +1101,10 @@ struct Reader {
     }
 };
 
+// The preset's text: a regular file (a link to /dev/zero or a FIFO is refused before it
+// is read) of at most kMaxPresetFileBytes (glint/io/text_file.hpp).
 std::string readFile(const std::filesystem::path& path, const std::string& label) {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) {
-        throw InputError(Diagnostic{label, "", "cannot read preset: no such file"});
-    }
-    if (std::filesystem::is_directory(status)) {
-        throw InputError(Diagnostic{label, "", "cannot read preset: it is a folder"});
-    }
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && size > limits::kMaxPresetFileBytes) {
-        throw InputError(Diagnostic{label, "", "file too large: " + std::to_string(size) + " bytes (at most " +
-                                                   std::to_string(limits::kMaxPresetFileBytes) + ")"});
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(Diagnostic{label, "", "cannot read preset: cannot open the file"});
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(Diagnostic{label, "", "cannot read preset: read error"});
-    return std::move(ss).str();
+    return readTextFile(path, limits::kMaxPresetFileBytes, "preset", label);
 }
 
 }  // namespace
@@ -1230,6 +1162,12 @@ std::filesystem::path resolveMeshPath(const Document& doc, const std::filesystem
     const std::filesystem::path mesh(*doc.mesh);
     if (mesh.is_absolute()) return mesh;
     return presetPath.parent_path() / mesh;
+}
+
+std::filesystem::path confinedMeshPath(const Document& doc, const std::filesystem::path& presetPath,
+                                       const AssetAccess& access) {
+    if (!doc.mesh) return {};
+    return resolveAssetReference(presetPath, *doc.mesh, access, "mesh");
 }
 
 }  // namespace glint

@@ -9,6 +9,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
+#include "glint/graph/preset.hpp"
 #include "graph/channels.hpp"
 
 namespace glint {
@@ -146,6 +147,27 @@ SceneState evaluateScene(const Scene& scene, double frame, const std::string& fi
     }
     if (s.camera.target) st.target = toLocal(*s.camera.target);
     st.up = glm::normalize(invLinear * worldUp);
+    // A transform whose determinant leaves the doubles (a scale of 1e155 on two axes, or
+    // 1e308) cannot be inverted: the camera and the light would come out as NaN, and the
+    // bake would fail far from the preset. Refused here, where validate sees it too.
+    const auto finite = [](const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    const bool lightFinite = finite(s.light.kind == Light::Kind::Point ? st.light.position : st.light.direction);
+    if (!finite(st.eye) || !lightFinite || !finite(st.up) || (st.target && !finite(*st.target))) {
+        // The animated model channel (a scale first) or the static transform.
+        std::string where;
+        for (const char* prefix : {"model.scale.", "model."})
+            for (const auto& [channel, curve] : scene.animation)
+                if (where.empty() && channel.rfind(prefix, 0) == 0) where = "scene.animation." + channel;
+        if (where.empty()) where = "scene.model";
+        const auto shown = [](const glm::dvec3& v) {
+            return "[" + formatNumber(v.x) + ", " + formatNumber(v.y) + ", " + formatNumber(v.z) + "]";
+        };
+        refuse(file, where,
+               "the model transform" + at + " (translation " + shown(s.model.translation) + ", rotation " +
+                   shown(s.model.rotation) + ", scale " + shown(s.model.scale) +
+                   ") cannot be inverted in double precision: the camera and light would have no model-local "
+                   "position (use scales nearer 1)");
+    }
     return st;
 }
 
@@ -235,6 +257,35 @@ void applyImportedScene(Document& doc, const ImportedScene& imported) {
     }
     doc.setFrameRange(FrameRange{first.frame, samples.back().frame});
     doc.frame = first.frame;
+}
+
+int maxImportedSceneFrames(const Document& doc) {
+    constexpr int kCurves = 21;   // 3 x (eye, target, up, light, translation, rotation, scale)
+    Document base = doc;
+    std::erase_if(base.scene.animation, [](const auto& entry) {
+        return entry.first.rfind("camera.", 0) == 0 || entry.first.rfind("model.", 0) == 0 ||
+               entry.first.rfind("light.", 0) == 0;
+    });
+    const auto withTrack = [&](int keys) {
+        Document d = base;
+        std::vector<Key> k;
+        for (int i = 0; i < keys; ++i) {
+            Key key;
+            key.time = -1'000'000'000.0 + i;
+            key.value = -1.2345678901234567e-300;
+            key.interpolation = Interpolation::Linear;
+            k.push_back(key);
+        }
+        d.setCurve(kSceneOwner, "camera.eye.x", Curve::fromKeys(std::move(k)));
+        return static_cast<double>(presetToJson(d).size());
+    };
+    const double baseBytes = static_cast<double>(presetToJson(base).size());
+    const double one = withTrack(1), two = withTrack(2);
+    const double perKey = two - one, perCurve = one - baseBytes - perKey;   // a curve's own lines
+    const double room = static_cast<double>(limits::kMaxPresetFileBytes) - baseBytes - kCurves * perCurve;
+    if (room <= 0.0 || perKey <= 0.0) return 0;
+    const double frames = std::floor(room / (kCurves * perKey));
+    return static_cast<int>(std::min(frames, static_cast<double>(limits::kMaxFrameRangeLength)));
 }
 
 }  // namespace glint

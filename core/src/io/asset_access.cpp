@@ -71,8 +71,15 @@ std::optional<std::string> checkCandidate(const fs::path& assetFile, const fs::p
         if (const auto dir = canonicalFolder(extra)) allowed = inside(real, *dir);
     }
     if (!allowed) {
-        if (!allowAssetFolder)
+        if (!allowAssetFolder) {
+            const auto home = canonicalFolder(assetFile.parent_path());
+            if (home && inside(real, *home))
+                return "refers to the absolute path " + shownRef(shown) +
+                       ", which lies in the asset's own folder but is absolute: an asset may name an absolute path "
+                       "only inside a folder named with --asset-path DIR; write it relative to the asset (" +
+                       shownRef(real.lexically_relative(*home).generic_string()) + ") or name its folder with --asset-path";
             return "refers to the absolute path " + shownRef(shown) + ", outside the folders assets may read" + kHint;
+        }
         return "refers to " + shownRef(shown) + ", which lies outside the asset's folder" + std::string(kHint);
     }
     const fs::file_status realStatus = fs::status(real, ec);

@@ -22,10 +22,14 @@ public:
         : asset_(std::move(asset)), access_(std::move(access)), refusals_(refusals) {}
 
     bool Exists(const char* path) const override {
-        return path != nullptr && !checkAssetOpen(asset_, path, access_) && DefaultIOSystem::Exists(path);
+        if (path == nullptr) return false;
+        const std::string p = unglued(path);
+        return !checkAssetOpen(asset_, p, access_) && DefaultIOSystem::Exists(p.c_str());
     }
-    Assimp::IOStream* Open(const char* path, const char* mode) override {
-        if (path == nullptr || mode == nullptr) return nullptr;
+    Assimp::IOStream* Open(const char* request, const char* mode) override {
+        if (request == nullptr || mode == nullptr) return nullptr;
+        const std::string unglue = unglued(request);
+        const char* path = unglue.c_str();
         if (std::strpbrk(mode, "wa+") != nullptr) {
             refusals_.push_back(std::string("Assimp tried to open '") + path + "' for writing");
             return nullptr;
@@ -38,6 +42,18 @@ public:
     }
 
 private:
+    // Assimp's glTF reader opens a buffer as the asset's folder + "/" + its URI, also when
+    // the URI is an absolute path ("assets//shared/x.bin"): such a path is the absolute one
+    // the pre-scan checked (asset_scan.cpp), confined like any other.
+    std::string unglued(const char* path) const {
+        const std::string p(path);
+        const std::string dir = asset_.parent_path().string();
+        if (!dir.empty() && p.size() > dir.size() + 2 && p.compare(0, dir.size(), dir) == 0 && p[dir.size()] == '/' &&
+            p[dir.size() + 1] == '/')
+            return p.substr(dir.size() + 1);
+        return p;
+    }
+
     std::filesystem::path asset_;
     AssetAccess access_;
     std::vector<std::string>& refusals_;

@@ -1,11 +1,15 @@
 #include "glint/io/image.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <fstream>
 #include <system_error>
@@ -16,6 +20,7 @@
 #include "io/exr_codec.hpp"
 #include "io/oiio_module.hpp"
 #include "io/png_codec.hpp"
+#include "io/texture_checks.hpp"
 
 namespace glint {
 
@@ -130,7 +135,6 @@ std::string oneLine(std::string text) {
 }
 
 std::string imageReaderFor(const std::filesystem::path& path, std::string& shownFormat);
-std::string formatHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes);
 
 std::string decodedFileProblem(const std::filesystem::path& path, int width, int height,
                                const std::vector<std::pair<std::string, std::string>>& attributes) {
@@ -142,7 +146,7 @@ std::string decodedFileProblem(const std::filesystem::path& path, int width, int
     if (fileBytes == 0 || ec) return "empty file";
     std::string shownFormat;
     const std::string reader = imageReaderFor(path, shownFormat);
-    if (const std::string why = formatHeaderProblem(path, reader, fileBytes); !why.empty()) return "damaged: " + why;
+    if (const std::string why = detail::textureHeaderProblem(path, reader, fileBytes); !why.empty()) return "damaged: " + why;
     const auto sizeProblem = [&](int w, int h) -> std::string {
         if ((width > 0 && w != width) || (height > 0 && h != height))
             return "is " + std::to_string(w) + "x" + std::to_string(h) + ", expected " + std::to_string(width) + "x" +
@@ -367,6 +371,28 @@ void writePng(const std::filesystem::path& path, int width, int height, int bits
     writeFileAtomically(path, bytes);
 }
 
+// Why a file writer that reports only its own words ("TIFFWriteScanline failed ...
+// (Write error at scanline 160)") failed on `partial`, the file it was writing: libtiff's
+// message does not carry the system's error, so the same kind of write is tried again at
+// the end of that file (1 MiB, then truncated back). A full disk, a quota or an I/O error
+// fails it the same way and is named first, as PNG and OpenEXR writes name it.
+std::string writeFailureCause(const std::filesystem::path& partial, const std::string& writerSays) {
+    int err = 0;
+    const int fd = ::open(partial.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd < 0) {
+        err = errno;
+    } else {
+        struct stat st {};
+        const bool sized = ::fstat(fd, &st) == 0;
+        const std::vector<char> zeros(std::size_t{1} << 20, '\0');
+        err = writeAll(fd, zeros.data(), zeros.size());
+        if (sized) (void)::ftruncate(fd, st.st_size);
+        ::close(fd);
+    }
+    if (err == 0) return writerSays;
+    return std::string(std::strerror(err)) + " (" + writerSays + ")";
+}
+
 // TIFF through OpenImageIO (io/oiio_module.hpp), to a temporary file that is decoded
 // whole before it is renamed into place (OpenImageIO 2.4's TIFF writer claims IOProxy
 // support but writes a file without its image directory that way; its file writers do
@@ -393,7 +419,7 @@ void writeTiff(const std::filesystem::path& path, int width, int height, oiio::S
     } catch (const RuntimeFailure& e) {
         failTmp(e.what());
     }
-    if (!why.empty()) failTmp(why);
+    if (!why.empty()) failTmp(writeFailureCause(tmp, oneLine(why)));
     if (const std::string problem = imageFileProblem(tmp, width, height); !problem.empty()) failTmp(problem);
     commitTemporary(tmp, path);
 }
@@ -485,260 +511,6 @@ std::string imageReaderFor(const std::filesystem::path& path, std::string& shown
     return {};
 }
 
-// OpenEXR headers: the attributes' declared sizes against the file, before OpenEXR
-// allocates them (a 93-byte file declaring a huge attribute made it allocate 330 MB).
-// Layout (openexr.com "OpenEXR file layout"): magic, version (4 bytes each), then per
-// part a list of attributes - name, type name (NUL-terminated, at most 255 bytes each),
-// int32 little-endian size, the value - ended by an empty name; a multi-part file (bit 12
-// of the version) ends its list of headers with an empty one. Empty: fine, else why not.
-std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
-    std::vector<char> bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(fileBytes, std::uintmax_t{64} << 20)));
-    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    const std::size_t n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
-    if (n < 8) return "the OpenEXR header is truncated";
-    const auto u8 = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
-    const bool multipart = (u8(5) & 0x10u) != 0;
-    std::size_t at = 8;
-    // A NUL-terminated name of at most 255 bytes at `at`; its length, or npos.
-    const auto name = [&]() -> std::size_t {
-        for (std::size_t k = 0; k < 256 && at + k < n; ++k)
-            if (bytes[at + k] == '\0') return k;
-        return std::string::npos;
-    };
-    for (int part = 0;; ++part) {
-        if (part > 10000) return "the OpenEXR file has too many parts";
-        std::size_t attributes = 0;
-        bool hasChannels = false, hasDataWindow = false;
-        for (;; ++attributes) {
-            const std::size_t nameLength = name();
-            if (nameLength == std::string::npos) return "an OpenEXR attribute name is too long or truncated";
-            if (nameLength == 0) {
-                ++at;
-                if (attributes > 0 && (!hasChannels || !hasDataWindow))
-                    return std::string("the OpenEXR header has no ") + (hasChannels ? "dataWindow" : "channels") +
-                           " attribute";
-                break;
-            }
-            const std::string attribute(bytes.data() + at, nameLength);
-            at += nameLength + 1;
-            const std::size_t typeLength = name();
-            if (typeLength == std::string::npos || typeLength == 0)
-                return "the OpenEXR attribute '" + attribute + "' has no type name";
-            at += typeLength + 1;
-            if (at + 4 > n) return "the OpenEXR header is truncated";
-            const std::uint32_t size = u8(at) | (u8(at + 1) << 8) | (u8(at + 2) << 16) | (u8(at + 3) << 24);
-            at += 4;
-            if (size > fileBytes - std::min<std::uintmax_t>(fileBytes, at))
-                return "the OpenEXR attribute '" + attribute + "' announces " + std::to_string(size) +
-                       " bytes, more than the file holds";
-            if (at + size > n) return {};   // a header beyond what was read: sizes so far fit
-            if (attribute == "channels") hasChannels = true;
-            if (attribute == "dataWindow") {
-                // box2i: xMin, yMin, xMax, yMax (int32): the image's size, which OpenEXR
-                // sizes its tables by before any pixel is read.
-                if (size != 16) return "the OpenEXR dataWindow is not a box2i";
-                const auto i32 = [&](std::size_t k) {
-                    return static_cast<std::int32_t>(u8(k) | (u8(k + 1) << 8) | (u8(k + 2) << 16) | (u8(k + 3) << 24));
-                };
-                const std::int64_t w = std::int64_t{i32(at + 8)} - i32(at) + 1, h = std::int64_t{i32(at + 12)} - i32(at + 4) + 1;
-                if (w < 1 || h < 1 || w > asset_limits::kMaxImageSide || h > asset_limits::kMaxImageSide)
-                    return "the OpenEXR dataWindow is " + std::to_string(w) + " x " + std::to_string(h) +
-                           " pixels; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) +
-                           " pixels a side";
-                hasDataWindow = true;
-            }
-            at += size;
-        }
-        if (!multipart || attributes == 0) return {};
-    }
-}
-
-// PNG chunks: each declared length must fit in the file, before libpng allocates it (a
-// 345-byte PNG whose tEXt chunk declared 1.7 GB took 2 GB; found by fuzz_image). Layout:
-// the 8-byte signature, then chunks of a 4-byte big-endian length, a 4-byte type, the
-// data and a 4-byte CRC, up to IEND. Empty: fine, else why not.
-std::string pngChunkProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
-    std::uintmax_t at = 8;
-    for (int chunks = 0; at + 8 <= fileBytes; ++chunks) {
-        if (chunks > 1'000'000) return "the PNG file has too many chunks";
-        std::array<unsigned char, 8> h{};
-        in.seekg(static_cast<std::streamoff>(at));
-        if (!in.read(reinterpret_cast<char*>(h.data()), 8)) return {};
-        const std::uint32_t length = (std::uint32_t{h[0]} << 24) | (std::uint32_t{h[1]} << 16) |
-                                     (std::uint32_t{h[2]} << 8) | std::uint32_t{h[3]};
-        const std::string type(reinterpret_cast<const char*>(h.data()) + 4, 4);
-        if (length > fileBytes - at - 8)
-            return "the PNG chunk '" + type + "' at byte " + std::to_string(at) + " announces " + std::to_string(length) +
-                   " bytes, more than the file holds";
-        if (type == "IEND") return {};
-        at += 12 + std::uintmax_t{length};
-    }
-    return {};
-}
-
-// How many samples (pixels x channels) a file of `fileBytes` may announce: a damaged or
-// hostile header announces far more than its bytes can hold (asset_limits, asset_access.hpp).
-std::uint64_t sampleAllowance(std::uintmax_t fileBytes) {
-    return std::max(asset_limits::kMinImageSampleAllowance,
-                    static_cast<std::uint64_t>(fileBytes) * asset_limits::kMaxImageSamplesPerFileByte);
-}
-
-// BMP headers: OpenImageIO decodes a run-length-encoded BMP whole inside open(), sized by
-// the header, before the size can be checked (a 59-byte BMP announcing 33554433 x 77
-// pixels threw std::length_error out of open(); found by fuzz_image). Layout
-// (little-endian): "BM" and the rest of the 14-byte file header, then the DIB header,
-// starting with its uint32 size. A 12-byte core header holds uint16 width, height,
-// planes and bits per pixel from byte 18; the others int32 width and height (negative:
-// top-down) at bytes 18 and 22, uint16 planes and bits per pixel at 26 and 28, uint32
-// compression at 30. Empty: fine, else why not.
-std::string bmpHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
-    std::array<unsigned char, 34> h{};
-    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
-    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
-    const auto u16 = [&](std::size_t i) { return std::uint32_t{h[i]} | (std::uint32_t{h[i + 1]} << 8); };
-    const auto u32 = [&](std::size_t i) { return u16(i) | (u16(i + 2) << 16); };
-    if (n < 26) return "the BMP header is truncated";
-    const bool core = u32(14) == 12;   // BITMAPCOREHEADER
-    if (!core && n < 34) return "the BMP header is truncated";
-    const auto i32 = [&](std::size_t i) { return std::int64_t{static_cast<std::int32_t>(u32(i))}; };
-    const std::int64_t w = core ? std::int64_t{u16(18)} : i32(18);
-    std::int64_t rows = core ? std::int64_t{u16(20)} : i32(22);
-    if (rows < 0) rows = -rows;   // top-down
-    const std::uint32_t bpp = core ? u16(24) : u16(28);
-    const std::uint32_t compression = core ? 0 : u32(30);
-    if (bpp != 1 && bpp != 4 && bpp != 8 && bpp != 16 && bpp != 24 && bpp != 32)
-        return "the BMP header announces " + std::to_string(bpp) + " bits per pixel (BMP has 1, 4, 8, 16, 24 or 32)";
-    // Run-length encoding is defined for 8 bits (RLE8, 1) and 4 bits (RLE4, 2) per pixel
-    // only; OpenImageIO crashed (SIGSEGV) reading an RLE8 BMP of 24 bits per pixel.
-    if (compression > 3)
-        return "the BMP uses compression " + std::to_string(compression) +
-               " (JPEG or PNG inside BMP); Glint reads uncompressed, RLE and bit-field BMPs";
-    if ((compression == 1 && bpp != 8) || (compression == 2 && bpp != 4))
-        return "the BMP header announces " + std::string(compression == 1 ? "RLE8" : "RLE4") + " compression with " +
-               std::to_string(bpp) + " bits per pixel: a damaged header";
-    if (w < 1 || rows < 1 || w > asset_limits::kMaxImageSide || rows > asset_limits::kMaxImageSide)
-        return "the BMP header announces " + std::to_string(w) + " x " + std::to_string(rows) +
-               " pixels; Glint reads images of at most " + std::to_string(asset_limits::kMaxImageSide) +
-               " pixels a side";
-    // OpenImageIO holds up to 4 channels of a BMP.
-    const std::uint64_t samples = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(rows) * 4;
-    if (samples > sampleAllowance(fileBytes))
-        return "the BMP header announces " + std::to_string(w) + " x " + std::to_string(rows) +
-               " pixels, more than a file of " + std::to_string(fileBytes) + " bytes can hold: a damaged or hostile header";
-    return {};
-}
-
-// JPEG metadata: OpenImageIO's JPEG reader decodes a Photoshop APP13 segment's IPTC block
-// trusting the block's own sizes, not the segment's, and reads past the segment (a
-// 1068-byte JPEG whose IPTC block announced 97 bytes in a 91-byte segment read 92 bytes
-// beyond it; ASan heap-buffer-overflow, found by fuzz_image). Layout (ITU T.81 B.1.1):
-// after the SOI marker FF D8, segments of a marker (FF, fill FFs, a code) and, except for
-// RST0-7, SOI, EOI and TEM, a 2-byte big-endian length counting itself, up to SOS (FF DA)
-// where the entropy-coded data starts. A Photoshop APP13 (FF ED) segment holds
-// "Photoshop 3.0\0", then image resources "8BIM", a 2-byte id (0x0404: IPTC), a name and a
-// 4-byte size; OpenImageIO reads the IPTC block's size from bytes 24-25 of the segment's
-// data and its datasets from byte 26: 1C, a record (1 or 2), a dataset number and a
-// 2-byte length, then the value. This walks those bytes as the reader does and refuses
-// the file where the reader would read outside the segment. Empty: fine, else why not.
-std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
-    std::uintmax_t next = 0;   // where the stream stands: reading on from there needs no seek
-    const auto byteAt = [&](std::uintmax_t at) -> int {
-        if (at != next) {
-            in.clear();
-            in.seekg(static_cast<std::streamoff>(at));
-        }
-        const int c = in.get();
-        next = at + 1;
-        return in ? c : -1;
-    };
-    std::uintmax_t at = 2;   // after SOI
-    for (int segments = 0; at + 4 <= fileBytes; ++segments) {
-        if (segments > 100'000) return "the JPEG file has too many segments before its image data";
-        // libjpeg skips bytes that are not a marker (warning of "extraneous bytes") up to
-        // the next FF, then FF fill bytes; FF 00 is no marker.
-        std::uintmax_t codeAt = at;
-        int code = 0;
-        while (code == 0) {
-            while (codeAt < fileBytes && byteAt(codeAt) != 0xFF) ++codeAt;
-            while (codeAt < fileBytes && byteAt(codeAt) == 0xFF) ++codeAt;
-            if (codeAt >= fileBytes) return {};
-            code = byteAt(codeAt);
-            if (code == 0) ++codeAt;
-        }
-        if (code < 0 || code == 0xDA || code == 0xD9) return {};         // image data or the end
-        if (code == 0x01 || (code >= 0xD0 && code <= 0xD8)) {            // no length
-            at = codeAt + 1;
-            continue;
-        }
-        const int hi = byteAt(codeAt + 1), lo = byteAt(codeAt + 2);
-        if (hi < 0 || lo < 0) return {};
-        const std::uintmax_t length = static_cast<std::uintmax_t>((hi << 8) | lo);
-        const std::uintmax_t dataAt = codeAt + 3;
-        // A length below 2 counts less than itself: libjpeg reads an APPn or COM segment as
-        // empty and goes on right after the length bytes (found by fuzz_image:
-        // regress-jpeg-iptc-after-bogus-length.jpg, an APP0 of length 0 before the APP13).
-        if (length < 2) {
-            at = dataAt;
-            continue;
-        }
-        if (length - 2 > fileBytes - std::min(fileBytes, dataAt)) return {};   // libjpeg reports it
-        const std::size_t n = static_cast<std::size_t>(length - 2);
-        if (code == 0xED) {
-            std::vector<unsigned char> data(n);
-            in.clear();
-            in.seekg(static_cast<std::streamoff>(dataAt));
-            in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(n));
-            next = dataAt + n;
-            const std::string where = "the JPEG's IPTC metadata (APP13 segment at byte " + std::to_string(codeAt - 1) + ")";
-            const std::string overrun = where + " runs past its segment: a damaged file";
-            // The reader compares "Photoshop 3.0\0" and "8BIM" byte by byte, stopping at
-            // the first difference: a segment ending before a difference is overrun.
-            const auto matches = [&](std::size_t from, const char* text, std::size_t count, bool& past) {
-                for (std::size_t k = 0; k < count; ++k) {
-                    if (from + k >= n) { past = true; return false; }
-                    if (data[from + k] != static_cast<unsigned char>(text[k])) return false;
-                }
-                return true;
-            };
-            bool past = false;
-            const bool iptc = matches(0, "Photoshop 3.0", 14, past) && matches(14, "8BIM", 4, past) && n >= 20 &&
-                              ((data[18] << 8) | data[19]) == 0x0404;
-            if (past) return overrun;
-            if (iptc) {
-                if (n < 26) return overrun;
-                std::size_t p = 26;
-                for (long left = (data[24] << 8) | data[25]; left > 0;) {
-                    if (p >= n) return overrun;
-                    if (data[p] != 0x1C) break;
-                    if (p + 1 >= n) return overrun;
-                    if (data[p + 1] != 0x01 && data[p + 1] != 0x02) break;
-                    if (p + 4 >= n) return overrun;
-                    const std::size_t size = static_cast<std::size_t>((data[p + 3] << 8) | data[p + 4]);
-                    const bool readsValue = data[p + 1] == 0x02;
-                    p += 5;
-                    if (readsValue && size > n - p) return overrun;
-                    p += size;
-                    left -= 5 + static_cast<long>(size);
-                }
-            }
-        }
-        at = dataAt + n;
-    }
-    return {};
-}
-
-// What the header checks above find in a file for `reader`; empty: nothing.
-std::string formatHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes) {
-    if (reader == "openexr") return exrHeaderProblem(path, fileBytes);
-    if (reader == "png") return pngChunkProblem(path, fileBytes);
-    if (reader == "bmp") return bmpHeaderProblem(path, fileBytes);
-    if (reader == "jpeg") return jpegMarkerProblem(path, fileBytes);
-    return {};
-}
 
 StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::string& reader,
                                 const std::string& shownFormat, std::uintmax_t fileBytes) {
@@ -760,7 +532,7 @@ StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::st
              std::to_string(asset_limits::kMaxImageSamples) + " samples");
     const std::uint64_t samples = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height) *
                                   static_cast<std::uint64_t>(spec.channels);
-    if (samples > sampleAllowance(fileBytes))
+    if (samples > detail::textureSampleAllowance(fileBytes))
         fail("the image announces " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels of " +
              std::to_string(spec.channels) + " channels, more than a file of " + std::to_string(fileBytes) +
              " bytes can hold (at most " + std::to_string(asset_limits::kMaxImageSamplesPerFileByte) +
@@ -787,7 +559,7 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     std::string shownFormat;
     const std::string reader = imageReaderFor(path, shownFormat);
     if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
-    if (const std::string why = formatHeaderProblem(path, reader, fileBytes); !why.empty()) fail("cannot read image: " + why);
+    if (const std::string why = detail::textureHeaderProblem(path, reader, fileBytes); !why.empty()) fail("cannot read image: " + why);
     // OpenImageIO's readers may throw (std::length_error, std::bad_alloc) on damaged
     // files the checks above do not foresee: reported as this file's error, not a crash.
     try {

@@ -18,6 +18,7 @@
 
 #include "glint/error.hpp"
 #include "glint/graph/document.hpp"
+#include "glint/io/asset_access.hpp"
 #include "glint/graph/evaluate.hpp"
 
 namespace glint {
@@ -75,5 +76,14 @@ void savePreset(const Document& doc, const std::filesystem::path& path);
 // the document names no mesh. Absolute mesh paths come back unchanged.
 std::filesystem::path resolveMeshPath(const Document& doc,
                                       const std::filesystem::path& presetPath);
+
+// The document's mesh as the command-line tools read it: confined like the files an asset
+// refers to (glint/io/asset_access.hpp, docs/security.md), because presets travel between
+// studios and pipelines: a regular file inside the preset's own folder or inside one of
+// `access.extraFolders` (--asset-path DIR); `..`, symbolic links or absolute paths that
+// lead elsewhere, URLs, devices and FIFOs are refused with an InputError naming the preset
+// and its "mesh" field. Empty when the document names no mesh.
+std::filesystem::path confinedMeshPath(const Document& doc, const std::filesystem::path& presetPath,
+                                       const AssetAccess& access);
 
 }  // namespace glint

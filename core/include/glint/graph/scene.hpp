@@ -74,4 +74,14 @@ void setShotTiming(SceneImportOptions& options, const Document& doc, std::option
 // or changes type, and a model matrix with shear (naming the frame).
 void applyImportedScene(Document& doc, const ImportedScene& imported);
 
+// How many frames applyImportedScene may sample into `doc` so that the preset still fits
+// in limits::kMaxPresetFileBytes when saved (and Glint reads it back): the import writes
+// 21 curves of one key per frame (camera eye, target and up, the light, the model
+// translation, rotation and scale), so the bound is the room the rest of the preset
+// leaves, divided by 21 keys as the preset writer prints them at their longest (a frame
+// of 10 digits, a value of 17 significant digits and an exponent). At most
+// limits::kMaxFrameRangeLength. `glint import-scene` refuses a longer --frames range
+// before it samples the shot (docs/security.md).
+int maxImportedSceneFrames(const Document& doc);
+
 }  // namespace glint
