@@ -149,6 +149,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 int run(int argc, char** argv) {
     CLI::App app{"glint-player: plays a Glint preset on a mesh in real time (GLFW, OpenGL 4.1)"};
     std::string preset, meshFile, submesh, head, hair, front, animation, size = "960x720", screenshot;
+    std::vector<std::string> assetPaths;
     int frames = 0;
     app.add_option("preset", preset, "Preset file (JSON)")->required();
     app.add_option("--mesh", meshFile, "Mesh to show (default: the preset's mesh)");
@@ -158,6 +159,8 @@ int run(int argc, char** argv) {
         ->excludes("--submesh");
     app.add_option("--front", front, "Which axis of the head frame the character faces (default +Z; VRM 0.x: -Z)");
     app.add_option("--animation", animation, "The mesh file's animation to play (default: each node's first)");
+    app.add_option("--asset-path", assetPaths,
+                   "Folder besides the preset's and the mesh's own whose files they may name (repeatable; docs/security.md)");
     app.add_option("--size", size, "Window size WIDTHxHEIGHT (default 960x720)");
     app.add_option("--frames", frames, "Render this many frames, then quit (with --screenshot: save the last one)")
         ->check(CLI::Range(1, 1000000));
@@ -187,9 +190,11 @@ int run(int argc, char** argv) {
             std::cerr << "glint-player: " << preset << " names no mesh: pass --mesh FILE\n";
             return kExitUsage;
         }
-        meshPath = glint::resolveMeshPath(p.doc, preset);
     }
-    const auto character = std::make_shared<const glint::Character>(glint::loadCharacter(meshPath));
+    const glint::AssetAccess assets = glint::assetAccessFromFolders(assetPaths, "--asset-path");
+    // The preset's mesh is confined like an asset's references (docs/security.md); --mesh is the user's own choice.
+    if (meshPath.empty()) meshPath = glint::confinedMeshPath(p.doc, preset, assets);
+    const auto character = std::make_shared<const glint::Character>(glint::loadCharacter(meshPath, assets));
     const glint::MeshData& mesh = character->mesh;
     glint::RigOptions cli;
     if (!head.empty()) cli.head = head;

@@ -25,16 +25,19 @@ public:
         : asset_(std::move(asset)), access_(std::move(access)), refusals_(refusals), readAs_(std::move(readAs)) {}
 
     bool Exists(const char* path) const override {
-        if (path != nullptr && !readAs_.empty() && readAs_ != asset_ && readAs_ == std::filesystem::path(path))
-            return DefaultIOSystem::Exists(asset_.string().c_str());
-        return path != nullptr && !checkAssetOpen(asset_, path, access_) && DefaultIOSystem::Exists(path);
+        if (path == nullptr) return false;
+        if (isReadAs(path)) return DefaultIOSystem::Exists(asset_.string().c_str());
+        const std::string p = unglued(path);
+        return !checkAssetOpen(asset_, p, access_) && DefaultIOSystem::Exists(p.c_str());
     }
-    Assimp::IOStream* Open(const char* path, const char* mode) override {
-        if (path == nullptr || mode == nullptr) return nullptr;
-        if (!readAs_.empty() && readAs_ != asset_ && readAs_ == std::filesystem::path(path)) {
+    Assimp::IOStream* Open(const char* request, const char* mode) override {
+        if (request == nullptr || mode == nullptr) return nullptr;
+        if (isReadAs(request)) {
             if (std::strpbrk(mode, "wa+") != nullptr) return nullptr;
             return DefaultIOSystem::Open(asset_.string().c_str(), mode);
         }
+        const std::string unglue = unglued(request);
+        const char* path = unglue.c_str();
         if (std::strpbrk(mode, "wa+") != nullptr) {
             refusals_.push_back(std::string("Assimp tried to open '") + path + "' for writing");
             return nullptr;
@@ -47,6 +50,22 @@ public:
     }
 
 private:
+    bool isReadAs(const char* path) const {
+        return !readAs_.empty() && readAs_ != asset_ && readAs_ == std::filesystem::path(path);
+    }
+
+    // Assimp's glTF reader opens a buffer as the asset's folder + "/" + its URI, also when
+    // the URI is an absolute path ("assets//shared/x.bin"): such a path is the absolute one
+    // the pre-scan checked (asset_scan.cpp), confined like any other.
+    std::string unglued(const char* path) const {
+        const std::string p(path);
+        const std::string dir = asset_.parent_path().string();
+        if (!dir.empty() && p.size() > dir.size() + 2 && p.compare(0, dir.size(), dir) == 0 && p[dir.size()] == '/' &&
+            p[dir.size() + 1] == '/')
+            return p.substr(dir.size() + 1);
+        return p;
+    }
+
     std::filesystem::path asset_;
     AssetAccess access_;
     std::vector<std::string>& refusals_;
