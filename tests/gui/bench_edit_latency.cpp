@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
     window->show();
     if (!QTest::qWaitForWindowExposed(window.get())) return 1;
     if (!window->loadSample()) return 1;
+    // GLINT_BENCH_CHARACTER=FILE: the same edits on a skinned character (File ▸ Open
+    // Character…), drawn deformed at every frame (docs/characters.md).
+    if (qEnvironmentVariableIsSet("GLINT_BENCH_CHARACTER") && !window->openCharacter(qEnvironmentVariable("GLINT_BENCH_CHARACTER")))
+        return 1;
     auto* session = window->session();
     auto* preview = window->preview();
     auto* canvas = window->uvCanvas();
