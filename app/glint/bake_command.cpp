@@ -57,11 +57,12 @@ EvalContext contextFor(const Document& doc, const fs::path& presetPath, BakeJob&
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
     if (!doc.mesh) return ctx;
-    const fs::path mesh = confinedMeshPath(doc, presetPath, job.assets);   // docs/security.md
-    std::string ext = mesh.extension().string();
+    std::string ext = fs::path(*doc.mesh).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const bool character = ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".om";
-    if (character && (needsMesh || doc.scene.head || ext == ".vrm")) {
+    if (!needsMesh && !(character && (doc.scene.head || ext == ".vrm"))) return ctx;   // the mesh is not read
+    const fs::path mesh = confinedMeshPath(doc, presetPath, job.assets);   // docs/security.md
+    if (character) {
         const auto c = std::make_shared<const Character>(loadCharacter(mesh, job.assets));
         const RigOptions options = rigOptions(doc, {});
         const ShotClock clock = characterClock(*c, doc, job.sceneFrameOffset, options.animation);
