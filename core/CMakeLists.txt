@@ -1,11 +1,22 @@
-# Glint::core — the Qt-free library: math, shape, bake, io, graph (DESIGN.md section 3).
-file(GLOB_RECURSE GLINT_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-file(GLOB_RECURSE GLINT_CORE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp")
+# Glint::core — the Qt-free library, in floors (docs/architecture.md): one static library
+# per floor, each linking only the floors below it,
+#
+#   glint_base    math, anim, shape, rule (the per-texel rule and the lookup), error.hpp
+#   glint_io      images, meshes, shot import
+#   glint_bake    direction tables, the CPU baker, layouts, the layers' masks
+#   glint_graph   the document, node types, evaluation, presets, a frame's inputs
+#   glint_render  the OpenGL renderer and the headless EGL context (the only GL link)
+#   glint_export  glint export's packages and the engine templates
+#
+# and Glint::core, the umbrella the programs, the Studio and the tests link. A floor sees
+# only its own headers and those of the floors it links: each has an include root of its
+# own in the build tree (floors/NAME/include, links to its folders of core/include/glint
+# and core/src), so an #include that runs up a floor does not find the file and the build
+# fails.
 
 # Text files built in as string constants (cmake/EmbedText.cmake): `glint_embed_text(HEADER
-# NAMESPACE DIR FILES...)` writes generated/HEADER from DIR/FILES (relative to DIR).
-function(glint_embed_text header namespace dir)
-  set(out "${CMAKE_CURRENT_BINARY_DIR}/generated/${header}")
+# NAMESPACE DIR FILES...)` writes HEADER (a path in the build tree) from DIR/FILES.
+function(glint_embed_text out namespace dir)
   set(inputs)
   foreach(f IN LISTS ARGN)
     list(APPEND inputs "${dir}/${f}")
@@ -17,13 +28,56 @@ function(glint_embed_text header namespace dir)
             -DSOURCE=${source} -P "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
     DEPENDS ${inputs} "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
     COMMENT "Embedding ${source}" VERBATIM)
-  set(GLINT_EMBEDDED_HEADERS ${GLINT_EMBEDDED_HEADERS} "${out}" PARENT_SCOPE)
+endfunction()
+
+set(GLINT_FLOORS_DIR "${CMAKE_CURRENT_BINARY_DIR}/floors")
+
+# A symbolic link at `link` to `target`, made anew (only the link is ever removed).
+function(glint_link target link)
+  if(IS_SYMLINK "${link}")
+    file(REMOVE "${link}")
+  endif()
+  file(CREATE_LINK "${target}" "${link}" SYMBOLIC)
+endfunction()
+
+# glint_floor(NAME DIRS d... [PUBLIC_SRC d...] [SOURCES generated...] LINKS floors...):
+# the library glint_NAME of core/src/D/*.cpp for each D, its public headers
+# core/include/glint/D/ (included as "glint/D/..."), its own core/src/D/ for its sources
+# ("D/..."); PUBLIC_SRC folders of core/src it shows the floors above too ("rule/...").
+function(glint_floor name)
+  cmake_parse_arguments(F "" "" "DIRS;PUBLIC_SRC;SOURCES;LINKS" ${ARGN})
+  set(root "${GLINT_FLOORS_DIR}/${name}")
+  file(MAKE_DIRECTORY "${root}/include/glint" "${root}/src" "${root}/public_src")
+  set(sources ${F_SOURCES})
+  foreach(d IN LISTS F_DIRS)
+    file(GLOB_RECURSE s CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${d}/*.cpp"
+                                          "${CMAKE_CURRENT_SOURCE_DIR}/src/${d}/*.hpp"
+                                          "${CMAKE_CURRENT_SOURCE_DIR}/include/glint/${d}/*.hpp")
+    list(APPEND sources ${s})
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/include/glint/${d}")
+      glint_link("${CMAKE_CURRENT_SOURCE_DIR}/include/glint/${d}" "${root}/include/glint/${d}")
+    endif()
+    if(d IN_LIST F_PUBLIC_SRC)
+      glint_link("${CMAKE_CURRENT_SOURCE_DIR}/src/${d}" "${root}/public_src/${d}")
+    else()
+      glint_link("${CMAKE_CURRENT_SOURCE_DIR}/src/${d}" "${root}/src/${d}")
+    endif()
+  endforeach()
+  add_library(glint_${name} STATIC ${sources})
+  target_include_directories(glint_${name}
+    PUBLIC "$<BUILD_INTERFACE:${root}/include>" "$<BUILD_INTERFACE:${root}/public_src>"
+           "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/${name}/public>"
+    PRIVATE "${root}/src" "${CMAKE_CURRENT_BINARY_DIR}/generated/${name}/private")
+  target_link_libraries(glint_${name} PUBLIC ${F_LINKS})
+  target_compile_features(glint_${name} PUBLIC cxx_std_20)
+  glint_set_warnings(glint_${name})
 endfunction()
 
 # The per-texel rule (core/src/rule/highlight_rule.glsl) is C++ and GLSL at once: the
 # baker includes it as code, the renderer and the exports take it, and Glint's lookup
 # (lookup.glsl), as text (rule/rule_glsl.hpp).
-glint_embed_text(rule/rule_text.hpp glint::rule::text "${CMAKE_CURRENT_SOURCE_DIR}/src/rule" highlight_rule.glsl lookup.glsl)
+set(GLINT_RULE_TEXT "${CMAKE_CURRENT_BINARY_DIR}/generated/base/public/rule/rule_text.hpp")
+glint_embed_text("${GLINT_RULE_TEXT}" glint::rule::text "${CMAKE_CURRENT_SOURCE_DIR}/src/rule" highlight_rule.glsl lookup.glsl)
 
 # The engine templates: the code of the export packages in the engines' own languages
 # (core/src/export/templates/, docs/architecture.md "Engine templates"). Every file there
@@ -31,25 +85,39 @@ glint_embed_text(rule/rule_text.hpp glint::rule::text "${CMAKE_CURRENT_SOURCE_DI
 file(GLOB_RECURSE GLINT_TEMPLATE_FILES CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates"
      "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates/*")
 list(FILTER GLINT_TEMPLATE_FILES EXCLUDE REGEX "__pycache__|\\.pyc$")
-glint_embed_text(export/export_templates.hpp glint::export_detail::templates
+set(GLINT_TEMPLATES_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/export/private/export/export_templates.hpp")
+glint_embed_text("${GLINT_TEMPLATES_HEADER}" glint::export_detail::templates
                  "${CMAKE_CURRENT_SOURCE_DIR}/src/export/templates" ${GLINT_TEMPLATE_FILES})
 
-add_library(glint_core STATIC ${GLINT_CORE_SOURCES} ${GLINT_CORE_HEADERS} ${GLINT_EMBEDDED_HEADERS})
-add_library(Glint::core ALIAS glint_core)
-target_include_directories(glint_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
-                                      PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src"
-                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_compile_features(glint_core PUBLIC cxx_std_20)
-# GLM appears in public headers; the file-format libraries stay private. OpenImageIO is
-# not among them: it lives in glint-oiio.so, opened on first use (below).
-target_link_libraries(glint_core
-  PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json PNG::PNG OpenEXR::OpenEXR OpenMeshCore
-          assimp::assimp PkgConfig::EPOXY PkgConfig::EGL ${CMAKE_DL_LIBS})
-target_compile_definitions(glint_core PUBLIC GLM_FORCE_XYZW_ONLY)
-glint_set_warnings(glint_core)
+# The floors, bottom up. GLM appears in public headers; the file-format libraries stay
+# private to io, GL and EGL to render. OpenImageIO is not among them: it lives in
+# glint-oiio.so, opened on first use (below).
+glint_floor(base DIRS math anim shape rule PUBLIC_SRC rule SOURCES "${GLINT_RULE_TEXT}"
+                 "${CMAKE_CURRENT_SOURCE_DIR}/src/error.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/include/glint/error.hpp"
+            LINKS glm::glm Threads::Threads)
+glint_link("${CMAKE_CURRENT_SOURCE_DIR}/include/glint/error.hpp" "${GLINT_FLOORS_DIR}/base/include/glint/error.hpp")
+target_compile_definitions(glint_base PUBLIC GLM_FORCE_XYZW_ONLY)
 
-# glint-oiio.so: the OpenImageIO adapter that glint_core opens the first time it reads a
+glint_floor(io DIRS io LINKS glint_base)
+target_link_libraries(glint_io PRIVATE nlohmann_json::nlohmann_json PNG::PNG OpenEXR::OpenEXR OpenMeshCore
+                                       assimp::assimp ${CMAKE_DL_LIBS})
+
+glint_floor(bake DIRS bake LINKS glint_io)
+
+glint_floor(graph DIRS graph LINKS glint_bake)
+target_link_libraries(glint_graph PRIVATE nlohmann_json::nlohmann_json)
+
+glint_floor(render DIRS render LINKS glint_graph)
+target_link_libraries(glint_render PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
+
+glint_floor(export DIRS export SOURCES "${GLINT_TEMPLATES_HEADER}" LINKS glint_graph)
+target_link_libraries(glint_export PRIVATE nlohmann_json::nlohmann_json)
+
+add_library(glint_core INTERFACE)
+add_library(Glint::core ALIAS glint_core)
+target_link_libraries(glint_core INTERFACE glint_render glint_export)
+
+# glint-oiio.so: the OpenImageIO adapter that glint_io opens the first time it reads a
 # texture or a TIFF file (core/src/io/oiio_module.hpp; docs/architecture.md). Built into
 # lib/glint/ of the build tree, the layout it is installed in (bin/../lib/glint/).
 add_library(glint-oiio MODULE "${CMAKE_CURRENT_SOURCE_DIR}/oiio_module/glint_oiio.cpp")
@@ -59,5 +127,5 @@ target_include_directories(glint-oiio PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_compile_features(glint-oiio PRIVATE cxx_std_20)
 target_link_libraries(glint-oiio PRIVATE OpenImageIO::OpenImageIO)
 glint_set_warnings(glint-oiio)
-add_dependencies(glint_core glint-oiio)
-target_compile_definitions(glint_core PRIVATE GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint-oiio>")
+add_dependencies(glint_io glint-oiio)
+target_compile_definitions(glint_io PRIVATE GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint-oiio>")

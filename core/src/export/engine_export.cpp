@@ -19,10 +19,10 @@
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/frame_inputs.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
-#include "glint/render/renderer.hpp"
 #include "package.hpp"
 #include "rule/rule_glsl.hpp"
 #include "templates.hpp"
@@ -367,7 +367,7 @@ void writeBakedCubes(Package& pkg, CubeOrientation orientation) {
 }  // namespace export_detail
 
 ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees) {
-    const render::FrameInputs in = render::frameInputs(evaluated, fovYDegrees);
+    const FrameInputs in = frameInputs(evaluated, fovYDegrees);
     ExportFrame f;
     f.frame = frame;
     f.sphere = evaluated.sphere;

@@ -57,18 +57,6 @@ std::optional<DebugView> debugViewFromName(std::string_view name) {
     return std::nullopt;
 }
 
-FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees) {
-    FrameInputs f;
-    f.sphere = evaluated.sphere;
-    f.shading = evaluated.shading;
-    f.scene = evaluated.scene;
-    f.camera.eye = evaluated.sceneState.eye;
-    f.camera.target = evaluated.sceneState.target.value_or(evaluated.sphere.origin);
-    f.camera.up = evaluated.sceneState.up;
-    f.camera.fovYDegrees = fovYDegrees;
-    return f;
-}
-
 // [SECTION] GL helpers
 
 namespace detail {

@@ -31,7 +31,7 @@
 
 #include "glint/bake/baker.hpp"
 #include "glint/bake/spec.hpp"
-#include "glint/graph/evaluate.hpp"
+#include "glint/graph/frame_inputs.hpp"
 #include "glint/io/mesh.hpp"
 
 namespace glint {
@@ -62,27 +62,11 @@ const std::vector<DebugView>& allDebugViews();
 // shaders draw hair highlights.
 enum class ShadingModel { Glint, PlainToon, Matcap };
 
-// A pinhole camera in the model-local frame.
-struct ViewCamera {
-    glm::dvec3 eye{0.0, 0.0, 5.0};
-    glm::dvec3 target{0.0, 0.0, 0.0};
-    glm::dvec3 up{0.0, 1.0, 0.0};
-    double fovYDegrees = 30.0;
-    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds
-    double farPlane = 0.0;    // 0: fitted to the mesh's bounds
-};
-
-// What changes from frame to frame. Everything model-local.
-struct FrameInputs {
-    SphereSpec sphere;      // O and the highlight layers
-    ShadingSpec shading;    // gamma, toon colours, base colour
-    SceneSpec scene;        // eye and light that drive du, dv and the diffuse light
-    ViewCamera camera;      // the view drawn (usually its eye is scene.eye)
-};
-
-// The inputs of an evaluated document: the camera looks from the scene's eye at its
-// target (or at O when the scene has none), with the scene's up vector.
-FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees = 30.0);
+// A frame's camera and inputs and how an evaluated document gives them are the graph's
+// (glint/graph/frame_inputs.hpp: glint export takes them too); the renderer draws them.
+using glint::FrameInputs;
+using glint::frameInputs;
+using glint::ViewCamera;
 
 struct RenderSettings {
     HighlightLookup lookup = HighlightLookup::CubeMap;
