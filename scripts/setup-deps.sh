@@ -24,11 +24,13 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-# three.js for the three.js target's tests, from npm at the version package-lock.json pins.
+# three.js for the three.js target's tests, and MToon (@pixiv/three-vrm-materials-mtoon)
+# for its benchmark, from npm at the versions package-lock.json pins.
 web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/engines/web"
 install_web() {
-  if [ ! -f "$web/node_modules/three/package.json" ]; then
-    echo "setup-deps: installing three.js into tests/engines/web (npm ci)"
+  if [ ! -f "$web/node_modules/three/package.json" ] ||
+     [ ! -f "$web/node_modules/@pixiv/three-vrm-materials-mtoon/package.json" ]; then
+    echo "setup-deps: installing three.js and MToon into tests/engines/web (npm ci)"
     (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
   fi
 }

@@ -1,9 +1,12 @@
 // Times three.js drawing the hair with MeshBasicMaterial (unlit), MeshToonMaterial (plain
-// toon, one directional light), the package's GlintHighlightMaterial (toon + highlight) and,
-// for a baked package, its GlintBakedMaterial,
-// from frame 1's shot, interleaved in rounds; posts the result as JSON to /result.
+// toon, one directional light), MToon (@pixiv/three-vrm-materials-mtoon: the VRM toon
+// material, what a three.js user would pick for a toon character, with its defaults: lit and
+// shade colours, rim and matcap terms), the package's GlintHighlightMaterial (toon +
+// highlight) and, for a baked package, its GlintBakedMaterial, from frame 1's shot,
+// interleaved in rounds; posts the result as JSON to /result.
 import * as THREE from 'three';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+import { MToonMaterial } from '@pixiv/three-vrm-materials-mtoon';
 
 const q = new URLSearchParams(location.search);
 
@@ -35,6 +38,8 @@ async function main() {
     const materials = {
         basic: new THREE.MeshBasicMaterial({ color: 0x5c3d33, side: THREE.DoubleSide }),
         toon: new THREE.MeshToonMaterial({ color: 0x5c3d33, side: THREE.DoubleSide }),
+        mtoon: new MToonMaterial({ color: new THREE.Color(0x5c3d33), shadeColorFactor: new THREE.Color(0x2e1f1a),
+                                   side: THREE.DoubleSide }),
         glint: new glint.GlintHighlightMaterial(pkg),
     };
     if (pkg.cubes) materials.baked = new glint.GlintBakedMaterial(pkg);   // a --mode baked package

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Frame time of a glint export --target three package's GlintHighlightMaterial (and, for a
---mode baked package, GlintBakedMaterial) against
-three.js's MeshBasicMaterial and MeshToonMaterial on the same mesh and view, in headless
-Chromium (not a test: no timing is asserted anywhere). Prints the milliseconds per frame
-(median of the rounds) and the ratios.
+--mode baked package, GlintBakedMaterial) against three.js's MeshBasicMaterial and
+MeshToonMaterial and MToon (@pixiv/three-vrm-materials-mtoon, installed next to three.js)
+on the same mesh and view, in headless Chromium (not a test: no timing is asserted
+anywhere). Prints the milliseconds per frame (median of the rounds) and the ratios.
 
   perf.py --root DIR --three DIR --pkg /package/ --obj /hair_sample.obj [--angle gl-egl]
           [--size 640x480] [--frames 60] [--rounds 7]
@@ -84,7 +84,8 @@ def main():
         print('  %-6s %.3f ms/frame  (rounds: %s)' % (k, ms[k], ', '.join('%.2f' % t for t in r['all'][k])))
     for k in ('glint', 'baked'):
         if k in ms:
-            print('  %s / toon = %.3f, %s / basic = %.3f' % (k, ms[k] / ms['toon'], k, ms[k] / ms['basic']))
+            print('  %s / mtoon = %.3f, %s / toon = %.3f, %s / basic = %.3f' %
+                  (k, ms[k] / ms['mtoon'], k, ms[k] / ms['toon'], k, ms[k] / ms['basic']))
     return 0
 
 

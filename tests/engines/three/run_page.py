@@ -6,8 +6,9 @@ the page puts into its DOM as PNG files.
   run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
               --out DIR [--angle gl-egl|swiftshader] [--chromium chromium]
 
-URL paths: /harness/ = this folder, /three/ = the three.js package folder, everything else
-= --root. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
+URL paths: /harness/ = this folder, /three/ = the three.js package folder, /node_modules/ =
+the folder that holds it (the other npm packages, MToon among them), everything else =
+--root. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
 when the page says done and at least one frame came back; the page's error otherwise.
 """
 import argparse
@@ -32,7 +33,8 @@ class Handler(http.server.SimpleHTTPRequestHandler):
 
     def translate_path(self, path):
         path = path.split('?', 1)[0].split('#', 1)[0]
-        for prefix, folder in (('/harness/', HERE), ('/three/', self.glint_three)):
+        for prefix, folder in (('/harness/', HERE), ('/three/', self.glint_three),
+                               ('/node_modules/', os.path.dirname(self.glint_three))):
             if path.startswith(prefix):
                 rel = os.path.normpath(path[len(prefix):]).lstrip('/')
                 if rel.startswith('..'):
