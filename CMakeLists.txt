@@ -42,6 +42,7 @@ set(GLINT_RESOURCE_BUILD_DIR "${CMAKE_BINARY_DIR}/resources")
 
 add_subdirectory(core)
 if(GLINT_FUZZ)
+  add_subdirectory(app)   # glint_cli only: the plan and manifest harnesses
   add_subdirectory(tests/fuzz)
   return()
 endif()

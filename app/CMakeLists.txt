@@ -1,8 +1,19 @@
-# Executables. glint: the headless command-line tool (links no Qt).
+# Executables. glint: the headless command-line tool (links no Qt). Its commands are the
+# library glint_cli (every file of glint/ but main.cpp), which the fuzz harnesses of
+# Glint's own plan and manifest files link too (tests/fuzz).
 file(GLOB GLINT_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/glint/*.cpp")
-add_executable(glint ${GLINT_CLI_SOURCES})
-target_link_libraries(glint PRIVATE Glint::core CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(glint PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
+list(FILTER GLINT_CLI_SOURCES EXCLUDE REGEX "/main\\.cpp$")
+add_library(glint_cli STATIC ${GLINT_CLI_SOURCES})
+target_include_directories(glint_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/glint")
+target_link_libraries(glint_cli PUBLIC Glint::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(glint_cli PUBLIC GLINT_VERSION="${PROJECT_VERSION}")
+glint_set_warnings(glint_cli)
+if(GLINT_FUZZ)
+  return()
+endif()
+
+add_executable(glint "${CMAKE_CURRENT_SOURCE_DIR}/glint/main.cpp")
+target_link_libraries(glint PRIVATE glint_cli)
 glint_set_warnings(glint)
 
 # glint-studio: the Qt authoring app (app/studio).

@@ -11,7 +11,8 @@
 #   scripts/fuzz.sh --build-only
 #
 # A harness is named without its prefix (preset, not fuzz_preset); none named = all.
-# Environment: GLINT_FUZZ_RUNS (the --ci mutations per harness, default 4000),
+# Environment: GLINT_FUZZ_RUNS (the --ci mutations per harness, default 4000; a harness
+# listed in tests/fuzz/ci-runs.txt runs the number given there instead),
 # GLINT_FUZZ_RSS_MB (memory limit per harness, default 2048), GLINT_FUZZ_TIMEOUT (seconds
 # one input may take, default 10), GLINT_FUZZ_BUILD (the build folder).
 # Exit status: 0 when every harness ran clean, 1 when one crashed, hung or ran out of
@@ -114,7 +115,14 @@ for n in "${names[@]}"; do
   if [ "$mode" = ci ]; then
     work="$build/ci/$n"
     rm -rf "$work"   # start from the committed corpus only: the same run every time
-    run_one "$n" "$work" -seed=1 -runs="$runs" || failed+=("$n")
+    n_runs="$runs"
+    if [ -z "${GLINT_FUZZ_RUNS:-}" ] && [ -f "$fuzzdir/ci-runs.txt" ]; then
+      listed="$(awk -v h="$n" '$1 == h { print $2 }' "$fuzzdir/ci-runs.txt")"
+      [ -n "$listed" ] && n_runs="$listed"
+    fi
+    start=$SECONDS
+    run_one "$n" "$work" -seed=1 -runs="$n_runs" || failed+=("$n")
+    echo "fuzz_$n: $n_runs mutations, $((SECONDS - start)) s"
   else
     work="$root/out/fuzz/$n"
     run_one "$n" "$work" -max_total_time="$((minutes * 60))" || failed+=("$n")

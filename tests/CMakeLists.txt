@@ -8,6 +8,8 @@ list(FILTER GLINT_UNIT_TEST_SOURCES EXCLUDE REGEX "/test_render[^/]*\\.cpp$")
 add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
 target_link_libraries(glint_unit_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+# The glint command's own code (app/glint): farm plans and manifests (test_farm_plan.cpp).
+target_link_libraries(glint_unit_tests PRIVATE glint_cli)
 target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"

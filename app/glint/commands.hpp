@@ -110,6 +110,7 @@ struct FarmArgs {
     int cpusPerTask = 0;
     int maxRunning = 0;       // array tasks at once (%N); 0: no limit
     bool dryRun = false, hold = false, wait = false;
+    std::string maxPending;   // --max-pending: with --wait, the longest a task may stay pending (90s, 10m, 2h)
     bool deleteBad = false;   // verify: remove present but bad files so a resubmit rebakes them
 };
 

@@ -56,12 +56,16 @@ int runExport(const ExportArgs& a) {
     const Document doc = loadPreset(presetPath);
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
-    if (doc.mesh) options.mesh = confinedMeshPath(doc, presetPath, assets);   // docs/security.md
     EvalContext base;
     base.file = presetPath.string();
     bool needsMesh = false;
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
+    // The preset's mesh (the example scenes copy it) is confined like an asset's
+    // references (docs/security.md); one that is not there is only missing from them.
+    std::error_code ec;
+    if (doc.mesh && (needsMesh || fs::exists(resolveMeshPath(doc, presetPath), ec)))
+        options.mesh = confinedMeshPath(doc, presetPath, assets);
     if (needsMesh && doc.mesh)
         base.defaultOrigin = meshBounds(options.mesh, assets, meshBoundsCache()).centre();
 

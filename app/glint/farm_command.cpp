@@ -6,8 +6,10 @@
 // --manifest), and the files it writes. Submitting and verifying read the plan file, nothing else.
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +31,7 @@
 #include "cli_warnings.hpp"
 #include "commands.hpp"
 #include "farm_manifest.hpp"
+#include "farm_plan.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/layout.hpp"
 #include "glint/error.hpp"
@@ -40,8 +44,6 @@ using nlohmann::json;
 
 namespace glint::cli {
 namespace {
-
-constexpr const char* kPlanFormat = "glint-farm-plan";
 
 // The bake and render options whose value is a path: made absolute in the plan, so that
 // its commands run from any folder on any node.
@@ -201,77 +203,7 @@ int runPlan(const FarmArgs& a) {
     return kExitOk;
 }
 
-// ---- reading a plan ---------------------------------------------------------------------
-
-struct PlanFile {
-    std::string path;
-    int frame = 0;
-    int width = 0, height = 0;
-};
-
-struct PlanChunk {
-    int index = 0;
-    std::string frames;
-    std::vector<std::string> argv;
-    std::string manifest;
-    std::vector<PlanFile> files;
-    std::vector<int> frameList;
-};
-
-struct Plan {
-    std::string file, name, presetPath, presetSha256, frames;
-    json options;
-    std::vector<PlanChunk> chunks;
-};
-
-Plan readPlan(const std::string& file) {
-    const auto bad = [&](const std::string& where, const std::string& why) { return InputError(Diagnostic{file, where, why}); };
-    const json j = readVersionedJson(file, kPlanFormat, "plan");
-    const auto str = [&](const json& o, const char* key, const std::string& where) { return jsonString(file, o, key, where); };
-    const auto integer = [&](const json& o, const char* key, const std::string& where) {
-        if (!o.contains(key) || !o[key].is_number_integer()) throw bad(where + key, "expected a whole number");
-        return o[key].get<int>();
-    };
-    Plan p;
-    p.file = file;
-    p.name = str(j, "name", "");
-    p.frames = str(j, "frames", "");
-    if (!j.contains("preset")) throw bad("preset", "missing");
-    p.presetPath = str(j["preset"], "path", "preset.");
-    p.presetSha256 = str(j["preset"], "sha256", "preset.");
-    if (!j.contains("options") || !j["options"].is_object()) throw bad("options", "expected an object");
-    p.options = j["options"];
-    if (!j.contains("chunks") || !j["chunks"].is_array() || j["chunks"].empty()) throw bad("chunks", "expected chunks");
-    for (std::size_t i = 0; i < j["chunks"].size(); ++i) {
-        const json& c = j["chunks"][i];
-        const std::string where = "chunks[" + std::to_string(i) + "].";
-        if (!c.is_object()) throw bad("chunks[" + std::to_string(i) + "]", "expected an object");
-        PlanChunk chunk;
-        chunk.index = integer(c, "index", where);
-        if (chunk.index != static_cast<int>(i)) throw bad(where + "index", "expected " + std::to_string(i));
-        chunk.frames = str(c, "frames", where);
-        try {
-            chunk.frameList = parseFrameRange(chunk.frames, "frames");
-        } catch (const InputError& e) {
-            throw bad(where + "frames", e.diagnostics().front().message);
-        }
-        chunk.manifest = str(c, "manifest", where);
-        if (!c.contains("argv") || !c["argv"].is_array() || c["argv"].empty()) throw bad(where + "argv", "expected the command's arguments");
-        for (std::size_t k = 0; k < c["argv"].size(); ++k) {
-            if (!c["argv"][k].is_string()) throw bad(where + "argv[" + std::to_string(k) + "]", "expected a string");
-            chunk.argv.push_back(c["argv"][k].get<std::string>());
-        }
-        if (!c.contains("files") || !c["files"].is_array()) throw bad(where + "files", "expected an array");
-        for (std::size_t k = 0; k < c["files"].size(); ++k) {
-            const json& f = c["files"][k];
-            const std::string fw = where + "files[" + std::to_string(k) + "].";
-            if (!f.is_object()) throw bad(where + "files[" + std::to_string(k) + "]", "expected an object");
-            chunk.files.push_back({str(f, "path", fw), integer(f, "frame", fw), integer(f, "width", fw), integer(f, "height", fw)});
-        }
-        p.chunks.push_back(std::move(chunk));
-    }
-    return p;
-}
+// ---- reading a plan: farm_plan.cpp ---------------------------------------------------------
 
 // The chunks holding any of `frames` (all chunks when `frames` is empty); usage error for
 // a frame that is not in the plan.
@@ -298,6 +230,17 @@ std::vector<const PlanChunk*> selectChunks(const Plan& plan, const std::string& 
 
 // ---- submit -----------------------------------------------------------------------------
 
+// "--max-pending": "90s", "10m", "2h" or minutes; seconds.
+double parseDuration(const std::string& text) {
+    static const std::regex kDuration("([0-9]+(\\.[0-9]+)?)([smh]?)");
+    std::smatch m;
+    if (!std::regex_match(text, m, kDuration))
+        throw usage("--max-pending", "'" + text + "' is not a duration: SECONDSs, MINUTESm (or a bare number of minutes), HOURSh");
+    const double v = std::stod(m[1].str());
+    const std::string unit = m[3].str();
+    return v * (unit == "s" ? 1.0 : unit == "h" ? 3600.0 : 60.0);
+}
+
 void checkSchedulerOptions(const FarmArgs& a) {
     static const std::regex kPartition("[A-Za-z0-9_.-]{1,64}(,[A-Za-z0-9_.-]{1,64})*");
     // Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S, or UNLIMITED.
@@ -312,12 +255,16 @@ void checkSchedulerOptions(const FarmArgs& a) {
         throw usage("--time-limit", "'" + a.timeLimit + "' is not a Slurm time (MINUTES, M:S, H:M:S, D-H, D-H:M, D-H:M:S or UNLIMITED)");
     if (!a.dependency.empty() && !std::regex_match(a.dependency, kJobs))
         throw usage("--dependency", "'" + a.dependency + "' is not a job id (or ids separated by ':'), e.g. 1234");
+    if (!a.maxPending.empty()) {
+        (void)parseDuration(a.maxPending);
+        if (!a.wait) throw usage("--max-pending", "needs --wait");
+    }
     if (a.scheduler != "slurm") {
         const std::pair<const char*, bool> slurmOnly[] = {
             {"--partition", !a.partition.empty()}, {"--time-limit", !a.timeLimit.empty()},
             {"--dependency", !a.dependency.empty()}, {"--max-running", a.maxRunning != 0},
             {"--log-dir", !a.logDir.empty()},     {"--hold", a.hold},
-            {"--wait", a.wait}};
+            {"--wait", a.wait}, {"--max-pending", !a.maxPending.empty()}};
         for (const auto& [option, given] : slurmOnly)
             if (given)
                 throw usage(option, std::string(option) + " is a Slurm option; --scheduler " + a.scheduler +
@@ -406,9 +353,254 @@ std::pair<int, std::string> capture(const std::string& commandLine) {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
 }
 
+// ---- following a Slurm job (submit --wait) ------------------------------------------------
+
+// One array task as Slurm reports it.
+struct TaskState {
+    std::string state;      // JobState: PENDING, RUNNING, COMPLETED, FAILED, ...
+    std::string reason;     // Reason: why it waits, is held or failed ("None" when none)
+    std::string exitCode;   // "CODE:SIGNAL"
+    bool operator==(const TaskState&) const = default;
+};
+
+// "0-11", "1,3,5-7", "2-11%4", "0-10:2" -> the task ids.
+std::vector<int> taskIds(const std::string& text) {
+    std::vector<int> ids;
+    const std::string list = text.substr(0, text.find('%'));
+    std::size_t at = 0;
+    while (at <= list.size()) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        const std::string part = list.substr(at, comma - at);
+        at = comma + 1;
+        int first = 0, last = 0, step = 1;
+        char dash = 0, colon = 0;
+        const int n = std::sscanf(part.c_str(), "%d%c%d%c%d", &first, &dash, &last, &colon, &step);
+        if (n == 1) last = first;
+        else if (n < 3 || dash != '-') continue;
+        if (step < 1 || last < first || last - first > 1'000'000) continue;
+        for (int k = first; k <= last; k += step) ids.push_back(k);
+    }
+    return ids;
+}
+
+// The value of `key=` in one record of `scontrol -o show job` (space-separated KEY=VALUE;
+// Reason may hold spaces, so it runs to the next field, Dependency=).
+std::string recordField(const std::string& record, const std::string& key) {
+    const std::string k = " " + key + "=";
+    std::size_t at = (" " + record).find(k);
+    if (at == std::string::npos) return {};
+    at += k.size() - 1;
+    const std::size_t end = key == "Reason" ? record.find(" Dependency=", at) : record.find(' ', at);
+    return record.substr(at, end == std::string::npos ? std::string::npos : end - at);
+}
+
+// Every array task of job `id`: from `scontrol -o show job` (tasks still pending in one
+// record are listed by their range), else from `sacct` (accounting, for a job the
+// controller has forgotten). nullopt when neither knows the job.
+std::optional<std::map<int, TaskState>> slurmTasks(const std::string& id) {
+    std::map<int, TaskState> tasks;
+    const auto [code, out] = capture("scontrol -o show job " + id + " 2>/dev/null");
+    if (code == 0) {
+        std::size_t at = 0;
+        while (at < out.size()) {
+            const std::size_t end = std::min(out.find('\n', at), out.size());
+            const std::string record = out.substr(at, end - at);
+            at = end + 1;
+            if (recordField(record, "ArrayJobId") != id) continue;
+            const TaskState t{recordField(record, "JobState"), recordField(record, "Reason"), recordField(record, "ExitCode")};
+            for (const int task : taskIds(recordField(record, "ArrayTaskId"))) tasks[task] = t;
+        }
+        if (!tasks.empty()) return tasks;
+    }
+    // JobID|State|ExitCode, e.g. "41_3|COMPLETED|0:0", "41_[4-11]|PENDING|0:0".
+    const auto [acode, acct] = capture("sacct -n -P -X -j " + id + " --format=JobID,State,ExitCode 2>/dev/null");
+    if (acode != 0) return std::nullopt;
+    std::size_t at = 0;
+    while (at < acct.size()) {
+        const std::size_t end = std::min(acct.find('\n', at), acct.size());
+        const std::string line = acct.substr(at, end - at);
+        at = end + 1;
+        const std::size_t bar1 = line.find('|'), bar2 = line.find('|', bar1 + 1);
+        if (bar1 == std::string::npos || bar2 == std::string::npos || line.rfind(id + "_", 0) != 0) continue;
+        std::string ids = line.substr(id.size() + 1, bar1 - id.size() - 1);
+        if (!ids.empty() && ids.front() == '[') ids = ids.substr(1, ids.find(']') - 1);
+        std::string state = line.substr(bar1 + 1, bar2 - bar1 - 1);
+        state = state.substr(0, state.find(' '));   // "CANCELLED by 0"
+        for (const int task : taskIds(ids)) tasks[task] = TaskState{state, "None", line.substr(bar2 + 1)};
+    }
+    if (tasks.empty()) return std::nullopt;
+    return tasks;
+}
+
+enum class TaskKind { Waiting, Running, Completed, Failed, Stuck };
+
+// What a task's state means for the wait; `why` says it for a stuck one.
+TaskKind kindOf(const TaskState& t, bool heldOnPurpose, std::string& why) {
+    static const std::set<std::string> kRunning = {"RUNNING", "COMPLETING", "CONFIGURING", "SIGNALING", "STAGE_OUT", "RESIZING"};
+    static const std::set<std::string> kFailed = {"CANCELLED", "FAILED", "TIMEOUT", "NODE_FAIL", "BOOT_FAIL", "DEADLINE",
+                                                 "OUT_OF_MEMORY", "PREEMPTED", "REVOKED"};
+    // States no task leaves without someone acting on it.
+    static const std::set<std::string> kStuck = {"REQUEUE_HOLD", "SPECIAL_EXIT", "SUSPENDED", "STOPPED", "RESV_DEL_HOLD"};
+    // Pending reasons that no wait resolves: held (by a user, an admin, or Slurm after a
+    // launch failure) or a request Slurm will never grant.
+    static const std::set<std::string> kNever = {"DependencyNeverSatisfied", "BadConstraints", "InvalidAccount", "InvalidQOS",
+                                                "AccountNotAllowed", "QOSNotAllowed", "PartitionNodeLimit", "PartitionTimeLimit"};
+    if (t.state == "COMPLETED") return TaskKind::Completed;
+    if (kRunning.count(t.state)) return TaskKind::Running;
+    if (kFailed.count(t.state)) return TaskKind::Failed;
+    std::string reason = t.reason;
+    std::replace(reason.begin(), reason.end(), '_', ' ');
+    if (kStuck.count(t.state)) {
+        why = t.state + (t.reason.empty() || t.reason == "None" ? "" : " (" + reason + ")");
+        return TaskKind::Stuck;
+    }
+    const bool held = t.reason.find("Held") != std::string::npos || t.reason.find("held") != std::string::npos;
+    if (held && !(heldOnPurpose && t.reason == "JobHeldUser")) {
+        why = "held: " + reason;
+        return TaskKind::Stuck;
+    }
+    if (kNever.count(t.reason)) {
+        why = "can never start: " + reason;
+        return TaskKind::Stuck;
+    }
+    return TaskKind::Waiting;
+}
+
+std::string shownState(const TaskState& t) {
+    std::string s = t.state;
+    if (!t.reason.empty() && t.reason != "None") {
+        std::string reason = t.reason;
+        std::replace(reason.begin(), reason.end(), '_', ' ');
+        s += " (" + reason + ")";
+    }
+    if ((t.state == "FAILED" || t.state == "TIMEOUT" || t.state == "OUT_OF_MEMORY") && !t.exitCode.empty())
+        s += ", exit " + t.exitCode.substr(0, t.exitCode.find(':'));
+    return s;
+}
+
+// Follows job `id` until every task has ended, one has stopped where it can never go on
+// by itself (held, a request Slurm cannot grant), or one has been pending longer than
+// --max-pending. Each change of a task's state is one line on stderr ("glint farm: job
+// 41: tasks 3-5 (frames 61-120): RUNNING"); on a terminal one line is updated in place
+// and only failures stay. The exit status is 0 when every task completed.
+int followSlurmJob(const std::string& id, const Plan& plan, const std::vector<const PlanChunk*>& chunks, const FarmArgs& a,
+                   const std::string& logDir) {
+    using Clock = std::chrono::steady_clock;
+    const bool terminal = ::isatty(STDERR_FILENO) == 1;
+    const double maxPending = a.maxPending.empty() ? -1.0 : parseDuration(a.maxPending);   // < 0: no limit
+    std::map<int, const PlanChunk*> byTask;
+    for (const PlanChunk* c : chunks) byTask[c->index] = c;
+    const auto framesOf = [&](const std::vector<int>& ids) {
+        std::vector<int> frames;
+        for (const int i : ids)
+            if (const auto it = byTask.find(i); it != byTask.end())
+                frames.insert(frames.end(), it->second->frameList.begin(), it->second->frameList.end());
+        std::sort(frames.begin(), frames.end());
+        return formatFrameRange(frames);
+    };
+    const auto tasksText = [&](const std::vector<int>& ids) {
+        return std::string(ids.size() == 1 ? "task " : "tasks ") + formatFrameRange(ids) + " (frames " + framesOf(ids) + ")";
+    };
+    const auto logOf = [&](int task) { return logDir + "/" + plan.name + "-" + id + "_" + std::to_string(task) + ".log"; };
+    const auto start = Clock::now();
+    bool lineShown = false;   // a terminal's status line is on screen
+    const auto say = [&](const std::string& line) {
+        std::cerr << (lineShown ? "\r\033[K" : "") << "glint farm: job " << id << ": " << line << "\n";
+        lineShown = false;
+    };
+    std::map<int, TaskState> last;
+    std::map<int, Clock::time_point> waitingSince;
+    for (int poll = 0;; ++poll) {
+        std::optional<std::map<int, TaskState>> now = slurmTasks(id);
+        if (!now) {
+            say("Slurm no longer knows the job (scontrol and sacct): the end of its tasks was not seen; glint farm verify " +
+                a.plan + " says what was written");
+            return kExitFailure;
+        }
+        // A task cancelled while it was pending leaves the array: it will not run.
+        for (const auto& [task, chunk] : byTask)
+            if (!now->count(task)) (*now)[task] = TaskState{"CANCELLED", "gone from the job", ""};
+        // The changes since the last poll, one line per new state.
+        std::map<std::string, std::vector<int>> changed;
+        for (const auto& [task, t] : *now) {
+            if (!byTask.count(task)) continue;
+            const auto was = last.find(task);
+            if (was == last.end() || !(was->second == t)) changed[shownState(t)].push_back(task);
+        }
+        std::vector<int> stuck, failed, completed, running, waiting;
+        std::string stuckWhy;
+        for (const auto& [task, t] : *now) {
+            if (!byTask.count(task)) continue;
+            std::string why;
+            switch (kindOf(t, a.hold, why)) {
+                case TaskKind::Completed: completed.push_back(task); break;
+                case TaskKind::Running: running.push_back(task); break;
+                case TaskKind::Failed: failed.push_back(task); break;
+                case TaskKind::Stuck:
+                    stuck.push_back(task);
+                    if (stuckWhy.empty()) stuckWhy = why;
+                    break;
+                case TaskKind::Waiting: {
+                    waiting.push_back(task);
+                    const auto was = last.find(task);
+                    if (was == last.end() || was->second.state != t.state || was->second.reason != t.reason)
+                        waitingSince[task] = Clock::now();
+                    const double waited = std::chrono::duration<double>(Clock::now() - waitingSince[task]).count();
+                    if (maxPending >= 0.0 && waited > maxPending) {
+                        stuck.push_back(task);
+                        if (stuckWhy.empty())
+                            stuckWhy = shownState(t) + " for more than " + a.maxPending + " (--max-pending)";
+                    }
+                    break;
+                }
+            }
+        }
+        for (const auto& [state, ids] : changed) {
+            const bool bad = state.rfind("FAILED", 0) == 0 || state.rfind("CANCELLED", 0) == 0 ||
+                             state.rfind("TIMEOUT", 0) == 0 || state.rfind("NODE_FAIL", 0) == 0 ||
+                             state.rfind("OUT_OF_MEMORY", 0) == 0;
+            if (terminal && !bad && poll > 0) continue;   // the status line shows it
+            if (!bad) say(tasksText(ids) + ": " + state);
+            else   // each with its log
+                for (const int task : ids) say(tasksText({task}) + ": " + state + "; log " + logOf(task));
+        }
+        last = *now;
+        const std::size_t total = byTask.size();
+        if (!stuck.empty()) {
+            std::sort(stuck.begin(), stuck.end());
+            say("cannot finish: " + tasksText(stuck) + ": " + stuckWhy + ". The job stays in Slurm: see scontrol show job " +
+                id + "; release it (scontrol release " + id + ") or cancel it (scancel " + id + "); glint farm verify " +
+                a.plan + " lists what is missing");
+            return kExitFailure;
+        }
+        if (completed.size() + failed.size() == total) {
+            if (failed.empty()) {
+                say("all " + std::to_string(total) + " task" + (total == 1 ? "" : "s") + " completed");
+                return kExitOk;
+            }
+            say(std::to_string(completed.size()) + " of " + std::to_string(total) + " tasks completed; " + tasksText(failed) +
+                " did not: glint farm verify " + a.plan + " lists what is missing");
+            return kExitFailure;
+        }
+        if (terminal) {
+            const auto seconds = static_cast<long>(std::chrono::duration<double>(Clock::now() - start).count());
+            std::cerr << "\r\033[Kglint farm: job " << id << ": " << running.size() << " running, " << waiting.size()
+                      << " pending, " << completed.size() << " completed" << (failed.empty() ? "" : ", ")
+                      << (failed.empty() ? std::string() : std::to_string(failed.size()) + " failed") << " [" << seconds
+                      << " s]" << std::flush;
+            lineShown = true;
+        }
+        // Every second at first, then less often (at most every 10 s) for a long job.
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(10.0, 1.0 + elapsed / 30.0)));
+    }
+}
+
 int runSubmit(const FarmArgs& a) {
     checkSchedulerOptions(a);
     const Plan plan = readPlan(a.plan);
+    // Only Glint's own commands reach a scheduler (farm_plan.hpp, docs/security.md).
+    checkPlanCommands(plan, selfExecutable());
     const std::vector<const PlanChunk*> chunks = selectChunks(plan, a.frames);
     if (a.scheduler == "slurm") {
         const std::string logDir = a.logDir.empty() ? (fs::path(planBase(a.plan)).parent_path() / "logs").string()
@@ -425,7 +617,6 @@ int runSubmit(const FarmArgs& a) {
         ::chmod(scriptPath.c_str(), 0755);
         std::string cmd = "sbatch --parsable";
         if (a.hold) cmd += " --hold";
-        if (a.wait) cmd += " --wait";
         const auto [code, out] = capture(cmd + " " + shellQuote(scriptPath) + " 2>&1");
         std::string id = out.substr(0, out.find_first_of(";\n"));
         const bool gotId = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -433,15 +624,11 @@ int runSubmit(const FarmArgs& a) {
             if (code == 127) throw RuntimeFailure("sbatch not found: is Slurm installed? (scripts/slurm-local.sh starts a local cluster)");
             throw RuntimeFailure("sbatch refused " + scriptPath + " (exit " + std::to_string(code) + "): " + out);
         }
-        std::cout << id << "\n";
+        std::cout << id << std::endl;
         std::cerr << "glint farm: submitted job " << id << " (" << chunks.size() << " array task"
                   << (chunks.size() == 1 ? "" : "s") << ", script " << scriptPath << ", logs " << logDir << ")\n";
-        if (a.wait && code != 0) {
-            std::cerr << "glint farm: job " << id << " ended with failed tasks; glint farm verify " << a.plan
-                      << " lists what is missing\n";
-            return kExitFailure;
-        }
-        return kExitOk;
+        if (!a.wait) return kExitOk;
+        return followSlurmJob(id, plan, chunks, a, logDir);
     }
     const bool cue = a.scheduler == "opencue";
     const std::string text = cue ? openCueOutline(plan, chunks, a) : flamencoJobType(plan, chunks);
@@ -469,6 +656,9 @@ struct Problem {
 
 int runVerify(const FarmArgs& a) {
     const Plan plan = readPlan(a.plan);
+    // The files it checks (and --delete-bad removes) are the plan's own outputs; the
+    // command may name another Glint than this one (a farm's install).
+    checkPlanCommands(plan, {});
     std::vector<std::string> notes;
     std::set<int> allFrames, missing, bad, unverified;
     std::vector<Problem> problems;
@@ -633,7 +823,12 @@ void addFarmCommand(CLI::App& app, FarmArgs& a) {
     submit->add_option("--script", a.script, "Where to write the job script or file (default: beside the plan)");
     submit->add_flag("--dry-run", a.dryRun, "Print the job script instead of writing and submitting it");
     submit->add_flag("--hold", a.hold, "Submit the Slurm job held (release with scontrol release JOB)");
-    submit->add_flag("--wait", a.wait, "Wait until the Slurm job has ended (exit 1 if a task failed)");
+    submit->add_flag("--wait", a.wait,
+                     "Wait until the Slurm job has ended, showing its tasks' states as they change (exit 1 if a task "
+                     "failed, or when one is held or can never start)");
+    submit->add_option("--max-pending", a.maxPending,
+                       "With --wait: stop waiting (exit 1) when a task has been pending this long for the same reason "
+                       "(90s, 10m, 2h; a bare number is minutes)");
     submit->callback([&a] { a.action = "submit"; });
 
     CLI::App* verify = farm->add_subcommand("verify", "Check every planned file against the plan and the chunks' manifests");

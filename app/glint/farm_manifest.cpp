@@ -12,6 +12,7 @@
 #include "glint/error.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/sha256.hpp"
+#include "glint/io/text_file.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -97,20 +98,29 @@ void writeBakeManifest(const fs::path& path, const BakeArgs& a, const PreparedBa
     writeManifest(path, a.preset, bakeOptionsJson(a), job.frames, entries);
 }
 
-json readVersionedJson(const fs::path& path, const std::string& format, const std::string& what) {
+json readVersionedJson(const fs::path& path, const std::string& format, const std::string& what, std::uintmax_t maxBytes,
+                       std::size_t maxDepth) {
     const auto bad = [&](const std::string& where, const std::string& why) {
         return InputError(Diagnostic{path.string(), where, why});
     };
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw bad("", "cannot read the " + what);
+    const std::string text = readTextFile(path, maxBytes, "the " + what, path.string());
+    const auto place = [&](std::size_t index) {
+        const TextPosition at = textPositionOf(text, index);
+        return "line " + std::to_string(at.line) + ", column " + std::to_string(at.column);
+    };
+    if (const auto deep = jsonNestingTooDeep(text, maxDepth))
+        throw bad(place(*deep), "arrays and objects nested deeper than " + std::to_string(maxDepth) + " levels");
     json j;
     try {
-        j = json::parse(in);
+        j = json::parse(text);
+    } catch (const json::parse_error& e) {
+        throw bad(place(e.byte == 0 ? 0 : e.byte - 1), "not JSON: " + jsonParseErrorMessage(e.what()));
     } catch (const json::exception& e) {
-        throw bad("", std::string("not JSON: ") + e.what());
+        throw bad("", "not JSON: " + jsonParseErrorMessage(e.what()));
     }
-    if (!j.is_object() || j.value("format", "") != format) throw bad("format", "not a " + format + " file");
-    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
+    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != format)
+        throw bad("format", "not a " + format + " file");
+    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<long long>() != 1)
         throw bad("version", "unknown " + what + " version (this Glint reads version 1)");
     return j;
 }

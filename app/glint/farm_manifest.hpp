@@ -64,9 +64,16 @@ struct BakeManifest {
 // InputError naming the file and the JSON path for a manifest that is not one.
 BakeManifest readBakeManifest(const std::filesystem::path& path);
 
+// A manifest lists one chunk's files: 64 MiB holds about 300,000 of them.
+inline constexpr std::uintmax_t kMaxManifestBytes = std::uintmax_t{64} << 20;
+
 // A JSON object of `format` version 1 (a manifest, a plan): InputError naming the file
-// (and "format" / "version") otherwise. `what` names it in messages ("plan").
-nlohmann::json readVersionedJson(const std::filesystem::path& path, const std::string& format, const std::string& what);
+// (and "format" / "version") otherwise. `what` names it in messages ("plan"). Read as a
+// file from elsewhere (glint/io/text_file.hpp): a regular file of at most `maxBytes`,
+// nested at most `maxDepth` deep (checked before it is parsed), and a syntax error
+// quotes a short excerpt with its line and column.
+nlohmann::json readVersionedJson(const std::filesystem::path& path, const std::string& format, const std::string& what,
+                                 std::uintmax_t maxBytes = kMaxManifestBytes, std::size_t maxDepth = 32);
 
 // object[key] as a string, else InputError at `where` + key.
 std::string jsonString(const std::filesystem::path& path, const nlohmann::json& object, const char* key,

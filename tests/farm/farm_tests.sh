@@ -15,6 +15,15 @@ work="$WORK/$test_name"
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
+# However the test ends (a failure, CTest's timeout), no job of it is left on the cluster
+# to hold its CPUs for the next test; the cluster itself is private to this test run.
+cleanup_hooks=()
+cleanup() {
+  local hook
+  for hook in "${cleanup_hooks[@]}"; do eval "$hook" || true; done
+  scancel --quiet --user="$(id -un)" 2>/dev/null || true
+}
+trap cleanup EXIT
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 expect_code() {   # expect_code CODE COMMAND...: runs it, output to $work/last.txt
@@ -54,6 +63,11 @@ slurm_bake)
       --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
   expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --time-limit 10 --wait
   job="$(head -n 1 "$work/last.txt")"
+  # --wait shows the tasks' states as they change, one line each (not a terminal here).
+  expect_text "glint farm: job $job: tasks 0-11 (frames 1-240): PENDING"
+  expect_text "glint farm: job $job: task 11 (frames 221-240): COMPLETED"
+  expect_text "glint farm: job $job: all 12 tasks completed"
+  [ "$(grep -c ': RUNNING' "$work/last.txt")" -ge 1 ] || { cat "$work/last.txt" >&2; fail "no RUNNING line"; }
   [ -n "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" ] || fail "job $job did not complete"
   [ "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" -eq 12 ] || { scontrol show job "$job" >&2; fail "expected 12 completed array tasks"; }
   grep -q '"event":"done"' "$work"/logs/ring-"$job"_11.log || fail "task 11's log has no --progress json done event"
@@ -247,6 +261,95 @@ plan_checks)
     grep -qF '"--frames","61-90","--resume","--progress","json","--manifest"' "$f" || fail "$f: chunk 61-90"
   done
   [ "$(jobs_now)" -eq "$before" ] || fail "opencue/flamenco/--dry-run reached Slurm"
+  ;;
+
+# glint farm submit --wait never waits silently on a job that cannot finish: a job whose
+# pending tasks are held (here by the admin, as Slurm holds tasks whose launch failed) stops
+# the wait with the tasks and the reason; failed tasks end it with exit 1 and their logs;
+# tasks pending longer than --max-pending stop it; on a terminal one status line is
+# updated in place.
+wait_stops)
+  "$GLINT" farm plan "$animated" --frames 1-240 --chunk 20 --name ring --size 96 --layout exr-cube --threads 1 \
+      --out "$work/farm/ring.####.exr" --plan "$work/ring.json" >/dev/null
+  "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --max-running 1 --wait >"$work/held.txt" 2>&1 &
+  waiter=$!
+  until [ -s "$work/held.txt" ]; do sleep 0.1; done
+  job="$(head -n 1 "$work/held.txt")"
+  until squeue -h -j "$job" -t PENDING -o %i | grep -q .; do sleep 0.1; done
+  scontrol hold "$job"
+  got=0
+  wait "$waiter" || got=$?
+  [ "$got" -eq 1 ] || { cat "$work/held.txt" >&2; fail "--wait on a held job exited $got, expected 1"; }
+  grep -q "glint farm: job $job: cannot finish: tasks .*): held: JobHeldAdmin" "$work/held.txt" ||
+    { cat "$work/held.txt" >&2; fail "the wait did not name the held tasks"; }
+  grep -q "release it (scontrol release $job) or cancel it (scancel $job)" "$work/held.txt" || fail "no way out named"
+  scancel "$job"
+  wait_job "$job"
+
+  # Tasks that fail (the preset was broken after the plan was made): exit 1, each named with its log.
+  cp "$animated" "$work/broken.json"
+  cp "$PRESETS/hair_sample.obj" "$work/"   # the mesh beside the preset (docs/security.md)
+  "$GLINT" farm plan "$work/broken.json" --frames 1-6 --chunk 2 --name broken --size 16 --layout exr-cube \
+      --out "$work/farm2/b.####.exr" --plan "$work/broken.plan.json" >/dev/null
+  echo '{ "format": "glint-preset", ' >"$work/broken.json"
+  expect_code 1 "$GLINT" farm submit "$work/broken.plan.json" --scheduler slurm --wait
+  job="$(head -n 1 "$work/last.txt")"
+  expect_text "glint farm: job $job: task 0 (frames 1,2): FAILED (NonZeroExitCode), exit 2; log $work/logs/broken-${job}_0.log"
+  expect_text "glint farm: job $job: 0 of 3 tasks completed; tasks 0-2 (frames 1-6) did not"
+
+  # Pending for longer than --max-pending (a dependency on a job that is held).
+  other="$(sbatch --parsable --hold --wrap true)"
+  cp "$animated" "$work/dep.json"
+  "$GLINT" farm plan "$work/dep.json" --frames 1-4 --chunk 2 --name dep --size 16 --layout exr-cube \
+      --out "$work/farm3/d.####.exr" --plan "$work/dep.plan.json" >/dev/null
+  expect_code 1 "$GLINT" farm submit "$work/dep.plan.json" --scheduler slurm --dependency "$other" --wait --max-pending 3s
+  job="$(head -n 1 "$work/last.txt")"
+  expect_text "glint farm: job $job: cannot finish: tasks 0,1 (frames 1-4): PENDING (Dependency) for more than 3s (--max-pending)"
+  expect_code 2 "$GLINT" farm submit "$work/dep.plan.json" --scheduler slurm --max-pending soon --wait
+  expect_text "--max-pending"
+  expect_code 2 "$GLINT" farm submit "$work/dep.plan.json" --scheduler slurm --max-pending 5m
+  expect_text "needs --wait"
+  scancel "$job" "$other"
+
+  # On a terminal: one line updated in place ("\r" and erase-line), no line per change.
+  script -qec "'$GLINT' farm submit '$work/dep.plan.json' --scheduler slurm --wait" /dev/null >"$work/tty.txt" 2>&1 || true
+  grep -q $'\r\033\[K' "$work/tty.txt" || { cat -v "$work/tty.txt" >&2; fail "no line updated in place on a terminal"; }
+  grep -q "all 2 tasks completed" "$work/tty.txt" || { cat -v "$work/tty.txt" >&2; fail "the terminal's wait did not end"; }
+  ;;
+
+# A second cluster beside the fixture's: its folder's path is long (the step sockets live
+# in a short folder of their own, so tasks still launch), it picks ports of its own, and
+# jobs on both clusters at once complete. Its watcher stops it when the watched process ends.
+two_clusters)
+  : "${SLURM_LOCAL:?}"
+  second="$work/a-folder-name-long-enough-that-slurmd-could-never-create-its-step-sockets-under-it/slurm"
+  sleep 100000 &
+  watched=$!
+  cleanup_hooks+=("kill $watched 2>/dev/null; GLINT_SLURM_DIR='$second' bash '$SLURM_LOCAL' stop >/dev/null 2>&1")
+  GLINT_SLURM_DIR="$second" bash "$SLURM_LOCAL" start --watch "$watched" >"$work/start.txt" 2>&1 ||
+    { cat "$work/start.txt" >&2; fail "the second cluster did not start"; }
+  conf2="$second/slurm.conf"
+  port1="$(sed -n 's/^SlurmctldPort=//p' "$SLURM_CONF")"
+  port2="$(sed -n 's/^SlurmctldPort=//p' "$conf2")"
+  [ -n "$port1" ] && [ -n "$port2" ] && [ "$port1" != "$port2" ] || fail "the clusters share port $port1"
+  [ ${#second} -gt 100 ] || fail "the second cluster's folder is not long"
+  for c in 1 2; do
+    "$GLINT" farm plan "$animated" --frames 1-24 --chunk 8 --name "ring$c" "${bake_opts[@]}" \
+        --out "$work/farm$c/ring.####.exr" --plan "$work/ring$c.json" >/dev/null
+  done
+  "$GLINT" farm submit "$work/ring1.json" --scheduler slurm --wait >"$work/one.txt" 2>&1 & one=$!
+  SLURM_CONF="$conf2" "$GLINT" farm submit "$work/ring2.json" --scheduler slurm --wait >"$work/two.txt" 2>&1 & two=$!
+  wait "$one" || { cat "$work/one.txt" >&2; fail "the job on the first cluster failed"; }
+  wait "$two" || { cat "$work/two.txt" "$second/log/slurmd.log" >&2; fail "the job on the second cluster failed"; }
+  expect_code 0 "$GLINT" farm verify "$work/ring1.json"
+  expect_code 0 "$GLINT" farm verify "$work/ring2.json"
+  same_images "$work/farm1" "$work/farm2" 24
+  # The watched process ends: the watcher stops the cluster and removes its folders.
+  runtime="$(cat "$second/runtime")"
+  daemons="$(cat "$second/slurmctld.pid" "$second/slurmd.pid" "$runtime/munge/munged.pid")"
+  kill "$watched"
+  while [ -e "$second" ] || [ -e "$runtime" ]; do sleep 0.5; done
+  for pid in $daemons; do kill -0 "$pid" 2>/dev/null && fail "daemon $pid of the second cluster still runs"; done
   ;;
 
 *) fail "unknown test $test_name" ;;
