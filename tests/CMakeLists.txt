@@ -36,7 +36,8 @@ gtest_discover_tests(glint_unit_tests
 # leak check: LeakSanitizer's stop-the-world tracer can crash at exit while Mesa's
 # llvmpipe threads are alive (seen once in CI), and the driver's own blocks are not ours.
 # AddressSanitizer and UBSan stay on; every other test keeps the leak check.
-add_executable(glint_gpu_tests unit/test_render.cpp unit/test_render_ops.cpp unit/test_render_cli.cpp)
+add_executable(glint_gpu_tests unit/test_render.cpp unit/test_render_ops.cpp unit/test_render_cli.cpp
+               unit/test_render_textures.cpp)
 target_link_libraries(glint_gpu_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 target_compile_definitions(glint_gpu_tests PRIVATE

@@ -33,4 +33,16 @@ void checkContentMatchesExtension(const std::filesystem::path& file, const std::
 // InputError with the JSON path of the first problem.
 void prescanGltf(const std::filesystem::path& file, const AssetAccess& access);
 
+// The PMX pre-scan (pmx_scan.cpp): every count and text length against the bytes left,
+// every face, parent-bone and texture index against what it indexes, the materials' face
+// counts against the faces, bone parents forming a tree. Throws InputError with the byte
+// offset of the first problem.
+void prescanPmx(const std::filesystem::path& file);
+
+// The FBX pre-scan (fbx_scan.cpp), binary and ASCII: the records' and properties' bounds,
+// array sizes, nesting at most 64, and the object connections forming no loop and no chain
+// deeper than 1000 (Assimp's converter follows them recursively). Throws InputError with
+// the byte offset of the first problem.
+void prescanFbx(const std::filesystem::path& file);
+
 }  // namespace glint::detail

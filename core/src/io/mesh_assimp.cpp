@@ -48,6 +48,7 @@
 
 #include "asset_scan.hpp"
 #include "assimp_confined_io.hpp"
+#include "assimp_process.hpp"
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
 #include "glint/io/mesh.hpp"
@@ -281,48 +282,56 @@ MeshData loadMeshWithAssimp(const std::filesystem::path& file, const AssetAccess
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".x") prescanTextX(file);
     if (ext == ".gltf" || ext == ".glb") prescanGltf(file, access);
+    if (ext == ".pmx") prescanPmx(file);
+    if (ext == ".fbx") prescanFbx(file);
 
-    MeshData result;
-    runWithLargeStack([&] {
-        std::vector<std::string> refusals;
-        Assimp::Importer importer;
-        importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals));
-        // Points and lines are dropped: only triangles are kept.
-        importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-        const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                               aiProcess_ValidateDataStructure;
-        const aiScene* scene = nullptr;
-        try {
-            scene = importer.ReadFile(file.string(), flags);
-        } catch (const std::bad_alloc&) {
-            failAssimp(file, "", "the file announces more data than fits in memory");
-        } catch (const std::exception& e) {
-            failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
-        } catch (...) {
-            failAssimp(file, "", "cannot read the mesh (Assimp failed without a message)");
-        }
-        if (!refusals.empty() && scene == nullptr) failAssimp(file, "", refusals.front());
-        if (scene == nullptr) {
-            const std::string err = importer.GetErrorString();
-            failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
-        }
-        if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
-            failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
+    // Assimp runs in a process of its own (assimp_process.hpp): its readers crash on
+    // damaged files in ways no pre-scan above rules out.
+    std::error_code ec;
+    const ChildLimits limits = assimpChildLimits(std::filesystem::file_size(file, ec));
+    return readMeshInChildProcess(file, limits, [&] {
+        MeshData result;
+        runWithLargeStack([&] {
+            std::vector<std::string> refusals;
+            Assimp::Importer importer;
+            importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals));
+            // Points and lines are dropped: only triangles are kept.
+            importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+            const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                                   aiProcess_ValidateDataStructure;
+            const aiScene* scene = nullptr;
+            try {
+                scene = importer.ReadFile(file.string(), flags);
+            } catch (const std::bad_alloc&) {
+                failAssimp(file, "", "the file announces more data than fits in memory");
+            } catch (const std::exception& e) {
+                failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
+            } catch (...) {
+                failAssimp(file, "", "cannot read the mesh (Assimp failed without a message)");
+            }
+            if (!refusals.empty() && scene == nullptr) failAssimp(file, "", refusals.front());
+            if (scene == nullptr) {
+                const std::string err = importer.GetErrorString();
+                failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
+            }
+            if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+                failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-        Builder b{file, *scene, access, {}, {}, false, {}, {}};
-        b.walk(*scene->mRootNode, glm::dmat4(1.0), 0);
-        if (b.out.triangles.empty()) failAssimp(file, "", "mesh has no faces");
+            Builder b{file, *scene, access, {}, {}, false, {}, {}};
+            b.walk(*scene->mRootNode, glm::dmat4(1.0), 0);
+            if (b.out.triangles.empty()) failAssimp(file, "", "mesh has no faces");
 
-        if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
-            const auto computed = computeVertexNormals(b.out.positions, b.out.triangles);
-            for (std::size_t i = 0; i < b.out.normals.size(); ++i)
-                if (!b.hasNormal[i]) b.out.normals[i] = computed[i];
-        }
-        if (!b.anyUvs) b.out.uvs.clear();
-        for (const std::string& r : refusals) b.out.warnings.push_back(r + "; not read");
-        result = std::move(b.out);
+            if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
+                const auto computed = computeVertexNormals(b.out.positions, b.out.triangles);
+                for (std::size_t i = 0; i < b.out.normals.size(); ++i)
+                    if (!b.hasNormal[i]) b.out.normals[i] = computed[i];
+            }
+            if (!b.anyUvs) b.out.uvs.clear();
+            for (const std::string& r : refusals) b.out.warnings.push_back(r + "; not read");
+            result = std::move(b.out);
+        });
+        return result;
     });
-    return result;
 }
 
 }  // namespace glint::detail
