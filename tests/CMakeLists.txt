@@ -8,6 +8,8 @@ list(FILTER GLINT_UNIT_TEST_SOURCES EXCLUDE REGEX "/test_render[^/]*\\.cpp$")
 add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
 target_link_libraries(glint_unit_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+# The glint command's own code (app/glint): farm plans and manifests (test_farm_plan.cpp).
+target_link_libraries(glint_unit_tests PRIVATE glint_cli)
 target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
@@ -35,7 +37,7 @@ gtest_discover_tests(glint_unit_tests
 # llvmpipe threads are alive (seen once in CI), and the driver's own blocks are not ours.
 # AddressSanitizer and UBSan stay on; every other test keeps the leak check.
 add_executable(glint_gpu_tests unit/test_render.cpp unit/test_render_ops.cpp unit/test_render_cli.cpp
-                               unit/test_render_character.cpp)
+                               unit/test_render_character.cpp unit/test_render_textures.cpp)
 target_link_libraries(glint_gpu_tests PRIVATE Glint::core GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 target_compile_definitions(glint_gpu_tests PRIVATE

@@ -60,6 +60,7 @@
 
 #include "asset_scan.hpp"
 #include "assimp_confined_io.hpp"
+#include "assimp_process.hpp"
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
 #include "glint/io/character.hpp"
@@ -547,7 +548,17 @@ struct Builder {
                     mc.times.push_back(t);
                     mc.weights.push_back(std::move(w));
                 }
-                ca.morphs.push_back(std::move(mc));
+                // Keys in time order, as the node channels' (channelFromAssimp).
+                std::vector<std::size_t> order(mc.times.size());
+                for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+                std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return mc.times[x] < mc.times[y]; });
+                MorphChannel sorted;
+                sorted.node = mc.node;
+                for (const std::size_t k : order) {
+                    sorted.times.push_back(mc.times[k]);
+                    sorted.weights.push_back(std::move(mc.weights[k]));
+                }
+                ca.morphs.push_back(std::move(sorted));
             }
             out.animations.push_back(std::move(ca));
         }
@@ -557,7 +568,9 @@ struct Builder {
 // glTF node index -> Character node, by walking the file's scene beside Assimp's tree
 // (Assimp keeps the hierarchy and child order; with several root nodes it adds "ROOT"
 // above them). Where the two trees differ, nodes are matched by name.
-void mapGltfNodes(const json& root, Builder& b) {
+void mapGltfNodes(const json& root, Character& c) {
+    std::map<std::string, std::size_t> byName;   // the first node (depth first) of each name
+    for (std::size_t k = 0; k < c.nodes.size(); ++k) byName.emplace(c.nodes[k].name, k);
     const auto nodesIt = root.find("nodes");
     if (nodesIt == root.end() || !nodesIt->is_array()) return;
     const json& nodes = *nodesIt;
@@ -567,16 +580,16 @@ void mapGltfNodes(const json& root, Builder& b) {
     };
     bool exact = true;
     std::function<void(std::size_t, std::size_t)> pair = [&](std::size_t ours, std::size_t gltf) {
-        CharacterNode& n = b.out.nodes[ours];
+        CharacterNode& n = c.nodes[ours];
         const std::string name = nameOf(gltf);
         if (!name.empty() && name != n.name) exact = false;
         n.gltfIndex = gltf;
         std::vector<std::size_t> children;
-        if (const auto c = nodes[gltf].find("children"); c != nodes[gltf].end())
-            for (const json& x : *c) children.push_back(x.get<std::size_t>());
+        if (const auto kids = nodes[gltf].find("children"); kids != nodes[gltf].end())
+            for (const json& x : *kids) children.push_back(x.get<std::size_t>());
         std::vector<std::size_t> mine;
-        for (std::size_t k = ours + 1; k < b.out.nodes.size(); ++k)
-            if (b.out.nodes[k].parent == static_cast<int>(ours)) mine.push_back(k);
+        for (std::size_t k = ours + 1; k < c.nodes.size(); ++k)
+            if (c.nodes[k].parent == static_cast<int>(ours)) mine.push_back(k);
         if (mine.size() != children.size()) {
             exact = false;
             return;
@@ -590,29 +603,29 @@ void mapGltfNodes(const json& root, Builder& b) {
         if (const auto r = (*scenes)[which].find("nodes"); r != (*scenes)[which].end())
             for (const json& x : *r) roots.push_back(x.get<std::size_t>());
     }
-    if (b.out.nodes.empty() || roots.empty()) return;
+    if (c.nodes.empty() || roots.empty()) return;
     if (roots.size() == 1) {
         pair(0, roots[0]);
     } else {
         std::vector<std::size_t> top;
-        for (std::size_t k = 1; k < b.out.nodes.size(); ++k)
-            if (b.out.nodes[k].parent == 0) top.push_back(k);
+        for (std::size_t k = 1; k < c.nodes.size(); ++k)
+            if (c.nodes[k].parent == 0) top.push_back(k);
         if (top.size() == roots.size())
             for (std::size_t k = 0; k < top.size(); ++k) pair(top[k], roots[k]);
         else
             exact = false;
     }
     if (exact) return;
-    for (CharacterNode& n : b.out.nodes) n.gltfIndex.reset();
+    for (CharacterNode& n : c.nodes) n.gltfIndex.reset();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-        const auto it = b.byName.find(nameOf(i));
-        if (it != b.byName.end() && !b.out.nodes[it->second].gltfIndex) b.out.nodes[it->second].gltfIndex = i;
+        const auto it = byName.find(nameOf(i));
+        if (it != byName.end() && !c.nodes[it->second].gltfIndex) c.nodes[it->second].gltfIndex = i;
     }
 }
 
 // VRM 1.0: extensions.VRMC_vrm.humanoid.humanBones.head.node; VRM 0.x:
 // extensions.VRM.humanoid.humanBones[k] with "bone": "head".
-void readVrm(const fs::path& file, const json& root, Builder& b) {
+void readVrm(const fs::path& file, const json& root, Character& c) {
     const auto ext = root.find("extensions");
     if (ext == root.end() || !ext->is_object()) return;
     const auto v1 = ext->find("VRMC_vrm");
@@ -626,8 +639,8 @@ void readVrm(const fs::path& file, const json& root, Builder& b) {
     if (!vrm.is_object()) bad(base, "must be an object");
     const auto humanoid = vrm.find("humanoid");
     if (humanoid == vrm.end()) {
-        b.out.mesh.warnings.push_back(base + " has no humanoid: no head bone is chosen automatically (--head)");
-        b.out.vrm = info;
+        c.mesh.warnings.push_back(base + " has no humanoid: no head bone is chosen automatically (--head)");
+        c.vrm = info;
         return;
     }
     if (!humanoid->is_object()) bad(base + ".humanoid", "must be an object");
@@ -656,7 +669,7 @@ void readVrm(const fs::path& file, const json& root, Builder& b) {
         }
     }
     if (!head) {
-        b.out.mesh.warnings.push_back(bw + " has no head bone: none is chosen automatically (--head)");
+        c.mesh.warnings.push_back(bw + " has no head bone: none is chosen automatically (--head)");
     } else {
         const json& n = *head->second;
         const std::size_t count = root.contains("nodes") ? root["nodes"].size() : 0;
@@ -666,12 +679,12 @@ void readVrm(const fs::path& file, const json& root, Builder& b) {
         if (idx < 0 || static_cast<std::uint64_t>(idx) >= count)
             bad(head->first, "refers to nodes[" + std::to_string(idx) + "] but the file has " + std::to_string(count) +
                                  " (index out of range)");
-        for (std::size_t k = 0; k < b.out.nodes.size(); ++k)
-            if (b.out.nodes[k].gltfIndex == static_cast<std::size_t>(idx)) info.headNode = k;
+        for (std::size_t k = 0; k < c.nodes.size(); ++k)
+            if (c.nodes[k].gltfIndex == static_cast<std::size_t>(idx)) info.headNode = k;
         if (!info.headNode) bad(head->first, "nodes[" + std::to_string(idx) + "] is not in the scene");
         info.headPath = head->first;
     }
-    b.out.vrm = info;
+    c.vrm = info;
 }
 
 }  // namespace
@@ -681,83 +694,95 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".x") prescanTextX(file);
+    if (ext == ".pmx") prescanPmx(file);
+    if (ext == ".fbx") prescanFbx(file);
     json gltf;
     const bool isGltf = ext == ".gltf" || ext == ".glb" || ext == ".vrm";
     if (isGltf) gltf = prescanGltfJson(file, access);
 
-    Character result;
-    runWithLargeStack([&] {
-        std::vector<std::string> refusals;
-        Assimp::Importer importer;
-        // A .vrm is glTF binary: Assimp reads it under a name ending in .glb (the same file).
-        const fs::path readAs = ext == ".vrm" ? fs::path(file.string() + ".glb") : file;
-        importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals, readAs));
-        // Points and lines are dropped: only triangles are kept.
-        importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-        // FBX: no "$AssimpFbx$" helper nodes for pivots; the joints are the file's nodes.
-        importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-        const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                               aiProcess_ValidateDataStructure;
-        const aiScene* scene = nullptr;
-        try {
-            scene = importer.ReadFile(readAs.string(), flags);
-        } catch (const std::bad_alloc&) {
-            failAssimp(file, "", "the file announces more data than fits in memory");
-        } catch (const std::exception& e) {
-            failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
-        } catch (...) {
-            failAssimp(file, "", "cannot read the mesh (Assimp failed without a message)");
-        }
-        if (!refusals.empty() && scene == nullptr) failAssimp(file, "", refusals.front());
-        if (scene == nullptr) {
-            const std::string err = importer.GetErrorString();
-            failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
-        }
-        if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
-            failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
-
-        Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0};
-        b.out.file = file;
-        b.collectNodes(*scene->mRootNode, -1, 0);
-        // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
-        // write 1, centimetres): the root is scaled to metres, glTF's unit, so a character
-        // from FBX and one from glTF share a scene (Assimp 5.2 does not convert them).
-        if (ext == ".fbx" && scene->mMetaData != nullptr) {
-            double unit = 0.0;
-            float unitF = 0.0f;
-            if (scene->mMetaData->Get("UnitScaleFactor", unitF)) unit = double(unitF);
-            else if (!scene->mMetaData->Get("UnitScaleFactor", unit)) unit = 0.0;
-            if (std::isfinite(unit) && unit > 0.0 && unit != 100.0) {
-                const glm::dmat4 toMetres = glm::scale(glm::dmat4(1.0), glm::dvec3(unit / 100.0));
-                b.out.nodes[0].rest = toMetres * b.out.nodes[0].rest;
-                for (glm::dmat4& w : b.restWorld) w = toMetres * w;
+    // Assimp runs in a process of its own (assimp_process.hpp): its readers crash on
+    // damaged files in ways no pre-scan above rules out. What comes back is checked there
+    // (every index against what it indexes) before anything here uses it.
+    std::error_code ec;
+    const ChildLimits limits = assimpChildLimits(std::filesystem::file_size(file, ec));
+    Character character = readCharacterInChildProcess(file, limits, [&] {
+        Character result;
+        runWithLargeStack([&] {
+            std::vector<std::string> refusals;
+            Assimp::Importer importer;
+            // A .vrm is glTF binary: Assimp reads it under a name ending in .glb (the same file).
+            const fs::path readAs = ext == ".vrm" ? fs::path(file.string() + ".glb") : file;
+            importer.SetIOHandler(new ConfinedIOSystem(file, access, refusals, readAs));
+            // Points and lines are dropped: only triangles are kept.
+            importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+            // FBX: no "$AssimpFbx$" helper nodes for pivots; the joints are the file's nodes.
+            importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+            const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                                   aiProcess_ValidateDataStructure;
+            const aiScene* scene = nullptr;
+            try {
+                scene = importer.ReadFile(readAs.string(), flags);
+            } catch (const std::bad_alloc&) {
+                failAssimp(file, "", "the file announces more data than fits in memory");
+            } catch (const std::exception& e) {
+                failAssimp(file, "", std::string("cannot read the mesh (Assimp: ") + e.what() + ")");
+            } catch (...) {
+                failAssimp(file, "", "cannot read the mesh (Assimp failed without a message)");
             }
-        }
-        b.walk();
-        if (b.out.mesh.triangles.empty()) failAssimp(file, "", "mesh has no faces");
-        b.animations();
-        if (isGltf) {
-            mapGltfNodes(gltf, b);
-            readVrm(file, gltf, b);
-        }
+            if (!refusals.empty() && scene == nullptr) failAssimp(file, "", refusals.front());
+            if (scene == nullptr) {
+                const std::string err = importer.GetErrorString();
+                failAssimp(file, "", "cannot read the mesh (Assimp: " + (err.empty() ? std::string("unknown error") : err) + ")");
+            }
+            if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+                failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-        MeshData& m = b.out.mesh;
-        if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
-            const auto computed = computeVertexNormals(m.positions, m.triangles);
-            for (std::size_t i = 0; i < m.normals.size(); ++i)
-                if (!b.hasNormal[i]) m.normals[i] = computed[i];
-        }
-        if (!b.anyUvs) m.uvs.clear();
-        for (const std::string& r : refusals) m.warnings.push_back(r + "; not read");
-        if (b.overfull > 0)
-            m.warnings.push_back(std::to_string(b.overfull) + " vertices have more than " + std::to_string(kMaxInfluences) +
-                                 " joint weights; the " + std::to_string(kMaxInfluences) + " largest are kept, renormalised");
-        if (b.unweighted > 0)
-            m.warnings.push_back(std::to_string(b.unweighted) +
-                                 " vertices of skinned meshes have no joint weight; they follow their mesh's node");
-        result = std::move(b.out);
+            Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0};
+            b.out.file = file;
+            b.collectNodes(*scene->mRootNode, -1, 0);
+            // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
+            // write 1, centimetres): the root is scaled to metres, glTF's unit, so a character
+            // from FBX and one from glTF share a scene (Assimp 5.2 does not convert them).
+            if (ext == ".fbx" && scene->mMetaData != nullptr) {
+                double unit = 0.0;
+                float unitF = 0.0f;
+                if (scene->mMetaData->Get("UnitScaleFactor", unitF)) unit = double(unitF);
+                else if (!scene->mMetaData->Get("UnitScaleFactor", unit)) unit = 0.0;
+                if (std::isfinite(unit) && unit > 0.0 && unit != 100.0) {
+                    const glm::dmat4 toMetres = glm::scale(glm::dmat4(1.0), glm::dvec3(unit / 100.0));
+                    b.out.nodes[0].rest = toMetres * b.out.nodes[0].rest;
+                    for (glm::dmat4& w : b.restWorld) w = toMetres * w;
+                }
+            }
+            b.walk();
+            if (b.out.mesh.triangles.empty()) failAssimp(file, "", "mesh has no faces");
+            b.animations();
+
+            MeshData& m = b.out.mesh;
+            if (std::find(b.hasNormal.begin(), b.hasNormal.end(), false) != b.hasNormal.end()) {
+                const auto computed = computeVertexNormals(m.positions, m.triangles);
+                for (std::size_t i = 0; i < m.normals.size(); ++i)
+                    if (!b.hasNormal[i]) m.normals[i] = computed[i];
+            }
+            if (!b.anyUvs) m.uvs.clear();
+            for (const std::string& r : refusals) m.warnings.push_back(r + "; not read");
+            if (b.overfull > 0)
+                m.warnings.push_back(std::to_string(b.overfull) + " vertices have more than " + std::to_string(kMaxInfluences) +
+                                     " joint weights; the " + std::to_string(kMaxInfluences) + " largest are kept, renormalised");
+            if (b.unweighted > 0)
+                m.warnings.push_back(std::to_string(b.unweighted) +
+                                     " vertices of skinned meshes have no joint weight; they follow their mesh's node");
+            result = std::move(b.out);
+        });
+        return result;
     });
-    return result;
+    // The glTF JSON (read and checked here, by the pre-scan) gives each node its glTF index
+    // and a VRM its humanoid's head: Assimp passes neither on.
+    if (isGltf) {
+        mapGltfNodes(gltf, character);
+        readVrm(file, gltf, character);
+    }
+    return character;
 }
 
 }  // namespace glint::detail
