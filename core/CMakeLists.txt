@@ -44,7 +44,7 @@ target_compile_features(glint_core PUBLIC cxx_std_20)
 # not among them: it lives in glint-oiio.so, opened on first use (below).
 target_link_libraries(glint_core
   PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json PNG::PNG OpenEXR::OpenEXR OpenMeshCore
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG ZLIB::ZLIB OpenEXR::OpenEXR OpenMeshCore
           assimp::assimp PkgConfig::EPOXY PkgConfig::EGL ${CMAKE_DL_LIBS})
 target_compile_definitions(glint_core PUBLIC GLM_FORCE_XYZW_ONLY)
 glint_set_warnings(glint_core)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools libassimp-dev openexr libopenexr-dev libpng-dev
+  libglm-dev libopenmesh-dev libopenimageio-dev openimageio-tools libassimp-dev openexr libopenexr-dev libpng-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels libcgal-demo
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libglfw3-dev

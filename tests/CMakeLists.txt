@@ -61,6 +61,20 @@ if(NOT GLINT_SANITIZE)
   # checked by their languages' tools: test_templates.cpp), and the real clients
   # glint_godot_tests (godot3), glint_blender_tests (blender -b), glint_three_tests
   # (chromium --headless with three.js from tests/engines/web).
+  # The shot matrix (tests/engines/engine_matrix.hpp): meshes, presets, every target's
+  # packages and glint render's pictures, written once by the fixture engine_matrix_setup
+  # for all the engines tests (CTest runs it first, also for one test picked with -R).
+  add_executable(glint_engine_matrix engines/engine_matrix.cpp)
+  target_link_libraries(glint_engine_matrix PRIVATE Glint::core GTest::gtest nlohmann_json::nlohmann_json)
+  target_compile_definitions(glint_engine_matrix PRIVATE
+    GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+    GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+    GLINT_ENGINE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/data"
+    GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+  add_dependencies(glint_engine_matrix glint)
+  glint_set_warnings(glint_engine_matrix)
+  add_test(NAME engine_matrix_setup COMMAND glint_engine_matrix)
+  set_tests_properties(engine_matrix_setup PROPERTIES LABELS engines FIXTURES_SETUP engine_matrix)
   foreach(_t IN ITEMS engine godot blender three)
     if(_t STREQUAL "engine")
       set(_src engines/test_engines.cpp engines/test_templates.cpp)
@@ -68,7 +82,7 @@ if(NOT GLINT_SANITIZE)
       set(_src engines/test_${_t}.cpp)
     endif()
     add_executable(glint_${_t}_tests ${_src})
-    target_link_libraries(glint_${_t}_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY)
+    target_link_libraries(glint_${_t}_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY ZLIB::ZLIB)
     target_compile_definitions(glint_${_t}_tests PRIVATE
       GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
       GLINT_CLI_PATH="$<TARGET_FILE:glint>"
@@ -87,7 +101,7 @@ if(NOT GLINT_SANITIZE)
     endif()
     gtest_discover_tests(glint_${_t}_tests
       WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-      PROPERTIES LABELS engines ${_lock}
+      PROPERTIES LABELS engines FIXTURES_REQUIRED engine_matrix ${_lock}
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()

@@ -67,48 +67,72 @@ inline constexpr const char* kMeshVertex =
     "void main() { vPos = aPos; vNormal = aNormal; gl_Position = uViewProj * vec4(aPos, 1.0); }\n";
 
 // The camera as glint render builds it (Renderer::viewMatrix and projectionMatrix: near
-// and far from the mesh's bounds, which only the depth test sees).
+// and far from the mesh's bounds, which only the depth test sees), with the model matrix
+// (model-local -> world) the mesh is drawn through: eye, target and up model-local, put in
+// the world by it (docs/conventions.md, "The model transform").
 inline glm::mat4 glintViewProjection(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up, double fovYDegrees,
-                                     double aspect, const Aabb& bounds) {
-    const double radius = 0.5 * glm::length(bounds.size());
-    const double d = glm::length(bounds.centre() - eye);
+                                     double aspect, const Aabb& bounds, const glm::dmat4& model = glm::dmat4(1.0)) {
+    const glm::dvec3 e(model * glm::dvec4(eye, 1.0)), t(model * glm::dvec4(target, 1.0)), u(model * glm::dvec4(up, 0.0));
+    Aabb box;
+    for (int k = 0; k < 8; ++k)
+        box.extend(glm::dvec3(model * glm::dvec4((k & 1) ? bounds.max.x : bounds.min.x, (k & 2) ? bounds.max.y : bounds.min.y,
+                                                  (k & 4) ? bounds.max.z : bounds.min.z, 1.0)));
+    const double radius = 0.5 * glm::length(box.size());
+    const double d = glm::length(box.centre() - e);
     const double farPlane = d + 2.0 * radius, nearPlane = std::max({d - 2.0 * radius, farPlane * 1e-3, 1e-6});
     const glm::dmat4 proj = glm::perspective(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);
-    return glm::mat4(proj * glm::lookAt(eye, target, up));
+    return glm::mat4(proj * glm::lookAt(e, t, u) * model);
 }
 
-// glint_masks.png as stored (R of each texel) into `texture`, texel row 0 = the file's
-// top row, no filtering (the shaders read it with texelFetch).
-inline void uploadMaskAtlas(GLuint texture, const std::filesystem::path& png) {
-    const StoredImage img = readStoredImage(png);
-    std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x)
-            r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = img.at(x, y, 0);
+// One float per texel (rows from the top) into `texture` as the packages' mask atlas: no
+// filtering (the shaders read it with texelFetch).
+inline void uploadMaskTexels(GLuint texture, int width, int height, const std::vector<float>& r) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, texture);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img.width, img.height, 0, GL_RED, GL_FLOAT, r.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, r.data());
 }
 
-// Six faces (px nx py ny pz nz: 8-bit RGBA files, sRGB-encoded RGB, rows from the top as
-// glTexImage2D takes them) into the cube map `texture`: GL_SRGB8_ALPHA8, linear filtering,
-// no mipmaps, as an engine would load baked mode's faces.
-inline void uploadCubeFaces(GLuint texture, const std::vector<std::filesystem::path>& faces) {
+// glint_masks.png as stored (R of each texel) into `texture`, texel row 0 = the file's
+// top row, no filtering (the shaders read it with texelFetch).
+// `bits` 8: each value rounded to 8 bits (the atlas's depth before it was 16-bit).
+inline void uploadMaskAtlas(GLuint texture, const std::filesystem::path& png, int bits = 16) {
+    const StoredImage img = readStoredImage(png);
+    std::vector<float> r(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+            r[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] =
+                bits == 8 ? std::round(img.at(x, y, 0) * 255.0f) / 255.0f : img.at(x, y, 0);
+    uploadMaskTexels(texture, img.width, img.height, r);
+}
+
+// Six faces (px nx py ny pz nz: the package's half-float EXR files, linear and
+// premultiplied, rows from the top as glTexImage2D takes them) into the cube map `texture`
+// as an engine loads baked mode's faces: GL_RGBA16F, linear filtering, no mipmaps,
+// seamless. `eightBit`: as 8-bit sRGB texels (GL_SRGB8_ALPHA8) instead, values clamped to
+// [0, 1], the faces' format before they were half floats.
+inline void uploadCubeFaces(GLuint texture, const std::vector<std::filesystem::path>& faces, bool eightBit = false) {
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_CUBE_MAP, texture);
     for (std::size_t f = 0; f < faces.size() && f < 6; ++f) {
         const StoredImage img = readStoredImage(faces[f]);
-        std::vector<unsigned char> px(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4);
-        for (int y = 0; y < img.height; ++y)
-            for (int x = 0; x < img.width; ++x)
-                for (int c = 0; c < 4; ++c)
-                    px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 4 +
-                       static_cast<std::size_t>(c)] = static_cast<unsigned char>(
-                        std::lround(std::clamp(c < img.channels ? img.at(x, y, c) : 1.0f, 0.0f, 1.0f) * 255.0f));
-        glTexImage2D(static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_SRGB8_ALPHA8, img.width, img.height, 0,
-                     GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+        const std::size_t texels = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
+        std::vector<float> rgba(texels * 4);
+        for (std::size_t i = 0; i < texels; ++i)
+            for (std::size_t c = 0; c < 4; ++c)
+                rgba[i * 4 + c] = c < static_cast<std::size_t>(img.channels) ? img.pixels[i * static_cast<std::size_t>(img.channels) + c] : 1.0f;
+        const GLenum target = static_cast<GLenum>(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f);
+        if (eightBit) {
+            std::vector<unsigned char> px(texels * 4);
+            for (std::size_t i = 0; i < px.size(); ++i) {
+                const double v = std::clamp(static_cast<double>(rgba[i]), 0.0, 1.0);
+                px[i] = static_cast<unsigned char>(std::lround((i % 4 == 3 ? v : srgbEncode(v)) * 255.0));
+            }
+            glTexImage2D(target, 0, GL_SRGB8_ALPHA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+        } else {
+            glTexImage2D(target, 0, GL_RGBA16F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+        }
     }
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -203,9 +227,9 @@ struct MeshGpu {
     MeshGpu(const MeshGpu&) = delete;
     MeshGpu& operator=(const MeshGpu&) = delete;
 
-    void loadMasks(const std::filesystem::path& png) { uploadMaskAtlas(masks, png); }
+    void loadMasks(const std::filesystem::path& png, int bits = 16) { uploadMaskAtlas(masks, png, bits); }
     // Baked mode: the frame's faces, at texture unit 1 (every samplerCube uniform).
-    void loadCube(const std::vector<std::filesystem::path>& faces) { uploadCubeFaces(cube, faces); }
+    void loadCube(const std::vector<std::filesystem::path>& faces, bool eightBit = false) { uploadCubeFaces(cube, faces, eightBit); }
 
     // Draws the mesh with `program` and one frame's data block: as the uniform array
     // glintData (GLSL) or as the uniform block at binding 0 (the HLSL cbuffer).

@@ -16,6 +16,7 @@
 // model-local frame lands in Blender as docs/engines/blender.md says.
 #include <nlohmann/json.hpp>
 
+#include "engine_matrix.hpp"
 #include "engine_test_support.hpp"
 
 namespace glint {
@@ -193,63 +194,55 @@ TEST(BlenderExport, EeveeMatchesGlintOnTheShots) {
     }
 }
 
-// Baked mode: the six shots exported --mode baked --cube-size 128 (lat-long images 512 x
-// 256, one per frame), the group reading them at the lookup direction, rendered in Cycles
-// as above (one process: this package, then the same package reading every image mirrored
-// left to right) and in EEVEE, against glint render --lookup cube --cube-size 128: the cube map of the
-// same size (N-texel faces: 4N texels around the equator, as the lat-long's 4N columns),
-// sampled bilinearly like the images, masks 2N tall in both. The two grids differ (cube
-// faces, lat-long rows), so a sharp mask edge lands a fraction of a texel apart in them;
-// measured against the cube of the same N: N = 128 interior max 16-90/255 (IoU
-// 0.94-0.99), N = 512 1-3/255 (3 from above), N = 1024 1/255 on all six (IoU >= 0.994):
-// the shots are held to passes() at 1024.
-constexpr int kBakedCube = 1024;
-
+// Baked mode: the six shots exported --mode baked at the export's default cube size (256:
+// each frame's cube as one strip of its six faces, cubes/cube_KKKK.exr), the group reading
+// the face its direction falls on as a GPU reads a cube map, rendered in Cycles as above (one
+// process: this package, then the same package with its +X and -X faces swapped in the
+// script's face selection) and in EEVEE, against glint render --lookup cube of the same
+// cube size. Defect 6 of issue 27: the lat-long images the package held before met the
+// goals only at --cube-size 1024 (a lat-long image and a cube sample the sphere on
+// different grids); the strip is the cube itself. EngineMatrix.OldBlenderLatLongMisses
+// shows the lat-long failing at 256.
 TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
     requireTool("blender");
     requireTool("xvfb-run");
     const fs::path dir = scratch("blender_baked");
     const fs::path preset = prepareShots(dir);
-    ASSERT_EQ(renderShots(preset, dir, "glint", "highlight", "cube", kBakedCube), 0) << readText(dir / "glint.log");
-    const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size " + std::to_string(kBakedCube));
+    constexpr int kCube = 256;
+    ASSERT_EQ(renderShots(preset, dir, "glint", "highlight", "cube", kCube), 0) << readText(dir / "glint.log");
+    const fs::path package = exportShots(preset, "blender", dir, "--mode baked");
     const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
     ASSERT_EQ(params["mode"], "baked");
-    ASSERT_EQ(params["latlong"]["width"], 4 * kBakedCube);
-    ASSERT_EQ(params["latlong"]["height"], 2 * kBakedCube);
+    ASSERT_EQ(params["cube_strip"]["size"], kCube);
+    ASSERT_EQ(params["cube_strip"]["width"], 6 * (kCube + 2));
     ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
-
-    // The wrong package: the images read mirrored in u (left to right). Its script looks
-    // them up at 1 - u, which reads pixel W - 1 - x where the package reads x (the texel
-    // centres (x + 0.5) / W are symmetric about 0.5): the same picture as every image
-    // mirrored left to right, without writing six 4096 x 2048 files again (oiiotool
-    // --flop would also change RGB where A < 1: it premultiplies on reading).
-    const fs::path wrong = dir / "mirrored";
-    fs::copy(package, wrong, fs::copy_options::recursive);
     for (const auto& f : params["frames"])
-        ASSERT_TRUE(fs::exists(package / f["latlong"].get<std::string>())) << f["latlong"];
+        ASSERT_TRUE(fs::exists(package / f["cube_strip"].get<std::string>())) << f["cube_strip"];
+
+    // The wrong package: +X and -X swapped where the script picks the face.
+    const fs::path wrong = dir / "swapped";
+    fs::copy(package, wrong, fs::copy_options::recursive);
     std::string script = readText(wrong / "glint_blender.py");
-    const std::string uLine = "u = b.add(0.5, b.div(az, TWO_PI))";
-    const std::size_t at = script.find(uLine);
-    ASSERT_NE(at, std::string::npos) << "the u line is not in glint_blender.py";
-    script.replace(at, uLine.size(), "u = b.sub(0.5, b.div(az, TWO_PI))");
+    const std::string faceLine = "b.mul(is_x, b.sub(0.5, b.mul(0.5, sx)))";
+    const std::size_t at = script.find(faceLine);
+    ASSERT_NE(at, std::string::npos) << "the face selection is not in glint_blender.py";
+    script.replace(at, faceLine.size(), "b.mul(is_x, b.add(0.5, b.mul(0.5, sx)))");
     writeText(wrong / "glint_blender.py", script);
 
     const fs::path log = dir / "blender.log";
     const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
                            "/blender/render_shots.py' -- --mesh '" + (dir / "hair_sample.obj").string() + "' --job '" +
                            package.string() + "' '" + (dir / "blender.####").string() + "' --job '" + wrong.string() + "' '" +
-                           (dir / "mirrored.####").string() + "'",
+                           (dir / "swapped.####").string() + "'",
                        log);
     const std::string out = readText(log);
     ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
-    // Frame k reads the k-th image (the image users' keyed offsets, k - 1).
+    // Frame k reads the k-th strip (the image users' keyed offsets, k - 1).
     for (int f = 1; f <= kShotFrames; ++f) {
         const std::string o = std::to_string(f - 1);
         EXPECT_NE(out.find("GLINT frame " + std::to_string(f) + " "), std::string::npos) << out;
         EXPECT_NE(out.find("baked image offsets [" + o + ", " + o + ", " + o + ", " + o + "]"), std::string::npos) << out;
     }
-    // The same package in EEVEE (Mesa llvmpipe), a second process: its textures are GPU
-    // textures, read here with Closest (no filtering, no mipmaps) as in Cycles.
     const fs::path eeveeLog = dir / "eevee.log";
     const int eeveeRc = run("xvfb-run -a -s '-screen 0 640x480x24' blender -b --factory-startup --python-exit-code 1 -P '" +
                                 std::string(GLINT_ENGINE_SOURCE_DIR) + "/blender/render_shots.py' -- --engine BLENDER_EEVEE --mesh '" +
@@ -267,11 +260,11 @@ TEST(BlenderExport, BakedMatchesGlintCubeLookupInCyclesAndEevee) {
         printComparison("baked, EEVEE, " + name, e);
         EXPECT_TRUE(matches(e)) << "baked, EEVEE, frame " << f << " (" << name << ")";
         EXPECT_GT(c.regionPixels, 50) << "frame " << f << ": the reference shows no highlight";
-        const Comparison w = compareHighlightFiles(shotFile(dir, "mirrored", f), glintShot(dir, f));
-        printComparison("baked, images mirrored, " + name, w);
+        const Comparison w = compareHighlightFiles(shotFile(dir, "swapped", f), glintShot(dir, f));
+        printComparison("baked, +X and -X swapped, " + name, w);
         wrongFailed += !w.passes();
     }
-    EXPECT_GE(wrongFailed, 1) << "the lat-long images mirrored in u must fail the comparison";
+    EXPECT_GE(wrongFailed, 1) << "the cube's +X and -X faces swapped must fail the comparison";
 }
 
 // A baked package missing one of its images: the script stops when it builds the group,
@@ -281,7 +274,7 @@ TEST(BlenderExport, BakedScriptNamesAMissingImage) {
     const fs::path dir = scratch("blender_baked_missing");
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "blender", dir, "--mode baked --cube-size 8");
-    const fs::path gone = package / "latlong" / "latlong_0003.png";
+    const fs::path gone = package / "cubes" / "cube_0003.exr";
     ASSERT_TRUE(fs::remove(gone));
     const fs::path log = dir / "blender.log";
     const int rc = run("blender -b --factory-startup --python-exit-code 1 -P '" + (package / "glint_blender.py").string() +
@@ -292,9 +285,9 @@ TEST(BlenderExport, BakedScriptNamesAMissingImage) {
     EXPECT_NE(out.find("the baked image " + gone.string() + " is missing (frame 3 of the package)"), std::string::npos) << out;
 }
 
-// A square operation has no node form in this target: refused, naming the layer and the
-// operation, exit 2, nothing written (direct mode); baked mode bakes it.
-TEST(BlenderExport, RefusesASquareOperation) {
+// Every operation has its nodes, square too (the matrix renders it, BlenderMatrix): the
+// package's script builds a square's inputs.
+TEST(BlenderExport, ExportsASquareOperation) {
     const fs::path dir = scratch("blender_square");
     const fs::path preset = prepareShots(dir);
     nlohmann::json j = nlohmann::json::parse(readText(preset));
@@ -303,22 +296,55 @@ TEST(BlenderExport, RefusesASquareOperation) {
         if (n["id"] == "sphere") n["inputs"]["layers"] = {"boxy"};
     writeText(preset, j.dump(1));
     const fs::path log = dir / "export.log";
-    const int rc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --out '" +
-                           (dir / "package").string() + "' --frames 1-6",
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --out '" +
+                      (dir / "package").string() + "' --frames 1-6",
+                  log),
+              0)
+        << readText(log);
+    const std::string script = readText(dir / "package" / "glint_blender.py");
+    EXPECT_NE(script.find("\"ops\":[\"square\"]"), std::string::npos);
+}
+
+// ---- The shot matrix (engine_matrix.hpp) ---------------------------------------------
+
+// The add-on as a user installs it: one Blender process (under xvfb-run, for EEVEE;
+// tests/engines/blender/render_matrix.py) installs glint_blender_addon.zip with
+// Preferences > Add-ons > Install, enables it, points its preference at the glint
+// executable, and for every package of the matrix (direct and baked, the baked ones at the
+// export's default cube size) loads it onto its mesh with the add-on's operator ("Set up
+// the shot"); one preset is given as the preset itself, which the add-on exports with
+// glint. Every shot in Cycles and in EEVEE against glint render.
+TEST(BlenderMatrix, AddonMatchesGlintInCyclesAndEevee) {
+    requireTool("blender");
+    requireTool("xvfb-run");
+    const fs::path dir = scratch("blender_matrix");
+    fs::create_directories(dir / "config");
+    const std::vector<MatrixPackage> packages = matrixPackages();
+    std::string jobs;
+    for (const MatrixPackage& p : packages) {
+        // The first package through its preset (the add-on runs glint export), the rest as packages.
+        const fs::path what = &p == &packages.front() ? p.preset() : p.package("blender");
+        jobs += " --job " + p.name + " '" + what.string() + "' '" + p.meshFile().string() + "'";
+    }
+    const fs::path log = dir / "blender.log";
+    const int rc = run("BLENDER_USER_SCRIPTS='" + (dir / "scripts").string() + "' BLENDER_USER_CONFIG='" + (dir / "config").string() +
+                           "' xvfb-run -a -s '-screen 0 640x480x24' blender -b --factory-startup --python-exit-code 1 -P '" +
+                           std::string(GLINT_ENGINE_SOURCE_DIR) + "/blender/render_matrix.py' -- --addon '" +
+                           (packages.front().package("blender") / "glint_blender_addon.zip").string() + "' --glint '" +
+                           GLINT_CLI_PATH + "' --out '" + dir.string() + "'" + jobs,
                        log);
-    const std::string msg = readText(log);
-    EXPECT_EQ(rc, 2) << msg;
-    EXPECT_NE(msg.find("highlight 'ring'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("square"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("boxy"), std::string::npos) << msg;
-    EXPECT_FALSE(fs::exists(dir / "package"));
-    // Baked, the baker runs the square: the package is written, the layer in its images.
-    const int bakedRc = run("'" + std::string(GLINT_CLI_PATH) + "' export '" + preset.string() + "' --target blender --mode baked --cube-size 8 --out '" +
-                                (dir / "baked").string() + "' --frames 1-6",
-                            log);
-    EXPECT_EQ(bakedRc, 0) << readText(log);
-    EXPECT_TRUE(fs::exists(dir / "baked" / "latlong" / "latlong_0006.png"));
-    EXPECT_EQ(readText(dir / "baked" / "glint_blender.py").find("boxy"), std::string::npos);
+    const std::string out = readText(log);
+    ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
+    EXPECT_NE(out.find("GLINT add-on glint_highlight enabled"), std::string::npos) << out;
+    EXPECT_TRUE(fs::exists(dir / "scripts" / "addons" / "glint_highlight" / "__init__.py")) << "the add-on was not installed";
+    for (const MatrixPackage& p : packages)
+        EXPECT_NE(out.find("GLINT " + p.name + ": 6 frames"), std::string::npos) << p.name << ": no frame table\n" << out;
+    for (const char* engine : {"cycles", "eevee"})
+        expectMatrixMatches(std::string("blender ") + engine, [&](const MatrixPackage& p, int f) {
+            char name[96];
+            std::snprintf(name, sizeof name, "%s.%04d.png", p.name.c_str(), f);
+            return dir / engine / name;
+        }, packages);
 }
 
 }  // namespace

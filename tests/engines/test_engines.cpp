@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "glint/bake/baker.hpp"
+#include "glint/bake/direction_table.hpp"
 #include "glint/bake/layer_masks.hpp"
 #include "glint/error.hpp"
 #include "glint/export/engine_export.hpp"
@@ -34,6 +35,7 @@
 #include "glint/math/texture_space.hpp"
 #include "glint/render/headless.hpp"
 #include "engine_gl.hpp"
+#include "engine_matrix.hpp"
 #include "engine_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -824,7 +826,9 @@ TEST(EngineExport, CommandWritesThePackage) {
     EXPECT_EQ(baked["mode"], "baked");
     ASSERT_EQ(baked["frames"][2]["cube"].size(), 6u);
     EXPECT_TRUE(fs::exists(dir / baked["frames"][2]["cube"][5].get<std::string>()));
-    EXPECT_EQ(readStoredImage(dir / "cubes" / "frame_0003_nz.png").width, 16);
+    const StoredImage face = readStoredImage(dir / "cubes" / "frame_0003_nz.exr");   // half floats: values above 1 kept
+    EXPECT_EQ(face.width, 16);
+    EXPECT_EQ(face.channels, 4);
     const std::string before = readText(dir / "glint_params.json");
     std::string godot = cmd;
     godot.replace(godot.find("--target hlsl"), 13, "--target godot");
@@ -834,6 +838,328 @@ TEST(EngineExport, CommandWritesThePackage) {
     // No temporary folder left next to it.
     for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path()))
         EXPECT_EQ(e.path().filename().string().find(".cli_package.tmp"), std::string::npos) << e.path();
+}
+
+// A picture (RGB in [0, 1], already sRGB-encoded, rows from the top) as an 8-bit PNG, its
+// values as they are.
+void writeRgbPng(const fs::path& file, int width, int height, const std::vector<float>& rgb) {
+    std::vector<float> rgba(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 1.0f);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(width) * static_cast<std::size_t>(height); ++i)
+        for (std::size_t c = 0; c < 3; ++c) rgba[i * 4 + c] = rgb[i * 3 + c];
+    ImageWriteOptions png;
+    png.format = ImageFormat::Png;
+    png.depth = SampleDepth::U8;
+    png.encoding = ColorEncoding::Linear;
+    writeImage(file, width, height, rgba.data(), png);
+}
+
+// The camera of a frame of glint_params.json (model-local, put in the world by the frame's
+// model matrix) for the matrix's pictures.
+glm::mat4 matrixViewProjection(const nlohmann::json& frame, const Aabb& bounds) {
+    glm::dmat4 model(1.0);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) model[c][r] = frame["model_matrix"][static_cast<std::size_t>(4 * c + r)].get<double>();
+    const nlohmann::json& cam = frame["camera"];
+    return glintViewProjection(jsonVec3(cam["eye"]), jsonVec3(cam["target"]), jsonVec3(cam["up"]), cam["fov_y_deg"].get<double>(),
+                               static_cast<double>(kMatrixWidth) / kMatrixHeight, bounds, model);
+}
+
+fs::path matrixShot(const fs::path& dir, const MatrixPackage& p, int frame) {
+    char name[96];
+    std::snprintf(name, sizeof name, "%s.%04d.png", p.name.c_str(), frame);
+    return dir / name;
+}
+
+// ---- The shot matrix (engine_matrix.hpp): GLSL and HLSL in Glint's EGL context ----------
+
+// The picture of every shot of `p` drawn by the package for `target` ("glsl" or "hlsl"),
+// written to out/NAME.NNNN.png. The frame's eye and light reach the shader as uniforms
+// (GLSL) or a second cbuffer (HLSL, b1); the mesh is drawn through the frame's model
+// matrix. `masks` and `faces`, when given, replace the package's own (the negative tests).
+struct MatrixDraw {
+    int maskBits = 16;                  // 8: the masks rounded to 8 bits
+    bool cropRows = false;              // the masks' rows beyond v in [0, 1] left out
+    bool eightBitFaces = false;         // baked: the faces as 8-bit sRGB, clamped
+    int onlyFrame = 0;                  // > 0: that frame alone
+};
+
+std::vector<fs::path> drawMatrixPackage(const MatrixPackage& p, const std::string& target, const fs::path& out,
+                                        const MatrixDraw& how = {}) {
+    const bool hlsl = target == "hlsl";
+    const fs::path pkg = p.package(target);
+    const nlohmann::json params = nlohmann::json::parse(readText(pkg / "glint_params.json"));
+    const std::string shader = readText(pkg / ("glint_highlight." + target));
+    const std::string call = p.baked() ? "glintBakedHighlight(p, n)"
+                                       : (hlsl ? "glintHighlight(p, n, glintEyeIn.xyz, glintLightIn)"
+                                               : "glintHighlight(p, n, glintEyeIn.xyz, glintLightIn)");
+    const std::string inputs = hlsl ? "cbuffer GlintFrame : register(b1) { float4 glintEyeIn; float4 glintLightIn; };\n"
+                                    : "uniform vec4 glintEyeIn;\nuniform vec4 glintLightIn;\n";
+    GLuint program = 0;
+    if (hlsl) {
+        const std::string glsl = hlslToGlsl(shader + inputs + meshMain(true, call), out, p.name + "_hlsl");
+        if (glsl.empty()) return {};
+        program = buildMeshProgram("#version 450 core", glsl, p.name + " HLSL");
+    } else {
+        program = buildMeshProgram("#version 410 core", "#version 410 core\n" + shader + inputs + meshMain(false, call), p.name + " GLSL");
+    }
+    if (!program) return {};
+    const MeshData mesh = loadMesh(p.meshFile());
+    const Aabb bounds = boundingBox(mesh);
+    MeshGpu gpu(mesh, kMatrixWidth, kMatrixHeight);
+    if (!p.baked()) {
+        if (how.cropRows) {
+            const StoredImage atlas = readStoredImage(pkg / "glint_masks.png");
+            const int h = params["mask"]["height"].get<int>(), row0 = params["mask"]["row0"].get<int>(), rows = params["mask"]["rows"].get<int>();
+            std::vector<float> r(static_cast<std::size_t>(atlas.width) * static_cast<std::size_t>(atlas.height));
+            for (int y = 0; y < atlas.height; ++y) {
+                const int j = row0 + rows - 1 - y % rows;   // the mask row of atlas row y
+                for (int x = 0; x < atlas.width; ++x)
+                    r[static_cast<std::size_t>(y) * static_cast<std::size_t>(atlas.width) + static_cast<std::size_t>(x)] =
+                        j >= 0 && j < h ? atlas.at(x, y, 0) : 0.0f;
+            }
+            uploadMaskTexels(gpu.masks, atlas.width, atlas.height, r);
+        } else {
+            gpu.loadMasks(pkg / "glint_masks.png", how.maskBits);
+        }
+    }
+    GLuint frameUbo = 0;
+    glGenBuffers(1, &frameUbo);
+    std::vector<fs::path> written;
+    for (const nlohmann::json& f : params["frames"]) {
+        const int frame = f["frame"].get<int>();
+        if (how.onlyFrame > 0 && frame != how.onlyFrame) continue;
+        if (p.baked()) {
+            std::vector<fs::path> faces;
+            for (const auto& name : f["cube"]) faces.push_back(pkg / name.get<std::string>());
+            gpu.loadCube(faces, how.eightBitFaces);
+        }
+        const glm::dvec3 eye = jsonVec3(f["camera"]["eye"]);
+        const Light light = jsonLight(f["light"]);
+        const glm::dvec3 lv = light.kind == Light::Kind::Point ? light.position : light.direction;
+        const float frameData[8] = {static_cast<float>(eye.x), static_cast<float>(eye.y), static_cast<float>(eye.z), 0.0f,
+                                    static_cast<float>(lv.x), static_cast<float>(lv.y), static_cast<float>(lv.z),
+                                    light.kind == Light::Kind::Point ? 1.0f : 0.0f};
+        glUseProgram(program);
+        if (hlsl) {
+            glBindBuffer(GL_UNIFORM_BUFFER, frameUbo);
+            glBufferData(GL_UNIFORM_BUFFER, sizeof frameData, frameData, GL_STATIC_DRAW);
+            glBindBufferBase(GL_UNIFORM_BUFFER, 1, frameUbo);
+        } else {
+            glUniform4fv(glGetUniformLocation(program, "glintEyeIn"), 1, frameData);
+            glUniform4fv(glGetUniformLocation(program, "glintLightIn"), 1, frameData + 4);
+        }
+        const glm::mat4 viewProj = matrixViewProjection(f, bounds);
+        const std::vector<float> rgb = gpu.draw(program, viewProj, f["data"].get<std::vector<float>>(), hlsl);
+        char name[96];
+        std::snprintf(name, sizeof name, "%s.%04d.png", p.name.c_str(), frame);
+        writeRgbPng(out / name, kMatrixWidth, kMatrixHeight, rgb);
+        written.push_back(out / name);
+    }
+    glDeleteBuffers(1, &frameUbo);
+    glDeleteProgram(program);
+    return written;
+}
+
+const MatrixPackage& matrixPackage(const std::string& name) {
+    static const std::vector<MatrixPackage> all = matrixPackages();
+    for (const MatrixPackage& p : all)
+        if (p.name == name) return p;
+    throw std::logic_error("no matrix package " + name);
+}
+
+// Every shot of the matrix, direct and baked, in the package's GLSL and in its HLSL
+// compiled as an engine would (glslang's HLSL front end, spirv-cross), against glint render.
+TEST(EngineMatrix, GlslAndHlslMatchGlintRender) {
+    requireTool("glslangValidator");
+    requireTool("spirv-cross");
+    glContext().makeCurrent();
+    for (const std::string target : {"glsl", "hlsl"}) {
+        const fs::path out = scratch("matrix_" + target);
+        fs::create_directories(out);
+        for (const MatrixPackage& p : matrixPackages()) drawMatrixPackage(p, target, out);
+        expectMatrixMatches(target, [&](const MatrixPackage& p, int f) { return matrixShot(out, p, f); }, matrixPackages());
+    }
+}
+
+// Defect 3 of issue 27: the masks held only the rows of v in [0, 1], so a shape drawn below
+// v = 0 and brought up by dv lost its part beyond the sphere. The package holds those rows
+// now (mask row0 < 0); the same shot with them left out fails.
+TEST(EngineMatrix, MasksHoldTheRowsBeyondTheSphere) {
+    glContext().makeCurrent();
+    const MatrixPackage& p = matrixPackage("sphere_dir");
+    const nlohmann::json params = nlohmann::json::parse(readText(p.package("glsl") / "glint_params.json"));
+    EXPECT_LT(params["mask"]["row0"].get<int>(), 0) << "the layer drawn below v = 0 needs rows below 0";
+    const fs::path out = scratch("matrix_cropped");
+    fs::create_directories(out);
+    const int frame = 4;   // from above: dv brings the shape drawn at v -0.12 .. 0.06 up
+    MatrixDraw cropped;
+    cropped.cropRows = true;
+    cropped.onlyFrame = frame;
+    drawMatrixPackage(p, "glsl", out, cropped);
+    const Comparison c = compareHighlightFiles(matrixShot(out, p, frame), p.reference(frame));
+    printComparison("glsl, rows beyond the sphere dropped", c);
+    EXPECT_FALSE(matrixPasses(c)) << "the shape's part beyond v in [0, 1] does not show in this shot";
+}
+
+// Defect 4: 8-bit faces clamped a layer brighter than 1. The half-float faces hold it; the
+// same faces as 8-bit sRGB fail the shots where the bright layer is seen.
+TEST(EngineMatrix, BakedFacesHoldValuesAboveOne) {
+    glContext().makeCurrent();
+    const MatrixPackage& p = matrixPackage("sphere_baked");
+    const fs::path out = scratch("matrix_8bit_faces");
+    fs::create_directories(out);
+    MatrixDraw eight;
+    eight.eightBitFaces = true;
+    drawMatrixPackage(p, "glsl", out, eight);
+    int failed = 0;
+    for (int f = 1; f <= kMatrixFrames; ++f) {
+        const Comparison c = compareHighlightFiles(matrixShot(out, p, f), p.reference(f));
+        printComparison("glsl baked, 8-bit faces, frame " + std::to_string(f), c);
+        failed += !matrixPasses(c);
+    }
+    EXPECT_GE(failed, 1) << "8-bit faces clamp the layer of intensity 2.2: some shot must fail";
+}
+
+// Defect 5: 8-bit masks moved soft edges by several /255 after the sRGB curve. With the
+// masks rounded to 8 bits some shot of the matrix fails the interior check.
+TEST(EngineMatrix, MasksKeepMoreThanEightBits) {
+    glContext().makeCurrent();
+    const fs::path out = scratch("matrix_8bit_masks");
+    fs::create_directories(out);
+    int failed = 0;
+    double worst = 0.0;
+    MatrixDraw eight;
+    eight.maskBits = 8;
+    for (const MatrixPackage& p : matrixPackages()) {
+        if (p.baked()) continue;
+        drawMatrixPackage(p, "glsl", out, eight);
+        for (int f = 1; f <= kMatrixFrames; ++f) {
+            const Comparison c = compareHighlightFiles(matrixShot(out, p, f), p.reference(f));
+            worst = std::max(worst, c.interiorError);
+            failed += !matrixPasses(c);
+        }
+    }
+    std::printf("8-bit masks: %d shots fail, interior max %.3f/255\n", failed, worst);
+    EXPECT_GE(failed, 1) << "masks rounded to 8 bits pass every shot";
+}
+
+
+// Defect 2 of issue 27: glint render drew the mesh unstretched under a non-uniform model
+// scale (its camera taken into the model-local frame, the mesh not through the model
+// matrix) while every engine draws it stretched. glint render now draws the mesh through
+// the model matrix (docs/conventions.md, "The model transform"); the old picture, made here
+// by rendering the frame's model-local camera and light with no model transform, fails
+// against the package's own picture of the shot.
+TEST(EngineMatrix, NonUniformScaleStretchesTheMesh) {
+    glContext().makeCurrent();
+    const MatrixPackage& p = matrixPackage("head_dir");
+    const int frame = 5;   // scale (1, 1.5, 0.8)
+    const fs::path dir = scratch("matrix_unstretched");
+    fs::create_directories(dir);
+    MatrixDraw one;
+    one.onlyFrame = frame;
+    drawMatrixPackage(p, "glsl", dir, one);
+    const fs::path client = matrixShot(dir, p, frame);
+    EXPECT_TRUE(matrixPasses(compareHighlightFiles(client, p.reference(frame))));
+    // The old glint render: the scene taken into the model-local frame, no model transform.
+    const nlohmann::json params = nlohmann::json::parse(readText(p.package("glsl") / "glint_params.json"));
+    const nlohmann::json& f = params["frames"][static_cast<std::size_t>(frame - 1)];
+    nlohmann::json preset = nlohmann::json::parse(readText(p.preset()));
+    nlohmann::json& scene = preset["scene"];
+    scene.erase("animation");
+    scene.erase("model");
+    scene["camera"] = {{"eye", f["camera"]["eye"]}, {"target", f["camera"]["target"]}, {"up", f["camera"]["up"]}};
+    scene["light"] = f["light"];
+    preset["mesh"] = p.meshFile().string();
+    writeText(dir / "unstretched.json", preset.dump(1));
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + (dir / "unstretched.json").string() + "' --frame " +
+                      std::to_string(frame) + " --size 320x240 --view highlight --lookup direct --cube-size 128 --samples 1 "
+                      "--no-outline --background 0,0,0 -q --out '" + (dir / "old.####.png").string() + "'",
+                  dir / "render.log"),
+              0)
+        << readText(dir / "render.log");
+    char old[32];
+    std::snprintf(old, sizeof old, "old.%04d.png", frame);
+    const Comparison c = compareHighlightFiles(client, dir / old);
+    printComparison("glsl vs the unstretched glint render", c);
+    EXPECT_FALSE(matrixPasses(c)) << "the mesh drawn unstretched matched the package's stretched picture";
+}
+
+// Defect 6: Blender's baked package held a lat-long image per frame (4N x 2N for cube size
+// N), which samples the sphere on another grid than the cube: at the default N = 256 it
+// missed the goals. The old lookup reproduced here (the lat-long image baked at its texel
+// centres, read bilinearly, wrapping in u and clamped at the poles, at the lookup
+// direction's (u, v)) fails against glint render --lookup cube; Blender's package now holds
+// the cube's own faces (BlenderMatrix, BlenderExport.BakedMatchesGlintCubeLookupInCyclesAndEevee).
+TEST(EngineMatrix, OldBlenderLatLongMisses) {
+    glContext().makeCurrent();
+    const MatrixPackage& p = matrixPackage("sphere_baked");
+    const fs::path dir = scratch("matrix_latlong");
+    fs::create_directories(dir);
+    const int n = kMatrixCubeSize, w = 4 * n, h = 2 * n;
+    const Document doc = loadPreset(p.preset());
+    EvalContext ctx;
+    ctx.file = p.preset().string();
+    std::vector<int> frames;
+    for (int f = 1; f <= kMatrixFrames; ++f) frames.push_back(f);
+    const std::vector<ExportFrame> shots = exportFrames(doc, ctx, frames);
+    std::vector<double> us(static_cast<std::size_t>(w) * static_cast<std::size_t>(h)), vs(us.size());
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+            us[i] = (x + 0.5) / w;
+            vs[i] = 1.0 - (y + 0.5) / h;
+        }
+    const DirectionTable table(w, us, vs);
+    Baker baker;
+    const fs::path pkg = p.package("glsl");
+    const nlohmann::json params = nlohmann::json::parse(readText(pkg / "glint_params.json"));
+    const std::string main =
+        "uniform sampler2D oldLatLong;\n"
+        "layout(location = 0) in vec3 vPos;\nlayout(location = 1) in vec3 vNormal;\nlayout(location = 0) out vec4 fragColor;\n"
+        "vec4 texelAt(int x, int y) { return texelFetch(oldLatLong, ivec2((x % " + std::to_string(w) + " + " + std::to_string(w) + ") % " +
+        std::to_string(w) + ", clamp(y, 0, " + std::to_string(h - 1) + ")), 0); }\n"
+        "void main() {\n    vec3 n = normalize(vNormal);\n    if (!gl_FrontFacing) n = -n;\n"
+        "    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);\n"
+        "    vec2 uv = glintUv(glintLookupDirection(vPos, n, origin, glintData[0].w));\n"
+        "    float x = uv.x * " + std::to_string(w) + ".0 - 0.5, y = (1.0 - uv.y) * " + std::to_string(h) + ".0 - 0.5;\n"
+        "    int x0 = int(floor(x)), y0 = int(floor(y));\n    float fx = x - floor(x), fy = y - floor(y);\n"
+        "    vec4 c = mix(mix(texelAt(x0, y0), texelAt(x0 + 1, y0), fx), mix(texelAt(x0, y0 + 1), texelAt(x0 + 1, y0 + 1), fx), fy);\n"
+        "    fragColor = vec4(c.x, c.y, c.z, 1.0);\n}\n";
+    const GLuint program = buildMeshProgram("#version 410 core", "#version 410 core\n" + readText(pkg / "glint_highlight.glsl") + main,
+                                            "old lat-long");
+    ASSERT_NE(program, 0u);
+    const MeshData mesh = loadMesh(p.meshFile());
+    const Aabb bounds = boundingBox(mesh);
+    MeshGpu gpu(mesh, kMatrixWidth, kMatrixHeight);
+    GLuint texture = 0;
+    glGenTextures(1, &texture);
+    std::vector<float> rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+    int failed = 0;
+    for (const ExportFrame& s : shots) {
+        SceneSpec scene;
+        scene.eye = s.camera.eye;
+        scene.light = s.light;
+        baker.bakeInto(table, 2 * n, s.sphere, scene, rgba.data());
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D, texture);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, rgba.data());
+        glActiveTexture(GL_TEXTURE0);
+        glUseProgram(program);
+        glUniform1i(glGetUniformLocation(program, "oldLatLong"), 2);
+        const nlohmann::json& f = params["frames"][static_cast<std::size_t>(s.frame - 1)];
+        const glm::mat4 viewProj = matrixViewProjection(f, bounds);
+        const std::vector<float> rgb = gpu.draw(program, viewProj, f["data"].get<std::vector<float>>(), false);
+        writeRgbPng(matrixShot(dir, p, s.frame), kMatrixWidth, kMatrixHeight, rgb);
+        const Comparison c = compareHighlightFiles(matrixShot(dir, p, s.frame), p.reference(s.frame));
+        printComparison("old Blender lat-long, frame " + std::to_string(s.frame), c);
+        failed += !matrixPasses(c);
+    }
+    glDeleteTextures(1, &texture);
+    glDeleteProgram(program);
+    EXPECT_GE(failed, 1) << "the old lat-long lookup passed every baked shot at cube size 256";
 }
 
 }  // namespace

@@ -10,15 +10,24 @@
 // masks of that height (glint render --cube-size 128); the script reads glint_masks.f32,
 // the float masks glint render samples (with the 8-bit glint_masks.png the interior
 // colour error is larger on the ring's soft edge: docs/engines/godot.md).
-#include <nlohmann/json.hpp>
+#include <cstdint>
+#include <cstring>
 
+#include <nlohmann/json.hpp>
+#include <zlib.h>
+
+#include "engine_matrix.hpp"
 #include "engine_test_support.hpp"
+#include "glint/io/mesh.hpp"
 #include "glint/io/image.hpp"
 
 namespace glint {
 namespace {
 
 using namespace engines_test;
+
+// Where the shots' highlight is in an exported Godot project (the add-on's folder for it).
+const char* const kShotsData = "addons/glint/highlights/engine_test_shots/";
 
 // Godot under a virtual X server, no audio; its user data (logs, settings) under the
 // test's scratch folder instead of ~/.local/share/godot.
@@ -33,8 +42,8 @@ std::string godot(const fs::path& dir) {
 int renderInGodot(const fs::path& package, const fs::path& out, const fs::path& log,
                   const std::string& view = "highlight") {
     fs::create_directories(out);
-    fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / "render_shots.gd", package / "render_shots.gd",
-                  fs::copy_options::overwrite_existing);
+    for (const char* script : {"render_shots.gd", "shot_viewport.gd"})
+        fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / script, package / script, fs::copy_options::overwrite_existing);
     return run("GLINT_SHOT_VIEW=" + view + " GLINT_SHOT_DIR='" + out.string() + "' " + godot(out.parent_path()) + " --path '" +
                    package.string() + "' -s res://render_shots.gd",
                log);
@@ -62,7 +71,7 @@ TEST(GodotExport, ShotsInGodotMatchGlint) {
     const fs::path preset = prepareShots(dir);
     renderGlintShots(preset, dir);
     const fs::path package = exportShots(preset, "godot", dir);
-    ASSERT_TRUE(fs::exists(package / "glint_highlight.shader"));
+    ASSERT_TRUE(fs::exists(package / kShotsData / "glint_highlight.shader"));
 
     const fs::path shots = dir / "godot";
     const int rc = renderInGodot(package, shots, dir / "godot.log");
@@ -80,11 +89,11 @@ TEST(GodotExport, ShotsInGodotMatchGlint) {
     // du's sign flipped in the generated shader: the ring moves the wrong way round.
     const fs::path wrong = dir / "wrong";
     fs::copy(package, wrong, fs::copy_options::recursive);
-    std::string shader = readText(wrong / "glint_highlight.shader");
+    std::string shader = readText(wrong / kShotsData / "glint_highlight.shader");
     const std::string du = "float du = (";
     ASSERT_NE(shader.find(du), std::string::npos);
     shader.replace(shader.find(du), du.size(), "float du = -(");
-    writeText(wrong / "glint_highlight.shader", shader);
+    writeText(wrong / kShotsData / "glint_highlight.shader", shader);
     const fs::path wrongShots = dir / "godot_wrong";
     ASSERT_EQ(renderInGodot(wrong, wrongShots, dir / "godot_wrong.log"), 0) << readText(dir / "godot_wrong.log");
     int failed = 0;
@@ -129,7 +138,7 @@ TEST(GodotExport, DemoSceneRunsWithoutErrors) {
     ASSERT_EQ(run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0)
         << readText(dir / "demo.log");
     expectCleanLog(dir / "demo.log");
-    writeText(package / "glint_highlight.shader", readText(package / "glint_highlight.shader") + "\nnot a shader\n");
+    writeText(package / kShotsData / "glint_highlight.shader", readText(package / kShotsData / "glint_highlight.shader") + "\nnot a shader\n");
     run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "broken.log");
     EXPECT_NE(readText(dir / "broken.log").find("SHADER ERROR"), std::string::npos) << readText(dir / "broken.log");
 }
@@ -145,9 +154,14 @@ TEST(GodotExport, PackageHoldsTheFilesItsReadmeLists) {
     for (std::string line; std::getline(readme, line);)
         if (!line.empty() && line[0] != ' ' && line.find(' ') == std::string::npos && line.find('.') != std::string::npos)
             listed.push_back(line);
-    for (const char* expected : {"project.godot", "glint_highlight.shader", "glint_material.tres", "glint_highlight.gd",
-                                 "glint_obj.gd", "glint_demo.tscn", "glint_demo.gd", "glint_masks.png",
-                                 "glint_masks.f32", "glint_params.json", "hair_sample.obj", "masks/layer_NN.png"})
+    const std::string data = kShotsData;
+    for (const std::string& expected : {std::string("project.godot"), data + "glint_highlight.shader", data + "glint_frames.tres",
+                                       data + "glint_masks.f32", std::string("addons/glint/glint_highlight.gd"),
+                                       std::string("addons/glint/plugin.cfg"), std::string("addons/glint/plugin.gd"),
+                                       std::string("addons/glint/glint_frames.gd"), std::string("addons/glint/README.md"),
+                                       std::string("addons/glint/glint_obj.gd"), std::string("glint_demo.tscn"),
+                                       std::string("glint_demo.gd"), std::string("glint_masks.png"), std::string("glint_params.json"),
+                                       std::string("hair_sample.obj"), std::string("masks/layer_NN.png")})
         EXPECT_NE(std::find(listed.begin(), listed.end(), expected), listed.end()) << expected << " is not in README.txt";
     for (const std::string& name : listed) {
         if (name == "masks/layer_NN.png") {
@@ -162,9 +176,14 @@ TEST(GodotExport, PackageHoldsTheFilesItsReadmeLists) {
         if (rel == "README.txt" || rel.rfind("masks/layer_", 0) == 0) continue;
         EXPECT_NE(std::find(listed.begin(), listed.end(), rel), listed.end()) << rel << " is written but not in README.txt";
     }
-    // The material is a ShaderMaterial of the package's shader; the shader has the switch.
-    EXPECT_NE(readText(package / "glint_material.tres").find("type=\"ShaderMaterial\""), std::string::npos);
-    const std::string shader = readText(package / "glint_highlight.shader");
+    // The frame table is a GlintFrames resource naming the shader; the shader has the switch;
+    // the plugin adds the node type.
+    const std::string table = readText(package / kShotsData / "glint_frames.tres");
+    EXPECT_NE(table.find("res://addons/glint/glint_frames.gd"), std::string::npos);
+    EXPECT_NE(table.find("shader = \"glint_highlight.shader\""), std::string::npos);
+    EXPECT_NE(readText(package / "addons/glint/plugin.gd").find("add_custom_type(\"GlintHighlight\", \"MeshInstance\""), std::string::npos);
+    EXPECT_NE(readText(package / "project.godot").find("enabled=PoolStringArray( \"glint\" )"), std::string::npos);
+    const std::string shader = readText(package / kShotsData / "glint_highlight.shader");
     EXPECT_NE(shader.find("uniform bool glint_highlight_only"), std::string::npos);
     EXPECT_EQ(shader.find("RULE_FN "), std::string::npos);
     EXPECT_EQ(shader.find("glintData["), std::string::npos);
@@ -172,7 +191,7 @@ TEST(GodotExport, PackageHoldsTheFilesItsReadmeLists) {
     const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
     const std::uintmax_t texels = params["mask"]["width"].get<std::uintmax_t>() *
                                   params["mask"]["height"].get<std::uintmax_t>() * params["layers"].size();
-    EXPECT_EQ(fs::file_size(package / "glint_masks.f32"), 4 * texels);
+    EXPECT_EQ(fs::file_size(package / kShotsData / "glint_masks.f32"), 4 * texels);
 }
 
 // A layer whose points move with weights other than 1 changes shape with (du, dv): direct
@@ -191,6 +210,9 @@ TEST(GodotExport, RefusesALayerWithPointWeights) {
     EXPECT_EQ(rc, 2) << readText(log);
     EXPECT_NE(readText(log).find("highlight 'ring'"), std::string::npos) << readText(log);
     EXPECT_NE(readText(log).find("weights"), std::string::npos) << readText(log);
+    // Defect 7 of issue 27: the message said baked mode was not built; it names it as the way.
+    EXPECT_NE(readText(log).find("export it with --mode baked"), std::string::npos) << readText(log);
+    EXPECT_EQ(readText(log).find("not built yet"), std::string::npos) << readText(log);
     EXPECT_FALSE(fs::exists(dir / "package"));
 }
 
@@ -231,29 +253,38 @@ int bakedShotsPassing(const fs::path& package, const fs::path& dir, const std::s
     return passing;
 }
 
-// Every face PNG of the package's cubes mirrored top to bottom (rows reversed).
+// Every face of the package's cubes (RGBA half floats, one zlib stream each) mirrored top to
+// bottom (rows reversed).
 void flipFaceRows(const fs::path& package) {
-    for (const fs::directory_entry& e : fs::directory_iterator(package / "cubes")) {
-        const StoredImage im = readStoredImage(e.path());
-        ASSERT_EQ(im.channels, 4) << e.path();
-        std::vector<float> rgba(im.pixels.size());
-        for (int y = 0; y < im.height; ++y)
-            for (int x = 0; x < im.width; ++x)
-                for (int c = 0; c < 4; ++c)
-                    rgba[(static_cast<std::size_t>(im.height - 1 - y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) * 4 +
-                         static_cast<std::size_t>(c)] = im.at(x, y, c);
-        ImageWriteOptions png;
-        png.format = ImageFormat::Png;
-        png.depth = SampleDepth::U8;
-        png.encoding = ColorEncoding::Linear;   // the stored values, as they are
-        writeImage(e.path(), im.width, im.height, rgba.data(), png);
+    const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
+    const int n = params["cube"]["size"].get<int>();
+    const std::size_t row = static_cast<std::size_t>(n) * 8;
+    for (const fs::directory_entry& e : fs::directory_iterator(package / kShotsData / "cubes")) {
+        const std::string packed = readText(e.path());
+        std::string raw(row * static_cast<std::size_t>(n), '\0');
+        uLongf size = static_cast<uLongf>(raw.size());
+        ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &size, reinterpret_cast<const Bytef*>(packed.data()),
+                             static_cast<uLong>(packed.size())),
+                  Z_OK)
+            << e.path();
+        ASSERT_EQ(size, raw.size()) << e.path();
+        std::string flipped(raw.size(), '\0');
+        for (int y = 0; y < n; ++y)
+            flipped.replace(static_cast<std::size_t>(n - 1 - y) * row, row, raw, static_cast<std::size_t>(y) * row, row);
+        uLongf bound = compressBound(static_cast<uLong>(flipped.size()));
+        std::string out(bound, '\0');
+        ASSERT_EQ(compress(reinterpret_cast<Bytef*>(out.data()), &bound, reinterpret_cast<const Bytef*>(flipped.data()),
+                           static_cast<uLong>(flipped.size())),
+                  Z_OK);
+        out.resize(bound);
+        writeText(e.path(), out);
     }
 }
 
 // The six shots exported --mode baked, the hair drawn in Godot with the package's baked
 // material (highlight term alone), against glint render --lookup cube: all pass. That is
 // what shows the faces' mapping (OpenGL's px..nz to CubeMap SIDE_RIGHT, LEFT, TOP, BOTTOM,
-// BACK, FRONT, rows as the files hold them) and the sRGB decode (hint_albedo). Then the
+// BACK, FRONT, rows as the files hold them) and the half floats read as they are. Then the
 // same package with the +X and -X files swapped, and with every face's rows reversed,
 // must each fail at least one shot.
 TEST(GodotExport, BakedShotsInGodotMatchGlintCubeLookup) {
@@ -263,10 +294,11 @@ TEST(GodotExport, BakedShotsInGodotMatchGlintCubeLookup) {
     const fs::path preset = prepareShots(dir);
     renderGlintCubeShots(preset, dir);
     const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
-    ASSERT_TRUE(fs::exists(package / "glint_baked.shader"));
-    ASSERT_TRUE(fs::exists(package / "cubes" / "frame_0001_px.png"));
-    EXPECT_FALSE(fs::exists(package / "glint_highlight.shader"));
-    const std::string shader = readText(package / "glint_baked.shader");
+    const fs::path data = package / kShotsData;
+    ASSERT_TRUE(fs::exists(data / "glint_baked.shader"));
+    ASSERT_TRUE(fs::exists(data / "cubes" / "frame_0001_px.rgbah"));
+    EXPECT_FALSE(fs::exists(data / "glint_highlight.shader"));
+    const std::string shader = readText(data / "glint_baked.shader");
     EXPECT_NE(shader.find("uniform samplerCube glint_cube"), std::string::npos);
     EXPECT_NE(shader.find("glintBakedHighlight(glint_p, n)"), std::string::npos);
     EXPECT_EQ(shader.find("GLINT_CUBE_SAMPLE"), std::string::npos);
@@ -277,11 +309,12 @@ TEST(GodotExport, BakedShotsInGodotMatchGlintCubeLookup) {
     fs::copy(package, swapped, fs::copy_options::recursive);
     for (int f = 1; f <= kShotFrames; ++f) {
         char px[64], nx[64];
-        std::snprintf(px, sizeof px, "cubes/frame_%04d_px.png", f);
-        std::snprintf(nx, sizeof nx, "cubes/frame_%04d_nx.png", f);
-        fs::rename(swapped / px, swapped / "cubes" / "tmp.png");
-        fs::rename(swapped / nx, swapped / px);
-        fs::rename(swapped / "cubes" / "tmp.png", swapped / nx);
+        std::snprintf(px, sizeof px, "cubes/frame_%04d_px.rgbah", f);
+        std::snprintf(nx, sizeof nx, "cubes/frame_%04d_nx.rgbah", f);
+        const fs::path d = swapped / kShotsData;
+        fs::rename(d / px, d / "cubes" / "tmp.rgbah");
+        fs::rename(d / nx, d / px);
+        fs::rename(d / "cubes" / "tmp.rgbah", d / nx);
     }
     EXPECT_LT(bakedShotsPassing(swapped, dir, "swapped"), kShotFrames) << "a package with +X and -X swapped passed every shot";
 
@@ -324,10 +357,12 @@ TEST(GodotExport, BakedDemoRunsAndNamesAMissingFace) {
     ASSERT_EQ(run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "demo.log"), 0) << readText(dir / "demo.log");
     expectCleanLog(dir / "demo.log");
     EXPECT_EQ(readText(dir / "demo.log").find("glint:"), std::string::npos) << readText(dir / "demo.log");
-    fs::remove(package / "cubes" / "frame_0001_py.png");
+    fs::remove(package / kShotsData / "cubes" / "frame_0001_py.rgbah");
     run(godot(dir) + " --path '" + package.string() + "' --quit", dir / "missing.log");
     const std::string log = readText(dir / "missing.log");
-    EXPECT_NE(log.find("glint: cannot open res://cubes/frame_0001_py.png (frame 1's cube face py)"), std::string::npos) << log;
+    EXPECT_NE(log.find(std::string("glint: cannot open res://") + kShotsData + "cubes/frame_0001_py.rgbah (frame 1's cube face py)"),
+              std::string::npos)
+        << log;
 }
 
 // A baked package's README names its files, and they are there.
@@ -336,16 +371,138 @@ TEST(GodotExport, BakedPackageHoldsTheFilesItsReadmeLists) {
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "godot", dir, "--mode baked --cube-size 16");
     const std::string readme = readText(package / "README.txt");
-    for (const char* name : {"glint_baked.shader", "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png", "glint_material.tres", "glint_highlight.gd"})
-        EXPECT_NE(readme.find(std::string("\n") + name + "\n"), std::string::npos) << name << " is not in README.txt";
+    const std::string data = kShotsData;
+    for (const std::string& name : {data + "glint_baked.shader", data + "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.rgbah",
+                                   data + "glint_frames.tres", std::string("addons/glint/glint_highlight.gd")})
+        EXPECT_NE(readme.find("\n" + name + "\n"), std::string::npos) << name << " is not in README.txt";
     EXPECT_EQ(readme.find("glint_masks.f32"), std::string::npos);
-    EXPECT_NE(readText(package / "glint_material.tres").find("res://glint_baked.shader"), std::string::npos);
+    EXPECT_NE(readText(package / kShotsData / "glint_frames.tres").find("shader = \"glint_baked.shader\""), std::string::npos);
     const nlohmann::json params = nlohmann::json::parse(readText(package / "glint_params.json"));
     ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
     for (const nlohmann::json& f : params["frames"]) {
         ASSERT_EQ(f["cube"].size(), 6u);
         for (const nlohmann::json& name : f["cube"]) EXPECT_TRUE(fs::exists(package / name.get<std::string>())) << name;
     }
+}
+
+// ---- The shot matrix (engine_matrix.hpp) ---------------------------------------------
+
+float halfToFloat(std::uint16_t h) {
+    const std::uint32_t sign = (h & 0x8000u) << 16, exp = (h >> 10) & 0x1fu, mant = h & 0x3ffu;
+    std::uint32_t bits = 0;
+    if (exp == 0) {
+        if (mant == 0) {
+            bits = sign;
+        } else {   // subnormal
+            int e = -1;
+            std::uint32_t m = mant;
+            do {
+                ++e;
+                m <<= 1;
+            } while ((m & 0x400u) == 0);
+            bits = sign | static_cast<std::uint32_t>(127 - 15 - e) << 23 | (m & 0x3ffu) << 13;
+        }
+    } else if (exp == 31) {
+        bits = sign | 0x7f800000u | mant << 13;
+    } else {
+        bits = sign | (exp + 127 - 15) << 23 | mant << 13;
+    }
+    float f = 0.0f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+}
+
+// Godot's viewport texels (RGBA half floats, sRGB-encoded by Godot, rows from the bottom)
+// as an 8-bit PNG, rows from the top, each value rounded.
+void rgbahToPng(const fs::path& raw, const fs::path& png, int width, int height) {
+    const std::string bytes = readText(raw);
+    ASSERT_EQ(bytes.size(), static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 8) << raw;
+    std::vector<std::uint8_t> px(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                const std::size_t from = ((static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4 +
+                                          static_cast<std::size_t>(c)) * 2;
+                const std::uint16_t h = static_cast<std::uint16_t>(static_cast<unsigned char>(bytes[from]) |
+                                                                   static_cast<unsigned char>(bytes[from + 1]) << 8);
+                const float v = c == 3 ? 1.0f : std::clamp(halfToFloat(h), 0.0f, 1.0f);
+                px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)] =
+                    static_cast<std::uint8_t>(std::lround(v * 255.0f));
+            }
+    writeDisplayImage(png, width, height, px.data());
+}
+
+// The add-on as a user puts it into a project of their own: a fresh project with
+// addons/glint/ copied from an export (its plugin enabled), the highlight folders of every
+// package of the matrix merged into it (direct and baked), the meshes; one Godot start
+// renders every shot with GlintHighlight nodes (tests/engines/godot/render_matrix.gd),
+// each against glint render.
+TEST(GodotMatrix, AddonInAFreshProjectMatchesGlint) {
+    requireTool("godot3");
+    requireTool("xvfb-run");
+    const fs::path project = scratch("godot_matrix");
+    fs::create_directories(project / "meshes");
+    writeText(project / "project.godot",
+              "config_version=4\n\n[application]\n\nconfig/name=\"Glint matrix\"\n\n[editor_plugins]\n\n"
+              "enabled=PoolStringArray( \"glint\" )\n");
+    for (const char* script : {"render_matrix.gd", "shot_viewport.gd"})
+        fs::copy_file(fs::path(GLINT_ENGINE_SOURCE_DIR) / "godot" / script, project / script);
+    std::string jobs;
+    for (const MatrixPackage& p : matrixPackages()) {
+        // Every export's addons/glint/ merges: the same code, one highlight folder each.
+        fs::copy(p.package("godot") / "addons", project / "addons",
+                 fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        fs::copy_file(p.meshFile(), project / "meshes" / (p.mesh + ".obj"), fs::copy_options::overwrite_existing);
+        const std::string folder = godotHighlightFolder(p.package("godot"));
+        const std::string data = "res://addons/glint/highlights/" + folder + "/";
+        ASSERT_TRUE(fs::exists(project / "addons/glint/highlights" / folder / "glint_frames.tres")) << data;
+        jobs += (jobs.empty() ? "" : ";") + p.name + "|" + data + "|res://meshes/" + p.mesh + ".obj";
+    }
+    const fs::path out = project / "out";
+    fs::create_directories(out);
+    const fs::path log = project / "godot.log";
+    ASSERT_EQ(run("GLINT_MATRIX='" + jobs + "' GLINT_SHOT_DIR='" + out.string() + "' " + godot(project) + " --path '" +
+                      project.string() + "' -s res://render_matrix.gd",
+                  log),
+              0)
+        << readText(log);
+    expectCleanLog(log);
+    for (const MatrixPackage& p : matrixPackages())
+        for (int f = 1; f <= kMatrixFrames; ++f) {
+            char name[96];
+            std::snprintf(name, sizeof name, "%s.%04d", p.name.c_str(), f);
+            const fs::path raw = out / (std::string(name) + ".rgbah");
+            if (fs::exists(raw)) rgbahToPng(raw, out / (std::string(name) + ".png"), kMatrixWidth, kMatrixHeight);
+        }
+    expectMatrixMatches("godot", [&](const MatrixPackage& p, int f) {
+        char name[96];
+        std::snprintf(name, sizeof name, "%s.%04d.png", p.name.c_str(), f);
+        return out / name;
+    }, matrixPackages());
+}
+
+// Defect 8 of issue 27: a preset whose mesh is not an OBJ exported a Godot demo without a
+// mesh and without a word. The package now holds the mesh as an OBJ, and the demo scene
+// and README.txt name it.
+TEST(GodotExport, DemoGetsAMeshOfAnyFormatGlintReads) {
+    const fs::path dir = scratch("godot_off_mesh");
+    fs::create_directories(dir);
+    const MatrixPackage p = matrixPackages().front();
+    saveMesh(loadMesh(p.meshFile()), dir / "ball.off");
+    nlohmann::json j = nlohmann::json::parse(readText(p.preset()));
+    j["mesh"] = "ball.off";
+    writeText(dir / "ball.json", j.dump(1));
+    const fs::path log = dir / "export.log";
+    ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' export '" + (dir / "ball.json").string() + "' --target godot --out '" +
+                      (dir / "package").string() + "' --frames 1-2 -q",
+                  log),
+              0)
+        << readText(log);
+    EXPECT_TRUE(fs::exists(dir / "package" / "ball.obj"));
+    EXPECT_EQ(loadMesh(dir / "package" / "ball.obj").triangleCount(), loadMesh(dir / "ball.off").triangleCount());
+    EXPECT_NE(readText(dir / "package" / "glint_demo.tscn").find("mesh_obj = \"res://ball.obj\""), std::string::npos);
+    EXPECT_NE(readText(dir / "package" / "README.txt").find("\nball.obj\n    The preset's mesh ball.off written as OBJ"), std::string::npos)
+        << readText(dir / "package" / "README.txt");
 }
 
 }  // namespace

@@ -88,7 +88,8 @@ TEST(EngineTemplates, GodotScriptsParseInGodot) {
         scripts.push_back("res://" + f.filename().string());
         args += " '" + scripts.back() + "'";
     }
-    ASSERT_EQ(scripts.size(), 3u);   // glint_demo.gd, glint_highlight.gd, glint_obj.gd
+    // glint_demo.gd, glint_frames.gd, glint_highlight.gd, glint_obj.gd, plugin.gd
+    ASSERT_EQ(scripts.size(), 5u);
     writeText(project / "broken.gd", "extends Reference\nfunc f():\n\tvar x = = 1\n");
     const fs::path log = project / "check.log";
     const int rc = run("xvfb-run -a godot3 --no-window --path '" + project.string() + "' -s res://check_scripts.gd --" + args +

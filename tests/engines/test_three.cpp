@@ -16,7 +16,9 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "engine_matrix.hpp"
 #include "engine_test_support.hpp"
+#include <nlohmann/json.hpp>
 #include "glint/math/cube.hpp"
 
 namespace glint {
@@ -41,13 +43,15 @@ void requireClients() {
 // One Chromium run of shots.html over `root` (served at /). Pictures: out/three.NNNN.png.
 // angle: ANGLE's backend, gl-egl (Mesa's llvmpipe through EGL, as glint render draws) or
 // swiftshader (SwiftShader's Vulkan).
+// importMap: a JSON import map for the page (the npm-installed packages), or empty.
 bool renderInThree(const fs::path& root, const std::string& query, const fs::path& out,
-                   const std::string& angle = "gl-egl") {
+                   const std::string& angle = "gl-egl", const fs::path& importMap = {}) {
     fs::remove_all(out);
     fs::create_directories(out);
     const fs::path log = out / "run_page.log";
+    const std::string extra = importMap.empty() ? "" : " --budget-ms 600000 --importmap '" + importMap.string() + "'";
     const int rc = run("python3 '" + (kHarness / "run_page.py").string() + "' --root '" + root.string() + "' --three '" +
-                           kThree.string() + "' --out '" + out.string() + "' --angle " + angle + " --query '" + query + "'",
+                           kThree.string() + "' --out '" + out.string() + "' --angle " + angle + extra + " --query '" + query + "'",
                        log);
     const std::string text = readText(log);
     std::printf("%s", text.c_str());
@@ -278,18 +282,21 @@ void unmirrorFaces(const fs::path& package) {
     for (int f = 1; f <= kShotFrames; ++f) {
         std::vector<StoredImage> faces;
         for (const CubeFace face : kCubeFaces)
-            faces.push_back(readStoredImage(faceFile(package, "cubes/frame_%04d_%s.png", f, face)));
+            faces.push_back(readStoredImage(faceFile(package, "cubes/frame_%04d_%s.exr", f, face)));
         for (const CubeFace face : kCubeFaces) {
             const CubeFace from = face == CubeFace::PX ? CubeFace::NX : face == CubeFace::NX ? CubeFace::PX : face;
             const StoredImage& im = faces[static_cast<std::size_t>(from)];
-            std::vector<std::uint8_t> px(static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4);
+            std::vector<float> px(static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4);
             for (int y = 0; y < im.height; ++y)
                 for (int x = 0; x < im.width; ++x)
                     for (int c = 0; c < 4; ++c)
                         px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(im.width) + static_cast<std::size_t>(x)) * 4 +
-                           static_cast<std::size_t>(c)] =
-                            static_cast<std::uint8_t>(std::lround(im.at(im.width - 1 - x, y, std::min(c, im.channels - 1)) * 255.0f));
-            writeDisplayImage(faceFile(package, "cubes/frame_%04d_%s.png", f, face), im.width, im.height, px.data());
+                           static_cast<std::size_t>(c)] = im.at(im.width - 1 - x, y, std::min(c, im.channels - 1));
+            ImageWriteOptions exr;
+            exr.format = ImageFormat::Exr;
+            exr.depth = SampleDepth::Half;
+            exr.encoding = ColorEncoding::Linear;
+            writeImage(faceFile(package, "cubes/frame_%04d_%s.exr", f, face), im.width, im.height, px.data(), exr);
         }
     }
 }
@@ -312,7 +319,7 @@ TEST(ThreeExport, BakedFacesShowUnmirroredAsSceneBackground) {
     const fs::path preset = prepareShots(dir);
     const fs::path package = exportShots(preset, "three", dir, "--mode baked --cube-size " + std::to_string(kCubeSize));
     for (int f = 1; f <= kShotFrames; ++f)
-        for (const CubeFace face : kCubeFaces) ASSERT_TRUE(fs::exists(faceFile(package, "cubes/frame_%04d_%s.png", f, face)));
+        for (const CubeFace face : kCubeFaces) ASSERT_TRUE(fs::exists(faceFile(package, "cubes/frame_%04d_%s.exr", f, face)));
     const fs::path log = dir / "bake.log";
     ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' bake '" + preset.string() + "' --frames 1-6 --size " +
                       std::to_string(kCubeSize) + " --layout faces --format exr -q --out '" +
@@ -370,6 +377,78 @@ TEST(ThreeExport, BakedMaterialMatchesGlintCubeLookup) {
     std::vector<fs::path> top, bottom;
     for (int f = 1; f <= kShotFrames; ++f) top.push_back(reference(f)), bottom.push_back(threeShot(dir / "three", f));
     writeSideBySide(dir / "baked_vs_glint.png", top, bottom);
+}
+
+// ---- The shot matrix (engine_matrix.hpp) ---------------------------------------------
+
+// The npm names of the three.js packages of the matrix, from their package.json.
+std::string npmName(const fs::path& package) {
+    return nlohmann::json::parse(readText(package / "package.json"))["name"].get<std::string>();
+}
+
+// Every package of the matrix, installed into a fresh app with npm (three.js beside them,
+// both from local folders: no network), imported by name through an import map built from
+// each package.json's "exports" (as a bundler or an app's own map resolves them), in one
+// Chromium page, every shot against glint render. And defect 1 of issue 27: a point-light
+// shot given a DirectionalLight is refused by applyGlintShot with a message, and the old
+// behaviour (a DirectionalLight standing at the point light's place) fails the shots.
+TEST(ThreeMatrix, NpmInstalledPackagesMatchGlint) {
+    requireClients();
+    requireTool("npm");
+    if (HasFatalFailure()) return;
+    const fs::path app = scratch("three_matrix");
+    fs::create_directories(app / "meshes");
+    writeText(app / "package.json", "{\n  \"name\": \"glint-matrix-app\",\n  \"private\": true,\n  \"type\": \"module\"\n}\n");
+    std::string install = "cd '" + app.string() + "' && npm install --offline --no-audit --no-fund --no-package-lock '" + kThree.string() + "'";
+    std::vector<std::string> names, objs;
+    for (const MatrixPackage& p : matrixPackages()) {
+        install += " '" + p.package("three").string() + "'";
+        names.push_back(npmName(p.package("three")));
+        objs.push_back("/meshes/" + p.mesh + ".obj");
+        fs::copy_file(p.meshFile(), app / "meshes" / (p.mesh + ".obj"), fs::copy_options::overwrite_existing);
+    }
+    ASSERT_EQ(run(install, app / "npm.log"), 0) << "npm install of the packages failed:\n" << readText(app / "npm.log");
+    // The import map: "three" and "three/addons/" from three's package.json, each Glint
+    // package's name to the file its "exports" name for ".".
+    const nlohmann::json threeManifest = nlohmann::json::parse(readText(app / "node_modules" / "three" / "package.json"));
+    std::string addons = threeManifest["exports"]["./addons/*"].get<std::string>();   // "./examples/jsm/*"
+    addons = addons.substr(2, addons.size() - 3);
+    nlohmann::json imports = {{"three", "/node_modules/three/" + threeManifest["exports"]["."]["import"].get<std::string>().substr(2)},
+                              {"three/addons/", "/node_modules/three/" + addons}};
+    for (const std::string& name : names) {
+        const nlohmann::json m = nlohmann::json::parse(readText(app / "node_modules" / name / "package.json"));
+        ASSERT_EQ(m["type"], "module");
+        ASSERT_EQ(m["types"], "./index.d.ts");
+        EXPECT_TRUE(fs::exists(app / "node_modules" / name / "index.d.ts"));
+        EXPECT_TRUE(fs::exists(app / "node_modules" / name / "README.md"));
+        imports[name] = "/node_modules/" + name + "/" + m["exports"]["."]["default"].get<std::string>().substr(2);
+    }
+    writeText(app / "importmap.json", nlohmann::json({{"imports", imports}}).dump(1));
+    std::string pkgs, meshes;
+    for (std::size_t i = 0; i < names.size(); ++i) pkgs += (i ? "," : "") + names[i], meshes += (i ? "," : "") + objs[i];
+    const fs::path out = app / "out";
+    ASSERT_TRUE(renderInThree(app, "pkgs=" + pkgs + "&objs=" + meshes + "&w=" + std::to_string(kMatrixWidth) + "&h=" +
+                                       std::to_string(kMatrixHeight),
+                              out, "gl-egl", app / "importmap.json"));
+    const auto shot = [&](const MatrixPackage& p, int f, const std::string& suffix) {
+        char name[128];
+        std::snprintf(name, sizeof name, "three.%s%s.%04d.png", npmName(p.package("three")).c_str(), suffix.c_str(), f);
+        return out / name;
+    };
+    expectMatrixMatches("three.js", [&](const MatrixPackage& p, int f) { return shot(p, f, ""); }, matrixPackages());
+
+    for (const MatrixPackage& p : matrixPackages()) {
+        if (p.kind != "point") continue;
+        const std::string note = readText(out / ("note." + npmName(p.package("three")) + ".txt"));
+        EXPECT_NE(note.find("is a point light: pass a THREE.PointLight"), std::string::npos) << p.name << ": " << note;
+        int failed = 0;
+        for (int f = 1; f <= kMatrixFrames; ++f) {
+            const Comparison c = compareHighlightFiles(shot(p, f, "-old"), p.reference(f));
+            printComparison("three.js, old DirectionalLight " + p.name + " " + std::to_string(f), c);
+            failed += !matrixPasses(c);
+        }
+        EXPECT_GE(failed, 1) << p.name << ": a DirectionalLight at the point light's place passed every shot";
+    }
 }
 
 }  // namespace

@@ -7,12 +7,12 @@
 // operations of core/src/rule/highlight_rule.glsl inverseOp (translate, rotate, scale,
 // split): Blender's shader nodes cannot run that text, so the rule is written again in
 // the node builder below; tests/engines/test_blender.cpp renders it in Blender against
-// Glint's own render. A square operation has no exact node form here and is refused.
+// Glint's own render (every operation: translate, rotate, scale, split, square).
 //
 // Baked mode (--mode baked): Blender's shader nodes have no cube-map texture, so every
-// frame's highlight is baked as a lat-long image (writeBakedLatLongs, 4N x 2N for
-// --cube-size N) that the same node group reads at the lookup direction's (u, v) in place
-// of the layers; the script keys which image plays at each exported frame.
+// frame's cube map is written as one strip of its six faces (writeBakedCubeStrips) that
+// the node group reads as a GPU reads a cube map, in place of the layers; the script keys
+// which strip plays at each exported frame.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -26,10 +26,11 @@
 #include <nlohmann/json.hpp>
 
 #include "glint/bake/baker.hpp"
-#include "glint/bake/direction_table.hpp"
+#include "glint/math/cube.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
+#include "archive.hpp"
 #include "package.hpp"
 #include "templates.hpp"
 
@@ -81,8 +82,8 @@ nlohmann::json vec3(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 // What the script needs, checked: the node structure (layers, their blend modes and
 // operations, the map mode, the light's kind) is one for all frames.
-// In baked mode the layers are in the images: no layer is listed (the group has no layer
-// nodes), and any operation the baker runs (square too) is fine.
+// In baked mode the layers are in the cube maps: no layer is listed (the group has no
+// layer nodes).
 nlohmann::json scriptData(const Package& pkg) {
     const bool baked = pkg.options.mode == ExportMode::Baked;
     const int layerCount = baked ? 0 : pkg.layerCount();
@@ -95,8 +96,11 @@ nlohmann::json scriptData(const Package& pkg) {
     j["light_type"] = first.light.kind == Light::Kind::Point ? "point" : "directional";
     if (baked) {
         nlohmann::json files = nlohmann::json::array();
-        for (const nlohmann::json& f : pkg.params["frames"]) files.push_back(f["latlong"]);
-        j["latlong"] = {{"width", pkg.params["latlong"]["width"]}, {"height", pkg.params["latlong"]["height"]}, {"files", files}};
+        for (const nlohmann::json& f : pkg.params["frames"]) files.push_back(f["cube_strip"]);
+        j["cube_strip"] = {{"size", pkg.params["cube_strip"]["size"]}, {"files", files}};
+    } else {
+        j["mask"]["row0"] = pkg.maskRow0;
+        j["mask"]["rows"] = pkg.maskRows;
     }
     nlohmann::json layers = nlohmann::json::array();
     for (int i = 0; i < layerCount; ++i) {
@@ -105,11 +109,6 @@ nlohmann::json scriptData(const Package& pkg) {
         nlohmann::json ops = nlohmann::json::array();
         for (std::size_t k = 0; k < l.ops.size(); ++k) {
             const LayerOpKind kind = l.ops[k].kind;
-            if (kind == LayerOpKind::Square)
-                throw InputError(Diagnostic{"", layerLabel(l, index) + ", operation " + std::to_string(k + 1) + " (square" +
-                                                    (l.ops[k].node.empty() ? std::string() : ", node '" + l.ops[k].node + "'") + ")",
-                                            "the blender target builds translate, rotate, scale and split as nodes; a square "
-                                            "operation is not supported there (the glsl and hlsl targets run the rule itself)"});
             ops.push_back(opName(kind));
         }
         char mask[32];
@@ -166,64 +165,100 @@ nlohmann::json scriptData(const Package& pkg) {
     return j;
 }
 
-// Baked mode's images: every frame's highlight (Baker::bakeInto with the frame's camera eye
-// and light, as writeBakedCubes bakes cubes) as latlong/latlong_KKKK.png, K = 1, 2, ... the
-// exported frames in order (Blender's image sequences number files from 1; the script
-// keys which one plays at each frame). W x H = 4N x 2N for --cube-size N: about one pixel
-// per cube texel around the equator. The pixels are in Glint's texture space as Blender's
-// Image Texture node reads it: pixel (x, y) (row 0 the file's top row) holds the direction
-// of u = (x + 0.5) / W, v = 1 - (y + 0.5) / H, its centre (Baker::bakeLatLong's grid is
-// OpenEXR's, samples on the edges at x / (W - 1) and mirrored in u, so it is not used).
-// RGB the premultiplied highlight sRGB-encoded, A its coverage; the masks 2N tall, as the
-// cube's and glint render --cube-size N's.
-void writeBakedLatLongs(Package& pkg) {
+// Baked mode's images: every frame's cube map (Baker::bakeCube with the frame's camera eye
+// and light, as writeBakedCubes bakes it for the other targets) as one OpenEXR strip per
+// frame, cubes/cube_KKKK.exr, K = 1, 2, ... the exported frames in order (Blender's image
+// sequences number files from 1; the script keys which one plays at each frame). The six
+// faces, +X -X +Y -Y +Z -Z in OpenGL's orientation (docs/layouts.md), stand side by side,
+// each with a border of one texel taken from the faces next to it: the node group reads
+// the face a direction falls on bilinearly between texel centres as a GPU's seamless cube
+// filtering does, so the picture is glint render --lookup cube's at every cube size (a
+// corner's border texel is the mean of the three texels around it, as OpenGL's seamless
+// filtering takes it). Half floats, linear, premultiplied RGB (values above 1 kept), A
+// the coverage.
+void writeBakedCubeStrips(Package& pkg) {
     const int n = pkg.options.cubeSize;
     if (n < 1 || n > 4096) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 4096"});
-    const int w = 4 * n, h = 2 * n;
-    const std::size_t count = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    std::vector<double> us(count), vs(count);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-            us[i] = (x + 0.5) / w;
-            vs[i] = 1.0 - (y + 0.5) / h;
-        }
-    const DirectionTable table(w, us, vs);
+    const int p = n + 2, w = 6 * p;
+    std::vector<float> rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(p) * 4);
+    // Where each padded texel of each face reads from: its face and texel when inside,
+    // else the texel of the neighbouring face its centre's direction falls on.
+    struct Source {
+        int face, column, row;
+    };
+    std::vector<Source> sources;
+    sources.reserve(static_cast<std::size_t>(6) * static_cast<std::size_t>(p) * static_cast<std::size_t>(p));
+    for (int f = 0; f < 6; ++f)
+        for (int y = -1; y <= n; ++y)
+            for (int x = -1; x <= n; ++x) {
+                if (x >= 0 && x < n && y >= 0 && y < n) {
+                    sources.push_back({f, x, y});
+                    continue;
+                }
+                const glm::dvec3 d = directionOf({static_cast<CubeFace>(f), (x + 0.5) / n, (y + 0.5) / n});
+                const CubeTexel t = texelOf(d, n);
+                sources.push_back({static_cast<int>(t.face), t.column, t.row});
+            }
     Baker baker;
-    std::vector<float> rgba(count * 4);
-    std::vector<std::uint8_t> px(count * 4);
     std::error_code ec;
-    std::filesystem::create_directories(pkg.dir / "latlong", ec);
-    const auto byte = [](double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); };
+    std::filesystem::create_directories(pkg.dir / "cubes", ec);
+    ImageWriteOptions exr;
+    exr.format = ImageFormat::Exr;
+    exr.depth = SampleDepth::Half;
+    exr.encoding = ColorEncoding::Linear;
     for (std::size_t k = 0; k < pkg.frames.size(); ++k) {
         const ExportFrame& f = pkg.frames[k];
         SceneSpec scene;
         scene.eye = f.camera.eye;
         scene.light = f.light;
-        baker.bakeInto(table, 2 * n, f.sphere, scene, rgba.data());
-        for (std::size_t i = 0; i < count * 4; ++i)
-            px[i] = byte(i % 4 == 3 ? static_cast<double>(rgba[i]) : srgbEncode(static_cast<double>(rgba[i])));
+        const CubeMapImage cube = baker.bakeCube(f.sphere, scene, n);
+        std::vector<RgbaImage> faces;
+        for (const CubeFace face : kCubeFaces) faces.push_back(cube.face(face));
+        std::size_t at = 0;
+        for (int face = 0; face < 6; ++face)
+            for (int y = 0; y < p; ++y)
+                for (int x = 0; x < p; ++x, ++at) {
+                    const Source& src = sources[at];
+                    const glm::vec4 v = faces[static_cast<std::size_t>(src.face)].pixel(src.column, src.row);
+                    float* q = &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                                      static_cast<std::size_t>(face * p + x)) * 4];
+                    for (int c = 0; c < 4; ++c) q[c] = v[c];
+                }
+        // The corners: the mean of the face's corner texel and the two border texels beside it.
+        for (int face = 0; face < 6; ++face)
+            for (const auto& [cx, cy] : {std::pair{0, 0}, std::pair{p - 1, 0}, std::pair{0, p - 1}, std::pair{p - 1, p - 1}}) {
+                const int ix = cx == 0 ? 1 : p - 2, iy = cy == 0 ? 1 : p - 2;
+                const auto texel = [&](int x, int y) {
+                    return &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(face * p + x)) * 4];
+                };
+                float* q = texel(cx, cy);
+                const float *a = texel(ix, iy), *b = texel(cx, iy), *c = texel(ix, cy);
+                for (int ch = 0; ch < 4; ++ch) q[ch] = (a[ch] + b[ch] + c[ch]) / 3.0f;
+            }
         char name[64];
-        std::snprintf(name, sizeof name, "latlong/latlong_%04d.png", static_cast<int>(k + 1));
-        writeDisplayImage(pkg.dir / name, w, h, px.data());
+        std::snprintf(name, sizeof name, "cubes/cube_%04d.exr", static_cast<int>(k + 1));
+        writeImage(pkg.dir / name, w, p, rgba.data(), exr);
         pkg.files.emplace_back(name);
-        pkg.params["frames"][k]["latlong"] = name;
+        pkg.params["frames"][k]["cube_strip"] = name;
     }
-    pkg.params["latlong"] = {{"width", w},
-                             {"height", h},
-                             {"orientation", "Glint's texture space: pixel (x, y), row 0 the file's top row, is u = (x + 0.5) / W "
-                                             "(u = 0.5 the front, +Z; u = 0.75 +X), v = 1 - (y + 0.5) / H (v = 1 the top, +Y)"},
-                             {"numbering", "latlong_KKKK.png is the K-th exported frame (K from 1), listed in frames[i].latlong"},
-                             {"rgb", "premultiplied highlight, sRGB-encoded"},
-                             {"alpha", "coverage"}};
+    pkg.params["cube_strip"] = {{"size", n},
+                                {"width", w},
+                                {"height", p},
+                                {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
+                                {"layout", "the six faces side by side in this order, each (N + 2) x (N + 2): the face in "
+                                           "OpenGL's orientation (docs/layouts.md, faces) with a border of one texel from "
+                                           "the faces next to it"},
+                                {"numbering", "cube_KKKK.exr is the K-th exported frame (K from 1), listed in frames[i].cube_strip"},
+                                {"format", "OpenEXR, half float, RGBA"},
+                                {"rgb", "premultiplied highlight, linear (values above 1 kept)"},
+                                {"alpha", "coverage"}};
 }
-
 
 }  // namespace
 
 void writeBlenderFiles(Package& pkg) {
     const bool baked = pkg.options.mode == ExportMode::Baked;
-    if (baked) writeBakedLatLongs(pkg);
+    if (baked) writeBakedCubeStrips(pkg);
     std::string data = scriptData(pkg).dump();
     // Inside a Python r'''...''' string: no quote can close it early (JSON's own escape).
     std::string safe;
@@ -233,8 +268,17 @@ void writeBlenderFiles(Package& pkg) {
     }
     pkg.writeText("glint_blender.py",
                   fillTemplate("blender/glint_blender.py", templates::kBlenderGlintBlenderPy, {{"PACKAGE_JSON", safe}}));
-    pkg.readme = "glint_blender.py\n"
-                 "    A Blender 3.4 script (Text editor > Run Script, or blender -P glint_blender.py -- --setup MESH.obj).\n";
+    // The add-on (templates/blender/glint_addon.py as glint_highlight/__init__.py): the same
+    // for every package; it loads a package's glint_blender.py onto the selected mesh.
+    pkg.writeText("glint_blender_addon.zip", zipArchive({{"glint_highlight/__init__.py", std::string(templates::kBlenderGlintAddonPy)}}));
+    pkg.writeText("README.md", std::string(templates::kBlenderREADMEMd));
+    pkg.readme = "glint_blender_addon.zip, README.md\n"
+                 "    The Blender add-on \"Glint Highlight\" (Edit > Preferences > Add-ons > Install...): a panel in\n"
+                 "    Properties > Material that loads this package (or a preset, through the glint program named in\n"
+                 "    its preferences) onto the selected mesh, reloads it and shows the frame table; README.md says how.\n"
+                 "glint_blender.py\n"
+                 "    A Blender 3.4 script (the add-on runs it; or Text editor > Run Script, or blender -P glint_blender.py\n"
+                 "    -- --setup MESH.obj).\n";
     if (!baked)
         pkg.readme +=
             "    It builds the material node group \"Glint Highlight\" (Glint's direct lookup in nodes: the\n"
@@ -248,17 +292,19 @@ void writeBlenderFiles(Package& pkg) {
     else
         pkg.readme +=
             "    Baked mode: it builds the material node group \"Glint Highlight\" that reads the frame's baked\n"
-            "    image, latlong/latlong_KKKK.png, at the lookup direction's lat-long (u, v) (the pseudonormal\n"
-            "    blended by gamma) and puts it on the toon diffuse, out as Emission (input \"Highlight Only\":\n"
-            "    the highlight term alone); the image that plays is keyed per frame (the K-th from the K-th\n"
-            "    exported frame on). The camera is in the images: a camera other than the exported shot's keeps\n"
-            "    the frame's picture. A driver (a simple expression) feeds the light to the toon diffuse.\n"
-            "    --setup also imports the mesh and keys the package's camera and light per frame.\n"
-            "latlong/latlong_KKKK.png\n"
-            "    Per exported frame, in order: the highlight as a lat-long image in Glint's texture space (u = 0.5\n"
-            "    the front in the middle column, v = 1 the top row, pixel centres at ((x + 0.5) / W, 1 - (y + 0.5) / H)),\n"
-            "    4N x 2N for --cube-size N; RGB the premultiplied highlight sRGB-encoded, A its coverage\n"
-            "    (listed in glint_params.json frames[i].latlong). The masks below are not read in baked mode.\n";
+            "    cube map, cubes/cube_KKKK.exr, in the direction of the gamma-blended pseudonormal, as a GPU reads\n"
+            "    a cube map (the face, bilinear between texel centres, seamless at the edges), and puts it on\n"
+            "    the toon diffuse, out as Emission (input \"Highlight Only\": the highlight term alone); the\n"
+            "    image that plays is keyed per frame (the K-th from the K-th exported frame on). The camera is\n"
+            "    in the cubes: a camera other than the exported shot's keeps the frame's picture. A driver (a\n"
+            "    simple expression) feeds the light to the toon diffuse. --setup also imports the mesh and keys\n"
+            "    the package's camera and light per frame.\n"
+            "cubes/cube_KKKK.exr\n"
+            "    Per exported frame, in order: Glint's cube map of the frame (" + std::to_string(pkg.options.cubeSize) + " per face), the six faces\n"
+            "    +X -X +Y -Y +Z -Z side by side in OpenGL's orientation, each with a border of one texel from the\n"
+            "    faces next to it; OpenEXR half float, RGB the premultiplied highlight, linear (values above 1\n"
+            "    kept), A its coverage (listed in glint_params.json frames[i].cube_strip). The masks below are\n"
+            "    not read in baked mode.\n";
 }
 
 }  // namespace glint::export_detail

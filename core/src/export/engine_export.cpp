@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -19,10 +22,12 @@
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/node_type.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/render/renderer.hpp"
+#include "archive.hpp"
 #include "package.hpp"
 #include "rule/rule_glsl.hpp"
 #include "templates.hpp"
@@ -42,6 +47,34 @@ void replaceAll(std::string& text, const std::string& from, const std::string& t
         text.replace(at, from.size(), to);
 }
 }  // namespace
+
+std::string export_detail::shaderDefines(int layerCount, int maxOps, int maskWidth, int maskHeight, int maskRow0, int maskRows) {
+    std::ostringstream s;
+    s << "#define GLINT_LAYERS " << layerCount << "\n"
+      << "#define GLINT_MAX_OPS " << maxOps << "\n"
+      << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(layerCount, maxOps) << "\n"
+      << "#define GLINT_MASK_WIDTH " << maskWidth << "\n"
+      << "#define GLINT_MASK_HEIGHT " << maskHeight << "\n"
+      << "#define GLINT_MASK_ROW0 " << maskRow0 << "\n"
+      << "#define GLINT_MASK_ROWS " << maskRows << "\n";
+    return s.str();
+}
+
+std::string export_detail::packageSlug(const std::string& presetName, char separator) {
+    std::string out;
+    bool gap = false;
+    for (const char ch : presetName) {
+        const unsigned char c = static_cast<unsigned char>(ch);
+        if (std::isalnum(c) && c < 128) {
+            if (gap && !out.empty()) out += separator;
+            out += static_cast<char>(std::tolower(c));
+            gap = false;
+        } else {
+            gap = true;
+        }
+    }
+    return out.empty() ? "highlight" : out;
+}
 
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
     std::string body(rule::text::kLookupGlsl);
@@ -103,10 +136,12 @@ void writeText(const fs::path& path, const std::string& text) {
     if (!f) throw RuntimeFailure("cannot write " + path.string());
 }
 
-// Mask row j (0 at v = 0) as an 8-bit grey value per texel, written RGBA (linear, alpha 1).
-void maskPixels(const MaskRaster& mask, int width, int height, std::vector<float>& rgba, int topRow) {
-    for (int j = 0; j < height; ++j) {
-        const int y = topRow + (height - 1 - j);
+// Mask rows row0 .. row0 + rows - 1 (row j at v = (j + 0.5) / H) as grey values in RGB,
+// alpha 1, the block's top row (the highest v) at rgba row `topRow`.
+void maskPixels(const MaskRaster& mask, int width, int row0, int rows, std::vector<float>& rgba, int topRow) {
+    for (int k = 0; k < rows; ++k) {
+        const int j = row0 + rows - 1 - k;
+        const int y = topRow + k;
         for (int i = 0; i < width; ++i) {
             const float m = std::clamp(mask.at(i, j), 0.0f, 1.0f);
             float* p = &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(i)) * 4];
@@ -128,7 +163,11 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
     j["preset"] = pkg.options.presetName;
     j["mode"] = pkg.options.mode == ExportMode::Direct ? "direct" : "baked";
     j["target"] = exportTargetName(pkg.options.target);
-    j["mask"] = {{"width", pkg.maskWidth}, {"height", pkg.maskHeight}, {"atlas", "glint_masks.png"}};
+    j["mask"] = {{"width", pkg.maskWidth}, {"height", pkg.maskHeight}, {"row0", pkg.maskRow0}, {"rows", pkg.maskRows},
+                 {"atlas", "glint_masks.png"}, {"depth", 16}};
+    // three.js reads the float masks (a browser decodes PNGs to 8 bits); Godot's own table
+    // names them next to it (godot_target.cpp).
+    if (pkg.options.target == ExportTarget::Three && pkg.options.mode == ExportMode::Direct) j["mask"]["floats"] = "glint_masks.f32";
     j["data_vec4s"] = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
     j["max_ops"] = pkg.maxOps;
     nlohmann::json jl = nlohmann::json::array();
@@ -137,7 +176,7 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
         char name[32];
         std::snprintf(name, sizeof name, "masks/layer_%02d.png", i);
         jl.push_back({{"index", i}, {"name", l.name}, {"mask", name},
-                      {"atlas_rows", {i * pkg.maskHeight, (i + 1) * pkg.maskHeight}}});
+                      {"atlas_rows", {i * pkg.maskRows, (i + 1) * pkg.maskRows}}});
     }
     j["layers"] = jl;
     nlohmann::json jf = nlohmann::json::array();
@@ -195,6 +234,8 @@ std::string unrealInclude(const export_detail::Package& pkg) {
                          {"FRAMES", std::to_string(pkg.frames.size())},
                          {"MASK_WIDTH", std::to_string(pkg.maskWidth)},
                          {"MASK_HEIGHT", std::to_string(pkg.maskHeight)},
+                         {"MASK_ROW0", std::to_string(pkg.maskRow0)},
+                         {"MASK_ROWS", std::to_string(pkg.maskRows)},
                          {"HLSL_PRELUDE", chomp(templates::kHlslPreludeHlsl)},
                          {"RULE", chomp(hlslConstants(rule::highlightRuleGlsl()))},
                          {"LOOKUP", chomp(hlslConstants(lookupBody(pkg.maxOps, true)))},
@@ -225,8 +266,8 @@ void writeShaderFiles(export_detail::Package& pkg) {
     const std::string shaderName = glsl ? "glint_highlight.glsl" : "glint_highlight.hlsl";
     const bool baked = pkg.options.mode == ExportMode::Baked;
     pkg.writeText(shaderName, exportShaderSource(glsl ? ShaderTarget::Glsl : ShaderTarget::Hlsl, pkg.layerCount(),
-                                                 pkg.maxOps, pkg.maskWidth, pkg.maskHeight, baked));
-    if (baked) export_detail::writeBakedCubes(pkg, export_detail::CubeOrientation::OpenGl);
+                                                 pkg.maxOps, pkg.maskWidth, pkg.maskHeight, baked, pkg.maskRow0, pkg.maskRows));
+    if (baked) export_detail::writeBakedCubes(pkg, export_detail::CubeOrientation::OpenGl, export_detail::CubeFiles::Exr);
     std::ostringstream r;
     r << shaderName << "\n    The shader functions: glintOffset (du, dv from camera, light and O), the layer\n"
       << "    operations (inverseOp) and blend (blendLayer) of Glint's per-texel rule, glintSampleMask\n"
@@ -314,18 +355,70 @@ CubeFace glintFaceFor(CubeFace threeFace) {
     return threeFace;
 }
 
-std::uint8_t byte(double x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); }
+// A half float (IEEE 754 binary16, round to nearest even) from a float: Godot's
+// Image.FORMAT_RGBAH texels.
+std::uint16_t halfOf(float value) {
+    std::uint32_t f = 0;
+    std::memcpy(&f, &value, 4);
+    const std::uint32_t sign = (f >> 16) & 0x8000u;
+    const std::uint32_t exp = (f >> 23) & 0xffu;
+    std::uint32_t mant = f & 0x7fffffu;
+    if (exp == 0xffu) return static_cast<std::uint16_t>(sign | 0x7c00u | (mant ? 0x200u : 0u));
+    const int e = static_cast<int>(exp) - 127 + 15;
+    if (e >= 31) return static_cast<std::uint16_t>(sign | 0x7c00u);   // overflow: infinity
+    if (e <= 0) {                                                      // subnormal or zero
+        if (e < -10) return static_cast<std::uint16_t>(sign);
+        mant |= 0x800000u;
+        const int shift = 14 - e;
+        std::uint32_t h = mant >> shift;
+        const std::uint32_t rest = mant & ((1u << shift) - 1u), halfway = 1u << (shift - 1);
+        if (rest > halfway || (rest == halfway && (h & 1u))) ++h;
+        return static_cast<std::uint16_t>(sign | h);
+    }
+    std::uint32_t h = (static_cast<std::uint32_t>(e) << 10) | (mant >> 13);
+    const std::uint32_t rest = mant & 0x1fffu;
+    if (rest > 0x1000u || (rest == 0x1000u && (h & 1u))) ++h;   // may carry into the exponent: right
+    return static_cast<std::uint16_t>(sign | h);
+}
+
+// One face's texels (premultiplied linear RGBA floats, rows from the top) as the file
+// `name` of the package: OpenEXR half (GLSL, HLSL, three.js) or Godot's raw RGBA half,
+// zlib-compressed (docs/engines/godot.md, Baked mode).
+void writeFace(Package& pkg, const std::string& name, int n, const std::vector<float>& rgba, CubeFiles files) {
+    std::error_code ec;
+    std::filesystem::create_directories((pkg.dir / name).parent_path(), ec);
+    if (files == CubeFiles::Exr) {
+        ImageWriteOptions exr;
+        exr.format = ImageFormat::Exr;
+        exr.depth = SampleDepth::Half;
+        exr.encoding = ColorEncoding::Linear;
+        writeImage(pkg.dir / name, n, static_cast<int>(rgba.size() / 4 / static_cast<std::size_t>(n)), rgba.data(), exr);
+    } else {
+        std::string raw(rgba.size() * 2, '\0');
+        for (std::size_t i = 0; i < rgba.size(); ++i) {
+            const std::uint16_t h = halfOf(rgba[i]);
+            raw[2 * i] = static_cast<char>(h & 0xffu);   // little-endian
+            raw[2 * i + 1] = static_cast<char>(h >> 8);
+        }
+        pkg.writeText(name, zlibCompress(raw));
+        return;
+    }
+    pkg.files.emplace_back(name);
+}
 
 }  // namespace
 
-// Baked mode: Glint's cube map of every frame (the frame's camera eye and light) as six
-// PNGs per frame, in OpenGL's orientation or three.js's. RGB: the premultiplied highlight
-// (how it looks on black), sRGB-encoded; A: its coverage (for the "over" map blend).
-void writeBakedCubes(Package& pkg, CubeOrientation orientation) {
+// Baked mode: Glint's cube map of every frame (the frame's camera eye and light), six
+// files per frame in OpenGL's orientation or three.js's: the premultiplied highlight in
+// linear half floats (values above 1 of a bright layer kept), A its coverage (for the
+// "over" map blend).
+void writeBakedCubes(Package& pkg, CubeOrientation orientation, CubeFiles files, const std::string& prefix) {
     const bool three = orientation == CubeOrientation::ThreeJs;
     const int n = pkg.options.cubeSize;
     if (n < 1 || n > 8192) throw InputError(Diagnostic{"", "--cube-size", "must be between 1 and 8192"});
+    const char* ext = files == CubeFiles::Exr ? "exr" : "rgbah";
     Baker baker;
+    std::vector<float> rgba(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
     for (std::size_t i = 0; i < pkg.frames.size(); ++i) {
         const ExportFrame& f = pkg.frames[i];
         SceneSpec scene;
@@ -335,34 +428,37 @@ void writeBakedCubes(Package& pkg, CubeOrientation orientation) {
         nlohmann::json names = nlohmann::json::array();
         for (const CubeFace face : kCubeFaces) {
             const RgbaImage src = cube.face(three ? glintFaceFor(face) : face);
-            std::vector<std::uint8_t> px(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * 4);
             for (int y = 0; y < n; ++y)
                 for (int x = 0; x < n; ++x) {
                     const glm::vec4 v = src.pixel(three ? n - 1 - x : x, y);
-                    std::uint8_t* q = &px[(static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)) * 4];
-                    for (int c = 0; c < 3; ++c) q[c] = byte(srgbEncode(static_cast<double>(v[c])));
-                    q[3] = byte(static_cast<double>(v[3]));
+                    float* q = &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)) * 4];
+                    for (int c = 0; c < 4; ++c) q[c] = v[c];
                 }
             char name[64];
-            std::snprintf(name, sizeof name, "cubes/frame_%04d_%s.png", f.frame, std::string(faceToken(face)).c_str());
-            std::error_code ec;
-            std::filesystem::create_directories(pkg.dir / "cubes", ec);
-            writeDisplayImage(pkg.dir / name, n, n, px.data());
-            pkg.files.emplace_back(name);
-            names.push_back(name);
+            std::snprintf(name, sizeof name, "cubes/frame_%04d_%s.%s", f.frame, std::string(faceToken(face)).c_str(), ext);
+            writeFace(pkg, prefix + name, n, rgba, files);
+            names.push_back(prefix + name);
         }
         pkg.params["frames"][i]["cube"] = names;
     }
-    pkg.params["cube"] = {{"size", n},
-                          {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
-                          {"orientation", three ? "three.js: px is Glint's -X face, nx Glint's +X face, py ny pz nz Glint's own, each "
-                                                  "mirrored left to right (three.js's CubeTexture lookups negate x)"
-                                                : "OpenGL: the faces as glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i) takes them, "
-                                                  "row 0 the file's top row (docs/layouts.md, faces)"},
-                          {"rgb", "premultiplied highlight, sRGB-encoded"},
-                          {"alpha", "coverage"}};
+    nlohmann::json desc = {{"size", n},
+                           {"faces", {"px", "nx", "py", "ny", "pz", "nz"}},
+                           {"orientation", three ? "three.js: px is Glint's -X face, nx Glint's +X face, py ny pz nz Glint's own, each "
+                                                   "mirrored left to right (three.js's CubeTexture lookups negate x); row 0 the "
+                                                   "file's top row"
+                                                 : "OpenGL: the faces as glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + i) takes them, "
+                                                   "row 0 the file's top row (docs/layouts.md, faces)"},
+                           {"rgb", "premultiplied highlight, linear (values above 1 kept)"},
+                           {"alpha", "coverage"}};
+    if (files == CubeFiles::Exr) {
+        desc["format"] = "OpenEXR, half float, RGBA";
+    } else {
+        desc["format"] = "rgba-half-zlib";
+        desc["texels"] = "RGBA half floats, little-endian, rows from the top, compressed as one zlib stream";
+        desc["bytes"] = static_cast<long long>(n) * n * 8;
+    }
+    pkg.params["cube"] = desc;
 }
-
 
 }  // namespace export_detail
 
@@ -390,12 +486,54 @@ std::vector<ExportFrame> exportFrames(const Document& doc, const EvalContext& ba
     return out;
 }
 
+std::string export_detail::floatMaskAtlas(const Package& pkg) {
+    const int w = pkg.maskWidth, block = pkg.maskRows;
+    std::string bytes(static_cast<std::size_t>(w) * static_cast<std::size_t>(block) * pkg.masks.size() * 4, '\0');
+    for (std::size_t i = 0; i < pkg.masks.size(); ++i)
+        for (int k = 0; k < block; ++k) {
+            const int j = pkg.maskRow0 + block - 1 - k;   // the block's top row first
+            const std::size_t y = i * static_cast<std::size_t>(block) + static_cast<std::size_t>(k);
+            for (int c = 0; c < w; ++c) {
+                const float v = std::clamp(pkg.masks[i].at(c, j), 0.0f, 1.0f);
+                std::memcpy(&bytes[(y * static_cast<std::size_t>(w) + static_cast<std::size_t>(c)) * 4], &v, 4);   // little-endian hosts
+            }
+        }
+    return bytes;
+}
+
 void export_detail::Package::writeText(const fs::path& relative, const std::string& text) {
     const fs::path path = dir / relative;
     std::error_code ec;
     if (relative.has_parent_path()) fs::create_directories(path.parent_path(), ec);
     glint::writeText(path, text);
     files.push_back(relative);
+}
+
+MaskRows exportMaskRows(const std::vector<MaskRaster>& masks, const std::vector<glm::dvec2>& dvRanges,
+                        const std::vector<bool>& hasOps, int maskHeight) {
+    if (dvRanges.size() != masks.size() || hasOps.size() != masks.size())
+        throw std::logic_error("exportMaskRows: one dv range and one operations flag per mask");
+    int lo = 0, hi = maskHeight;   // [lo, hi): at least the sphere's own rows
+    const double h = maskHeight;
+    for (std::size_t i = 0; i < masks.size(); ++i) {
+        const MaskRaster& m = masks[i];
+        if (m.empty()) continue;
+        int a = m.rowBegin, b = m.rowBegin + m.rowCount;
+        if (!hasOps[i]) {
+            // A lookup at v in [0, 1] samples v - dv: between rows floor((v - dv) H - 0.5) and
+            // the one above it, for dv in [dvMin, dvMax].
+            const double dvMin = std::isfinite(dvRanges[i].x) ? dvRanges[i].x : 0.0;
+            const double dvMax = std::isfinite(dvRanges[i].y) ? dvRanges[i].y : 0.0;
+            const int reachLo = static_cast<int>(std::floor(-dvMax * h - 0.5));
+            const int reachHi = static_cast<int>(std::floor((1.0 - dvMin) * h - 0.5)) + 2;
+            a = std::max(a, reachLo);
+            b = std::min(b, reachHi);
+        }
+        if (a >= b) continue;
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+    }
+    return {lo, hi - lo};
 }
 
 UvBox exportMaskExtent(const MaskRaster& mask, int width, int height) {
@@ -446,18 +584,15 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
     return d;
 }
 
-std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight, bool baked) {
+std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight, bool baked,
+                               int maskRow0, int maskRows) {
     using namespace export_detail;
-    std::ostringstream defines;
-    defines << "#define GLINT_LAYERS " << layerCount << "\n"
-            << "#define GLINT_MAX_OPS " << maxOps << "\n"
-            << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(layerCount, maxOps) << "\n"
-            << "#define GLINT_MASK_WIDTH " << maskWidth << "\n"
-            << "#define GLINT_MASK_HEIGHT " << maskHeight;
+    std::string defines = shaderDefines(layerCount, maxOps, maskWidth, maskHeight, maskRow0, maskRows > 0 ? maskRows : maskHeight);
+    defines = chomp(defines);
     const std::string rule = rule::highlightRuleGlsl();
     if (target == ShaderTarget::Glsl)
         return fillTemplate("glsl/glint_highlight.glsl", templates::kGlslGlintHighlightGlsl,
-                            {{"DEFINES", defines.str()},
+                            {{"DEFINES", defines},
                              {"GLSL_PRELUDE", chomp(templates::kGlslPreludeGlsl)},
                              {"GLSL_BAKED_PRELUDE", chomp(templates::kGlslBakedPreludeGlsl)},
                              {"RULE", chomp(rule)},
@@ -465,7 +600,7 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
                              {"BAKED_LOOKUP", chomp(templates::kSharedBakedLookupGlsl)}},
                             {{"BAKED", baked}});
     return fillTemplate("hlsl/glint_highlight.hlsl", templates::kHlslGlintHighlightHlsl,
-                        {{"DEFINES", defines.str()},
+                        {{"DEFINES", defines},
                          {"HLSL_PRELUDE", chomp(templates::kHlslPreludeHlsl)},
                          {"HLSL_BAKED_PRELUDE", chomp(templates::kHlslBakedPreludeHlsl)},
                          {"RULE", chomp(hlslConstants(rule))},
@@ -498,7 +633,8 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
         if (!p.shifted && options.mode == ExportMode::Direct)
             throw InputError(problem(layerName(l, p.layer),
                                      "its points move with weights other than 1, so its shape changes with (du, dv): "
-                                     "direct mode moves the drawn mask as a whole (--mode baked is not built yet)"));
+                                     "direct mode moves the drawn mask as a whole; export it with --mode baked, which "
+                                     "bakes the highlight per frame (for shots whose camera is the exported one)"));
         layers.push_back(p.layer);
         masks.push_back(*p.mask);
     }
@@ -514,9 +650,33 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
             if ((!(l.shape == first.shape) || l.softness != first.softness) && options.mode == ExportMode::Direct)
                 throw InputError(problem(at + ", " + layerName(l, layers[i]),
                                          "the shape or its softness is animated: direct mode exports one static mask "
-                                         "per layer (animated shapes are not exported yet)"));
+                                         "per layer; export it with --mode baked, which bakes the highlight per frame"));
             maxOps = std::max(maxOps, static_cast<int>(resolveOps(l, Offset{}).size()));
         }
+    }
+    // The rows of each mask a lookup can reach (a shape drawn beyond v in [0, 1] included).
+    std::vector<glm::dvec2> dvRanges(layers.size(), glm::dvec2(std::numeric_limits<double>::infinity(),
+                                                               -std::numeric_limits<double>::infinity()));
+    std::vector<bool> hasOps(layers.size(), false);
+    for (const ExportFrame& f : frames)
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            const LayerSpec& l = f.sphere.layers[layers[i]];
+            dvRanges[i].x = std::min(dvRanges[i].x, l.motion.dvMin);
+            dvRanges[i].y = std::max(dvRanges[i].y, l.motion.dvMax);
+            if (!l.ops.empty()) hasOps[i] = true;
+        }
+    const MaskRows rows = exportMaskRows(masks, dvRanges, hasOps, height);
+    if (static_cast<long long>(rows.rows) * static_cast<long long>(layers.size()) > kMaxAtlasRows) {
+        std::size_t widest = 0;
+        for (std::size_t i = 0; i < masks.size(); ++i)
+            if (masks[i].rowCount > masks[widest].rowCount) widest = i;
+        const LayerSpec& l = frames.front().sphere.layers[layers[widest]];
+        throw InputError(problem(layerName(l, layers[widest]),
+                                 "its shape reaches from v " + formatNumber(masks[widest].vMin) + " to " +
+                                     formatNumber(masks[widest].vMax) + ": the mask atlas would be " +
+                                     std::to_string(rows.rows) + " rows x " + std::to_string(layers.size()) +
+                                     " layers tall, more than " + std::to_string(kMaxAtlasRows) +
+                                     " texture rows; keep the shape nearer v in [0, 1] or lower --mask-size"));
     }
 
     // Everything goes into a temporary folder next to `dir`, renamed at the end.
@@ -526,25 +686,27 @@ std::vector<fs::path> exportEnginePackage(const std::vector<ExportFrame>& frames
     fs::remove_all(tmp, ec);
     if (!fs::create_directories(tmp / "masks", ec))
         throw RuntimeFailure("cannot create " + (tmp / "masks").string() + ": " + ec.message());
-    export_detail::Package pkg{options, frames, layers, maxOps, width, height, {}, tmp, {}, {}, {}};
+    export_detail::Package pkg{options, frames, layers, maxOps, width, height, rows.row0, rows.rows, masks, {}, tmp, {}, {}, {}};
     for (const MaskRaster& m : masks) pkg.extents.push_back(exportMaskExtent(m, width, height));
     try {
+        // 16-bit: an 8-bit mask rounded to 1/255 moves a soft edge by several /255 once
+        // the sRGB curve is applied (docs/engines.md, "The package").
         ImageWriteOptions png;
         png.format = ImageFormat::Png;
-        png.depth = SampleDepth::U8;
+        png.depth = SampleDepth::U16;
         png.encoding = ColorEncoding::Linear;
-        const int count = pkg.layerCount();
-        std::vector<float> atlas(static_cast<std::size_t>(width) * static_cast<std::size_t>(height * count) * 4, 0.0f);
+        const int count = pkg.layerCount(), block = pkg.maskRows;
+        std::vector<float> atlas(static_cast<std::size_t>(width) * static_cast<std::size_t>(block * count) * 4, 0.0f);
         for (int i = 0; i < count; ++i) {
-            std::vector<float> one(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0.0f);
-            maskPixels(masks[static_cast<std::size_t>(i)], width, height, one, 0);
-            maskPixels(masks[static_cast<std::size_t>(i)], width, height, atlas, i * height);
+            std::vector<float> one(static_cast<std::size_t>(width) * static_cast<std::size_t>(block) * 4, 0.0f);
+            maskPixels(masks[static_cast<std::size_t>(i)], width, pkg.maskRow0, block, one, 0);
+            maskPixels(masks[static_cast<std::size_t>(i)], width, pkg.maskRow0, block, atlas, i * block);
             char name[32];
             std::snprintf(name, sizeof name, "layer_%02d.png", i);
-            writeImage(tmp / "masks" / name, width, height, one.data(), png);
+            writeImage(tmp / "masks" / name, width, block, one.data(), png);
             pkg.files.push_back(fs::path("masks") / name);
         }
-        writeImage(tmp / "glint_masks.png", width, height * count, atlas.data(), png);
+        writeImage(tmp / "glint_masks.png", width, block * count, atlas.data(), png);
         pkg.files.emplace_back("glint_masks.png");
 
         pkg.params = paramsJson(pkg);

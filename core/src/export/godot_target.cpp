@@ -14,8 +14,10 @@
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "glint/bake/layer_masks.hpp"
+#include "glint/io/mesh.hpp"
 #include "glint/error.hpp"
 #include "package.hpp"
 #include "rule/rule_glsl.hpp"
@@ -80,15 +82,19 @@ std::string shaderSource(const Package& pkg, bool baked) {
                          {"DATA_VEC4S", std::to_string(exportDataVec4Count(pkg.layerCount(), pkg.maxOps))},
                          {"MASK_WIDTH", std::to_string(pkg.maskWidth)},
                          {"MASK_HEIGHT", std::to_string(pkg.maskHeight)},
+                         {"MASK_ROW0", std::to_string(pkg.maskRow0)},
+                         {"MASK_ROWS", std::to_string(pkg.maskRows)},
                          {"RULE", chomp(godotText(rule::highlightRuleGlsl()))},
                          {"LOOKUP", chomp(lookup)}},
                         {{"BAKED", baked}, {"DIRECT", !baked}});
 }
 
-std::string materialText(const std::string& shaderFile) {
-    return "[gd_resource type=\"ShaderMaterial\" load_steps=2 format=2]\n\n"
-           "[ext_resource path=\"res://" + shaderFile + "\" type=\"Shader\" id=1]\n\n"
-           "[resource]\nshader = ExtResource( 1 )\nshader_param/glint_highlight_only = false\n";
+std::string readFile(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    if (!f) throw InputError(Diagnostic{p.string(), "mesh", "cannot read the preset's mesh"});
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
 }
 
 
@@ -115,18 +121,82 @@ std::string lookAtText(const glm::dvec3& eye, const glm::dvec3& target, glm::dve
     return transformText(x, glm::cross(back, x), back, eye);
 }
 
-std::string demoScene(const Package& pkg, const std::string& meshFile) {
+// A JSON value in Godot's text resource syntax (Variant text): dictionaries, arrays
+// (numbers-only arrays as PoolRealArray), strings, numbers, booleans.
+void godotValue(std::ostringstream& s, const nlohmann::json& v) {
+    if (v.is_object()) {
+        s << "{\n";
+        bool first = true;
+        for (const auto& [k, x] : v.items()) {
+            if (!first) s << ",\n";
+            first = false;
+            godotValue(s, k);
+            s << ": ";
+            godotValue(s, x);
+        }
+        s << "\n}";
+    } else if (v.is_array()) {
+        const bool numbers = !v.empty() && std::all_of(v.begin(), v.end(), [](const nlohmann::json& x) { return x.is_number(); });
+        s << (numbers ? "PoolRealArray( " : "[ ");
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (i) s << ", ";
+            godotValue(s, v[i]);
+        }
+        s << (numbers ? " )" : " ]");
+    } else if (v.is_string()) {
+        s << '"';
+        for (const char c : v.get<std::string>()) {
+            if (c == '"' || c == '\\') s << '\\';
+            s << c;
+        }
+        s << '"';
+    } else if (v.is_boolean()) {
+        s << (v.get<bool>() ? "true" : "false");
+    } else if (v.is_number_integer()) {
+        s << v.get<long long>();
+    } else if (v.is_number()) {
+        s << num(v.get<double>());
+    } else {
+        s << "null";
+    }
+}
+
+// The frame table (templates/godot/glint_frames.gd, a Resource): what glint_params.json
+// says of the package, the file names relative to the highlight's folder.
+std::string framesResource(const Package& pkg, const std::string& shaderFile, const std::string& prefix) {
+    nlohmann::json frames = pkg.params.at("frames");
+    for (nlohmann::json& f : frames)
+        if (f.contains("cube"))
+            for (nlohmann::json& name : f["cube"]) name = name.get<std::string>().substr(prefix.size());
+    std::ostringstream s;
+    s << "[gd_resource type=\"Resource\" load_steps=2 format=2]\n\n"
+      << "[ext_resource path=\"res://addons/glint/glint_frames.gd\" type=\"Script\" id=1]\n\n"
+      << "[resource]\nscript = ExtResource( 1 )\npreset = ";
+    godotValue(s, pkg.options.presetName);
+    s << "\nmode = \"" << (pkg.options.mode == ExportMode::Baked ? "baked" : "direct") << "\"\nshader = \"" << shaderFile
+      << "\"\nlayers = " << pkg.layerCount() << "\ndata_vec4s = " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps) << "\nmask = ";
+    godotValue(s, pkg.params.at("mask"));
+    s << "\ncube = ";
+    godotValue(s, pkg.params.contains("cube") ? pkg.params.at("cube") : nlohmann::json::object());
+    s << "\nframes = ";
+    godotValue(s, frames);
+    s << "\n";
+    return s.str();
+}
+
+std::string demoScene(const Package& pkg, const std::string& dataDir, const std::string& meshFile) {
     const ExportFrame& f = pkg.frames.front();
     const glm::dmat4& m = f.model;
     const auto world = [&](const glm::dvec3& p, double w) { return glm::dvec3(m * glm::dvec4(p, w)); };
     std::ostringstream s;
     s << "[gd_scene load_steps=3 format=2]\n\n"
       << "[ext_resource path=\"res://glint_demo.gd\" type=\"Script\" id=1]\n"
-      << "[ext_resource path=\"res://glint_highlight.gd\" type=\"Script\" id=2]\n\n"
+      << "[ext_resource path=\"res://addons/glint/glint_highlight.gd\" type=\"Script\" id=2]\n\n"
       << "[node name=\"GlintDemo\" type=\"Spatial\"]\nscript = ExtResource( 1 )\n\n"
       << "[node name=\"Hair\" type=\"MeshInstance\" parent=\".\"]\n"
       << "transform = " << transformText(glm::dvec3(m[0]), glm::dvec3(m[1]), glm::dvec3(m[2]), glm::dvec3(m[3])) << "\n"
       << "script = ExtResource( 2 )\n"
+      << "package_dir = \"res://" << dataDir << "\"\n"
       << "camera_path = NodePath(\"../Camera\")\n"
       << "light_path = NodePath(\"../Light\")\n";
     if (!meshFile.empty()) s << "mesh_obj = \"res://" << meshFile << "\"\n";
@@ -154,106 +224,102 @@ std::string projectFile(const Package& pkg) {
            "config_version=4\n\n"
            "[application]\n\nconfig/name=\"Glint highlight: " + name + "\"\n"
            "run/main_scene=\"res://glint_demo.tscn\"\n\n"
+           "[editor_plugins]\n\nenabled=PoolStringArray( \"glint\" )\n\n"
            "[rendering]\n\nenvironment/default_clear_color=Color( 0, 0, 0, 1 )\n";
-}
-
-// Glint's float masks (what glint render samples), the atlas's layout: raw little-endian
-// float32, row 0 = the top row of glint_masks.png.
-std::string floatMasks(const Package& pkg) {
-    SceneSpec scene;
-    LayerMaskCache cache;
-    const std::vector<PreparedLayer> prepared = cache.prepare(pkg.frames.front().sphere, scene, pkg.maskHeight);
-    const int w = pkg.maskWidth, h = pkg.maskHeight;
-    std::string bytes(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * pkg.layers.size() * 4, '\0');
-    for (std::size_t i = 0; i < pkg.layers.size(); ++i) {
-        const MaskRaster* mask = nullptr;
-        for (const PreparedLayer& p : prepared)
-            if (p.layer == pkg.layers[i]) mask = p.mask;
-        if (mask == nullptr) throw std::logic_error("godot: a layer's mask is missing");
-        for (int j = 0; j < h; ++j) {
-            const std::size_t y = i * static_cast<std::size_t>(h) + static_cast<std::size_t>(h - 1 - j);
-            for (int c = 0; c < w; ++c) {
-                const float v = std::clamp(mask->at(c, j), 0.0f, 1.0f);
-                unsigned char b[4];
-                std::memcpy(b, &v, 4);   // the machines Glint builds on are little-endian
-                std::memcpy(&bytes[(y * static_cast<std::size_t>(w) + static_cast<std::size_t>(c)) * 4], b, 4);
-            }
-        }
-    }
-    return bytes;
-}
-
-std::string readFile(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    if (!f) throw InputError(Diagnostic{p.string(), "mesh", "cannot read the preset's mesh"});
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
 }
 
 }  // namespace
 
 void writeGodotFiles(Package& pkg) {
     const bool baked = pkg.options.mode == ExportMode::Baked;
+    // The add-on (docs/engines/godot.md): addons/glint/ holds the plugin, the node's script
+    // and the frame table's class, the same for every export; the highlight's own files
+    // go to addons/glint/highlights/NAME/, so exports of several presets merge.
+    const std::string addon = "addons/glint/";
+    const std::string dataDir = addon + "highlights/" + packageSlug(pkg.options.presetName, '_') + "/";
     // Godot 3's CubeMap sides go to GL's faces and its images' rows are uploaded as they
     // are (tested: docs/engines/godot.md, Baked mode), so OpenGL's orientation is Godot's.
-    if (baked) writeBakedCubes(pkg, CubeOrientation::OpenGl);
+    if (baked) writeBakedCubes(pkg, CubeOrientation::OpenGl, CubeFiles::GodotHalf, dataDir);
     const std::string shaderFile = baked ? "glint_baked.shader" : "glint_highlight.shader";
-    pkg.writeText(shaderFile, shaderSource(pkg, baked));
-    pkg.writeText("glint_material.tres", materialText(shaderFile));
-    pkg.writeText("glint_highlight.gd", std::string(templates::kGodotGlintHighlightGd));
-    pkg.writeText("glint_obj.gd", std::string(templates::kGodotGlintObjGd));
-    if (!baked) pkg.writeText("glint_masks.f32", floatMasks(pkg));
+    pkg.writeText(dataDir + shaderFile, shaderSource(pkg, baked));
+    if (!baked) pkg.writeText(dataDir + "glint_masks.f32", floatMaskAtlas(pkg));
+    pkg.writeText(dataDir + "glint_frames.tres", framesResource(pkg, shaderFile, dataDir));
+    pkg.writeText(addon + "plugin.cfg", std::string(templates::kGodotPluginCfg));
+    pkg.writeText(addon + "plugin.gd", std::string(templates::kGodotPluginGd));
+    pkg.writeText(addon + "glint_highlight.gd", std::string(templates::kGodotGlintHighlightGd));
+    pkg.writeText(addon + "glint_obj.gd", std::string(templates::kGodotGlintObjGd));
+    pkg.writeText(addon + "glint_frames.gd", std::string(templates::kGodotGlintFramesGd));
+    pkg.writeText(addon + "README.md", std::string(templates::kGodotREADMEMd));
+
+    // The demo's mesh: the preset's, as an OBJ (glint_obj.gd reads OBJ; other formats Glint
+    // reads are written as one).
     std::string meshFile;
     const fs::path& mesh = pkg.options.mesh;
     std::string ext = mesh.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     std::error_code ec;
-    // Only a mesh that is where the preset names it (one found through --asset-path is
-    // not copied: the demo then asks for a mesh, README.txt says so).
-    if (!mesh.empty() && ext == ".obj" && fs::is_regular_file(mesh, ec)) {
-        meshFile = mesh.filename().string();
-        pkg.writeText(meshFile, readFile(mesh));
+    std::string meshNote;
+    if (!mesh.empty() && fs::is_regular_file(mesh, ec)) {
+        meshFile = mesh.stem().string() + ".obj";
+        if (ext == ".obj") {
+            pkg.writeText(meshFile, readFile(mesh));
+            meshNote = "The preset's mesh (model-local), as the preset names it.";
+        } else {
+            saveMesh(loadMesh(mesh), pkg.dir / meshFile);
+            pkg.files.emplace_back(meshFile);
+            meshNote = "The preset's mesh " + mesh.filename().string() + " written as OBJ (positions, normals, uvs) for the demo.";
+        }
+    } else if (!mesh.empty()) {
+        std::fprintf(stderr, "glint export: %s: the preset's mesh is not there: the demo scene has no mesh (set Hair's mesh or mesh_obj)\n",
+                     mesh.string().c_str());
     }
     pkg.writeText("glint_demo.gd", std::string(templates::kGodotGlintDemoGd));
-    pkg.writeText("glint_demo.tscn", demoScene(pkg, meshFile));
+    pkg.writeText("glint_demo.tscn", demoScene(pkg, dataDir, meshFile));
     pkg.writeText("project.godot", projectFile(pkg));
 
     std::ostringstream r;
     const int vec4s = exportDataVec4Count(pkg.layerCount(), pkg.maxOps);
-    r << "project.godot\n    A Godot 3 project (3.2 or later, GLES3): `godot3 --path THIS_FOLDER` plays glint_demo.tscn.\n";
-    if (baked) {
-        r << "glint_baked.shader\n    The baked spatial shader (unshaded, two-sided): the frame's cube map (glint_cube, sRGB\n"
-          << "    decoded, bilinear) looked up at the gamma-blended pseudonormal (glintBakedHighlight), on the\n"
-          << "    toon diffuse (glintBakedShade); Glint's lookup functions in Godot's shading language.\n"
-          << "    Uniforms: glint_cube, glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\",\n"
-          << "    for O, gamma and the toon colours), glint_light (model-local), glint_highlight_only.\n"
-          << "    The camera is baked into the cubes: the picture is right from the exported shot's camera.\n"
-          << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png\n    Each frame's cube map (glint_params.json frames[i].cube): RGB the highlight on black,\n"
-          << "    sRGB-encoded, A its coverage; OpenGL's faces, which glint_highlight.gd gives Godot's CubeMap\n"
-          << "    as px SIDE_RIGHT, nx SIDE_LEFT, py SIDE_TOP, ny SIDE_BOTTOM, pz SIDE_BACK, nz SIDE_FRONT.\n";
-    } else {
-        r << "glint_highlight.shader\n    The spatial shader (unshaded, two-sided): Glint's per-texel rule and lookup (glintOffset,\n"
-          << "    inverseOp, blendLayer, glintSampleMask, glintUv, glintLookupDirection, glintHighlight,\n"
-          << "    glintToon, glintShade) in Godot's shading language. Uniforms: glint_masks (the mask atlas,\n"
-          << "    texelFetch), glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\"), glint_eye\n"
-          << "    and glint_light (model-local), glint_highlight_only (the highlight term alone on black).\n";
-    }
-    r << "glint_material.tres\n    A ShaderMaterial with that shader (toon diffuse + highlight by default).\n"
-      << "glint_highlight.gd\n    The MeshInstance's script: loads glint_params.json and " << (baked ? "each frame's cube faces" : "the masks")
-      << ", and every frame puts the\n"
+    r << "project.godot\n    A Godot 3 project (3.2 or later, GLES3): `godot3 --path THIS_FOLDER` plays glint_demo.tscn; the\n"
+      << "    Glint Highlight plugin enabled.\n"
+      << "addons/glint/\n    The Godot add-on: copy it into any project (Project Settings > Plugins: enable Glint Highlight).\n"
+      << addon << "plugin.cfg\n    The plugin's description for Godot.\n"
+      << addon << "plugin.gd\n    The plugin: adds the node type GlintHighlight (a MeshInstance with glint_highlight.gd).\n"
+      << addon << "glint_highlight.gd\n    The node's script: loads a highlight's frame table and "
+      << (baked ? "each frame's cube faces" : "the masks") << ", and every frame puts the\n"
       << "    camera position and the light (DirectionalLight direction or OmniLight position) into the\n"
       << "    mesh's local frame and the frame's \"data\" row into glint_data" << (baked ? " and its cube into glint_cube" : "")
       << " (frame: `frame`, or the time\n"
-      << "    * fps, or an AnimationPlayer's position), so keyed parameters play as sampled.\n"
-      << "glint_obj.gd\n    A small OBJ reader (the mesh is loaded at run time, no import step).\n";
-    if (!baked)
-        r << "glint_masks.f32\n    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
-          << "    (" << pkg.maskWidth << " x " << pkg.maskHeight * pkg.layerCount() << ", row 0 = the top row). The script uses it (float_masks) before the PNG.\n";
-    r << "glint_demo.tscn\n    The demo scene: the hair" << (meshFile.empty() ? " (the preset names no OBJ mesh: set Hair's mesh or mesh_obj)" : "")
-      << " with the material, a Camera and the light.\n"
-      << "glint_demo.gd\n    Places the camera and the light from each frame's \"camera\" and \"light\" (glint_params.json).\n";
-    if (!meshFile.empty()) r << meshFile << "\n    The preset's mesh (model-local), as the preset names it.\n";
+      << "    * fps, or an AnimationPlayer's position), so keyed parameters play as sampled; apply_shot(camera,\n"
+      << "    light) puts the exported shot on them.\n"
+      << addon << "glint_frames.gd\n    GlintFrames, the frame table's Resource class.\n"
+      << addon << "glint_obj.gd\n    A small OBJ reader (the mesh is loaded at run time, no import step).\n"
+      << addon << "README.md\n    How to use the add-on, in five lines.\n"
+      << dataDir << "\n    This preset's highlight (the node's package_dir):\n"
+      << dataDir << "glint_frames.tres\n    Its frame table: per frame the data block (" << vec4s << " RGBA float texels: glint_data),\n"
+      << "    the shot (camera, light, model matrix) and, baked, the cube faces; the sizes.\n";
+    if (baked) {
+        r << dataDir << "glint_baked.shader\n    The baked spatial shader (unshaded, two-sided): the frame's cube map (glint_cube, linear\n"
+          << "    half floats, bilinear) looked up at the gamma-blended pseudonormal (glintBakedHighlight), on the\n"
+          << "    toon diffuse (glintBakedShade); Glint's lookup functions in Godot's shading language.\n"
+          << "    The camera is baked into the cubes: the picture is right from the exported shot's camera.\n"
+          << dataDir << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.rgbah\n    Each frame's cube map: RGBA half floats, little-endian, rows from the top, one zlib stream\n"
+          << "    each (PoolByteArray.decompress, Image.FORMAT_RGBAH); RGB the premultiplied highlight, linear (values\n"
+          << "    above 1 kept), A its coverage; OpenGL's faces, given to Godot's CubeMap as px SIDE_RIGHT, nx\n"
+          << "    SIDE_LEFT, py SIDE_TOP, ny SIDE_BOTTOM, pz SIDE_BACK, nz SIDE_FRONT.\n";
+    } else {
+        r << dataDir << "glint_highlight.shader\n    The spatial shader (unshaded, two-sided): Glint's per-texel rule and lookup (glintOffset,\n"
+          << "    inverseOp, blendLayer, glintSampleMask, glintUv, glintLookupDirection, glintHighlight,\n"
+          << "    glintToon, glintShade) in Godot's shading language. Uniforms: glint_masks (the mask atlas,\n"
+          << "    texelFetch), glint_data (one row of " << vec4s << " RGBA float texels: a frame's \"data\"), glint_eye\n"
+          << "    and glint_light (model-local), glint_highlight_only (the highlight term alone on black).\n"
+          << dataDir << "glint_masks.f32\n    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
+          << "    (" << pkg.maskWidth << " x " << pkg.maskRows * pkg.layerCount()
+          << ", row 0 = the top row). The script uses it (float_masks) before the 8-bit PNG.\n";
+    }
+    r << "glint_demo.tscn\n    The demo scene: the mesh" << (meshFile.empty() ? " (the preset names no mesh that is there: set Hair's mesh or mesh_obj)" : "")
+      << " as a GlintHighlight, a Camera and the light.\n"
+      << "glint_demo.gd\n    Places the camera and the light from each frame's shot (GlintHighlight.apply_shot).\n";
+    if (!meshFile.empty()) r << meshFile << "\n    " << meshNote << "\n";
     pkg.readme = r.str();
 }
 

@@ -22,6 +22,14 @@ namespace glint::export_detail {
 // texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.
 std::string lookupBody(int maxOps, bool masksAsParameter = false);
 
+// The sizes the lookup is compiled with, as #define lines (GLINT_LAYERS, GLINT_MAX_OPS,
+// GLINT_DATA_VEC4S, GLINT_MASK_WIDTH, _HEIGHT, _ROW0, _ROWS), each ending in a newline.
+std::string shaderDefines(int layerCount, int maxOps, int maskWidth, int maskHeight, int maskRow0, int maskRows);
+
+// The preset's name as a package or folder name: lower-case letters and digits, other
+// runs of characters as one `separator`, "highlight" when nothing is left.
+std::string packageSlug(const std::string& presetName, char separator);
+
 // One package while it is written: everything a target's writer needs.
 struct Package {
     const EngineExportOptions& options;
@@ -29,6 +37,11 @@ struct Package {
     std::vector<std::size_t> layers;  // the exported layers: indices in frames[i].sphere.layers
     int maxOps = 1;
     int maskWidth = 0, maskHeight = 0;
+    // The mask rows every layer's block of the atlas holds (rows counted from v = 0 in
+    // units of 1 / maskHeight, exportMaskRows): [maskRow0, maskRow0 + maskRows), at least
+    // [0, maskHeight) and more where a shape drawn beyond v in [0, 1] can be looked up.
+    int maskRow0 = 0, maskRows = 0;
+    std::vector<MaskRaster> masks;            // per exported layer: its static mask
     nlohmann::json params;                    // glint_params.json, as it is written
     std::filesystem::path dir;                // the (temporary) folder being written
     std::vector<std::filesystem::path> files;  // written so far, relative to dir
@@ -40,13 +53,23 @@ struct Package {
     void writeText(const std::filesystem::path& relative, const std::string& text);
 };
 
+// The masks as Glint samples them, the atlas's layout (glint_masks.png): raw
+// little-endian float32, row 0 = the top row; what the Godot and three.js packages read
+// (glint_masks.f32).
+std::string floatMaskAtlas(const Package& package);
+
 // Baked mode: every frame's cube map (Baker::bakeCube with the frame's camera eye and
 // light, options.cubeSize) as cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png, listed in
 // params "frames"[i]["cube"] and described in params "cube". OpenGL: the faces as
 // glTexImage2D takes them (docs/layouts.md); ThreeJs: as three.js's built-in cube lookups
 // show them unmirrored (px holds Glint's -X, every face mirrored left to right).
+// The files: OpenEXR half float RGBA (GLSL, HLSL, three.js), or Godot's raw RGBA half
+// floats compressed as one zlib stream (`.rgbah`, read by PoolByteArray.decompress and
+// Image.create_from_data: Godot 3 reads OpenEXR only in its editor builds).
 enum class CubeOrientation { OpenGl, ThreeJs };
-void writeBakedCubes(Package& package, CubeOrientation orientation);
+enum class CubeFiles { Exr, GodotHalf };
+// `prefix`: the folder (relative to the package, ending in '/') the files go to.
+void writeBakedCubes(Package& package, CubeOrientation orientation, CubeFiles files, const std::string& prefix = {});
 
 // The target writers: each adds its files and its README part.
 void writeGodotFiles(Package& package);

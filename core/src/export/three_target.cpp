@@ -16,6 +16,7 @@
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
+#include <nlohmann/json.hpp>
 #include "package.hpp"
 #include "rule/rule_glsl.hpp"
 #include "templates.hpp"
@@ -38,13 +39,7 @@ std::string jsTemplate(const std::string& text) {
 }
 
 std::string defines(const Package& pkg) {
-    std::ostringstream s;
-    s << "#define GLINT_LAYERS " << pkg.layerCount() << "\n"
-      << "#define GLINT_MAX_OPS " << pkg.maxOps << "\n"
-      << "#define GLINT_DATA_VEC4S " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps) << "\n"
-      << "#define GLINT_MASK_WIDTH " << pkg.maskWidth << "\n"
-      << "#define GLINT_MASK_HEIGHT " << pkg.maskHeight << "\n";
-    return s.str();
+    return shaderDefines(pkg.layerCount(), pkg.maxOps, pkg.maskWidth, pkg.maskHeight, pkg.maskRow0, pkg.maskRows);
 }
 
 // A fragment shader: the one source (rule + lookup) after the WebGL2 prelude, then `main`.
@@ -64,15 +59,18 @@ std::string fragment(const Package& pkg, const char* what, std::string_view main
 
 void writeThreeFiles(Package& pkg) {
     const bool baked = pkg.options.mode == ExportMode::Baked;
-    if (baked) writeBakedCubes(pkg, CubeOrientation::ThreeJs);
+    if (baked) writeBakedCubes(pkg, CubeOrientation::ThreeJs, CubeFiles::Exr);
     std::ostringstream js;
     js << "// Glint highlight for three.js (glint export --target three, " << (pkg.options.mode == ExportMode::Baked ? "baked" : "direct")
        << " mode; docs/engines/three.md).\n// Generated: do not edit. Needs three.js (r170) as the module 'three'.\n"
-       << "import * as THREE from 'three';\n\n"
+       << "import * as THREE from 'three';\n"
+       << (baked ? "import { EXRLoader } from 'three/addons/loaders/EXRLoader.js';\n" : "") << "\n"
        << "export const GLINT_LAYERS = " << pkg.layerCount() << ";\n"
        << "export const GLINT_DATA_VEC4S = " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps) << ";\n"
        << "export const GLINT_MASK_WIDTH = " << pkg.maskWidth << ";\n"
-       << "export const GLINT_MASK_HEIGHT = " << pkg.maskHeight << ";\n\n"
+       << "export const GLINT_MASK_HEIGHT = " << pkg.maskHeight << ";\n"
+       << "export const GLINT_MASK_ROW0 = " << pkg.maskRow0 << ";\n"
+       << "export const GLINT_MASK_ROWS = " << pkg.maskRows << ";\n\n"
        << "// Model-space position and normal for the fragment shader.\n"
        << "export const glintVertexShader = `" << jsTemplate(std::string(templates::kThreeVertexGlsl)) << "`;\n\n"
        << "// Glint's rule and lookup (the one source) in GLSL ES 3.00.\n"
@@ -82,27 +80,64 @@ void writeThreeFiles(Package& pkg) {
            << "export const glintBakedFragmentShader = `" << jsTemplate(fragment(pkg, "baked cube lookup", templates::kThreeBakedMainGlsl)) << "`;\n";
     js << templates::kThreeModuleMjs << (baked ? templates::kThreeBakedMjs : templates::kThreeNoCubesMjs);
     pkg.writeText("glint_highlight.js", js.str());
+    if (!baked) pkg.writeText("glint_masks.f32", floatMaskAtlas(pkg));
+
+    // The npm-style package (docs/engines/three.md, "The package"): package.json with its
+    // exports and types, index.d.ts, a README; no build step.
+    const std::string name = "glint-" + packageSlug(pkg.options.presetName, '-');
+    pkg.writeText("index.d.ts", fillTemplate("three/index.d.ts", templates::kThreeIndexDTs, {}, {{"BAKED", baked}}));
+    pkg.writeText("README.md", fillTemplate("three/README.md", templates::kThreeREADMEMd, {{"NAME", name}}));
+    // In this order (ordered_json): an "exports" condition is matched in its object's order,
+    // and TypeScript wants "types" first.
+    nlohmann::ordered_json files = nlohmann::ordered_json::array({"glint_highlight.js", "index.d.ts", "glint_params.json", "glint_masks.png",
+                                                  "masks/", "README.md"});
+    if (baked) files.push_back("cubes/");
+    else files.push_back("glint_masks.f32");
+    nlohmann::ordered_json manifest = {
+        {"name", name},
+        {"version", "1.0.0"},
+        {"description", "Glint highlight '" + pkg.options.presetName + "' for three.js (glint export --target three, " +
+                            (baked ? "baked" : "direct") + " mode)"},
+        {"private", true},
+        {"type", "module"},
+        {"main", "./glint_highlight.js"},
+        {"types", "./index.d.ts"},
+        {"exports", {{".", {{"types", "./index.d.ts"}, {"default", "./glint_highlight.js"}}}, {"./package.json", "./package.json"}}},
+        {"sideEffects", false},
+        {"peerDependencies", {{"three", "^0.170.0"}}},
+        {"files", files}};
+    pkg.writeText("package.json", manifest.dump(2) + "\n");
 
     std::ostringstream r;
-    r << "glint_highlight.js\n"
+    r << "package.json, index.d.ts, README.md\n"
+      << "    An npm-style package (\"" << name << "\", an ES module with TypeScript types, no build step):\n"
+      << "    npm install ./THIS_FOLDER in an app beside three.js ^0.170, or map \"" << name << "\" to\n"
+      << "    glint_highlight.js in an import map (with \"three\" and \"three/addons/\").\n"
+      << "glint_highlight.js\n"
       << "    An ES module for three.js (r170, imported as 'three'): GlintHighlightMaterial (a ShaderMaterial,\n"
       << "    GLSL3, two-sided) whose fragment shader is Glint's rule and lookup (glintOffset, inverseOp,\n"
       << "    blendLayer, glintSampleMask, glintUv, glintLookupDirection, glintHighlight, glintToon,\n"
-      << "    glintShade); loadGlintPackage(url) reads glint_params.json and glint_masks.png;\n"
-      << "    updateGlintMaterial(material, {object, camera, light, frame}) sets, every frame, the camera and\n"
-      << "    the light in the mesh's local frame and that frame's data block; material.highlightOnly shows\n"
-      << "    the highlight term alone; applyGlintShot(pkg, frame, {camera, light, object}) sets up the\n"
-      << "    exported shot. Output is sRGB-encoded (linearToOutputTexel), like Glint's PNGs.\n";
+      << "    glintShade); loadGlintPackage(url) reads glint_params.json and the masks (url: by default this\n"
+      << "    folder); updateGlintMaterial(material, {object, camera, light, frame}) sets, every frame, the\n"
+      << "    camera and the light in the mesh's local frame and that frame's data block; material.highlightOnly\n"
+      << "    shows the highlight term alone; createGlintLight(pkg) makes a light of the shot's kind (PointLight\n"
+      << "    or DirectionalLight) and applyGlintShot(pkg, frame, {camera, light, object}) sets up the exported\n"
+      << "    shot. Output is sRGB-encoded (linearToOutputTexel), like Glint's PNGs.\n";
+    if (!baked)
+        r << "glint_masks.f32\n"
+          << "    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
+          << "    (" << pkg.maskWidth << " x " << pkg.maskRows * pkg.layerCount() << ", row 0 = the top row); loadGlintPackage reads it\n"
+          << "    (a browser decodes PNGs to 8 bits).\n";
     if (baked)
         r << "    Baked mode: GlintBakedMaterial looks each frame's cube up (the gamma-blended pseudonormal) and\n"
           << "    puts it onto the toon diffuse; glintCubeTexture(pkg, frame) gives the frame's CubeTexture for\n"
           << "    scene.background or envMap. The cubes hold for the exported cameras only.\n"
-          << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.png\n"
+          << "cubes/frame_NNNN_{px,nx,py,ny,pz,nz}.exr\n"
           << "    Glint's cube map of each frame (" << pkg.options.cubeSize << "x" << pkg.options.cubeSize
-          << " per face), for THREE.CubeTextureLoader in this order.\n"
-          << "    Written for three.js's built-in cube lookups, which negate x: face px holds Glint's -X face,\n"
-          << "    nx its +X face, and every face is mirrored left to right; three.js then shows Glint's cube\n"
-          << "    unmirrored. RGB: the premultiplied highlight (as on black), sRGB-encoded; A: its coverage.\n";
+          << " per face), OpenEXR half float (three.js's EXRLoader):\n"
+          << "    RGB the premultiplied highlight, linear (values above 1 kept), A its coverage; written for\n"
+          << "    three.js's built-in cube lookups, which negate x: face px holds Glint's -X face, nx its +X face,\n"
+          << "    and every face is mirrored left to right; three.js then shows Glint's cube unmirrored.\n";
     pkg.readme = r.str();
 }
 

@@ -66,6 +66,7 @@ FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees) {
     f.camera.target = evaluated.sceneState.target.value_or(evaluated.sphere.origin);
     f.camera.up = evaluated.sceneState.up;
     f.camera.fovYDegrees = fovYDegrees;
+    f.camera.model = evaluated.sceneState.model;
     return f;
 }
 
@@ -877,19 +878,39 @@ void Renderer::setMaskStore(std::shared_ptr<MaskStore> store) {
 }
 
 glm::dmat4 Renderer::viewMatrix(const ViewCamera& camera) const {
-    glm::dvec3 up = camera.up;
-    const glm::dvec3 forward = camera.target - camera.eye;
+    // The camera in the world (docs/conventions.md, "The model transform"): the model-local
+    // eye, target and up put through the model matrix, and the mesh drawn through it. The
+    // identity takes the model-local camera as it is.
+    const glm::dmat4& m = camera.model;
+    const bool identity = m == glm::dmat4(1.0);
+    const glm::dvec3 eye = identity ? camera.eye : glm::dvec3(m * glm::dvec4(camera.eye, 1.0));
+    const glm::dvec3 target = identity ? camera.target : glm::dvec3(m * glm::dvec4(camera.target, 1.0));
+    glm::dvec3 up = identity ? camera.up : glm::dvec3(m * glm::dvec4(camera.up, 0.0));
+    const glm::dvec3 forward = target - eye;
     if (glm::length(glm::cross(forward, up)) < 1e-9 * glm::length(forward)) up = {0.0, 0.0, forward.y > 0 ? 1.0 : -1.0};
-    return glm::lookAt(camera.eye, camera.target, up);
+    const glm::dmat4 view = glm::lookAt(eye, target, up);
+    return identity ? view : view * m;
 }
 
 glm::dmat4 Renderer::projectionMatrix(const ViewCamera& camera, double aspect) const {
     double nearPlane = camera.nearPlane, farPlane = camera.farPlane;
     if (nearPlane <= 0.0 || farPlane <= nearPlane) {
-        const Aabb& b = impl_->bounds;
-        const glm::dvec3 centre = b.empty() ? camera.target : b.centre();
+        // Around the mesh's bounds as the model matrix places them (their box in the world).
+        const Aabb& local = impl_->bounds;
+        const glm::dmat4& m = camera.model;
+        Aabb b = local;
+        if (!local.empty() && !(m == glm::dmat4(1.0))) {
+            b = Aabb{};
+            for (int k = 0; k < 8; ++k) {
+                const glm::dvec3 c((k & 1) ? local.max.x : local.min.x, (k & 2) ? local.max.y : local.min.y,
+                                   (k & 4) ? local.max.z : local.min.z);
+                b.extend(glm::dvec3(m * glm::dvec4(c, 1.0)));
+            }
+        }
+        const glm::dvec3 eye = glm::dvec3(m * glm::dvec4(camera.eye, 1.0));
+        const glm::dvec3 centre = b.empty() ? glm::dvec3(m * glm::dvec4(camera.target, 1.0)) : b.centre();
         const double radius = b.empty() ? 1.0 : std::max(0.5 * glm::length(b.size()), 1e-6);
-        const double d = glm::length(centre - camera.eye);
+        const double d = glm::length(centre - eye);
         farPlane = d + 2.0 * radius;
         nearPlane = std::max({d - 2.0 * radius, farPlane * 1e-3, 1e-6});
     }
@@ -983,7 +1004,11 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         glUniform1i(u.mapMode, blendCode(mapBlendMode(frame.sphere)));
         glUniform1i(u.view, static_cast<int>(settings.view));
         glUniform1i(u.shading, static_cast<int>(settings.shading));
-        const glm::mat3 viewRot = glm::mat3(glm::dmat3(view));
+        // The view-space normal for the matcap: the view's linear part, through its inverse
+        // transpose when the model matrix stretches (a rigid view is its own).
+        const glm::dmat3 viewLinear(view);
+        const glm::mat3 viewRot = glm::mat3(frame.camera.model == glm::dmat4(1.0) ? viewLinear
+                                                                               : glm::transpose(glm::inverse(viewLinear)));
         glUniformMatrix3fv(u.viewRotation, 1, GL_FALSE, glm::value_ptr(viewRot));
         glm::dvec3 matcapColor{1.0};
         if (!frame.sphere.layers.empty()) matcapColor = frame.sphere.layers.front().color * frame.sphere.layers.front().intensity;

@@ -54,11 +54,13 @@ RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
     return bl > 0.000001f ? bsum / bl : pseudo;
 }
 
-// Row `row` (0 at v = 0) of layer `layer`, between columns c0 and c1. The atlas holds
-// the layers top to bottom, each upright (its first row in the file is v = 1).
+// Row `row` (0 at v = 0, H rows across v in [0, 1]) of layer `layer`, between columns c0
+// and c1. The atlas holds the layers top to bottom, each upright: a block of
+// GLINT_MASK_ROWS rows from GLINT_MASK_ROW0 (below 0 or above H - 1 where a shape reaches
+// beyond v in [0, 1]), its first row in the file the highest.
 RULE_FN float glintMaskRow(GLINT_MASKS_IN int layer, int row, int c0, int c1, float fx) {
-    if (row < 0 || row >= GLINT_MASK_HEIGHT) return 0.0f;
-    int y = layer * GLINT_MASK_HEIGHT + (GLINT_MASK_HEIGHT - 1 - row);
+    if (row < GLINT_MASK_ROW0 || row >= GLINT_MASK_ROW0 + GLINT_MASK_ROWS) return 0.0f;
+    int y = layer * GLINT_MASK_ROWS + (GLINT_MASK_ROW0 + GLINT_MASK_ROWS - 1 - row);
     float a = GLINT_MASK_TEXEL(c0, y);
     float b = GLINT_MASK_TEXEL(c1, y);
     return a + fx * (b - a);

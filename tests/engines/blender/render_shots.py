@@ -28,6 +28,10 @@ def configure(scene, width, height, engine='CYCLES'):
     scene.render.engine = engine
     if engine == 'BLENDER_EEVEE':
         scene.eevee.taa_render_samples = 1
+        # Normals as 16-bit per component on the GPU (Render > Performance > High Quality
+        # Normals); by default EEVEE packs them into 10 bits, which moves the highlight where
+        # the normal counts (gamma < 1) by several /255.
+        scene.render.use_high_quality_normals = True
         scene.render.filter_size = 0.0
         scene.eevee.use_bloom = False
         scene.eevee.use_ssr = False
@@ -118,4 +122,5 @@ def main(argv):
         bpy.ops.render.render(animation=True)
 
 
-main(sys.argv[sys.argv.index("--") + 1:])
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1:])

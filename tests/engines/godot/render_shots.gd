@@ -10,6 +10,8 @@
 # default, toon diffuse + highlight, instead of the highlight term alone).
 extends SceneTree
 
+const ShotViewport = preload("res://shot_viewport.gd")
+
 const WIDTH = 160
 const HEIGHT = 120
 const SETTLE = 3   # idle frames between setting a frame and reading it back
@@ -28,13 +30,7 @@ func _init():
 		printerr("render_shots: GLINT_SHOT_DIR is not set")
 		quit(2)
 		return
-	viewport = Viewport.new()
-	viewport.size = Vector2(WIDTH, HEIGHT)
-	viewport.msaa = Viewport.MSAA_DISABLED
-	viewport.hdr = true
-	viewport.render_target_update_mode = Viewport.UPDATE_ALWAYS
-	viewport.render_target_v_flip = false
-	root.add_child(viewport)
+	viewport = ShotViewport.make(root, WIDTH, HEIGHT)
 	demo = load("res://glint_demo.tscn").instance()
 	hair = demo.get_node("Hair")
 	if hair == null or hair.get_script() == null or not ("highlight_only" in hair):
@@ -44,11 +40,6 @@ func _init():
 	hair.highlight_only = OS.get_environment("GLINT_SHOT_VIEW") != "final"
 	hair.float_masks = OS.get_environment("GLINT_SHOT_MASKS") != "png"
 	viewport.add_child(demo)   # runs the scripts' _ready
-	var env = Environment.new()
-	env.background_mode = Environment.BG_COLOR
-	env.background_color = Color(0, 0, 0)
-	viewport.world = World.new()
-	viewport.world.environment = env
 	for f in hair.frames:
 		rows.append(int(f["frame"]))
 	print("render_shots: ", rows.size(), " frames, ", VisualServer.get_video_adapter_name())
@@ -56,8 +47,8 @@ func _init():
 # glint render's planes: around the mesh's bounds seen from the eye (Renderer::projectionMatrix).
 func set_planes():
 	var camera = demo.get_node("Camera")
-	var box = hair.get_aabb()
-	var centre = hair.global_transform.xform(box.position + 0.5 * box.size)
+	var box = hair.global_transform.xform(hair.get_aabb())   # the mesh's box as its model matrix places it
+	var centre = box.position + 0.5 * box.size
 	var radius = max(0.5 * box.size.length(), 1e-6)
 	var d = centre.distance_to(camera.global_transform.origin)
 	var far = d + 2.0 * radius

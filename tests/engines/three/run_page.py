@@ -4,10 +4,11 @@
 the page puts into its DOM as PNG files.
 
   run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
-              --out DIR [--angle gl-egl|swiftshader] [--chromium chromium]
+              --out DIR [--angle gl-egl|swiftshader] [--chromium chromium] [--importmap FILE]
 
 URL paths: /harness/ = this folder, /three/ = the three.js package folder, everything else
-= --root. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
+= --root. With --importmap (a JSON import map) the page is shots.html with that map in
+place of its own: how an app imports packages installed into its node_modules. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
 when the page says done and at least one frame came back; the page's error otherwise.
 """
 import argparse
@@ -25,13 +26,16 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 class Handler(http.server.SimpleHTTPRequestHandler):
-    def __init__(self, *args, root=None, three=None, **kwargs):
+    def __init__(self, *args, root=None, three=None, page=None, **kwargs):
         self.glint_root = root
         self.glint_three = three
+        self.glint_page = page
         super().__init__(*args, directory=root, **kwargs)
 
     def translate_path(self, path):
         path = path.split('?', 1)[0].split('#', 1)[0]
+        if path == '/harness/shots.html' and self.glint_page:
+            return self.glint_page
         for prefix, folder in (('/harness/', HERE), ('/three/', self.glint_three)):
             if path.startswith(prefix):
                 rel = os.path.normpath(path[len(prefix):]).lstrip('/')
@@ -53,10 +57,25 @@ def main():
     ap.add_argument('--chromium', default='chromium')
     ap.add_argument('--budget-ms', default='60000')
     ap.add_argument('--angle', default='gl-egl', help='gl-egl (Mesa llvmpipe through EGL, default) or swiftshader')
+    ap.add_argument('--importmap', help='a JSON import map to use instead of the page\'s own')
     a = ap.parse_args()
 
+    page = None
+    os.makedirs(a.out, exist_ok=True)
+    if a.importmap:
+        with open(os.path.join(HERE, 'shots.html')) as f:
+            text = f.read()
+        with open(a.importmap) as f:
+            imports = f.read()
+        text = re.sub(r'<script type="importmap">.*?</script>', lambda m: '<script type="importmap">\n' + imports + '\n</script>',
+                      text, flags=re.S)
+        text = text.replace('src="shots.js"', 'src="/harness/shots.js"')
+        page = os.path.join(os.path.abspath(a.out), 'shots.html')
+        with open(page, 'w') as f:
+            f.write(text)
+
     Handler.extensions_map = dict(Handler.extensions_map, **{'.js': 'text/javascript', '.mjs': 'text/javascript'})
-    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three))
+    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three), page=page)
     server = http.server.ThreadingHTTPServer(('127.0.0.1', 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     url = 'http://127.0.0.1:%d/harness/shots.html?%s' % (server.server_address[1], a.query)
@@ -79,7 +98,11 @@ def main():
         print('renderer:', html.unescape(r.group(1)))
         with open(os.path.join(a.out, 'renderer.txt'), 'w') as f:
             f.write(html.unescape(r.group(1)) + '\n')
-    frames = re.findall(r'<pre id="glint-frame-(\d+)">data:image/png;base64,([A-Za-z0-9+/=]+)</pre>', dom)
+    frames = re.findall(r'<pre id="glint-frame-([A-Za-z0-9_.-]+)">data:image/png;base64,([A-Za-z0-9+/=]+)</pre>', dom)
+    notes = re.findall(r'<pre id="glint-note-([A-Za-z0-9_.-]+)">(.*?)</pre>', dom, re.S)
+    for name, text in notes:
+        with open(os.path.join(a.out, 'note.%s.txt' % name), 'w') as f:
+            f.write(html.unescape(text) + '\n')
     for number, data in frames:
         with open(os.path.join(a.out, 'three.%s.png' % number), 'wb') as f:
             f.write(base64.b64decode(data))

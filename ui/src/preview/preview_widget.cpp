@@ -106,6 +106,12 @@ render::ViewCamera PreviewWidget::viewCamera() const {
     c.eye = orbit_.target + orbit_.distance * glm::dvec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
     c.up = {0.0, 1.0, 0.0};
     c.fovYDegrees = orbit_.fovY;
+    // The orbit is model-local; the mesh is drawn through the shot's model transform, as
+    // glint render draws it (docs/conventions.md, "The model transform").
+    try {
+        if (const std::shared_ptr<const Evaluated> ev = session_->displayed()) c.model = ev->sceneState.model;
+    } catch (const std::exception&) {
+    }
     return c;
 }
 

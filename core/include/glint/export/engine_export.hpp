@@ -76,6 +76,10 @@ struct EngineExportOptions {
     std::filesystem::path mesh;  // the preset's mesh file (for the targets' example scenes); empty: none
 };
 
+// The mask atlas's height limit (layers x rows per layer): what GPUs (and WebGL2 on
+// llvmpipe) take as a 2D texture's height.
+inline constexpr int kMaxAtlasRows = 16384;
+
 // The data block the shader reads (glintData, float4s): 4 global vec4s, then per layer
 // 4 + 3 * maxOps (maxOps may be 0; see glint_highlight.* and docs/engines.md, "The data block").
 int exportDataVec4Count(int layerCount, int maxOps);
@@ -95,16 +99,31 @@ std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& 
 // the target's prelude, then Glint's lookup functions. GLSL needs a #version 410 core (or
 // later) line before it.
 // `baked`: also glintCube and glintBakedHighlight / glintBakedShade (--mode baked).
+// Each layer's block of the mask atlas holds the mask rows [maskRow0, maskRow0 + maskRows)
+// (rows counted from v = 0 in units of 1 / maskHeight; maskRows 0: [0, maskHeight)).
 std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight,
-                               bool baked = false);
+                               bool baked = false, int maskRow0 = 0, int maskRows = 0);
+
+// The mask rows a package stores per layer, [row0, row0 + rows): [0, maskHeight) and every
+// stored row of a layer's mask (where it is not 0: the shape with its feathering, which may
+// lie beyond v in [0, 1]) that a lookup can reach, that is rows within reach of
+// v - dv for v in [0, 1] and dv in [dvMin, dvMax] (the union over the frames); a layer
+// with operations (which can bring any row of its mask onto the sphere) keeps all of its
+// stored rows. docs/engines.md, "The package".
+struct MaskRows {
+    int row0 = 0, rows = 0;
+};
+MaskRows exportMaskRows(const std::vector<MaskRaster>& masks, const std::vector<glm::dvec2>& dvRanges,
+                        const std::vector<bool>& hasOps, int maskHeight);
 
 // Writes the package into `dir` (docs/engines.md): masks/layer_NN.png, glint_masks.png,
 // glint_params.json, README.txt and the target's own files (glint_highlight.glsl or
 // .hlsl; the Godot, Blender and three.js files: docs/engines/*.md). Everything is written into
 // a temporary folder next to `dir` that is renamed at the end: on an error nothing is left.
 // Throws InputError for what direct mode cannot export (a layer whose points move with
-// weights other than 1, a shape that changes over the frames), for an existing non-empty
-// `dir` without `force`; RuntimeFailure when writing fails.
+// weights other than 1, a shape that changes over the frames: both are baked per frame by
+// --mode baked), for masks whose atlas would be taller than kMaxAtlasRows, for an existing
+// non-empty `dir` without `force`; RuntimeFailure when writing fails.
 std::vector<std::filesystem::path> exportEnginePackage(const std::vector<ExportFrame>& frames,
                                                        const EngineExportOptions& options,
                                                        const std::filesystem::path& dir);

@@ -62,14 +62,18 @@ const std::vector<DebugView>& allDebugViews();
 // shaders draw hair highlights.
 enum class ShadingModel { Glint, PlainToon, Matcap };
 
-// A pinhole camera in the model-local frame.
+// A pinhole camera in the model-local frame, and the model transform the mesh is drawn
+// through (docs/conventions.md, "The model transform"): the mesh is drawn at model * p and
+// seen by the camera put into the world, (model * eye, model * target, model's linear part
+// * up). A non-uniform scale stretches the mesh; the highlight stays model-local.
 struct ViewCamera {
     glm::dvec3 eye{0.0, 0.0, 5.0};
     glm::dvec3 target{0.0, 0.0, 0.0};
     glm::dvec3 up{0.0, 1.0, 0.0};
     double fovYDegrees = 30.0;
-    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds
-    double farPlane = 0.0;    // 0: fitted to the mesh's bounds
+    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds (placed by `model`)
+    double farPlane = 0.0;    // 0: fitted to the mesh's bounds (placed by `model`)
+    glm::dmat4 model{1.0};    // model-local -> world (the scene's model transform)
 };
 
 // What changes from frame to frame. Everything model-local.
@@ -81,7 +85,8 @@ struct FrameInputs {
 };
 
 // The inputs of an evaluated document: the camera looks from the scene's eye at its
-// target (or at O when the scene has none), with the scene's up vector.
+// target (or at O when the scene has none), with the scene's up vector; the mesh is drawn
+// through the scene's model transform (ViewCamera::model).
 FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees = 30.0);
 
 struct RenderSettings {
@@ -160,7 +165,9 @@ public:
     void setMaskStore(std::shared_ptr<MaskStore> store);
 
     // The matrices render() uses for a camera, the mesh's bounds and an aspect ratio
-    // (width / height): clip = projection * view * model-local position.
+    // (width / height): clip = projection * view * model-local position. The view matrix
+    // includes the camera's model transform (world view * model), and the near and far
+    // planes are fitted to the mesh's bounds placed by it.
     glm::dmat4 viewMatrix(const ViewCamera& camera) const;
     glm::dmat4 projectionMatrix(const ViewCamera& camera, double aspect) const;
 

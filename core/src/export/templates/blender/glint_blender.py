@@ -15,7 +15,7 @@ GLINT = json.loads(r'''GLINT_TEMPLATE_PACKAGE_JSON''')
 GROUP_NAME = "Glint Highlight"
 MATERIAL_NAME = "Glint Highlight Material"
 TWO_PI = 2.0 * math.pi
-BAKED = GLINT["mode"] == "baked"   # the layers baked per frame into latlong/ (docs/engines/blender.md)
+BAKED = GLINT["mode"] == "baked"   # the layers baked per frame into cubes/ (docs/engines/blender.md)
 
 # Frames. Glint's model-local frame (+Y up, the character faces +Z, +X its left) is the
 # mesh object's own space: Blender's OBJ importer (bpy.ops.wm.obj_import, default axes)
@@ -38,13 +38,13 @@ def package_dir():
         if text.filepath and os.path.basename(text.filepath) == "glint_blender.py":
             candidates.append(os.path.dirname(bpy.path.abspath(text.filepath)))
     candidates.append(os.getcwd())
-    anchor = GLINT["latlong"]["files"][0] if GLINT["mode"] == "baked" else GLINT["layers"][0]["mask"]
+    anchor = GLINT["cube_strip"]["files"][0] if GLINT["mode"] == "baked" else GLINT["layers"][0]["mask"]
     for c in candidates:
         if os.path.isfile(os.path.join(c, anchor)):
             return c
     raise RuntimeError("glint_blender.py: cannot find the package's %s (%s) next to the script; "
                        "run the script from its package folder" %
-                       ("baked images" if GLINT["mode"] == "baked" else "masks", anchor))
+                       ("baked cube strips" if GLINT["mode"] == "baked" else "masks", anchor))
 
 
 class _Nodes:
@@ -157,52 +157,56 @@ def _angles(b, v):
     return b.atan2(x, z), b.atan2(y, horizontal)
 
 
-def _bilinear(b, fetch, lerp, u, v, width, height, clamp_rows):
-    """Bilinear between texel centres ((i + 0.5) / W, (j + 0.5) / H) of a W x H image,
-    wrapping in u: four Closest lookups fetch(u, v) at texel centres (the image node's
-    Repeat wraps), weighted here by lerp(a, b, t). Rows beyond [0, H) are 0 (a mask) or,
-    with clamp_rows, the nearest row (a lat-long image: its top and bottom rows are the
-    poles)."""
-    x = b.sub(b.mul(u, float(width)), 0.5)
-    y = b.sub(b.mul(v, float(height)), 0.5)
+def _bilinear(b, fetch, lerp, x, y, columns, rows, row0=0.0):
+    """Bilinear between texel centres of an image whose texel (i, j) is centred at x = i,
+    y = j (columns wrap), read at (x, y) in those units: four Closest lookups
+    fetch(i, j) at texel centres (the image node's Repeat wraps the columns), weighted here
+    by lerp(a, b, t). Rows outside [row0, row0 + rows) are 0."""
     xf = b.floor(x)
     yf = b.floor(y)
     fx = b.sub(x, xf)
     fy = b.sub(y, yf)
-    u0 = b.div(b.add(xf, 0.5), float(width))
-    u1 = b.div(b.add(xf, 1.5), float(width))
-    if clamp_rows:
-        v0 = b.div(b.add(b.math('MAXIMUM', yf, 0.0), 0.5), float(height))
-        v1 = b.div(b.add(b.math('MINIMUM', yf, float(height) - 2.0), 1.5), float(height))
-    else:
-        v0 = b.div(b.add(yf, 0.5), float(height))
-        v1 = b.div(b.add(yf, 1.5), float(height))
-        # Rows outside [0, H) are 0.
-        in0 = b.mul(b.greater(yf, -0.5), b.less(yf, float(height) - 0.5))
-        in1 = b.mul(b.greater(yf, -1.5), b.less(yf, float(height) - 1.5))
-    lower = lerp(fetch(u0, v0), fetch(u1, v0), fx)
-    upper = lerp(fetch(u0, v1), fetch(u1, v1), fx)
-    if not clamp_rows:
-        lower = b.mul(lower, in0)
-        upper = b.mul(upper, in1)
+    # Rows outside the stored ones are 0.
+    in0 = b.mul(b.greater(yf, row0 - 0.5), b.less(yf, row0 + rows - 0.5))
+    in1 = b.mul(b.greater(yf, row0 - 1.5), b.less(yf, row0 + rows - 1.5))
+    lower = b.mul(lerp(fetch(xf, yf), fetch(b.add(xf, 1.0), yf), fx), in0)
+    upper = b.mul(lerp(fetch(xf, b.add(yf, 1.0)), fetch(b.add(xf, 1.0), b.add(yf, 1.0)), fx), in1)
     return lerp(lower, upper, fy)
 
 
-def _sample_mask(b, image, u, v, width, height):
-    """glintSampleMask: bilinear between texel centres, wrapping in u, 0 beyond v."""
-    return _bilinear(b, lambda x, y: b.texel(image, x, y), b.lerp, u, v, width, height, False)
+def _sample_mask(b, image, u, v, width, height, row0, rows):
+    """glintSampleMask: bilinear between texel centres ((i + 0.5) / W, (j + 0.5) / H),
+    wrapping in u, 0 beyond the stored rows [row0, row0 + rows) (the image holds those rows,
+    its bottom row row0: a shape drawn beyond v in [0, 1] included)."""
+    def fetch(i, j):
+        return b.texel(image, b.div(b.add(i, 0.5), float(width)), b.div(b.add(b.sub(j, float(row0)), 0.5), float(rows)))
+    x = b.sub(b.mul(u, float(width)), 0.5)
+    y = b.sub(b.mul(v, float(height)), 0.5)
+    return _bilinear(b, fetch, b.lerp, x, y, width, rows, float(row0))
 
 
 def _inverse_op(b, kind, names, gin, q, du, dv):
-    """inverseOp (core/src/rule/highlight_rule.glsl) of one operation: (q', keep)."""
+    """inverseOp (core/src/rule/highlight_rule.glsl) of one operation: (q', keep). The
+    nodes repeat the rule's arithmetic step by step (translate, rotate, scale, split,
+    square)."""
     qx, qy = q
     if kind == "translate":
         ox, oy, _ = b.separate(gin[names[0]])
         return (b.sub(qx, ox), b.sub(qy, oy)), 1.0
-    # Pivots travel with the layer's shift.
+    # Pivots (and the square's centre) travel with the layer's shift.
     px0, py0, _ = b.separate(gin[names[0]])
     px = b.add(px0, du)
     py = b.add(py0, dv)
+    if kind == "square":   # centre C = (px, py), half sizes H, amount k
+        hu, hv, _ = b.separate(gin[names[1]])
+        zx = b.div(b.sub(b.fract(b.add(b.sub(qx, px), 0.5)), 0.5), hu)   # unwrapNear(q.x, C.x) - C.x, / H.u
+        zy = b.div(b.sub(qy, py), hv)
+        inf = b.math('MAXIMUM', b.math('ABSOLUTE', zx), b.math('ABSOLUTE', zy))
+        length = b.math('SQRT', b.add(b.mul(zx, zx), b.mul(zy, zy)))
+        # rho = |z|2 / |z|inf, 1 at z = 0 (where the result is C whatever f is).
+        rho = b.add(b.div(length, b.math('MAXIMUM', inf, 1.0e-30)), b.sub(1.0, b.greater(inf, 0.0)))
+        f = b.add(1.0, b.mul(gin[names[2]], b.sub(rho, 1.0)))
+        return (b.add(px, b.div(b.mul(hu, zx), f)), b.add(py, b.div(b.mul(hv, zy), f))), 1.0
     ax, ay, _ = b.separate(gin[names[1]])
     # d = (2 (unwrapNear(q.x, P.x) - P.x), q.y - P.y)
     dx = b.mul(2.0, b.sub(b.fract(b.add(b.sub(qx, px), 0.5)), 0.5))
@@ -235,6 +239,8 @@ def _op_inputs(layer, k, kind):
     p = "L%d %s%d " % (layer + 1, kind.capitalize(), k + 1)
     if kind == "translate":
         return [(p + "Offset", 'NodeSocketVector')]
+    if kind == "square":
+        return [(p + "Centre", 'NodeSocketVector'), (p + "Half", 'NodeSocketVector'), (p + "Amount", 'NodeSocketFloat')]
     second = {"rotate": "CosSin", "scale": "Axis", "split": "Normal"}[kind]
     out = [(p + "Pivot", 'NodeSocketVector'), (p + second, 'NodeSocketVector')]
     if kind == "scale":
@@ -249,7 +255,7 @@ def _op_values(kind, a, bb):
     if kind == "translate":
         return [(a[0], a[1], 0.0)]
     out = [(a[0], a[1], 0.0), (a[2], a[3], 0.0)]
-    if kind in ("scale", "split"):
+    if kind in ("scale", "split", "square"):
         out.append(bb[0])
     return out
 
@@ -298,9 +304,9 @@ BAKED_NODE = "Glint Baked"
 
 
 def _baked_image(folder):
-    """The lat-long images as one Blender image sequence (latlong_0001.png, ...), every
-    file checked first; sRGB, RGB and A independent (RGB is premultiplied already)."""
-    files = GLINT["latlong"]["files"]
+    """The cube strips as one Blender image sequence (cube_0001.exr, ...), every file
+    checked first; linear (Non-Color), RGB and A independent (RGB is premultiplied)."""
+    files = GLINT["cube_strip"]["files"]
     for name in files:
         path = os.path.join(folder, name)
         if not os.path.isfile(path):
@@ -308,33 +314,69 @@ def _baked_image(folder):
                                (path, GLINT["frames"][files.index(name)]["frame"]))
     image = bpy.data.images.load(os.path.join(folder, files[0]), check_existing=False)
     image.source = 'SEQUENCE' if len(files) > 1 else 'FILE'
-    image.colorspace_settings.name = 'sRGB'
+    image.colorspace_settings.name = 'Non-Color'
     image.alpha_mode = 'CHANNEL_PACKED'
     return image
 
 
-def _baked_highlight(b, folder, u, v):
-    """The frame's baked highlight (premultiplied RGB, A) at (u, v): bilinear between the
-    lat-long image's texel centres, wrapping in u, clamped at the poles."""
-    image = _baked_image(folder)
-    w, h = GLINT["latlong"]["width"], GLINT["latlong"]["height"]
+def _cube_face(b, d):
+    """The cube face a direction falls on and its (s, t) (docs/conventions.md, Cube faces:
+    OpenGL's major axis, sc and tc): (face index 0..5 as +X -X +Y -Y +Z -Z, s, t)."""
+    x, y, z = b.separate(d)
+    ax, ay, az = b.math('ABSOLUTE', x), b.math('ABSOLUTE', y), b.math('ABSOLUTE', z)
+    ge = lambda p, q: b.sub(1.0, b.less(p, q))       # p >= q
+    sign = lambda p: b.sub(1.0, b.mul(2.0, b.less(p, 0.0)))   # p >= 0 ? 1 : -1
+    is_x = b.mul(ge(ax, ay), ge(ax, az))
+    is_y = b.mul(b.sub(1.0, is_x), ge(ay, az))
+    is_z = b.sub(b.sub(1.0, is_x), is_y)
+    sx, sy, sz = sign(x), sign(y), sign(z)
+    face = b.add(b.add(b.mul(is_x, b.sub(0.5, b.mul(0.5, sx))), b.mul(is_y, b.sub(2.5, b.mul(0.5, sy)))),
+                 b.mul(is_z, b.sub(4.5, b.mul(0.5, sz))))
+    # +-X: sc = -sx z, tc = -y; +-Y: sc = x, tc = sy z; +-Z: sc = sz x, tc = -y.
+    sc = b.add(b.add(b.mul(is_x, b.mul(-1.0, b.mul(sx, z))), b.mul(is_y, x)), b.mul(is_z, b.mul(sz, x)))
+    tc = b.add(b.mul(b.add(is_x, is_z), b.mul(-1.0, y)), b.mul(is_y, b.mul(sy, z)))
+    ma = b.add(b.add(b.mul(is_x, ax), b.mul(is_y, ay)), b.mul(is_z, az))
+    s = b.mul(0.5, b.add(b.div(sc, ma), 1.0))
+    t = b.mul(0.5, b.add(b.div(tc, ma), 1.0))
+    return face, s, t
 
-    def fetch(x, y):
-        n = b.image_node(image, x, y)
-        n.name = n.label = BAKED_NODE + " %d" % (len(baked_images(b.tree)) + 1)
-        iu = n.image_user
+
+def _baked_highlight(b, folder, d):
+    """The frame's baked highlight (premultiplied RGB, A) in direction d: the cube strip
+    read as a GPU reads a cube map with seamless filtering, bilinear between the face's
+    texel centres, the border texels (from the faces next to it) beyond its edge."""
+    image = _baked_image(folder)
+    n = float(GLINT["cube_strip"]["size"])
+    p = n + 2.0
+    face, s, t = _cube_face(b, d)
+    origin = b.mul(face, p)   # the face's first column in the strip
+
+    def fetch(i, j):
+        # Texel (i, j) of the face, -1 <= i, j <= N, rows from the top: the strip's texel
+        # (face (N + 2) + i + 1, j + 1), Blender's image v from the bottom.
+        node = b.image_node(image, b.div(b.add(b.add(origin, i), 1.5), 6.0 * p), b.sub(1.0, b.div(b.add(j, 1.5), p)))
+        node.name = node.label = BAKED_NODE + " %d" % (len(baked_images(b.tree)) + 1)
+        node.extension = 'EXTEND'
+        iu = node.image_user
         iu.frame_start = SEQUENCE_START
         iu.frame_duration = 1
         iu.frame_offset = 0
         iu.use_cyclic = False
         iu.use_auto_refresh = True
-        return n.outputs['Color'], n.outputs['Alpha']
+        return node.outputs['Color'], node.outputs['Alpha']
 
-    def lerp(a, c, t):
-        rgb = b.vmath('ADD', a[0], b.vmath('SCALE', b.vmath('SUBTRACT', c[0], a[0]), scale=t))
-        return rgb, b.lerp(a[1], c[1], t)
+    def lerp(a, c, w):
+        rgb = b.vmath('ADD', a[0], b.vmath('SCALE', b.vmath('SUBTRACT', c[0], a[0]), scale=w))
+        return rgb, b.lerp(a[1], c[1], w)
 
-    return _bilinear(b, fetch, lerp, u, v, w, h, True)
+    # Texel coordinates within the face: x = s N - 0.5 in [-0.5, N - 0.5].
+    x = b.math('MINIMUM', b.math('MAXIMUM', b.sub(b.mul(s, n), 0.5), -0.5), n - 0.5)
+    y = b.math('MINIMUM', b.math('MAXIMUM', b.sub(b.mul(t, n), 0.5), -0.5), n - 0.5)
+    xf, yf = b.floor(x), b.floor(y)
+    fx, fy = b.sub(x, xf), b.sub(y, yf)
+    top = lerp(fetch(xf, yf), fetch(b.add(xf, 1.0), yf), fx)
+    bottom = lerp(fetch(xf, b.add(yf, 1.0)), fetch(b.add(xf, 1.0), b.add(yf, 1.0)), fx)
+    return lerp(top, bottom, fy)
 
 
 def baked_images(tree):
@@ -367,6 +409,7 @@ def _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_p
     light_az, light_el = _angles(b, light_vec)
 
     mw, mh = GLINT["mask"]["width"], GLINT["mask"]["height"]
+    mrow0, mrows = GLINT["mask"].get("row0", 0), GLINT["mask"].get("rows", mh)
     rgb = b.combine(0.0, 0.0, 0.0)
     alpha = 0.0
     for i, layer in enumerate(GLINT["layers"]):
@@ -388,7 +431,7 @@ def _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_p
         image = bpy.data.images.load(os.path.join(folder, layer["mask"]), check_existing=True)
         image.colorspace_settings.name = 'Non-Color'
         image.alpha_mode = 'NONE'
-        m = _sample_mask(b, image, b.sub(q[0], b.fract(du)), b.sub(q[1], dv), mw, mh)
+        m = _sample_mask(b, image, b.sub(q[0], b.fract(du)), b.sub(q[1], dv), mw, mh, mrow0, mrows)
         if keep != 1.0:
             m = b.mul(m, keep)
         # blendLayer onto the premultiplied result so far.
@@ -428,10 +471,24 @@ def build_node_group():
 
     # The shading point in object space (= Glint model-local) and its unit normal.
     tc = tree.nodes.new('ShaderNodeTexCoord')
-    geo = tree.nodes.new('ShaderNodeNewGeometry')
-    tc.location = geo.location = (0.0, 300.0)
+    tc.location = (0.0, 300.0)
     p = tc.outputs['Object']
-    n = b.vmath('NORMALIZE', b.to_object(geo.outputs['Normal'], 'NORMAL'))
+    # The mesh's own normal in object space (docs/conventions.md, "The model transform"):
+    # the attribute store_normals writes, interpolated in object space as Glint does, turned
+    # towards the viewer on back faces (two-sided, as Glint draws hair cards); on a mesh
+    # without it, Texture Coordinate > Normal (the shading normal through the transpose of
+    # the object's matrix; Vector Transform's Normal type applies the inverse matrix
+    # instead, which a non-uniform scale bends).
+    attr = tree.nodes.new('ShaderNodeAttribute')
+    attr.attribute_type = 'GEOMETRY'
+    attr.attribute_name = NORMAL_ATTRIBUTE
+    geo = tree.nodes.new('ShaderNodeNewGeometry')
+    attr.location = geo.location = (0.0, 500.0)
+    facing = b.sub(1.0, b.mul(2.0, geo.outputs['Backfacing']))
+    stored = b.vmath('SCALE', attr.outputs['Vector'], scale=facing)
+    has = b.greater(b.vmath('LENGTH', attr.outputs['Vector']), 0.5)
+    n = b.vmath('NORMALIZE', b.vmath('ADD', tc.outputs['Normal'],
+                                     b.vmath('SCALE', b.vmath('SUBTRACT', stored, tc.outputs['Normal']), scale=has)))
     origin = gin["Origin"]
 
     # The lookup direction: the pseudonormal blended with n by gamma (glintLookupDirection).
@@ -451,7 +508,7 @@ def build_node_group():
 
     folder = package_dir()
     if BAKED:
-        rgb, alpha = _baked_highlight(b, folder, u, v)
+        rgb, alpha = _baked_highlight(b, folder, d)
     else:
         rgb, alpha = _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_point)
 
@@ -632,6 +689,7 @@ def glint_normals(mesh):
         mesh.use_auto_smooth = True
         mesh.auto_smooth_angle = math.pi
         mesh.normals_split_custom_set(corner)
+        store_normals(mesh)
         return
     acc = [Vector((0.0, 0.0, 0.0)) for _ in mesh.vertices]
     co = [v.co.copy() for v in mesh.vertices]
@@ -655,6 +713,27 @@ def glint_normals(mesh):
     mesh.use_auto_smooth = True
     mesh.auto_smooth_angle = math.pi
     mesh.normals_split_custom_set_from_vertices(normals)
+    store_normals(mesh)
+
+
+NORMAL_ATTRIBUTE = "glint_normal"
+
+
+def store_normals(mesh):
+    """The mesh's corner normals as it shades them (object space) in the attribute
+    NORMAL_ATTRIBUTE, which the group reads: interpolated in object space across each
+    triangle, as Glint interpolates the mesh's normals. (Blender's own shading normal is
+    interpolated in world space, which a non-uniform object scale bends by a few /255.)
+    Leaves the mesh's shading as it is."""
+    mesh.calc_normals_split()
+    values = [c for loop in mesh.loops for c in loop.normal]
+    attr = mesh.attributes.get(NORMAL_ATTRIBUTE)
+    if attr is not None and (attr.domain != 'CORNER' or attr.data_type != 'FLOAT_VECTOR'):
+        mesh.attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = mesh.attributes.new(NORMAL_ATTRIBUTE, 'FLOAT_VECTOR', 'CORNER')
+    attr.data.foreach_set("vector", values)
 
 
 def setup_shot(mesh_path=None, obj=None, highlight_only=False):
@@ -673,6 +752,8 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
             raise RuntimeError("setup_shot: no mesh imported from " + mesh_path)
         obj = new[0]
         glint_normals(obj.data)
+    else:
+        store_normals(obj.data)
     frames = GLINT["frames"]
     worlds = [GLINT_TO_BLENDER @ Matrix([f["model_matrix"][c * 4:c * 4 + 4] for c in range(4)]).transposed()
               for f in frames]
@@ -746,6 +827,7 @@ def main(argv):
     scene = bpy.context.scene
     for ob in bpy.context.selected_objects:
         if ob.type == 'MESH':
+            store_normals(ob.data)
             ob.data.materials.clear()
             ob.data.materials.append(mat)
     lights = [o for o in scene.objects if o.type == 'LIGHT']

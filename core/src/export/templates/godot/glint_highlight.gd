@@ -1,22 +1,25 @@
-# Glint highlight on a MeshInstance (glint export --target godot; docs/engines/godot.md).
-# Every frame: the camera and the light in the mesh's local frame, the frame's row of
-# glint_params.json ("data") into the shader's data texture; in a baked package (params
-# "mode" = "baked") also the frame's six cube faces (frames[i].cube) into glint_cube.
+# GlintHighlight: Glint's highlight on a MeshInstance (glint export --target godot; the
+# Godot add-on addons/glint/, docs/engines/godot.md). Add it to a scene as the node type
+# GlintHighlight (with the plugin enabled) or put this script on a MeshInstance, and point
+# `package_dir` at an exported highlight (addons/glint/highlights/NAME/).
+# Every frame: the camera and the light in the mesh's local frame, the frame's row of the
+# frame table (glint_frames.tres: GlintFrames) into the shader's data texture; in a baked
+# package also the frame's six cube faces into glint_cube.
 extends MeshInstance
 
-const GlintObj = preload("res://glint_obj.gd")
+const GlintObj = preload("glint_obj.gd")
 
+export(String, DIR) var package_dir = ""          # the highlight's folder: glint_frames.tres, the shader, the masks
 export(NodePath) var camera_path = NodePath("")   # empty: the viewport's current camera
 export(NodePath) var light_path = NodePath("")    # a DirectionalLight or OmniLight; empty: the package's light of the frame
 export(NodePath) var animation_player_path = NodePath("")   # set: the time is its current_animation_position
 export(float) var fps = 24.0                      # frames per second of the time
-export(int) var frame = 0                         # > 0: this frame of glint_params.json; 0: play by time (looping)
+export(int) var frame = 0                         # > 0: this frame of the table; 0: play by time (looping)
 export(bool) var highlight_only = false           # the highlight term alone, on black
-export(String) var mesh_obj = ""                  # a Wavefront OBJ loaded at run time when the node has no mesh
-export(String) var package_dir = "res://"         # where glint_params.json and the masks are
+export(String, FILE, "*.obj") var mesh_obj = ""   # a Wavefront OBJ loaded at run time when the node has no mesh
 export(bool) var float_masks = true               # glint_masks.f32 (Glint's float masks) when there, else glint_masks.png
 
-var params = {}
+var table = null             # the frame table (GlintFrames)
 var frames = []
 var clock = 0.0
 var shown_row = -1
@@ -34,19 +37,25 @@ const CUBE_SIDES = {"px": CubeMap.SIDE_RIGHT, "nx": CubeMap.SIDE_LEFT, "py": Cub
 		"ny": CubeMap.SIDE_BOTTOM, "pz": CubeMap.SIDE_BACK, "nz": CubeMap.SIDE_FRONT}
 
 func _ready():
-	params = _read_json(package_dir + "glint_params.json")
-	frames = params["frames"]
-	baked = params.get("mode", "direct") == "baked"
+	if not package_dir.ends_with("/"):
+		package_dir += "/"
+	table = load(package_dir + "glint_frames.tres")
+	if table == null or not ("frames" in table):
+		push_error("glint: " + package_dir + "glint_frames.tres is not a Glint frame table")
+		return
+	frames = table.frames
+	baked = table.mode == "baked"
 	if mesh == null and mesh_obj != "":
 		mesh = GlintObj.load_mesh(mesh_obj)
-	glint_material = load(package_dir + "glint_material.tres").duplicate()
+	glint_material = ShaderMaterial.new()
+	glint_material.shader = load(package_dir + table.shader)
 	material_override = glint_material
 	if baked:
-		cube.flags = CubeMap.FLAG_FILTER   # bilinear, no mipmaps (as glint render samples its cube)
+		cube.flags = CubeMap.FLAG_FILTER   # bilinear, no mipmaps, no sRGB (as glint render samples its cube)
 	else:
 		mask_texture.create_from_image(_load_masks(), 0)   # flags 0: no filter, mipmaps, repeat or sRGB
 		glint_material.set_shader_param("glint_masks", mask_texture)
-	data_image.create(int(params["data_vec4s"]), 1, false, Image.FORMAT_RGBAF)
+	data_image.create(int(table.data_vec4s), 1, false, Image.FORMAT_RGBAF)
 	_show_row(row_of(current_frame()))
 	data_texture.create_from_image(data_image, 0)
 	glint_material.set_shader_param("glint_data", data_texture)
@@ -72,7 +81,7 @@ func current_frame():
 	var last = int(frames[frames.size() - 1]["frame"])
 	return first + int(floor(t * fps)) % int(max(1, last - first + 1))
 
-# The row of glint_params.json for frame f: the last exported frame at or before f.
+# The row of the table for frame f: the last exported frame at or before f.
 func row_of(f):
 	var best = 0
 	for i in range(frames.size()):
@@ -80,17 +89,18 @@ func row_of(f):
 			best = i
 	return best
 
-func update_uniforms():
-	if glint_material == null:
-		return
-	var row = row_of(current_frame())
-	if row != shown_row:
-		_show_row(row)
-		data_texture.set_data(data_image)
+# THE PER-FRAME INPUTS of the shader, in one place: the camera position and the light in
+# this mesh's local frame (the inverse of its global transform: the model matrix and any
+# transform above it; docs/conventions.md, "The model transform"). The light is
+# (position, 1) for an OmniLight or SpotLight, (the direction it travels, its -Z, 0) for a
+# DirectionalLight, or the table's light of the frame (model-local) when none is given.
+# Returns [eye (Vector3), light (Quat as a vec4)].
+func frame_inputs(row):
 	var to_local = global_transform.affine_inverse()
 	var camera = get_node(camera_path) if camera_path != NodePath("") else get_viewport().get_camera()
+	var eye = Vector3(0, 0, 5)
 	if camera != null:
-		glint_material.set_shader_param("glint_eye", to_local.xform(camera.global_transform.origin))
+		eye = to_local.xform(camera.global_transform.origin)
 	var light = get_node(light_path) if light_path != NodePath("") else null
 	var l = Quat()
 	if light is DirectionalLight:
@@ -105,8 +115,66 @@ func update_uniforms():
 			l = Quat(pl["position"][0], pl["position"][1], pl["position"][2], 1.0)
 		else:
 			l = Quat(pl["direction"][0], pl["direction"][1], pl["direction"][2], 0.0)
-	glint_material.set_shader_param("glint_light", l)
+	return [eye, l]
+
+func update_uniforms():
+	if glint_material == null:
+		return
+	var row = row_of(current_frame())
+	if row != shown_row:
+		_show_row(row)
+		data_texture.set_data(data_image)
+	var inputs = frame_inputs(row)
+	glint_material.set_shader_param("glint_eye", inputs[0])
+	glint_material.set_shader_param("glint_light", inputs[1])
 	glint_material.set_shader_param("glint_highlight_only", highlight_only)
+
+# A light of the kind the package's shot has (an OmniLight for a point light, else a
+# DirectionalLight), for a scene that has none yet.
+func make_light():
+	if frames.size() > 0 and frames[0]["light"]["type"] == "point":
+		return OmniLight.new()
+	return DirectionalLight.new()
+
+# The exported shot of the shown frame on this mesh, `camera` and `light`: this node's
+# transform becomes the frame's model matrix (model-local -> world; a non-uniform scale
+# stretches the mesh), the camera and the light are put there from their model-local
+# places. The light must be of the shot's kind (make_light). Near and far are left as
+# they are.
+func apply_shot(camera, light):
+	if frames.size() == 0:
+		return
+	var f = frames[row_of(current_frame())]
+	var m = f["model_matrix"]
+	var model = Transform(Vector3(m[0], m[1], m[2]), Vector3(m[4], m[5], m[6]), Vector3(m[8], m[9], m[10]), Vector3(m[12], m[13], m[14]))
+	var parent = get_parent() as Spatial
+	transform = parent.global_transform.affine_inverse() * model if parent != null else model
+	var c = f["camera"]
+	var eye = model.xform(Vector3(c["eye"][0], c["eye"][1], c["eye"][2]))
+	var target = model.xform(Vector3(c["target"][0], c["target"][1], c["target"][2]))
+	var up = model.basis.xform(Vector3(c["up"][0], c["up"][1], c["up"][2]))
+	var forward = target - eye
+	if forward.cross(up).length() < 1e-9 * forward.length():
+		up = Vector3(0, 0, 1 if forward.y > 0 else -1)
+	if camera != null:
+		camera.fov = float(c["fov_y_deg"])
+		camera.look_at_from_position(eye, target, up)
+	if light == null:
+		return
+	var l = f["light"]
+	if l["type"] == "directional":
+		if not (light is DirectionalLight):
+			push_error("glint: frame %d's light is directional: give apply_shot a DirectionalLight (make_light)" % int(f["frame"]))
+			return
+		var d = model.basis.xform(Vector3(l["direction"][0], l["direction"][1], l["direction"][2]))
+		var at = model.origin
+		var side = Vector3(0, 1, 0) if abs(d.normalized().y) < 0.99 else Vector3(1, 0, 0)
+		light.look_at_from_position(at - d, at, side)
+	else:
+		if light is DirectionalLight:
+			push_error("glint: frame %d's light is a point light: give apply_shot an OmniLight (make_light)" % int(f["frame"]))
+			return
+		light.global_transform.origin = model.xform(Vector3(l["position"][0], l["position"][1], l["position"][2]))
 
 func _show_row(row):
 	var d = frames[row]["data"]
@@ -118,50 +186,41 @@ func _show_row(row):
 		_load_cube(row)
 	shown_row = row
 
-# Baked: frames[row].cube (six PNGs, in params "cube" "faces" order) into the CubeMap.
+# Baked: frames[row].cube (six files, in the table's cube "faces" order: RGBA half floats,
+# one zlib stream each) into the CubeMap.
 func _load_cube(row):
 	var names = frames[row]["cube"]
-	var tokens = params["cube"]["faces"]
+	var tokens = table.cube["faces"]
+	var n = int(table.cube["size"])
 	for k in range(6):
 		var path = package_dir + names[k]
-		var image = Image.new()
 		var f = File.new()
 		if f.open(path, File.READ) != OK:
 			cube_error = path
 			push_error("glint: cannot open " + path + " (frame %d's cube face %s)" % [int(frames[row]["frame"]), tokens[k]])
 			continue
-		var err = image.load_png_from_buffer(f.get_buffer(f.get_len()))
+		var raw = f.get_buffer(f.get_len()).decompress(int(table.cube["bytes"]), File.COMPRESSION_DEFLATE)
 		f.close()
-		if err != OK:
+		if raw.size() != n * n * 8:
 			cube_error = path
-			push_error("glint: " + path + " is not a PNG (frame %d's cube face %s)" % [int(frames[row]["frame"]), tokens[k]])
+			push_error("glint: " + path + " does not hold %dx%d RGBA half floats (frame %d's cube face %s)" % [n, n, int(frames[row]["frame"]), tokens[k]])
 			continue
-		if image.get_format() != Image.FORMAT_RGBA8:
-			image.convert(Image.FORMAT_RGBA8)
+		var image = Image.new()
+		image.create_from_data(n, n, false, Image.FORMAT_RGBAH, raw)
 		cube.set_side(CUBE_SIDES[tokens[k]], image)
-
-func _read_json(path):
-	var f = File.new()
-	if f.open(path, File.READ) != OK:
-		push_error("glint: cannot open " + path)
-		return {}
-	var parsed = JSON.parse(f.get_as_text())
-	f.close()
-	if parsed.error != OK:
-		push_error("glint: %s line %d: %s" % [path, parsed.error_line, parsed.error_string])
-		return {}
-	return parsed.result
 
 # The mask atlas, row 0 = the file's top row (as texelFetch reads it).
 func _load_masks():
-	var w = int(params["mask"]["width"])
-	var h = int(params["mask"]["height"]) * int(params["layers"].size())
+	var w = int(table.mask["width"])
+	var h = int(table.mask["rows"]) * int(table.layers)
 	var image = Image.new()
 	var f = File.new()
-	if float_masks and f.file_exists(package_dir + "glint_masks.f32") and f.open(package_dir + "glint_masks.f32", File.READ) == OK:
+	var floats = package_dir + "glint_masks.f32"
+	if float_masks and f.file_exists(floats) and f.open(floats, File.READ) == OK:
 		image.create_from_data(w, h, false, Image.FORMAT_RF, f.get_buffer(f.get_len()))
 		f.close()
 		return image
+	# Godot 3 reads PNGs at 8 bits: the soft edges lose precision (docs/engines/godot.md).
 	if f.open(package_dir + "glint_masks.png", File.READ) != OK:
 		push_error("glint: cannot open " + package_dir + "glint_masks.png")
 		return image

@@ -6,11 +6,11 @@ render_mode unshaded, cull_disabled;
 
 // Set by glint_highlight.gd.
 // GLINT_TEMPLATE_BEGIN_BAKED
-uniform samplerCube glint_cube : hint_albedo;   // this frame's cubes/frame_NNNN_*.png: sRGB decoded, linear filter, no mipmaps
+uniform samplerCube glint_cube;   // this frame's cubes/frame_NNNN_*.rgbah: linear half floats, premultiplied, linear filter, no mipmaps
 uniform sampler2D glint_masks;     // not set in baked mode (the direct lookup's functions are compiled, not called)
 // GLINT_TEMPLATE_END_BAKED
 // GLINT_TEMPLATE_BEGIN_DIRECT
-uniform sampler2D glint_masks;     // glint_masks.png (or glint_masks.f32), flags 0, read with texelFetch
+uniform sampler2D glint_masks;     // glint_masks.f32 (or glint_masks.png), flags 0, read with texelFetch
 // GLINT_TEMPLATE_END_DIRECT
 uniform sampler2D glint_data;      // one row of GLINT_TEMPLATE_DATA_VEC4S RGBA float texels: a frame's "data" (glint_params.json)
 uniform vec3 glint_eye = vec3(0.0, 1.55, 4.6);     // camera position, model-local
@@ -28,6 +28,8 @@ const int GLINT_MAX_OPS = GLINT_TEMPLATE_MAX_OPS;
 const int GLINT_DATA_VEC4S = GLINT_TEMPLATE_DATA_VEC4S;
 const int GLINT_MASK_WIDTH = GLINT_TEMPLATE_MASK_WIDTH;
 const int GLINT_MASK_HEIGHT = GLINT_TEMPLATE_MASK_HEIGHT;
+const int GLINT_MASK_ROW0 = GLINT_TEMPLATE_MASK_ROW0;   // the rows each layer's block holds: a shape beyond v in [0, 1] included
+const int GLINT_MASK_ROWS = GLINT_TEMPLATE_MASK_ROWS;
 
 vec4 glintDataAt(int i) { return texelFetch(glint_data, ivec2(i, 0), 0); }
 float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }

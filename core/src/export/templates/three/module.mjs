@@ -1,7 +1,8 @@
 
-// The package: glint_params.json and the mask atlas as a texture. `url` is the package
-// folder (or its glint_params.json).
-export async function loadGlintPackage(url) {
+// The package: glint_params.json and the masks as a texture. `url` is the package folder
+// (or its glint_params.json); by default the folder this module was loaded from (an npm
+// install of the package, or the folder served next to the page).
+export async function loadGlintPackage(url = new URL('./', import.meta.url)) {
     const where = typeof document !== 'undefined' ? document.baseURI : globalThis.location?.href;
     let base = new URL(url, where);
     if (!base.pathname.endsWith('/') && !base.pathname.endsWith('.json')) base = new URL(base.href + '/');
@@ -15,20 +16,44 @@ export async function loadGlintPackage(url) {
         throw new Error(`${paramsUrl.href}: not JSON (${e.message})`);
     }
     checkParams(params, paramsUrl.href);
+    const masks = await loadMasks(params, paramsUrl);
+    const pkg = { url: paramsUrl.href, params, frames: params.frames, masks };
+    await loadBakedCubes(pkg, paramsUrl);
+    return pkg;
+}
+
+// The masks as Glint samples them: glint_masks.f32 (raw little-endian float32, the atlas's
+// layout, row 0 = its top row) as a one-channel float texture read with texelFetch
+// (browsers decode PNGs to 8 bits, which moves a soft edge by several /255). Baked
+// packages, whose shader reads no masks, take the 16-bit PNG atlas instead.
+async function loadMasks(params, paramsUrl) {
+    const rows = params.mask.rows * params.layers.length;
+    if (params.mask.floats) {
+        const url = new URL(params.mask.floats, paramsUrl);
+        const response = await fetch(url);
+        if (!response.ok) throw new Error(`${url.href}: cannot read the masks (HTTP ${response.status})`);
+        const bytes = await response.arrayBuffer();
+        if (bytes.byteLength !== 4 * params.mask.width * rows)
+            throw new Error(`${url.href}: expected ${params.mask.width} x ${rows} float32 texels, found ${bytes.byteLength} bytes`);
+        const masks = new THREE.DataTexture(new Float32Array(bytes), params.mask.width, rows, THREE.RedFormat, THREE.FloatType);
+        return setupMaskTexture(masks);
+    }
     const atlasUrl = new URL(params.mask.atlas, paramsUrl);
     const masks = await new THREE.TextureLoader().loadAsync(atlasUrl.href).catch(() => {
         throw new Error(`${atlasUrl.href}: cannot load the mask atlas`);
     });
-    // Texel row 0 = the file's top row; values as stored (linear); texelFetch reads it.
+    return setupMaskTexture(masks);
+}
+
+// Texel row 0 = the file's top row; values as stored (linear); texelFetch reads it.
+function setupMaskTexture(masks) {
     masks.flipY = false;
     masks.colorSpace = THREE.NoColorSpace;
     masks.magFilter = THREE.NearestFilter;
     masks.minFilter = THREE.NearestFilter;
     masks.generateMipmaps = false;
     masks.needsUpdate = true;
-    const pkg = { url: paramsUrl.href, params, frames: params.frames, masks };
-    await loadBakedCubes(pkg, paramsUrl);
-    return pkg;
+    return masks;
 }
 
 function checkParams(p, file) {
@@ -38,8 +63,10 @@ function checkParams(p, file) {
     if (p.version !== 1) fail('version', `expected 1, found ${JSON.stringify(p.version)}`);
     if (p.target !== 'three') fail('target', `expected "three", found ${JSON.stringify(p.target)}`);
     if (p.data_vec4s !== GLINT_DATA_VEC4S) fail('data_vec4s', `expected ${GLINT_DATA_VEC4S} (this module's shader), found ${JSON.stringify(p.data_vec4s)}`);
-    if (!p.mask || p.mask.width !== GLINT_MASK_WIDTH || p.mask.height !== GLINT_MASK_HEIGHT || typeof p.mask.atlas !== 'string')
-        fail('mask', `expected ${GLINT_MASK_WIDTH}x${GLINT_MASK_HEIGHT} and an atlas file name`);
+    if (!p.mask || p.mask.width !== GLINT_MASK_WIDTH || p.mask.height !== GLINT_MASK_HEIGHT || p.mask.row0 !== GLINT_MASK_ROW0 ||
+        p.mask.rows !== GLINT_MASK_ROWS || typeof p.mask.atlas !== 'string')
+        fail('mask', `expected ${GLINT_MASK_WIDTH}x${GLINT_MASK_HEIGHT}, rows ${GLINT_MASK_ROW0} + ${GLINT_MASK_ROWS} and an atlas file name`);
+    if (!Array.isArray(p.layers) || p.layers.length !== GLINT_LAYERS) fail('layers', `expected ${GLINT_LAYERS} layers`);
     if (!Array.isArray(p.frames) || p.frames.length === 0) fail('frames', 'expected a non-empty array');
     p.frames.forEach((f, i) => {
         if (!Number.isInteger(f.frame)) fail(`frames[${i}].frame`, 'expected an integer');
@@ -60,10 +87,13 @@ export function glintFrame(pkg, frame) {
 
 const scratch = { inverse: new THREE.Matrix4(), a: new THREE.Vector3(), b: new THREE.Vector3() };
 
-// Camera and light in `object`'s local frame (the mesh's model space): eye (Vector3) and
-// the light as (position, 1) for a PointLight, (direction it travels, 0) for a
-// DirectionalLight (position towards target). `light` may also be a model-space light as
-// glint_params.json writes it ({type: 'directional', direction} or {type: 'point', position}).
+// THE PER-FRAME INPUTS of the shader, in one place: the camera position and the light in
+// `object`'s local frame (the mesh's model space: the inverse of object.matrixWorld, the
+// model matrix and any transform above it; docs/conventions.md, "The model transform"):
+// eye (Vector3) and the light as (position, 1) for a PointLight, (direction it travels, 0)
+// for a DirectionalLight (position towards target). `light` may also be a model-space
+// light as glint_params.json writes it ({type: 'directional', direction} or
+// {type: 'point', position}).
 export function glintLocalEyeAndLight(object, camera, light, eye, lightVec) {
     object.updateWorldMatrix(true, false);
     camera.updateWorldMatrix(true, false);
@@ -90,6 +120,13 @@ export function glintLocalEyeAndLight(object, camera, light, eye, lightVec) {
     }
 }
 
+// A three.js light of the kind the package's shot has: a PointLight for a point light, a
+// DirectionalLight (add its `target` to the scene too) for a directional one.
+export function createGlintLight(pkg, frame = pkg.frames[0].frame) {
+    const l = glintFrame(pkg, frame).light;
+    return l.type === 'point' ? new THREE.PointLight(0xffffff, 1) : new THREE.DirectionalLight(0xffffff, 1);
+}
+
 // Per frame, before rendering: the camera and light in the mesh's local frame and that
 // frame's data block (keyed parameters play, sampled per frame).
 export function updateGlintMaterial(material, { object, camera, light, frame }) {
@@ -102,7 +139,9 @@ export function updateGlintMaterial(material, { object, camera, light, frame }) 
 }
 
 // The exported shot of `frame` on a three.js camera, light and mesh: the model matrix
-// (model-local -> world), and the camera and light (model-local in the file) put in world.
+// (model-local -> world: a non-uniform scale stretches the mesh, as Glint draws it), and
+// the camera and light (model-local in the file) put in world. The light must be of the
+// shot's kind (createGlintLight).
 export function applyGlintShot(pkg, frame, { camera, light, object }) {
     const f = glintFrame(pkg, frame);
     const m = new THREE.Matrix4().fromArray(f.model_matrix);   // column-major, like three.js
@@ -135,6 +174,12 @@ export function applyGlintShot(pkg, frame, { camera, light, object }) {
     }
     if (light) {
         const l = f.light;
+        // The light's kind is the shot's: a DirectionalLight given a point light's position
+        // would be read as a direction from there to its target (createGlintLight).
+        if (l.type === 'point' && !light.isPointLight)
+            throw new Error(`glint: frame ${f.frame}'s light is a point light: pass a THREE.PointLight (createGlintLight(pkg) makes one)`);
+        if (l.type === 'directional' && !light.isDirectionalLight)
+            throw new Error(`glint: frame ${f.frame}'s light is directional: pass a THREE.DirectionalLight (createGlintLight(pkg) makes one)`);
         if (l.type === 'point') {
             light.position.fromArray(l.position).applyMatrix4(m);
         } else {
