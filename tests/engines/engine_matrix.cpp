@@ -1,7 +1,7 @@
 // The engines' shot matrix, written once for every client test (engine_matrix.hpp): the
 // CTest fixture engine_matrix_setup (tests/CMakeLists.txt). It writes, under the scratch
-// folder's engines/matrix/: meshes/ (an analytic sphere and a head-like mesh, with their
-// normals), presets/ (engine_matrix.hpp lists them), one package per preset and target
+// folder's engines/matrix/: presets/ (engine_matrix.hpp lists them, and beside them their
+// meshes: an analytic sphere and a head-like mesh, with their normals), one package per preset and target
 // (glsl/, hlsl/, godot/, blender/, three/), and ref/: glint render of every shot at
 // 320x240, the highlight term alone. Exit 0 when all of it is there.
 #include <cmath>
@@ -232,7 +232,7 @@ json preset(const MatrixPackage& p) {
     nodes.push_back({{"id", "shade"}, {"type", "toon_shading"}, {"params", {{"gamma", 1}, {"base_color", {0.36, 0.24, 0.2}}}},
                      {"inputs", {{"environment", "sphere"}}}, {"animation", {{"gamma", constantKeys(gammas)}}}});
     return {{"format", "glint-preset"}, {"version", 2}, {"name", "engine matrix " + p.name},
-            {"mesh", "../meshes/" + p.mesh + ".obj"}, {"scene", scene(p.kind == "point")},
+            {"mesh", p.mesh + ".obj"}, {"scene", scene(p.kind == "point")},
             {"fps", 24}, {"frame_range", {1, kMatrixFrames}}, {"nodes", nodes}};
 }
 
@@ -250,9 +250,9 @@ int main() {
     using namespace glint::engines_test;
     const fs::path dir = matrixDir();
     fs::remove_all(dir);
-    for (const char* sub : {"meshes", "presets", "ref", "logs"}) fs::create_directories(dir / sub);
-    saveMesh(radialMesh(64, 128, sphereRadius), dir / "meshes" / "sphere.obj");
-    saveMesh(radialMesh(64, 128, headRadius), dir / "meshes" / "head.obj");
+    for (const char* sub : {"presets", "ref", "logs"}) fs::create_directories(dir / sub);
+    saveMesh(radialMesh(64, 128, sphereRadius), dir / "presets" / "sphere.obj");
+    saveMesh(radialMesh(64, 128, headRadius), dir / "presets" / "head.obj");
     const std::string glint = std::string("'") + GLINT_CLI_PATH + "'";
     int failed = 0;
     for (const MatrixPackage& p : matrixPackages()) {

@@ -55,7 +55,7 @@ struct MatrixPackage {
     std::string kind;    // "dir", "point" or "baked"
     bool baked() const { return kind == "baked"; }
     fs::path preset() const { return matrixDir() / "presets" / (name + ".json"); }
-    fs::path meshFile() const { return matrixDir() / "meshes" / (mesh + ".obj"); }
+    fs::path meshFile() const { return matrixDir() / "presets" / (mesh + ".obj"); }   // beside the presets (a preset's mesh lies in its folder)
     // The package glint export wrote for `target`.
     fs::path package(const std::string& target) const { return matrixDir() / target / name; }
     // glint render of frame f, highlight term alone (the reference).

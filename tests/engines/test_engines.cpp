@@ -1070,7 +1070,7 @@ TEST(EngineMatrix, NonUniformScaleStretchesTheMesh) {
     scene.erase("model");
     scene["camera"] = {{"eye", f["camera"]["eye"]}, {"target", f["camera"]["target"]}, {"up", f["camera"]["up"]}};
     scene["light"] = f["light"];
-    preset["mesh"] = p.meshFile().string();
+    fs::copy_file(p.meshFile(), dir / p.meshFile().filename(), fs::copy_options::overwrite_existing);
     writeText(dir / "unstretched.json", preset.dump(1));
     ASSERT_EQ(run("'" + std::string(GLINT_CLI_PATH) + "' render '" + (dir / "unstretched.json").string() + "' --frame " +
                       std::to_string(frame) + " --size 320x240 --view highlight --lookup direct --cube-size 128 --samples 1 "

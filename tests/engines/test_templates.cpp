@@ -6,6 +6,7 @@
 // test_three.cpp, test_engines.cpp). Label engines.
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -139,6 +140,124 @@ TEST(EngineTemplates, ExportedPackagesPassTheirTools) {
                   0)
             << "the exported HLSL does not compile:\n" << readText(work / "hlsl.log");
     }
+}
+
+// ---- The engine pages as a new user follows them --------------------------------------
+
+// The shell commands of a page's code blocks, continuation lines joined, comments dropped.
+std::vector<std::string> pageCommands(const std::string& page) {
+    std::vector<std::string> out;
+    std::istringstream in(page);
+    bool block = false;
+    std::string pending;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("```", 0) == 0) {
+            const std::string lang = line.substr(3);
+            block = !block && (lang.empty() || lang == "sh");
+            continue;
+        }
+        if (!block) continue;
+        if (const std::size_t hash = line.find("  #"); hash != std::string::npos) line.erase(hash);
+        if (line.rfind("#", 0) == 0) continue;
+        while (!line.empty() && line.back() == ' ') line.pop_back();
+        if (!line.empty() && line.back() == '\\') {
+            pending += line.substr(0, line.size() - 1);
+            continue;
+        }
+        pending += line;
+        std::size_t start = pending.find_first_not_of(' ');
+        if (start != std::string::npos) out.push_back(pending.substr(start));
+        pending.clear();
+    }
+    return out;
+}
+
+std::vector<std::string> words(const std::string& command) {
+    std::vector<std::string> w;
+    std::istringstream in(command);
+    for (std::string x; in >> x;) {
+        if (x.size() >= 2 && (x.front() == '\'' || x.front() == '"') && x.back() == x.front()) x = x.substr(1, x.size() - 2);
+        w.push_back(x);
+    }
+    return w;
+}
+
+// What a page's commands get wrong for a user in a fresh clone who has built it
+// (`bash scripts/build.sh build`) and runs them from the repository root, as the pages say:
+// each `glint export` is run (its --out into `work`) and must succeed; the files the other
+// commands name (build/..., tests/..., resources/...) must be there; a `glint render` that a
+// page compares with the package it exported must sample the package's mask height
+// (direct: --cube-size = --mask-size / 2) or its cube size (--lookup cube).
+std::vector<std::string> pageProblems(const std::string& name, const std::string& page, const fs::path& work) {
+    const fs::path source = fs::path(GLINT_ENGINE_SOURCE_DIR).parent_path().parent_path();
+    const fs::path build = fs::path(GLINT_CLI_PATH).parent_path().parent_path();
+    std::vector<std::string> problems;
+    int maskSize = 256, cubeSize = 256, n = 0;
+    for (const std::string& command : pageCommands(page)) {
+        const std::vector<std::string> w = words(command);
+        if (w.empty()) continue;
+        for (const std::string& x : w) {
+            for (const char* root : {"build/", "tests/", "resources/", "scripts/"})
+                if (x.rfind(root, 0) == 0 && x.find('#') == std::string::npos && x.find('*') == std::string::npos) {
+                    const fs::path at = x.rfind("build/", 0) == 0 ? build / x.substr(6) : source / x;
+                    if (!fs::exists(at)) problems.push_back(name + ": `" + command + "`: " + x + " is not there from the repository root");
+                }
+        }
+        if (w[0] != "glint" || w.size() < 2) continue;
+        const auto option = [&](const std::string& key) -> std::string {
+            for (std::size_t i = 0; i + 1 < w.size(); ++i)
+                if (w[i] == key) return w[i + 1];
+            return {};
+        };
+        if (w[1] == "export") {
+            maskSize = option("--mask-size").empty() ? 256 : std::stoi(option("--mask-size"));
+            cubeSize = option("--cube-size").empty() ? 256 : std::stoi(option("--cube-size"));
+            std::string cmd = "cd '" + source.string() + "' && '" + GLINT_CLI_PATH + "'";
+            for (std::size_t i = 1; i < w.size(); ++i) {
+                std::string x = w[i];
+                if (x.rfind("build/", 0) == 0) x = (build / x.substr(6)).string();
+                if (i > 1 && w[i - 1] == "--out") x = (work / (std::to_string(n++) + "_" + x)).string();
+                cmd += " '" + x + "'";
+            }
+            const fs::path log = work / ("export_" + std::to_string(n) + ".log");
+            if (run(cmd + " --force -q", log) != 0)
+                problems.push_back(name + ": `" + command + "` fails: " + readText(log));
+        } else if (w[1] == "render") {
+            const std::string lookup = option("--lookup").empty() ? "cube" : option("--lookup");
+            const int want = lookup == "direct" ? maskSize / 2 : cubeSize;
+            const std::string got = option("--cube-size").empty() ? "512" : option("--cube-size");
+            if (std::stoi(got) != want)
+                problems.push_back(name + ": `" + command + "`: --cube-size " + got + " does not match the package (it samples " +
+                                   (lookup == "direct" ? "masks " + std::to_string(2 * std::stoi(got)) + " tall, the package's are " +
+                                                             std::to_string(maskSize)
+                                                       : "faces of " + got + ", the package's are " + std::to_string(cubeSize)) + ")");
+        }
+    }
+    if (page.find("source tree") == std::string::npos && page.find("repository root") == std::string::npos)
+        problems.push_back(name + ": the page does not say where its commands run from");
+    return problems;
+}
+
+// Defect 8 of issue 27: the pages could not be followed as written (three.md ran its
+// commands from the build folder, where the harness and node_modules are not; the
+// `glint render` lines of godot.md and blender.md sampled masks four times taller than the
+// package's). Every engine page's commands now run from a fresh clone's root; the old
+// lines are caught.
+TEST(EngineDocs, PagesRunFromTheRepositoryRoot) {
+    const fs::path docs = fs::path(GLINT_ENGINE_SOURCE_DIR).parent_path().parent_path() / "docs";
+    const fs::path work = scratch("docs_commands");
+    fs::create_directories(work);
+    for (const char* page : {"engines.md", "engines/three.md", "engines/godot.md", "engines/blender.md"}) {
+        const std::vector<std::string> problems = pageProblems(page, readText(docs / page), work);
+        for (const std::string& p : problems) ADD_FAILURE() << p;
+        EXPECT_FALSE(pageCommands(readText(docs / page)).empty()) << page;
+    }
+    // The old lines (before issue 27) fail the same checks.
+    const std::string oldGodot = "From the build folder:\n```\nglint export build/resources/angel_ring.json --target godot --out ring_godot --frames 1-24\n"
+                                 "glint render build/resources/angel_ring.json --frames 1-24 --lookup direct --out ref.####.png\n```\n";
+    EXPECT_EQ(pageProblems("old godot.md", oldGodot, work).size(), 2u);   // no place said, the masks' height
+    const std::string oldGlsl = "From the repository root:\n```\nglint export resources/presets/angel_ring.json --target glsl --out ring_glsl\n```\n";
+    EXPECT_EQ(pageProblems("old engines.md", oldGlsl, work).size(), 1u);   // the preset's mesh is not next to it
 }
 
 }  // namespace

@@ -156,7 +156,11 @@ private slots:
                       QStringLiteral("1,4"), QStringLiteral("--out"), glint::test::qpath(dir / "cli"), QStringLiteral("-q")}),
                  0);
         const auto studio = treeListing(dir / "studio"), reference = treeListing(dir / "cli");
-        QVERIFY(std::find(studio.begin(), studio.end(), "glint_highlight.shader") != studio.end());
+        // The add-on's highlight folder holds the shader (docs/engines/godot.md).
+        QVERIFY(std::find_if(studio.begin(), studio.end(), [](const std::string& f) {
+                    return f.rfind("addons/glint/highlights/", 0) == 0 && f.size() > 23 &&
+                           f.compare(f.size() - 23, 23, "/glint_highlight.shader") == 0;
+                }) != studio.end());
         QVERIFY(studio == reference);
         for (const std::string& f : studio)
             if (bytes(dir / "studio" / f) != bytes(dir / "cli" / f)) QFAIL(("differs from the CLI's: " + f).c_str());
@@ -200,12 +204,12 @@ private slots:
         QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
         QVERIFY(bytes(dir / "studio" / "glint_params.json") != params);
 
-        // Baked mode for Blender: the frame's lat-long image and the baked node group.
+        // Baked mode for Blender: the frame's cube strip and the baked node group.
         dlg->setFolder(glint::test::qpath(dir / "baked"));
         dlg->setMode(QStringLiteral("baked"));
         dlg->setTarget(QStringLiteral("blender"));
         QVERIFY2(dlg->exportPackage(), qPrintable(dlg->lastError()));
-        QVERIFY(fs::is_regular_file(dir / "baked" / "latlong" / "latlong_0001.png"));
+        QVERIFY(fs::is_regular_file(dir / "baked" / "cubes" / "cube_0001.exr"));
         QVERIFY(dlg->commandLine().contains(QStringLiteral("--mode baked")));
 
         // Bad settings are refused with the reason, nothing written.

@@ -591,8 +591,10 @@ def _driver(socket, index, expression, variables):
 
 
 def connect(group_node, camera, light):
-    """Drives the group node's Eye from `camera` and Light from `light` (world space). A
-    baked group has no Eye (its camera is in the images)."""
+    """THE PER-FRAME INPUTS of the group, in one place: drives its Eye from `camera` and
+    Light from `light` (world space); the group takes them into the shaded object's space
+    itself (Vector Transform world -> object: the object's matrix, the model matrix
+    included), where p and n are. A baked group has no Eye (its camera is in the cubes)."""
     if "Eye" in group_node.inputs:
         eye = group_node.inputs["Eye"]
         for j, axis in enumerate("XYZ"):
