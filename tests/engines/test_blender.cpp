@@ -337,6 +337,7 @@ TEST(BlenderMatrix, AddonMatchesGlintInCyclesAndEevee) {
     ASSERT_EQ(rc, 0) << "blender failed:\n" << out;
     EXPECT_NE(out.find("GLINT add-on glint_highlight enabled"), std::string::npos) << out;
     EXPECT_TRUE(fs::exists(dir / "scripts" / "addons" / "glint_highlight" / "__init__.py")) << "the add-on was not installed";
+    EXPECT_NE(out.find("GLINT reloaded " + packages.front().preset().string()), std::string::npos) << out;
     for (const MatrixPackage& p : packages)
         EXPECT_NE(out.find("GLINT " + p.name + ": 6 frames"), std::string::npos) << p.name << ": no frame table\n" << out;
     for (const char* engine : {"cycles", "eevee"})

@@ -11,7 +11,10 @@
 // 8-bit sRGB PNGs as they are stored.
 #include <cmath>
 #include <cstdint>
+#include <cctype>
 #include <cstring>
+#include <set>
+#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -416,7 +419,25 @@ TEST(ThreeMatrix, NpmInstalledPackagesMatchGlint) {
     nlohmann::json imports = {{"three", "/node_modules/three/" + threeManifest["exports"]["."]["import"].get<std::string>().substr(2)},
                               {"three/addons/", "/node_modules/three/" + addons}};
     for (const std::string& name : names) {
-        const nlohmann::json m = nlohmann::json::parse(readText(app / "node_modules" / name / "package.json"));
+        const fs::path installed = app / "node_modules" / name;
+        // index.d.ts declares what the module exports, and only that.
+        const auto exported = [](const std::string& text, const std::string& prefix) {
+            std::set<std::string> out;
+            std::istringstream in(text);
+            for (std::string line; std::getline(in, line);)
+                for (const char* kind : {"function ", "class ", "const ", "async function "}) {
+                    const std::string head = prefix + kind;
+                    if (line.rfind(head, 0) != 0) continue;
+                    const std::size_t a = head.size();
+                    std::size_t b = a;
+                    while (b < line.size() && (std::isalnum(static_cast<unsigned char>(line[b])) || line[b] == '_')) ++b;
+                    out.insert(line.substr(a, b - a));
+                }
+            return out;
+        };
+        EXPECT_EQ(exported(readText(installed / "index.d.ts"), "export declare "), exported(readText(installed / "glint_highlight.js"), "export "))
+            << name << ": index.d.ts and glint_highlight.js differ in what they export";
+        const nlohmann::json m = nlohmann::json::parse(readText(installed / "package.json"));
         ASSERT_EQ(m["type"], "module");
         ASSERT_EQ(m["types"], "./index.d.ts");
         EXPECT_TRUE(fs::exists(app / "node_modules" / name / "index.d.ts"));

@@ -7,7 +7,8 @@
 # its preference for the glint executable, imports each mesh with Blender's OBJ importer,
 # and for each job makes the mesh the active object and loads the job's package (or preset:
 # the add-on exports it with glint) with the add-on's operator, the package's shot set up
-# ("Set up the shot"), the highlight term alone; then renders the job's frames in Cycles
+# ("Set up the shot"), the highlight term alone (the first job then reloaded with the
+# add-on's Reload); then renders the job's frames in Cycles
 # (1 sample at pixel centres, no denoising) to DIR/cycles/NAME.####.png and in EEVEE to
 # DIR/eevee/NAME.####.png, 320x240, 8-bit sRGB like Glint's PNGs. It prints the add-on's
 # frame table of each job.
@@ -60,6 +61,11 @@ def main(argv):
         result = bpy.ops.glint.load_package(filepath=package, setup_shot=True, highlight_only=True)
         if result != {'FINISHED'}:
             raise RuntimeError("glint.load_package failed for " + package)
+        if name == args.job[0][0]:
+            # Reload (a preset is exported again): the same material comes back.
+            if bpy.ops.glint.reload_package() != {'FINISHED'}:
+                raise RuntimeError("glint.reload_package failed for " + package)
+            print("GLINT reloaded", obj.glint_package)
         print("GLINT %s: %d frames, package %s" % (name, len(obj.glint_frames), obj.glint_package))
         for item in obj.glint_frames:
             print("GLINT %s frame %d camera %s light %s" % (name, item.frame, item.eye, item.light))

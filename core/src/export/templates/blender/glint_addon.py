@@ -113,7 +113,13 @@ def apply_package(context, obj, path, setup_shot=False, highlight_only=False):
     mod = load_package_module(folder)
     scene = context.scene
     if setup_shot:
+        # A camera and a light made by an earlier load of this mesh's shot go first.
+        for name in (obj.glint_shot_camera, obj.glint_shot_light):
+            old = bpy.data.objects.get(name) if name else None
+            if old is not None:
+                bpy.data.objects.remove(old, do_unlink=True)
         _, camera, light, mat = mod.setup_shot(obj=obj, highlight_only=highlight_only)
+        obj.glint_shot_camera, obj.glint_shot_light = camera.name, light.name
     else:
         mod.store_normals(obj.data)   # the mesh's normals as the group reads them (object space)
         mat = mod.build_material(highlight_only)
@@ -125,6 +131,7 @@ def apply_package(context, obj, path, setup_shot=False, highlight_only=False):
         mod.connect(mat.node_tree.nodes[mod.GROUP_NAME], scene.camera, lights[0])
     obj.glint_package = preset or folder
     obj.glint_setup_shot = setup_shot
+    obj.glint_highlight_only = highlight_only
     obj.glint_frames.clear()
     for f in mod.GLINT["frames"]:
         item = obj.glint_frames.add()
@@ -176,7 +183,7 @@ class GLINT_OT_reload_package(bpy.types.Operator):
     def execute(self, context):
         o = context.active_object
         try:
-            apply_package(context, o, o.glint_package, o.glint_setup_shot)
+            apply_package(context, o, o.glint_package, o.glint_setup_shot, o.glint_highlight_only)
         except (RuntimeError, OSError, ValueError, KeyError) as e:
             self.report({'ERROR'}, "Glint: %s" % e)
             return {'CANCELLED'}
@@ -225,12 +232,16 @@ def register():
         bpy.utils.register_class(c)
     bpy.types.Object.glint_package = StringProperty(name="Glint package", subtype='FILE_PATH')
     bpy.types.Object.glint_setup_shot = BoolProperty(name="Glint: the package's shot", default=False)
+    bpy.types.Object.glint_highlight_only = BoolProperty(name="Glint: highlight only", default=False)
+    bpy.types.Object.glint_shot_camera = StringProperty(name="Glint: the shot's camera")
+    bpy.types.Object.glint_shot_light = StringProperty(name="Glint: the shot's light")
     bpy.types.Object.glint_frames = CollectionProperty(type=GlintFrameItem)
     bpy.types.Object.glint_frame_index = IntProperty(name="Glint frame")
 
 
 def unregister():
-    for name in ("glint_frame_index", "glint_frames", "glint_setup_shot", "glint_package"):
+    for name in ("glint_frame_index", "glint_frames", "glint_shot_light", "glint_shot_camera", "glint_highlight_only",
+                 "glint_setup_shot", "glint_package"):
         delattr(bpy.types.Object, name)
     for c in reversed(CLASSES):
         bpy.utils.unregister_class(c)
