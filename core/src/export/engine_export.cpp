@@ -22,11 +22,11 @@
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/frame_inputs.hpp"
 #include "glint/graph/node_type.hpp"
 #include "glint/io/file.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
-#include "glint/render/renderer.hpp"
 #include "archive.hpp"
 #include "package.hpp"
 #include "rule/rule_glsl.hpp"
@@ -463,7 +463,7 @@ void writeBakedCubes(Package& pkg, CubeOrientation orientation, CubeFiles files,
 }  // namespace export_detail
 
 ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegrees) {
-    const render::FrameInputs in = render::frameInputs(evaluated, fovYDegrees);
+    const FrameInputs in = frameInputs(evaluated, fovYDegrees);
     ExportFrame f;
     f.frame = frame;
     f.sphere = evaluated.sphere;

@@ -6,9 +6,12 @@ the page puts into its DOM as PNG files.
   run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
               --out DIR [--angle gl-egl|swiftshader] [--chromium chromium] [--importmap FILE]
 
-URL paths: /harness/ = this folder, /three/ = the three.js package folder, everything else
-= --root. With --importmap (a JSON import map) the page is shots.html with that map in
-place of its own: how an app imports packages installed into its node_modules. The page's time is bounded by Chromium's --virtual-time-budget. Exit status 0
+URL paths: /harness/ = this folder, /three/ = the three.js package folder, /node_modules/ =
+the folder that holds it (the other npm packages, MToon among them), everything else =
+--root. With --importmap (a JSON import map) the page is shots.html with that map in place
+of its own, and /node_modules/ is --root's own (an app that installed its packages there):
+how an app imports packages installed into its node_modules. The page's time is bounded by
+Chromium's --virtual-time-budget. Exit status 0
 when the page says done and at least one frame came back; the page's error otherwise.
 """
 import argparse
@@ -36,7 +39,10 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         path = path.split('?', 1)[0].split('#', 1)[0]
         if path == '/harness/shots.html' and self.glint_page:
             return self.glint_page
-        for prefix, folder in (('/harness/', HERE), ('/three/', self.glint_three)):
+        prefixes = [('/harness/', HERE), ('/three/', self.glint_three)]
+        if not self.glint_page:   # an app's page (--importmap) has its own node_modules under --root
+            prefixes.append(('/node_modules/', os.path.dirname(self.glint_three)))
+        for prefix, folder in prefixes:
             if path.startswith(prefix):
                 rel = os.path.normpath(path[len(prefix):]).lstrip('/')
                 if rel.startswith('..'):
