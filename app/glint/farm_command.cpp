@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +33,7 @@
 #include "commands.hpp"
 #include "farm_manifest.hpp"
 #include "farm_plan.hpp"
+#include "progress.hpp"
 #include "glint/bake/frame_range.hpp"
 #include "glint/bake/layout.hpp"
 #include "glint/error.hpp"
@@ -583,11 +585,11 @@ int followSlurmJob(const std::string& id, const Plan& plan, const std::vector<co
             return kExitFailure;
         }
         if (terminal) {
-            const auto seconds = static_cast<long>(std::chrono::duration<double>(Clock::now() - start).count());
+            const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
             std::cerr << "\r\033[Kglint farm: job " << id << ": " << running.size() << " running, " << waiting.size()
                       << " pending, " << completed.size() << " completed" << (failed.empty() ? "" : ", ")
-                      << (failed.empty() ? std::string() : std::to_string(failed.size()) + " failed") << " [" << seconds
-                      << " s]" << std::flush;
+                      << (failed.empty() ? std::string() : std::to_string(failed.size()) + " failed") << " ["
+                      << formatSeconds(std::floor(seconds)) << "]" << std::flush;
             lineShown = true;
         }
         // Every second at first, then less often (at most every 10 s) for a long job.

@@ -47,7 +47,7 @@ public:
     template <class T>
     void array(const std::vector<T>& v) {
         u64(v.size());
-        bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+        if (!v.empty()) bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
 };
 
@@ -74,7 +74,7 @@ public:
             return {};
         }
         std::vector<T> v(n);
-        std::memcpy(v.data(), b_.data() + at_ - n * sizeof(T), n * sizeof(T));
+        if (n > 0) std::memcpy(v.data(), b_.data() + at_ - n * sizeof(T), n * sizeof(T));
         return v;
     }
 
