@@ -247,16 +247,9 @@ int runImportScene(const ImportSceneArgs& a) {
     }
     // The command-line tools read a preset's mesh only inside the preset's folder or an
     // --asset-path folder (confinedMeshPath, docs/security.md): say so when it lies elsewhere.
-    if (doc.mesh) {
-        const fs::path mesh = fs::absolute(fs::path(a.out).parent_path()) / *doc.mesh;
-        std::error_code ec;
-        const fs::path folder = fs::weakly_canonical(fs::absolute(a.out).parent_path(), ec);
-        const fs::path rel = fs::weakly_canonical(mesh, ec).lexically_relative(folder);
-        if (rel.empty() || *rel.begin() == "..")
-            printWarnings({Diagnostic{a.out, "mesh", "names " + *doc.mesh + ", outside the preset's folder: glint bake, "
-                                                     "render and export read it with --asset-path " +
-                                                     fs::weakly_canonical(mesh, ec).parent_path().string()}});
-    }
+    if (const fs::path folder = meshFolderToAllow(doc, a.out); !folder.empty())
+        printWarnings({Diagnostic{a.out, "mesh", "names " + *doc.mesh + ", outside the preset's folder: glint bake, "
+                                                 "render and export read it with --asset-path " + folder.string()}});
     savePreset(doc, a.out);
     std::cout << a.out << ": camera '" << imported.cameraName << "'"
               << (imported.lightName.empty() ? "" : ", light '" + imported.lightName + "'")

@@ -33,6 +33,12 @@ expect_code() {   # expect_code CODE COMMAND...: runs it, output to $work/last.t
   [ "$got" -eq "$want" ] || { cat "$work/last.txt" >&2; fail "expected exit $want, got $got: $*"; }
 }
 expect_text() { grep -qF -- "$1" "$work/last.txt" || { cat "$work/last.txt" >&2; fail "expected '$1' in the output"; }; }
+# The task ids named on --wait's COMPLETED lines for JOB ("task 5", "tasks 0,1", "tasks 2-11"),
+# sorted and without repeats.
+completed_tasks() {
+  sed -n "s/^glint farm: job $1: tasks\? \([0-9,-]*\) (.*: COMPLETED\$/\1/p" "$work/last.txt" | tr ',' '\n' |
+    while IFS=- read -r from to; do seq "$from" "${to:-$from}"; done | sort -n | uniq | tr '\n' ' ' | sed 's/ $//'
+}
 jobs_now() { squeue -h -o %i | wc -l; }
 
 # Waits until the Slurm job has no task pending or running (no time limit: CTest's own
@@ -64,10 +70,14 @@ slurm_bake)
   expect_code 0 "$GLINT" farm submit "$work/ring.json" --scheduler slurm --cpus-per-task 1 --time-limit 10 --wait
   job="$(head -n 1 "$work/last.txt")"
   # --wait shows the tasks' states as they change, one line each (not a terminal here).
-  expect_text "glint farm: job $job: tasks 0-11 (frames 1-240): PENDING"
-  expect_text "glint farm: job $job: task 11 (frames 221-240): COMPLETED"
+  grep -q "^glint farm: job $job: tasks\? [0-9,-]* (frames [0-9,-]*): PENDING" "$work/last.txt" ||
+    { cat "$work/last.txt" >&2; fail "no PENDING line"; }
+  # Tasks that change state between two polls share a line ("tasks 10,11 (frames 201-240)"),
+  # and a short task may go from PENDING to COMPLETED unseen running: every task must be
+  # named on some COMPLETED line, however they were grouped.
+  [ "$(completed_tasks "$job")" = "0 1 2 3 4 5 6 7 8 9 10 11" ] ||
+    { cat "$work/last.txt" >&2; fail "expected tasks 0-11 on COMPLETED lines, found '$(completed_tasks "$job")'"; }
   expect_text "glint farm: job $job: all 12 tasks completed"
-  [ "$(grep -c ': RUNNING' "$work/last.txt")" -ge 1 ] || { cat "$work/last.txt" >&2; fail "no RUNNING line"; }
   [ -n "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" ] || fail "job $job did not complete"
   [ "$(scontrol show job "$job" | grep -c 'JobState=COMPLETED')" -eq 12 ] || { scontrol show job "$job" >&2; fail "expected 12 completed array tasks"; }
   grep -q '"event":"done"' "$work"/logs/ring-"$job"_11.log || fail "task 11's log has no --progress json done event"

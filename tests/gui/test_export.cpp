@@ -76,6 +76,9 @@ class ExportTest : public QObject {
                          QStringLiteral("--out"), glint::test::qpath(dir / "cli") + QStringLiteral("/") + pattern,
                          QStringLiteral("--progress"), QStringLiteral("none"), QStringLiteral("-q")};
         args << extraCliArgs;
+        // A preset saved elsewhere names the sample's mesh outside its folder: the command
+        // line reads it with --asset-path (docs/security.md), as the dialog's command says.
+        args << QStringLiteral("--asset-path") << glint::test::qpath(glint::test::resourceDir());
         for (QString& a : args) a.replace(QStringLiteral("@DIR@"), glint::test::qpath(dir / "cli"));
         QCOMPARE(cli(args), 0);
 

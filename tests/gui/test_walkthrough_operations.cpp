@@ -328,7 +328,7 @@ private slots:
                       QStringLiteral("--size"), QStringLiteral("32"), QStringLiteral("--out"),
                       test::qpath(cliDir / "angel_ring_{face}.####.png"), QStringLiteral("--latlong"),
                       test::qpath(cliDir / "angel_ring_ll.####.exr"), QStringLiteral("--progress"), QStringLiteral("none"),
-                      QStringLiteral("-q")}),
+                      QStringLiteral("-q"), QStringLiteral("--asset-path"), test::qpath(test::resourceDir())}),
                  0);
 
         const auto studio = listing(studioDir), reference = listing(cliDir);

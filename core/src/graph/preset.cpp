@@ -1170,4 +1170,15 @@ std::filesystem::path confinedMeshPath(const Document& doc, const std::filesyste
     return resolveAssetReference(presetPath, *doc.mesh, access, "mesh");
 }
 
+std::filesystem::path meshFolderToAllow(const Document& doc, const std::filesystem::path& presetPath) {
+    if (!doc.mesh) return {};
+    std::filesystem::path resolved;
+    if (!checkAssetReference(presetPath, *doc.mesh, {}, resolved)) return {};   // read as it is
+    std::error_code ec;
+    const std::filesystem::path mesh =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(resolveMeshPath(doc, presetPath)), ec);
+    if (ec || !std::filesystem::is_regular_file(mesh, ec)) return {};
+    return mesh.parent_path();
+}
+
 }  // namespace glint

@@ -166,6 +166,11 @@ QString EngineExportDialog::commandLine() const {
     if (maskSize_->value() != 256) c += QStringLiteral(" --mask-size %1").arg(maskSize_->value());
     if (baked && cubeSize_->value() != 256) c += QStringLiteral(" --cube-size %1").arg(cubeSize_->value());
     if (replace_->isChecked()) c += QStringLiteral(" --force");
+    // A mesh outside the preset's folder is read with --asset-path (docs/security.md).
+    if (!session_->filePath().isEmpty())
+        if (const std::filesystem::path meshFolder = meshFolderToAllow(session_->document(), session_->filePath().toStdString());
+            !meshFolder.empty())
+            c += QStringLiteral(" --asset-path ") + shellQuote(QString::fromStdString(meshFolder.string()));
     return c;
 }
 

@@ -494,6 +494,11 @@ QString ExportDialog::commandLine() const {
     if (maskHeight_->value() > 0) a << QStringLiteral("--mask-height") << QString::number(maskHeight_->value());
     if (threads_->value() > 0) a << QStringLiteral("--threads") << QString::number(threads_->value());
     if (resume_->isChecked()) a << QStringLiteral("--resume");
+    // The command line reads a preset's mesh only inside the preset's folder or a folder
+    // named with --asset-path (docs/security.md): name the mesh's when it lies elsewhere.
+    const Document doc = bakesSavedFile() ? session_->document() : snapshotDocument(preset);
+    if (const std::filesystem::path meshFolder = meshFolderToAllow(doc, preset.toStdString()); !meshFolder.empty())
+        a << QStringLiteral("--asset-path") << shellQuote(QString::fromStdString(meshFolder.string()));
     return a.join(QLatin1Char(' '));
 }
 

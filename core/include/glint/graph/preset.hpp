@@ -86,4 +86,11 @@ std::filesystem::path resolveMeshPath(const Document& doc,
 std::filesystem::path confinedMeshPath(const Document& doc, const std::filesystem::path& presetPath,
                                        const AssetAccess& access);
 
+// The folder to name with --asset-path so that the command-line tools read the
+// document's mesh when it is saved as `presetPath`: the mesh's own folder when the mesh
+// exists and lies outside the preset's folder, else empty (no mesh, a mesh beside the
+// preset, or one that is not there). For the commands the Studio shows and the warning
+// `glint import-scene` gives.
+std::filesystem::path meshFolderToAllow(const Document& doc, const std::filesystem::path& presetPath);
+
 }  // namespace glint
