@@ -3,6 +3,7 @@
 // glint render, glint export's shot): the sphere, the shading, the scene that drives the
 // shift and the light, and the camera drawn. Everything model-local.
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include "glint/bake/spec.hpp"
@@ -11,14 +12,18 @@
 
 namespace glint {
 
-// A pinhole camera in the model-local frame.
+// A pinhole camera in the model-local frame, and the model transform the mesh is drawn
+// through (docs/conventions.md, "The model transform"): the mesh is drawn at model * p and
+// seen by the camera put into the world, (model * eye, model * target, model's linear part
+// * up). A non-uniform scale stretches the mesh; the highlight stays model-local.
 struct ViewCamera {
     glm::dvec3 eye{0.0, 0.0, 5.0};
     glm::dvec3 target{0.0, 0.0, 0.0};
     glm::dvec3 up{0.0, 1.0, 0.0};
     double fovYDegrees = 30.0;
-    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds
-    double farPlane = 0.0;    // 0: fitted to the mesh's bounds
+    double nearPlane = 0.0;   // 0: fitted to the mesh's bounds (placed by `model`)
+    double farPlane = 0.0;    // 0: fitted to the mesh's bounds (placed by `model`)
+    glm::dmat4 model{1.0};    // model-local -> world (the scene's model transform)
 };
 
 // What changes from frame to frame. Everything model-local.
@@ -33,7 +38,8 @@ struct FrameInputs {
 };
 
 // The inputs of an evaluated document: the camera looks from the scene's eye at its
-// target (or at O when the scene has none), with the scene's up vector.
+// target (or at O when the scene has none), with the scene's up vector; the mesh is drawn
+// through the scene's model transform (ViewCamera::model).
 FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees = 30.0);
 
 }  // namespace glint
