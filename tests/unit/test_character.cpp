@@ -322,6 +322,40 @@ TEST(Character, RigTakesTheHeadFrameAndPutsOAtTheHairsCentreInIt) {
     EXPECT_NEAR(glm::length(glm::dvec3(ms * glm::dvec4(side.defaultOrigin(), 1.0)) - box.centre()), 0.0, 1e-6);
 }
 
+// A file whose nodes rest in another pose than the one its skin was bound in (an FBX
+// from Maya or Max often rests in a pose of its own; here the neck leans 40 degrees and
+// the hair's back joint swings 90): O by default is still the hair's bind-pose centre in
+// the head's bind frame, the same point of the head as for the file that rests at bind.
+TEST(Character, DefaultOriginIsTheBindPoseHairCentreWhateverPoseTheNodesRestIn) {
+    RigOptions o;
+    o.head = std::string("Head");
+    const ShotClock clock;
+    const auto atBind = std::make_shared<const Character>(loadCharacter(kit("character_origin_bind")));
+    const CharacterRig bindRig(atBind, o, clock);
+    const glm::dvec3 want = bindRig.defaultOrigin();
+    const fs::path leaning = editedKit("character_origin_rest", [](Json& g, std::vector<std::uint8_t>&) {
+        const double lean = 40.0 * kPiD / 180.0, swing = 90.0 * kPiD / 180.0;
+        g["nodes"][1 + test::kit::kNeck]["rotation"] = {0.0, 0.0, std::sin(lean / 2), std::cos(lean / 2)};
+        g["nodes"][1 + test::kit::kHairBack]["rotation"] = {std::sin(swing / 2), 0.0, 0.0, std::cos(swing / 2)};
+    });
+    const auto c = std::make_shared<const Character>(loadCharacter(leaning));
+    const CharacterRig rig(c, o, clock);
+    EXPECT_NEAR(glm::length(rig.defaultOrigin() - want), 0.0, 1e-9);
+    // The rest pose's hair box, in the head's rest frame, is elsewhere: the edit matters.
+    const std::size_t hair = rig.hair().at(0);
+    const glm::dvec3 restCentre = boundingBox(restMesh(*c), hair).centre();
+    const std::size_t head = c->findNode("Head").value();
+    const glm::dvec3 restInHead = glm::dvec3(glm::inverse(restPose(*c).world[head]) * glm::dvec4(restCentre, 1.0));
+    EXPECT_GT(glm::length(restInHead - want), 2e-3);
+    // And it rides the head: at the rest pose, O in the world is inside the resting hair.
+    const Aabb restHair = boundingBox(restMesh(*c), hair);
+    const glm::dvec3 oWorld = glm::dvec3(restPose(*c).world[head] * glm::dvec4(rig.defaultOrigin(), 1.0));
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_GT(oWorld[k], restHair.min[k]) << k;
+        EXPECT_LT(oWorld[k], restHair.max[k]) << k;
+    }
+}
+
 TEST(Character, EvaluationTakesCameraAndLightIntoTheHeadFrame) {
     const fs::path file = kit("character_eval");
     const auto c = std::make_shared<const Character>(loadCharacter(file));

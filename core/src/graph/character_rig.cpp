@@ -234,15 +234,18 @@ CharacterRig::CharacterRig(std::shared_ptr<const Character> character, const Rig
         hairChoice_ = "every sub-mesh";
     }
 
-    // ---- O: the hair's box at the rest pose (the bind pose of files exported at rest), in
-    // the world, then in the head's frame at that pose ----
-    const MeshData rest = restMesh(c);
+    // ---- O: with a head, the hair's box at the bind pose (the vertices as stored: the
+    // pose the skin was bound in, whatever pose the file's nodes rest in) in the world,
+    // then in the head's frame at that pose (its bind matrix, bindWorld), so that O rides
+    // the head. Without one, the box of the mesh as loadMesh gives it (the rest pose) ----
+    const MeshData rest = head_ ? MeshData{} : restMesh(c);
+    const MeshData& posed = head_ ? c.mesh : rest;
     Aabb box;
     if (hair_.empty()) {
-        box = boundingBox(rest);
+        box = boundingBox(posed);
     } else {
         for (const std::size_t s : hair_) {
-            const Aabb b = boundingBox(rest, s);
+            const Aabb b = boundingBox(posed, s);
             if (!b.empty()) {
                 box.extend(b.min);
                 box.extend(b.max);
@@ -252,8 +255,8 @@ CharacterRig::CharacterRig(std::shared_ptr<const Character> character, const Rig
     const glm::dvec3 centre = box.empty() ? glm::dvec3(0.0) : box.centre();
     hairRadius_ = box.empty() ? 0.0 : 0.5 * glm::length(box.size());
     if (head_) {
-        const glm::dmat4 headRest = restPose(c).world[*head_];
-        const glm::dvec3 inHead = glm::dvec3(glm::inverse(headRest) * glm::dvec4(centre, 1.0));
+        const glm::dmat4 headBind = bindWorld(c, *head_);
+        const glm::dvec3 inHead = glm::dvec3(glm::inverse(headBind) * glm::dvec4(centre, 1.0));
         origin_ = glm::transpose(frontMatrix()) * inHead;
     } else {
         origin_ = centre;

@@ -92,10 +92,11 @@ public:
     const std::string& hairChoice() const { return hairChoice_; }
     bool isHair(std::size_t subMesh) const;
 
-    // O by default, in the model frame: the centre of the hair's bounds at the rest pose
-    // (the bind pose of a file exported at rest; every sub-mesh's when the hair is
-    // everything), taken into the head's frame at that pose (then by F^-1) so that it rides
-    // the head; that world centre without a head.
+    // O by default, in the model frame: the centre of the hair's bounds at the bind pose
+    // (the vertices as stored, whatever pose the file's nodes rest in; every sub-mesh's
+    // when the hair is everything), taken into the head's frame at that pose (bindWorld,
+    // then by F^-1) so that it rides the head; without a head, the centre of those bounds
+    // at the rest pose (the mesh loadMesh gives), in the world.
     glm::dvec3 defaultOrigin() const { return origin_; }
     // Half the diagonal of that box: the size of a guide sphere drawn around the hair.
     double hairRadius() const { return hairRadius_; }
