@@ -131,6 +131,10 @@ std::string errorMessage(const std::vector<Diagnostic>& diagnostics) {
         (void)::dup2(null, STDERR_FILENO);
         (void)::dup2(null, STDOUT_FILENO);
     }
+    // A crash ends this process with its signal, for the parent to report: not through a
+    // handler the host installed (a fuzzer's or a sanitizer's would write a crash report
+    // of its own for what is the file's error).
+    for (const int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) (void)::signal(s, SIG_DFL);
     rlimit cpu{};
     cpu.rlim_cur = static_cast<rlim_t>(limits.cpuSeconds);
     cpu.rlim_max = cpu.rlim_cur + 5;
