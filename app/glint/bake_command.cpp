@@ -41,21 +41,6 @@ namespace fs = std::filesystem;
 namespace glint::cli {
 namespace {
 
-// The guide_sphere centre default: the bounding-box centre of the preset's mesh, loaded
-// only when some guide_sphere leaves its centre unset.
-EvalContext contextFor(const Document& doc, const fs::path& presetPath, const AssetAccess& assets) {
-    EvalContext ctx;
-    ctx.file = presetPath.string();
-    bool needsMesh = false;
-    for (const Node& n : doc.nodes())
-        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
-    if (needsMesh && doc.mesh) {
-        // Only the bounding box is needed: from the bounds cache when these bytes were loaded before.
-        ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
-    }
-    return ctx;
-}
-
 // [SECTION] sequences
 
 }  // namespace
@@ -152,7 +137,7 @@ BakeSetup prepareBake(const BakeArgs& a) {
 
     const fs::path presetPath = a.preset;
     Document doc = loadPreset(presetPath);
-    EvalContext ctx = contextFor(doc, presetPath, job.assets);
+    EvalContext ctx = presetContext(doc, presetPath, job.assets);
     PreparedBakeJob prepared = prepareBakeJob(doc, ctx, job);
     return {std::move(doc), std::move(ctx), std::move(prepared)};
 }
@@ -232,13 +217,7 @@ int runImportScene(const ImportSceneArgs& a) {
     printWarnings(imported.warnings);
     applyImportedScene(doc, imported);
     prepareOutputFolder(a.out, "--out");
-    // The mesh path is relative to the preset's folder: keep it pointing at the same file.
-    if (doc.mesh && fs::path(*doc.mesh).is_relative()) {
-        const fs::path mesh = fs::absolute(resolveMeshPath(doc, a.preset));
-        std::error_code ec;
-        const fs::path rel = fs::relative(mesh, fs::absolute(fs::path(a.out)).parent_path(), ec);
-        doc.mesh = (ec || rel.empty() ? mesh : rel).string();
-    }
+    keepMeshPath(doc, a.preset, a.out);
     savePreset(doc, a.out);
     std::cout << a.out << ": camera '" << imported.cameraName << "'"
               << (imported.lightName.empty() ? "" : ", light '" + imported.lightName + "'")

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "glint/graph/preset.hpp"
 #include "glint/io/image.hpp"
 
 namespace fs = std::filesystem;
@@ -30,6 +31,24 @@ MeshBoundsCache meshBoundsCache() {
         c.folder = std::filesystem::path(*home) / ".cache" / "glint";
     }
     return c;
+}
+
+EvalContext presetContext(const Document& doc, const fs::path& presetPath, const AssetAccess& assets) {
+    EvalContext ctx;
+    ctx.file = presetPath.string();
+    bool needsMesh = false;
+    for (const Node& n : doc.nodes())
+        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
+    if (needsMesh && doc.mesh) ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+    return ctx;
+}
+
+void keepMeshPath(Document& doc, const fs::path& from, const fs::path& to) {
+    if (!doc.mesh || !fs::path(*doc.mesh).is_relative()) return;
+    const fs::path mesh = fs::absolute(resolveMeshPath(doc, from));
+    std::error_code ec;
+    const fs::path rel = fs::relative(mesh, fs::absolute(to).parent_path(), ec);
+    doc.mesh = (ec || rel.empty() ? mesh : rel).string();
 }
 
 InputError usage(const std::string& option, const std::string& message) {

@@ -12,6 +12,7 @@
 #include <signal.h>
 
 #include "glint/error.hpp"
+#include "glint/graph/evaluate.hpp"
 #include "glint/io/mesh.hpp"
 
 namespace CLI {
@@ -43,6 +44,16 @@ void addShotOptions(CLI::App* command, const std::string& group, const ShotOptio
 // $GLINT_CACHE_DIR (set but empty: no cache), else $XDG_CACHE_HOME/glint, else
 // $HOME/.cache/glint; keyed by this build's version.
 MeshBoundsCache meshBoundsCache();
+
+// The evaluation context of a preset read from `presetPath`: the file named in messages
+// and, when some guide_sphere leaves its centre unset, the default centre O from the
+// bounding box of the preset's mesh (from the bounds cache when these bytes were read
+// before); the mesh is not read otherwise.
+EvalContext presetContext(const Document& doc, const std::filesystem::path& presetPath, const AssetAccess& assets);
+
+// A preset read from `from` and written to `to`: its mesh path, relative to the preset's
+// folder, rewritten to name the same file from `to`'s folder.
+void keepMeshPath(Document& doc, const std::filesystem::path& from, const std::filesystem::path& to);
 
 // Set by SIGINT / SIGTERM while a StopSignals is alive; work stops before its next image.
 extern std::atomic<bool> gStopRequested;

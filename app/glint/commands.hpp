@@ -113,6 +113,18 @@ struct FarmArgs {
     bool deleteBad = false;   // verify: remove present but bad files so a resubmit rebakes them
 };
 
+// glint fit (docs/cli.md).
+struct FitArgs {
+    std::string preset;
+    std::string layer;
+    std::string write;                 // the preset with the fitted weights
+    bool pointWeights = false;
+    std::vector<std::string> hold;     // weights kept: alpha_view, ...
+    std::optional<double> frame;
+    bool json = false;
+    std::vector<std::string> assetPaths;
+};
+
 struct ValidateArgs {
     std::vector<std::string> presets;
 };
@@ -143,6 +155,7 @@ void addRenderCommand(CLI::App& app, RenderArgs& args);
 void addImportSceneCommand(CLI::App& app, ImportSceneArgs& args);
 void addNodesCommand(CLI::App& app, NodesArgs& args);
 void addExportCommand(CLI::App& app, ExportArgs& args);
+void addFitCommand(CLI::App& app, FitArgs& args);
 
 int runBake(const BakeArgs& args);
 int runFarm(const FarmArgs& args);
@@ -151,5 +164,6 @@ int runRender(const RenderArgs& args);
 int runImportScene(const ImportSceneArgs& args);
 int runNodes(const NodesArgs& args);
 int runExport(const ExportArgs& args);
+int runFit(const FitArgs& args);
 
 }  // namespace glint::cli

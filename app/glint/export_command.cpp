@@ -57,13 +57,7 @@ int runExport(const ExportArgs& a) {
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
     if (doc.mesh) options.mesh = resolveMeshPath(doc, presetPath);
-    EvalContext base;
-    base.file = presetPath.string();
-    bool needsMesh = false;
-    for (const Node& n : doc.nodes())
-        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
-    if (needsMesh && doc.mesh)
-        base.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+    const EvalContext base = presetContext(doc, presetPath, assets);
 
     const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
     try {

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     glint::cli::RenderArgs render;
     glint::cli::FarmArgs farm;
     glint::cli::ExportArgs exportArgs;
+    glint::cli::FitArgs fit;
     glint::cli::addBakeCommand(app, bake);
     glint::cli::addValidateCommand(app, validate);
     glint::cli::addNodesCommand(app, nodes);
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
     glint::cli::addRenderCommand(app, render);
     glint::cli::addFarmCommand(app, farm);
     glint::cli::addExportCommand(app, exportArgs);
+    glint::cli::addFitCommand(app, fit);
 
     try {
         app.parse(argc, argv);
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("render")) return glint::cli::runRender(render);
         if (app.got_subcommand("farm")) return glint::cli::runFarm(farm);
         if (app.got_subcommand("export")) return glint::cli::runExport(exportArgs);
+        if (app.got_subcommand("fit")) return glint::cli::runFit(fit);
     } catch (const glint::InputError& e) {
         for (const auto& d : e.diagnostics()) std::cerr << "glint: " << d.format() << "\n";
         return glint::cli::kExitUsage;

@@ -20,6 +20,8 @@
 #include "glint/bake/pattern.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
+#include "glint/graph/preset.hpp"
+#include "pose_test_support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -524,4 +526,49 @@ TEST(Cli, TheDefaultCentreComesFromTheBoundsCacheTheSecondTime) {
     int stored = 0;
     for (const auto& e : fs::recursive_directory_iterator(dir / "cache")) stored += e.is_regular_file();
     EXPECT_EQ(stored, 1);
+}
+
+// glint fit: the Studio's fit from the saved preset's poses (docs/cli.md, "glint fit").
+TEST(CliFit, FitsThePresetsPosesAndWritesTheWeights) {
+    const fs::path dir = test::scratchDir("cli_fit");
+    Document d = test::ringDocument(true);
+    test::setPoses(d, test::fourViews(), {0.7, 0.3, 0.6, 0.2});
+    savePreset(d, dir / "posed.json");
+    const CliRun text = runGlint("fit " + (dir / "posed.json").string() + " --layer a");
+    ASSERT_EQ(text.code, 0) << text.output;
+    EXPECT_NE(text.output.find("a: 4 poses"), std::string::npos) << text.output;
+    EXPECT_TRUE(std::regex_search(text.output, std::regex(R"(alpha_view +1\.0000 +0\.7000)"))) << text.output;
+    EXPECT_TRUE(std::regex_search(text.output, std::regex(R"(beta_light +0\.0000 +0\.2000)"))) << text.output;
+    EXPECT_TRUE(std::regex_search(text.output, std::regex(R"(rms +[0-9.]+ +0\.0000)"))) << text.output;
+
+    const CliRun json = runGlint("fit " + (dir / "posed.json").string() + " --layer a --json --write " + (dir / "fitted.json").string());
+    ASSERT_EQ(json.code, 0) << json.output;
+    const auto j = nlohmann::json::parse(json.output);
+    EXPECT_NEAR(j.at("weights").at("alpha_view").get<double>(), 0.7, 1e-4);
+    EXPECT_NEAR(j.at("weights").at("beta_view").get<double>(), 0.6, 1e-4);
+    EXPECT_LT(j.at("rms").get<double>(), 1e-6);
+    EXPECT_EQ(j.at("residuals").size(), 4u);
+    const Document fitted = loadPreset(dir / "fitted.json");
+    EXPECT_NEAR(std::get<double>(*fitted.param("a", "alpha_light")), 0.3, 1e-4);
+    EXPECT_EQ(fitted.findNode("a")->poses, d.findNode("a")->poses);   // the poses stay in the preset
+
+    // --hold keeps a weight; bad usage and a degenerate set say why, with exit 2.
+    const CliRun held = runGlint("fit " + (dir / "posed.json").string() + " --layer a --hold alpha_light --json");
+    ASSERT_EQ(held.code, 0) << held.output;
+    EXPECT_EQ(nlohmann::json::parse(held.output).at("weights").at("alpha_light").get<double>(), 0.0);
+    EXPECT_EQ(runGlint("fit " + (dir / "posed.json").string() + " --layer a --hold gamma").code, 2);
+    const CliRun missing = runGlint("fit " + (dir / "posed.json").string() + " --layer ring");
+    EXPECT_EQ(missing.code, 2);
+    EXPECT_NE(missing.output.find("no node 'ring'"), std::string::npos) << missing.output;
+    Document one = test::ringDocument(false);
+    std::vector<test::View> views = test::fourViews();
+    views.resize(1);
+    test::setPoses(one, views, {0.5, 0.5, 0.5, 0.5});
+    savePreset(one, dir / "one.json");
+    const CliRun refused = runGlint("fit " + (dir / "one.json").string() + " --layer a --write " + (dir / "not.json").string());
+    EXPECT_EQ(refused.code, 2);
+    EXPECT_NE(refused.output.find((dir / "one.json").string() + ": a.poses: 'a' has 1 pose: Fit needs at least 2"),
+              std::string::npos)
+        << refused.output;
+    EXPECT_FALSE(fs::exists(dir / "not.json"));
 }

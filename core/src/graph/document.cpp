@@ -108,7 +108,7 @@ std::optional<std::string> Document::checkAddNode(std::string_view id, std::stri
 
 const Node& Document::addNode(std::string id, std::string type, std::optional<glm::dvec2> position) {
     if (auto why = checkAddNode(id, type)) refuse(id, *why);
-    nodes_.push_back(Node{std::move(id), std::move(type), {}, position, {}});
+    nodes_.push_back(Node{std::move(id), std::move(type), {}, position, {}, {}, {}});
     return nodes_.back();
 }
 
@@ -124,6 +124,22 @@ bool Document::removeNode(std::string_view id) {
 void Document::setPosition(std::string_view id, std::optional<glm::dvec2> position) {
     nodeRef(id).position = position;
 }
+
+// --- poses -----------------------------------------------------------------------------
+
+void Document::setPoses(std::string_view nodeId, std::vector<Pose> poses) {
+    Node& node = nodeRef(nodeId);
+    if (node.type != node_types::kHighlight)
+        refuse(std::string(nodeId), "poses belong to highlight nodes; " + ticked(nodeId) + " is a " + node.type + " node");
+    if (poses.size() > limits::kMaxPosesPerLayer)
+        refuse(std::string(nodeId) + ".poses", "too many poses: " + std::to_string(poses.size()) + " (at most " +
+                                                   std::to_string(limits::kMaxPosesPerLayer) + ")");
+    for (std::size_t i = 0; i < poses.size(); ++i)
+        if (auto why = checkPose(poses[i])) refuse(std::string(nodeId) + ".poses[" + std::to_string(i) + "]", *why);
+    node.poses = std::move(poses);
+}
+
+void Document::setForeignPoses(std::string_view nodeId, std::string json) { nodeRef(nodeId).foreignPoses = std::move(json); }
 
 // --- parameters ------------------------------------------------------------------------
 

@@ -41,7 +41,8 @@ DocumentChange DocumentChange::contextOnly() {
 }
 
 bool DocumentChange::onlyMoved() const {
-    if (structure || scene || timing || metadata || context || !params.empty() || !curves.empty()) return false;
+    if (structure || scene || timing || metadata || context || !params.empty() || !curves.empty() || !poses.empty())
+        return false;
     return !moved.empty() && std::all_of(nodes.begin(), nodes.end(), [&](const std::string& n) { return moved.count(n) != 0; });
 }
 
@@ -70,6 +71,7 @@ DocumentChange diffDocuments(const Document& before, const Document& after) {
         if (n == *m) continue;
         c.nodes.insert(n.id);
         if (n.position != m->position) c.moved.insert(n.id);
+        if (n.poses != m->poses || n.foreignPoses != m->foreignPoses) c.poses.insert(n.id);
         diffKeys(n.params, m->params, n.id, c.params);
         diffKeys(n.animation, m->animation, n.id, c.curves);
     }

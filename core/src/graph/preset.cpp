@@ -9,6 +9,7 @@
 #include "glint/graph/preset.hpp"
 
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/pose.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +31,9 @@ using Json = nlohmann::ordered_json;
 // Every field of the newest version; kNewIn2 lists those a version 1 file may not have.
 constexpr std::string_view kTopLevelFields[] = {"$schema", "format", "version", "name",   "mesh",        "fps",
                                                 "frame_range", "scene", "frame", "output", "nodes"};
-constexpr std::string_view kNodeFields[] = {"id", "type", "params", "animation", "inputs", "position"};
+constexpr std::string_view kNodeFields[] = {"id", "type", "params", "animation", "inputs", "position", "poses"};
+constexpr std::string_view kPosesFields[] = {"version", "list"};
+constexpr std::string_view kPoseFields[] = {"frame", "eye", "light", "anchor", "target", "weight", "surface"};
 constexpr std::string_view kSceneFields[] = {"camera", "light", "model", "animation"};
 constexpr std::string_view kCameraFields[] = {"eye", "target", "up", "orbit"};
 constexpr std::string_view kOrbitFields[] = {"azimuth", "elevation", "distance"};
@@ -944,7 +947,83 @@ struct Reader {
             for (const auto& d : e.diagnostics()) error(key(path, "params"), d.message);
         }
         if (has(j, "animation")) animation(j["animation"], key(path, "animation"), doc, *id);
+        if (const Json* f = field(j, "poses")) poses(*f, key(path, "poses"), doc, *id);
         if (const Json* f = field(j, "inputs")) pending.push_back({*id, key(path, "inputs"), f});
+    }
+
+    // A highlight's "poses": {"version": 1, "list": [...]} (glint/graph/pose.hpp). A later
+    // version than this Glint's is kept as read, unread, and written back (docs/presets.md).
+    void poses(const Json& j, const std::string& path, Document& doc, const std::string& id) {
+        if (!j.is_object()) return expected(path, R"(an object {"version": 1, "list": [...]})", j);
+        const Json* v = field(j, "version");
+        if (!v) return error(path, "missing field 'version' (the poses' format, " + std::to_string(kPoseFormatVersion) + ")");
+        const auto poseVersion = integer(*v, key(path, "version"));
+        if (!poseVersion) return;
+        if (*poseVersion < 1) return error(key(path, "version"), "unsupported poses version " + std::to_string(*poseVersion));
+        if (doc.findNode(id)->type != node_types::kHighlight)
+            return error(path, "poses belong to highlight nodes, not to a " + doc.findNode(id)->type + " node");
+        if (*poseVersion > kPoseFormatVersion) {
+            doc.setForeignPoses(id, j.dump());
+            return;
+        }
+        checkFields(j, path, kPosesFields);
+        const Json* list = field(j, "list");
+        if (!list) return error(path, "missing field 'list' (the poses)");
+        if (!list->is_array()) return expected(key(path, "list"), "a list of poses", *list);
+        if (list->size() > limits::kMaxPosesPerLayer)
+            return error(key(path, "list"), "too many poses: " + std::to_string(list->size()) + " (at most " +
+                                                 std::to_string(limits::kMaxPosesPerLayer) + ")");
+        std::vector<Pose> out;
+        bool ok = true;
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            const std::string at = index(key(path, "list"), i);
+            if (auto p = pose((*list)[i], at)) out.push_back(*p);
+            else ok = false;
+        }
+        if (!ok) return;
+        try {
+            doc.setPoses(id, std::move(out));
+        } catch (const InputError& e) {   // not expected: every pose was checked above
+            for (const auto& d : e.diagnostics()) error(path, d.message);
+        }
+    }
+
+    std::optional<Pose> pose(const Json& j, const std::string& path) {
+        if (!j.is_object()) {
+            expected(path, "a pose object", j);
+            return std::nullopt;
+        }
+        const std::size_t before = diags.size() + unlisted;
+        checkFields(j, path, kPoseFields);
+        Pose p;
+        const auto required = [&](const char* name) -> const Json* {
+            const Json* f = field(j, name);
+            if (!f) error(path, std::string("missing field '") + name + "'");
+            return f;
+        };
+        if (const Json* f = required("frame")) {
+            if (auto x = number(*f, key(path, "frame"))) p.frame = *x;
+        }
+        if (const Json* f = required("eye")) {
+            if (auto x = vec3(*f, key(path, "eye"))) p.eye = *x;
+        }
+        if (const Json* f = required("light")) light(*f, key(path, "light"), p.light);
+        if (const Json* f = required("anchor")) {
+            if (auto a = numbers<2>(*f, key(path, "anchor"), "[u, v]")) p.anchor = {(*a)[0], (*a)[1]};
+        }
+        if (const Json* f = required("target")) {
+            if (auto a = numbers<2>(*f, key(path, "target"), "[u, v]")) p.target = {(*a)[0], (*a)[1]};
+        }
+        if (const Json* f = field(j, "weight")) {
+            if (auto x = number(*f, key(path, "weight"))) p.weight = *x;
+        }
+        if (const Json* f = field(j, "surface")) p.surface = vec3(*f, key(path, "surface"));
+        if (diags.size() + unlisted != before) return std::nullopt;
+        if (auto why = checkPose(p)) {
+            error(path, *why);
+            return std::nullopt;
+        }
+        return p;
     }
 
     void inputs(const PendingInputs& p, Document& doc, const std::set<std::string>& broken) {
@@ -1182,6 +1261,7 @@ std::string readFile(const std::filesystem::path& path, const std::string& label
 
 std::span<const std::string_view> presetTopLevelFields() { return kTopLevelFields; }
 std::span<const std::string_view> presetNodeFields() { return kNodeFields; }
+std::span<const std::string_view> presetPoseFields() { return kPoseFields; }
 
 Document presetFromJson(std::string_view text, const std::string& fileLabel, const NodeTypeRegistry& registry) {
     Reader r{fileLabel, registry, {}};

@@ -106,6 +106,23 @@ Json nodeAnimationJson(const Document& doc, const Node& n) {
     return animationJson(curves, order);
 }
 
+Json posesJson(const std::vector<Pose>& poses) {
+    Json list = Json::array();
+    for (const Pose& p : poses) {
+        Json j = Json::object();
+        j["frame"] = p.frame;
+        j["eye"] = vec(p.eye);
+        if (p.light.kind == Light::Kind::Point) j["light"] = Json{{"type", "point"}, {"position", vec(p.light.position)}};
+        else j["light"] = Json{{"type", "directional"}, {"direction", vec(p.light.direction)}};
+        j["anchor"] = Json::array({p.anchor.x, p.anchor.y});
+        j["target"] = Json::array({p.target.x, p.target.y});
+        if (p.weight != 1.0) j["weight"] = p.weight;
+        if (p.surface) j["surface"] = vec(*p.surface);
+        list.push_back(std::move(j));
+    }
+    return Json{{"version", kPoseFormatVersion}, {"list", std::move(list)}};
+}
+
 Json documentJson(const Document& doc) {
     const int version = presetVersionFor(doc);
     Json root = Json::object();
@@ -158,6 +175,8 @@ Json documentJson(const Document& doc) {
         }
         if (!params.empty()) node["params"] = std::move(params);
         if (!n.animation.empty()) node["animation"] = nodeAnimationJson(doc, n);
+        if (!n.poses.empty()) node["poses"] = posesJson(n.poses);
+        else if (!n.foreignPoses.empty()) node["poses"] = Json::parse(n.foreignPoses);   // a later format, as read
         Json inputs = Json::object();
         if (type) {
             for (const auto& in : type->inputs) {

@@ -30,6 +30,7 @@
 #include "glint/anim/curve.hpp"
 #include "glint/error.hpp"
 #include "glint/graph/node_type.hpp"
+#include "glint/graph/pose.hpp"
 #include "glint/math/angles.hpp"
 
 namespace glint {
@@ -43,6 +44,11 @@ struct Node {
     std::optional<glm::dvec2> position;   // editor canvas position; absent = auto layout
     // Curves of the animated channels, by channel name (see Document::channels).
     std::map<std::string, Curve, std::less<>> animation;
+    // A highlight's poses (glint/graph/pose.hpp), in the order they were made.
+    std::vector<Pose> poses;
+    // A "poses" object of a later pose format than kPoseFormatVersion, as read (JSON
+    // text): kept and written back while `poses` is empty; empty when there is none.
+    std::string foreignPoses;
 
     bool operator==(const Node&) const = default;
 };
@@ -147,6 +153,14 @@ public:
     // Returns false if there is no such node.
     bool removeNode(std::string_view id);
     void setPosition(std::string_view id, std::optional<glm::dvec2> position);
+
+    // --- poses (glint/graph/pose.hpp) ---------------------------------------------------
+    // Replaces a highlight node's poses. Refuses another node type, more than
+    // limits::kMaxPosesPerLayer and a pose checkPose refuses (where = "id.poses[i]").
+    void setPoses(std::string_view nodeId, std::vector<Pose> poses);
+    // Keeps a "poses" object of a later format (JSON text) to be written back (Node::foreignPoses);
+    // "" drops it.
+    void setForeignPoses(std::string_view nodeId, std::string json);
 
     // --- parameters --------------------------------------------------------------------
     // The node's value, else the spec default; nothing for an unset optional parameter.

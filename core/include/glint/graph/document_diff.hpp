@@ -26,6 +26,7 @@ struct DocumentChange {
     std::set<std::string> nodes;
     std::set<std::pair<std::string, std::string>> params;   // (node, parameter) set, reset or changed
     std::set<std::string> moved;                            // nodes whose editor position changed
+    std::set<std::string> poses;                            // nodes whose poses changed (no pixel changes)
     // (owner, channel) whose curve was added, removed or changed; the scene's owner is
     // kSceneOwner ("").
     std::set<std::pair<std::string, std::string>> curves;

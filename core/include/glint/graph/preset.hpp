@@ -39,6 +39,7 @@ int presetVersionFor(const Document& doc);
 // Field names the loader accepts (the schema test holds docs/preset.schema.json to them).
 std::span<const std::string_view> presetTopLevelFields();
 std::span<const std::string_view> presetNodeFields();
+std::span<const std::string_view> presetPoseFields();   // one pose of a node's "poses" list
 
 // Reads and validates a preset file; diagnostics name the path as given. Throws
 // InputError with every problem found. The mesh is not read.
