@@ -39,7 +39,10 @@ EvalContext presetContext(const Document& doc, const fs::path& presetPath, const
     bool needsMesh = false;
     for (const Node& n : doc.nodes())
         if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
-    if (needsMesh && doc.mesh) ctx.defaultOrigin = meshBounds(resolveMeshPath(doc, presetPath), assets, meshBoundsCache()).centre();
+    // Only the bounding box is needed: from the bounds cache when these bytes were read before;
+    // the mesh only where the preset may name it (confinedMeshPath, docs/security.md).
+    if (needsMesh && doc.mesh)
+        ctx.defaultOrigin = meshBounds(confinedMeshPath(doc, presetPath, assets), assets, meshBoundsCache()).centre();
     return ctx;
 }
 

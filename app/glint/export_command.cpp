@@ -56,7 +56,7 @@ int runExport(const ExportArgs& a) {
     const Document doc = loadPreset(presetPath);
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
-    if (doc.mesh) options.mesh = resolveMeshPath(doc, presetPath);
+    if (doc.mesh) options.mesh = confinedMeshPath(doc, presetPath, assets);   // docs/security.md
     const EvalContext base = presetContext(doc, presetPath, assets);
 
     const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
