@@ -56,8 +56,12 @@ int runExport(const ExportArgs& a) {
     const Document doc = loadPreset(presetPath);
     options.presetName = doc.name.empty() ? presetPath.stem().string() : doc.name;
     if (frames.empty()) frames = {doc.frame};
-    if (doc.mesh) options.mesh = confinedMeshPath(doc, presetPath, assets);   // docs/security.md
+    // The preset's mesh (the example scenes copy it) is confined like an asset's
+    // references (docs/security.md); one that is not there is only missing from them.
+    std::error_code ec;
     const EvalContext base = presetContext(doc, presetPath, assets);
+    if (doc.mesh && (base.defaultOrigin || fs::exists(resolveMeshPath(doc, presetPath), ec)))
+        options.mesh = confinedMeshPath(doc, presetPath, assets);
 
     const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
     try {
