@@ -17,4 +17,5 @@ target_include_directories(glint_ui PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                     PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(glint_ui PUBLIC Glint::core Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGL
                                       Qt6::OpenGLWidgets)
+target_compile_definitions(glint_ui PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
 glint_set_warnings(glint_ui)

@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include <QApplication>
+#include <QByteArray>
+#include <QCoreApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
@@ -40,7 +42,41 @@ QString docDir() {
 
 }  // namespace
 
+// The command line, the same for --help without a display and for the Studio itself.
+struct CommandLine {
+    QCommandLineParser parser;
+    QCommandLineOption shot{QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG and exit"), QStringLiteral("OUT.png")};
+    QCommandLineOption size{QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1480x900)"),
+                            QStringLiteral("WxH")};
+    CommandLine() {
+        parser.setApplicationDescription(QStringLiteral("Glint Studio: draw stylized hair highlights and bake them."));
+        parser.addHelpOption();
+        parser.addVersionOption();
+        parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A preset (.json) or a mesh to open"),
+                                     QStringLiteral("[FILE]"));
+        parser.addOption(shot);
+        parser.addOption(size);
+    }
+};
+
+void nameApplication() {
+    QCoreApplication::setApplicationName(QStringLiteral("Glint Studio"));
+    QCoreApplication::setOrganizationName(QStringLiteral("Glint"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(GLINT_VERSION));
+}
+
 int main(int argc, char** argv) {
+    // --help and --version need no display: answered before the GUI starts.
+    for (int i = 1; i < argc; ++i) {
+        const QByteArray a(argv[i]);
+        if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all" || a == "-v" || a == "--version") {
+            QCoreApplication core(argc, argv);
+            nameApplication();
+            CommandLine cli;
+            cli.parser.process(core);   // prints and exits
+            return 0;
+        }
+    }
     // The renderer needs OpenGL 4.1 core; every context of the app shares this format.
     QSurfaceFormat format;
     format.setVersion(4, 1);
@@ -51,23 +87,14 @@ int main(int argc, char** argv) {
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
 
     QApplication app(argc, argv);
-    QApplication::setApplicationName(QStringLiteral("Glint Studio"));
-    QApplication::setOrganizationName(QStringLiteral("Glint"));
-    QApplication::setApplicationVersion(QStringLiteral(GLINT_VERSION));
+    nameApplication();
     QApplication::setDesktopFileName(QStringLiteral("glint-studio"));
     glint::ui::applyStudioStyle(app);
 
-    QCommandLineParser cli;
-    cli.setApplicationDescription(QStringLiteral("Glint Studio: draw stylized hair highlights and bake them."));
-    cli.addHelpOption();
-    cli.addVersionOption();
-    cli.addPositionalArgument(QStringLiteral("file"), QStringLiteral("A preset (.json) or a mesh to open"), QStringLiteral("[FILE]"));
-    const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the window as PNG and exit"),
-                                  QStringLiteral("OUT.png"));
-    const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size for --screenshot (default 1480x900)"),
-                                  QStringLiteral("WxH"));
-    cli.addOption(shot);
-    cli.addOption(size);
+    CommandLine commandLine;
+    QCommandLineParser& cli = commandLine.parser;
+    const QCommandLineOption& shot = commandLine.shot;
+    const QCommandLineOption& size = commandLine.size;
     cli.process(app);
 
     const bool screenshot = cli.isSet(shot);

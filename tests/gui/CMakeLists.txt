@@ -3,7 +3,8 @@
 # together, hence the shared RESOURCE_LOCK.
 find_program(GLINT_XVFB_RUN xvfb-run)
 set(GLINT_GUI_TEST_SOURCES)
-foreach(_area IN ITEMS uv_canvas inspector files export preview usability custom_node_type walkthrough_operations)
+foreach(_area IN ITEMS uv_canvas inspector files export preview usability custom_node_type walkthrough_operations
+                       walkthrough_defects poses)
   list(APPEND GLINT_GUI_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_${_area}.cpp")
 endforeach()
 set(GLINT_GUI_ENV
@@ -13,15 +14,16 @@ set(GLINT_GUI_ENV
 
 function(glint_gui_program target source)
   add_executable(${target} ${source} gui_test_support.hpp)
-  target_link_libraries(${target} PRIVATE Glint::ui Qt6::Test Qt6::Widgets)
+  target_link_libraries(${target} PRIVATE Glint::ui Qt6::Test Qt6::Widgets nlohmann_json::nlohmann_json)
   target_compile_definitions(${target} PRIVATE
     GLINT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
     GLINT_DOC_DIR="${PROJECT_SOURCE_DIR}/docs"
     GLINT_CLI_PATH="$<TARGET_FILE:glint>"
+    GLINT_STUDIO_PATH="$<TARGET_FILE:glint-studio>"
     GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
   set_target_properties(${target} PROPERTIES AUTOMOC ON)
-  add_dependencies(${target} glint glint_resources)
+  add_dependencies(${target} glint glint-studio glint_resources)
   glint_set_warnings(${target})
 endfunction()
 

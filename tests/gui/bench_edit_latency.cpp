@@ -3,7 +3,7 @@
 // preview's paintGL and the window's composition and flush), with four
 // highlight layers and 512 x 512 cube faces, for three edits in one run: a point drag in
 // the UV canvas, a slider drag in the inspector (alpha view) and a scrub of the timeline
-// over an animated channel; each against the frame with nothing changed (targets: median
+// over an animated channel, and a Pose drag of the ring on the hair in the preview; each against the frame with nothing changed (targets: median
 // <= 1.25x, p90 <= 1.5x). Run under xvfb-run (llvmpipe here).
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/tests/gui/glint_studio_latency [ITERATIONS]
@@ -179,6 +179,30 @@ int main(int argc, char** argv) {
         present();
         scrubMs.push_back(ms(Clock::now() - t0));
     }
+    // A Pose drag on the hair (issue 28): the ring grabbed in the preview and dragged, each
+    // step a pick of the surface under the cursor and the layer shown moved there.
+    session->setCurrentFrame(1.0);
+    preview->setTool(glint::ui::PreviewTool::Pose);
+    present();
+    QPoint grab(-1, -1);
+    for (int y = 0; y < preview->height() && grab.x() < 0; y += 6)
+        for (int x = 0; x < preview->width() && grab.x() < 0; x += 6)
+            if (const auto pick = preview->pickAt(QPointF(x, y)); pick && pick->layer && pick->layer->name == "ring") grab = {x, y};
+    std::vector<double> poseMs;
+    if (grab.x() >= 0) {
+        QTest::mousePress(preview, Qt::LeftButton, {}, grab);
+        present();
+        for (int i = 0; i < iterations; ++i) {
+            const QPointF at(grab.x() + (i % 8), grab.y() + (i % 5));
+            QMouseEvent move(QEvent::MouseMove, at, preview->mapToGlobal(at), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+            const auto t0 = Clock::now();
+            QApplication::sendEvent(preview, &move);
+            present();
+            poseMs.push_back(ms(Clock::now() - t0));
+        }
+        QTest::mouseRelease(preview, Qt::LeftButton, {}, grab + QPoint(3, 3));
+        present();
+    }
     std::printf("point drag: preview draft frames %s; %.2f mask rasterizations and %.2f evaluations per step (canvas and preview together)\n",
                 draftSeen ? "on" : "off", rasterizedPerStep, evaluationsPerStep);
     const Stats idle = report("frame, nothing changed", idleMs);
@@ -189,5 +213,7 @@ int main(int argc, char** argv) {
     report("drag end -> refined frame", refineMs, idle.median);
     report("slider drag -> frame", sliderMs, idle.median);
     report("scrub -> frame", scrubMs, idle.median);
+    if (poseMs.empty()) std::printf("pose drag: the ring was not found in the preview\n");
+    else report("pose drag on the hair -> frame", poseMs, idle.median);
     return 0;
 }

@@ -354,13 +354,15 @@ void TestNodeEditor::rebuildsOnlyWhenNodesOrWiresChange() {
     QCOMPARE(f.editor.nodeScenePos(QStringLiteral("sphere")), before);
     QCOMPARE(f.editor.fullRebuilds(), rebuilds);
 
-    // Structure: a new node, a wire, undo of both.
+    // Structure: a new node (a highlight comes wired to the sphere, issue 28), a wire
+    // removed, undo of both.
     const QString added = f.editor.addNode(QStringLiteral("highlight"), QPointF(0.0, 300.0));
     QVERIFY(!added.isEmpty());
     QCOMPARE(f.editor.fullRebuilds(), rebuilds + 1);
-    QVERIFY(f.editor.connectPorts({added.toStdString(), "layer", "sphere", "layers"}));
-    QCOMPARE(f.editor.fullRebuilds(), rebuilds + 2);
     QCOMPARE(wires(), wireItems + 1);
+    QVERIFY(f.editor.disconnectPorts({added.toStdString(), "layer", "sphere", "layers"}));
+    QCOMPARE(f.editor.fullRebuilds(), rebuilds + 2);
+    QCOMPARE(wires(), wireItems);
     f.session.undoStack()->undo();
     f.session.undoStack()->undo();
     QCOMPARE(f.editor.fullRebuilds(), rebuilds + 4);

@@ -2,6 +2,7 @@
 #include "glint/ui/main_window.hpp"
 
 #include <filesystem>
+#include <map>
 
 #include <signal.h>
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QElapsedTimer>
@@ -39,7 +41,13 @@
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QResizeEvent>
+#include <QTextBlock>
 #include <QTextBrowser>
+#include <QTextCursor>
+#include <QTextDocument>
+#include <QTextFragment>
+#include <QTextImageFormat>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QUndoView>
@@ -54,6 +62,7 @@
 #include "glint/ui/dialogs/engine_export_dialog.hpp"
 #include "glint/ui/dialogs/export_dialog.hpp"
 #include "glint/ui/inspector/inspector.hpp"
+#include "glint/ui/inspector/pose_panel.hpp"
 #include "glint/ui/preview/preview_widget.hpp"
 #include "glint/ui/canvas/uv_canvas.hpp"
 
@@ -101,6 +110,8 @@ class FieldShortcutGuard : public QObject {
 public:
     using QObject::QObject;
     bool eventFilter(QObject* watched, QEvent* event) override {
+        if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_Escape)
+            return cancelTyping(watched);
         if (event->type() != QEvent::ShortcutOverride) return QObject::eventFilter(watched, event);
         auto* k = static_cast<QKeyEvent*>(event);
         if (k->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
@@ -119,6 +130,84 @@ public:
         k->accept();
         return true;
     }
+
+private:
+    // Escape in a number field puts back the value it shows (the typed text is dropped,
+    // not committed when the field loses focus).
+    static bool cancelTyping(QObject* watched) {
+        auto* box = qobject_cast<QDoubleSpinBox*>(watched);
+        if (!box && watched) box = qobject_cast<QDoubleSpinBox*>(watched->parent());
+        if (box) {
+            if (auto* edit = box->findChild<QLineEdit*>()) {
+                const QString shown = box->prefix() + box->textFromValue(box->value()) + box->suffix();
+                if (edit->text() == shown) return false;   // nothing typed: Escape does what it does
+                edit->setText(shown);
+                edit->selectAll();
+                return true;
+            }
+        }
+        auto* spin = qobject_cast<QSpinBox*>(watched);
+        if (!spin && watched) spin = qobject_cast<QSpinBox*>(watched->parent());
+        if (spin) {
+            if (auto* edit = spin->findChild<QLineEdit*>()) {
+                const QString shown = spin->prefix() + QString::number(spin->value()) + spin->suffix();
+                if (edit->text() == shown) return false;
+                edit->setText(shown);
+                edit->selectAll();
+                return true;
+            }
+        }
+        return false;
+    }
+};
+
+// The user guide's browser: images no wider than the page (the guide's screenshots are
+// wider than the window), kept in proportion; fitted again when the window resizes.
+class GuideBrowser : public QTextBrowser {
+public:
+    using QTextBrowser::QTextBrowser;
+    void fitImages() {
+        QTextDocument* doc = document();
+        const qreal maxWidth = std::max<qreal>(80.0, viewport()->width() - 2.0 * doc->documentMargin() - 8.0);
+        std::vector<std::pair<std::pair<int, int>, QTextImageFormat>> changes;
+        for (QTextBlock block = doc->begin(); block.isValid(); block = block.next())
+            for (auto it = block.begin(); !it.atEnd(); ++it) {
+                const QTextFragment f = it.fragment();
+                if (!f.charFormat().isImageFormat()) continue;
+                QTextImageFormat img = f.charFormat().toImageFormat();
+                const QSize natural = naturalSize(QUrl(img.name()));
+                if (natural.isEmpty()) continue;
+                const qreal w = std::min<qreal>(natural.width(), maxWidth);
+                if (std::abs(img.width() - w) < 0.5) continue;
+                img.setWidth(w);
+                img.setHeight(w * natural.height() / natural.width());
+                changes.push_back({{f.position(), f.length()}, img});
+            }
+        for (const auto& [range, img] : changes) {
+            QTextCursor c(doc);
+            c.setPosition(range.first);
+            c.setPosition(range.first + range.second, QTextCursor::KeepAnchor);
+            c.setCharFormat(img);
+        }
+    }
+
+protected:
+    void resizeEvent(QResizeEvent* event) override {
+        QTextBrowser::resizeEvent(event);
+        fitImages();
+    }
+
+private:
+    QSize naturalSize(const QUrl& url) {
+        const auto it = sizes_.find(url.toString());
+        if (it != sizes_.end()) return it->second;
+        const QVariant v = loadResource(QTextDocument::ImageResource, source().resolved(url));
+        QImage img;
+        if (v.canConvert<QImage>()) img = v.value<QImage>();
+        if (img.isNull() && v.canConvert<QByteArray>()) img = QImage::fromData(v.toByteArray());
+        return sizes_[url.toString()] = img.size();
+    }
+    std::map<QString, QSize> sizes_;
 };
 
 }  // namespace
@@ -187,6 +276,11 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     });
     frameTimeTimer->start();
     connect(pv, &PreviewWidget::frameRendered, this, [this](double ms) { lastFrameMs_ = ms; });
+    connect(previewPanel_, &PreviewPanel::fitRequested, this, [this] { fitCurrentLayer(); });
+    if (auto* follows = findChild<QAction*>(QStringLiteral("followsViewAction")))
+        connect(pv, &PreviewWidget::followsViewChanged, follows, [follows](bool on) { follows->setChecked(on); });
+    if (auto* pose = findChild<QAction*>(QStringLiteral("poseToolAction")))
+        connect(pv, &PreviewWidget::toolChanged, pose, [pose](PreviewTool t) { pose->setChecked(t == PreviewTool::Pose); });
     connect(pv, &PreviewWidget::contextReady, this, [this](const QString& d) { glInfo_->setText(d); });
     connect(pv, &PreviewWidget::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 5000); });
     connect(inspector_, &Inspector::statusMessage, this, [this](const QString& t) { statusBar()->showMessage(t, 8000); });
@@ -315,7 +409,12 @@ void MainWindow::buildMenus() {
     edit->addSeparator();
     QAction* del = edit->addAction(tr("&Delete Points"), this, [this] { uvCanvas()->deleteSelection(); });
     del->setShortcut(QKeySequence::Delete);
-    edit->addAction(tr("Select &All Points"), this, [this] { uvCanvas()->selectAll(); });
+    QAction* all = edit->addAction(tr("Select &All Points"), this, [this] { uvCanvas()->selectAll(); });
+    all->setShortcut(QKeySequence::SelectAll);   // a text field keeps Ctrl+A for its own text
+    edit->addSeparator();
+    QAction* fit = edit->addAction(tr("&Fit Layer to Poses"), QKeySequence(QStringLiteral("Ctrl+Shift+F")), this,
+                                   [this] { fitCurrentLayer(); });
+    fit->setObjectName(QStringLiteral("fitLayerAction"));
     edit->addSeparator();
     edit->addAction(tr("&Preferences…"), QKeySequence(QStringLiteral("Ctrl+,")), this, [this] { showPreferences(); });
 
@@ -332,18 +431,54 @@ void MainWindow::buildMenus() {
     viewMenu_->addAction(tr("Scene &Camera"), this, [this] { preview()->viewFromSceneCamera(); });
     viewMenu_->addAction(tr("&Key View into Shot"), QKeySequence(QStringLiteral("Ctrl+Alt+0")), this,
                          [this] { preview()->keyViewIntoShot(); });
+    // What the preview's tool bar holds, here too (the bar wraps; a menu is found by name).
+    viewMenu_->addSeparator();
+    QAction* follows = viewMenu_->addAction(tr("Highlight &Follows View"));
+    follows->setObjectName(QStringLiteral("followsViewAction"));
+    follows->setCheckable(true);
+    follows->setChecked(true);
+    follows->setToolTip(tr("On: the preview's camera drives du, dv. Off: the document's scene camera does, as in the bake."));
+    connect(follows, &QAction::toggled, this, [this](bool on) { preview()->setFollowsView(on); });
+    QAction* pose = viewMenu_->addAction(tr("&Pose Tool"));
+    pose->setObjectName(QStringLiteral("poseToolAction"));
+    pose->setCheckable(true);
+    pose->setToolTip(tr("Drag a highlight on the hair to pose it (P in the preview)"));
+    connect(pose, &QAction::toggled, this, [this](bool on) { preview()->setTool(on ? PreviewTool::Pose : PreviewTool::Navigate); });
+    QMenu* lookup = viewMenu_->addMenu(tr("Highlight &Lookup"));
+    for (const auto& [name, mode] : {std::pair{tr("Cube map"), render::HighlightLookup::CubeMap},
+                                     std::pair{tr("Direct"), render::HighlightLookup::Direct}})
+        lookup->addAction(name, this, [this, mode] {
+            preview()->settings().lookup = mode;
+            preview()->update();
+        });
+    QAction* sphere = viewMenu_->addAction(tr("Guide &Sphere"));
+    sphere->setCheckable(true);
+    sphere->setChecked(true);
+    connect(sphere, &QAction::toggled, this, [this](bool on) {
+        preview()->settings().guideSphere = on;
+        preview()->update();
+    });
+    viewMenu_->addSeparator();
     viewMenu_->addAction(tr("&Reset Layout"), this, [this] { restoreState(defaultState_); });
     viewMenu_->addSeparator();
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&User Guide"), QKeySequence::HelpContents, this, [this] { showUserGuide(); });
-    help->addAction(tr("&About Glint Studio"), this, [this] {
-        QMessageBox::about(this, tr("About Glint Studio"),
-                           tr("<b>Glint Studio</b><br>Stylized anime hair highlights (\"angel ring\") after "
-                              "<i>Parametric Stylized Highlight for Character Animation Based on 3D Scene Data</i> "
-                              "(SIGGRAPH 2014).<br>OpenGL: %1")
-                               .arg(preview()->contextDescription().toHtmlEscaped()));
-    });
+    help->addAction(tr("&About Glint Studio"), this, [this] { QMessageBox::about(this, tr("About Glint Studio"), aboutText()); });
+}
+
+QString MainWindow::aboutText() const {
+    return tr("<b>Glint Studio %1</b><br>Stylized anime hair highlights (\"angel ring\") after "
+              "<i>Parametric Stylized Highlight for Character Animation Based on 3D Scene Data</i> "
+              "(SIGGRAPH 2014).<br>OpenGL: %2")
+        .arg(QStringLiteral(GLINT_VERSION), preview()->contextDescription().toHtmlEscaped());
+}
+
+bool MainWindow::fitCurrentLayer() {
+    bool ok = false;
+    const QString text = glint::ui::fitCurrentLayer(*session_, false, false, &ok);
+    statusBar()->showMessage(text, 10000);
+    return ok;
 }
 
 void MainWindow::showPreferences() {
@@ -426,6 +561,7 @@ bool MainWindow::openPreset(const QString& path) {
         showError(tr("Can't open %1").arg(name), tr("%1 was not opened:\n\n%2").arg(path, formatProblems(e)));
         return false;
     }
+
     QString meshProblem;
     if (doc.mesh) {
         const fs::path mp = resolveMeshPath(doc, path.toStdString());
@@ -562,12 +698,9 @@ bool MainWindow::saveAs() {
 
 bool MainWindow::saveTo(const QString& path) {
     const QString absolute = QFileInfo(path).absoluteFilePath();
-    // Keep the mesh path pointing at the same file from the new folder.
-    if (!session_->meshPath().isEmpty() && session_->document().mesh) {
-        const std::string wanted = meshPathFor(session_->meshPath(), absolute);
-        if (wanted != *session_->document().mesh)
-            session_->edit(tr("Mesh path for %1").arg(QFileInfo(path).fileName()), [&](Document& d) { d.mesh = wanted; });
-    }
+    // The mesh path names the same file from the new folder, in the document and in every
+    // state of its history (a file's place is no edit: no undo step).
+    if (session_->document().mesh) session_->rebaseMeshPaths(session_->filePath(), absolute);
     try {
         savePreset(session_->document(), absolute.toStdString());
     } catch (const std::exception& e) {
@@ -745,7 +878,7 @@ QWidget* MainWindow::showUserGuide() {
         guide->setWindowTitle(tr("Glint Studio — User Guide"));
         auto* layout = new QVBoxLayout(guide);
         layout->setContentsMargins(0, 0, 0, 0);
-        auto* browser = new QTextBrowser(guide);
+        auto* browser = new GuideBrowser(guide);
         browser->setObjectName(QStringLiteral("userGuideBrowser"));
         browser->setOpenExternalLinks(true);
         layout->addWidget(browser);
@@ -753,6 +886,7 @@ QWidget* MainWindow::showUserGuide() {
         if (QFileInfo::exists(file)) {
             browser->setSearchPaths({options_.docDir});
             browser->setSource(QUrl::fromLocalFile(file), QTextDocument::MarkdownResource);
+            browser->fitImages();
         } else {
             browser->setPlainText(tr("The user guide studio.md was not found in %1.").arg(options_.docDir));
         }

@@ -13,6 +13,8 @@
 #include "glint/graph/edit_ops.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/math/angles.hpp"
+#include "glint/math/texture_space.hpp"
+#include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
 #include "glint/ui/style.hpp"
 
@@ -51,6 +53,7 @@ UvCanvas::UvCanvas(DocumentSession* session, QWidget* parent) : QWidget(parent),
     connect(session_, &DocumentSession::currentFrameChanged, this, [this] { update(); });
     connect(session_, &DocumentSession::viewEyeChanged, this, [this] { update(); });
     connect(session_, &DocumentSession::pendingChanged, this, [this] { update(); });
+    connect(session_, &DocumentSession::poseDragChanged, this, [this] { update(); });   // the dashed outline follows
     connect(session_, &DocumentSession::meshChanged, this, [this] { update(); });
 }
 
@@ -73,17 +76,7 @@ void UvCanvas::setSnapToGrid(bool on) {
 }
 
 QString UvCanvas::layerId() const {
-    const Document& doc = session_->document();
-    const QString current = session_->currentNode();
-    if (!current.isEmpty()) {
-        // A highlight, or an operation: the highlight its layer starts from.
-        if (const auto src = layerSourceOf(doc, current.toStdString())) {
-            const Node* n = doc.findNode(*src);
-            if (n && n->type == node_types::kHighlight) return QString::fromStdString(*src);
-        }
-    }
-    const auto layers = highlightLayers(doc);
-    return layers.empty() ? QString() : QString::fromStdString(layers.front());
+    return QString::fromStdString(editedLayer(session_->document(), session_->currentNode().toStdString()));
 }
 
 Shape UvCanvas::layerShape() const {
@@ -239,6 +232,14 @@ void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
                         s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].uv += delta;
                 },
                 interaction_);
+            // v stops at the poles; u goes on past the seam, where the shape wraps: said, and
+            // the point is drawn where it lands on the sphere too (paintEvent).
+            const glm::dvec2 moved = anchor.uv + delta;
+            if (moved.x < 0.0 || moved.x >= 1.0)
+                emit statusMessage(tr("u %1 is past the seam: the shape wraps around the sphere, this point is at u %2 "
+                                      "there (drawn hollow); v stops at 0 and 1")
+                                       .arg(moved.x, 0, 'f', 3)
+                                       .arg(wrapU(moved.x), 0, 'f', 3));
             return;
         }
         case Drag::GizmoPivot: {

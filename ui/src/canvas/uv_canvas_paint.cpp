@@ -9,6 +9,7 @@
 #include <QPainterPath>
 
 #include "glint/bake/layer_ops.hpp"
+#include "glint/math/texture_space.hpp"
 #include "glint/shape/mask.hpp"
 #include "glint/ui/document/document_session.hpp"
 #include "glint/ui/style.hpp"
@@ -109,6 +110,7 @@ void UvCanvas::paintEvent(QPaintEvent*) {
         };
         for (const Outline& o : lv.drawn.outlines) strokeCopies(flattened(o), 0.0, penFor);
     }
+    bool wrapsPastSeam = false;
     if (!edited.isEmpty()) {
         const Shape shape = layerShape();
         QColor col = views.empty() ? QColor(255, 160, 60) : QColor(255, 160, 60);
@@ -136,6 +138,16 @@ void UvCanvas::paintEvent(QPaintEvent*) {
                 const double r = sel ? kPointRadius + 1.0 : kPointRadius;
                 if (cp.smooth) p.drawEllipse(at, r, r);
                 else p.drawRect(QRectF(at.x() - r, at.y() - r, 2 * r, 2 * r));
+                // Past the seam the point is drawn hollow where it lands on the sphere too.
+                if (cp.uv.x < 0.0 || cp.uv.x >= 1.0) {
+                    const QPointF wrapped = toWidget({wrapU(cp.uv.x), cp.uv.y});
+                    p.save();
+                    p.setBrush(Qt::NoBrush);
+                    p.setPen(QPen(sel ? QColor(255, 236, 140) : col, 1.2, Qt::DashLine));
+                    p.drawEllipse(wrapped, r + 1.0, r + 1.0);
+                    p.restore();
+                    wrapsPastSeam = true;
+                }
                 if (cp.weight != 1.0) {
                     p.setPen(QColor(230, 230, 240));
                     p.drawText(at + QPointF(r + 3, -r - 2), QStringLiteral("w %1").arg(cp.weight, 0, 'g', 3));
@@ -179,9 +191,11 @@ void UvCanvas::paintEvent(QPaintEvent*) {
     for (const LayerView& lv : views)
         if (lv.id == edited && lv.offset)
             hud += QStringLiteral("   du %1  dv %2").arg(lv.offset->du, 0, 'f', 3).arg(lv.offset->dv, 0, 'f', 3);
+    if (wrapsPastSeam) hud += tr("   (points past the seam wrap: drawn hollow where they land)");
     hud += tool_ == Tool::Draw ? tr("   [draw]") : QString();
     if (modal_ != Modal::None)
         hud += modal_ == Modal::Grab ? tr("   [move]") : modal_ == Modal::Rotate ? tr("   [rotate]") : tr("   [scale]");
+    hud_ = hud;
     p.setPen(QColor(220, 222, 230));
     p.drawText(QRectF(8, height() - 22, width() - 16, 18), Qt::AlignLeft | Qt::AlignVCenter, hud);
 }

@@ -7,13 +7,14 @@
 #include <QIcon>
 #include <QLabel>
 #include <QPixmap>
-#include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include "glint/error.hpp"
 #include "glint/graph/edit_ops.hpp"
 #include "glint/ui/document/document_session.hpp"
 #include "glint/ui/style.hpp"
+#include "glint/ui/tool_strip.hpp"
 
 #include "canvas/uv_canvas_internal.hpp"
 
@@ -22,17 +23,17 @@ namespace glint::ui {
 using namespace canvas_detail;
 
 UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
-    : QWidget(parent), session_(session), canvas_(new UvCanvas(session, this)), toolBar_(new QToolBar(this)) {
+    : QWidget(parent), session_(session), canvas_(new UvCanvas(session, this)), toolBar_(new ToolStrip(this)) {
     setObjectName(QStringLiteral("uvCanvasPanel"));
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
-    auto* layerBar = new QToolBar(this);
-    layerBar->setIconSize(QSize(16, 16));
+    auto* layerBar = new ToolStrip(this);
+    layerBar->setObjectName(QStringLiteral("canvasLayerBar"));
+    toolBar_->setObjectName(QStringLiteral("canvasToolBar"));
     layout->addWidget(toolBar_);
     layout->addWidget(layerBar);
     layout->addWidget(canvas_, 1);
-    toolBar_->setIconSize(QSize(16, 16));
 
     selectAction_ = toolBar_->addAction(tr("Select"));
     selectAction_->setCheckable(true);
@@ -72,6 +73,18 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
         b->setToolTip(tip);
         return b;
     };
+    layerBar->addWidget(new QLabel(tr(" Layer "), layerBar));
+    layerBox_ = new QComboBox(layerBar);
+    layerBox_->setObjectName(QStringLiteral("layerBox"));
+    layerBox_->setMinimumContentsLength(10);
+    layerBar->addWidget(layerBox_);
+    connect(layerBox_, &QComboBox::activated, this, [this](int i) {
+        if (!updating_) session_->setCurrentNode(layerBox_->itemData(i).toString());
+    });
+    QAction* add = layerBar->addAction(tr("+ Layer"));
+    add->setObjectName(QStringLiteral("addLayer"));
+    add->setToolTip(tr("Add a highlight layer to the guide sphere, with the current layer's α, β"));
+    layerBar->addSeparator();
     layerBar->addWidget(new QLabel(tr(" u "), layerBar));
     uBox_ = coordBox("pointU", -2.0, 3.0, tr("u of the selected point (of the selection's centre): 0.5 is the front; past 0 or 1 wraps"));
     layerBar->addWidget(uBox_);
@@ -96,18 +109,6 @@ UvCanvasPanel::UvCanvasPanel(DocumentSession* session, QWidget* parent)
     connect(weightBox_, &QDoubleSpinBox::valueChanged, this, [this](double w) {
         if (!updating_) canvas_->setSelectionWeight(w);
     });
-    layerBar->addSeparator();
-    layerBar->addWidget(new QLabel(tr(" Layer "), layerBar));
-    layerBox_ = new QComboBox(layerBar);
-    layerBox_->setObjectName(QStringLiteral("layerBox"));
-    layerBox_->setMinimumContentsLength(10);
-    layerBar->addWidget(layerBox_);
-    connect(layerBox_, &QComboBox::activated, this, [this](int i) {
-        if (!updating_) session_->setCurrentNode(layerBox_->itemData(i).toString());
-    });
-    QAction* add = layerBar->addAction(tr("+ Layer"));
-    add->setObjectName(QStringLiteral("addLayer"));
-    add->setToolTip(tr("Add a highlight layer to the guide sphere, with the current layer's α, β"));
     connect(add, &QAction::triggered, this, [this] {
         std::string id, origin;
         const std::string from = canvas_->layerId().toStdString();
@@ -156,11 +157,17 @@ void UvCanvasPanel::refreshWeight() {
     if (const auto at = canvas_->selectionPosition()) {
         uBox_->setValue(at->x);
         vBox_->setValue(at->y);
+    } else {
+        // Nothing selected: the greyed fields show no value rather than an old one.
+        uBox_->clear();
+        vBox_->clear();
     }
     if (!sel.empty()) {
         const Shape s = canvas_->layerShape();
         const auto [o, i] = *sel.begin();
         weightBox_->setValue(s.outlines[static_cast<std::size_t>(o)].points[static_cast<std::size_t>(i)].weight);
+    } else {
+        weightBox_->clear();
     }
     updating_ = false;
 }

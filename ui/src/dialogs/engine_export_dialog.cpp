@@ -22,6 +22,8 @@
 #include <QVBoxLayout>
 
 #include "glint/bake/frame_range.hpp"
+#include <QUndoStack>
+
 #include "glint/error.hpp"
 #include "glint/export/engine_export.hpp"
 #include "glint/graph/evaluate.hpp"
@@ -137,6 +139,10 @@ EngineExportDialog::EngineExportDialog(DocumentSession* session, QWidget* parent
     for (QSpinBox* s : {maskSize_, cubeSize_}) connect(s, &QSpinBox::valueChanged, this, [this] { refresh(); });
     connect(replace_, &QCheckBox::toggled, this, [this] { refresh(); });
     connect(session_, &DocumentSession::documentChanged, this, [this] { refresh(); });
+    // Save and Save As change the file and the saved state, not the document: the notice
+    // and the command follow them too.
+    connect(session_, &DocumentSession::filePathChanged, this, [this] { refresh(); });
+    connect(session_->undoStack(), &QUndoStack::cleanChanged, this, [this] { refresh(); });
     refresh();
 }
 
@@ -189,6 +195,14 @@ bool EngineExportDialog::exportPackage() {
     try {
         const QString folder = folder_->text().trimmed();
         if (folder.isEmpty()) throw InputError(Diagnostic{"", "Folder", "choose the package folder"});
+        // In the dialog's words (the exporter's say --force).
+        std::error_code ec;
+        if (!replace_->isChecked() && std::filesystem::is_directory(folder.toStdString(), ec) &&
+            !std::filesystem::is_empty(folder.toStdString(), ec))
+            throw InputError(Diagnostic{"", "", tr("the folder %1 is not empty: tick “Replace the folder if it is not "
+                                                   "empty” to export into it, or choose another")
+                                                    .arg(folder)
+                                                    .toStdString()});
         EngineExportOptions options;
         const std::optional<ExportTarget> target = parseExportTarget(target_->currentData().toString().toStdString());
         options.target = target.value_or(ExportTarget::Glsl);

@@ -21,6 +21,18 @@ std::vector<std::string> highlightLayers(const Document& doc) {
     return out;
 }
 
+std::string editedLayer(const Document& doc, const std::string& current) {
+    if (!current.empty()) {
+        // A highlight, or an operation: the highlight its layer starts from.
+        if (const auto src = layerSourceOf(doc, current)) {
+            const Node* n = doc.findNode(*src);
+            if (n && n->type == node_types::kHighlight) return *src;
+        }
+    }
+    const auto layers = highlightLayers(doc);
+    return layers.empty() ? std::string() : layers.front();
+}
+
 std::optional<std::string> outputShading(const Document& doc) {
     const auto out = findOutputNodes(doc);
     return out ? out->shading : std::nullopt;

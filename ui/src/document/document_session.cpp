@@ -1,6 +1,8 @@
 #include "glint/ui/document/document_session.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <QFileInfo>
 #include <QUndoCommand>
@@ -19,6 +21,11 @@ public:
         : QUndoCommand(text), session_(session), before_(std::move(before)), after_(std::move(after)),
           interaction_(interaction) {}
 
+    // The mesh path of both states, rewritten (Save As into another folder).
+    void rebaseMesh(const std::function<void(Document&)>& fn) {
+        fn(before_);
+        fn(after_);
+    }
     void undo() override { session_->restore(before_); }
     void redo() override { session_->restore(after_); }
     // Qt merges commands whose id() is equal and not -1; the interaction decides.
@@ -94,6 +101,12 @@ void DocumentSession::restore(const Document& doc) {
         emit historyMoved();
     }
     announce(change);
+    // An undo or redo that shrank the shot's range (a keyed node gone) keeps the playhead in it.
+    if (!pushing_) {
+        const FrameRange range = document_.frameRange();
+        if (currentFrame_ < range.start || currentFrame_ > range.end)
+            setCurrentFrame(std::clamp(currentFrame_, static_cast<double>(range.start), static_cast<double>(range.end)));
+    }
 }
 
 void DocumentSession::announce(const DocumentChange& change) {
@@ -120,6 +133,23 @@ void DocumentSession::setFilePath(const QString& path) {
     filePath_ = path;
     touch();
     emit filePathChanged(path);
+}
+
+void DocumentSession::rebaseMeshPaths(const QString& fromPreset, const QString& toPreset) {
+    namespace fs = std::filesystem;
+    const fs::path fromDir = fromPreset.isEmpty() ? fs::current_path() : fs::absolute(fromPreset.toStdString()).parent_path();
+    const auto rebase = [&](Document& d) {
+        if (!d.mesh) return;
+        const fs::path m(*d.mesh);
+        d.mesh = meshPathFor((m.is_relative() ? fromDir / m : m).lexically_normal().string(), toPreset.toStdString());
+    };
+    for (int i = 0; i < undo_.count(); ++i)
+        if (auto* c = dynamic_cast<SnapshotCommand*>(const_cast<QUndoCommand*>(undo_.command(i)))) c->rebaseMesh(rebase);
+    const Document before = document_;
+    rebase(document_);
+    if (document_ == before) return;
+    touch();
+    announce(diffDocuments(before, document_));
 }
 
 void DocumentSession::setMesh(std::optional<MeshData> mesh, const QString& path) {
@@ -188,6 +218,17 @@ void DocumentSession::setViewEye(std::optional<glm::dvec3> eye) {
     viewEye_ = eye;
     touch();
     emit viewEyeChanged();
+}
+
+void DocumentSession::setPoseDrag(std::optional<PoseDrag> drag) {
+    if (drag == poseDrag_) return;
+    poseDrag_ = std::move(drag);
+    touch();
+    if (poseDrag_) {
+        interactionActive_ = true;
+        settle_.start();
+    }
+    emit poseDragChanged();
 }
 
 void DocumentSession::setPendingValue(const std::string& owner, const std::string& channel, double value) {
@@ -291,6 +332,23 @@ std::shared_ptr<const Evaluated> DocumentSession::displayed() const {
             auto ev = std::make_shared<Evaluated>(pending_.empty() ? evaluate(document_, evalContext())
                                                                    : evaluate(displayedDocument(), evalContext()));
             if (viewEye_) ev->scene.eye = *viewEye_;
+            if (poseDrag_) {
+                for (LayerSpec& l : ev->sphere.layers) {
+                    if (l.name != poseDrag_->layer) continue;
+                    // A translate after the layer's operations moves everything it draws; past
+                    // the operations' limit, its shape moves instead (the same without operations).
+                    if (l.ops.size() < limits::kMaxLayerOps) {
+                        LayerOp move;
+                        move.kind = LayerOpKind::Translate;
+                        move.offset = poseDrag_->shift;
+                        move.node = l.name;
+                        l.ops.push_back(move);
+                    } else {
+                        for (Outline& o : l.shape.outlines)
+                            for (ControlPoint& cp : o.points) cp.uv += poseDrag_->shift;
+                    }
+                }
+            }
             cached_ = std::move(ev);
         } catch (...) {
             cachedError_ = std::current_exception();

@@ -25,6 +25,7 @@
 #include "glint/io/image.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/pose_panel.hpp"
 
 namespace glint::ui {
 
@@ -238,7 +239,15 @@ void Inspector::rebuild() {
     layout->setSpacing(8);
     const auto nodes = shownNodes();
     if (nodes.empty()) layout->addWidget(new QLabel(tr("Nothing to inspect: open a preset or add a layer.")));
-    for (const std::string& id : nodes) addSection(layout, id);
+    for (const std::string& id : nodes) {
+        addSection(layout, id);
+        const Node* n = session_->document().findNode(id);
+        if (n && n->type == node_types::kHighlight) {
+            auto* poses = new PosePanel(session_, id, body_);
+            connect(poses, &PosePanel::statusMessage, this, &Inspector::statusMessage);
+            layout->addWidget(poses);
+        }
+    }
     layout->addStretch(1);
     setWidget(body_);
     refresh();

@@ -304,7 +304,7 @@ NodeEditor::NodeEditor(DocumentSession& session, QWidget* parent)
         return b;
     };
     button(tr("+ Add node"), tr("Search the node types (Tab or right-click in the canvas)"),
-           [this] { openSearch(view_->viewport()->rect().center()); });
+           [this] { openSearch(view_->viewport()->rect().center(), false); });
     button(tr("Frame all"), tr("Show every node (A)"), [this] { frameAll(); });
     button(tr("Frame selected"), tr("Show the selected nodes (F)"), [this] { frameSelected(); });
     auto* snap = new QCheckBox(tr("Snap"), this);
@@ -616,40 +616,99 @@ QPoint NodeEditor::portViewPos(const QString& node, const QString& port, bool ou
 
 // --- actions -------------------------------------------------------------------------
 
-void NodeEditor::openSearch(const QPoint& viewPos) {
+void NodeEditor::openSearch(const QPoint& viewPos, bool atCursor) {
     view_->autoFrame = false;   // the user is placing things: keep the view still
     if (popup_) popup_->close();
     popupScenePos_ = view_->mapToScene(viewPos);
+    popupAtCursor_ = atCursor;
     popup_ = new NodeSearchPopup(session_.document().registry(), this);
-    connect(popup_, &NodeSearchPopup::typeChosen, this, [this](const QString& type) { addNode(type, popupScenePos_); });
+    connect(popup_, &NodeSearchPopup::typeChosen, this,
+            [this](const QString& type) { addNode(type, popupScenePos_, popupAtCursor_); });
     popup_->move(view_->viewport()->mapToGlobal(viewPos));
     popup_->show();
     popup_->searchField()->setFocus();
 }
 
-QString NodeEditor::addNode(const QString& type, const QPointF& scenePos) {
+QPointF NodeEditor::freePlace(QPointF p, double height) const {
+    constexpr double kGap = 12.0;
+    for (int tries = 0; tries < 200; ++tries) {
+        const QRectF wanted(p.x() - kGap, p.y() - kGap, node_editor::kNodeWidth + 2.0 * kGap, height + 2.0 * kGap);
+        bool clear = true;
+        for (const Node& n : session_.document().nodes())
+            if (NodeItem* item = itemOf(qs(n.id)); item && item->sceneBoundingRect().intersects(wanted)) {
+                clear = false;
+                p.setY(std::max(p.y() + kGrid, item->sceneBoundingRect().bottom() + kGap + 1.0));
+                break;
+            }
+        if (clear) break;
+    }
+    if (snapping_) p = QPointF(std::round(p.x() / kGrid) * kGrid, std::ceil(p.y() / kGrid) * kGrid);
+    return p;
+}
+
+QString NodeEditor::addNode(const QString& type, const QPointF& scenePos, bool atCursor) {
     const Document& doc = session_.document();
     const std::string id = doc.uniqueNodeId(type.toStdString());
-    const QPointF p = placeFor(scenePos);
-    const auto unplaced = unplacedPositions();
+    const NodeType* nodeType = doc.registry().find(type.toStdString());
+    const bool highlight = type.toStdString() == node_types::kHighlight;
     // A new highlight starts from the current layer's motion weights, else following the
     // view (docs/studio.md, "Layers").
     const std::string from = session_.currentNode().toStdString();
+    const bool operation = nodeType && isLayerOperation(*nodeType) && !from.empty() && doc.findNode(from) &&
+                           doc.typeOf(from) && [&] {
+                               for (const auto& port : doc.typeOf(from)->outputs)
+                                   if (port.type == PortType::Layer) return true;
+                               return false;
+                           }();
+    const std::optional<std::string> sphere = outputSphere(doc);
+    // Where it goes: at the cursor when the search was opened there; else next to what it
+    // follows (right of the layer it is inserted after; a highlight below the sphere's
+    // last layer); in any case not over another node.
+    QPointF p = placeFor(scenePos);
+    if (!atCursor) {
+        if (operation) {
+            if (NodeItem* after = itemOf(qs(from))) p = after->pos() + QPointF(node_editor::kNodeWidth + 3.0 * kGrid, 0.0);
+        } else if (highlight && sphere) {
+            const auto layers = doc.inputsOf(*sphere, "layers");
+            if (!layers.empty()) {
+                if (const auto src = layerSourceOf(doc, layers.back().fromNode))
+                    if (NodeItem* last = itemOf(qs(*src))) p = QPointF(last->pos().x(), last->sceneBoundingRect().bottom() + 2.0 * kGrid);
+            } else if (NodeItem* s = itemOf(qs(*sphere))) {
+                p = s->pos() - QPointF(node_editor::kNodeWidth + 3.0 * kGrid, 0.0);
+            }
+        }
+    }
+    const std::size_t rows = nodeType ? std::max<std::size_t>({nodeType->inputs.size(), nodeType->outputs.size(), 1u}) : 1u;
+    p = freePlace(p, node_editor::kTitleHeight + static_cast<double>(rows) * node_editor::kPortRow + 8.0);
+    const auto unplaced = unplacedPositions();
     std::string origin;
-    bool inserted = false;
+    bool inserted = false, wired = false;
     if (!tryEdit(tr("Add %1").arg(typeLabel(doc.registry(), type)), [&](Document& d) {
             for (const auto& [n, pos] : unplaced) d.setPosition(n, pos);
             d.addNode(id, type.toStdString(), glm::dvec2(p.x(), p.y()));
-            if (type.toStdString() == node_types::kHighlight) origin = initNewHighlight(d, id, from);
+            if (highlight) {
+                origin = initNewHighlight(d, id, from);
+                // Wired on top of the sphere's layers, so that it shows on the hair at once.
+                if (sphere) {
+                    const Connection c{id, "layer", *sphere, "layers"};
+                    if (!d.checkConnection(c)) {
+                        d.connect(c);
+                        wired = true;
+                    }
+                }
+            }
             // An operation added with a layer selected goes into that layer's chain, its
             // pivot on the layer's shape (docs/operations.md).
-            if (!from.empty()) inserted = insertLayerOperation(d, id, from);
+            if (!from.empty() && !highlight) inserted = insertLayerOperation(d, id, from);
         })) {
         return {};
     }
+    if (wired) setStatus(tr("Added %1 '%2' on top of the layers of '%3'").arg(typeLabel(session_.document().registry(), type), qs(id), qs(*sphere)));
     if (!origin.empty()) session_.setLayerNote(qs(id), tr("New layer: %1").arg(qs(origin)));
     selectNodes({qs(id)});
-    if (inserted) {
+    if (wired) {
+        // said above
+    } else if (inserted) {
         setStatus(tr("Added %1 '%2' after '%3'").arg(typeLabel(session_.document().registry(), type), qs(id), qs(from)));
     } else {
         setStatus(tr("Added %1 '%2'").arg(typeLabel(session_.document().registry(), type), qs(id)));

@@ -76,7 +76,7 @@ bool NodeGraphView::event(QEvent* event) {
         auto* k = static_cast<QKeyEvent*>(event);
         if (k->key() == Qt::Key_Tab && (k->modifiers() & ~Qt::KeypadModifier) == Qt::NoModifier) {
             const QPoint cursor = viewport()->mapFromGlobal(QCursor::pos());
-            editor_.openSearch(viewport()->rect().contains(cursor) ? cursor : viewport()->rect().center());
+            editor_.openSearch(viewport()->rect().contains(cursor) ? cursor : viewport()->rect().center(), viewport()->rect().contains(cursor));
             return true;
         }
     }
@@ -212,7 +212,7 @@ void NodeGraphView::keyPressEvent(QKeyEvent* event) {
             case Qt::Key_Home: editor_.frameAll(); return;
             case Qt::Key_F2: editor_.promptRename(); return;
             case Qt::Key_Tab:
-                editor_.openSearch(viewport()->rect().contains(cursor) ? cursor : viewport()->rect().center());
+                editor_.openSearch(viewport()->rect().contains(cursor) ? cursor : viewport()->rect().center(), viewport()->rect().contains(cursor));
                 return;
             default: break;
         }

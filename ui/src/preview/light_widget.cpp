@@ -33,7 +33,16 @@ LightWidget::LightWidget(DocumentSession* session, QWidget* parent) : QWidget(pa
     });
 }
 
-QRectF LightWidget::ball() const { return QRectF(8, 4, 88, 88); }
+QRectF LightWidget::ball() const { return compact_ ? QRectF(5, 2, 50, 50) : QRectF(8, 4, 88, 88); }
+
+void LightWidget::setCompact(bool compact) {
+    if (compact == compact_) return;
+    compact_ = compact;
+    setFixedSize(compact ? QSize(60, 76) : QSize(104, 128));
+    kind_->setItemText(0, compact ? tr("dir.") : tr("directional"));
+    kind_->setGeometry(compact ? QRect(2, 54, 56, 20) : QRect(4, 104, 96, 22));
+    update();
+}
 
 glm::dvec3 LightWidget::towardsLight() const {
     const Light& l = session_->document().scene.light;

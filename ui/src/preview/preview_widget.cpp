@@ -10,8 +10,10 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QLineF>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <QPainter>
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QWheelEvent>
@@ -22,9 +24,13 @@
 
 #include "glint/error.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/pose_fit.hpp"
 #include "glint/math/angles.hpp"
+#include "glint/math/texture_space.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
+#include "glint/ui/document/pose_edits.hpp"
+#include "glint/ui/tool_strip.hpp"
 #include "glint/ui/preview/light_widget.hpp"
 
 namespace glint::ui {
@@ -64,6 +70,12 @@ PreviewWidget::PreviewWidget(DocumentSession* session, QWidget* parent) : QOpenG
     connect(session_, &DocumentSession::currentFrameChanged, this, [this] { changed(); });
     connect(session_, &DocumentSession::pendingChanged, this, [this] { changed(); });
     connect(session_, &DocumentSession::currentNodeChanged, this, [this] { changed(); });
+    connect(session_, &DocumentSession::poseDragChanged, this, [this] { changed(); });
+    // Poses change no pixel but their markers.
+    connect(session_, &DocumentSession::documentEdited, this, [this](const DocumentChange& change) {
+        if (!change.poses.empty() && !change.changesHighlight()) changed();
+    });
+    connect(session_, &DocumentSession::viewRequested, this, [this](const glm::dvec3& eye) { lookFrom(eye); });
     connect(session_, &DocumentSession::meshChanged, this, [this] {
         meshDirty_ = true;
         framedOnce_ = false;
@@ -87,8 +99,10 @@ void PreviewWidget::setSettings(const render::RenderSettings& s) {
 }
 
 void PreviewWidget::setFollowsView(bool on) {
+    if (on == followView_) return;
     followView_ = on;
     cameraChanged();
+    emit followsViewChanged(on);
 }
 
 void PreviewWidget::setOrbit(const Orbit& orbit) {
@@ -135,6 +149,7 @@ void PreviewWidget::refreshOverlays() {
     } catch (const std::exception&) {
         // paintGL shows why the document doesn't evaluate
     }
+    updateMarkers();
 }
 
 void PreviewWidget::frameMesh() {
@@ -226,7 +241,7 @@ QString PreviewWidget::drivingCamera() const {
     return session_->viewShotDifference() ? QStringLiteral("view") : QStringLiteral("view=shot");
 }
 
-QString PreviewWidget::cameraBadgeText() const { return cameraBadge_->text(); }
+QString PreviewWidget::cameraBadgeText() const { return badgeText_; }
 
 void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
     const QString which = !followView_                                  ? QStringLiteral("shot")
@@ -234,7 +249,7 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
                                                                        : QStringLiteral("view=shot");
     // Restyled only when it says something else or the view's width changed: a style
     // sheet set again repaints the badge, and so the view under it.
-    const QString state = which + QLatin1Char('/') + QString::number(width());
+    const QString state = which + QLatin1Char('/') + QString::number(width()) + (compact_ ? QStringLiteral("/c") : QString());
     if (state == badgeState_) return;
     badgeState_ = state;
     QString text, style;
@@ -253,10 +268,18 @@ void PreviewWidget::updateCameraBadge(const Evaluated& ev) {
                  "into Shot (Ctrl+Alt+0) keys this view into the shot; untick Follows view to see the shot's highlight.");
         style = QStringLiteral("background: rgba(120, 60, 10, 220); color: #ffe3c4;");
     }
+    badgeText_ = text;
+    if (compact_) {
+        // Short, the whole sentence in the tool tip.
+        tip = text + QStringLiteral("\n") + tip;
+        text = which == QStringLiteral("shot") ? tr("● shot camera") : which == QStringLiteral("view=shot") ? tr("● view = shot") : tr("● view ≠ shot");
+    }
     cameraBadge_->setToolTip(tip);
     cameraBadge_->setText(text);
     cameraBadge_->setProperty("camera", which);
-    cameraBadge_->setStyleSheet(QStringLiteral("QLabel { %1 padding: 3px 6px; border-radius: 3px; font-size: 11px; }").arg(style));
+    cameraBadge_->setStyleSheet(QStringLiteral("QLabel { %1 padding: %2; border-radius: 3px; font-size: %3px; }")
+                                    .arg(style, compact_ ? QStringLiteral("1px 4px") : QStringLiteral("3px 6px"))
+                                    .arg(compact_ ? 10 : 11));
     // One line where it fits, wrapped to the view's width where it doesn't.
     const int avail = std::max(120, width() - 16);
     cameraBadge_->setWordWrap(false);
@@ -326,6 +349,15 @@ void PreviewWidget::initializeGL() {
 }
 
 void PreviewWidget::resizeGL(int, int) {
+    // A small view keeps its overlays small: a one-line read-out, a short badge, a small
+    // light ball (their full texts are their tool tips).
+    const bool compact = width() < kCompactWidth || height() < kCompactHeight;
+    if (compact != compact_) {
+        compact_ = compact;
+        light_->setCompact(compact);
+        badgeState_.clear();
+        refreshOverlays();
+    }
     light_->move(8, height() - light_->height() - 8);
     placeCameraBadge();
 }
@@ -337,6 +369,7 @@ void PreviewWidget::paintGL() {
     if (!renderer_) {
         gl->glClearColor(0.3f, 0.1f, 0.1f, 1.0f);
         gl->glClear(GL_COLOR_BUFFER_BIT);
+        readoutText_.clear();
         readout_->setText(tr("The preview needs OpenGL 4.1 core:\n%1").arg(error_));
         readout_->adjustSize();
         return;
@@ -364,6 +397,7 @@ void PreviewWidget::paintGL() {
     if (!renderer_->hasMesh()) {
         gl->glClearColor(0.2f, 0.21f, 0.24f, 1.0f);
         gl->glClear(GL_COLOR_BUFFER_BIT);
+        readoutText_.clear();
         readout_->setText(tr("No mesh: File ▸ Import Mesh…"));
         readout_->adjustSize();
         return;
@@ -395,20 +429,31 @@ void PreviewWidget::paintGL() {
         // The same texts refreshOverlays() set before this frame: no change, no repaint.
         updateReadout(ev);
         updateCameraBadge(ev);
+        paintMarkers();
         emit frameRendered(lastFrameMs_);
     } catch (const InputError& e) {
         gl->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
         gl->glClearColor(0.25f, 0.12f, 0.12f, 1.0f);
         gl->glClear(GL_COLOR_BUFFER_BIT);
+        readoutText_.clear();
         readout_->setText(tr("The document doesn't evaluate:\n%1").arg(QString::fromStdString(e.diagnostics().front().format())));
         readout_->adjustSize();
     } catch (const std::exception& e) {
+        readoutText_.clear();
         readout_->setText(tr("Render failed: %1").arg(QString::fromUtf8(e.what())));
         readout_->adjustSize();
     }
 }
 
-QString PreviewWidget::readout() const { return readout_->text(); }
+QString PreviewWidget::readout() const { return readoutText_.isEmpty() ? readout_->text() : readoutText_; }
+
+std::vector<QRect> PreviewWidget::overlayRects() const {
+    std::vector<QRect> out;
+    for (const QWidget* w : {static_cast<const QWidget*>(readout_), static_cast<const QWidget*>(cameraBadge_),
+                             static_cast<const QWidget*>(light_)})
+        if (w->isVisible() && !(w == readout_ && readout_->text().isEmpty())) out.push_back(w->geometry());
+    return out;
+}
 
 void PreviewWidget::updateReadout(const Evaluated& ev) {
     QString text;
@@ -433,11 +478,233 @@ void PreviewWidget::updateReadout(const Evaluated& ev) {
         // The frame time is in the status bar: a text that changed every frame would
         // repaint this label, and so the view, after every frame.
         if (draftFrame()) text += tr("\n(draft while dragging)");
+        if (tool_ == PreviewTool::Pose) text += tr("\nPose: drag a highlight on the hair");
     } catch (const std::exception&) {
+    }
+    readoutText_ = text;
+    if (compact_) {
+        // A small view: one line, the frame and the current layer's shift; all of it in the tool tip.
+        const QString current = session_->currentNode();
+        QString line = QStringLiteral("frame %1").arg(ev.frame, 0, 'g', 6);
+        for (const LayerSpec& layer : ev.sphere.layers) {
+            const bool shown = QString::fromStdString(layer.name) == current ||
+                               (current.isEmpty() && &layer == &ev.sphere.layers.front());
+            if (!shown) continue;
+            const Offset o = computeOffset(layer.motion, ev.scene.eye, ev.scene.light, ev.sphere.origin);
+            line += QStringLiteral("  %1 du %2 dv %3").arg(QString::fromStdString(layer.name)).arg(o.du, 0, 'f', 3).arg(o.dv, 0, 'f', 3);
+        }
+        if (draftFrame()) line += tr(" (draft)");
+        if (tool_ == PreviewTool::Pose) line += tr("  [pose]");
+        if (readout_->toolTip() != text) readout_->setToolTip(text);
+        text = line;
+    } else if (!readout_->toolTip().isEmpty()) {
+        readout_->setToolTip({});
     }
     readout_->setText(text);
     readout_->adjustSize();
     placeCameraBadge();
+}
+
+// --- the Pose tool ------------------------------------------------------------------------
+
+void PreviewWidget::setTool(PreviewTool tool) {
+    if (tool == tool_) return;
+    if (drag_ == Drag::Pose) {
+        finishPoseDrag(false);
+        drag_ = Drag::None;
+    }
+    tool_ = tool;
+    setCursor(tool == PreviewTool::Pose ? Qt::PointingHandCursor : Qt::ArrowCursor);
+    emit toolChanged(tool);
+    emit statusMessage(tool == PreviewTool::Pose
+                           ? tr("Pose: drag a highlight on the hair to where it should be from this view; pose from two "
+                                "or more views, then Fit (P or Esc: back to navigating)")
+                           : tr("Navigate: drag to orbit (P: Pose tool)"));
+    changed();
+}
+
+glm::dvec3 PreviewWidget::drivingEye() const {
+    try {
+        return session_->displayed()->scene.eye;
+    } catch (const std::exception&) {
+        return viewCamera().eye;
+    }
+}
+
+void PreviewWidget::lookFrom(const glm::dvec3& eye) {
+    const glm::dvec3 o = currentOrigin();
+    const glm::dvec3 d = eye - o;
+    const double len = glm::length(d);
+    if (!(len > 1e-9)) return;
+    orbit_.target = o;
+    orbit_.distance = len;
+    orbit_.elevation = std::clamp(degrees(std::asin(std::clamp(d.y / len, -1.0, 1.0))), -89.9, 89.9);
+    orbit_.azimuth = degrees(std::atan2(d.x, d.z));
+    framedOnce_ = true;
+    cameraChanged();
+}
+
+render::Ray PreviewWidget::rayAt(const QPointF& pos) const {
+    const render::ViewCamera c = viewCamera();
+    const double aspect = static_cast<double>(std::max(1, width())) / std::max(1, height());
+    const glm::dvec2 ndc(2.0 * pos.x() / std::max(1, width()) - 1.0, 1.0 - 2.0 * pos.y() / std::max(1, height()));
+    return render::rayThroughPixel(renderer_->projectionMatrix(c, aspect), renderer_->viewMatrix(c), ndc);
+}
+
+render::PickInputs PreviewWidget::pickInputs(const Evaluated& ev) const {
+    render::PickInputs in;
+    in.mesh = session_->mesh();
+    in.highlightSubMesh = session_->highlightSubMesh();
+    in.sphere = ev.sphere;
+    in.scene = ev.scene;
+    in.gamma = ev.shading.gamma;
+    // The masks the frame samples (the UV canvas's while a drag is drafted, else the full ones).
+    in.maskHeight = DocumentSession::kCanvasMaskHeight;
+    return in;
+}
+
+std::optional<render::HighlightPick> PreviewWidget::pickAt(const QPointF& pos) const {
+    if (!renderer_ || !renderer_->hasMesh() || !session_->mesh()) return std::nullopt;
+    try {
+        const std::shared_ptr<const Evaluated> ev = session_->displayed();
+        if (!pickMasks_) pickMasks_ = std::make_unique<LayerMaskCache>(session_->maskStore());
+        return render::pickHighlight(pickInputs(*ev), rayAt(pos), *pickMasks_);
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+std::optional<QPointF> PreviewWidget::project(const glm::dvec3& p) const {
+    if (!renderer_ || !renderer_->hasMesh()) return std::nullopt;
+    const render::ViewCamera c = viewCamera();
+    const double aspect = static_cast<double>(std::max(1, width())) / std::max(1, height());
+    const glm::dvec4 clip = renderer_->projectionMatrix(c, aspect) * renderer_->viewMatrix(c) * glm::dvec4(p, 1.0);
+    if (clip.w <= 0.0) return std::nullopt;
+    return QPointF((clip.x / clip.w * 0.5 + 0.5) * width(), (0.5 - clip.y / clip.w * 0.5) * height());
+}
+
+// The grabbed spot follows the cursor on the guide sphere's canvas: the layer is shown
+// shifted by the cursor's move there (u across the seam the short way).
+void PreviewWidget::updatePoseDrag(const QPointF& pos) {
+    if (!grab_ || !renderer_) return;
+    std::shared_ptr<const Evaluated> ev;
+    try {
+        ev = session_->displayed();
+    } catch (const std::exception&) {
+        return;
+    }
+    const render::HighlightPick at = render::lookupUnderRay(pickInputs(*ev), rayAt(pos));
+    const double du = at.uv.x - grab_->pressUv.x - std::floor(at.uv.x - grab_->pressUv.x + 0.5);
+    const glm::dvec2 move(du, at.uv.y - grab_->pressUv.y);
+    grab_->targetUv = {wrapU(grab_->pressUv.x + move.x), std::clamp(grab_->pressUv.y + move.y, 0.0, 1.0)};
+    grab_->surface = at.onHighlightSurface && at.hit ? std::optional(at.hit->point) : std::nullopt;
+    grab_->moved = grab_->moved || QLineF(pos, grab_->pressPos).length() >= 2.0;
+    session_->setPoseDrag(DocumentSession::PoseDrag{grab_->layer, move});
+    emit statusMessage(tr("Pose %1: Δu %2  Δv %3 at this view (release to record the pose)")
+                           .arg(QString::fromStdString(grab_->layer))
+                           .arg(move.x, 0, 'f', 4)
+                           .arg(move.y, 0, 'f', 4));
+}
+
+void PreviewWidget::finishPoseDrag(bool record) {
+    if (!grab_) return;
+    const PoseGrab g = *grab_;
+    grab_.reset();
+    if (!record || !g.moved) {
+        session_->setPoseDrag(std::nullopt);
+        if (record) emit statusMessage(tr("Pose: drag the highlight to move it; a click alone records nothing"));
+        return;
+    }
+    Pose pose;
+    pose.frame = session_->currentFrame();
+    pose.eye = drivingEye();
+    try {
+        pose.light = session_->displayed()->scene.light;
+    } catch (const std::exception&) {
+    }
+    pose.anchor = g.anchor;
+    pose.target = g.targetUv;
+    pose.surface = g.surface;
+    session_->setPoseDrag(std::nullopt);
+    try {
+        const RecordedPose r = recordPose(*session_, g.layer, pose);
+        const QString layer = QString::fromStdString(g.layer);
+        QString text = r.replaced ? tr("Pose %1 of %2 from this view replaced").arg(r.number).arg(layer)
+                                  : tr("Pose %1 of %2 recorded").arg(r.number).arg(layer);
+        text += r.count >= 2 ? tr(" — %n poses: Fit (Ctrl+Shift+F) solves α, β through them", nullptr, static_cast<int>(r.count))
+                             : tr(" — pose it from another view too, then Fit");
+        emit statusMessage(text);
+    } catch (const InputError& e) {
+        emit statusMessage(QString::fromStdString(e.diagnostics().front().format()));
+    }
+    session_->endInteraction();
+}
+
+// Where the current layer's poses are on the hair now, and how far the layer's weights
+// put its spot from each (computed when something changed, drawn with every frame).
+void PreviewWidget::updateMarkers() {
+    if (markersRevision_ == session_->revision() + static_cast<std::uint64_t>(width()) * 7919u + static_cast<std::uint64_t>(height()))
+        return;
+    markersRevision_ = session_->revision() + static_cast<std::uint64_t>(width()) * 7919u + static_cast<std::uint64_t>(height());
+    markers_.clear();
+    const Document& doc = session_->document();
+    const std::string layer = editedLayer(doc, session_->currentNode().toStdString());
+    const Node* node = layer.empty() ? nullptr : doc.findNode(layer);
+    if (!node || node->poses.empty() || !renderer_ || !renderer_->hasMesh()) return;
+    std::vector<PoseResidual> residuals;
+    try {
+        residuals = poseResiduals(session_->displayedDocument(), layer, session_->evalContext());
+    } catch (const std::exception&) {
+    }
+    const glm::dvec3 eye = viewCamera().eye;
+    for (std::size_t i = 0; i < node->poses.size(); ++i) {
+        const Pose& pose = node->poses[i];
+        if (!pose.surface) continue;
+        const auto at = project(*pose.surface);
+        if (!at) continue;
+        PoseMarker m;
+        m.index = i;
+        m.at = *at;
+        m.residual = i < residuals.size() ? residuals[i].distance : -1.0;
+        // Hidden when the mesh is nearer along the line of sight.
+        if (const MeshData* mesh = session_->mesh()) {
+            const glm::dvec3 d = *pose.surface - eye;
+            const double len = glm::length(d);
+            if (len > 1e-9) {
+                const auto hit = render::intersectMesh(*mesh, render::Ray{eye, d / len});
+                m.hidden = hit && hit->distance < len - 1e-3 * len;
+            }
+        }
+        markers_.push_back(m);
+    }
+}
+
+void PreviewWidget::paintMarkers() {
+    if (markers_.empty()) return;
+    QPainter p(this);
+    p.setRenderHint(QPainter::Antialiasing);
+    QFont f = font();
+    f.setPointSizeF(std::max(7.0, f.pointSizeF() * 0.85));
+    p.setFont(f);
+    for (const PoseMarker& m : markers_) {
+        // Green where the layer passes through the pose (within 0.01 canvas units), orange elsewhere.
+        const bool met = m.residual >= 0.0 && m.residual < 0.01;
+        QColor c = met ? QColor(120, 230, 150) : QColor(255, 170, 70);
+        c.setAlpha(m.hidden ? 90 : 235);
+        p.setPen(QPen(QColor(15, 15, 18, m.hidden ? 80 : 200), 3.0));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(m.at, 6.0, 6.0);
+        p.setPen(QPen(c, 1.6));
+        p.drawEllipse(m.at, 6.0, 6.0);
+        p.drawLine(m.at + QPointF(-9, 0), m.at + QPointF(-4, 0));
+        p.drawLine(m.at + QPointF(4, 0), m.at + QPointF(9, 0));
+        const QString label = m.residual >= 0.0 ? QStringLiteral("%1  %2").arg(m.index + 1).arg(m.residual, 0, 'f', 3)
+                                                : QString::number(m.index + 1);
+        p.setPen(QColor(10, 10, 12, m.hidden ? 80 : 190));
+        p.drawText(m.at + QPointF(10, -7), label);
+        p.setPen(c);
+        p.drawText(m.at + QPointF(9, -8), label);
+    }
 }
 
 // --- navigation -------------------------------------------------------------------------
@@ -459,6 +726,31 @@ void PreviewWidget::mousePressEvent(QMouseEvent* event) {
             drag_ = (mods & Qt::ShiftModifier) ? Drag::Pan : (mods & Qt::ControlModifier) ? Drag::Zoom : Drag::Orbit;
         }
         if (b == Qt::RightButton) drag_ = Drag::Pan;
+    }
+    // The Pose tool: a plain left press on a highlight grabs it; elsewhere the view orbits.
+    if (tool_ == PreviewTool::Pose && b == Qt::LeftButton && !(mods & (Qt::AltModifier | Qt::ShiftModifier | Qt::ControlModifier))) {
+        std::optional<render::HighlightPick> pick = pickAt(event->position());
+        // A few pixels' slack around the cursor: a thin ring is easy to miss by one.
+        for (const QPointF d : {QPointF(4, 0), QPointF(-4, 0), QPointF(0, 4), QPointF(0, -4)}) {
+            if (pick && pick->layer) break;
+            pick = pickAt(event->position() + d);
+        }
+        if (pick && pick->layer) {
+            PoseGrab g;
+            g.layer = pick->layer->name;
+            g.anchor = pick->layer->anchor;
+            g.pressUv = pick->uv;
+            g.targetUv = pick->uv;
+            g.shift = {pick->layer->offset.du, pick->layer->offset.dv};
+            if (pick->hit) g.surface = pick->hit->point;
+            g.pressPos = event->position();
+            grab_ = g;
+            drag_ = Drag::Pose;
+            session_->setCurrentNode(QString::fromStdString(g.layer));
+            emit statusMessage(tr("Pose %1: drag it to where it should be from this view and light; Esc cancels")
+                                   .arg(QString::fromStdString(g.layer)));
+            return;
+        }
     }
     // A plain left press on the O handle drags the guide-sphere centre.
     if (b == Qt::LeftButton && settings_.guideSphere && !(mods & (Qt::AltModifier | Qt::ShiftModifier | Qt::ControlModifier))) {
@@ -515,12 +807,16 @@ void PreviewWidget::mouseMoveEvent(QMouseEvent* event) {
             emit statusMessage(QStringLiteral("O = (%1, %2, %3)").arg(o.x, 0, 'f', 3).arg(o.y, 0, 'f', 3).arg(o.z, 0, 'f', 3));
             break;
         }
+        case Drag::Pose:
+            updatePoseDrag(p);
+            break;
         case Drag::None:
             break;
     }
 }
 
 void PreviewWidget::mouseReleaseEvent(QMouseEvent*) {
+    if (drag_ == Drag::Pose) finishPoseDrag(true);
     drag_ = Drag::None;
     if (interaction_ != 0) session_->endInteraction();
     interaction_ = 0;
@@ -534,7 +830,23 @@ void PreviewWidget::wheelEvent(QWheelEvent* event) {
 }
 
 void PreviewWidget::keyPressEvent(QKeyEvent* event) {
+    if (drag_ == Drag::Pose && event->key() == Qt::Key_Escape) {
+        finishPoseDrag(false);
+        drag_ = Drag::None;
+        return;
+    }
+    if (event->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) {
+        QOpenGLWidget::keyPressEvent(event);
+        return;
+    }
     switch (event->key()) {
+        case Qt::Key_P: setTool(tool_ == PreviewTool::Pose ? PreviewTool::Navigate : PreviewTool::Pose); return;
+        case Qt::Key_Escape:
+            if (tool_ == PreviewTool::Pose) {
+                setTool(PreviewTool::Navigate);
+                return;
+            }
+            break;
         case Qt::Key_F: frameMesh(); return;
         case Qt::Key_1: viewFront(); return;
         case Qt::Key_3: viewSide(); return;
@@ -548,44 +860,65 @@ void PreviewWidget::keyPressEvent(QKeyEvent* event) {
 // PreviewPanel
 
 PreviewPanel::PreviewPanel(DocumentSession* session, QWidget* parent)
-    : QWidget(parent), preview_(new PreviewWidget(session, this)), toolBar_(new QToolBar(this)) {
+    : QWidget(parent), preview_(new PreviewWidget(session, this)) {
     setObjectName(QStringLiteral("previewPanel"));
+    auto* bar = new ToolStrip(this);
+    bar->setObjectName(QStringLiteral("previewToolBar"));
+    toolBar_ = bar;
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
-    layout->addWidget(toolBar_);
+    layout->addWidget(bar);
     layout->addWidget(preview_, 1);
 
-    toolBar_->addAction(tr("Frame"), preview_, &PreviewWidget::frameMesh)->setToolTip(tr("Frame the mesh (F)"));
-    toolBar_->addAction(tr("Front"), preview_, &PreviewWidget::viewFront)->setToolTip(tr("Front view (1)"));
-    toolBar_->addAction(tr("Side"), preview_, &PreviewWidget::viewSide)->setToolTip(tr("Side view (3)"));
-    toolBar_->addAction(tr("Top"), preview_, &PreviewWidget::viewTop)->setToolTip(tr("Top view (7)"));
-    toolBar_->addAction(tr("Scene cam"), preview_, &PreviewWidget::viewFromSceneCamera)
-        ->setToolTip(tr("Look through the document's scene camera (0)"));
-    toolBar_->addAction(tr("Set cam"), preview_, &PreviewWidget::setSceneCameraFromView)
-        ->setToolTip(tr("Write this view into the document's scene camera (undoable; keys where the camera is animated)"));
-    toolBar_->addAction(tr("Key cam"), preview_, &PreviewWidget::keyViewIntoShot)
-        ->setToolTip(tr("Key this view into the shot camera at the current frame, so the bake sees what you see "
-                        "(Ctrl+Alt+0, undoable)"));
-    toolBar_->addSeparator();
+    const auto add = [&](const QString& text, const QString& tip, auto&& fn) {
+        QAction* a = bar->addAction(text);
+        a->setToolTip(tip);
+        connect(a, &QAction::triggered, preview_, fn);
+        return a;
+    };
+    poseAction_ = bar->addAction(tr("Pose"));
+    poseAction_->setObjectName(QStringLiteral("poseTool"));
+    poseAction_->setCheckable(true);
+    poseAction_->setToolTip(tr("Pose tool (P): drag a highlight on the hair to where it should be from this view; "
+                               "each drag records a pose of the layer for Fit"));
+    connect(poseAction_, &QAction::toggled, preview_,
+            [this](bool on) { preview_->setTool(on ? PreviewTool::Pose : PreviewTool::Navigate); });
+    connect(preview_, &PreviewWidget::toolChanged, this, [this](PreviewTool t) { poseAction_->setChecked(t == PreviewTool::Pose); });
+    fitAction_ = bar->addAction(tr("Fit"));
+    fitAction_->setObjectName(QStringLiteral("fitPosesAction"));
+    fitAction_->setToolTip(tr("Fit the current layer's α_v, α_l, β_v, β_l through its poses (Ctrl+Shift+F); keys nothing"));
+    connect(fitAction_, &QAction::triggered, this, &PreviewPanel::fitRequested);
+    bar->addSeparator();
+    add(tr("Frame"), tr("Frame the mesh (F)"), &PreviewWidget::frameMesh);
+    add(tr("Front"), tr("Front view (1)"), &PreviewWidget::viewFront);
+    add(tr("Side"), tr("Side view (3)"), &PreviewWidget::viewSide);
+    add(tr("Top"), tr("Top view (7)"), &PreviewWidget::viewTop);
+    add(tr("Scene cam"), tr("Look through the document's scene camera (0)"), &PreviewWidget::viewFromSceneCamera);
+    add(tr("Set cam"), tr("Write this view into the document's scene camera (undoable; keys where the camera is animated)"),
+        &PreviewWidget::setSceneCameraFromView);
+    add(tr("Key cam"),
+        tr("Key this view into the shot camera at the current frame, so the bake sees what you see (Ctrl+Alt+0, undoable)"),
+        &PreviewWidget::keyViewIntoShot);
+    bar->addSeparator();
 
-    auto* view = new QComboBox(toolBar_);
+    auto* view = new QComboBox(bar);
     view->setObjectName(QStringLiteral("debugView"));
     for (const render::DebugView v : render::allDebugViews())
         view->addItem(QString::fromUtf8(render::debugViewName(v).data(), static_cast<qsizetype>(render::debugViewName(v).size())),
                       static_cast<int>(v));
     view->setToolTip(tr("Debug view: final, highlight only, diffuse only, true / pseudo / blended normals"));
-    toolBar_->addWidget(view);
+    bar->addWidget(view);
     connect(view, &QComboBox::activated, this, [this, view](int i) {
         preview_->settings().view = static_cast<render::DebugView>(view->itemData(i).toInt());
         preview_->update();
     });
-    auto* lookup = new QComboBox(toolBar_);
+    auto* lookup = new QComboBox(bar);
     lookup->setObjectName(QStringLiteral("lookup"));
     lookup->addItem(tr("cube map"), static_cast<int>(render::HighlightLookup::CubeMap));
     lookup->addItem(tr("direct"), static_cast<int>(render::HighlightLookup::Direct));
     lookup->setToolTip(tr("Highlight lookup: through the cube map, or directly from the masks"));
-    toolBar_->addWidget(lookup);
+    bar->addWidget(lookup);
     connect(lookup, &QComboBox::activated, this, [this, lookup](int i) {
         preview_->settings().lookup = static_cast<render::HighlightLookup>(lookup->itemData(i).toInt());
         preview_->update();
@@ -593,21 +926,24 @@ PreviewPanel::PreviewPanel(DocumentSession* session, QWidget* parent)
     connect(preview_, &PreviewWidget::contextReady, this, [this, lookup] {
         lookup->setCurrentIndex(lookup->findData(static_cast<int>(preview_->settings().lookup)));
     });
-    auto* sphere = new QCheckBox(tr("Sphere"), toolBar_);
+    auto* sphere = new QCheckBox(tr("Sphere"), bar);
     sphere->setObjectName(QStringLiteral("showSphere"));
     sphere->setChecked(preview_->settings().guideSphere);
     sphere->setToolTip(tr("Show the guide sphere; drag its centre O to move it"));
-    toolBar_->addWidget(sphere);
+    bar->addWidget(sphere);
     connect(sphere, &QCheckBox::toggled, this, [this](bool on) {
         preview_->settings().guideSphere = on;
         preview_->update();
     });
-    auto* follow = new QCheckBox(tr("Follows view"), toolBar_);
+    auto* follow = new QCheckBox(tr("Follows view"), bar);
     follow->setObjectName(QStringLiteral("followView"));
     follow->setChecked(preview_->followsView());
     follow->setToolTip(tr("On: the highlight follows this view's camera. Off: the document's scene camera drives it."));
-    toolBar_->addWidget(follow);
+    bar->addWidget(follow);
     connect(follow, &QCheckBox::toggled, preview_, &PreviewWidget::setFollowsView);
+    connect(preview_, &PreviewWidget::followsViewChanged, follow, [follow](bool on) {
+        if (follow->isChecked() != on) follow->setChecked(on);
+    });
 }
 
 }  // namespace glint::ui

@@ -92,7 +92,14 @@ public:
     bool saveScreenshot(const QString& path);
 
     PreviewWidget* preview() const;
+    PreviewPanel* previewPanel() const { return previewPanel_; }
+    UvCanvasPanel* canvasPanel() const { return canvasPanel_; }
     UvCanvas* uvCanvas() const;
+    // Help ▸ About's text (with the version).
+    QString aboutText() const;
+    // Edit ▸ Fit Layer to Poses (the preview's Fit): fits the current layer through its
+    // poses (glint/ui/document/pose_edits.hpp); false, saying why, when refused.
+    bool fitCurrentLayer();
     Inspector* inspector() const { return inspector_; }
     QMenu* viewMenu() const { return viewMenu_; }
     // The text of the last error dialog (for tests and logs).

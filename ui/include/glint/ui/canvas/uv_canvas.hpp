@@ -42,12 +42,12 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QPainter;
-class QToolBar;
 class QAction;
 
 namespace glint::ui {
 
 class DocumentSession;
+class ToolStrip;
 
 class UvCanvas : public QWidget {
     Q_OBJECT
@@ -115,6 +115,8 @@ public:
     std::optional<QPointF> gizmoAmountPos() const;
     // The knob's distance from the pivot, in pixels.
     static constexpr double kGizmoArm = 72.0;
+    // The read-out along the bottom, as last painted.
+    QString hudText() const { return hud_; }
 
 signals:
     void selectionChanged();
@@ -210,6 +212,7 @@ private:
     };
     void updateBackdrop() const;
     mutable Backdrop backdrop_;
+    QString hud_;
 };
 
 // The canvas with its tool bar: tools, snapping, layer picker, new layer, corner/smooth,
@@ -219,7 +222,7 @@ class UvCanvasPanel : public QWidget {
 public:
     explicit UvCanvasPanel(DocumentSession* session, QWidget* parent = nullptr);
     UvCanvas* canvas() const { return canvas_; }
-    QToolBar* toolBar() const { return toolBar_; }
+    ToolStrip* toolBar() const { return toolBar_; }
 
 private:
     void refreshLayers();
@@ -227,7 +230,7 @@ private:
 
     DocumentSession* session_;
     UvCanvas* canvas_;
-    QToolBar* toolBar_;
+    ToolStrip* toolBar_;
     QComboBox* layerBox_;
     QDoubleSpinBox* weightBox_;
     QDoubleSpinBox* uBox_;

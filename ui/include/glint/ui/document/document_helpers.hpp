@@ -14,6 +14,11 @@ namespace glint::ui {
 // The highlight nodes of the document, in document order.
 std::vector<std::string> highlightLayers(const Document& doc);
 
+// The highlight the panels edit for the current node `current`: the node itself when it
+// is a highlight, the highlight its chain starts from when it is a layer operation, else
+// the document's first highlight; empty when there is none.
+std::string editedLayer(const Document& doc, const std::string& current);
+
 // The guide sphere the document evaluates (the output's, else the only toon_shading's
 // environment, else the only guide_sphere); empty when it can't tell.
 std::optional<std::string> outputSphere(const Document& doc);

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <QHash>
@@ -59,6 +60,11 @@ public:
     void reset(Document doc, const QString& filePath);
     QString filePath() const { return filePath_; }
     void setFilePath(const QString& path);   // after Save As
+    // The document is about to be saved at `toPreset`: its mesh path, relative to
+    // `fromPreset`'s folder (the file so far; empty: the working folder), is rewritten
+    // to name the same file from the new folder, in the document and in every state of the
+    // undo history alike, so that undo and redo keep naming that file. No undo step.
+    void rebaseMeshPaths(const QString& fromPreset, const QString& toPreset);
     bool isModified() const { return !undo_.isClean(); }
     void markSaved() { undo_.setClean(); }
 
@@ -137,6 +143,24 @@ public:
     // against its sceneState.eye (the shot's).
     static std::optional<ViewShotDifference> viewShotDifference(const Evaluated& displayed);
 
+    // A Pose drag in the preview (docs/studio.md, "Poses and Fit"): while the drag goes on,
+    // displayed() shows `layer` moved by `shift` on the canvas (a translate after its
+    // operations), so the grabbed spot stays under the cursor; the document is not
+    // changed until the drag ends and records the pose. Counts as an interaction (the
+    // preview draws its draft frame meanwhile).
+    struct PoseDrag {
+        std::string layer;
+        glm::dvec2 shift{0.0};
+        bool operator==(const PoseDrag&) const = default;
+    };
+    const std::optional<PoseDrag>& poseDrag() const { return poseDrag_; }
+    void setPoseDrag(std::optional<PoseDrag> drag);
+    // Asks the preview to look from `eye` (model-local) at O: a pose's view.
+    void requestViewFrom(const glm::dvec3& eye) { emit viewRequested(eye); }
+    // The last Fit's report for a layer (pose_edits.hpp describeFit), shown by the inspector.
+    QString fitReport(const QString& id) const { return fitReports_.value(id); }
+    void setFitReport(const QString& id, const QString& text) { fitReports_.insert(id, text); }
+
     // A note about how a layer was made ("alpha, beta ... from the layer 'ring'"), shown by
     // the inspector; not part of the document or its history.
     QString layerNote(const QString& id) const { return layerNotes_.value(id); }
@@ -170,6 +194,8 @@ public:
 signals:
     void viewEyeChanged();
     void pendingChanged();
+    void poseDragChanged();
+    void viewRequested(const glm::dvec3& eye);
     // After every edit, undo and redo, before documentChanged: what it changed.
     void documentEdited(const glint::DocumentChange& change);
     void documentChanged();   // after every edit, undo, redo and reset
@@ -201,8 +227,10 @@ private:
     std::uint64_t lastInteraction_ = 0;
     bool pushing_ = false;   // inside edit(): the command's first redo is not a history move
     std::optional<glm::dvec3> viewEye_;
+    std::optional<PoseDrag> poseDrag_;
     std::map<ChannelKey, double> pending_;
     QHash<QString, QString> layerNotes_;
+    QHash<QString, QString> fitReports_;
     std::uint64_t revision_ = 1;
     mutable std::uint64_t cachedRevision_ = 0;
     mutable std::shared_ptr<const Evaluated> cached_;

@@ -96,11 +96,14 @@ public:
 
     // --- actions (also what the mouse and keys do) ---------------------------------------
     // Opens the search popup at a point of the view; the chosen type is added there.
-    void openSearch(const QPoint& viewPos);
+    // `atCursor`: the node goes where the search was opened (right-click, Tab over the
+    // canvas); otherwise next to what it follows (the layer it is inserted after, below the
+    // last layer for a highlight), never on top of another node.
+    void openSearch(const QPoint& viewPos, bool atCursor = true);
     NodeSearchPopup* searchPopup() const { return popup_.data(); }   // null when closed
     // Adds a node of `type` with its top-left near `scenePos` (snapped); returns its id, or
     // an empty string when refused (statusMessage() says why). Selects it.
-    QString addNode(const QString& type, const QPointF& scenePos);
+    QString addNode(const QString& type, const QPointF& scenePos, bool atCursor = true);
     // Connect / disconnect one wire; false (and a status message) when refused.
     bool connectPorts(const Connection& c);
     bool disconnectPorts(const Connection& c);
@@ -157,6 +160,8 @@ private:
     std::optional<node_editor::PortRef> portAt(const QPointF& scenePos) const;
     QPointF portScenePos(const node_editor::PortRef& port) const;
     QPointF placeFor(const QPointF& scenePos) const;
+    // The nearest free place at or below `p` for a node `height` high (scene units).
+    QPointF freePlace(QPointF p, double height) const;
     // The positions the items show now, for the nodes that have none in the document
     // (auto layout); an edit that places nodes writes them, so nothing else jumps.
     std::vector<std::pair<std::string, glm::dvec2>> unplacedPositions() const;
@@ -181,6 +186,7 @@ private:
     QLabel* problemLabel_;
     QPointer<NodeSearchPopup> popup_;
     QPointF popupScenePos_;
+    bool popupAtCursor_ = true;
     std::vector<node_editor::NodeItem*> nodes_;
     std::vector<node_editor::WireItem*> wires_;
     std::unique_ptr<WireDrag> drag_;

@@ -26,6 +26,9 @@ public:
     // Sets it (one undo step, or merged into `interaction`).
     void setTowardsLight(const glm::dvec3& towards, std::uint64_t interaction = 0);
     void setPointLight(bool point);
+    // A smaller ball and a shorter light-kind list, for a small preview.
+    void setCompact(bool compact);
+    bool isCompact() const { return compact_; }
 
 protected:
     void paintEvent(QPaintEvent* event) override;
@@ -41,6 +44,7 @@ private:
     QComboBox* kind_;
     std::uint64_t interaction_ = 0;
     bool back_ = false;
+    bool compact_ = false;
 };
 
 }  // namespace glint::ui

@@ -14,10 +14,19 @@
 // says which camera drives the highlight and, when the view does and the shot camera would
 // put it elsewhere (what a bake uses), says so in orange; Key View into Shot keys the view
 // into the scene camera at the current frame (like Blender's "lock camera to view").
+//
+// The Pose tool (P in the view, or the tool bar's Pose; docs/studio.md, "Poses and Fit"):
+// a left drag on a highlight on the hair picks its layer (the lookup inverted:
+// glint/render/highlight_pick.hpp) and moves it so that the grabbed spot stays under
+// the cursor at this view and light (the session's pose drag); the release records a
+// pose, one undo step. A drag that starts off the highlight orbits as usual. The current
+// layer's poses are drawn on the hair where they were set, with their residuals.
 
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <QImage>
 #include <QOpenGLWidget>
@@ -26,8 +35,10 @@
 #include <glm/vec3.hpp>
 
 #include "glint/graph/evaluate.hpp"
+#include "glint/render/highlight_pick.hpp"
 #include "glint/render/renderer.hpp"
 
+class QAction;
 class QLabel;
 class QToolBar;
 class QComboBox;
@@ -38,6 +49,7 @@ class DocumentSession;
 class LightWidget;
 
 enum class NavigationStyle { Blender, Maya };
+enum class PreviewTool { Navigate, Pose };
 
 class PreviewWidget : public QOpenGLWidget {
     Q_OBJECT
@@ -92,14 +104,44 @@ public:
     bool draftWhileDragging() const { return draftWhileDragging_; }
     void setDraftWhileDragging(bool on) { draftWhileDragging_ = on; }
     bool lastFrameWasDraft() const { return lastFrameDraft_; }
-    // The read-out shown over the view (angles, du, dv).
+    // The read-out over the view (angles, du, dv), all of it (a small view shows one line
+    // of it and the rest in its tool tip).
     QString readout() const;
     // The widget position of the guide-sphere centre O (absent: not on screen / no renderer).
     std::optional<QPointF> originOnScreen() const;
     LightWidget* lightWidget() const { return light_; }
 
+    PreviewTool tool() const { return tool_; }
+    void setTool(PreviewTool tool);
+    // The eye of the view that drives the highlight now (the view's when it follows the
+    // view, else the shot camera's), model-local.
+    glm::dvec3 drivingEye() const;
+    // Orbits to look at O from `eye` (model-local): a pose's view.
+    void lookFrom(const glm::dvec3& eye);
+    // What is under the widget position: the surface, its canvas point and the highlight
+    // layer there (absent: no renderer or nothing evaluates).
+    std::optional<render::HighlightPick> pickAt(const QPointF& pos) const;
+    // The widget position of a model-local point (absent: behind the camera or no renderer).
+    std::optional<QPointF> project(const glm::dvec3& p) const;
+    // The current layer's poses as drawn over the view.
+    struct PoseMarker {
+        std::size_t index = 0;   // in the layer's poses
+        QPointF at;              // where its target is on the hair, on the widget
+        bool hidden = false;     // behind the mesh from this view
+        double residual = -1.0;  // canvas units with the layer's weights now (-1: not evaluated)
+    };
+    std::vector<PoseMarker> poseMarkers() const { return markers_; }
+    // Below this size the overlays are compact (one-line read-out, short badge, small ball).
+    static constexpr int kCompactWidth = 560;
+    static constexpr int kCompactHeight = 420;
+    bool compactOverlays() const { return compact_; }
+    // The overlays' rectangles on the widget: read-out, camera badge, light ball.
+    std::vector<QRect> overlayRects() const;
+
 signals:
     void frameRendered(double milliseconds);
+    void toolChanged(glint::ui::PreviewTool tool);
+    void followsViewChanged(bool on);
     void contextReady(const QString& description);
     void statusMessage(const QString& text);
 
@@ -114,7 +156,13 @@ protected:
     void keyPressEvent(QKeyEvent* event) override;
 
 private:
-    enum class Drag { None, Orbit, Pan, Zoom, Origin };
+    enum class Drag { None, Orbit, Pan, Zoom, Origin, Pose };
+    render::Ray rayAt(const QPointF& pos) const;
+    render::PickInputs pickInputs(const Evaluated& ev) const;
+    void updatePoseDrag(const QPointF& pos);
+    void finishPoseDrag(bool record);
+    void updateMarkers();
+    void paintMarkers();
     void cameraChanged();
     // Something the frame shows changed: the overlays now, the frame at the next pass.
     void changed();
@@ -149,21 +197,53 @@ private:
     glm::dvec3 dragOriginStart_{0.0};
     QPointF dragPressPos_;
 
+    PreviewTool tool_ = PreviewTool::Navigate;
+    bool compact_ = false;
+    QString readoutText_;   // the whole read-out
+    QString badgeText_;     // the badge's whole sentence
+    // The Pose drag: the layer grabbed, the spot in its drawn shape, its shift and the
+    // canvas point at the press, and where the cursor is on the canvas and the hair now.
+    struct PoseGrab {
+        std::string layer;
+        glm::dvec2 anchor{0.0};
+        glm::dvec2 pressUv{0.0};
+        glm::dvec2 shift{0.0};
+        glm::dvec2 targetUv{0.0};
+        std::optional<glm::dvec3> surface;
+        QPointF pressPos;
+        bool moved = false;
+    };
+    std::optional<PoseGrab> grab_;
+    mutable std::unique_ptr<LayerMaskCache> pickMasks_;   // on the session's store
+    std::vector<PoseMarker> markers_;
+    std::uint64_t markersRevision_ = 0;
+
     QLabel* readout_ = nullptr;
     QLabel* cameraBadge_ = nullptr;
     LightWidget* light_ = nullptr;
 };
 
-// The preview with its tool bar (views, debug view, lookup, guide sphere, follow view).
+// The preview with its tool bar (tools, views, debug view, lookup, guide sphere, follow
+// view). The bar wraps onto more rows where the panel is too narrow for it, so every
+// control stays reachable (docs/studio.md, "Small screens").
 class PreviewPanel : public QWidget {
     Q_OBJECT
 public:
     explicit PreviewPanel(DocumentSession* session, QWidget* parent = nullptr);
     PreviewWidget* preview() const { return preview_; }
+    QWidget* toolBar() const { return toolBar_; }
+    QAction* poseAction() const { return poseAction_; }
+    QAction* fitAction() const { return fitAction_; }
+
+signals:
+    // Fit pressed in the tool bar (the main window runs it: glint/ui/document/pose_edits.hpp).
+    void fitRequested();
 
 private:
     PreviewWidget* preview_;
-    QToolBar* toolBar_;
+    QWidget* toolBar_;
+    QAction* poseAction_ = nullptr;
+    QAction* fitAction_ = nullptr;
 };
 
 }  // namespace glint::ui
