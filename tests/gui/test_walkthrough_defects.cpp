@@ -284,6 +284,8 @@ private slots:
         QVERIFY(images > 0);
         guide->close();
         showAt(1280, 800);
+        window_->activateWindow();   // the guide had the focus: the menu's shortcut is the main window's
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
         window_->preview()->setFocus();
         QTest::keyClick(window_.get(), Qt::Key_A, Qt::ControlModifier);
         std::size_t points = 0;
