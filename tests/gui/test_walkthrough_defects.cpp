@@ -17,6 +17,8 @@
 #include <QProcess>
 #include <QProcessEnvironment>
 #include <QRegularExpression>
+#include <QScrollArea>
+#include <QAbstractButton>
 #include <QSignalSpy>
 #include <QTextBlock>
 #include <QTextBrowser>
@@ -29,6 +31,7 @@
 #include "glint/ui/animation/curve_editor.hpp"
 #include "glint/ui/canvas/uv_canvas.hpp"
 #include "glint/ui/dialogs/engine_export_dialog.hpp"
+#include "glint/ui/inspector/inspector.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
 #include "glint/ui/node_editor/node_editor.hpp"
@@ -89,6 +92,20 @@ private slots:
                 QVERIFY2(missing.isEmpty(), qPrintable(QStringLiteral("%1x%2 %3: %4")
                                                            .arg(size.width()).arg(size.height())
                                                            .arg(bar->objectName(), missing.join(QStringLiteral(", ")))));
+            }
+            // The inspector scrolls only up and down: its rows (the Poses section's buttons
+            // too) fit its width, none is cut off at the right.
+            QScrollArea* inspector = window_->inspector();
+            QTRY_VERIFY(inspector->widget()->isVisible());
+            const QRect page = inspector->viewport()->rect();
+            QVERIFY2(inspector->widget()->width() <= page.width(),
+                     qPrintable(QStringLiteral("%1 wide: the inspector's page is %2 px in a %3 px view")
+                                    .arg(size.width()).arg(inspector->widget()->width()).arg(page.width())));
+            for (QAbstractButton* b : inspector->widget()->findChildren<QAbstractButton*>()) {
+                if (!b->isVisible()) continue;
+                const QRect at(b->mapTo(inspector->viewport(), QPoint(0, 0)), b->size());
+                QVERIFY2(at.right() <= page.right(), qPrintable(QStringLiteral("%1 wide: %2 (%3) is cut off at the right")
+                                                                    .arg(size.width()).arg(b->text(), b->objectName())));
             }
             auto* addLayer = window_->findChild<QAction*>(QStringLiteral("addLayer"));
             QVERIFY(addLayer);

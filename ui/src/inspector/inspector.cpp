@@ -465,6 +465,7 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
         } else {   // Shape: edited in the UV canvas
             auto* info = new QLabel;
             info->setObjectName(QStringLiteral("shape_") + objBase);
+            info->setWordWrap(true);   // one line is wider than the inspector at 1280 wide
             grid->addWidget(info, row, 1, 1, 2);
             r.refresh = [this, id, pname, info] {
                 const auto v = session_->document().param(id, pname);

@@ -2,6 +2,7 @@
 #include "glint/ui/inspector/pose_panel.hpp"
 
 #include <QCheckBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -69,7 +70,8 @@ PosePanel::PosePanel(DocumentSession* session, std::string layer, QWidget* paren
     options->addWidget(key_);
     options->addStretch(1);
     v->addLayout(options);
-    auto* buttons = new QHBoxLayout;
+    // Two rows of two: one row of four is wider than the inspector at 1280 wide.
+    auto* buttons = new QGridLayout;
     fit_ = new QPushButton(tr("Fit α, β"), this);
     fit_->setObjectName(QStringLiteral("fitPoses"));
     fit_->setToolTip(tr("Solve α_v, α_l, β_v, β_l in [0, 1] so the highlight goes through every pose (Ctrl+Shift+F)"));
@@ -80,7 +82,10 @@ PosePanel::PosePanel(DocumentSession* session, std::string layer, QWidget* paren
     remove_->setObjectName(QStringLiteral("poseDelete"));
     clear_ = new QPushButton(tr("Clear"), this);
     clear_->setObjectName(QStringLiteral("poseClear"));
-    for (QPushButton* b : {fit_, view_, remove_, clear_}) buttons->addWidget(b);
+    buttons->addWidget(fit_, 0, 0);
+    buttons->addWidget(view_, 0, 1);
+    buttons->addWidget(remove_, 1, 0);
+    buttons->addWidget(clear_, 1, 1);
     v->addLayout(buttons);
     report_ = new QLabel(this);
     report_->setObjectName(QStringLiteral("fitReport"));
