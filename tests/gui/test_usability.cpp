@@ -42,6 +42,7 @@
 #include "glint/ui/preview/preview_widget.hpp"
 #include "glint/ui/animation/timeline.hpp"
 #include "glint/ui/canvas/uv_canvas.hpp"
+#include "glint/ui/tool_strip.hpp"
 #include "gui_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -337,7 +338,7 @@ private slots:
     void noPanelCoversAnotherInALaptopSizedWindow() {
         // At 1280 x 800 the bottom docks' minimum widths did not fit beside the Inspector,
         // so QMainWindow drew the Curve Editor over its Guide Sphere and Toon Shading rows;
-        // the Curve Editor's tool row now scrolls instead.
+        // the Curve Editor's tool row now wraps instead.
         window_->resize(1280, 800);
         QTest::qWait(50);
         QCoreApplication::processEvents();
@@ -350,7 +351,7 @@ private slots:
                 QVERIFY2(overlap.isEmpty() || overlap.width() * overlap.height() < 16,
                          qPrintable(a->objectName() + " overlaps " + b->objectName()));
             }
-        auto* row = window_->findChild<QScrollArea*>(QStringLiteral("curveToolScroll"));
+        auto* row = window_->findChild<glint::ui::ToolStrip*>(QStringLiteral("curveToolRow"));
         QVERIFY(row);
         QVERIFY(window_->findChild<QToolButton*>(QStringLiteral("curveFrameSelected")));
     }

@@ -87,7 +87,12 @@ private slots:
             QTRY_VERIFY(window_->previewPanel()->toolBar()->isVisible());
             for (QWidget* bar : {window_->previewPanel()->toolBar(),
                                  static_cast<QWidget*>(window_->canvasPanel()->toolBar()),
-                                 window_->findChild<QWidget*>(QStringLiteral("canvasLayerBar"))}) {
+                                 window_->findChild<QWidget*>(QStringLiteral("canvasLayerBar")),
+                                 window_->findChild<QWidget*>(QStringLiteral("curveToolRow"))}) {
+                QVERIFY2(bar->width() <= bar->parentWidget()->width(),   // not a row scrolled or cut off sideways
+                         qPrintable(QStringLiteral("%1 wide: %2 is %3 px in %4 px")
+                                        .arg(size.width()).arg(bar->objectName()).arg(bar->width())
+                                        .arg(bar->parentWidget()->width())));
                 const QStringList missing = unreachable(bar);
                 QVERIFY2(missing.isEmpty(), qPrintable(QStringLiteral("%1x%2 %3: %4")
                                                            .arg(size.width()).arg(size.height())

@@ -7,7 +7,6 @@
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
-#include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QListWidget>
@@ -15,14 +14,13 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QPixmap>
-#include <QScrollArea>
-#include <QScrollBar>
 #include <QSplitter>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
 #include "glint/ui/document/document_session.hpp"
+#include "glint/ui/tool_strip.hpp"
 
 namespace glint::ui {
 
@@ -263,7 +261,7 @@ void CurveView::paintEvent(QPaintEvent* /*event*/) {
     }
     if (editor_.channels().empty()) {
         p.setPen(QColor(0x90, 0x94, 0x9a));
-        p.drawText(plot, Qt::AlignCenter,
+        p.drawText(plot.adjusted(8, 0, -8, 0), Qt::AlignCenter | Qt::TextWordWrap,   // wrapped in a narrow editor
                    tr("No animated channel here.\nKey a parameter (I in the timeline, or the inspector's key buttons)."));
     }
     if (hasFocus()) {
@@ -389,16 +387,15 @@ void CurveView::wheelEvent(QWheelEvent* event) {
 CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     : QWidget(parent), session_(session), view_(new CurveView(*this, this)), legend_(new QListWidget(this)) {
     setObjectName(QStringLiteral("curveEditor"));
-    // The tool row scrolls sideways when the panel is narrower than its buttons, instead of
-    // making the panel that wide: a dock's minimum width that does not fit beside the
-    // others makes QMainWindow draw it over its neighbour (the Inspector, at 1280 x 800).
-    auto* barHolder = new QWidget;
-    barHolder->setObjectName(QStringLiteral("curveToolRow"));
-    auto* bar = new QHBoxLayout(barHolder);
-    bar->setContentsMargins(4, 2, 4, 2);
-    bar->setSpacing(2);
+    // The tool row wraps onto more rows when the panel is narrower than its buttons
+    // (docs/studio.md, "Panels"), instead of making the panel that wide: a dock's
+    // minimum width that does not fit beside the others makes QMainWindow draw it over its
+    // neighbour (the Inspector, at 1280 x 800).
+    auto* bar = new ToolStrip(this);
+    bar->setObjectName(QStringLiteral("curveToolRow"));
+    bar->layout()->setContentsMargins(4, 2, 4, 2);
     auto button = [&](const QString& text, const QString& tip, const QString& name, auto slot) {
-        auto* b = new QToolButton(barHolder);
+        auto* b = new QToolButton;
         b->setText(text);
         b->setToolTip(tip);
         b->setObjectName(name);
@@ -413,32 +410,22 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
            [this] { setInterpolation(Interpolation::Linear); });
     button(tr("Bezier"), tr("Selected keys: smooth curve with tangent handles"), QStringLiteral("curveBezier"),
            [this] { setInterpolation(Interpolation::Bezier); });
-    bar->addSpacing(8);
+    bar->addSeparator();
     button(tr("Auto"), tr("Tangents computed from the neighbours, never overshooting"), QStringLiteral("curveAuto"),
            [this] { setTangentMode(TangentMode::Auto); });
     button(tr("Free"), tr("Your tangents, kept aligned"), QStringLiteral("curveFree"),
            [this] { setTangentMode(TangentMode::Free); });
     button(tr("Broken"), tr("Two independent tangents"), QStringLiteral("curveBroken"),
            [this] { setTangentMode(TangentMode::Broken); });
-    bar->addSpacing(8);
+    bar->addSeparator();
     button(tr("Frame all"), tr("Show every visible curve (A)"), QStringLiteral("curveFrameAll"), [this] { frameAll(); });
     button(tr("Frame selected"), tr("Show the selected keys (F)"), QStringLiteral("curveFrameSelected"),
            [this] { frameSelected(); });
-    snapBox_ = new QCheckBox(tr("Snap"), barHolder);
+    snapBox_ = new QCheckBox(tr("Snap"));
     snapBox_->setToolTip(tr("Keys move in whole frames"));
     snapBox_->setChecked(snap_);
     connect(snapBox_, &QCheckBox::toggled, this, &CurveEditor::setSnapToFrames);
     bar->addWidget(snapBox_);
-    bar->addStretch(1);
-    auto* barScroll = new QScrollArea(this);
-    barScroll->setObjectName(QStringLiteral("curveToolScroll"));
-    barScroll->setFrameShape(QFrame::NoFrame);
-    barScroll->setWidgetResizable(true);
-    barScroll->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    barScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
-    barScroll->setWidget(barHolder);
-    barScroll->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-    barScroll->setFixedHeight(barHolder->sizeHint().height() + barScroll->horizontalScrollBar()->sizeHint().height());
 
     // Left column: the legend, then the selected key's time and value.
     auto* side = new QWidget(this);
@@ -482,7 +469,7 @@ CurveEditor::CurveEditor(DocumentSession& session, QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
-    layout->addWidget(barScroll);
+    layout->addWidget(bar);
     layout->addWidget(splitter, 1);
 
     connect(legend_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {

@@ -2,7 +2,7 @@
 // A tool bar that wraps: its buttons and fields flow onto more rows where the panel is
 // too narrow for one, instead of hiding behind an overflow chevron (whose menu lists no
 // combo boxes or check boxes). The Studio's panels use it so that every control stays
-// reachable in a small window (docs/studio.md, "Small screens").
+// reachable in a small window (docs/studio.md, "Panels").
 
 #include <vector>
 
