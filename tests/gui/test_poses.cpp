@@ -279,6 +279,23 @@ private slots:
             }
             QVERIFY2(onRing, qPrintable(QStringLiteral("pose %1: the ring is not at its marker").arg(i + 1)));
         }
+        // Orbited (the document unchanged; with Follows view off nothing else changes either)
+        // and in a resized view, the markers follow the hair.
+        int turn = 0;
+        for (const QSize size : {QSize(0, 0), QSize(0, 0), QSize(-120, -60)}) {
+            if (!size.isNull()) window_->resize(window_->size() + size);
+            preview()->setFollowsView(turn == 0);
+            orbitTo(-20.0 + 10.0 * turn++, 8.0);
+            QApplication::processEvents();
+            preview()->grabFramebuffer();
+            for (std::size_t i = 0; i < poses.size(); ++i) {
+                const auto at = preview()->project(*poses[i].surface);
+                QVERIFY(at);
+                const QPointF off = preview()->poseMarkers().at(i).at - *at;
+                QVERIFY2(std::hypot(off.x(), off.y()) < 0.5,
+                         qPrintable(QStringLiteral("pose %1's marker is %2 px from its spot").arg(i + 1).arg(std::hypot(off.x(), off.y()))));
+            }
+        }
 
         // Saved, baked by the Studio and by the command line: the same files.
         const fs::path dir = glint::test::scratchDir("poses_walkthrough");

@@ -643,9 +643,10 @@ void PreviewWidget::finishPoseDrag(bool record) {
 // Where the current layer's poses are on the hair now, and how far the layer's weights
 // put its spot from each (computed when something changed, drawn with every frame).
 void PreviewWidget::updateMarkers() {
-    if (markersRevision_ == session_->revision() + static_cast<std::uint64_t>(width()) * 7919u + static_cast<std::uint64_t>(height()))
-        return;
-    markersRevision_ = session_->revision() + static_cast<std::uint64_t>(width()) * 7919u + static_cast<std::uint64_t>(height());
+    const render::ViewCamera camera = viewCamera();
+    const MarkersFor now{session_->revision(), width(), height(), camera.eye, camera.target, camera.fovYDegrees};
+    if (markersFor_ == now) return;
+    markersFor_ = now;
     markers_.clear();
     const Document& doc = session_->document();
     const std::string layer = editedLayer(doc, session_->currentNode().toStdString());
@@ -656,7 +657,7 @@ void PreviewWidget::updateMarkers() {
         residuals = poseResiduals(session_->displayedDocument(), layer, session_->evalContext());
     } catch (const std::exception&) {
     }
-    const glm::dvec3 eye = viewCamera().eye;
+    const glm::dvec3 eye = camera.eye;
     for (std::size_t i = 0; i < node->poses.size(); ++i) {
         const Pose& pose = node->poses[i];
         if (!pose.surface) continue;

@@ -216,7 +216,16 @@ private:
     std::optional<PoseGrab> grab_;
     mutable std::unique_ptr<LayerMaskCache> pickMasks_;   // on the session's store
     std::vector<PoseMarker> markers_;
-    std::uint64_t markersRevision_ = 0;
+    // What the markers were placed for: the document, the view's size and its camera (an
+    // orbit with Follows view off changes no revision but moves every marker).
+    struct MarkersFor {
+        std::uint64_t revision = 0;
+        int width = 0, height = 0;
+        glm::dvec3 eye{0.0}, target{0.0};
+        double fovY = 0.0;
+        bool operator==(const MarkersFor&) const = default;
+    };
+    std::optional<MarkersFor> markersFor_;
 
     QLabel* readout_ = nullptr;
     QLabel* cameraBadge_ = nullptr;
