@@ -465,14 +465,15 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
         } else {   // Shape: edited in the UV canvas
             auto* info = new QLabel;
             info->setObjectName(QStringLiteral("shape_") + objBase);
-            info->setWordWrap(true);   // one line is wider than the inspector at 1280 wide
+            info->setWordWrap(true);   // in an inspector narrower than its one line
+            info->setToolTip(tr("The shape: draw and edit it in the UV canvas"));
             grid->addWidget(info, row, 1, 1, 2);
             r.refresh = [this, id, pname, info] {
                 const auto v = session_->document().param(id, pname);
                 const glint::Shape s = v ? std::get<glint::Shape>(*v) : glint::Shape{};
                 std::size_t points = 0;
                 for (const Outline& o : s.outlines) points += o.points.size();
-                info->setText(tr("%1 outline(s), %2 points — draw in the UV canvas")
+                info->setText(tr("%1 outline(s), %2 points (UV canvas)")
                                   .arg(s.outlines.size())
                                   .arg(points));
             };
