@@ -11,6 +11,7 @@ FrameInputs frameInputs(const Evaluated& evaluated, double fovYDegrees) {
     f.camera.target = evaluated.sceneState.target.value_or(evaluated.sphere.origin);
     f.camera.up = evaluated.sceneState.up;
     f.camera.fovYDegrees = fovYDegrees;
+    f.camera.model = evaluated.sceneState.model;
     return f;
 }
 
