@@ -212,6 +212,32 @@ private slots:
         QVERIFY(session()->document() == one);
     }
 
+    // A character placed by a model transform (turned, moved, scaled unevenly): the drag
+    // grabs the ring where it is drawn, and the pose's marker sits on its spot, in front.
+    void posesOnAModelTransformedCharacter() {
+        session()->edit(QStringLiteral("Place the model"), [](Document& d) {
+            d.scene.model.translation = {0.4, -0.3, 0.2};
+            d.scene.model.rotation = {0.0, 25.0, 0.0};
+            d.scene.model.scale = {1.3, 0.8, 1.1};
+        });
+        preview()->setTool(PreviewTool::Pose);
+        orbitTo(10.0, 8.0);
+        const QPoint from = ringPixel();
+        QVERIFY(from.x() >= 0);
+        const auto grabbed = preview()->pickAt(from);
+        QVERIFY2(grabbed && grabbed->layer && grabbed->layer->name == "ring", "no ring under its own pixels");
+        drag(from, from + QPoint(4, 10));
+        const auto& poses = session()->document().findNode("ring")->poses;
+        QCOMPARE(poses.size(), std::size_t{1});
+        preview()->grabFramebuffer();
+        QCOMPARE(preview()->poseMarkers().size(), std::size_t{1});
+        const auto marker = preview()->poseMarkers().front();
+        const auto at = preview()->project(*poses[0].surface);
+        QVERIFY(at);
+        QVERIFY(std::hypot(marker.at.x() - at->x(), marker.at.y() - at->y()) < 0.5);
+        QVERIFY2(!marker.hidden, "the marker of a spot on the visible hair is drawn as hidden");
+    }
+
     // The walkthrough: three views, the ring dragged to where weights (0.6, 0.3, 0.7, 0.2)
     // would put it at each; Fit finds those weights, keys nothing, and at each pose's view
     // the ring is at the pose; the Studio's bake of the saved preset equals `glint bake`'s,

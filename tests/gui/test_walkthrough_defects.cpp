@@ -281,8 +281,8 @@ private slots:
         bool said = false;
         for (const auto& s : status) said = said || s.front().toString().contains(QStringLiteral("wraps"));
         QVERIFY(said);
-        canvas->repaint();
-        QVERIFY2(canvas->hudText().contains(QStringLiteral("wrap")), qPrintable(canvas->hudText()));
+        canvas->update();   // the read-out is set when the canvas paints, which a busy window may do later
+        QTRY_VERIFY2(canvas->hudText().contains(QStringLiteral("wrap")), qPrintable(canvas->hudText()));
     }
 
     // 5. About names the version; the guide's images fit the window; Ctrl+A selects all points.

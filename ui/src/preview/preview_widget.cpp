@@ -20,6 +20,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 #include <glm/vec4.hpp>
 
 #include "glint/error.hpp"
@@ -649,21 +650,29 @@ void PreviewWidget::finishPoseDrag(bool record) {
 // Where the current layer's poses are on the hair now, and how far the layer's weights
 // put its spot from each (computed when something changed, drawn with every frame).
 void PreviewWidget::updateMarkers() {
+    if (!renderer_ || !renderer_->hasMesh()) {
+        markers_.clear();
+        markersFor_.reset();
+        return;
+    }
     const render::ViewCamera camera = viewCamera();
-    const MarkersFor now{session_->revision(), width(), height(), camera.eye, camera.target, camera.fovYDegrees};
+    const double aspect = static_cast<double>(std::max(1, width())) / std::max(1, height());
+    const glm::dmat4 view = renderer_->viewMatrix(camera);
+    const MarkersFor now{session_->revision(), width(), height(), renderer_->projectionMatrix(camera, aspect) * view};
     if (markersFor_ == now) return;
     markersFor_ = now;
     markers_.clear();
     const Document& doc = session_->document();
     const std::string layer = editedLayer(doc, session_->currentNode().toStdString());
     const Node* node = layer.empty() ? nullptr : doc.findNode(layer);
-    if (!node || node->poses.empty() || !renderer_ || !renderer_->hasMesh()) return;
+    if (!node || node->poses.empty()) return;
     std::vector<PoseResidual> residuals;
     try {
         residuals = poseResiduals(session_->displayedDocument(), layer, session_->evalContext());
     } catch (const std::exception&) {
     }
-    const glm::dvec3 eye = camera.eye;
+    // The eye where the pose's spot is: model-local, as the mesh and the spot are.
+    const glm::dvec3 eye(glm::inverse(view) * glm::dvec4(0.0, 0.0, 0.0, 1.0));
     for (std::size_t i = 0; i < node->poses.size(); ++i) {
         const Pose& pose = node->poses[i];
         if (!pose.surface) continue;

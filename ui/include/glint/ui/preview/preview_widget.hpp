@@ -32,6 +32,7 @@
 #include <QOpenGLWidget>
 #include <QString>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include "glint/graph/evaluate.hpp"
@@ -216,14 +217,16 @@ private:
     std::optional<PoseGrab> grab_;
     mutable std::unique_ptr<LayerMaskCache> pickMasks_;   // on the session's store
     std::vector<PoseMarker> markers_;
-    // What the markers were placed for: the document, the view's size and its camera (an
-    // orbit with Follows view off changes no revision but moves every marker).
+    // What the markers were placed for: the document, the view's size and its matrices (an
+    // orbit with Follows view off, or a model transform animated over the frames, changes
+    // no revision but moves every marker).
     struct MarkersFor {
         std::uint64_t revision = 0;
         int width = 0, height = 0;
-        glm::dvec3 eye{0.0}, target{0.0};
-        double fovY = 0.0;
-        bool operator==(const MarkersFor&) const = default;
+        glm::dmat4 clip{1.0};   // projection * view (the model transform included)
+        bool operator==(const MarkersFor& o) const {
+            return revision == o.revision && width == o.width && height == o.height && clip == o.clip;
+        }
     };
     std::optional<MarkersFor> markersFor_;
 
