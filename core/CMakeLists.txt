@@ -77,7 +77,13 @@ endfunction()
 # baker includes it as code, the renderer and the exports take it, and Glint's lookup
 # (lookup.glsl), as text (rule/rule_glsl.hpp).
 set(GLINT_RULE_TEXT "${CMAKE_CURRENT_BINARY_DIR}/generated/base/public/rule/rule_text.hpp")
-glint_embed_text("${GLINT_RULE_TEXT}" glint::rule::text "${CMAKE_CURRENT_SOURCE_DIR}/src/rule" highlight_rule.glsl lookup.glsl)
+glint_embed_text("${GLINT_RULE_TEXT}" glint::rule::text "${CMAKE_CURRENT_SOURCE_DIR}/src/rule"
+                 highlight_rule.glsl texture_space.glsl lookup.glsl)
+
+# The renderer's shaders (core/src/render/shaders/).
+set(GLINT_SHADERS_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/render/private/render/shader_files.hpp")
+glint_embed_text("${GLINT_SHADERS_HEADER}" glint::render::shaders "${CMAKE_CURRENT_SOURCE_DIR}/src/render/shaders"
+                 lookup_inputs.glsl cube.frag model.vert model.frag tile.vert fullscreen.vert line.vert line.frag encode.frag)
 
 # The engine templates: the code of the export packages in the engines' own languages
 # (core/src/export/templates/, docs/architecture.md "Engine templates"). Every file there
@@ -107,7 +113,7 @@ glint_floor(bake DIRS bake LINKS glint_io)
 glint_floor(graph DIRS graph LINKS glint_bake)
 target_link_libraries(glint_graph PRIVATE nlohmann_json::nlohmann_json)
 
-glint_floor(render DIRS render LINKS glint_graph)
+glint_floor(render DIRS render SOURCES "${GLINT_SHADERS_HEADER}" LINKS glint_graph)
 target_link_libraries(glint_render PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
 
 glint_floor(export DIRS export SOURCES "${GLINT_TEMPLATES_HEADER}" LINKS glint_graph)

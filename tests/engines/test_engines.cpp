@@ -2,8 +2,8 @@
 // an engine would (GLSL as is; HLSL through glslangValidator's HLSL front end to SPIR-V and
 // spirv-cross back to GLSL 4.50), rendered in Glint's headless EGL context over a sphere
 // that is ray-cast per pixel, against Glint's own direct lookup computed on the CPU for
-// the same pixels (LayerMaskCache + sampleLayer + composeLayer, blendedNormal,
-// uvFromDirection: the code the baker and the renderer use). Label engines.
+// the same pixels (tests/unit/frame_reference.hpp: the lookup's text, core/src/rule/,
+// compiled as C++ and reading the same data block). Label engines.
 #include <epoxy/gl.h>
 
 #include <array>
@@ -33,6 +33,7 @@
 #include "glint/math/shading.hpp"
 #include "glint/math/texture_space.hpp"
 #include "glint/render/headless.hpp"
+#include "../unit/frame_reference.hpp"
 #include "engine_gl.hpp"
 #include "engine_test_support.hpp"
 
@@ -226,8 +227,7 @@ Image referenceImage(const SphereSpec& sphere, const ShadingSpec& shading, const
     SceneSpec scene;
     scene.eye = v.eye;
     scene.light = v.light;
-    LayerMaskCache cache;
-    const std::vector<PreparedLayer> layers = cache.prepare(sphere, scene, kMaskHeight);
+    const test::FrameReference ref(sphere, shading, scene, kMaskHeight);
     const Basis b = basisFor(v.eye, centre);
     Image out(static_cast<std::size_t>(kSize) * kSize * 4, 0.0f);
     for (int j = 0; j < kSize; ++j)
@@ -236,17 +236,11 @@ Image referenceImage(const SphereSpec& sphere, const ShadingSpec& shading, const
             const double r2 = sx * sx + sy * sy;
             if (r2 >= 1.0) continue;
             const glm::dvec3 n = sx * b.right + sy * b.up + std::sqrt(1.0 - r2) * b.back;
-            const glm::dvec3 p = centre + n;
-            const glm::dvec2 uv = uvFromDirection(blendedNormal(p, n, sphere.origin, shading.gamma));
-            glm::dvec4 o(0.0);
-            for (const PreparedLayer& l : layers) {
-                const float m = sampleLayer(l, uv);
-                if (m > 0.0f) o = composeLayer(l.blend, o, l.color, 1.0, m);
-            }
+            const glm::vec4 o = ref.highlight(centre + n, n);
             float* px = &out[(static_cast<std::size_t>(j) * kSize + static_cast<std::size_t>(i)) * 4];
-            px[0] = static_cast<float>(o.x);
-            px[1] = static_cast<float>(o.y);
-            px[2] = static_cast<float>(o.z);
+            px[0] = o.x;
+            px[1] = o.y;
+            px[2] = o.z;
             px[3] = 1.0f;
         }
     return out;
@@ -464,10 +458,10 @@ TEST(EngineExport, WrongDuSignFailsTheCheck) {
     options.maskHeight = kMaskHeight;
     exportEnginePackage(fx.frames, options, dir);
     std::string shader = readText(dir / "glint_highlight.hlsl");
-    const std::string good = "float du = (";
+    const std::string good = "real du = (";
     const std::size_t at = shader.find(good);
     ASSERT_NE(at, std::string::npos);
-    shader.replace(at, good.size(), "float du = -(");
+    shader.replace(at, good.size(), "real du = -(");
     gpu.loadMasks(dir / "glint_masks.png");
     const std::vector<float> data = nlohmann::json::parse(readText(dir / "glint_params.json"))["frames"][0]["data"].get<std::vector<float>>();
     int failed = 0;
@@ -551,9 +545,9 @@ TEST(EngineExport, ShotsOnTheHairMatchGlintRender) {
         ASSERT_EQ(params["frames"].size(), static_cast<std::size_t>(kShotFrames));
         gpu.loadMasks(pkg / "glint_masks.png");
         std::string wrong = shader;
-        const std::string du = "float du = (";
+        const std::string du = "real du = (";
         ASSERT_NE(wrong.find(du), std::string::npos);
-        wrong.replace(wrong.find(du), du.size(), "float du = -(");
+        wrong.replace(wrong.find(du), du.size(), "real du = -(");
         int wrongFailed = 0;
         for (int k = 0; k < kShotFrames; ++k) {
             const nlohmann::json& f = params["frames"][static_cast<std::size_t>(k)];

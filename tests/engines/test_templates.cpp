@@ -51,6 +51,35 @@ void expectModuleParses(const fs::path& file, const fs::path& work) {
     EXPECT_EQ(run("node --check '" + mjs.string() + "'", log), 0) << file << " does not parse as an ES module:\n" << readText(log);
 }
 
+// The module's shaders (its template literals) as GLSL ES 3.00 through glslang, with the
+// declarations three.js puts in front of a ShaderMaterial's shaders stood in for.
+void expectThreeShadersCompile(const fs::path& module, const fs::path& work) {
+    const std::string js = readText(module);
+    const std::string vertexPrefix = "#version 300 es\nuniform mat4 projectionMatrix;\nuniform mat4 modelViewMatrix;\n"
+                                     "in vec3 position;\nin vec3 normal;\n";
+    const std::string fragmentPrefix = "#version 300 es\nprecision highp float;\nvec4 linearToOutputTexel(vec4 c) { return c; }\n";
+    int stages = 0;
+    for (std::size_t at = js.find("export const glint"); at != std::string::npos; at = js.find("export const glint", at + 1)) {
+        const std::size_t name = at + std::string("export const ").size(), eq = js.find(" = `", at);
+        if (eq == std::string::npos || js.find('\n', at) < eq) continue;
+        const std::string shader = js.substr(name, eq - name);
+        std::string text;
+        std::size_t i = eq + 4;
+        for (; i < js.size() && js[i] != '`'; ++i) {
+            if (js[i] == '\\' && i + 1 < js.size()) ++i;   // jsTemplate's escapes
+            text += js[i];
+        }
+        const bool vertex = shader.find("Vertex") != std::string::npos;
+        const fs::path file = work / (module.stem().string() + "_" + shader + (vertex ? ".vert" : ".frag"));
+        writeText(file, (vertex ? vertexPrefix : fragmentPrefix) + text);
+        const fs::path log = work / (file.filename().string() + ".log");
+        EXPECT_EQ(run("glslangValidator '" + file.string() + "'", log), 0) << shader << " of " << module << " does not compile:\n"
+                                                                          << readText(log);
+        ++stages;
+    }
+    EXPECT_GE(stages, 2) << module << ": no vertex and fragment shader found";
+}
+
 TEST(EngineTemplates, PythonAndJavaScriptTemplatesPassTheirTools) {
     requireTool("python3");
     requireTool("node");
@@ -115,6 +144,7 @@ TEST(EngineTemplates, ExportedPackagesPassTheirTools) {
         expectPythonCompiles(blender / "glint_blender.py", work);
         const fs::path three = exportShots(preset, "three", work / "three", "--mode " + m + " --mask-size 64 --cube-size 16");
         expectModuleParses(three / "glint_highlight.js", work);
+        expectThreeShadersCompile(three / "glint_highlight.js", work);
         const fs::path glsl = exportShots(preset, "glsl", work / "glsl", "--mode " + m + " --mask-size 64 --cube-size 16");
         // The include as a GLSL 4.10 fragment shader of its own (glslang's GLSL front end).
         const std::string call = m == "baked" ? "glintBakedShade(vec3(0.0, 1.5, 0.5), vec3(0.0, 0.0, 1.0), vec4(0.0, -1.0, -1.0, 0.0))"

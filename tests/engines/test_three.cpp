@@ -122,10 +122,11 @@ void writeSideBySide(const fs::path& out, const std::vector<fs::path>& top, cons
 void flipDuSign(const fs::path& package) {
     const fs::path js = package / "glint_highlight.js";
     std::string text = readText(js);
-    const std::string from = "float du = (w.x * ve.x + w.y * li.x)";
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << js << " has no du line";
-    text.replace(at, from.size(), "float du = -(w.x * ve.x + w.y * li.x)");
+    const std::string from = "real du = (w.x * ve.x + w.y * li.x)", to = "real du = -(w.x * ve.x + w.y * li.x)";
+    ASSERT_NE(text.find(from), std::string::npos) << js << " has no du line";
+    // Every stage's copy of the lookup (the vertex stage's and the fragment's).
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
     writeText(js, text);
 }
 
@@ -144,7 +145,7 @@ TEST(ThreeExport, DirectShotsMatchGlintInChromium) {
     ASSERT_TRUE(fs::exists(package / "glint_highlight.js"));
     const std::string js = readText(package / "glint_highlight.js");
     EXPECT_NE(js.find("glslVersion: THREE.GLSL3"), std::string::npos);
-    EXPECT_NE(js.find("texelFetch(glintMasks, ivec2(col, row), 0).r"), std::string::npos);
+    EXPECT_NE(js.find("#define GLINT_MASK_TEXEL(layer, col, r) texelFetch(glintMasks"), std::string::npos);
     EXPECT_NE(js.find("RULE_FN vec3 inverseOp("), std::string::npos) << "the rule is pasted in";
 
     const std::string query = "pkg=/package/&obj=/hair_sample.obj&view=highlight&w=160&h=120";

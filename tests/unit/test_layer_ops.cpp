@@ -236,7 +236,8 @@ std::vector<RefLayer> refLayers(const SphereSpec& sphere, const SceneSpec& scene
     return out;
 }
 
-// Premultiplied RGBA after one more layer of value m (shading.hpp composeLayer's rule).
+// Premultiplied RGBA after one more layer of value m (the rule's blendLayer, written
+// independently here in double: this file's reference is the documented maths).
 glm::dvec4 blendRef(BlendMode mode, const glm::dvec4& o, const glm::dvec3& c, double m) {
     glm::dvec3 rgb(o);
     switch (mode) {

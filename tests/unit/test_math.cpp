@@ -8,6 +8,7 @@
 #include "glint/math/angles.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/math/shading.hpp"
+#include "rule/lookup.hpp"
 #include "glint/math/texture_space.hpp"
 #include "test_support.hpp"
 
@@ -159,41 +160,58 @@ TEST(Cube, EveryTexelRoundTripsOnEveryFace) {
     EXPECT_FALSE(faceFromToken("pw"));
 }
 
+// Step III as the renderer and every package run it: the rule's functions compiled as C++
+// (core/src/rule/lookup.glsl, rule/lookup.hpp), in float.
+glm::dvec3 lookupDirection(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& o, double gamma) {
+    return glm::dvec3(rule::glintLookupDirection(glm::vec3(p), glm::normalize(glm::vec3(n)), glm::vec3(o), static_cast<float>(gamma)));
+}
+
 TEST(Shading, PseudonormalBlendMatchesDesignVectors) {
     for (const auto& c : designVectors().at("pseudonormal_blend")) {
-        const glm::dvec3 b = blendedNormal(vec3(c.at("p")), vec3(c.at("n")), vec3(c.at("origin")), c.at("gamma"));
+        const glm::dvec3 b = lookupDirection(vec3(c.at("p")), vec3(c.at("n")), vec3(c.at("origin")), c.at("gamma"));
         EXPECT_NEAR(glm::length(b - vec3(c.at("blended"))), 0.0, 1e-6) << c.dump();
     }
 }
 
 TEST(Shading, GammaEndsAndMiddle) {
     const glm::dvec3 p{0, 1, 1}, n{0, 0, 1}, o{0, 0, 0};
-    EXPECT_NEAR(glm::length(blendedNormal(p, n, o, 0.0) - n), 0.0, 1e-15);
-    EXPECT_NEAR(glm::length(blendedNormal(p, n, o, 1.0) - glm::normalize(p)), 0.0, 1e-15);
-    const glm::dvec3 mid = blendedNormal(p, n, o, 0.9);
-    EXPECT_NEAR(glm::length(mid), 1.0, 1e-15);
+    EXPECT_NEAR(glm::length(lookupDirection(p, n, o, 0.0) - n), 0.0, 1e-7);
+    EXPECT_NEAR(glm::length(lookupDirection(p, n, o, 1.0) - glm::normalize(p)), 0.0, 1e-7);
+    const glm::dvec3 mid = lookupDirection(p, n, o, 0.9);
+    EXPECT_NEAR(glm::length(mid), 1.0, 1e-7);
     EXPECT_GT(glm::dot(mid, glm::normalize(p)), glm::dot(mid, n));
+    // The blend (nearly) zero: the pseudonormal; p at O: +Z.
+    EXPECT_NEAR(glm::length(lookupDirection({0, 0, 1}, {0, 0, -1}, o, 0.5) - glm::dvec3(0, 0, 1)), 0.0, 1e-7);
+    EXPECT_NEAR(glm::length(lookupDirection({0, 1, 0}, {0, -1, 0}, o, 0.5) - glm::dvec3(0, 1, 0)), 0.0, 1e-7);
+    EXPECT_NEAR(glm::length(lookupDirection(o, {1, 0, 0}, o, 1.0) - glm::dvec3(0, 0, 1)), 0.0, 1e-7);
 }
 
 TEST(Shading, ToonAndBlendModes) {
-    ToonParams t;
-    t.litColor = {1, 1, 1};
-    t.shadowColor = {0.2, 0.2, 0.2};
-    t.threshold = 0.0;
-    t.softness = 0.1;
-    const glm::dvec3 base{0.5, 0.4, 0.3}, n{0, 0, 1};
-    EXPECT_NEAR(glm::length(toonDiffuse(base, n, {0, 0, 1}, t) - base), 0.0, 1e-15);
-    EXPECT_NEAR(glm::length(toonDiffuse(base, n, {0, 0, -1}, t) - base * 0.2), 0.0, 1e-15);
-    EXPECT_NEAR(toonDiffuse(base, n, {1, 0, 0}, t).x, 0.5 * 0.6, 1e-15);
-    EXPECT_EQ(smoothstep(0, 1, 0.5), 0.5);
+    const glm::vec4 lit{1, 1, 1, 0.0f}, shadow{0.2f, 0.2f, 0.2f, 0.1f};   // threshold 0, softness 0.1
+    const glm::vec3 base{0.5f, 0.4f, 0.3f}, n{0, 0, 1};
+    EXPECT_NEAR(glm::length(rule::glintToonDiffuse(n, {0, 0, 1}, lit, shadow, base) - base), 0.0, 1e-7);
+    EXPECT_NEAR(glm::length(rule::glintToonDiffuse(n, {0, 0, -1}, lit, shadow, base) - base * 0.2f), 0.0, 1e-7);
+    EXPECT_NEAR(rule::glintToonDiffuse(n, {1, 0, 0}, lit, shadow, base).x, 0.5 * 0.6, 1e-7);
+    EXPECT_EQ(rule::glintSmoothstep(0, 1, 0.5f), 0.5f);
+    EXPECT_EQ(rule::glintSmoothstep(0.3f, 0.3f, 0.2f), 0.0f);   // a step where the edges meet
+    EXPECT_EQ(rule::glintSmoothstep(0.3f, 0.3f, 0.3f), 1.0f);
+    // The light: a point light's direction from p, a directional light's reversed.
+    EXPECT_NEAR(glm::length(rule::glintToLight({0, 0, 0}, {0, 0, 4, 1}) - glm::vec3(0, 0, 1)), 0.0, 1e-7);
+    EXPECT_NEAR(glm::length(rule::glintToLight({0, 0, 0}, {0, -2, 0, 0}) - glm::vec3(0, 1, 0)), 0.0, 1e-7);
 
-    const glm::dvec3 below{0.2, 0.4, 0.6}, c{1.0, 0.5, 0.0};
-    EXPECT_NEAR(blendHighlight(BlendMode::Add, below, c, 0.5, 0.5).x, 0.2 + 0.25, 1e-15);
-    EXPECT_NEAR(blendHighlight(BlendMode::Screen, below, c, 1.0, 1.0).y, 1 - 0.6 * 0.5, 1e-15);
-    EXPECT_NEAR(blendHighlight(BlendMode::Over, below, c, 1.0, 0.25).z, 0.6 * 0.75, 1e-15);
-    EXPECT_EQ(blendHighlight(BlendMode::Over, below, c, 1.0, 0.0), below);
-    const glm::dvec4 composed = composeLayer(BlendMode::Add, {0, 0, 0, 0.5}, c, 1.0, 0.5);
-    EXPECT_DOUBLE_EQ(composed.w, 0.75);
+    // The layers' blend (per layer) and the map on the surface.
+    const glm::vec4 below{0.2f, 0.4f, 0.6f, 0.5f};
+    const glm::vec3 c{1.0f, 0.5f, 0.0f};
+    EXPECT_NEAR(rule::blendLayer(below, c * 0.5f, 0.5f, rule::BLEND_ADD).x, 0.2 + 0.25, 1e-7);
+    EXPECT_NEAR(rule::blendLayer(below, c, 1.0f, rule::BLEND_SCREEN).y, 1 - 0.6 * 0.5, 1e-7);
+    EXPECT_NEAR(rule::blendLayer(below, c, 0.25f, rule::BLEND_OVER).z, 0.6 * 0.75, 1e-7);
+    EXPECT_EQ(glm::vec3(rule::blendLayer(below, c, 0.0f, rule::BLEND_OVER)), glm::vec3(below));
+    EXPECT_FLOAT_EQ(rule::blendLayer(below, c, 0.5f, rule::BLEND_ADD).w, 0.75f);
+    const glm::vec3 surface{0.3f, 0.3f, 0.3f};
+    const glm::vec4 map{0.2f, 0.1f, 0.0f, 0.5f};
+    EXPECT_NEAR(rule::glintApplyMap(surface, map, rule::BLEND_ADD).x, 0.5, 1e-7);
+    EXPECT_NEAR(rule::glintApplyMap(surface, map, rule::BLEND_SCREEN).y, 1 - 0.7 * 0.9, 1e-7);
+    EXPECT_NEAR(rule::glintApplyMap(surface, map, rule::BLEND_OVER).z, 0.15, 1e-7);
     for (auto m : {BlendMode::Add, BlendMode::Screen, BlendMode::Over})
         EXPECT_EQ(blendModeFromName(blendModeName(m)), m);
     EXPECT_FALSE(blendModeFromName("multiply"));

@@ -13,6 +13,7 @@
 #include "glint/bake/layer_masks.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/texture_space.hpp"
+#include "frame_reference.hpp"
 #include "layer_op_builders.hpp"
 #include "render_test_support.hpp"
 #include "test_support.hpp"
@@ -256,23 +257,12 @@ TEST(GpuFrame, EditingOneLayerUploadsOnlyItsMask) {
 
 // [SECTION] frames against the CPU shading functions
 
-// The CPU reference colour at one surface point (sRGB-encoded, 0..255 per channel).
-glm::dvec3 referenceColor(const render::FrameInputs& in, LayerMaskCache& masks, int maskHeight, const glm::dvec3& p,
-                          const glm::dvec3& n) {
-    const Light& light = in.scene.light;
-    const glm::dvec3 l = light.kind == Light::Kind::Directional ? -glm::normalize(light.direction)
-                                                                 : glm::normalize(light.position - p);
-    const glm::dvec3 toon = toonDiffuse(in.shading.baseColor, n, l, in.shading.toon);
-    const glm::dvec3 b = blendedNormal(p, n, in.sphere.origin, in.shading.gamma);
-    const glm::dvec2 uv = uvFromDirection(b);
-    glm::dvec4 map{0.0};
-    for (const PreparedLayer& pl : masks.prepare(in.sphere, in.scene, maskHeight)) {
-        const double h = sampleLayer(*pl.mask, pl.shifted, uv, pl.offset);
-        if (h > 0.0) map = composeLayer(pl.blend, map, pl.color, 1.0, h);
-    }
-    const glm::dvec3 c = applyHighlightMap(mapBlendMode(in.sphere), toon, map);
+// The CPU reference colour at one surface point (sRGB-encoded, 0..255 per channel): the
+// renderer's lookup and step III compiled as C++ (frame_reference.hpp).
+glm::dvec3 referenceColor(const test::FrameReference& ref, const glm::dvec3& p, const glm::dvec3& n) {
+    const glm::vec3 c = ref.shade(p, n);
     glm::dvec3 out;
-    for (int k = 0; k < 3; ++k) out[k] = 255.0 * srgbEncode(std::clamp(c[k], 0.0, 1.0));
+    for (int k = 0; k < 3; ++k) out[k] = 255.0 * srgbEncode(std::clamp(static_cast<double>(c[k]), 0.0, 1.0));
     return out;
 }
 
@@ -300,15 +290,14 @@ PixelReport comparePixels(const MeshData& mesh, const render::FrameInputs& in, r
     const render::Rgba8Image img = target.read();
     const glm::dmat4 view = renderer.viewMatrix(in.camera);
     const glm::dmat4 proj = renderer.projectionMatrix(in.camera, static_cast<double>(w) / h);
-    LayerMaskCache masks;
-    const int mh = 2 * s.cubeSize;
+    const test::FrameReference ref(in.sphere, in.shading, in.scene, 2 * s.cubeSize);
     const test::PixelCaster caster(mesh, proj, view, w, h);
     PixelReport rep;
     for (int y = step / 2; y < h; y += step)
         for (int x = step / 2; x < w; x += step) {
             const auto hit = caster.cast(x, y);
             if (!hit) continue;
-            const glm::dvec3 ref = referenceColor(in, masks, mh, hit->p, hit->n);
+            const glm::dvec3 want = referenceColor(ref, hit->p, hit->n);
             bool smooth = true;
             for (const auto& [ox, oy] : {std::pair{-0.35, -0.35}, {0.35, -0.35}, {-0.35, 0.35}, {0.35, 0.35}}) {
                 const auto sub = caster.cast(x + ox, y + oy);
@@ -316,23 +305,17 @@ PixelReport comparePixels(const MeshData& mesh, const render::FrameInputs& in, r
                     smooth = false;
                     break;
                 }
-                const glm::dvec3 r2 = referenceColor(in, masks, mh, sub->p, sub->n);
+                const glm::dvec3 r2 = referenceColor(ref, sub->p, sub->n);
                 for (int k = 0; k < 3; ++k)
-                    if (std::abs(r2[k] - ref[k]) > 1.5) smooth = false;
+                    if (std::abs(r2[k] - want[k]) > 1.5) smooth = false;
             }
             if (!smooth) continue;
             const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4;
             double diff = 0.0;
-            for (int k = 0; k < 3; ++k) diff = std::max(diff, std::abs(img.rgba[i + static_cast<std::size_t>(k)] - ref[k]));
+            for (int k = 0; k < 3; ++k) diff = std::max(diff, std::abs(img.rgba[i + static_cast<std::size_t>(k)] - want[k]));
             rep.maxDiff = std::max(rep.maxDiff, diff);
             ++rep.compared;
-            LayerMaskCache probe;
-            const glm::dvec3 b = blendedNormal(hit->p, hit->n, in.sphere.origin, in.shading.gamma);
-            for (const PreparedLayer& pl : probe.prepare(in.sphere, in.scene, mh))
-                if (sampleLayer(*pl.mask, pl.shifted, uvFromDirection(b), pl.offset) > 0.5f) {
-                    ++rep.highlighted;
-                    break;
-                }
+            if (ref.highlight(hit->p, hit->n).w > 0.5f) ++rep.highlighted;
         }
     return rep;
 }
@@ -438,7 +421,9 @@ TEST(GpuFrame, DebugViewsShowTheirVectors) {
                 if (!hit) continue;
                 glm::dvec3 vec = hit->n;
                 if (v == render::DebugView::PseudoNormals) vec = glm::normalize(hit->p - in.sphere.origin);
-                if (v == render::DebugView::BlendedNormals) vec = blendedNormal(hit->p, hit->n, in.sphere.origin, in.shading.gamma);
+                if (v == render::DebugView::BlendedNormals)
+                    vec = glm::dvec3(rule::glintLookupDirection(glm::vec3(hit->p), glm::vec3(hit->n), glm::vec3(in.sphere.origin),
+                                                                static_cast<float>(in.shading.gamma)));
                 const auto sub = caster.cast(x + 0.3, y + 0.3);
                 if (!sub || glm::dot(sub->n, hit->n) < 0.99) continue;   // near a crease or silhouette
                 const std::size_t i = (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 4;

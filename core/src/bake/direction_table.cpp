@@ -46,15 +46,15 @@ void checkSize(int value, const char* what) {
 }
 
 // (u, v) of every texel of the six faces, from the cube's symmetries (face orientation:
-// docs/conventions.md). With a = 2 (column + 1/2) / N - 1 and b = 2 (row + 1/2) / N - 1
+// docs/conventions.md), each value the rule's mapping (uvFromDirection, the rule's glintUv)
+// of its texel's direction. With a = 2 (column + 1/2) / N - 1 and b = 2 (row + 1/2) / N - 1
 // (cube.cpp `directionOf`), the side faces look along PX (1, -b, -a), NX (-1, -b, a),
 // PZ (a, -b, 1), NZ (-a, -b, -1): their u depends on the column alone, and their
-// v = 1/2 + asin(-b / |d|) / pi is the same on all four and unchanged by a -> -a. PY
-// (a, 1, b) needs atan2 per texel, its v is unchanged by a -> -a and b -> -b, and NY
+// v = 1/2 + atan2(-b, sqrt(1 + a^2)) / pi is the same on all four and unchanged by a -> -a.
+// PY (a, 1, b) needs atan2 per texel, its v is unchanged by a -> -a and b -> -b, and NY
 // (a, -1, -b) is PY upside down: u of the mirrored row, v mirrored about 1/2. About
-// 1.6 N^2 inverse trigonometric calls instead of 12 N^2 with two normalizations per
-// texel; the values agree with uvFromDirection(texelDirection(...)) to rounding
-// (tests/unit/test_layout.cpp).
+// 2 N^2 inverse trigonometric calls instead of 12 N^2; the values are uvFromDirection's of
+// the unnormalized directions, as texelDirection's to rounding (tests/unit/test_layout.cpp).
 void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
     const auto n = static_cast<std::size_t>(faceSize);
     const std::size_t face = n * n;
@@ -73,16 +73,16 @@ void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
         std::vector<float> sideU(4 * n);
         for (std::size_t col = 0; col < n; ++col) {
             const double a = c[col];
-            sideU[0 * n + col] = static_cast<float>(wrapU(0.5 + std::atan2(1.0, -a) / kTwoPi));    // PX
-            sideU[1 * n + col] = static_cast<float>(wrapU(0.5 + std::atan2(-1.0, a) / kTwoPi));    // NX
-            sideU[2 * n + col] = static_cast<float>(wrapU(0.5 + std::atan2(a, 1.0) / kTwoPi));     // PZ
-            sideU[3 * n + col] = static_cast<float>(wrapU(0.5 + std::atan2(-a, -1.0) / kTwoPi));   // NZ
+            sideU[0 * n + col] = static_cast<float>(wrapU(uvFromDirection({1.0, 0.0, -a}).x));    // PX
+            sideU[1 * n + col] = static_cast<float>(wrapU(uvFromDirection({-1.0, 0.0, a}).x));    // NX
+            sideU[2 * n + col] = static_cast<float>(wrapU(uvFromDirection({a, 0.0, 1.0}).x));     // PZ
+            sideU[3 * n + col] = static_cast<float>(wrapU(uvFromDirection({-a, 0.0, -1.0}).x));   // NZ
         }
         for (std::size_t row = 0; row < n; ++row) {
             const double b = c[row];
             for (std::size_t col = 0; col < half; ++col) {
                 const double a = c[col];
-                const auto vv = static_cast<float>(0.5 + std::asin(std::clamp(-b / std::sqrt(a * a + b * b + 1.0), -1.0, 1.0)) / kPi);
+                const auto vv = static_cast<float>(uvFromDirection({1.0, -b, -a}).y);   // PX's, the sides' v
                 for (const CubeFace f : sides) {
                     v[at(f, row, col)] = vv;
                     v[at(f, row, n - 1 - col)] = vv;
@@ -97,11 +97,12 @@ void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
             const double b = c[row];
             for (std::size_t col = 0; col < half; ++col) {
                 const double a = c[col];
-                const double t = std::asin(std::clamp(1.0 / std::sqrt(a * a + b * b + 1.0), -1.0, 1.0)) / kPi;
+                const auto top = static_cast<float>(uvFromDirection({a, 1.0, b}).y);       // PY
+                const auto bottom = static_cast<float>(uvFromDirection({a, -1.0, -b}).y);  // NY
                 for (const std::size_t r : {row, n - 1 - row})
                     for (const std::size_t k : {col, n - 1 - col}) {
-                        v[at(CubeFace::PY, r, k)] = static_cast<float>(0.5 + t);
-                        v[at(CubeFace::NY, r, k)] = static_cast<float>(0.5 - t);
+                        v[at(CubeFace::PY, r, k)] = top;
+                        v[at(CubeFace::NY, r, k)] = bottom;
                     }
             }
         }
@@ -110,7 +111,7 @@ void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
         for (std::size_t row = 0; row < n; ++row) {
             const double b = c[row];
             for (std::size_t col = 0; col < n; ++col) {
-                const auto uu = static_cast<float>(wrapU(0.5 + std::atan2(c[col], b) / kTwoPi));
+                const auto uu = static_cast<float>(wrapU(uvFromDirection({c[col], 1.0, b}).x));
                 u[at(CubeFace::PY, row, col)] = uu;
                 u[at(CubeFace::NY, n - 1 - row, col)] = uu;
             }
@@ -125,7 +126,7 @@ void fillCube(int faceSize, std::vector<float>& u, std::vector<float>& v) {
     }
     // The pole itself (odd N): u has no meaning there; keep the direct formula's choice,
     // atan2(0, -0) on NY against atan2(0, +0) on PY.
-    if (n % 2 == 1) u[at(CubeFace::NY, n / 2, n / 2)] = static_cast<float>(wrapU(0.5 + std::atan2(0.0, -0.0) / kTwoPi));
+    if (n % 2 == 1) u[at(CubeFace::NY, n / 2, n / 2)] = static_cast<float>(wrapU(uvFromDirection({0.0, -1.0, -0.0}).x));
 }
 
 }  // namespace

@@ -3,11 +3,14 @@
 // Glint's direct lookup as a Blender material node group ("Glint Highlight"), keys its
 // parameters per frame, drives the camera and light inputs and can build the shot.
 //
-// The nodes repeat, node by node, the lookup of core/src/rule/lookup.glsl and the
-// operations of core/src/rule/highlight_rule.glsl inverseOp (translate, rotate, scale,
-// split): Blender's shader nodes cannot run that text, so the rule is written again in
-// the node builder below; tests/engines/test_blender.cpp renders it in Blender against
-// Glint's own render. A square operation has no exact node form here and is refused.
+// Blender's shader nodes cannot run the lookup's text (core/src/rule/), so the node
+// builder (templates/blender/glint_blender.py) is the one other implementation of it: node
+// by node, texture_space.glsl's shift, lat-long mapping and mask sampling, lookup.glsl's
+// layer loop and step III, and highlight_rule.glsl's inverseOp (translate, rotate, scale,
+// split) and blendLayer. It reads each frame's values from the frame's data block by its
+// layout (core/src/rule/frame_data.hpp, written into the script), as the shaders do;
+// tests/engines/test_blender.cpp renders it in Blender against Glint's own render. A
+// square operation has no exact node form here and is refused.
 //
 // Baked mode (--mode baked): Blender's shader nodes have no cube-map texture, so every
 // frame's highlight is baked as a lat-long image (writeBakedLatLongs, 4N x 2N for
@@ -27,6 +30,7 @@
 
 #include "glint/bake/baker.hpp"
 #include "glint/bake/direction_table.hpp"
+#include "glint/bake/frame_data.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
@@ -114,9 +118,18 @@ nlohmann::json scriptData(const Package& pkg) {
         }
         char mask[32];
         std::snprintf(mask, sizeof mask, "masks/layer_%02d.png", i);
-        layers.push_back({{"name", l.name}, {"mask", mask}, {"blend", blendText(l.blend)}, {"ops", ops}});
+        layers.push_back({{"name", l.name}, {"mask", mask}, {"blend", blendText(l.blend)}, {"ops", ops},
+                          {"base", rule::glintLayerBase(i, pkg.maxOps)}});
     }
     j["layers"] = layers;
+    // The data block's layout (core/src/rule/frame_data.hpp): the node builder reads each
+    // frame's O, gamma, toon colours and layers' weights, limits and colours from its
+    // "data" by these names, as the shaders do.
+    nlohmann::json layout = nlohmann::json::object();
+#define GLINT_LAYOUT_JSON(name, value, what) layout[#name] = value;
+    GLINT_FRAME_DATA_LAYOUT(GLINT_LAYOUT_JSON)
+#undef GLINT_LAYOUT_JSON
+    j["layout"] = layout;
     nlohmann::json frames = nlohmann::json::array();
     for (const ExportFrame& f : pkg.frames) {
         const std::string at = "frame " + std::to_string(f.frame);
@@ -126,11 +139,9 @@ nlohmann::json scriptData(const Package& pkg) {
             throw InputError(Diagnostic{"", at, "the light changes between point and directional over the frames: the blender target keys one light"});
         nlohmann::json fr;
         fr["frame"] = f.frame;
-        fr["origin"] = vec3(f.sphere.origin);
-        fr["gamma"] = f.shading.gamma;
-        const ToonParams& t = f.shading.toon;
-        fr["toon"] = {{"lit", vec3(t.litColor)}, {"shadow", vec3(t.shadowColor)}, {"threshold", t.threshold},
-                      {"softness", t.softness}, {"base", vec3(f.shading.baseColor)}};
+        const std::vector<std::size_t> blockLayers(pkg.layers.begin(), pkg.layers.begin() + layerCount);
+        const std::vector<UvBox> extents(pkg.extents.begin(), pkg.extents.begin() + layerCount);
+        fr["data"] = exportFrameData(f.sphere, f.shading, blockLayers, pkg.maxOps, extents);
         nlohmann::json fl = nlohmann::json::array();
         for (int i = 0; i < layerCount; ++i) {
             const std::size_t index = pkg.layers[static_cast<std::size_t>(i)];
@@ -142,12 +153,11 @@ nlohmann::json scriptData(const Package& pkg) {
             for (std::size_t k = 0; sameOps && k < l.ops.size(); ++k) sameOps = l.ops[k].kind == l0.ops[k].kind;
             if (!sameOps)
                 throw InputError(Diagnostic{"", at + ", " + layerLabel(l, index), "the operations change over the frames: the blender target builds one node group"});
+            // Every operation, at rest too (the block leaves those out; the node group has
+            // a node for each).
             nlohmann::json ops = nlohmann::json::array();
             for (std::size_t k = 0; k < l.ops.size(); ++k) ops.push_back(resolvedOp(l, k));
-            const MotionParams& m = l.motion;
-            fl.push_back({{"alpha_view", m.alphaView}, {"alpha_light", m.alphaLight}, {"beta_view", m.betaView},
-                          {"beta_light", m.betaLight}, {"dv_min", m.dvMin}, {"dv_max", m.dvMax},
-                          {"color", vec3(l.color * l.intensity)}, {"ops", ops}});
+            fl.push_back({{"ops", ops}});
         }
         fr["layers"] = fl;
         fr["camera"] = {{"eye", vec3(f.camera.eye)}, {"target", vec3(f.camera.target)}, {"up", vec3(f.camera.up)},

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "glint/bake/baker.hpp"
+#include "glint/bake/frame_data.hpp"
 #include "glint/bake/layer_masks.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
@@ -33,23 +34,26 @@ namespace glint {
 
 namespace {
 
-constexpr int kGlobalVec4s = 4;
-constexpr int kLayerHeaderVec4s = 4;
-constexpr int kVec4sPerOp = 3;
-
 void replaceAll(std::string& text, const std::string& from, const std::string& to) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
         text.replace(at, from.size(), to);
 }
 }  // namespace
 
+namespace {
+// The inputs parameter of the lookup's functions (GLINT_INPUTS_IN, GLINT_INPUTS): none where
+// the masks and the data block are globals, or the mask atlas as the first parameter.
+std::string withInputs(std::string body, bool masksAsParameter) {
+    replaceAll(body, "GLINT_INPUTS_IN ", masksAsParameter ? "Texture2D<float4> glintMasks, " : "");
+    replaceAll(body, "GLINT_INPUTS ", masksAsParameter ? "glintMasks, " : "");
+    return body;
+}
+}  // namespace
+
+std::string export_detail::bakedLookup() { return withInputs(std::string(templates::kSharedBakedLookupGlsl), false); }
+
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
-    std::string body(rule::text::kLookupGlsl);
-    // The mask atlas: a global (GLINT_MASK_TEXEL reads it), or the first parameter of the
-    // functions that reach it.
-    replaceAll(body, "GLINT_MASKS_IN ", masksAsParameter ? "Texture2D<float4> glintMasks, " : "");
-    replaceAll(body, "GLINT_MASKS ", masksAsParameter ? "glintMasks, " : "");
-    if (body.find("GLINT_MASKS") != std::string::npos) throw std::logic_error("lookup body: a GLINT_MASKS token is left");
+    std::string body = withInputs(rule::lookupGlsl(), masksAsParameter);
     if (maxOps > 0) return body;
     const std::string begin = "        // GLINT_OPERATIONS_BEGIN\n", end = "        // GLINT_OPERATIONS_END\n";
     const std::size_t a = body.find(begin), b = body.find(end);
@@ -87,13 +91,6 @@ const char* blendName(BlendMode m) {
         case BlendMode::Over: return "over";
     }
     return "add";
-}
-
-void put(std::vector<float>& d, std::size_t at, double x, double y, double z, double w) {
-    d[4 * at] = static_cast<float>(x);
-    d[4 * at + 1] = static_cast<float>(y);
-    d[4 * at + 2] = static_cast<float>(z);
-    d[4 * at + 3] = static_cast<float>(w);
 }
 
 void writeText(const fs::path& path, const std::string& text) {
@@ -403,47 +400,19 @@ UvBox exportMaskExtent(const MaskRaster& mask, int width, int height) {
     return {mask.uMin - mu, mask.uMax + mu, mask.vMin - mv, mask.vMax + mv};
 }
 
-int exportDataVec4Count(int layerCount, int maxOps) {
-    return kGlobalVec4s + layerCount * (kLayerHeaderVec4s + kVec4sPerOp * maxOps);
-}
+int exportDataVec4Count(int layerCount, int maxOps) { return frameDataVec4s(layerCount, maxOps); }
 
 std::vector<float> exportFrameData(const SphereSpec& sphere, const ShadingSpec& shading,
                                    const std::vector<std::size_t>& layers, int maxOps, const std::vector<UvBox>& extents) {
     if (extents.size() != layers.size()) throw std::logic_error("exportFrameData: one mask extent per layer");
-    const int count = exportDataVec4Count(static_cast<int>(layers.size()), maxOps);
-    std::vector<float> d(static_cast<std::size_t>(count) * 4, 0.0f);
-    const ToonParams& t = shading.toon;
-    put(d, 0, sphere.origin.x, sphere.origin.y, sphere.origin.z, shading.gamma);
-    put(d, 1, t.litColor.x, t.litColor.y, t.litColor.z, t.threshold);
-    put(d, 2, t.shadowColor.x, t.shadowColor.y, t.shadowColor.z, t.softness);
-    put(d, 3, shading.baseColor.x, shading.baseColor.y, shading.baseColor.z,
-        static_cast<double>(static_cast<int>(mapBlendMode(sphere))));
+    std::vector<FrameDataLayer> block;
     for (std::size_t i = 0; i < layers.size(); ++i) {
         const LayerSpec& l = sphere.layers.at(layers[i]);
-        const std::vector<ResolvedOp> ops = resolveOps(l, Offset{});
-        if (static_cast<int>(ops.size()) > maxOps)
+        if (static_cast<int>(resolveOps(l, Offset{}).size()) > maxOps)
             throw InputError(problem(layerName(l, layers[i]), "has more operations than the package holds"));
-        const std::size_t base = static_cast<std::size_t>(kGlobalVec4s) +
-                                 i * static_cast<std::size_t>(kLayerHeaderVec4s + kVec4sPerOp * maxOps);
-        const MotionParams& m = l.motion;
-        put(d, base, m.alphaView, m.alphaLight, m.betaView, m.betaLight);
-        put(d, base + 1, m.dvMin, m.dvMax, static_cast<double>(static_cast<int>(l.blend)), static_cast<double>(ops.size()));
-        const glm::dvec3 c = l.color * l.intensity;
-        put(d, base + 2, c.x, c.y, c.z, 0.0);
-        // The layer's reach at zero shift (at shift s it is this plus s: the pivots travel
-        // with the shift), as the renderer's layerReaches bounds it.
-        const UvBox reach = ops.empty() ? extents[i] : forwardBox(ops, extents[i]);
-        const double half = 0.5 * (reach.uMax - reach.uMin);
-        put(d, base + 3, 0.5 * (reach.uMin + reach.uMax), half < 0.5 ? half : 1.0, reach.vMin, reach.vMax);
-        for (std::size_t k = 0; k < ops.size(); ++k) {
-            const std::size_t at = base + kLayerHeaderVec4s + kVec4sPerOp * k;
-            const ResolvedOp& op = ops[k];
-            put(d, at, op.a.x, op.a.y, op.a.z, op.a.w);
-            put(d, at + 1, op.b.x, op.b.y, op.b.z, op.b.w);
-            put(d, at + 2, op.kind, 0.0, 0.0, 0.0);
-        }
+        block.push_back({&l, extents[i], true, Offset{}});
     }
-    return d;
+    return packFrameData(sphere, shading, block, maxOps);
 }
 
 std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, int maskWidth, int maskHeight, bool baked) {
@@ -462,7 +431,7 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
                              {"GLSL_BAKED_PRELUDE", chomp(templates::kGlslBakedPreludeGlsl)},
                              {"RULE", chomp(rule)},
                              {"LOOKUP", chomp(lookupBody(maxOps))},
-                             {"BAKED_LOOKUP", chomp(templates::kSharedBakedLookupGlsl)}},
+                             {"BAKED_LOOKUP", chomp(bakedLookup())}},
                             {{"BAKED", baked}});
     return fillTemplate("hlsl/glint_highlight.hlsl", templates::kHlslGlintHighlightHlsl,
                         {{"DEFINES", defines.str()},
@@ -470,7 +439,7 @@ std::string exportShaderSource(ShaderTarget target, int layerCount, int maxOps, 
                          {"HLSL_BAKED_PRELUDE", chomp(templates::kHlslBakedPreludeHlsl)},
                          {"RULE", chomp(hlslConstants(rule))},
                          {"LOOKUP", chomp(hlslConstants(lookupBody(maxOps)))},
-                         {"BAKED_LOOKUP", chomp(templates::kSharedBakedLookupGlsl)},
+                         {"BAKED_LOOKUP", chomp(bakedLookup())},
                          {"HLSL_EPILOGUE", chomp(templates::kHlslEpilogueHlsl)}},
                         {{"BAKED", baked}});
 }

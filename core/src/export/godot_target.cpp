@@ -32,36 +32,36 @@ void replaceAll(std::string& s, const std::string& from, const std::string& to) 
         s.replace(at, from.size(), to);
 }
 
-// `name[index]` -> `call(index)`, the brackets matched.
-void indexToCall(std::string& s, const std::string& name, const std::string& call) {
-    const std::string open = name + "[";
-    for (std::size_t at = s.find(open); at != std::string::npos; at = s.find(open, at)) {
-        int depth = 1;
-        std::size_t end = at + open.size();
-        for (; end < s.size() && depth > 0; ++end) {
-            if (s[end] == '[') ++depth;
-            if (s[end] == ']') --depth;
-        }
-        if (depth != 0) throw std::logic_error("godot shader: unbalanced " + open);
-        const std::string index = s.substr(at + open.size(), end - 1 - (at + open.size()));
-        const std::string repl = call + "(" + index + ")";
-        s.replace(at, end - at, repl);
-        at += repl.size();
+// `real`, real2, real3, real4 (whole words) as Godot's float, vec2, vec3, vec4.
+void realTypes(std::string& s) {
+    static const char* const kTypes[] = {"float", "vec2", "vec3", "vec4"};
+    const auto word = [&](std::size_t at) { return at < s.size() && (std::isalnum(static_cast<unsigned char>(s[at])) || s[at] == '_'); };
+    for (std::size_t at = s.find("real"); at != std::string::npos; at = s.find("real", at + 1)) {
+        if (at > 0 && word(at - 1)) continue;
+        std::size_t end = at + 4;
+        int k = 0;
+        if (end < s.size() && s[end] >= '2' && s[end] <= '4') k = s[end++] - '1';
+        if (word(end)) continue;
+        s.replace(at, end - at, kTypes[k]);
     }
 }
 
 // The rule's GLSL subset in Godot 3's shading language: no preprocessor (RULE_FN dropped,
-// the two macros become a call and a function), no uniform arrays (the data block is a
-// one-row float texture). Godot 3.2 reads the f suffixes and global constants as they are.
+// the host's macros become the template's functions: glintDataAt, glintMaskTexel, ...),
+// no uniform arrays (the data block is a one-row float texture). Godot 3.2 reads the f
+// suffixes and global constants as they are.
 std::string godotText(std::string text) {
     replaceAll(text, "#define RULE_FN\n", "");
     replaceAll(text, "RULE_FN ", "");
     replaceAll(text, "GLINT_ATAN2(", "atan(");
+    replaceAll(text, "GLINT_DATA(", "glintDataAt(");
     replaceAll(text, "GLINT_MASK_TEXEL(", "glintMaskTexel(");
+    replaceAll(text, "GLINT_MASK_ROW_BEGIN(", "glintMaskRowBegin(");
+    replaceAll(text, "GLINT_MASK_ROW_COUNT(", "glintMaskRowCount(");
     replaceAll(text, "GLINT_CUBE_SAMPLE(", "glintCubeSample(");
-    indexToCall(text, "glintData", "glintDataAt");
-    for (const char* left : {"RULE_FN vec", "RULE_FN float", "RULE_FN bool", "RULE_FN int", "GLINT_ATAN2", "GLINT_MASK_TEXEL",
-                             "GLINT_CUBE_SAMPLE", "glintData["})
+    realTypes(text);
+    for (const char* left : {"RULE_FN", "GLINT_ATAN2", "GLINT_DATA(", "GLINT_MASK_TEXEL", "GLINT_MASK_ROW", "GLINT_CUBE_SAMPLE",
+                             "GLINT_INPUTS_IN ", "GLINT_INPUTS ", "glintData["})
         if (text.find(left) != std::string::npos) throw std::logic_error(std::string("godot shader: ") + left + " left");
     if (text.find("\n#") != std::string::npos || text.rfind('#', 0) == 0)
         throw std::logic_error("godot shader: a preprocessor line is left (Godot 3 has no preprocessor)");
@@ -72,7 +72,7 @@ std::string godotText(std::string text) {
 // lookup after it (templates/shared/baked_lookup.glsl), the frame's cube map in glint_cube.
 std::string shaderSource(const Package& pkg, bool baked) {
     std::string lookup = godotText(lookupBody(pkg.maxOps));
-    if (baked) lookup += "\n" + godotText(std::string(templates::kSharedBakedLookupGlsl));
+    if (baked) lookup += "\n" + godotText(bakedLookup());
     return fillTemplate("godot/glint_highlight.shader", templates::kGodotGlintHighlightShader,
                         {{"WHAT", baked ? "baked (the frame's cube map)" : "direct lookup"},
                          {"LAYERS", std::to_string(pkg.layerCount())},

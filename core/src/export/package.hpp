@@ -13,14 +13,19 @@
 
 namespace glint::export_detail {
 
-// Glint's lookup functions (du/dv, mask sampling, lat-long mapping, pseudonormal, the
-// layers composed, toon, shade: core/src/rule/lookup.glsl, in the GLSL subset the rule is
-// written in: RULE_FN, f suffixes, GLINT_ATAN2, GLINT_MASK_TEXEL) for a package whose
-// layers hold at most `maxOps` operations: with 0,
+// Glint's lookup (the data block's layout, texture_space.glsl and lookup.glsl of
+// core/src/rule/: du/dv, mask sampling, lat-long mapping, the layers composed, step III;
+// in the subset the rule is written in, reading the macros the target's prelude defines)
+// for a package whose layers hold at most `maxOps` operations: with 0,
 // without the operations loop (the lines between its GLINT_OPERATIONS markers).
 // `masksAsParameter` (HLSL for Unreal, whose material functions cannot see a global
 // texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.
 std::string lookupBody(int maxOps, bool masksAsParameter = false);
+
+// Baked mode's lookup (templates/shared/baked_lookup.glsl: glintBakedHighlight,
+// glintBakedShade), after lookupBody: the frame's cube map read through
+// GLINT_CUBE_SAMPLE(direction), which the target defines.
+std::string bakedLookup();
 
 // One package while it is written: everything a target's writer needs.
 struct Package {

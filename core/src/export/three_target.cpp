@@ -47,11 +47,12 @@ std::string defines(const Package& pkg) {
     return s.str();
 }
 
-// A fragment shader: the one source (rule + lookup) after the WebGL2 prelude, then `main`.
-std::string fragment(const Package& pkg, const char* what, std::string_view main) {
+// A shader stage: the one source (rule + lookup) after the WebGL2 and GLSL preludes, then
+// the stage's `main` (the vertex stage computes the frame's angles, glintFrameAngles).
+std::string stage(const Package& pkg, const char* what, std::string_view main) {
     std::ostringstream s;
     s << "// Glint highlight, " << what << " (glint export --target three). Generated: do not edit.\n"
-      << defines(pkg) << templates::kThreeWebgl2PreludeGlsl
+      << defines(pkg) << templates::kThreeWebgl2PreludeGlsl << templates::kGlslPreludeGlsl
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
       << rule::highlightRuleGlsl() << "\n// ---- Glint's lookup ----\n" << lookupBody(pkg.maxOps) << main;
     return s.str();
@@ -73,13 +74,13 @@ void writeThreeFiles(Package& pkg) {
        << "export const GLINT_DATA_VEC4S = " << exportDataVec4Count(pkg.layerCount(), pkg.maxOps) << ";\n"
        << "export const GLINT_MASK_WIDTH = " << pkg.maskWidth << ";\n"
        << "export const GLINT_MASK_HEIGHT = " << pkg.maskHeight << ";\n\n"
-       << "// Model-space position and normal for the fragment shader.\n"
-       << "export const glintVertexShader = `" << jsTemplate(std::string(templates::kThreeVertexGlsl)) << "`;\n\n"
+       << "// Model-space position and normal for the fragment shader, and the frame's view and light angles.\n"
+       << "export const glintVertexShader = `" << jsTemplate(stage(pkg, "vertex stage", templates::kThreeVertexGlsl)) << "`;\n\n"
        << "// Glint's rule and lookup (the one source) in GLSL ES 3.00.\n"
-       << "export const glintFragmentShader = `" << jsTemplate(fragment(pkg, "direct lookup", templates::kThreeDirectMainGlsl)) << "`;\n";
+       << "export const glintFragmentShader = `" << jsTemplate(stage(pkg, "direct lookup", templates::kThreeDirectMainGlsl)) << "`;\n";
     if (baked)
         js << "\n// The baked lookup into the frame's cube (GlintBakedMaterial).\n"
-           << "export const glintBakedFragmentShader = `" << jsTemplate(fragment(pkg, "baked cube lookup", templates::kThreeBakedMainGlsl)) << "`;\n";
+           << "export const glintBakedFragmentShader = `" << jsTemplate(stage(pkg, "baked cube lookup", templates::kThreeBakedMainGlsl)) << "`;\n";
     js << templates::kThreeModuleMjs << (baked ? templates::kThreeBakedMjs : templates::kThreeNoCubesMjs);
     pkg.writeText("glint_highlight.js", js.str());
 

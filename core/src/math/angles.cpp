@@ -1,32 +1,27 @@
 #include "glint/math/angles.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include "rule/texture_space.hpp"
 
 namespace glint {
 
+// The rule's arithmetic (core/src/rule/texture_space.glsl), in double.
+
 Angles anglesOf(const glm::dvec3& r) {
-    Angles a;
-    a.theta = std::atan2(r.x, r.z);
-    a.thetaY = std::atan2(r.y, std::sqrt(r.x * r.x + r.z * r.z));
-    return a;
+    const glm::dvec2 a = rule::precise::glintAngles(r);
+    return {a.x, a.y};
 }
 
 glm::dvec3 lightVector(const Light& light, const glm::dvec3& origin) {
-    return light.kind == Light::Kind::Point ? light.position - origin : -light.direction;
+    const bool point = light.kind == Light::Kind::Point;
+    return rule::precise::glintLightVector(glm::dvec4(point ? light.position : light.direction, point ? 1.0 : 0.0), origin);
 }
 
 Offset computeOffset(const MotionParams& p, const glm::dvec3& eye, const Light& light,
                      const glm::dvec3& origin) {
-    const Angles view = anglesOf(eye - origin);
-    const Angles lit = anglesOf(lightVector(light, origin));
-    Offset o;
-    o.du = (p.alphaView * view.theta + p.alphaLight * lit.theta) / kTwoPi;
-    const double dv = (p.betaView * view.thetaY + p.betaLight * lit.thetaY) / kPi;
-    // std::clamp requires lo <= hi; a preset with dv_min > dv_max is rejected on load,
-    // here the lower limit wins so the result stays defined.
-    o.dv = std::max(p.dvMin, std::min(dv, p.dvMax));
-    return o;
+    const bool point = light.kind == Light::Kind::Point;
+    const glm::dvec2 s = rule::precise::glintOffset({p.alphaView, p.alphaLight, p.betaView, p.betaLight}, {p.dvMin, p.dvMax}, eye,
+                                                    glm::dvec4(point ? light.position : light.direction, point ? 1.0 : 0.0), origin);
+    return {s.x, s.y};
 }
 
 }  // namespace glint

@@ -4,15 +4,12 @@
 #include <cmath>
 
 #include "glint/math/angles.hpp"
+#include "rule/texture_space.hpp"
 
 namespace glint {
 
-glm::dvec2 uvFromDirection(const glm::dvec3& d) {
-    const double len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    const double u = 0.5 + std::atan2(d.x, d.z) / kTwoPi;
-    const double v = 0.5 + std::asin(std::clamp(d.y / len, -1.0, 1.0)) / kPi;
-    return {u, v};
-}
+// The rule's mapping (core/src/rule/texture_space.glsl glintUv), in double.
+glm::dvec2 uvFromDirection(const glm::dvec3& d) { return rule::precise::glintUv(d); }
 
 glm::dvec3 directionFromUv(const glm::dvec2& uv) {
     const double lon = (uv.x - 0.5) * kTwoPi;

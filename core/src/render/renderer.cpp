@@ -9,13 +9,13 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "glint/bake/frame_data.hpp"
 #include "glint/bake/layer_masks.hpp"
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/math/texture_space.hpp"
 #include "gl.hpp"
-#include "rule/rule_glsl.hpp"
 #include "shaders.hpp"
 
 namespace glint::render {
@@ -129,15 +129,6 @@ void setMat4(GLint location, const glm::dmat4& m) {
 
 void setVec3(GLint location, const glm::dvec3& v) {
     glUniform3f(location, static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
-}
-
-int blendCode(BlendMode m) {
-    switch (m) {
-        case BlendMode::Add: return 0;
-        case BlendMode::Screen: return 1;
-        case BlendMode::Over: return 2;
-    }
-    return 0;
 }
 
 // A colour (+ depth) framebuffer, multisampled or not.
@@ -274,18 +265,14 @@ bool layerReaches(const PreparedLayer& l, const FaceTile& t) {
     return std::abs(d) <= half + t.uHalf;
 }
 
-// What the cube map was last built from; the map is rebuilt when this changes.
+// What the cube map was last built from; the map is rebuilt when this changes: the data
+// block, the angles the layers' weights use and the masks' revisions.
 struct CubeKey {
-    struct Layer {
-        std::uint64_t revision;
-        float du, dv, r, g, b;
-        int blend;
-        std::vector<ResolvedOp> ops;
-        bool operator==(const Layer&) const = default;
-    };
     int faceSize = 0;
     int maskHeight = 0;
-    std::vector<Layer> layers;
+    std::vector<float> data;
+    glm::vec4 angles{0.0f};
+    std::vector<std::uint64_t> revisions;
     bool operator==(const CubeKey&) const = default;
 };
 
@@ -297,28 +284,28 @@ struct CubeKey {
 
 GLint uniform(GLuint program, const std::string& name) { return glGetUniformLocation(program, name.c_str()); }
 
-// kHighlightGlsl's uniforms, in the cube and in the model program. The per-layer arrays
-// are looked up element by element ("uRowOffset[3]"), as they were set before: GL 4.1
-// promises no consecutive locations for the elements of an array.
+// lookup_inputs.glsl's uniforms, in the cube and in the model program. The per-layer
+// arrays are looked up element by element ("uRowOffset[3]"): GL 4.1 promises no
+// consecutive locations for the elements of an array. The data block is the uniform block
+// GlintFrame at binding kFrameBinding.
+constexpr GLuint kFrameBinding = 0;
+
 struct LayerUniforms {
-    GLint masks = -1, layerCount = -1, maskWidth = -1, maskHeight = -1, ops = -1;
-    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{}, shift{}, color{}, blend{}, opBegin{}, opCount{};
+    GLint masks = -1, layerCount = -1, maxOps = -1, maskWidth = -1, maskHeight = -1, angles = -1;
+    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{};
 
     explicit LayerUniforms(GLuint p)
-        : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maskWidth(uniform(p, "uMaskWidth")),
-          maskHeight(uniform(p, "uMaskHeight")), ops(uniform(p, "uOps")) {
+        : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maxOps(uniform(p, "uMaxOps")),
+          maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")) {
         for (int i = 0; i < detail::kMaxLayers; ++i) {
             const std::string idx = "[" + std::to_string(i) + "]";
             const auto at = static_cast<std::size_t>(i);
             rowOffset[at] = uniform(p, "uRowOffset" + idx);
             rowBegin[at] = uniform(p, "uRowBegin" + idx);
             rowCount[at] = uniform(p, "uRowCount" + idx);
-            shift[at] = uniform(p, "uShift" + idx);
-            color[at] = uniform(p, "uColor" + idx);
-            blend[at] = uniform(p, "uBlend" + idx);
-            opBegin[at] = uniform(p, "uOpBegin" + idx);
-            opCount[at] = uniform(p, "uOpCount" + idx);
         }
+        const GLuint block = glGetUniformBlockIndex(p, "GlintFrame");
+        if (block != GL_INVALID_INDEX) glUniformBlockBinding(p, block, kFrameBinding);
     }
 };
 
@@ -331,17 +318,14 @@ struct CubeUniforms {
 
 struct ModelUniforms {
     LayerUniforms layers;
-    GLint mvp, inflate, flat, flatColor, origin, gamma, lightType, light, lit, shadow, threshold, softness, base, hasTexture,
-        baseTexture, highlight, lookup, environment, mapMode, view, shading, matcap, viewRotation, matcapColor;
+    GLint mvp, inflate, flat, flatColor, light, hasTexture, baseTexture, highlight, lookup, environment, view, shading, matcap,
+        viewRotation, matcapColor;
 
     explicit ModelUniforms(GLuint p)
         : layers(p), mvp(uniform(p, "uMvp")), inflate(uniform(p, "uInflate")), flat(uniform(p, "uFlat")),
-          flatColor(uniform(p, "uFlatColor")), origin(uniform(p, "uOrigin")), gamma(uniform(p, "uGamma")),
-          lightType(uniform(p, "uLightType")), light(uniform(p, "uLight")), lit(uniform(p, "uLit")),
-          shadow(uniform(p, "uShadow")), threshold(uniform(p, "uThreshold")), softness(uniform(p, "uSoftness")),
-          base(uniform(p, "uBase")), hasTexture(uniform(p, "uHasTexture")), baseTexture(uniform(p, "uBaseTexture")),
-          highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")), environment(uniform(p, "uEnvironment")),
-          mapMode(uniform(p, "uMapMode")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
+          flatColor(uniform(p, "uFlatColor")), light(uniform(p, "uLight")), hasTexture(uniform(p, "uHasTexture")),
+          baseTexture(uniform(p, "uBaseTexture")), highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")),
+          environment(uniform(p, "uEnvironment")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
           matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")) {}
 };
 
@@ -359,7 +343,8 @@ struct EncodeUniforms {
 // Every layer's stored mask rows in one R32F texture, W = 2H texels wide: layer i owns
 // the rows [offset, offset + capacity) and holds its rowCount rows at the start of them.
 // The shaders read a layer's row r (0 <= r < rowCount) at uRowOffset + r and never look
-// past rowCount (maskRow in shaders.hpp), so what the spare rows hold is never sampled.
+// past rowCount (glintMaskRow, core/src/rule/texture_space.glsl), so what the spare rows
+// hold is never sampled.
 // The spare rows let a layer whose mask was re-rasterized a little taller (a dragged
 // control point) be uploaded alone with glTexSubImage2D: a 2048-wide row is 8 KiB, so
 // the edited layer's ~100 rows instead of all layers' rows per drag step.
@@ -375,14 +360,42 @@ long long slotCapacity(int rows) {
     return std::max(kQuantum, (want + kQuantum - 1) / kQuantum * kQuantum);
 }
 
-// [SECTION] operations texture
-// Every layer's operations (glint/bake/layer_ops.hpp ResolvedOp) in one row of an RGBA32F
-// texture on its own unit, detail::kTexelsPerOp texels each: a, b, then (kind, 0, 0, 0).
-// Layer i's are the operations [uOpBegin[i], uOpBegin[i] + uOpCount[i]). A texture rather
-// than uniform arrays: 16 layers of 16 operations would take 768 vec4 uniforms, past GL
-// 4.1's minimum of 256 fragment uniform vectors. The row is uploaded only when some
-// operation changed, and then a few dozen floats; a mask is never touched for it.
-constexpr int kOpsUnit = 4;   // 0 masks, 1 cube map, 2 base colour, 3 matcap
+// [SECTION] the frame's data block
+// The lookup's data block (core/src/rule/frame_data.hpp, packed by glint/bake/frame_data.hpp:
+// the layers' weights, limits, colours, reaches and operations, the toon colours) in the
+// uniform buffer GlintFrame, room for kMaxLayers layers of kMaxOpsPerLayer operations. It
+// is uploaded only when it changed, a few hundred floats; a mask is never touched for it.
+
+// One frame's data block as the passes take it.
+struct FrameBlock {
+    std::vector<float> data;       // packFrameData's block
+    int maxOps = 0;                // operations each layer has room for in it
+    glm::vec4 angles{0.0f};        // the frame's view and light angles (glintFrameAngles)
+    glm::vec4 usedAngles{0.0f};    // those some layer's weights use, the others 0: what step II depends on
+};
+
+FrameBlock frameBlock(const SphereSpec& sphere, const ShadingSpec& shading, const SceneSpec& scene,
+                      const std::vector<PreparedLayer>& prepared) {
+    const std::vector<FrameDataLayer> layers = frameDataLayers(sphere, prepared);
+    FrameBlock b;
+    b.maxOps = frameDataMaxOps(layers);
+    if (b.maxOps > detail::kMaxOpsPerLayer)
+        throw RuntimeFailure("renderer: a highlight layer with " + std::to_string(b.maxOps) +
+                             " operations; the GPU path takes at most " + std::to_string(detail::kMaxOpsPerLayer));
+    b.data = packFrameData(sphere, shading, layers, b.maxOps);
+    b.angles = frameAngles(sphere, scene);
+    bool used[4] = {false, false, false, false};
+    for (const FrameDataLayer& l : layers) {
+        if (!l.shifted) continue;
+        const MotionParams& m = l.layer->motion;
+        used[0] = used[0] || m.alphaView != 0.0;
+        used[1] = used[1] || m.betaView != 0.0;
+        used[2] = used[2] || m.alphaLight != 0.0;
+        used[3] = used[3] || m.betaLight != 0.0;
+    }
+    for (int i = 0; i < 4; ++i) b.usedAngles[i] = used[i] ? b.angles[i] : 0.0f;
+    return b;
+}
 
 struct MaskSlot {
     int offset = 0;     // first atlas row
@@ -402,9 +415,8 @@ struct Renderer::Impl {
     GLsizei sphereVertices = 0;
     GLuint maskTexture = 0;
     int maskTextureWidth = 0, maskTextureRows = 0;
-    GLuint opsTexture = 0;
-    int opsTextureWidth = 1;           // texels allocated
-    std::vector<ResolvedOp> opsUploaded;   // every layer's operations, in order, as the texture holds them
+    GLuint dataBuffer = 0;
+    std::vector<float> dataUploaded;   // the block the buffer holds
     GLuint cubeTexture = 0, cubeFbo = 0;
     int cubeTextureSize = 0;
     GLuint tileVao = 0, tileVbo = 0;
@@ -464,8 +476,10 @@ struct Renderer::Impl {
 
     // Uploads the prepared layers' masks that changed, each into its own rows of the
     // atlas (every mask when the atlas is laid out anew: another layer count or width,
-    // or a mask outgrew its slot), and sets the layer uniforms of `program`.
-    void bindLayers(GLuint program, const LayerUniforms& u, const std::vector<PreparedLayer>& layers, int maskHeight) {
+    // or a mask outgrew its slot), and the frame's data block, and sets the lookup's
+    // uniforms of `program`.
+    void bindLayers(GLuint program, const LayerUniforms& u, const std::vector<PreparedLayer>& layers, int maskHeight,
+                    const FrameBlock& block) {
         if (layers.size() > static_cast<std::size_t>(detail::kMaxLayers))
             throw RuntimeFailure("renderer: " + std::to_string(layers.size()) + " highlight layers on one guide sphere; the GPU path takes at most " +
                                  std::to_string(detail::kMaxLayers));
@@ -485,87 +499,41 @@ struct Renderer::Impl {
             ++stats.masksUploaded;
             stats.maskRowsUploaded += mask.rowCount;
         }
-        uploadOps(layers);
+        if (block.data != dataUploaded) {
+            glBindBuffer(GL_UNIFORM_BUFFER, dataBuffer);
+            glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(block.data.size() * sizeof(float)), block.data.data());
+            dataUploaded = block.data;
+        }
+        glBindBufferBase(GL_UNIFORM_BUFFER, kFrameBinding, dataBuffer);
         glUseProgram(program);
-        glActiveTexture(GL_TEXTURE0 + kOpsUnit);
-        glBindTexture(GL_TEXTURE_2D, opsTexture);
-        glUniform1i(u.ops, kOpsUnit);
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, maskTexture);
         glUniform1i(u.masks, 0);
         glUniform1i(u.layerCount, static_cast<GLint>(layers.size()));
+        glUniform1i(u.maxOps, block.maxOps);
         glUniform1i(u.maskWidth, width);
         glUniform1i(u.maskHeight, maskHeight);
-        GLint opBegin = 0;
+        glUniform4f(u.angles, block.angles.x, block.angles.y, block.angles.z, block.angles.w);
         for (std::size_t i = 0; i < layers.size(); ++i) {
-            const PreparedLayer& l = layers[i];
             glUniform1i(u.rowOffset[i], maskSlots[i].offset);
-            glUniform1i(u.rowBegin[i], l.mask->rowBegin);
-            glUniform1i(u.rowCount[i], l.mask->rowCount);
-            const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
-            const double dv = l.shifted ? l.offset.dv : 0.0;
-            glUniform2f(u.shift[i], static_cast<float>(du), static_cast<float>(dv));
-            setVec3(u.color[i], l.color);
-            glUniform1i(u.blend[i], blendCode(l.blend));
-            glUniform1i(u.opBegin[i], opBegin);
-            glUniform1i(u.opCount[i], static_cast<GLint>(l.ops.size()));
-            opBegin += static_cast<GLint>(l.ops.size());
+            glUniform1i(u.rowBegin[i], layers[i].mask->rowBegin);
+            glUniform1i(u.rowCount[i], layers[i].mask->rowCount);
         }
     }
 
-    // Writes the layers' operations into opsTexture unless it holds them already.
-    void uploadOps(const std::vector<PreparedLayer>& layers) {
-        std::size_t total = 0;
-        bool same = true;
-        for (const PreparedLayer& l : layers)
-            for (const ResolvedOp& op : l.ops) {
-                same = same && total < opsUploaded.size() && opsUploaded[total] == op;
-                ++total;
-            }
-        if (same && total == opsUploaded.size()) return;
-        const long long texels = static_cast<long long>(total) * detail::kTexelsPerOp;
-        if (texels > maxTextureSize)
-            throw RuntimeFailure("renderer: " + std::to_string(total) + " layer operations on one guide sphere; this GL takes at most " +
-                                 std::to_string(maxTextureSize / detail::kTexelsPerOp));
-        opsUploaded.clear();
-        opsUploaded.reserve(total);
-        std::vector<float> data;
-        data.reserve(static_cast<std::size_t>(texels) * 4);
-        for (const PreparedLayer& l : layers)
-            for (const ResolvedOp& op : l.ops) {
-                opsUploaded.push_back(op);
-                for (const float v : {op.a.x, op.a.y, op.a.z, op.a.w, op.b.x, op.b.y, op.b.z, op.b.w,
-                                      static_cast<float>(op.kind), 0.0f, 0.0f, 0.0f})
-                    data.push_back(v);
-            }
-        glActiveTexture(GL_TEXTURE0 + kOpsUnit);
-        glBindTexture(GL_TEXTURE_2D, opsTexture);
-        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-        if (texels > opsTextureWidth) {
-            // Room to grow: a layer that gains an operation doesn't reallocate every time.
-            const long long width = std::min<long long>(maxTextureSize, std::max<long long>(texels, 2LL * opsTextureWidth));
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, static_cast<GLsizei>(width), 1, 0, GL_RGBA, GL_FLOAT, nullptr);
-            opsTextureWidth = static_cast<int>(width);
-        }
-        if (texels > 0)
-            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, static_cast<GLsizei>(texels), 1, GL_RGBA, GL_FLOAT, data.data());
-    }
-
-    CubeKey keyOf(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) const {
+    CubeKey keyOf(const std::vector<PreparedLayer>& layers, const FrameBlock& block, int faceSize, int maskHeight) const {
         CubeKey k;
         k.faceSize = faceSize;
         k.maskHeight = maskHeight;
-        for (const PreparedLayer& l : layers) {
-            const double du = l.shifted ? l.offset.du - std::floor(l.offset.du) : 0.0;
-            const double dv = l.shifted ? l.offset.dv : 0.0;
-            k.layers.push_back({l.revision, static_cast<float>(du), static_cast<float>(dv), static_cast<float>(l.color.x),
-                                static_cast<float>(l.color.y), static_cast<float>(l.color.z), blendCode(l.blend), l.ops});
-        }
+        // The layers' part of the block: step II reads no global of it.
+        k.data.assign(block.data.begin() + 4 * rule::GLINT_GLOBAL_VEC4S, block.data.end());
+        k.angles = block.usedAngles;
+        for (const PreparedLayer& l : layers) k.revisions.push_back(l.revision);
         return k;
     }
 
     // Step II on the GPU into cubeTexture.
-    void rebuildCube(const std::vector<PreparedLayer>& layers, int faceSize, int maskHeight) {
+    void rebuildCube(const std::vector<PreparedLayer>& layers, const FrameBlock& block, int faceSize, int maskHeight) {
         if (faceSize <= 0 || faceSize > maxTextureSize)
             throw RuntimeFailure("renderer: cube face size " + std::to_string(faceSize) + " is outside 1.." + std::to_string(maxTextureSize));
         if (cubeTextureSize != faceSize) {
@@ -584,7 +552,7 @@ struct Renderer::Impl {
             tiles = faceTiles(faceSize);
             tileSize = faceSize;
         }
-        bindLayers(cubeProgram, cubeLoc->layers, layers, maskHeight);
+        bindLayers(cubeProgram, cubeLoc->layers, layers, maskHeight, block);
         glUniform1i(cubeLoc->faceSize, faceSize);
         glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
         glViewport(0, 0, faceSize, faceSize);
@@ -616,7 +584,7 @@ struct Renderer::Impl {
         }
         glBindVertexArray(0);
         checkGl("rebuilding the cube map");
-        cubeKey = keyOf(layers, faceSize, maskHeight);
+        cubeKey = keyOf(layers, block, faceSize, maskHeight);
         stats.cubeRebuilt = true;
     }
 };
@@ -626,8 +594,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    const std::string highlight = rule::highlightRuleGlsl() + detail::kHighlightGlsl;
-    m.cubeProgram = buildProgram("cube", detail::kTileVertex, highlight + detail::kCubeFragment);
+    const std::string lookup = detail::lookupSource();
+    m.cubeProgram = buildProgram("cube", std::string(shaders::kTileVert), lookup + std::string(shaders::kCubeFrag));
     m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);
     glGenBuffers(1, &m.tileVbo);
@@ -636,11 +604,11 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", detail::kModelVertex, highlight + detail::kModelFragment);
+    m.modelProgram = buildProgram("model", std::string(shaders::kModelVert), lookup + std::string(shaders::kModelFrag));
     m.modelLoc.emplace(m.modelProgram);
-    m.lineProgram = buildProgram("lines", detail::kLineVertex, detail::kLineFragment);
+    m.lineProgram = buildProgram("lines", std::string(shaders::kLineVert), std::string(shaders::kLineFrag));
     m.lineLoc.emplace(m.lineProgram);
-    m.encodeProgram = buildProgram("encode", detail::kFullscreenVertex, detail::kEncodeFragment);
+    m.encodeProgram = buildProgram("encode", std::string(shaders::kFullscreenVert), std::string(shaders::kEncodeFrag));
     m.encodeLoc.emplace(m.encodeProgram);
     glGenVertexArrays(1, &m.emptyVao);
     glGenTextures(1, &m.maskTexture);
@@ -649,13 +617,12 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     const float zero = 0.0f;
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT, &zero);
-    // Nearest, no mipmaps: complete for texelFetch.
-    glGenTextures(1, &m.opsTexture);
-    glBindTexture(GL_TEXTURE_2D, m.opsTexture);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    const float noOp[4] = {0, 0, 0, 0};
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 1, 1, 0, GL_RGBA, GL_FLOAT, noOp);
+    // Nearest, no mipmaps: complete for texelFetch. The data block's buffer, room for the
+    // most layers and operations.
+    glGenBuffers(1, &m.dataBuffer);
+    glBindBuffer(GL_UNIFORM_BUFFER, m.dataBuffer);
+    glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(detail::dataCapacity()) * 4 * static_cast<GLsizeiptr>(sizeof(float)),
+                 nullptr, GL_DYNAMIC_DRAW);
     glGenTextures(1, &m.cubeTexture);
     glGenFramebuffers(1, &m.cubeFbo);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -736,7 +703,7 @@ Renderer::~Renderer() {
     glDeleteVertexArrays(1, &m.sphereVao);
     glDeleteBuffers(1, &m.sphereVbo);
     glDeleteTextures(1, &m.maskTexture);
-    glDeleteTextures(1, &m.opsTexture);
+    glDeleteBuffers(1, &m.dataBuffer);
     glDeleteTextures(1, &m.cubeTexture);
     glDeleteFramebuffers(1, &m.cubeFbo);
     glDeleteTextures(1, &m.matcapTexture);
@@ -889,7 +856,8 @@ void Renderer::rebuildCubeMap(const SphereSpec& sphere, const SceneSpec& scene, 
     Impl& m = *impl_;
     m.stats = {};
     const int mh = maskHeight > 0 ? maskHeight : 2 * faceSize;
-    m.rebuildCube(m.masks.prepare(sphere, scene, mh), faceSize, mh);
+    const std::vector<PreparedLayer> layers = m.masks.prepare(sphere, scene, mh);
+    m.rebuildCube(layers, frameBlock(sphere, ShadingSpec{}, scene, layers), faceSize, mh);
 }
 
 CubeMapImage Renderer::bakeCubeOnGpu(const SphereSpec& sphere, const SceneSpec& scene, int faceSize, int maskHeight) {
@@ -917,10 +885,11 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
 
     // Step II (or its inputs for the direct lookup).
     const std::vector<PreparedLayer> layers = m.masks.prepare(frame.sphere, frame.scene, mh);
+    const FrameBlock block = frameBlock(frame.sphere, frame.shading, frame.scene, layers);
     const bool cube = settings.lookup == HighlightLookup::CubeMap;
     if (cube) {
-        if (!m.cubeKey || !(*m.cubeKey == m.keyOf(layers, settings.cubeSize, mh)))
-            m.rebuildCube(layers, settings.cubeSize, mh);
+        if (!m.cubeKey || !(*m.cubeKey == m.keyOf(layers, block, settings.cubeSize, mh)))
+            m.rebuildCube(layers, block, settings.cubeSize, mh);
     }
 
     // Step III into the (multisampled) linear colour buffer.
@@ -948,27 +917,16 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
     if (m.hasMesh) {
         const GLuint p = m.modelProgram;
         const ModelUniforms& u = *m.modelLoc;
-        if (!cube) m.bindLayers(p, u.layers, layers, mh);   // the direct lookup samples the masks
+        // The data block always (O, gamma, the toon's colours); the direct lookup samples
+        // the masks too.
+        m.bindLayers(p, u.layers, layers, mh, block);
         glUseProgram(p);
         setMat4(u.mvp, mvp);
-        setVec3(u.origin, frame.sphere.origin);
-        glUniform1f(u.gamma, static_cast<float>(frame.shading.gamma));
         const Light& light = frame.scene.light;
-        if (light.kind == Light::Kind::Directional) {
-            glUniform1i(u.lightType, 0);
-            setVec3(u.light, -glm::normalize(light.direction));
-        } else {
-            glUniform1i(u.lightType, 1);
-            setVec3(u.light, light.position);
-        }
-        const ToonParams& toon = frame.shading.toon;
-        setVec3(u.lit, toon.litColor);
-        setVec3(u.shadow, toon.shadowColor);
-        glUniform1f(u.threshold, static_cast<float>(toon.threshold));
-        glUniform1f(u.softness, static_cast<float>(toon.softness));
-        setVec3(u.base, frame.shading.baseColor);
+        const bool point = light.kind == Light::Kind::Point;
+        const glm::dvec3 lv = point ? light.position : light.direction;
+        glUniform4f(u.light, static_cast<float>(lv.x), static_cast<float>(lv.y), static_cast<float>(lv.z), point ? 1.0f : 0.0f);
         glUniform1i(u.lookup, cube ? 0 : 1);
-        glUniform1i(u.mapMode, blendCode(mapBlendMode(frame.sphere)));
         glUniform1i(u.view, static_cast<int>(settings.view));
         glUniform1i(u.shading, static_cast<int>(settings.shading));
         const glm::mat3 viewRot = glm::mat3(glm::dmat3(view));

@@ -1,13 +1,15 @@
 // Glint's per-texel highlight rule, written once (docs/operations.md, "One source").
 //
-// This file is GLSL 4.10 and C++ at the same time: the renderer's shaders paste it in
-// (CMake turns it into a string, core/src/rule/CMakeLists.txt), and the CPU baker
-// includes it as code (core/src/rule/highlight_rule.hpp), with GLM standing in for the
-// GLSL types. So it keeps to what both languages read alike:
+// This file is GLSL 4.10 and C++ at the same time: the renderer's and the exported
+// shaders paste it in (the build embeds it as text, rule/rule_glsl.hpp), and the CPU
+// baker includes it as code (core/src/rule/highlight_rule.hpp), with GLM standing in for
+// the GLSL types. So it keeps to what both languages read alike (and so do
+// texture_space.glsl and lookup.glsl, after it):
 //   - only vec2/vec3/vec4, float, int, bool; constructors, + - * /, dot, length, floor,
 //     abs, max, min; components .x .y .z .w (no swizzles, no .rgb);
 //   - float literals carry an f suffix (1.0f), so C++ computes in float as GLSL does;
 //   - every function starts with RULE_FN (inline in C++, nothing in GLSL);
+//   - what a host reads its own way is a macro the host defines (texture_space.glsl);
 //   - no in/out/inout parameters, no arrays, no uniforms: the callers loop and fetch.
 
 const int OP_TRANSLATE = 0;

@@ -1,50 +1,90 @@
-const float GLINT_PI = 3.14159265358979323846f;
+// Glint's lookup, written once (docs/operations.md, "One source"): the layers composed
+// at a direction from the frame's data block (step II, per pixel or per cube texel) and
+// step III (the lookup direction, the toon diffuse, the map put on it). The renderer's
+// cube and direct passes, every exported shader and the unit tests' CPU reference
+// (core/src/rule/lookup.hpp, this file compiled as C++) run this text.
+//
+// The subset of highlight_rule.glsl, after it, texture_space.glsl and the data block's
+// names (core/src/rule/frame_data.hpp). The host defines, besides texture_space.glsl's:
+//   GLINT_DATA(i)      vec4 i of the frame's data block (frame_data.hpp)
+//   GLINT_LAYERS       how many layers the block holds
+//   GLINT_MAX_OPS      how many operations each layer's part of it has room for
+// A package whose layers have no operations is written without the operations loop (the
+// lines between the GLINT_OPERATIONS markers, glint export): software rasterizers run a
+// loop's body at least once, masked, even when no pixel iterates.
 
-// Azimuth atan2(r.x, r.z) and elevation of r (glint/math/angles.hpp anglesOf).
-RULE_FN vec2 glintAngles(vec3 r) {
-    return vec2(GLINT_ATAN2(r.x, r.z), GLINT_ATAN2(r.y, sqrt(r.x * r.x + r.z * r.z)));
-}
-
-// light: (position, 1) for a point light, (direction it travels, 0) for a directional one.
-RULE_FN vec3 glintLightVector(vec4 light, vec3 origin) {
-    vec3 l = vec3(light.x, light.y, light.z);
-    return light.w > 0.5f ? l - origin : -l;
-}
-
-// (du, dv) of one layer from the angles of the view (ve) and light (li) vectors:
-// w = (alpha_view, alpha_light, beta_view, beta_light), limits = (dv_min, dv_max).
-RULE_FN vec2 glintShift(vec4 w, vec2 limits, vec2 ve, vec2 li) {
-    float du = (w.x * ve.x + w.y * li.x) / (2.0f * GLINT_PI);
-    float dv = (w.z * ve.y + w.w * li.y) / GLINT_PI;
-    dv = max(limits.x, min(dv, limits.y));
-    return vec2(du, dv);
-}
-
-// (du, dv) of one layer; eye, light and origin in model space (computeOffset).
-RULE_FN vec2 glintOffset(vec4 w, vec2 limits, vec3 eye, vec4 light, vec3 origin) {
-    return glintShift(w, limits, glintAngles(eye - origin), glintAngles(glintLightVector(light, origin)));
+// The first vec4 of layer `layer` in a block with room for `maxOps` operations a layer.
+RULE_FN int glintLayerBase(int layer, int maxOps) {
+    return GLINT_GLOBAL_VEC4S + layer * (GLINT_LAYER_VEC4S + GLINT_OP_VEC4S * maxOps);
 }
 
 // The frame's view and light angles: (azimuth, elevation) of e - O, then of the light
-// vector; eye and light in model space. The same for every pixel of a frame, so a vertex
-// stage (or the host) can compute them once and pass them on, flat, to the ...Angles
-// functions below: the fragments then compute no du, dv of their own.
-RULE_FN vec4 glintFrameAngles(vec3 eye, vec4 light) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
+// vector; eye and light in model space (light as glintLightVector takes it). The same for
+// every pixel of a frame: a host, a script or a vertex stage computes them once and the
+// fragments take them (the ...Angles functions below).
+RULE_FN vec4 glintFrameAngles(GLINT_INPUTS_IN vec3 eye, vec4 light) {
+    vec4 og = GLINT_DATA(GLINT_ORIGIN_GAMMA);
+    vec3 origin = vec3(og.x, og.y, og.z);
     vec2 ve = glintAngles(eye - origin);
     vec2 li = glintAngles(glintLightVector(light, origin));
     return vec4(ve.x, ve.y, li.x, li.y);
 }
 
-// Texture space of a direction: u = 0.5 + atan2(d.x, d.z) / 2pi (front +Z at 0.5),
-// v = 0.5 + asin(d.y / |d|) / pi (0 at -Y, 1 at +Y), computed as the elevation
-// atan2(d.y, |d.xz|): the same angle, and GPUs' float atan2 is closer than their asin.
-RULE_FN vec2 glintUv(vec3 d) {
-    vec2 a = glintAngles(d);
-    return vec2(0.5f + a.x / (2.0f * GLINT_PI), 0.5f + a.y / GLINT_PI);
+// The layers composed onto transparent black at canvas point uv (premultiplied RGBA):
+// each shifted by its (du, dv) for the frame's angles, taken back through its operations
+// last to first (pivots travel with the shift; docs/operations.md), its mask sampled where
+// it lands, shifted, and blended in its mode. Outside a layer's reach (where its mask,
+// shifted and through its operations, can be non-zero) the layer adds nothing: its
+// operations and taps are skipped.
+RULE_FN vec4 glintComposeLayersAngles(GLINT_INPUTS_IN vec2 uv, vec4 angles) {
+    vec2 ve = vec2(angles.x, angles.y);
+    vec2 li = vec2(angles.z, angles.w);
+    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int i = 0; i < GLINT_LAYERS; ++i) {
+        int base = glintLayerBase(i, GLINT_MAX_OPS);
+        vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
+        vec2 shift = glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), ve, li);
+        vec4 reach = GLINT_DATA(base + GLINT_LAYER_REACH);
+        float ru = uv.x - shift.x - reach.x;
+        ru = ru - floor(ru + 0.5f);
+        float rv = uv.y - shift.y;
+        if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) continue;
+        vec2 q = uv;
+        // GLINT_OPERATIONS_BEGIN
+        bool keep = true;
+        for (int k = int(limits.w + 0.5f) - 1; k >= 0; --k) {
+            int t = base + GLINT_LAYER_OPS + GLINT_OP_VEC4S * k;
+            vec4 a = GLINT_DATA(t + GLINT_OP_A);
+            int kind = int(GLINT_DATA(t + GLINT_OP_KIND).x + 0.5f);
+            if (kind != OP_TRANSLATE) {
+                a.x = a.x + shift.x;
+                a.y = a.y + shift.y;
+            }
+            vec3 r = inverseOp(kind, a, GLINT_DATA(t + GLINT_OP_B), q);
+            if (!(r.z > 0.0f)) {
+                keep = false;
+                break;
+            }
+            q = vec2(r.x, r.y);
+        }
+        if (!keep) continue;
+        // GLINT_OPERATIONS_END
+        float m = glintSampleMask(GLINT_INPUTS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
+        if (!(m > 0.0f)) continue;
+        vec4 c = GLINT_DATA(base + GLINT_LAYER_COLOR);
+        o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(limits.z + 0.5f));
+    }
+    return o;
 }
 
-// The lookup direction: the pseudonormal (p - O) / |p - O| blended with the unit normal n.
+// The same from the camera position and the light, in model space.
+RULE_FN vec4 glintComposeLayers(GLINT_INPUTS_IN vec2 uv, vec3 eye, vec4 light) {
+    return glintComposeLayersAngles(GLINT_INPUTS uv, glintFrameAngles(GLINT_INPUTS eye, light));
+}
+
+// Step III's lookup direction: the pseudonormal (p - O) / |p - O| (+Z where p = O)
+// blended with the unit normal n by gamma and normalized; where the blend is (nearly)
+// zero (gamma 1/2 on a normal opposite the pseudonormal) the pseudonormal.
 RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
     vec3 r = p - origin;
     float rl = length(r);
@@ -54,144 +94,72 @@ RULE_FN vec3 glintLookupDirection(vec3 p, vec3 n, vec3 origin, float gamma) {
     return bl > 0.000001f ? bsum / bl : pseudo;
 }
 
-// Row `row` (0 at v = 0) of layer `layer`, between columns c0 and c1. The atlas holds
-// the layers top to bottom, each upright (its first row in the file is v = 1).
-RULE_FN float glintMaskRow(GLINT_MASKS_IN int layer, int row, int c0, int c1, float fx) {
-    if (row < 0 || row >= GLINT_MASK_HEIGHT) return 0.0f;
-    int y = layer * GLINT_MASK_HEIGHT + (GLINT_MASK_HEIGHT - 1 - row);
-    float a = GLINT_MASK_TEXEL(c0, y);
-    float b = GLINT_MASK_TEXEL(c1, y);
-    return a + fx * (b - a);
-}
-
-// Bilinear, texel centres at ((i + 0.5) / W, (j + 0.5) / H), wrapping in u, 0 beyond v.
-RULE_FN float glintSampleMask(GLINT_MASKS_IN int layer, vec2 uv) {
-    float x = uv.x * float(GLINT_MASK_WIDTH) - 0.5f;
-    float y = uv.y * float(GLINT_MASK_HEIGHT) - 0.5f;
-    float xf = floor(x);
-    float yf = floor(y);
-    float fx = x - xf;
-    float fy = y - yf;
-    float w = float(GLINT_MASK_WIDTH);
-    int c0 = int(xf - w * floor(xf / w));
-    if (c0 >= GLINT_MASK_WIDTH) c0 -= GLINT_MASK_WIDTH;
-    if (c0 < 0) c0 += GLINT_MASK_WIDTH;
-    int c1 = c0 + 1;
-    if (c1 == GLINT_MASK_WIDTH) c1 = 0;
-    int r0 = int(yf);
-    float lower = glintMaskRow(GLINT_MASKS layer, r0, c0, c1, fx);
-    float upper = glintMaskRow(GLINT_MASKS layer, r0 + 1, c0, c1, fx);
-    return lower + fy * (upper - lower);
-}
-
-// The layers composed onto transparent black at (u, v) (premultiplied RGBA), each shifted
-// by its (du, dv) for the frame's angles (glintFrameAngles) and taken back through its
-// operations. A package
-// whose layers have no operations (GLINT_MAX_OPS 0) is written without the operations
-// loop (the lines between the GLINT_OPERATIONS markers): software rasterizers run a
-// loop's body at least once, masked, even when no pixel iterates.
-RULE_FN vec4 glintComposeLayersAngles(GLINT_MASKS_IN vec2 uv, vec4 angles) {
-    vec2 ve = vec2(angles.x, angles.y);
-    vec2 li = vec2(angles.z, angles.w);
-    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int i = 0; i < GLINT_LAYERS; ++i) {
-        int base = 4 + i * (4 + 3 * GLINT_MAX_OPS);
-        vec4 head = glintData[base + 1];
-        vec2 shift = glintShift(glintData[base], vec2(head.x, head.y), ve, li);
-        // Outside the layer's reach (where its mask, shifted and through its operations,
-        // can be non-zero: u centre, u half-width, v min, v max at zero shift) it adds
-        // nothing: skip the operations and the mask taps.
-        vec4 reach = glintData[base + 3];
-        float ru = uv.x - shift.x - reach.x;
-        ru = ru - floor(ru + 0.5f);
-        float rv = uv.y - shift.y;
-        if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) continue;
-        vec2 q = uv;
-        // GLINT_OPERATIONS_BEGIN
-        bool keep = true;
-        for (int k = int(head.w + 0.5f) - 1; k >= 0; --k) {
-            int t = base + 4 + 3 * k;
-            vec4 a = glintData[t];
-            int kind = int(glintData[t + 2].x + 0.5f);
-            if (kind != OP_TRANSLATE) {
-                // Pivots (and the square's centre) travel with the shift.
-                a.x = a.x + shift.x;
-                a.y = a.y + shift.y;
-            }
-            vec3 r = inverseOp(kind, a, glintData[t + 1], q);
-            if (!(r.z > 0.0f)) {
-                keep = false;
-                break;
-            }
-            q = vec2(r.x, r.y);
-        }
-        if (!keep) continue;
-        // GLINT_OPERATIONS_END
-        float m = glintSampleMask(GLINT_MASKS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
-        if (!(m > 0.0f)) continue;
-        vec4 c = glintData[base + 2];
-        o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(head.z + 0.5f));
-    }
-    return o;
-}
-
-RULE_FN vec4 glintComposeLayers(GLINT_MASKS_IN vec2 uv, vec3 eye, vec4 light) {
-    return glintComposeLayersAngles(GLINT_MASKS uv, glintFrameAngles(eye, light));
-}
-
-// The highlight term at surface point p (model space) with unit normal n.
-RULE_FN vec4 glintHighlightAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles) {
-    vec3 origin = vec3(glintData[0].x, glintData[0].y, glintData[0].z);
-    vec3 d = glintLookupDirection(p, n, origin, glintData[0].w);
-    return glintComposeLayersAngles(GLINT_MASKS glintUv(d), angles);
-}
-
-RULE_FN vec4 glintHighlight(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintHighlightAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light));
-}
-
+// Hermite smoothstep, 0 below e0 and 1 above e1; a step at e0 when e0 == e1.
 RULE_FN float glintSmoothstep(float e0, float e1, float x) {
     if (e1 == e0) return x < e0 ? 0.0f : 1.0f;
     float t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
     return t * t * (3.0f - 2.0f * t);
 }
 
-// Toon diffuse: base * mix(shadow, lit, smoothstep(t - s, t + s, dot(n, l))), l towards
-// the light.
-RULE_FN vec3 glintToon(vec3 p, vec3 n, vec4 light, vec3 baseColor) {
+// The unit vector from p towards the light (as glintLightVector takes it).
+RULE_FN vec3 glintToLight(vec3 p, vec4 light) {
     vec3 lv = vec3(light.x, light.y, light.z);
-    vec3 l = light.w > 0.5f ? normalize(lv - p) : normalize(-lv);
-    vec4 lit = glintData[1];
-    vec4 shadow = glintData[2];
+    return light.w > 0.5f ? normalize(lv - p) : normalize(-lv);
+}
+
+// Toon diffuse: base * mix(shadow, lit, smoothstep(t - s, t + s, dot(n, l))), n and l
+// (towards the light) unit vectors, lit = (colour, threshold t), shadow = (colour, softness s).
+RULE_FN vec3 glintToonDiffuse(vec3 n, vec3 l, vec4 lit, vec4 shadow, vec3 base) {
     float k = glintSmoothstep(lit.w - shadow.w, lit.w + shadow.w, dot(n, l));
     vec3 sc = vec3(shadow.x, shadow.y, shadow.z);
-    return baseColor * (sc + (vec3(lit.x, lit.y, lit.z) - sc) * k);
+    return base * (sc + (vec3(lit.x, lit.y, lit.z) - sc) * k);
 }
 
-// The highlight map (premultiplied RGBA) put onto the toon diffuse in the sphere's map
-// mode (glintData[3].w: 0 add, 1 screen, 2 over).
-RULE_FN vec3 glintApplyMap(vec3 toon, vec4 map) {
+// A composed highlight map (premultiplied RGBA) put on the surface colour in the sphere's
+// map mode: add below + map.rgb, screen 1 - (1 - below)(1 - map.rgb), over
+// below (1 - map.a) + map.rgb.
+RULE_FN vec3 glintApplyMap(vec3 below, vec4 map, int mode) {
     vec3 m = vec3(map.x, map.y, map.z);
-    int mode = int(glintData[3].w + 0.5f);
-    if (mode == BLEND_ADD) return toon + m;
-    if (mode == BLEND_SCREEN) return vec3(1.0f, 1.0f, 1.0f) - (vec3(1.0f, 1.0f, 1.0f) - toon) * (vec3(1.0f, 1.0f, 1.0f) - m);
-    return toon * (1.0f - map.w) + m;
+    if (mode == BLEND_ADD) return below + m;
+    if (mode == BLEND_SCREEN) return vec3(1.0f, 1.0f, 1.0f) - (vec3(1.0f, 1.0f, 1.0f) - below) * (vec3(1.0f, 1.0f, 1.0f) - m);
+    return below * (1.0f - map.w) + m;
 }
 
-// The final colour from the highlight map at p (premultiplied RGBA: glintHighlight's,
-// or a baked one): the map on the toon diffuse. A shader with a highlight-only switch
-// computes the map once and picks between it and this: a software rasterizer runs both
-// sides of an if on a uniform, so glintShade on one side would compute the map twice.
-RULE_FN vec3 glintShadeMap(vec3 p, vec3 n, vec4 light, vec4 map) {
-    vec3 baseColor = vec3(glintData[3].x, glintData[3].y, glintData[3].z);
-    return glintApplyMap(glintToon(p, n, light, baseColor), map);
+// ---- The packages' entry points: step III with the frame's data block ----
+
+// The highlight term at surface point p (model space) with unit normal n, for the frame's
+// angles (glintFrameAngles).
+RULE_FN vec4 glintHighlightAngles(GLINT_INPUTS_IN vec3 p, vec3 n, vec4 angles) {
+    vec4 og = GLINT_DATA(GLINT_ORIGIN_GAMMA);
+    vec3 d = glintLookupDirection(p, n, vec3(og.x, og.y, og.z), og.w);
+    return glintComposeLayersAngles(GLINT_INPUTS glintUv(d), angles);
+}
+
+// The same from the camera position and the light, in model space.
+RULE_FN vec4 glintHighlight(GLINT_INPUTS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintHighlightAngles(GLINT_INPUTS p, n, glintFrameAngles(GLINT_INPUTS eye, light));
+}
+
+// The toon diffuse at p of the block's lit and shadow colours on `baseColor`.
+RULE_FN vec3 glintToon(GLINT_INPUTS_IN vec3 p, vec3 n, vec4 light, vec3 baseColor) {
+    return glintToonDiffuse(n, glintToLight(p, light), GLINT_DATA(GLINT_LIT_THRESHOLD), GLINT_DATA(GLINT_SHADOW_SOFTNESS),
+                            baseColor);
+}
+
+// The final colour from a highlight map at p (premultiplied RGBA: glintHighlight's, or a
+// baked one): the map on the toon diffuse. A shader with a highlight-only switch computes
+// the map once and picks between it and this: a software rasterizer runs both sides of an
+// if on a uniform, so glintShade on one side would compute the map twice.
+RULE_FN vec3 glintShadeMap(GLINT_INPUTS_IN vec3 p, vec3 n, vec4 light, vec4 map) {
+    vec4 base = GLINT_DATA(GLINT_BASE_MAP_MODE);
+    return glintApplyMap(glintToon(GLINT_INPUTS p, n, light, vec3(base.x, base.y, base.z)), map, int(base.w + 0.5f));
 }
 
 // The final colour: the highlight on the toon diffuse.
-RULE_FN vec3 glintShadeAngles(GLINT_MASKS_IN vec3 p, vec3 n, vec4 angles, vec4 light) {
-    return glintShadeMap(p, n, light, glintHighlightAngles(GLINT_MASKS p, n, angles));
+RULE_FN vec3 glintShadeAngles(GLINT_INPUTS_IN vec3 p, vec3 n, vec4 angles, vec4 light) {
+    return glintShadeMap(GLINT_INPUTS p, n, light, glintHighlightAngles(GLINT_INPUTS p, n, angles));
 }
 
-RULE_FN vec3 glintShade(GLINT_MASKS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
-    return glintShadeAngles(GLINT_MASKS p, n, glintFrameAngles(eye, light), light);
+RULE_FN vec3 glintShade(GLINT_INPUTS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
+    return glintShadeAngles(GLINT_INPUTS p, n, glintFrameAngles(GLINT_INPUTS eye, light), light);
 }

@@ -50,7 +50,7 @@ struct SphereSpec {
     std::vector<LayerSpec> layers;
 };
 
-// The mode the sphere's composed map is put on the surface with (applyHighlightMap).
+// The mode the sphere's composed map is put on the surface with (the rule's glintApplyMap).
 inline BlendMode mapBlendMode(const SphereSpec& sphere) {
     std::vector<BlendMode> modes;
     modes.reserve(sphere.layers.size());

@@ -1,7 +1,7 @@
 #pragma once
-// Step III of the method (DESIGN.md section 1): the pseudonormal blend, cel-shaded
-// diffuse and the blend modes that put the highlight on top. These are the reference
-// functions the GPU path is tested against.
+// Step III's parameters (DESIGN.md section 1): the toon diffuse's colours and the blend
+// modes that put the highlight on top. Step III itself (the pseudonormal blend, the toon
+// diffuse, the blends) is Glint's lookup, written once in core/src/rule/.
 
 #include <string_view>
 #include <optional>
@@ -11,14 +11,6 @@
 
 namespace glint {
 
-// b = normalize(gamma * normalize(p - O) + (1 - gamma) * n); n is normalized first.
-// Falls back to the pseudonormal when the blend is (nearly) zero, and to +Z when p == O.
-glm::dvec3 blendedNormal(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& origin,
-                         double gamma);
-
-// Hermite smoothstep as in GLSL: 0 below e0, 1 above e1.
-double smoothstep(double e0, double e1, double x);
-
 struct ToonParams {
     glm::dvec3 litColor{1.0, 1.0, 1.0};
     glm::dvec3 shadowColor{0.45, 0.4, 0.55};
@@ -26,36 +18,20 @@ struct ToonParams {
     double softness = 0.02;   // s: half width of the transition
 };
 
-// toon = base * mix(shadow, lit, smoothstep(t - s, t + s, dot(n, lightDir)))
-// `n` and `lightDir` (towards the light) are unit vectors.
-glm::dvec3 toonDiffuse(const glm::dvec3& base, const glm::dvec3& n, const glm::dvec3& lightDir,
-                       const ToonParams& params);
-
 enum class BlendMode { Add, Screen, Over };
 std::string_view blendModeName(BlendMode mode);
 std::optional<BlendMode> blendModeFromName(std::string_view name);
 
-// Puts a highlight of colour `color`, scaled by `intensity`, with coverage `h` in [0, 1]
-// on top of `below`:
-//   add:    below + color * intensity * h
-//   screen: 1 - (1 - below) * (1 - color * intensity * h)
-//   over:   mix(below, color * intensity, h)
-glm::dvec3 blendHighlight(BlendMode mode, const glm::dvec3& below, const glm::dvec3& color,
-                          double intensity, double h);
-
-// The same operation on premultiplied RGBA (rgb, coverage), used to compose several
-// layers into one baked map: the result's alpha is a + h - a*h for every mode.
-glm::dvec4 composeLayer(BlendMode mode, const glm::dvec4& below, const glm::dvec3& color,
-                        double intensity, double h);
-
-// Puts a composed highlight map value `map` (premultiplied RGBA: composeLayer applied
-// from transparent black, as the baker writes it) on top of the surface colour:
-//   add:    below + map.rgb
-//   screen: 1 - (1 - below) * (1 - map.rgb)
-//   over:   below * (1 - map.a) + map.rgb
-// For a stack whose layers all use `mode` this equals applying the layers one by one
-// with blendHighlight. Mixed stacks use Over (see mapBlendMode).
-glm::dvec3 applyHighlightMap(BlendMode mode, const glm::dvec3& below, const glm::dvec4& map);
+// A layer's mask value m in colour c composed onto the map so far, and the composed map
+// (premultiplied RGBA) put on the surface colour in its mode: the rule's blendLayer
+// (core/src/rule/highlight_rule.glsl) and glintApplyMap (lookup.glsl), which the baker,
+// the renderer and the packages run:
+//   add:    o.rgb + c m                      map: below + map.rgb
+//   screen: 1 - (1 - o.rgb)(1 - c m)              1 - (1 - below)(1 - map.rgb)
+//   over:   mix(o.rgb, c, m)                      below (1 - map.a) + map.rgb
+//   alpha:  o.a + m - o.a m
+// For a stack whose layers all use one mode, applying the map in that mode equals applying
+// the layers one by one. Mixed stacks use Over (see mapBlendMode).
 
 // The mode a composed map of layers with these modes is applied with: their common mode,
 // or Over when they differ (or there are none).

@@ -14,9 +14,10 @@
 //
 // The highlight on the surface (docs/rendering.md): the layers are composed into one
 // premultiplied RGBA map C(d) exactly as the CPU baker does (the map equals the bake),
-// and the map is put on top of the toon diffuse with applyHighlightMap
-// (glint/math/shading.hpp). The direct-lookup mode composes the same layers from the
-// shifted masks at (u(b), v(b)) without the cube map.
+// and the map is put on top of the toon diffuse in the sphere's map mode. The
+// direct-lookup mode composes the same layers from the shifted masks at (u(b), v(b))
+// without the cube map. Both run Glint's lookup of core/src/rule/ (one text with the CPU
+// reference and the exported shaders; docs/operations.md, "One source").
 
 #include <cstddef>
 #include <cstdint>

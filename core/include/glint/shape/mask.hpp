@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "glint/shape/shape.hpp"
+#include "rule/texture_space.hpp"
 
 namespace glint {
 
@@ -41,43 +42,11 @@ struct MaskRaster {
     float sample(double u, double v) const;
 };
 
+// The sampling is the one the shaders run (core/src/rule/texture_space.glsl
+// glintSampleMask), here in double coordinates.
 inline float MaskRaster::sample(double u, double v) const {
-    if (rowCount <= 0) return 0.0f;
-    // Texel centres at (i + 0.5) / W: x = u * W - 0.5 lies between columns i0 and i0 + 1.
-    double x = u * static_cast<double>(width) - 0.5;
-    const double y = v * static_cast<double>(height) - 0.5;
-    if (!(y > -2147483000.0 && y < 2147483000.0)) return 0.0f;   // NaN, far off
-    if (!(x > -1e15 && x < 1e15)) {
-        if (!std::isfinite(u)) return 0.0f;
-        x = (u - std::floor(u)) * static_cast<double>(width) - 0.5;   // rare: reduce first
-    }
-    const double xf = std::floor(x);
-    const double yf = std::floor(y);
-    const float fx = static_cast<float>(x - xf);
-    const float fy = static_cast<float>(y - yf);
-
-    const long long w = width;
-    long long c0 = static_cast<long long>(xf);
-    if (c0 < 0 || c0 >= w) {   // only outside u in [0, 1) does it take a division
-        c0 %= w;
-        if (c0 < 0) c0 += w;
-    }
-    long long c1 = c0 + 1;
-    if (c1 == w) c1 = 0;
-
-    const long long r0 = static_cast<long long>(yf) - rowBegin;   // stored index, lower row
-    const long long r1 = r0 + 1;
-    const std::size_t stride = static_cast<std::size_t>(width);
-    float lower = 0.0f, upper = 0.0f;
-    if (r0 >= 0 && r0 < rowCount) {
-        const float* p = values.data() + static_cast<std::size_t>(r0) * stride;
-        lower = p[c0] + fx * (p[c1] - p[c0]);
-    }
-    if (r1 >= 0 && r1 < rowCount) {
-        const float* p = values.data() + static_cast<std::size_t>(r1) * stride;
-        upper = p[c0] + fx * (p[c1] - p[c0]);
-    }
-    return lower + fy * (upper - lower);
+    const rule::precise::MaskView view{values.data(), width, height, rowBegin, rowCount};
+    return rule::precise::glintSampleMask(view, 0, glm::dvec2(u, v));
 }
 
 

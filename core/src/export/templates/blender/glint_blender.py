@@ -272,18 +272,31 @@ def group_inputs():
     return ins
 
 
+def _slot(frame, name, base=0):
+    """The float4 `name` (GLINT["layout"], core/src/rule/frame_data.hpp) of a frame's data
+    block, from `base` (a layer's first float4) on."""
+    i = 4 * (base + GLINT["layout"][name])
+    return frame["data"][i:i + 4]
+
+
 def frame_values(frame):
-    """{input name: value} of one frame of the package (what gets keyed)."""
+    """{input name: value} of one frame of the package (what gets keyed): O, gamma, the toon
+    colours and each layer's weights, limits and colour from the frame's data block, as the
+    shaders read them; the operations' values from the frame's layers."""
     f = frame
-    t = f["toon"]
-    vals = {"Origin": tuple(f["origin"]), "Gamma": f["gamma"], "Lit": tuple(t["lit"]) + (1.0,),
-            "Shadow": tuple(t["shadow"]) + (1.0,), "Threshold": t["threshold"], "Softness": t["softness"],
-            "Base": tuple(t["base"]) + (1.0,)}
+    og, lit = _slot(f, "GLINT_ORIGIN_GAMMA"), _slot(f, "GLINT_LIT_THRESHOLD")
+    shadow, base = _slot(f, "GLINT_SHADOW_SOFTNESS"), _slot(f, "GLINT_BASE_MAP_MODE")
+    vals = {"Origin": tuple(og[:3]), "Gamma": og[3], "Lit": tuple(lit[:3]) + (1.0,),
+            "Shadow": tuple(shadow[:3]) + (1.0,), "Threshold": lit[3], "Softness": shadow[3],
+            "Base": tuple(base[:3]) + (1.0,)}
     for i, (layer, fl) in enumerate(zip(GLINT["layers"], f["layers"])):
         p = "L%d " % (i + 1)
-        vals.update({p + "Alpha View": fl["alpha_view"], p + "Alpha Light": fl["alpha_light"],
-                     p + "Beta View": fl["beta_view"], p + "Beta Light": fl["beta_light"],
-                     p + "dv Min": fl["dv_min"], p + "dv Max": fl["dv_max"], p + "Colour": tuple(fl["color"])})
+        motion = _slot(f, "GLINT_LAYER_MOTION", layer["base"])
+        limits = _slot(f, "GLINT_LAYER_LIMITS", layer["base"])
+        color = _slot(f, "GLINT_LAYER_COLOR", layer["base"])
+        vals.update({p + "Alpha View": motion[0], p + "Alpha Light": motion[1],
+                     p + "Beta View": motion[2], p + "Beta Light": motion[3],
+                     p + "dv Min": limits[0], p + "dv Max": limits[1], p + "Colour": tuple(color[:3])})
         for k, kind in enumerate(layer["ops"]):
             a, bb = fl["ops"][k]
             for (name, _), v in zip(_op_inputs(i, k, kind), _op_values(kind, a, bb)):
@@ -434,11 +447,15 @@ def build_node_group():
     n = b.vmath('NORMALIZE', b.to_object(geo.outputs['Normal'], 'NORMAL'))
     origin = gin["Origin"]
 
-    # The lookup direction: the pseudonormal blended with n by gamma (glintLookupDirection).
-    pseudo = b.vmath('NORMALIZE', b.vmath('SUBTRACT', p, origin))
+    # The lookup direction (glintLookupDirection): the pseudonormal (+Z where p = O) blended
+    # with n by gamma, normalized; the pseudonormal where the blend is (nearly) zero.
+    r = b.vmath('SUBTRACT', p, origin)
+    at_o = b.sub(1.0, b.greater(b.vmath('LENGTH', r), 0.0))
+    pseudo = b.vmath('ADD', b.vmath('NORMALIZE', r), b.vmath('SCALE', (0.0, 0.0, 1.0), scale=at_o))
     gamma = gin["Gamma"]
     blended = b.vmath('ADD', b.vmath('SCALE', pseudo, scale=gamma), b.vmath('SCALE', n, scale=b.sub(1.0, gamma)))
-    d = b.vmath('NORMALIZE', blended)
+    kept = b.greater(b.vmath('LENGTH', blended), 0.000001)
+    d = b.vmath('ADD', pseudo, b.vmath('SCALE', b.vmath('SUBTRACT', b.vmath('NORMALIZE', blended), pseudo), scale=kept))
     # Lat-long (glintUv): u = 0.5 + atan2(d.x, d.z) / 2pi, v = 0.5 + atan2(d.y, |d.xz|) / pi.
     az, el = _angles(b, d)
     u = b.add(0.5, b.div(az, TWO_PI))

@@ -1,5 +1,14 @@
-// GLSL target: include after "#version 410 core" (or later).
+// The package's inputs to Glint's lookup (GLSL 4.10, or GLSL ES 3.00 for three.js): the
+// mask atlas and one frame's data block as uniforms, and the names the lookup reads them by.
 uniform sampler2D glintMasks;                 // glint_masks.png, no filtering needed (texelFetch)
 uniform vec4 glintData[GLINT_DATA_VEC4S];     // one frame of glint_params.json "data"
+#define real float
+#define real2 vec2
+#define real3 vec3
+#define real4 vec4
 #define GLINT_ATAN2(y, x) atan(y, x)
-#define GLINT_MASK_TEXEL(col, row) texelFetch(glintMasks, ivec2(col, row), 0).r
+#define GLINT_DATA(i) glintData[i]
+#define GLINT_MASK_ROW_BEGIN(layer) 0
+#define GLINT_MASK_ROW_COUNT(layer) GLINT_MASK_HEIGHT
+// The atlas holds the layers top to bottom, each upright (its first row in the file is v = 1).
+#define GLINT_MASK_TEXEL(layer, col, r) texelFetch(glintMasks, ivec2(col, (layer) * GLINT_MASK_HEIGHT + GLINT_MASK_HEIGHT - 1 - (r)), 0).r

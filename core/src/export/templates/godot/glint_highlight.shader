@@ -29,8 +29,14 @@ const int GLINT_DATA_VEC4S = GLINT_TEMPLATE_DATA_VEC4S;
 const int GLINT_MASK_WIDTH = GLINT_TEMPLATE_MASK_WIDTH;
 const int GLINT_MASK_HEIGHT = GLINT_TEMPLATE_MASK_HEIGHT;
 
+// The package's inputs to Glint's lookup (the names it reads them by, as functions: Godot 3
+// has no preprocessor). The atlas holds the layers top to bottom, each upright.
 vec4 glintDataAt(int i) { return texelFetch(glint_data, ivec2(i, 0), 0); }
-float glintMaskTexel(int col, int row) { return texelFetch(glint_masks, ivec2(col, row), 0).r; }
+int glintMaskRowBegin(int layer) { return 0; }
+int glintMaskRowCount(int layer) { return GLINT_MASK_HEIGHT; }
+float glintMaskTexel(int layer, int col, int r) {
+    return texelFetch(glint_masks, ivec2(col, layer * GLINT_MASK_HEIGHT + GLINT_MASK_HEIGHT - 1 - r), 0).r;
+}
 // GLINT_TEMPLATE_BEGIN_BAKED
 vec4 glintCubeSample(vec3 d) { return texture(glint_cube, d); }
 // GLINT_TEMPLATE_END_BAKED

@@ -4,3 +4,7 @@
 #undef ivec2
 #undef mix
 #undef fract
+#undef real
+#undef real2
+#undef real3
+#undef real4

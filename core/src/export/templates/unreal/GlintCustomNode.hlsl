@@ -11,4 +11,4 @@
 glintLoadFrame(Data, Frame);
 float3 n = normalize(Normal);
 float4 map = glintHighlight(Masks, Position, n, Eye, Light);   // once: see glintShadeMap
-return HighlightOnly > 0.5 ? map.rgb : glintShadeMap(Position, n, Light, map);
+return HighlightOnly > 0.5 ? map.rgb : glintShadeMap(Masks, Position, n, Light, map);

@@ -1,0 +1,3 @@
+uniform vec4 uColor;
+out vec4 fragColor;
+void main() { fragColor = uColor; }

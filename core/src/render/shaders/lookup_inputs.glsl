@@ -1,0 +1,35 @@
+// The renderer's inputs to Glint's lookup (core/src/rule/texture_space.glsl, lookup.glsl),
+// ahead of the rule in the cube pass and the model pass: every layer's stored mask rows in
+// one R32F atlas (layer i's at row uRowOffset[i]), the frame's data block
+// (core/src/rule/frame_data.hpp) in a uniform block, and the frame's view and light angles
+// from the host. GLINT_DATA_CAPACITY (the block's float4s for the most layers and
+// operations the renderer takes) is defined before this.
+const int MAX_LAYERS = 16;
+uniform sampler2D uMasks;             // R32F: every layer's stored mask rows, stacked
+uniform int uLayerCount;              // layers in the block
+uniform int uMaxOps;                  // operations each layer has room for in the block
+uniform int uMaskWidth;               // W
+uniform int uMaskHeight;              // H
+uniform int uRowOffset[MAX_LAYERS];   // first atlas row of the layer
+uniform int uRowBegin[MAX_LAYERS];    // MaskRaster::rowBegin
+uniform int uRowCount[MAX_LAYERS];    // MaskRaster::rowCount
+uniform vec4 uAngles;                 // glintFrameAngles: (view azimuth, elevation, light azimuth, elevation)
+layout(std140) uniform GlintFrame {
+    vec4 uData[GLINT_DATA_CAPACITY];
+};
+
+#define real float
+#define real2 vec2
+#define real3 vec3
+#define real4 vec4
+#define GLINT_ATAN2(y, x) atan(y, x)
+#define GLINT_INPUTS_IN
+#define GLINT_INPUTS
+#define GLINT_DATA(i) uData[i]
+#define GLINT_LAYERS uLayerCount
+#define GLINT_MAX_OPS uMaxOps
+#define GLINT_MASK_WIDTH uMaskWidth
+#define GLINT_MASK_HEIGHT uMaskHeight
+#define GLINT_MASK_ROW_BEGIN(layer) uRowBegin[layer]
+#define GLINT_MASK_ROW_COUNT(layer) uRowCount[layer]
+#define GLINT_MASK_TEXEL(layer, column, r) texelFetch(uMasks, ivec2(column, uRowOffset[layer] + (r)), 0).r
