@@ -117,7 +117,8 @@ glint_floor(render DIRS render SOURCES "${GLINT_SHADERS_HEADER}" LINKS glint_gra
 target_link_libraries(glint_render PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
 
 glint_floor(export DIRS export SOURCES "${GLINT_TEMPLATES_HEADER}" LINKS glint_graph)
-target_link_libraries(glint_export PRIVATE nlohmann_json::nlohmann_json)
+# zlib: Godot's baked faces and the Blender add-on's zip (src/export/archive.cpp).
+target_link_libraries(glint_export PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 add_library(glint_core INTERFACE)
 add_library(Glint::core ALIAS glint_core)

@@ -145,7 +145,9 @@ public:
     void setMaskStore(std::shared_ptr<MaskStore> store);
 
     // The matrices render() uses for a camera, the mesh's bounds and an aspect ratio
-    // (width / height): clip = projection * view * model-local position.
+    // (width / height): clip = projection * view * model-local position. The view matrix
+    // includes the camera's model transform (world view * model), and the near and far
+    // planes are fitted to the mesh's bounds placed by it.
     glm::dmat4 viewMatrix(const ViewCamera& camera) const;
     glm::dmat4 projectionMatrix(const ViewCamera& camera, double aspect) const;
 

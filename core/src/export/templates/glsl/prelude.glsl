@@ -8,7 +8,9 @@ uniform vec4 glintData[GLINT_DATA_VEC4S];     // one frame of glint_params.json 
 #define real4 vec4
 #define GLINT_ATAN2(y, x) atan(y, x)
 #define GLINT_DATA(i) glintData[i]
-#define GLINT_MASK_ROW_BEGIN(layer) 0
-#define GLINT_MASK_ROW_COUNT(layer) GLINT_MASK_HEIGHT
-// The atlas holds the layers top to bottom, each upright (its first row in the file is v = 1).
-#define GLINT_MASK_TEXEL(layer, col, r) texelFetch(glintMasks, ivec2(col, (layer) * GLINT_MASK_HEIGHT + GLINT_MASK_HEIGHT - 1 - (r)), 0).r
+// Every layer's block holds GLINT_MASK_ROWS rows from row GLINT_MASK_ROW0 (below 0 or
+// above H - 1 where a shape reaches beyond v in [0, 1]; glint export).
+#define GLINT_MASK_ROW_BEGIN(layer) GLINT_MASK_ROW0
+#define GLINT_MASK_ROW_COUNT(layer) GLINT_MASK_ROWS
+// The atlas holds the layers top to bottom, each upright (its first row in the file the highest).
+#define GLINT_MASK_TEXEL(layer, col, r) texelFetch(glintMasks, ivec2(col, (layer) * GLINT_MASK_ROWS + GLINT_MASK_ROWS - 1 - (r)), 0).r
