@@ -10,7 +10,6 @@
 
 #include "glint/bake/layer_ops.hpp"
 #include "glint/graph/evaluate.hpp"
-#include "glint/math/shading.hpp"
 #include "glint/math/texture_space.hpp"
 #include "glint/render/highlight_pick.hpp"
 #include "graph_test_support.hpp"
@@ -123,7 +122,8 @@ TEST(HighlightPick, FindsTheLayerAndWhereItWasDrawn) {
                 const glm::dvec2 ndc(x / 40.0, y / 40.0);
                 const render::HighlightPick p = render::pickHighlight(in, render::rayThroughPixel(proj, view, ndc), masks);
                 if (!p.hit) continue;
-                EXPECT_NEAR(glm::length(p.uv - uvFromDirection(blendedNormal(p.hit->point, p.hit->normal, kO, 1.0))), 0.0, 1e-12);
+                // γ = 1: the direction is the pseudonormal (p − O)/|p − O| (the lookup runs it in float).
+                EXPECT_NEAR(glm::length(p.uv - uvFromDirection(glm::normalize(p.hit->point - kO))), 0.0, 1e-5);
                 if (!p.layer) {
                     ++missed;
                     continue;

@@ -10,8 +10,8 @@
 
 #include "glint/bake/baker.hpp"
 #include "glint/bake/layer_ops.hpp"
-#include "glint/math/shading.hpp"
 #include "glint/math/texture_space.hpp"
+#include "rule/lookup.hpp"
 
 namespace glint::render {
 
@@ -89,7 +89,10 @@ HighlightPick lookupUnderRay(const PickInputs& in, const Ray& ray) {
     if (in.mesh) out.hit = intersectMesh(*in.mesh, ray);
     out.onHighlightSurface = out.hit && (!in.highlightSubMesh || out.hit->subMesh == *in.highlightSubMesh);
     if (out.onHighlightSurface) {
-        out.direction = blendedNormal(out.hit->point, out.hit->normal, origin, in.gamma);
+        // The lookup's own direction (core/src/rule/lookup.glsl, compiled in float as the
+        // renderer's passes run it): the pick finds what the frame drew.
+        out.direction = glm::dvec3(rule::glintLookupDirection(glm::vec3(out.hit->point), glm::vec3(out.hit->normal),
+                                                              glm::vec3(origin), static_cast<float>(in.gamma)));
     } else {
         // Off the hair: towards the ray's closest approach to O, so the canvas point moves on
         // smoothly past the silhouette.
