@@ -47,38 +47,30 @@ namespace {
 // The guide_sphere centre default and the model frame. A character file (glTF, VRM, FBX,
 // ... read through Assimp) is loaded as glint render loads it (docs/characters.md): its head
 // (scene.head, a VRM's humanoid head) is the model frame, O is the hair's centre in it. Other
-// meshes (OBJ, PLY, ...) give only the centre of their bounding box, loaded only when some
-// guide_sphere leaves its centre unset and then from the bounds cache when these bytes were
-// loaded before.
+// meshes (OBJ, PLY, ...) go through presetContext: the centre of their bounding box, only
+// when some guide_sphere leaves its centre unset.
 EvalContext contextFor(const Document& doc, const fs::path& presetPath, BakeJob& job) {
-    EvalContext ctx;
-    ctx.file = presetPath.string();
-    bool needsMesh = false;
-    for (const Node& n : doc.nodes())
-        if (n.type == node_types::kGuideSphere && !n.params.contains("center")) needsMesh = true;
-    if (!doc.mesh) return ctx;
+    if (!doc.mesh) return presetContext(doc, presetPath, job.assets);
     std::string ext = fs::path(*doc.mesh).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const bool character = ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".om";
-    if (!needsMesh && !(character && (doc.scene.head || ext == ".vrm"))) return ctx;   // the mesh is not read
+    if (!character || (!needsDefaultOrigin(doc) && !doc.scene.head && ext != ".vrm"))
+        return presetContext(doc, presetPath, job.assets);   // the character is not read
+    EvalContext ctx;
+    ctx.file = presetPath.string();
     const fs::path mesh = confinedMeshPath(doc, presetPath, job.assets);   // docs/security.md
-    if (character) {
-        const auto c = std::make_shared<const Character>(loadCharacter(mesh, job.assets));
-        const RigOptions options = rigOptions(doc, {});
-        const ShotClock clock = characterClock(*c, doc, job.sceneFrameOffset, options.animation);
-        const auto rig = std::make_shared<const CharacterRig>(c, options, clock);
-        ctx.defaultOrigin = rig->defaultOrigin();
-        if (rig->headNode()) {
-            if (!job.sceneNode.empty())
-                throw usage("--scene-node", "the character's head bone (" + rig->headChoice() + ") already chooses the model frame: leave out --scene-node");
-            ctx.modelFrame = rig;
-        }
-        std::error_code ec;
-        if (!job.scene.empty() && rig->animated() && fs::equivalent(job.scene, mesh, ec)) job.sceneStartTime = clock.startTime;
-    } else if (needsMesh) {
-        // Only the bounding box is needed: from the bounds cache when these bytes were loaded before.
-        ctx.defaultOrigin = meshBounds(mesh, job.assets, meshBoundsCache()).centre();
+    const auto c = std::make_shared<const Character>(loadCharacter(mesh, job.assets));
+    const RigOptions options = rigOptions(doc, {});
+    const ShotClock clock = characterClock(*c, doc, job.sceneFrameOffset, options.animation);
+    const auto rig = std::make_shared<const CharacterRig>(c, options, clock);
+    ctx.defaultOrigin = rig->defaultOrigin();
+    if (rig->headNode()) {
+        if (!job.sceneNode.empty())
+            throw usage("--scene-node", "the character's head bone (" + rig->headChoice() + ") already chooses the model frame: leave out --scene-node");
+        ctx.modelFrame = rig;
     }
+    std::error_code ec;
+    if (!job.scene.empty() && rig->animated() && fs::equivalent(job.scene, mesh, ec)) job.sceneStartTime = clock.startTime;
     return ctx;
 }
 
@@ -264,13 +256,7 @@ int runImportScene(const ImportSceneArgs& a) {
     printWarnings(imported.warnings);
     applyImportedScene(doc, imported);
     prepareOutputFolder(a.out, "--out");
-    // The mesh path is relative to the preset's folder: keep it pointing at the same file.
-    if (doc.mesh && fs::path(*doc.mesh).is_relative()) {
-        const fs::path mesh = fs::absolute(resolveMeshPath(doc, a.preset));
-        std::error_code ec;
-        const fs::path rel = fs::relative(mesh, fs::absolute(fs::path(a.out)).parent_path(), ec);
-        doc.mesh = (ec || rel.empty() ? mesh : rel).string();
-    }
+    keepMeshPath(doc, a.preset, a.out);
     // The command-line tools read a preset's mesh only inside the preset's folder or an
     // --asset-path folder (confinedMeshPath, docs/security.md): say so when it lies elsewhere.
     if (const fs::path folder = meshFolderToAllow(doc, a.out); !folder.empty())

@@ -25,6 +25,7 @@
 #include "glint/io/image.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/ui/document/document_session.hpp"
+#include "glint/ui/inspector/pose_panel.hpp"
 
 namespace glint::ui {
 
@@ -238,7 +239,15 @@ void Inspector::rebuild() {
     layout->setSpacing(8);
     const auto nodes = shownNodes();
     if (nodes.empty()) layout->addWidget(new QLabel(tr("Nothing to inspect: open a preset or add a layer.")));
-    for (const std::string& id : nodes) addSection(layout, id);
+    for (const std::string& id : nodes) {
+        addSection(layout, id);
+        const Node* n = session_->document().findNode(id);
+        if (n && n->type == node_types::kHighlight) {
+            auto* poses = new PosePanel(session_, id, body_);
+            connect(poses, &PosePanel::statusMessage, this, &Inspector::statusMessage);
+            layout->addWidget(poses);
+        }
+    }
     layout->addStretch(1);
     setWidget(body_);
     refresh();
@@ -456,13 +465,15 @@ void Inspector::addSection(QVBoxLayout* layout, const std::string& id) {
         } else {   // Shape: edited in the UV canvas
             auto* info = new QLabel;
             info->setObjectName(QStringLiteral("shape_") + objBase);
+            info->setWordWrap(true);   // in an inspector narrower than its one line
+            info->setToolTip(tr("The shape: draw and edit it in the UV canvas"));
             grid->addWidget(info, row, 1, 1, 2);
             r.refresh = [this, id, pname, info] {
                 const auto v = session_->document().param(id, pname);
                 const glint::Shape s = v ? std::get<glint::Shape>(*v) : glint::Shape{};
                 std::size_t points = 0;
                 for (const Outline& o : s.outlines) points += o.points.size();
-                info->setText(tr("%1 outline(s), %2 points — draw in the UV canvas")
+                info->setText(tr("%1 outline(s), %2 points (UV canvas)")
                                   .arg(s.outlines.size())
                                   .arg(points));
             };

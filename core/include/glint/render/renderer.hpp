@@ -14,9 +14,10 @@
 //
 // The highlight on the surface (docs/rendering.md): the layers are composed into one
 // premultiplied RGBA map C(d) exactly as the CPU baker does (the map equals the bake),
-// and the map is put on top of the toon diffuse with applyHighlightMap
-// (glint/math/shading.hpp). The direct-lookup mode composes the same layers from the
-// shifted masks at (u(b), v(b)) without the cube map.
+// and the map is put on top of the toon diffuse in the sphere's map mode. The
+// direct-lookup mode composes the same layers from the shifted masks at (u(b), v(b))
+// without the cube map. Both run Glint's lookup of core/src/rule/ (one text with the CPU
+// reference and the exported shaders; docs/operations.md, "One source").
 
 #include <cstddef>
 #include <cstdint>
@@ -87,6 +88,17 @@ struct RenderSettings {
     std::vector<std::size_t> highlightSubMeshes;
     std::optional<std::size_t> highlightSubMesh;
 };
+
+// Whether sub-mesh `i` carries the highlight when these are chosen
+// (RenderSettings::highlightSubMeshes and ::highlightSubMesh): the frame and the highlight
+// pick (glint/render/highlight_pick.hpp) ask the same.
+inline bool carriesHighlight(std::size_t i, const std::vector<std::size_t>& chosen, std::optional<std::size_t> one) {
+    if (chosen.empty() && !one) return true;
+    if (one == i) return true;
+    for (const std::size_t c : chosen)
+        if (c == i) return true;
+    return false;
+}
 
 // The framebuffer to draw into (0 = the window's default framebuffer) and its size in
 // pixels. The renderer leaves it bound when it returns.

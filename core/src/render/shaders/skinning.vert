@@ -3,7 +3,7 @@
 // CPU reference and computes the same in double precision). A vertex shader alone, drawn
 // as points with rasterization off; transform feedback writes tfPosition and tfNormal,
 // which the model pass draws like a rigid mesh's (the outline and the surface share one
-// skinning). Embedded by core/CMakeLists.txt (render/render_text.hpp).
+// skinning). Built in with the other shaders (render/shader_files.hpp).
 
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
