@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -97,10 +99,25 @@ TEST_F(BlenderCharacter, GlbAndFbxReadAlike) {
     EXPECT_NEAR(glm::length(a.min - b.min), 0.0, 1e-4);
     EXPECT_NEAR(glm::length(a.max - b.max), 0.0, 1e-4);
     EXPECT_NEAR(a.max.y, 1.785, 1e-4);
+    // The vertices as stored are the bind pose in the world in both (each FBX sub-mesh was
+    // in its mesh node's frame once), the head's bind frame is the same, and so is the
+    // default O: the hair's bind-pose box centre in the head's frame.
+    for (std::size_t s = 0; s < 3; ++s) {
+        const Aabb sg = boundingBox(g.mesh, s), sf = boundingBox(f.mesh, s);
+        EXPECT_NEAR(glm::length(sg.min - sf.min), 0.0, 1e-4) << g.mesh.subMeshes[s].name;
+        EXPECT_NEAR(glm::length(sg.max - sf.max), 0.0, 1e-4) << g.mesh.subMeshes[s].name;
+    }
+    const glm::dmat4 bg = bindWorld(g, *g.findNode("Head")), bf = bindWorld(f, *f.findNode("Head"));
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(bg[c] - bf[c]), 0.0, 1e-4) << "head bind frame, column " << c;
     Document doc;
     doc.setFps(24.0);
     doc.setFrameRange(FrameRange{1, 24});
     const ShotClock cg = characterClock(g, doc, std::nullopt), cf = characterClock(f, doc, std::nullopt);
+    RigOptions head;
+    head.head = "Head";
+    const CharacterRig rg(std::make_shared<const Character>(g), head, cg), rf(std::make_shared<const Character>(f), head, cf);
+    EXPECT_NEAR(glm::length(rg.defaultOrigin() - rf.defaultOrigin()), 0.0, 1e-4);
+    EXPECT_GT(rg.defaultOrigin().y, 0.1) << "O above the head joint, in the hair";
     for (const int frame : {1, 6, 12, 18}) {
         const glm::dmat4 hg = nodeWorldAt(g, *g.findNode("Head"), cg.seconds(frame));
         const glm::dmat4 hf = nodeWorldAt(f, *f.findNode("Head"), cf.seconds(frame));

@@ -7,13 +7,19 @@
 //   that share a material, which would lose the sub-mesh names the user picks the hair by.
 //   Not LimitBoneWeights: up to kMaxInfluences (8) weights per vertex are kept.
 // - The node tree becomes Character::nodes (depth first, in child order, parents first).
-//   Every mesh reference of a node becomes one sub-mesh. A skinned mesh (one with bone
-//   weights) keeps its vertices in its bind space, and its bones (aiBone: the joint node
-//   by name, the offset matrix as the inverse bind matrix) become palette entries; a
+//   Every mesh reference of a node becomes one sub-mesh. Every sub-mesh's vertices are
+//   stored in one frame, the world at the bind pose, which the inverse bind matrices map
+//   from (CharacterRig reads the hair's bind-pose box and the head's bind frame there). A
 //   rigid mesh gets its node's rest world transform (root included, so any axis or unit
 //   conversion Assimp puts in the root node applies) baked into its positions and
 //   (inverse-transpose) normals, and one influence: that node with the inverse of that
-//   transform. A mirroring transform flips the triangle winding so that
+//   transform. A skinned mesh (one with bone weights) becomes palette entries of its
+//   bones (aiBone: the joint node by name, the offset matrix as the inverse bind matrix):
+//   in glTF its vertices are in the skeleton's bind space already (the mesh node's
+//   transform is ignored); from Assimp's other readers (FBX, Collada, ...) they are in the
+//   mesh node's frame, which the offsets map from, so they get that node's rest world
+//   transform like a rigid mesh's and each offset its inverse on the right (the skinned
+//   result is the same; sub-meshes no longer each have a frame of their own). A mirroring transform flips the triangle winding so that
 //   counter-clockwise stays the front. Morph targets (aiAnimMesh, absolute in Assimp)
 //   are stored as offsets in the same frame as the vertices.
 // - Animations: node channels (aiNodeAnim) and morph weight channels (aiMeshMorphAnim,
@@ -226,6 +232,7 @@ struct Builder {
     std::vector<glm::dmat4> restWorld;             // per node
     std::map<std::string, std::size_t> byName;     // the first node (depth first) of each name
     std::size_t unweighted = 0, overfull = 0;      // vertices without a weight / with more than 8
+    bool gltf = false;                             // glTF 2.0 / GLB / VRM (skinned vertices in bind space)
 
     std::string uniqueName(std::string base) {
         if (names.insert(base).second) return base;
@@ -273,14 +280,18 @@ struct Builder {
         if (faces == 0 || mesh.mNumVertices == 0 || mesh.mVertices == nullptr) return;
         if (out.mesh.positions.size() + mesh.mNumVertices > 0xFFFFFFFFull) failAssimp(file, where, "too many vertices");
 
-        // A skinned mesh's vertices are in its bind space (the joints place them; glTF
-        // ignores the mesh node's transform); a rigid mesh's are put at its node's rest
-        // world transform, and it follows that node. A node whose rest transform can't be
-        // inverted (scaled to 0 until animated) keeps the file's vertices.
+        // The vertices go to the world at the bind pose. A glTF skinned mesh's are there
+        // already (the joints place them; glTF ignores the mesh node's transform). Any
+        // other mesh's are in its node's frame: a rigid one's are put at the node's rest
+        // world transform, and it follows that node; a skinned one's (FBX, Collada: the
+        // bones' offsets map from the mesh node's frame) too, the offsets taking the
+        // inverse (influences()). A node whose rest transform can't be inverted (scaled
+        // to 0 until animated) keeps the file's vertices.
         bool skinned = false;
         for (unsigned b = 0; b < mesh.mNumBones; ++b)
             if (mesh.mBones[b] != nullptr && mesh.mBones[b]->mNumWeights > 0) skinned = true;
-        const glm::dmat4 storage = skinned || !invertible(restWorld[nodeIndex]) ? glm::dmat4(1.0) : restWorld[nodeIndex];
+        const glm::dmat4 storage =
+            (skinned && gltf) || !invertible(restWorld[nodeIndex]) ? glm::dmat4(1.0) : restWorld[nodeIndex];
         const auto base = static_cast<unsigned>(out.mesh.positions.size());
         const glm::dmat3 linear(storage);
         const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
@@ -368,9 +379,11 @@ struct Builder {
         }
         std::vector<std::vector<std::pair<float, std::uint16_t>>> per(count);
         // The mesh's own node, for vertices no bone moves (added to the palette when needed).
+        // Stored = storage * file's: the palette takes storage's inverse on the right.
+        const glm::dmat4 fromStored = glm::inverse(storage);
         std::optional<std::uint16_t> ownJoint;
         const auto own = [&] {
-            if (!ownJoint) ownJoint = joint(nodeIndex, glm::dmat4(1.0), false);
+            if (!ownJoint) ownJoint = joint(nodeIndex, fromStored, false);
             return *ownJoint;
         };
         for (unsigned b = 0; b < mesh.mNumBones; ++b) {
@@ -385,7 +398,7 @@ struct Builder {
             // there); a bone of another format without its node follows the mesh's node.
             if (found == byName.end())
                 out.mesh.warnings.push_back(bw + " names no node of the scene; its vertices follow the mesh's node");
-            const std::uint16_t j = found == byName.end() ? own() : joint(found->second, offset, true);
+            const std::uint16_t j = found == byName.end() ? own() : joint(found->second, offset * fromStored, true);
             for (unsigned k = 0; k < bone->mNumWeights; ++k) {
                 const aiVertexWeight& w = bone->mWeights[k];
                 if (w.mVertexId >= count)
@@ -737,7 +750,7 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
             if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
                 failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-            Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0};
+            Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0, isGltf};
             b.out.file = file;
             b.collectNodes(*scene->mRootNode, -1, 0);
             // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
