@@ -138,9 +138,17 @@ if(NOT GLINT_SANITIZE)
     GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
   add_dependencies(glint_character_tests glint)
   glint_set_warnings(glint_character_tests)
+  # Blender exports the character once (BlenderCharacterKit, the fixture blender_character)
+  # for the tests that read it, which CTest runs after it and never beside it.
   gtest_discover_tests(glint_character_tests
+    TEST_FILTER "BlenderCharacterKit.*"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS engines
+    PROPERTIES LABELS engines FIXTURES_SETUP blender_character
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(glint_character_tests
+    TEST_FILTER "BlenderCharacter.*"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS engines FIXTURES_REQUIRED blender_character
     DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -1,9 +1,10 @@
 // The tests' Blender character (tests/characters/make_character.py, run once by Blender 3.4
-// for the whole program) in Glint: its GLB and FBX read alike, `glint render` on it with the
-// hair's highlight riding the turning head (measured in the head frame), and VRM copies of
-// it (the VRMC_vrm and the VRM 0.x humanoid added to the GLB) whose head and hair Glint
-// finds by itself. Label engines (a real client); not in the sanitizer pass, where the
-// unit tests cover the same loader on the tests' own glTF (tests/unit/test_character.cpp).
+// for all the tests here: the CTest fixture blender_character) in Glint: its GLB and FBX
+// read alike, `glint render` on it with the hair's highlight riding the turning head
+// (measured in the head frame), and VRM copies of it (the VRMC_vrm and the VRM 0.x humanoid
+// added to the GLB) whose head and hair Glint finds by itself. Label engines (a real
+// client); not in the sanitizer pass, where the unit tests cover the same loader on the
+// tests' own glTF (tests/unit/test_character.cpp).
 //
 // The engine packages on this character (Blender, Godot, three.js following the head bone)
 // are docs/characters.md's next step, not tested here.
@@ -48,18 +49,33 @@ fs::path fbx() { return dir() / "kit.fbx"; }
 // make_character.py: the head's yaw at Blender frame f (linear keys 0 at 1, 60 at 12, 0 at 24).
 double headYaw(int f) { return f <= 12 ? 60.0 * (f - 1) / 11.0 : 60.0 * (24 - f) / 12.0; }
 
+// Blender exports the character into dir(), afresh. CTest runs this once, as the test
+// BlenderCharacterKit.BlenderExportsTheCharacter (the fixture blender_character,
+// tests/CMakeLists.txt), before any BlenderCharacter test, and never beside one: each test
+// is a process of its own, and one that wiped and rewrote the shared kit under another
+// that was reading it (the suite's set-up used to) made that one fail at random under -j.
+void makeKit() {
+    fs::remove_all(dir());
+    fs::create_directories(dir());
+    std::string out;
+    const int code = run("blender -b --factory-startup --python-exit-code 1 --python " +
+                             std::string(GLINT_CHARACTER_SOURCE_DIR) + "/make_character.py -- " + glb().string() + " " +
+                             fbx().string(),
+                         &out);
+    ASSERT_EQ(code, 0) << out;
+    for (const fs::path& f : {glb(), fbx()}) {
+        ASSERT_TRUE(fs::exists(f)) << f << "\n" << out;
+        ASSERT_GT(fs::file_size(f), 0u) << f;
+    }
+}
+
 class BlenderCharacter : public testing::Test {
 protected:
+    // Run by hand with a filter that leaves out BlenderCharacterKit, the program makes the
+    // kit itself; under CTest the fixture has made it and the tests only read it (each
+    // writes its own files beside it, under names no other test uses).
     static void SetUpTestSuite() {
-        fs::remove_all(dir());
-        fs::create_directories(dir());
-        std::string out;
-        const int code = run("blender -b --factory-startup --python " + std::string(GLINT_CHARACTER_SOURCE_DIR) +
-                                 "/make_character.py -- " + glb().string() + " " + fbx().string(),
-                             &out);
-        ASSERT_EQ(code, 0) << out;
-        ASSERT_TRUE(fs::exists(glb())) << out;
-        ASSERT_TRUE(fs::exists(fbx())) << out;
+        if (!fs::exists(glb()) || !fs::exists(fbx())) makeKit();
     }
 };
 
@@ -82,6 +98,10 @@ fs::path preset(const std::string& name, const std::string& file, double alpha, 
 }
 
 }  // namespace
+
+// Blender 3.4 builds the tests' character and exports its GLB and FBX (the fixture the
+// other tests here read; defined first, so a whole run of the program makes it first too).
+TEST(BlenderCharacterKit, BlenderExportsTheCharacter) { makeKit(); }
 
 // Blender's glTF and FBX exports of one character: the same meshes, materials, rest pose
 // and head motion in Glint (FBX's centimetres in metres, its keys on the same frames).
