@@ -6,8 +6,8 @@
 // Blender's shader nodes cannot run the lookup's text (core/src/rule/), so the node
 // builder (templates/blender/glint_blender.py) is the one other implementation of it: node
 // by node, texture_space.glsl's shift, lat-long mapping and mask sampling, lookup.glsl's
-// layer loop and step III, and highlight_rule.glsl's inverseOp (translate, rotate, scale,
-// split, square) and blendLayer. It reads each frame's values from the frame's data block by its
+// layer loop and step III, and highlight_rule.glsl's inverseOp (every operation, named by its file in
+// core/src/bake/operations/) and blendLayer. It reads each frame's values from the frame's data block by its
 // layout (core/src/rule/frame_data.hpp, written into the script), as the shaders do;
 // tests/engines/test_blender.cpp renders it in Blender against Glint's own render (every
 // operation).
@@ -33,6 +33,7 @@
 #include "glint/bake/frame_data.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/bake/layer_ops.hpp"
+#include "glint/bake/operation.hpp"
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
 #include "archive.hpp"
@@ -42,17 +43,6 @@
 namespace glint::export_detail {
 
 namespace {
-
-const char* opName(LayerOpKind kind) {
-    switch (kind) {
-        case LayerOpKind::Translate: return "translate";
-        case LayerOpKind::Rotate: return "rotate";
-        case LayerOpKind::Scale: return "scale";
-        case LayerOpKind::Split: return "split";
-        case LayerOpKind::Square: return "square";
-    }
-    return "translate";
-}
 
 const char* blendText(BlendMode m) {
     switch (m) {
@@ -77,8 +67,10 @@ nlohmann::json resolvedOp(const LayerSpec& layer, std::size_t k) {
     if (!r.empty()) {
         a = r.front().a;
         b = r.front().b;
-    } else if (layer.ops[k].kind != LayerOpKind::Translate) {
-        a = {0.5f, 0.5f, 1.0f, 0.0f};  // pivot anywhere, cos 1 / unit axis, nothing else
+    } else {
+        const ResolvedOp& rest = operationType(layer.ops[k].kind).identity;
+        a = rest.a;
+        b = rest.b;
     }
     return nlohmann::json::array({nlohmann::json::array({a.x, a.y, a.z, a.w}), nlohmann::json::array({b.x, b.y, b.z, b.w})});
 }
@@ -113,8 +105,7 @@ nlohmann::json scriptData(const Package& pkg) {
         const LayerSpec& l = first.sphere.layers[index];
         nlohmann::json ops = nlohmann::json::array();
         for (std::size_t k = 0; k < l.ops.size(); ++k) {
-            const LayerOpKind kind = l.ops[k].kind;
-            ops.push_back(opName(kind));
+            ops.push_back(operationType(l.ops[k].kind).name);
         }
         char mask[32];
         std::snprintf(mask, sizeof mask, "masks/layer_%02d.png", i);

@@ -163,9 +163,7 @@ void UvCanvas::mousePressEvent(QMouseEvent* event) {
             gizmoStart_ = g;
             pressPos_ = p;
             interaction_ = session_->newInteraction();
-            emit statusMessage(g->type == node_types::kScale
-                                   ? tr("Drag along the axis to set the scale of %1").arg(QString::fromStdString(g->node))
-                                   : tr("Drag across the cut to set the gap of %1").arg(QString::fromStdString(g->node)));
+            emit statusMessage(QString::fromStdString(g->type->gizmo.amountHint).arg(QString::fromStdString(g->node)));
             return;
         }
     }
@@ -266,19 +264,12 @@ void UvCanvas::mouseMoveEvent(QMouseEvent* event) {
         }
         case Drag::GizmoAmount: {
             if (!gizmoStart_) return;
-            // The handle follows the mouse along the axis (scale) or across the cut (gap).
-            const QPointF c = toWidget(gizmoStart_->pivot);
-            const QPointF dir = widgetDirection(gizmoStart_->angle);
-            const QPointF d = p - c;
-            if (gizmoStart_->type == node_types::kScale) {
-                double k = -(d.x() * dir.x() + d.y() * dir.y()) / (0.5 * kGizmoArm);
-                if (snap_) k = std::round(k * 10.0) / 10.0;
-                setOperationChannels(gizmoStart_->node, {{"scale", std::clamp(k, 0.05, 20.0)}}, tr("Set scale"), interaction_);
-            } else {
-                const QPointF normal = QPointF(-dir.y(), dir.x()) * -1.0;
-                double gap = 2.0 * std::abs(d.x() * normal.x() + d.y() * normal.y()) / scale_;
-                if (snap_) gap = std::round(gap / 0.005) * 0.005;
-                setOperationChannels(gizmoStart_->node, {{"gap", std::clamp(gap, 0.0, 0.5)}}, tr("Set gap"), interaction_);
+            // The handle follows the mouse as the operation reads it (along a scale's axis,
+            // across a split's cut).
+            if (const auto v = gizmoAmountFor(*gizmoStart_, p)) {
+                const std::string& channel = gizmoStart_->type->gizmo.amountParam;
+                setOperationChannels(gizmoStart_->node, {{channel, *v}}, tr("Set %1").arg(QString::fromStdString(channel)),
+                                     interaction_);
             }
             update();
             return;

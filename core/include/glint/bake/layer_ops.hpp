@@ -1,6 +1,6 @@
 #pragma once
-// The shape operations of a layer (translate, rotate, directional scale, split, square;
-// docs/operations.md) made ready for the per-texel rule, and their forward maps.
+// The shape operations of a layer (docs/operations.md; each one's maps in its own file,
+// glint/bake/operation.hpp) made ready for the per-texel rule, and their forward maps.
 //
 // Every operation is applied as an inverse map on the lookup coordinates
 // (core/src/rule/highlight_rule.glsl inverseOp), so a layer's mask is never rasterized
@@ -20,7 +20,7 @@ namespace glint {
 // One operation with its parameters packed as inverseOp() reads them: pivots and the
 // square's rectangle already moved by the layer's shift, angles as cosine and sine.
 struct ResolvedOp {
-    int kind = 0;   // LayerOpKind
+    int kind = 0;   // the operation's LayerOpKind (its rule constant)
     glm::vec4 a{0.0f};
     glm::vec4 b{0.0f};
 

@@ -17,17 +17,22 @@ namespace glint {
 // operation nodes between a highlight and the guide sphere evaluate to these, in order
 // from the highlight towards the sphere. Pivots are in canvas (u, v) where the shape is
 // drawn; they travel with the layer's shift (du, dv). Angles in degrees, counter-clockwise
-// on the canvas, measured in its isotropic frame (2u, v).
-enum class LayerOpKind { Translate = 0, Rotate = 1, Scale = 2, Split = 3, Square = 4 };
+// on the canvas, measured in its isotropic frame (2u, v). Which fields an operation reads,
+// and what they mean for it, is in its own file (core/src/bake/operations/,
+// glint/bake/operation.hpp).
+//
+// An operation's kind is its constant in the rule (core/src/rule/highlight_rule.glsl,
+// OP_...); the names below are the first ones, for code that builds operations directly.
+enum class LayerOpKind : int { Translate = 0, Rotate = 1, Scale = 2, Split = 3, Square = 4 };
 
 struct LayerOp {
     LayerOpKind kind = LayerOpKind::Translate;
-    glm::dvec2 offset{0.0, 0.0};   // translate: (du, dv) added to the layer's shift
-    glm::dvec2 pivot{0.5, 0.5};    // rotate, scale, split
-    double angle = 0.0;            // rotate: the turn; scale: its axis; split: the cut line
-    double scale = 1.0;            // scale: the factor along the axis (> 0)
-    double gap = 0.0;              // split: the distance the halves are pushed apart (v units)
-    double amount = 0.0;           // square: 0 the shape, 1 its bounding rectangle
+    glm::dvec2 offset{0.0, 0.0};   // an offset (translate's (du, dv))
+    glm::dvec2 pivot{0.5, 0.5};    // the pivot, where the shape is drawn
+    double angle = 0.0;            // an angle: a turn, an axis or a line's direction
+    double scale = 1.0;            // a factor (scale's, along its axis; > 0)
+    double gap = 0.0;              // a distance in v units (split's gap)
+    double amount = 0.0;           // an amount (square's: 0 the shape, 1 its rectangle)
     std::string node;              // the node it came from, for messages
 
     bool operator==(const LayerOp&) const = default;

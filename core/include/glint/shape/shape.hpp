@@ -18,6 +18,10 @@
 
 namespace glint {
 
+// The largest |u| and |v| a control point (or an operation's pivot) may have; the graph's
+// limits::kMaxShapeCoordinate is this.
+inline constexpr double kMaxCanvasCoordinate = 10.0;
+
 struct ControlPoint {
     glm::dvec2 uv{0.0, 0.0};
     double weight = 1.0;   // motion weight w_i: drawn at c_i + w_i * (du, dv)

@@ -35,6 +35,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "glint/bake/operation.hpp"
 #include "glint/graph/document.hpp"
 #include "glint/ui/document/document_helpers.hpp"
 #include "glint/shape/shape.hpp"
@@ -110,8 +111,8 @@ public:
     // shape is drawn) and the angle knob; absent when the current node has no gizmo.
     std::optional<QPointF> gizmoPivotPos() const;
     std::optional<QPointF> gizmoAnglePos() const;
-    // The gizmo's amount handle: a scale's axis end (drag along the axis: the scale), a
-    // split's gap edge (drag across the cut: the gap); none for rotate.
+    // The gizmo's amount handle, where the operation puts it (a scale's axis end: drag
+    // along the axis; a split's gap edge: drag across the cut); none for rotate.
     std::optional<QPointF> gizmoAmountPos() const;
     // The knob's distance from the pivot, in pixels.
     static constexpr double kGizmoArm = 72.0;
@@ -138,10 +139,13 @@ private:
     enum class Modal { None, Grab, Rotate, Scale };
     struct LayerView;
     // The current node's operation gizmo: its values as shown (pending ones included).
+    // The operation's gizmo (glint/bake/operation.hpp), its values in `values`.
     struct Gizmo {
-        std::string node, type;
+        std::string node;
+        const OperationType* type = nullptr;
+        LayerOp values;
         glm::dvec2 pivot{0.5};
-        double angle = 0.0, scale = 1.0, gap = 0.0;
+        double angle = 0.0;
     };
     std::optional<Gizmo> gizmo() const;
     // Sets channels of an operation node by the inspector's rule: a static parameter is
@@ -150,6 +154,8 @@ private:
     void setOperationChannels(const std::string& node, const std::vector<std::pair<std::string, double>>& values,
                               const QString& text, std::uint64_t interaction);
     void paintGizmo(QPainter& p, const Gizmo& g, const std::optional<glm::dvec2>& shift) const;
+    // The value of the gizmo's amount for its handle dragged to `p` (snapped, in range).
+    std::optional<double> gizmoAmountFor(const Gizmo& g, const QPointF& p) const;
 
     std::vector<LayerView> layers() const;
     glm::dvec2 snapped(const glm::dvec2& uv) const;
