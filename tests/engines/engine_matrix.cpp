@@ -181,14 +181,21 @@ json preset(const MatrixPackage& p) {
         nodes.push_back(operation("below_move", "translate", "below", {{"du", 0.03}, {"dv", 0.02}}));
         top.push_back("below_move");
     } else if (p.kind == "point") {
-        // D: a ring following the view, pulled towards its bounding rectangle (square).
+        // D: a ring following the view, pulled towards its bounding rectangle (square)
         json ring = json::array({point(0.4, 0.6, 1, true), point(0.5, 0.585, 1, true), point(0.6, 0.6, 1, true),
                                  point(0.6, 0.64, 1, true), point(0.5, 0.625, 1, true), point(0.4, 0.64, 1, true)});
         nodes.push_back(highlight("ring", ring, {{"alpha_view", 1}, {"beta_view", 1}, {"dv_min", -0.2}, {"dv_max", 0.2},
                                                  {"color", {1.0, 1.0, 0.8}}, {"intensity", 1}, {"softness", 0.005},
                                                  {"blend", "add"}}));
         nodes.push_back(operation("ring_square", "square", "ring", {{"amount", 0.8}}));
-        top.push_back("ring_square");
+        // ... and bent along u by an amount keyed per shot, both ways (bend).
+        json bend = operation("ring_bend", "bend", "ring_square", {{"pivot_u", 0.5}, {"pivot_v", 0.61}, {"angle", 0}});
+        std::vector<double> bends;
+        const double amounts[] = {2.5, -2.0, 3.5, 1.0, -3.0, 2.0};
+        for (int i = 0; i < kMatrixFrames; ++i) bends.push_back(amounts[i % 6]);
+        bend["animation"] = {{"amount", constantKeys(bends)}};
+        nodes.push_back(bend);
+        top.push_back("ring_bend");
         // E: across the u seam (u 0.9 .. 1.12), fixed on the model: seen from behind.
         json seam = json::array({point(0.9, 0.5), point(1.12, 0.5), point(1.12, 0.56), point(0.9, 0.56)});
         nodes.push_back(highlight("seam", seam, {{"dv_min", -0.2}, {"dv_max", 0.2}, {"color", {0.9, 0.6, 1.0}},

@@ -368,6 +368,36 @@ private slots:
         shot("split_amount");
     }
 
+    // Bend: a gizmo no line of the canvas names (glint/bake/operation.hpp): the handle sits
+    // on the axis behind the pivot at amount 0; dragged across the axis it bends the layer,
+    // by the distance over the handle's reach squared (docs/operations.md).
+    void bendHandleBendsTheLayer() {
+        canvas()->setSnapToGrid(false);
+        addOperation("bend", "curve");
+        const QPointF c = *canvas()->gizmoPivotPos();
+        const QPointF h0 = *canvas()->gizmoAmountPos();
+        QVERIFY(std::abs(h0.y() - c.y()) < 1e-9 && h0.x() < c.x());   // angle 0: on the -u side
+        const QPointF knob = *canvas()->gizmoAnglePos();
+        QVERIFY(std::hypot(knob.x() - h0.x(), knob.y() - h0.y()) > 2.0 * 7.0);   // apart from the knob
+        const int steps = session()->undoStack()->count();
+        const QPointF to = h0 + QPointF(0.0, -16.0);   // up on the canvas: a positive bend
+        drag(h0.toPoint(), to.toPoint());
+        const double reach = std::abs(canvas()->toUv(h0).x - canvas()->toUv(c).x) * 2.0;   // isotropic units
+        const double expected = (canvas()->toUv(to).y - canvas()->toUv(c).y) / (reach * reach);
+        QVERIFY2(std::abs(number("curve", "amount") - expected) < 0.05 * std::abs(expected),
+                 qPrintable(QString::number(number("curve", "amount")) + " vs " + QString::number(expected)));
+        QVERIFY(number("curve", "amount") > 0.0);
+        QCOMPARE(session()->undoStack()->count(), steps + 1);
+        // The handle follows: it sits where it was dropped.
+        const QPointF h1 = *canvas()->gizmoAmountPos();
+        QVERIFY2(std::hypot(h1.x() - to.x(), h1.y() - to.y()) < 1.5, qPrintable(QString("%1 %2").arg(h1.x()).arg(h1.y())));
+        // Turning the axis keeps the amount.
+        drag(canvas()->gizmoAnglePos()->toPoint(), (c + QPointF(0.0, -72.0)).toPoint());
+        QVERIFY(std::abs(number("curve", "angle") - 90.0) < 2.0);
+        QVERIFY(number("curve", "amount") > 0.0);
+        shot("bend");
+    }
+
     void gizmoFollowsTheInspectorsKeyRule() {
         canvas()->setSnapToGrid(true);
         addOperation("rotate", "turn");

@@ -4,6 +4,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "glint/bake/operation.hpp"
 #include "glint/bake/spec.hpp"
 
 namespace glint::test {
@@ -35,6 +36,16 @@ inline LayerOp splitOp(glm::dvec2 pivot, double angle, double gap) {
     op.pivot = pivot;
     op.angle = angle;
     op.gap = gap;
+    return op;
+}
+// Bend has no LayerOpKind name (glint/bake/spec.hpp): its kind is its operation's.
+inline LayerOpKind bendKind() { return findOperationType("bend")->kind; }
+inline LayerOp bendOp(glm::dvec2 pivot, double angle, double amount) {
+    LayerOp op;
+    op.kind = bendKind();
+    op.pivot = pivot;
+    op.angle = angle;
+    op.amount = amount;
     return op;
 }
 inline LayerOp squareOp(double amount) {

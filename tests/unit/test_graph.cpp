@@ -42,7 +42,7 @@ Document chain() { return test::chainDocument(); }
 TEST(GraphRegistry, BuiltinTypesAreTheThreeStepsAndTheOperations) {
     const auto& r = builtinNodeTypes();
     EXPECT_EQ(r.names(), (std::vector<std::string>{"highlight", "guide_sphere", "toon_shading", "translate", "rotate",
-                                                   "scale", "split", "square"}));
+                                                   "scale", "split", "square", "bend"}));
     for (const auto& t : r.types()) EXPECT_TRUE(t.evaluate) << t.name;
 
     const NodeType* h = r.find("highlight");
@@ -144,7 +144,7 @@ TEST(GraphDocument, AddAndRemoveNodes) {
     EXPECT_THAT(refusal([&] { d.addNode("has space", "highlight"); }), HasSubstr("invalid node id"));
     EXPECT_THAT(refusal([&] { d.addNode("b", "sparkle"); }),
                 HasSubstr("unknown node type 'sparkle' (known types: highlight, guide_sphere, toon_shading, translate, rotate, scale, "
-                          "split, square)"));
+                          "split, square, bend)"));
     EXPECT_EQ(d.uniqueNodeId("a"), "a_2");
     EXPECT_EQ(d.uniqueNodeId("new node"), "new_node");
     EXPECT_EQ(d.uniqueNodeId("2x"), "n2x");

@@ -33,6 +33,8 @@ using glint::test::rotateOp;
 using glint::test::scaleOp;
 using glint::test::splitOp;
 using glint::test::squareOp;
+using glint::test::bendKind;
+using glint::test::bendOp;
 using glint::test::translateOp;
 
 namespace {
@@ -65,7 +67,7 @@ struct RefOp {
     double angle = 0.0;      // radians
     double s = 1.0;          // scale
     double gap = 0.0;        // split
-    double k = 0.0;          // square amount
+    double k = 0.0;          // square amount, bend curvature
     glm::dvec2 c{0.0}, h{0.0};
     bool identity = false;   // a square whose rectangle has no width or height
 };
@@ -82,6 +84,11 @@ double rhoOf(const glm::dvec2& z) {
 // The forward maps ("The operations (forward maps)"). The point is taken within half a
 // turn of the pivot (or of C) first, as the inverse maps take the texel.
 glm::dvec2 forwardRef(const RefOp& op, const glm::dvec2& q) {
+    if (op.kind == bendKind()) {   // d' = d + k (d.a)^2 n
+        const glm::dvec2 d = toFrame(q, op.pivot);
+        const glm::dvec2 a(std::cos(op.angle), std::sin(op.angle)), n(-a.y, a.x);
+        return fromFrame(d + op.k * glm::dot(d, a) * glm::dot(d, a) * n, op.pivot);
+    }
     switch (op.kind) {
         case LayerOpKind::Translate: return q + op.t;
         case LayerOpKind::Rotate: {
@@ -123,6 +130,13 @@ std::optional<glm::dvec2> inverseRef(const RefOp& op, const glm::dvec2& q, bool&
     };
     if (op.kind != LayerOpKind::Translate && fromTurnEdge(q.x, op.kind == LayerOpKind::Square ? op.c.x : op.pivot.x) < kEdge)
         ambiguous = true;
+    if (op.kind == bendKind()) {   // e = d'.a, d = d' - k e^2 n
+        const glm::dvec2 d2 = toFrame(q, op.pivot);
+        const glm::dvec2 a(std::cos(op.angle), std::sin(op.angle)), n(-a.y, a.x);
+        const glm::dvec2 d = d2 - op.k * glm::dot(d2, a) * glm::dot(d2, a) * n;
+        if (!inTurn(d)) return std::nullopt;
+        return fromFrame(d, op.pivot);
+    }
     switch (op.kind) {
         case LayerOpKind::Translate: return q - op.t;
         case LayerOpKind::Rotate: {
@@ -453,6 +467,39 @@ TEST(LayerOps, SquareBakesAsDefined) {
     checkCases(cases);
 }
 
+TEST(LayerOps, BendBakesAsDefined) {
+    // A band along u bent both ways about pivots on it and off it, along u and at an angle;
+    // and after a rotate, so the bend acts on the turned band.
+    std::vector<BakeCase> cases;
+    const Shape band{{ellipse(kCentre, 0.12, 0.025, 48)}};
+    for (const double k : {2.5, -4.0})
+        for (const double angle : {0.0, 35.0})
+            cases.push_back({"bend " + std::to_string(k) + " along " + std::to_string(angle),
+                             {layerOf(band, {bendOp({0.5, 0.52}, angle, k)}, BlendMode::Add, {0.9, 0.8, 0.6}, 1.0, 0.01)},
+                             {}});
+    cases.push_back({"rotate then bend", {layerOf(band, {rotateOp(kCentre, 30.0), bendOp({0.48, 0.5}, 30.0, 3.0)})}, {}});
+    cases.push_back({"bend across the seam", {layerOf(Shape{{ellipse({0.98, 0.5}, 0.1, 0.03, 48)}}, {bendOp({1.01, 0.5}, 0.0, 3.0)})}, {}});
+    checkCases(cases);
+}
+
+TEST(LayerOps, BendCurvesABandIntoAnArc) {
+    // The bent band's centre line: at the pivot it stays; 0.1 in u from the pivot
+    // it has risen k (2 * 0.1)^2 in v (docs/operations.md), its thickness kept.
+    const double k = 3.0;
+    const LayerSpec layer = layerOf(Shape{{ellipse(kCentre, 0.2, 0.02, 64)}}, {bendOp(kCentre, 0.0, k)});
+    const std::vector<ResolvedOp> ops = resolveOps(layer, {});
+    ASSERT_EQ(ops.size(), 1u);
+    for (const double du : {-0.1, 0.0, 0.1}) {
+        const glm::dvec2 p = forwardPoint(ops, {0.5 + du, 0.5});
+        EXPECT_NEAR(p.x, 0.5 + du, 1e-6);
+        EXPECT_NEAR(p.y, 0.5 + k * (2.0 * du) * (2.0 * du), 1e-6);
+        glm::vec2 back(static_cast<float>(p.x), static_cast<float>(p.y + 0.015));
+        ASSERT_TRUE(inverseLookup(ops, back));
+        EXPECT_NEAR(back.x, 0.5 + du, 1e-5);
+        EXPECT_NEAR(back.y, 0.515, 1e-5);
+    }
+}
+
 TEST(LayerOps, TranslateBakesAsDefined) {
     checkCases({
         {"translate", {layerOf(blob(kCentre), {translateOp(0.1, -0.05)})}, {}},
@@ -576,7 +623,7 @@ namespace {
 
 // A random chain of one to three operations about points near `around`.
 std::vector<LayerOp> randomOps(std::mt19937& rng, glm::dvec2 around, double reach) {
-    std::uniform_int_distribution<int> count(1, 3), kind(0, 4);
+    std::uniform_int_distribution<int> count(1, 3), kind(0, 5);
     std::uniform_real_distribution<double> off(-reach, reach), angle(-180.0, 180.0), lg(-1.0, 1.0), gap(0.0, 0.1),
         amount(0.0, 1.0);
     std::vector<LayerOp> ops;
@@ -588,6 +635,7 @@ std::vector<LayerOp> randomOps(std::mt19937& rng, glm::dvec2 around, double reac
             case 1: ops.push_back(rotateOp(pivot, angle(rng))); break;
             case 2: ops.push_back(scaleOp(pivot, angle(rng), std::pow(3.0, lg(rng)))); break;
             case 3: ops.push_back(splitOp(pivot, angle(rng), gap(rng))); break;
+            case 4: ops.push_back(bendOp(pivot, angle(rng), 6.0 * (amount(rng) - 0.5))); break;
             default: ops.push_back(squareOp(amount(rng))); break;
         }
     }
@@ -762,7 +810,8 @@ TEST(LayerOps, SqueezedShapeAppearsOnce) {
 
 TEST(LayerOps, OperationsAtRestChangeNothing) {
     const std::vector<LayerOp> rest{rotateOp({0.3, 0.7}, 0.0), scaleOp({0.4, 0.4}, 30.0, 1.0),
-                                    splitOp({0.5, 0.5}, 45.0, 0.0), squareOp(0.0), translateOp(0.0, 0.0)};
+                                    splitOp({0.5, 0.5}, 45.0, 0.0), squareOp(0.0), translateOp(0.0, 0.0),
+                                    bendOp({0.5, 0.5}, 20.0, 0.0)};
     const SceneSpec scene = cameraAt({3.0, 2.0, 4.0});
     for (const bool displaced : {false, true}) {
         SCOPED_TRACE(displaced ? "displaced" : "shifted");
@@ -791,10 +840,11 @@ TEST(LayerOps, OperationsAtRestChangeNothing) {
     EXPECT_TRUE(resolveOps(layerOf(Shape{{line}}, {squareOp(1.0)}), {}).empty());
     // A turn, a scale, a gap or an amount that is not at rest stays.
     EXPECT_EQ(resolveOps(layerOf(blob(kCentre), {rotateOp(kCentre, 1e-3), scaleOp(kCentre, 0.0, 1.001),
-                                                 splitOp(kCentre, 0.0, 1e-4), squareOp(0.01), translateOp(0.0, 1e-4)}),
+                                                 splitOp(kCentre, 0.0, 1e-4), squareOp(0.01), translateOp(0.0, 1e-4),
+                                                 bendOp(kCentre, 0.0, 1e-3)}),
                          {})
                   .size(),
-              5u);
+              6u);
 }
 
 TEST(LayerOps, SquareAcrossTheSeamIsOneRectangle) {

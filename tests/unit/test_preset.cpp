@@ -504,7 +504,7 @@ TEST(PresetErrors, UnknownNodeTypeListsTheKnownOnes) {
     const auto ds = problemsOf(j);
     EXPECT_TRUE(only(ds, "nodes[0].type",
                      "unknown node type 'hilight' (did you mean 'highlight'?) (known types: highlight, guide_sphere, "
-                     "toon_shading, translate, rotate, scale, split, square)"));
+                     "toon_shading, translate, rotate, scale, split, square, bend)"));
 }
 
 TEST(PresetErrors, DuplicateIdsAndKeys) {

@@ -17,6 +17,7 @@ const int OP_ROTATE = 1;
 const int OP_SCALE = 2;
 const int OP_SPLIT = 3;
 const int OP_SQUARE = 4;
+const int OP_BEND = 5;
 
 const int BLEND_ADD = 0;
 const int BLEND_SCREEN = 1;
@@ -35,7 +36,8 @@ RULE_FN float unwrapNear(float u, float ref) {
 //   scale      a = (Pu, Pv, cos angle, sin angle), b.x = 1/scale - 1
 //   split      a = (Pu, Pv, nx, ny) (unit normal of the cut), b.x = gap / 2
 //   square     a = (Cu, Cv, Hu, Hv) (the rectangle's centre, half sizes), b.x = amount
-// P, C: pivot and centre, already moved by the layer's shift. Rotate, scale and split
+//   bend       a = (Pu, Pv, cos angle, sin angle) (the axis), b.x = the curvature k
+// P, C: pivot and centre, already moved by the layer's shift. Rotate, scale, split and bend
 // work in the canvas's isotropic frame (x, y) = (2u, v), on the half turn around the
 // pivot: q is taken within it first, and a point it would come from outside it (x - Px
 // outside [-1, 1)) is not where q's highlight comes from (that point's own turn maps it
@@ -62,6 +64,10 @@ RULE_FN vec3 inverseOp(int kind, vec4 a, vec4 b, vec2 q) {
         float e = dot(d, axis);
         if (abs(e) < b.x) return vec3(q.x, q.y, 0.0f);
         s = d - (e >= 0.0f ? b.x : -b.x) * axis;
+    } else if (kind == OP_BEND) {
+        // The forward map moves d across the axis by k (d . axis)^2: taken back here.
+        float e = dot(d, axis);
+        s = d - (b.x * e * e) * vec2(-a.w, a.z);
     }
     if (s.x < -1.0f || s.x >= 1.0f) return vec3(q.x, q.y, 0.0f);
     return vec3(a.x + 0.5f * s.x, a.y + s.y, 1.0f);

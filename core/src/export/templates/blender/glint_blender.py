@@ -188,7 +188,7 @@ def _sample_mask(b, image, u, v, width, height, row0, rows):
 def _inverse_op(b, kind, names, gin, q, du, dv):
     """inverseOp (core/src/rule/highlight_rule.glsl) of one operation: (q', keep). The
     nodes repeat the rule's arithmetic step by step (translate, rotate, scale, split,
-    square)."""
+    square, bend)."""
     qx, qy = q
     if kind == "translate":
         ox, oy, _ = b.separate(gin[names[0]])
@@ -220,6 +220,12 @@ def _inverse_op(b, kind, names, gin, q, du, dv):
         e = b.mul(b.add(b.mul(dx, ax), b.mul(dy, ay)), k)
         sx = b.add(dx, b.mul(e, ax))
         sy = b.add(dy, b.mul(e, ay))
+    elif kind == "bend":   # axis = its unit direction, k = the curvature
+        k = gin[names[2]]
+        e = b.add(b.mul(dx, ax), b.mul(dy, ay))
+        push = b.mul(k, b.mul(e, e))                                 # d - k e^2 (-ay, ax)
+        sx = b.add(dx, b.mul(push, ay))
+        sy = b.sub(dy, b.mul(push, ax))
     else:                  # split: axis = the cut's unit normal, h = gap / 2
         h = gin[names[2]]
         e = b.add(b.mul(dx, ax), b.mul(dy, ay))
@@ -241,9 +247,9 @@ def _op_inputs(layer, k, kind):
         return [(p + "Offset", 'NodeSocketVector')]
     if kind == "square":
         return [(p + "Centre", 'NodeSocketVector'), (p + "Half", 'NodeSocketVector'), (p + "Amount", 'NodeSocketFloat')]
-    second = {"rotate": "CosSin", "scale": "Axis", "split": "Normal"}[kind]
+    second = {"rotate": "CosSin", "scale": "Axis", "split": "Normal", "bend": "Axis"}[kind]
     out = [(p + "Pivot", 'NodeSocketVector'), (p + second, 'NodeSocketVector')]
-    if kind == "scale":
+    if kind in ("scale", "bend"):
         out.append((p + "Amount", 'NodeSocketFloat'))
     if kind == "split":
         out.append((p + "HalfGap", 'NodeSocketFloat'))
@@ -255,7 +261,7 @@ def _op_values(kind, a, bb):
     if kind == "translate":
         return [(a[0], a[1], 0.0)]
     out = [(a[0], a[1], 0.0), (a[2], a[3], 0.0)]
-    if kind in ("scale", "split", "square"):
+    if kind in ("scale", "split", "square", "bend"):
         out.append(bb[0])
     return out
 
