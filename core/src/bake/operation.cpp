@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace glint {
@@ -97,6 +98,12 @@ OperationParam angleParam(std::string description, double uiLimit, std::uint32_t
 }
 
 glm::dvec2 direction(double degrees) { return {std::cos(degrees * kDegree), std::sin(degrees * kDegree)}; }
+
+std::string readoutText(const char* format, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, format, value);
+    return text;
+}
 
 }  // namespace operation_detail
 

@@ -112,6 +112,8 @@ OperationParam pivotParam(char axis);
 OperationParam angleParam(std::string description, double uiLimit, std::uint32_t colour);
 // (cos, sin) of the angle, the gizmo's arm direction.
 glm::dvec2 direction(double degrees);
+// A gizmo read-out: `format` (printf, one double) with `value`.
+std::string readoutText(const char* format, double value);
 }  // namespace operation_detail
 
 }  // namespace glint

@@ -6,7 +6,6 @@
 #include "glint/bake/operation.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "rule/highlight_rule.hpp"
 
@@ -98,11 +97,7 @@ const OperationType& bend() {
             }
             return s;
         };
-        g.readout = [](const LayerOp& op) {
-            char text[32];
-            std::snprintf(text, sizeof text, "  bend %.2f", op.amount);
-            return std::string(text);
-        };
+        g.readout = [](const LayerOp& op) { return readoutText("  bend %.2f", op.amount); };
         return t;
     }();
     return type;

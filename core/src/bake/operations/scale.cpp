@@ -4,7 +4,6 @@
 #include "glint/bake/operation.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "rule/highlight_rule.hpp"
 
@@ -62,11 +61,7 @@ const OperationType& scale() {
             }
             return s;
         };
-        g.readout = [](const LayerOp& op) {
-            char text[32];
-            std::snprintf(text, sizeof text, "  \u00d7%.2f", op.scale);
-            return std::string(text);
-        };
+        g.readout = [](const LayerOp& op) { return readoutText("  \u00d7%.2f", op.scale); };
         return t;
     }();
     return type;

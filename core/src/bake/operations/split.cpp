@@ -4,7 +4,6 @@
 #include "glint/bake/operation.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include "rule/highlight_rule.hpp"
 
@@ -66,11 +65,7 @@ const OperationType& split() {
                 for (const double sgn : {1.0, -1.0}) s.push_back({GizmoStyle::Edge, {-across + sgn * off, across + sgn * off}});
             return s;
         };
-        g.readout = [](const LayerOp& op) {
-            char text[32];
-            std::snprintf(text, sizeof text, "  gap %.3f", op.gap);
-            return std::string(text);
-        };
+        g.readout = [](const LayerOp& op) { return readoutText("  gap %.3f", op.gap); };
         return t;
     }();
     return type;
