@@ -27,6 +27,7 @@ using test::glContext;
 using test::compareCubes;
 using test::CubeDiff;
 using test::differing;
+using glint::test::bendOp;
 using glint::test::rotateOp;
 using glint::test::scaleOp;
 using glint::test::splitOp;
@@ -190,6 +191,8 @@ TEST(GpuOps, EveryOperationMatchesCpuBake) {
     add("split 0.12 at 80", {splitOp(p, 80.0, 0.12)});
     add("square 1", {squareOp(1.0)});
     add("square 0.5", {squareOp(0.5)});
+    add("bend 3 along u", {bendOp(p, 0.0, 3.0)});
+    add("bend -4 at 60", {bendOp(p, 60.0, -4.0)});
     expectCasesMatchCpu(cases, 64);
 }
 
@@ -227,6 +230,7 @@ TEST(GpuOps, ShapeAndPivotAcrossTheSeamMatchCpuBake) {
     add("rotate 40 about u = 0.99", {rotateOp({0.99, 0.52}, 40.0)});
     add("scale 1.7 along u about u = 0", {scaleOp({0.0, 0.5}, 0.0, 1.7)});
     add("split across the seam", {splitOp({1.0, 0.5}, 90.0, 0.05)});
+    add("bend about u = 0.99", {bendOp({0.99, 0.5}, 0.0, 3.0)});
     add("square 1", {squareOp(1.0)});
     add("rotate about u = 0.02, then square", {rotateOp({0.02, 0.48}, -30.0), squareOp(0.8)});
     expectCasesMatchCpu(cases, 64);
