@@ -18,6 +18,7 @@
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/io/mesh.hpp"
+#include "glint/math/ray.hpp"
 #include "glint/math/cube.hpp"
 #include "glint/render/headless.hpp"
 #include "glint/render/renderer.hpp"
@@ -110,28 +111,18 @@ private:
 
     void test(std::size_t index, const glm::dvec3& o, const glm::dvec3& d, std::optional<SurfaceHit>& best) const {
         const glm::uvec3& tri = mesh_.triangles[index];
-        const glm::dvec3 p0 = mesh_.positions[tri.x], p1 = mesh_.positions[tri.y], p2 = mesh_.positions[tri.z];
-        const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
-        const glm::dvec3 pv = glm::cross(d, e2);
-        const double det = glm::dot(e1, pv);
-        if (std::abs(det) < 1e-14) return;
-        const double invDet = 1.0 / det;
-        const glm::dvec3 tv = o - p0;
-        const double u = glm::dot(tv, pv) * invDet;
-        if (u < 0.0 || u > 1.0) return;
-        const glm::dvec3 qv = glm::cross(tv, e1);
-        const double v = glm::dot(d, qv) * invDet;
-        if (v < 0.0 || u + v > 1.0) return;
-        const double t = glm::dot(e2, qv) * invDet;
-        if (t <= 0.0 || (best && t >= best->t)) return;
+        const auto hit = intersectTriangle(o, d, glm::dvec3(mesh_.positions[tri.x]), glm::dvec3(mesh_.positions[tri.y]),
+                                           glm::dvec3(mesh_.positions[tri.z]));
+        if (!hit || (best && hit->t >= best->t)) return;
+        const double t = hit->t, u = hit->u, v = hit->v;
         SurfaceHit h;
         h.t = t;
         h.p = o + t * d;
         h.n = glm::normalize((1.0 - u - v) * glm::dvec3(mesh_.normals[tri.x]) + u * glm::dvec3(mesh_.normals[tri.y]) +
                              v * glm::dvec3(mesh_.normals[tri.z]));
-        // Seen from behind (det < 0 for a counter-clockwise triangle facing away): the
-        // renderer is two-sided and flips the normal.
-        if (det < 0.0) h.n = -h.n;
+        // Seen from behind (a counter-clockwise triangle facing away): the renderer is
+        // two-sided and flips the normal.
+        if (!hit->front) h.n = -h.n;
         best = h;
     }
 

@@ -10,6 +10,7 @@
 
 #include "glint/bake/baker.hpp"
 #include "glint/bake/layer_ops.hpp"
+#include "glint/math/ray.hpp"
 #include "glint/math/texture_space.hpp"
 #include "glint/render/renderer.hpp"
 #include "rule/lookup.hpp"
@@ -41,26 +42,15 @@ std::optional<SurfaceHit> intersectMesh(const MeshData& mesh, const Ray& ray) {
     double bestU = 0.0, bestV = 0.0;
     std::size_t bestTri = 0;
     const glm::dvec3 o = ray.origin, d = ray.direction;
-    // Möller–Trumbore on every triangle, in double: a pick per mouse event, not per pixel.
+    // Every triangle (glint/math/ray.hpp), in double: a pick per mouse event, not per pixel.
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const glm::uvec3& tri = mesh.triangles[t];
-        const glm::dvec3 a(mesh.positions[tri.x]), b(mesh.positions[tri.y]), c(mesh.positions[tri.z]);
-        const glm::dvec3 e1 = b - a, e2 = c - a;
-        const glm::dvec3 p = glm::cross(d, e2);
-        const double det = glm::dot(e1, p);
-        if (std::fabs(det) < 1e-14) continue;
-        const double inv = 1.0 / det;
-        const glm::dvec3 s = o - a;
-        const double u = glm::dot(s, p) * inv;
-        if (u < 0.0 || u > 1.0) continue;
-        const glm::dvec3 q = glm::cross(s, e1);
-        const double v = glm::dot(d, q) * inv;
-        if (v < 0.0 || u + v > 1.0) continue;
-        const double dist = glm::dot(e2, q) * inv;
-        if (dist <= 0.0 || dist >= bestT) continue;
-        bestT = dist;
-        bestU = u;
-        bestV = v;
+        const auto hit = intersectTriangle(o, d, glm::dvec3(mesh.positions[tri.x]), glm::dvec3(mesh.positions[tri.y]),
+                                           glm::dvec3(mesh.positions[tri.z]));
+        if (!hit || hit->t >= bestT) continue;
+        bestT = hit->t;
+        bestU = hit->u;
+        bestV = hit->v;
         bestTri = t;
         best = SurfaceHit{};
     }
