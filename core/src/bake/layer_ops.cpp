@@ -70,7 +70,7 @@ UvBox forwardBox(const std::vector<ResolvedOp>& ops, UvBox box) {
             // The box as the operation sees it: within the half turn [ref - 1/2, ref + 1/2]
             // around its pivot (or C), where each point is taken before the map. A box that
             // crosses that turn's edge is two pieces there, one from each side.
-            const double ref = op.a.x;
+            const double ref = static_cast<double>(op.a.x);
             const double lo = unwrapNear(box.uMin, ref), hi = lo + (box.uMax - box.uMin);
             const std::array<glm::dvec2, 2> parts{glm::dvec2(lo, std::min(hi, ref + 0.5)), glm::dvec2(ref - 0.5, hi - 1.0)};
             const std::size_t partCount = hi > ref + 0.5 ? 2 : 1;
@@ -80,7 +80,7 @@ UvBox forwardBox(const std::vector<ResolvedOp>& ops, UvBox box) {
                            images);
             }
         }
-        UvBox out{INFINITY, -INFINITY, INFINITY, -INFINITY};
+        UvBox out{kInfinity, -kInfinity, kInfinity, -kInfinity};
         for (const glm::dvec2& p : images) {
             out.uMin = std::min(out.uMin, p.x);
             out.uMax = std::max(out.uMax, p.x);

@@ -130,7 +130,7 @@ bool insertLayerOperation(Document& doc, std::string_view op, std::string_view a
     if (opType->param("pivot_u") && opType->param("pivot_v")) {
         if (const auto src = layerSourceOf(next, afterId)) {
             if (const auto shape = next.param(*src, "shape"); shape && std::holds_alternative<Shape>(*shape)) {
-                double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
+                double uMin = kInfinity, uMax = -kInfinity, vMin = kInfinity, vMax = -kInfinity;
                 for (const Outline& o : std::get<Shape>(*shape).outlines)
                     for (const ControlPoint& p : o.points) {
                         uMin = std::min(uMin, p.uv.x);

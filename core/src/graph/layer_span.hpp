@@ -17,8 +17,8 @@ namespace glint::detail {
 
 // The extent of a shape's control points and of their motion weights.
 struct PointExtent {
-    double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
-    double wMin = INFINITY, wMax = -INFINITY;
+    double uMin = kInfinity, uMax = -kInfinity, vMin = kInfinity, vMax = -kInfinity;
+    double wMin = kInfinity, wMax = -kInfinity;
 
     void add(const ControlPoint& p) {
         uMin = std::min(uMin, p.uv.x);

@@ -980,10 +980,10 @@ void Renderer::setMesh(const MeshData& mesh, const Skin* skin) {
                             float value = 1.0f;
                             if (c < img.channels && c < 3) {
                                 value = img.at(x, y, img.channels >= 3 ? c : 0);
-                                if (decode) value = static_cast<float>(srgbDecode(value));
+                                if (decode) value = static_cast<float>(srgbDecode(static_cast<double>(value)));
                             } else if (c < 3 && img.channels < 3) {
                                 value = img.at(x, y, 0);
-                                if (decode) value = static_cast<float>(srgbDecode(value));
+                                if (decode) value = static_cast<float>(srgbDecode(static_cast<double>(value)));
                             }
                             rgba[((static_cast<std::size_t>(img.height - 1 - y) * static_cast<std::size_t>(img.width)) + static_cast<std::size_t>(x)) * 4 +
                                  static_cast<std::size_t>(c)] = value;

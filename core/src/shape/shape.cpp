@@ -194,7 +194,7 @@ int windingNumber(const Polygon& poly, const dvec2& p) {
 }  // namespace
 
 bool coversPoint(const std::vector<Polygon>& polygons, const glm::dvec2& uv) {
-    double uMin = INFINITY, uMax = -INFINITY;
+    double uMin = kInfinity, uMax = -kInfinity;
     for (const Polygon& poly : polygons) {
         for (const dvec2& p : poly) {
             uMin = std::min(uMin, p.x);

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -21,6 +22,8 @@ namespace glint {
 // The largest |u| and |v| a control point (or an operation's pivot) may have; the graph's
 // limits::kMaxShapeCoordinate is this.
 inline constexpr double kMaxCanvasCoordinate = 10.0;
+// The start of an extent (a bounding box of canvas points): min from +inf, max from -inf.
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 struct ControlPoint {
     glm::dvec2 uv{0.0, 0.0};

@@ -58,7 +58,7 @@ const OperationType& bend() {
             // (its corners' extremes); each point moves by k s^2 across, between k times the
             // least and the most s^2 on [s0, s1]. The rectangle of that, back on the canvas.
             const glm::dvec2 axis(r.a.z, r.a.w), n = across(axis);
-            double s0 = INFINITY, s1 = -INFINITY, t0 = INFINITY, t1 = -INFINITY;
+            double s0 = kInfinity, s1 = -kInfinity, t0 = kInfinity, t1 = -kInfinity;
             for (const glm::dvec2& c : corners) {
                 const glm::dvec2 d = isoFromPivot(r, c);
                 s0 = std::min(s0, glm::dot(d, axis));
@@ -68,7 +68,7 @@ const OperationType& bend() {
             }
             const double least = s0 <= 0.0 && s1 >= 0.0 ? 0.0 : std::min(s0 * s0, s1 * s1);
             const double most = std::max(s0 * s0, s1 * s1);
-            const double k = r.b.x;
+            const double k = static_cast<double>(r.b.x);
             const double m0 = std::min(k * least, k * most), m1 = std::max(k * least, k * most);
             for (const double s : {s0, s1})
                 for (const double across0 : {t0 + m0, t1 + m1}) out.push_back(fromIso(r, s * axis + across0 * n));

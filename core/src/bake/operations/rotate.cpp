@@ -13,7 +13,7 @@ using namespace operation_detail;
 namespace {
 glm::dvec2 forwardMap(const ResolvedOp& r, glm::dvec2 q) {   // R(theta) d
     const glm::dvec2 d = isoFromPivot(r, q);
-    const double c = r.a.z, s = r.a.w;
+    const double c = static_cast<double>(r.a.z), s = static_cast<double>(r.a.w);
     return fromIso(r, {c * d.x - s * d.y, s * d.x + c * d.y});
 }
 }  // namespace

@@ -37,7 +37,7 @@ const OperationType& split() {
         t.identity.a = packed(0.5, 0.5, 1.0, 0.0);
         t.forward = [](const ResolvedOp& r, glm::dvec2 q) {   // a point on the cut goes with the half n points to
             const glm::dvec2 d = isoFromPivot(r, q), axis(r.a.z, r.a.w);
-            const double h = r.b.x;
+            const double h = static_cast<double>(r.b.x);
             return fromIso(r, d + (glm::dot(d, axis) >= 0.0 ? h : -h) * axis);
         };
         t.bound = [](const ResolvedOp& r, const std::array<glm::dvec2, 4>& corners, std::vector<glm::dvec2>& out) {

@@ -27,7 +27,7 @@ const OperationType& square() {
             // The control points as they reach it, unwrapped around the first one, so a
             // shape across the seam has one rectangle.
             const double ref = at.points->front().x;
-            double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
+            double uMin = kInfinity, uMax = -kInfinity, vMin = kInfinity, vMax = -kInfinity;
             for (const glm::dvec2& p : *at.points) {
                 const double u = unwrapNear(p.x, ref);
                 uMin = std::min(uMin, u);
