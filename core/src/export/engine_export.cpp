@@ -85,13 +85,24 @@ std::string export_detail::packageSlug(const std::string& presetName, char separ
     return out.empty() ? "highlight" : out;
 }
 
-std::string export_detail::lookupBody(int maxOps, bool masksAsParameter) {
-    std::string body = withInputs(rule::lookupGlsl(), masksAsParameter);
-    if (maxOps > 0) return body;
-    const std::string begin = "        // GLINT_OPERATIONS_BEGIN\n", end = "        // GLINT_OPERATIONS_END\n";
-    const std::size_t a = body.find(begin), b = body.find(end);
-    if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup body: no operations markers");
-    return body.erase(a, b + end.size() - a);
+std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers) {
+    std::string body = rule::lookupGlsl();
+    if (layers >= 0) {
+        const std::string marker = "   // GLINT_LAYER_LOOP\n";
+        const std::size_t m = body.find(marker);
+        const std::size_t line = m == std::string::npos ? m : body.rfind('\n', m);
+        if (line == std::string::npos) throw std::logic_error("lookup body: no layer loop marker");
+        std::string calls;
+        for (int i = 0; i < layers; ++i) calls += "    o = glintComposeLayer(GLINT_INPUTS o, uv, angles, " + std::to_string(i) + ");\n";
+        body.replace(line + 1, m + marker.size() - line - 1, calls);
+    }
+    if (maxOps <= 0) {
+        const std::string begin = "    // GLINT_OPERATIONS_BEGIN\n", end = "    // GLINT_OPERATIONS_END\n";
+        const std::size_t a = body.find(begin), b = body.find(end);
+        if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup body: no operations markers");
+        body.erase(a, b + end.size() - a);
+    }
+    return withInputs(body, masksAsParameter);
 }
 
 

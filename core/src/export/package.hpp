@@ -20,7 +20,9 @@ namespace glint::export_detail {
 // without the operations loop (the lines between its GLINT_OPERATIONS markers).
 // `masksAsParameter` (HLSL for Unreal, whose material functions cannot see a global
 // texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.
-std::string lookupBody(int maxOps, bool masksAsParameter = false);
+// With `layers` >= 0 (the package's GLINT_LAYERS), the layer loop (its GLINT_LAYER_LOOP
+// line) becomes one glintComposeLayer call a layer with constant indices.
+std::string lookupBody(int maxOps, bool masksAsParameter = false, int layers = -1);
 
 // Baked mode's lookup (templates/shared/baked_lookup.glsl: glintBakedHighlight,
 // glintBakedShade), after lookupBody: the frame's cube map read through

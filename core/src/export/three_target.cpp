@@ -49,7 +49,7 @@ std::string stage(const Package& pkg, const char* what, std::string_view main) {
     s << "// Glint highlight, " << what << " (glint export --target three). Generated: do not edit.\n"
       << defines(pkg) << templates::kThreeWebgl2PreludeGlsl << templates::kGlslPreludeGlsl
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
-      << rule::highlightRuleGlsl() << "\n// ---- Glint's lookup ----\n" << lookupBody(pkg.maxOps) << main;
+      << rule::highlightRuleGlsl() << "\n// ---- Glint's lookup ----\n" << lookupBody(pkg.maxOps, false, pkg.layerCount()) << main;
     return s.str();
 }
 

@@ -30,50 +30,52 @@ RULE_FN vec4 glintFrameAngles(GLINT_INPUTS_IN vec3 eye, vec4 light) {
     return vec4(ve.x, ve.y, li.x, li.y);
 }
 
-// The layers composed onto transparent black at canvas point uv (premultiplied RGBA):
-// each shifted by its (du, dv) for the frame's angles, taken back through its operations
-// last to first (pivots travel with the shift; docs/operations.md), its mask sampled where
-// it lands, shifted, and blended in its mode. Outside a layer's reach (where its mask,
-// shifted and through its operations, can be non-zero) the layer adds nothing: its
-// operations and taps are skipped.
-RULE_FN vec4 glintComposeLayersAngles(GLINT_INPUTS_IN vec2 uv, vec4 angles) {
+// Layer i composed onto o (premultiplied RGBA) at canvas point uv for the frame's angles:
+// shifted by its (du, dv), taken back through its operations last to first (pivots travel
+// with the shift; docs/operations.md), its mask sampled where it lands, shifted, and
+// blended in its mode. Outside the layer's reach (where its mask, shifted and through its
+// operations, can be non-zero) it adds nothing: its operations and taps are skipped.
+// A function that returns rather than a loop body that continues: software rasterizers
+// (llvmpipe, SwiftShader) run masked SIMD code, and returns cost them less than continues.
+RULE_FN vec4 glintComposeLayer(GLINT_INPUTS_IN vec4 o, vec2 uv, vec4 angles, int i) {
     vec2 ve = vec2(angles.x, angles.y);
     vec2 li = vec2(angles.z, angles.w);
-    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int i = 0; i < GLINT_LAYERS; ++i) {
-        int base = glintLayerBase(i, GLINT_MAX_OPS);
-        vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
-        vec2 shift = glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), ve, li);
-        vec4 reach = GLINT_DATA(base + GLINT_LAYER_REACH);
-        float ru = uv.x - shift.x - reach.x;
-        ru = ru - floor(ru + 0.5f);
-        float rv = uv.y - shift.y;
-        if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) continue;
-        vec2 q = uv;
-        // GLINT_OPERATIONS_BEGIN
-        bool keep = true;
-        for (int k = int(limits.w + 0.5f) - 1; k >= 0; --k) {
-            int t = base + GLINT_LAYER_OPS + GLINT_OP_VEC4S * k;
-            vec4 a = GLINT_DATA(t + GLINT_OP_A);
-            int kind = int(GLINT_DATA(t + GLINT_OP_KIND).x + 0.5f);
-            if (kind != OP_TRANSLATE) {
-                a.x = a.x + shift.x;
-                a.y = a.y + shift.y;
-            }
-            vec3 r = inverseOp(kind, a, GLINT_DATA(t + GLINT_OP_B), q);
-            if (!(r.z > 0.0f)) {
-                keep = false;
-                break;
-            }
-            q = vec2(r.x, r.y);
+    int base = glintLayerBase(i, GLINT_MAX_OPS);
+    vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
+    vec2 shift = glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), ve, li);
+    vec4 reach = GLINT_DATA(base + GLINT_LAYER_REACH);
+    float ru = uv.x - shift.x - reach.x;
+    ru = ru - floor(ru + 0.5f);
+    float rv = uv.y - shift.y;
+    if (rv < reach.z || rv > reach.w || abs(ru) > reach.y) return o;
+    vec2 q = uv;
+    // GLINT_OPERATIONS_BEGIN
+    for (int k = int(limits.w + 0.5f) - 1; k >= 0; --k) {
+        int t = base + GLINT_LAYER_OPS + GLINT_OP_VEC4S * k;
+        vec4 a = GLINT_DATA(t + GLINT_OP_A);
+        int kind = int(GLINT_DATA(t + GLINT_OP_KIND).x + 0.5f);
+        if (kind != OP_TRANSLATE) {
+            a.x = a.x + shift.x;
+            a.y = a.y + shift.y;
         }
-        if (!keep) continue;
-        // GLINT_OPERATIONS_END
-        float m = glintSampleMask(GLINT_INPUTS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
-        if (!(m > 0.0f)) continue;
-        vec4 c = GLINT_DATA(base + GLINT_LAYER_COLOR);
-        o = blendLayer(o, vec3(c.x, c.y, c.z), m, int(limits.z + 0.5f));
+        vec3 r = inverseOp(kind, a, GLINT_DATA(t + GLINT_OP_B), q);
+        if (!(r.z > 0.0f)) return o;
+        q = vec2(r.x, r.y);
     }
+    // GLINT_OPERATIONS_END
+    float m = glintSampleMask(GLINT_INPUTS i, vec2(q.x - (shift.x - floor(shift.x)), q.y - shift.y));
+    if (!(m > 0.0f)) return o;
+    vec4 c = GLINT_DATA(base + GLINT_LAYER_COLOR);
+    return blendLayer(o, vec3(c.x, c.y, c.z), m, int(limits.z + 0.5f));
+}
+
+// The layers composed onto transparent black at canvas point uv (premultiplied RGBA), first
+// to last. A package whose layer count is a constant calls glintComposeLayer once a layer
+// with constant indices instead of this loop (the GLINT_LAYER_LOOP line, glint export):
+// SwiftShader runs a loop over the data block, even of one trip, at about twice the cost.
+RULE_FN vec4 glintComposeLayersAngles(GLINT_INPUTS_IN vec2 uv, vec4 angles) {
+    vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int i = 0; i < GLINT_LAYERS; ++i) o = glintComposeLayer(GLINT_INPUTS o, uv, angles, i);   // GLINT_LAYER_LOOP
     return o;
 }
 

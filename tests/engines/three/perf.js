@@ -3,7 +3,9 @@
 // material, what a three.js user would pick for a toon character, with its defaults: lit and
 // shade colours, rim and matcap terms), the package's GlintHighlightMaterial (toon +
 // highlight) and, for a baked package, its GlintBakedMaterial, from frame 1's shot,
-// interleaved in rounds; posts the result as JSON to /result.
+// interleaved in rounds; posts the result as JSON to /result. `more` (name=/url/,...) adds
+// other packages to the same rounds: a baked one's GlintBakedMaterial, a direct one's
+// GlintHighlightMaterial, under `name` (a direct and a baked package measured together).
 import * as THREE from 'three';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
 import { MToonMaterial } from '@pixiv/three-vrm-materials-mtoon';
@@ -43,12 +45,20 @@ async function main() {
         glint: new glint.GlintHighlightMaterial(pkg),
     };
     if (pkg.cubes) materials.baked = new glint.GlintBakedMaterial(pkg);   // a --mode baked package
+    const modules = { glint, baked: glint };   // the package module whose updateGlintMaterial a material takes
+    for (const entry of (q.get('more') || '').split(',').filter(Boolean)) {
+        const [name, url] = entry.split('=');
+        const mod = await import(new URL('glint_highlight.js', new URL(url, location.href)).href);
+        const p = await mod.loadGlintPackage(url);
+        materials[name] = p.cubes ? new mod.GlintBakedMaterial(p) : new mod.GlintHighlightMaterial(p);
+        modules[name] = mod;
+    }
     const pixel = new Uint8Array(4);
     const sync = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     const times = Object.fromEntries(Object.keys(materials).map((k) => [k, []]));
     for (const [name, m] of Object.entries(materials)) {   // compile and warm up
         mesh.material = m;
-        if (name === 'glint' || name === 'baked') glint.updateGlintMaterial(m, { object: mesh, camera, light, frame });
+        if (modules[name]) modules[name].updateGlintMaterial(m, { object: mesh, camera, light, frame });
         for (let i = 0; i < 5; ++i) renderer.render(scene, camera);
         sync();
     }
@@ -57,7 +67,7 @@ async function main() {
             mesh.material = m;
             const t0 = performance.now();
             for (let i = 0; i < frames; ++i) {
-                if (name === 'glint' || name === 'baked') glint.updateGlintMaterial(m, { object: mesh, camera, light, frame });
+                if (modules[name]) modules[name].updateGlintMaterial(m, { object: mesh, camera, light, frame });
                 renderer.render(scene, camera);
                 sync();
             }
