@@ -44,33 +44,18 @@ namespace fs = std::filesystem;
 namespace glint::cli {
 namespace {
 
-// The guide_sphere centre default and the model frame. A character file (glTF, VRM, FBX,
-// ... read through Assimp) is loaded as glint render loads it (docs/characters.md): its head
-// (scene.head, a VRM's humanoid head) is the model frame, O is the hair's centre in it. Other
-// meshes (OBJ, PLY, ...) go through presetContext: the centre of their bounding box, only
-// when some guide_sphere leaves its centre unset.
+// The guide_sphere centre default and the model frame: presetContext (a character's head
+// and O from its hair, as glint render binds it), with what only glint bake's options add.
 EvalContext contextFor(const Document& doc, const fs::path& presetPath, BakeJob& job) {
-    if (!doc.mesh) return presetContext(doc, presetPath, job.assets);
-    std::string ext = fs::path(*doc.mesh).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const bool character = ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".om";
-    if (!character || (!needsDefaultOrigin(doc) && !doc.scene.head && ext != ".vrm"))
-        return presetContext(doc, presetPath, job.assets);   // the character is not read
-    EvalContext ctx;
-    ctx.file = presetPath.string();
-    const fs::path mesh = confinedMeshPath(doc, presetPath, job.assets);   // docs/security.md
-    const auto c = std::make_shared<const Character>(loadCharacter(mesh, job.assets));
-    const RigOptions options = rigOptions(doc, {});
-    const ShotClock clock = characterClock(*c, doc, job.sceneFrameOffset, options.animation);
-    const auto rig = std::make_shared<const CharacterRig>(c, options, clock);
-    ctx.defaultOrigin = rig->defaultOrigin();
-    if (rig->headNode()) {
-        if (!job.sceneNode.empty())
-            throw usage("--scene-node", "the character's head bone (" + rig->headChoice() + ") already chooses the model frame: leave out --scene-node");
-        ctx.modelFrame = rig;
-    }
+    std::shared_ptr<const CharacterRig> rig;
+    EvalContext ctx = presetContext(doc, presetPath, job.assets, job.sceneFrameOffset, &rig);
+    if (!rig) return ctx;
+    if (rig->headNode() && !job.sceneNode.empty())
+        throw usage("--scene-node", "the character's head bone (" + rig->headChoice() + ") already chooses the model frame: leave out --scene-node");
+    // One file for the character and the shot: one timeline (the character's earliest key).
     std::error_code ec;
-    if (!job.scene.empty() && rig->animated() && fs::equivalent(job.scene, mesh, ec)) job.sceneStartTime = clock.startTime;
+    if (!job.scene.empty() && rig->animated() && fs::equivalent(job.scene, rig->character().file, ec))
+        job.sceneStartTime = rig->clock().startTime;
     return ctx;
 }
 

@@ -1,5 +1,6 @@
 #include "cli_support.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "glint/graph/preset.hpp"
+#include "glint/io/character.hpp"
 #include "glint/io/image.hpp"
 
 namespace fs = std::filesystem;
@@ -39,14 +41,40 @@ bool needsDefaultOrigin(const Document& doc) {
     return false;
 }
 
-EvalContext presetContext(const Document& doc, const fs::path& presetPath, const AssetAccess& assets) {
+namespace {
+
+std::string lowerExtension(const fs::path& file) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+}  // namespace
+
+EvalContext presetContext(const Document& doc, const fs::path& presetPath, const AssetAccess& assets,
+                          std::optional<double> sceneFrameOffset, std::shared_ptr<const CharacterRig>* rigOut) {
     EvalContext ctx;
     ctx.file = presetPath.string();
-    const bool needsMesh = needsDefaultOrigin(doc);
+    if (rigOut != nullptr) rigOut->reset();
+    if (!doc.mesh) return ctx;
+    const bool needsO = needsDefaultOrigin(doc);
+    const std::string ext = lowerExtension(*doc.mesh);
+    // Read as a character (through Assimp: skins, nodes, a head), not as a rigid OpenMesh file.
+    const bool character = ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".om";
+    if (character && (needsO || doc.scene.head || ext == ".vrm")) {
+        // The character as glint render binds it: its head (scene.head, a VRM's humanoid
+        // head) is the model frame, O the hair's centre in it.
+        const fs::path mesh = confinedMeshPath(doc, presetPath, assets);
+        const auto c = std::make_shared<const Character>(loadCharacter(mesh, assets));
+        const RigOptions options = rigOptions(doc, {});
+        const ShotClock clock = characterClock(*c, doc, sceneFrameOffset, options.animation);
+        const auto rig = std::make_shared<const CharacterRig>(c, options, clock);
+        if (rigOut != nullptr) *rigOut = rig;
+        return characterContext(rig, ctx.file);
+    }
     // Only the bounding box is needed: from the bounds cache when these bytes were read before;
     // the mesh only where the preset may name it (confinedMeshPath, docs/security.md).
-    if (needsMesh && doc.mesh)
-        ctx.defaultOrigin = meshBounds(confinedMeshPath(doc, presetPath, assets), assets, meshBoundsCache()).centre();
+    if (needsO) ctx.defaultOrigin = meshBounds(confinedMeshPath(doc, presetPath, assets), assets, meshBoundsCache()).centre();
     return ctx;
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <signal.h>
 
 #include "glint/error.hpp"
+#include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/io/mesh.hpp"
 
@@ -45,11 +47,22 @@ void addShotOptions(CLI::App* command, const std::string& group, const ShotOptio
 // $HOME/.cache/glint; keyed by this build's version.
 MeshBoundsCache meshBoundsCache();
 
-// The evaluation context of a preset read from `presetPath`: the file named in messages
-// and, when some guide_sphere leaves its centre unset, the default centre O from the
-// bounding box of the preset's mesh (from the bounds cache when these bytes were read
-// before); the mesh is not read otherwise.
-EvalContext presetContext(const Document& doc, const std::filesystem::path& presetPath, const AssetAccess& assets);
+// The evaluation context of a preset read from `presetPath`, the one `glint bake`, `fit` and
+// `export` evaluate with (and, with the command line's --head / --hair on top, `glint
+// render`: characterContext of its rig). The file named in messages, and:
+//  - for a character file (glTF, VRM, FBX, Collada, PMX, ...: every format Assimp reads)
+//    whose head chooses the model frame (scene.head, a VRM's humanoid) or whose O is needed,
+//    the character bound to the preset as glint render binds it (CharacterRig,
+//    characterContext): O is the hair's bind-pose centre in the head's frame, and the head
+//    is the model frame (docs/characters.md); `rig`, when given, receives that rig;
+//  - for other meshes (OBJ, OFF, PLY, STL, OM), when some guide_sphere leaves its centre
+//    unset, O is the centre of the mesh's bounding box (from the bounds cache when these
+//    bytes were read before); the mesh is not read otherwise.
+// `sceneFrameOffset` is --scene-frame-offset (the character's clock, characterClock).
+// The mesh is confined (confinedMeshPath, docs/security.md).
+EvalContext presetContext(const Document& doc, const std::filesystem::path& presetPath, const AssetAccess& assets,
+                          std::optional<double> sceneFrameOffset = std::nullopt,
+                          std::shared_ptr<const CharacterRig>* rig = nullptr);
 
 // Whether some guide_sphere of `doc` leaves its centre unset (the default O is needed).
 bool needsDefaultOrigin(const Document& doc);

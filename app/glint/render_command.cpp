@@ -250,10 +250,9 @@ RenderSetup prepareRender(const RenderArgs& a) {
         r.width = 960;
         r.height = lens && lens->aspect ? std::clamp(static_cast<int>(std::lround(960.0 / *lens->aspect)), 1, 16384) : 540;
     }
-    EvalContext baseCtx;
-    baseCtx.file = presetPath.string();
-    baseCtx.defaultOrigin = rig.defaultOrigin();
-    if (rig.headNode()) baseCtx.modelFrame = r.rig;
+    // The preset bound to the character as glint bake, fit and export bind it (presetContext),
+    // with --head, --hair, --submesh and --front on top.
+    const EvalContext baseCtx = characterContext(r.rig, presetPath.string());
 
     // Every frame's inputs up front: a bad curve value at frame 200 is bad input, found
     // before the first file is written.

@@ -213,9 +213,7 @@ int run(int argc, char** argv) {
                                                                   glint::characterClock(*character, p.doc, std::nullopt, options.animation));
     for (const std::string& line : rig->choices()) std::cerr << "glint-player: " << meshPath.string() << ": " << line << "\n";
     const bool deform = !character->skin.empty() && (rig->headNode() || rig->animated());
-    p.ctx.file = preset;
-    p.ctx.defaultOrigin = rig->defaultOrigin();
-    if (rig->headNode()) p.ctx.modelFrame = rig;
+    p.ctx = glint::characterContext(rig, preset);
     p.settings.highlightSubMeshes = rig->hair();
     if (!rig->hair().empty() || rig->headNode()) p.settings.guideSphereRadius = rig->hairRadius();
     glint::FrameRange range = p.doc.frameRange();

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -52,14 +53,14 @@ inline Document ringDocument(bool withOps) {
     return d;
 }
 
-// A pose of layer "a" as weights `w` would put the spot `anchor` from this eye and light:
-// the layer's shift by step I, through its operations.
+// A pose of layer `layer` as weights `w` would put the spot `anchor` from this eye and light
+// (the document evaluated in `ctx`: its O): the layer's shift by step I, through its operations.
 inline Pose poseFrom(const Document& doc, const glm::dvec3& eye, const Light& light, glm::dvec2 anchor,
-              const std::array<double, 4>& w) {
-    const Evaluated ev = evaluate(doc);
+              const std::array<double, 4>& w, const EvalContext& ctx = {}, const std::string& layer = "a") {
+    const Evaluated ev = evaluate(doc, ctx);
     LayerSpec spec;
     for (const LayerSpec& l : ev.sphere.layers)
-        if (l.name == "a") spec = l;
+        if (l.name == layer) spec = l;
     MotionParams m = spec.motion;
     m.alphaView = w[0];
     m.alphaLight = w[1];

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,11 +16,13 @@
 #include "glint/error.hpp"
 #include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
+#include "glint/graph/pose_fit.hpp"
 #include "glint/graph/preset.hpp"
 #include "glint/graph/scene.hpp"
 #include "glint/io/character.hpp"
 #include "glint/io/image.hpp"
 #include "glint/io/scene_import.hpp"
+#include "pose_test_support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -637,4 +641,89 @@ TEST(Character, BakeTakesTheViewInTheHeadFrame) {
     const auto both = bake("head.json", "--scene " + file.string() + " --scene-node Neck --out " + (dir / "x.####.png").string());
     EXPECT_EQ(both.code, 2) << both.output;
     EXPECT_NE(both.output.find("--scene-node"), std::string::npos) << both.output;
+}
+
+// ---- glint export and glint fit bind the character as bake and render do ----------------------
+
+namespace {
+
+// The rig glint render binds the preset's character with (no command-line choices).
+std::shared_ptr<const CharacterRig> presetRig(const fs::path& preset) {
+    const Document doc = loadPreset(preset);
+    const auto c = std::make_shared<const Character>(loadCharacter(resolveMeshPath(doc, preset)));
+    return std::make_shared<const CharacterRig>(c, rigOptions(doc, {}), characterClock(*c, doc, std::nullopt));
+}
+
+}  // namespace
+
+// The exported package's O and model frame are the head's (the hair's bind-pose centre in
+// the head frame, the head's turning transform), as glint render and bake evaluate them, not
+// the centre of the mesh's box in the world: for a character with scene.head and for a VRM
+// 0.x copy that faces -Z and finds its head from the humanoid (the front turns O too).
+TEST(Character, ExportTakesOAndTheHeadFrameAsRenderDoes) {
+    const fs::path glb = kit("character_export_o");
+    const fs::path dir = glb.parent_path();
+    test::writeFileBytes(dir / "head.json", test::testCharacterPreset("kit.glb", 1.0, R"({"head": "Head"})"));
+    test::TestCharacterOptions back;
+    back.faceMinusZ = true;
+    test::writeVrmCopy(test::writeTestCharacter(dir, "back", back), dir / "back.vrm", 0);
+    test::writeFileBytes(dir / "vrm.json", test::testCharacterPreset("back.vrm", 1.0, R"({"camera": {"eye": [0, 1.62, -1.3], "target": [0, 1.62, 0]}})"));
+    for (const char* name : {"head", "vrm"}) {
+        SCOPED_TRACE(name);
+        const fs::path preset = dir / (std::string(name) + ".json");
+        const fs::path out = dir / (std::string(name) + "_pkg");
+        const auto run = test::runCommand(std::string(GLINT_CLI_PATH) + " export " + preset.string() + " --target glsl --frames 1,12 -q --out " +
+                                          out.string());
+        ASSERT_EQ(run.code, 0) << run.output;
+        const Json params = Json::parse(test::readFileBytes(out / "glint_params.json"));
+        const auto rig = presetRig(preset);
+        ASSERT_TRUE(rig->headNode().has_value());
+        const glm::dvec3 o = rig->defaultOrigin();
+        // The box's centre is far from it: the head is offset from the middle of the mesh.
+        EXPECT_GT(glm::length(o - boundingBox(rig->character().mesh).centre()), 0.3);
+        ASSERT_EQ(params.at("frames").size(), 2u);
+        for (const Json& f : params.at("frames")) {
+            const int frame = f.at("frame").get<int>();
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.at("origin")[static_cast<std::size_t>(k)].get<double>(), o[k], 1e-6) << "frame " << frame;
+            const glm::dmat4 m = rig->modelAt(frame);
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) EXPECT_NEAR(f.at("model_matrix")[static_cast<std::size_t>(c * 4 + r)].get<double>(), m[c][r], 1e-6) << "frame " << frame;
+        }
+        // The head has turned between the two frames: the model frame follows it.
+        EXPECT_GT(std::abs(params["frames"][0]["model_matrix"][0].get<double>() - params["frames"][1]["model_matrix"][0].get<double>()), 0.1);
+    }
+}
+
+// glint fit measures the poses from the head frame's O: poses made by known weights around
+// the character's O are fitted back exactly (with the box centre they would not be).
+TEST(Character, FitTakesOAsRenderDoes) {
+    const fs::path glb = kit("character_fit_o");
+    const fs::path dir = glb.parent_path();
+    test::writeFileBytes(dir / "head.json", test::testCharacterPreset("kit.glb", 1.0, R"({"head": "Head"})"));
+    Document doc = loadPreset(dir / "head.json");
+    const auto rig = presetRig(dir / "head.json");
+    const EvalContext ctx = characterContext(rig, (dir / "head.json").string());
+    const glm::dvec3 o = rig->defaultOrigin();
+    const std::array<double, 4> w = {0.7, 0.3, 0.6, 0.2};
+    std::vector<Pose> poses;
+    for (const test::View& v : test::fourViews()) {
+        const Light light = v.light.kind == Light::Kind::Point ? Light::point(o + (v.light.position - test::kO)) : v.light;
+        glm::dvec2 anchor = v.anchor;
+        anchor.y = 0.64;   // inside the ring band
+        poses.push_back(test::poseFrom(doc, test::around(o, v.az, v.el, 2.0), light, anchor, w, ctx, "ring"));
+    }
+    doc.setPoses("ring", poses);
+    savePreset(doc, dir / "posed.json");
+    const auto run = test::runCommand(std::string(GLINT_CLI_PATH) + " fit " + (dir / "posed.json").string() + " --layer ring --json");
+    ASSERT_EQ(run.code, 0) << run.output;
+    const Json j = Json::parse(run.output);
+    EXPECT_NEAR(j.at("weights").at("alpha_view").get<double>(), 0.7, 1e-4) << run.output;
+    EXPECT_NEAR(j.at("weights").at("alpha_light").get<double>(), 0.3, 1e-4) << run.output;
+    EXPECT_NEAR(j.at("weights").at("beta_view").get<double>(), 0.6, 1e-4) << run.output;
+    EXPECT_NEAR(j.at("weights").at("beta_light").get<double>(), 0.2, 1e-4) << run.output;
+    EXPECT_LT(j.at("rms").get<double>(), 1e-6);
+    // Fitted around the mesh box's centre instead, the same poses are not reached.
+    EvalContext box;
+    box.defaultOrigin = boundingBox(rig->character().mesh).centre();
+    EXPECT_GT(fitPoses(loadPreset(dir / "posed.json"), "ring", box).rms, 1e-3);
 }

@@ -284,4 +284,13 @@ MeshDeformation CharacterRig::deformationAt(double frame, const glm::dmat4& mode
     return deformation(*character_, poseAt(frame), modelToWorld);
 }
 
+EvalContext characterContext(const std::shared_ptr<const CharacterRig>& rig, std::string file) {
+    EvalContext ctx;
+    ctx.file = std::move(file);
+    if (!rig) return ctx;
+    ctx.defaultOrigin = rig->defaultOrigin();
+    if (rig->headNode()) ctx.modelFrame = rig;
+    return ctx;
+}
+
 }  // namespace glint

@@ -528,8 +528,12 @@ bool ExportDialog::start() {
             // with the context `glint bake` gives it (its centres are written out).
             savePreset(doc, presetPath.toStdString());
             doc = loadPreset(presetPath.toStdString());
+            // glint bake binds the snapshot's character as the session does (presetContext):
+            // its centres are written out, and a head stays the model frame.
+            const std::shared_ptr<const ModelFrameSource> head = ctx.modelFrame;
             ctx = EvalContext{};
             ctx.file = presetPath.toStdString();
+            ctx.modelFrame = head;
             prepared = prepareBakeJob(doc, ctx, settings);
         }
     } catch (const InputError& e) {

@@ -251,10 +251,10 @@ bool DocumentSession::savedFileIsAsShown() const {
 }
 
 EvalContext DocumentSession::evalContext() const {
-    EvalContext ctx;
-    ctx.defaultOrigin = meshCentre_;
-    if (rig_ && rig_->headNode()) ctx.modelFrame = rig_;
-    ctx.file = filePath_.toStdString();
+    // A character is bound to the document as glint bake, render, fit and export bind it
+    // (characterContext); a rigid mesh gives O from its (sub-mesh's) box.
+    EvalContext ctx = characterContext(rig_, filePath_.toStdString());
+    if (!rig_) ctx.defaultOrigin = meshCentre_;
     ctx.frame = currentFrame_;
     return ctx;
 }

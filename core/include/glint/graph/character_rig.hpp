@@ -132,4 +132,11 @@ private:
     std::vector<std::string> choices_;
 };
 
+// The evaluation context of a document drawn on `rig`'s character, named `file` in
+// messages: O by default is the rig's defaultOrigin() and, when the rig has a head, the head
+// is the model frame (EvalContext::modelFrame). The one rule by which glint bake, render,
+// fit and export, glint-player and Glint Studio bind a document to a character
+// (docs/characters.md, "The head frame, O and the front").
+EvalContext characterContext(const std::shared_ptr<const CharacterRig>& rig, std::string file = {});
+
 }  // namespace glint
