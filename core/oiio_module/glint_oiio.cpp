@@ -2,9 +2,11 @@
 // (core/src/io/oiio_module.hpp says why and what). No checks or messages of its own:
 // those are glint_core's (core/src/io/image.cpp).
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "io/oiio_module.hpp"
@@ -17,7 +19,9 @@ using glint::oiio::WriteSpec;
 
 class OiioReader final : public glint::oiio::Reader {
 public:
-    explicit OiioReader(std::unique_ptr<OIIO::ImageInput> in) : in_(std::move(in)) {
+    // `proxy`: the memory the reader reads from, when it reads no file (outlives `in`).
+    explicit OiioReader(std::unique_ptr<OIIO::ImageInput> in, std::unique_ptr<OIIO::Filesystem::IOProxy> proxy = nullptr)
+        : proxy_(std::move(proxy)), in_(std::move(in)) {
         const OIIO::ImageSpec& s = in_->spec();
         header_.width = s.width;
         header_.height = s.height;
@@ -38,6 +42,7 @@ public:
     std::string error() override { return in_->geterror(); }
 
 private:
+    std::unique_ptr<OIIO::Filesystem::IOProxy> proxy_;   // declared first: destroyed after in_
     std::unique_ptr<OIIO::ImageInput> in_;
     Header header_;
 };
@@ -70,6 +75,33 @@ std::unique_ptr<glint::oiio::Reader> openImage(const std::string& path, const st
     return std::make_unique<OiioReader>(std::move(in));
 }
 
+std::unique_ptr<glint::oiio::Reader> openMemory(const void* data, std::size_t size, const std::string& reader,
+                                                const std::string& name, bool unassociatedAlpha, std::string& error,
+                                                bool& noReader) {
+    noReader = false;
+    auto proxy = std::make_unique<OIIO::Filesystem::IOMemReader>(data, size);
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(reader);
+    if (!in) {
+        noReader = true;
+        error = OIIO::geterror();
+        return nullptr;
+    }
+    if (!in->supports("ioproxy")) {
+        error = "OpenImageIO's " + reader + " reader does not read from memory";
+        return nullptr;
+    }
+    OIIO::ImageSpec config;
+    if (unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::Filesystem::IOProxy* p = proxy.get();
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &p);
+    OIIO::ImageSpec spec;
+    if (!in->open(name, spec, config)) {
+        error = in->geterror();
+        return nullptr;
+    }
+    return std::make_unique<OiioReader>(std::move(in), std::move(proxy));
+}
+
 OIIO::TypeDesc typeOf(Sample s) {
     switch (s) {
         case Sample::U8: return OIIO::TypeDesc::UINT8;
@@ -98,7 +130,7 @@ std::string writeImage(const std::string& path, const WriteSpec& w, const void* 
     return {};
 }
 
-const glint::oiio::Api kApi{glint::oiio::kApiVersion, &openImage, &writeImage};
+const glint::oiio::Api kApi{glint::oiio::kApiVersion, &openImage, &openMemory, &writeImage};
 
 }  // namespace
 

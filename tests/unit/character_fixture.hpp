@@ -45,13 +45,18 @@ struct GltfBuffer {
     Json views = Json::array();
     Json accessors = Json::array();
 
-    int add(const void* data, std::size_t size, int componentType, std::size_t count, const char* type,
-            const Json& extra = Json::object()) {
+    // A buffer view of `size` bytes (4-byte aligned): its index.
+    std::size_t view(const void* data, std::size_t size) {
         while (bytes.size() % 4 != 0) bytes.push_back(0);
         const std::size_t offset = bytes.size();
         bytes.resize(offset + size);
-        std::memcpy(bytes.data() + offset, data, size);
+        if (size > 0) std::memcpy(bytes.data() + offset, data, size);
         views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}});
+        return views.size() - 1;
+    }
+    int add(const void* data, std::size_t size, int componentType, std::size_t count, const char* type,
+            const Json& extra = Json::object()) {
+        view(data, size);
         Json a = {{"bufferView", views.size() - 1}, {"componentType", componentType}, {"count", count}, {"type", type}};
         for (const auto& [k, v] : extra.items()) a[k] = v;
         accessors.push_back(a);
@@ -158,6 +163,9 @@ struct TestCharacterOptions {
     bool camera = true;
     bool light = true;
     bool texture = false;        // Body's material gets body.png (written beside the file)
+    std::string embeddedTexture;   // not empty: Body's material gets these bytes, stored in a
+                                   // bufferView of the GLB (mimeType embeddedMime)
+    std::string embeddedMime = "image/png";
     int sphereRings = 10;        // the face's and the hair's resolution
     int sphereSegments = 16;
     bool faceMinusZ = false;     // the whole character turned to face -Z (a VRM 0.x character)
@@ -392,9 +400,14 @@ inline std::pair<Json, std::vector<std::uint8_t>> testCharacterGltf(const TestCh
     g["nodes"] = nodes;
     g["meshes"] = meshes;
     Json cloth = {{"name", "Cloth"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.3, 0.35, 0.6, 1.0}}}}};
-    if (o.texture) {
+    if (o.texture || !o.embeddedTexture.empty()) {
         cloth["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
-        g["images"] = Json::array({{{"uri", "body.png"}}});
+        if (o.embeddedTexture.empty()) {
+            g["images"] = Json::array({{{"uri", "body.png"}}});
+        } else {
+            buf.view(o.embeddedTexture.data(), o.embeddedTexture.size());
+            g["images"] = Json::array({{{"name", "body"}, {"bufferView", buf.views.size() - 1}, {"mimeType", o.embeddedMime}}});
+        }
         g["textures"] = Json::array({{{"source", 0}}});
     }
     g["materials"] = Json::array({{{"name", "Skin"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.95, 0.8, 0.7, 1.0}}}}},

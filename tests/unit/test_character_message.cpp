@@ -4,6 +4,7 @@
 // refused with the reason, never read past its end.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "character_fixture.hpp"
@@ -27,6 +28,9 @@ std::string bytesOf(const Character& c) {
 Character fullCharacter() {
     Character c = loadCharacter(test::writeTestCharacter(test::scratchDir("character_message"), "kit", {}));
     c.mesh.warnings = {"first warning", "second"};
+    // An embedded image, as a GLB's bufferView gives one (any bytes: the message does not decode).
+    c.mesh.images.push_back(EmbeddedImage{"", "embedded texture 0", "png", std::make_shared<const std::string>(std::string("\x89PNG\0\1\2", 7))});
+    c.mesh.subMeshes[0].baseColorImage = 0;
     MorphTarget t;
     t.name = "smile";
     t.subMesh = 1;
@@ -77,7 +81,12 @@ TEST(CharacterMessage, ACharacterArrivesWhole) {
         EXPECT_EQ(back.mesh.subMeshes[k].material, c.mesh.subMeshes[k].material);
         EXPECT_EQ(back.mesh.subMeshes[k].node, c.mesh.subMeshes[k].node);
         EXPECT_EQ(back.mesh.subMeshes[k].baseColor, c.mesh.subMeshes[k].baseColor);
+        EXPECT_EQ(back.mesh.subMeshes[k].baseColorImage, c.mesh.subMeshes[k].baseColorImage);
     }
+    ASSERT_EQ(back.mesh.images.size(), 1u);
+    EXPECT_EQ(back.mesh.images[0].where, "embedded texture 0");
+    EXPECT_EQ(back.mesh.images[0].format, "png");
+    EXPECT_EQ(*back.mesh.images[0].bytes, *c.mesh.images[0].bytes);
     EXPECT_EQ(back.mesh.warnings, c.mesh.warnings);
     ASSERT_EQ(back.skin.joints.size(), c.skin.joints.size());
     EXPECT_EQ(back.skin.joints.back().inverseBind, c.skin.joints.back().inverseBind);
@@ -124,4 +133,10 @@ TEST(CharacterMessage, CutShortPaddedOrInconsistentMessagesAreRefused) {
     bad = fullCharacter();
     bad.skin.morphs.back().positionDeltas.pop_back();
     EXPECT_EQ(readBack(bytesOf(bad), c), "morph target 'smile' has not one offset per vertex");
+    bad = fullCharacter();
+    bad.mesh.subMeshes[1].baseColorImage = 1;
+    EXPECT_EQ(readBack(bytesOf(bad), c), "sub-mesh '" + bad.mesh.subMeshes[1].name + "' uses an embedded image past the last");
+    bad = fullCharacter();
+    bad.mesh.images[0].bytes = std::make_shared<const std::string>();
+    EXPECT_EQ(readBack(bytesOf(bad), c), "an embedded image (embedded texture 0) has no bytes");
 }

@@ -29,6 +29,7 @@
 #include "glint/error.hpp"
 #include "glint/io/image.hpp"
 #include "glint/io/mesh.hpp"
+#include "character_fixture.hpp"
 #include "test_support.hpp"
 
 using namespace glint;
@@ -441,6 +442,34 @@ std::string tgaRle24() {
     return s + "ID" + std::string("\0\0\xff\0\xff\0", 6) + std::string("\x81\xff\xff\x7f", 4);
 }
 
+// ---- characters with an embedded texture (fuzz_character_gltf) ------------------------------
+
+// A small test character (character_fixture.hpp) whose body's base colour texture is a PNG
+// stored in a bufferView: a 4 x 4 one, and the same with its pixel data damaged behind a
+// good header (the decoder, not the checks, refuses it).
+std::string embeddedPngCharacter(bool damaged) {
+    const fs::path dir = test::scratchDir("fuzz_seeds_embedded");
+    const std::vector<std::uint8_t> rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+                                            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+                                            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+                                            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+    writeDisplayImage(dir / "tex.png", 4, 4, rgba.data());
+    test::TestCharacterOptions o;
+    o.embeddedTexture = test::readFileBytes(dir / "tex.png");
+    if (damaged) {
+        const std::size_t idat = o.embeddedTexture.find("IDAT");
+        for (std::size_t k = idat + 6; k < idat + 12; ++k) o.embeddedTexture[k] = static_cast<char>(o.embeddedTexture[k] ^ 0x5A);
+    }
+    o.morphs = false;
+    o.camera = false;
+    o.light = false;
+    o.sphereRings = 4;
+    o.sphereSegments = 6;
+    const auto [g, bin] = test::testCharacterGltf(o);
+    const std::vector<std::uint8_t> bytes = test::glbBytes(g, bin);
+    return std::string(bytes.begin(), bytes.end());
+}
+
 struct Seed {
     std::string harness, name, bytes;
 };
@@ -465,7 +494,9 @@ std::vector<Seed> seeds() {
             {"farm_manifest", "bake.manifest.json", manifest(false).dump(1) + "\n"},
             {"farm_manifest", "render.manifest.json", manifest(true).dump(1) + "\n"},
             {"image", "regress-tga-colour-map-first-entry.tga", tgaFirstEntry()},
-            {"image", "regress-tga-rle-24bit-index.tga", tgaRle24()}};
+            {"image", "regress-tga-rle-24bit-index.tga", tgaRle24()},
+            {"character_gltf", "kit_embedded_png.glb", embeddedPngCharacter(false)},
+            {"character_gltf", "kit_embedded_png_damaged.glb", embeddedPngCharacter(true)}};
 }
 
 fs::path corpusDir() { return fs::path(GLINT_TEST_DATA_DIR).parent_path() / "fuzz" / "corpus"; }
@@ -517,4 +548,24 @@ TEST(FuzzSeeds, EveryMeshSeedLoadsWithItsTexture) {
     test::writeFileBytes(dir / "triangle.obj",
                          "mtllib input.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl hair\nf 1/1 2/2 3/3\n");
     EXPECT_EQ(loadMesh(dir / "triangle.obj").triangles.size(), 1u);
+    // The characters' embedded PNG: loaded, and decoded from memory (the damaged one refused
+    // by the decoder, naming the file and the image's place).
+    for (const Seed& s : seeds()) {
+        if (s.harness != "character_gltf") continue;
+        const fs::path p = dir / s.name;
+        test::writeFileBytes(p, s.bytes);
+        const MeshData mesh = loadMesh(p);
+        ASSERT_EQ(mesh.images.size(), 1u) << s.name;
+        EXPECT_EQ(mesh.images[0].where, "images[0].bufferView");
+        const bool damaged = s.name.find("damaged") != std::string::npos;
+        try {
+            const StoredImage img = readStoredImage(*mesh.images[0].bytes, mesh.images[0].format, mesh.images[0].file, mesh.images[0].where);
+            EXPECT_FALSE(damaged) << s.name;
+            EXPECT_EQ(img.width, 4);
+        } catch (const InputError& e) {
+            EXPECT_TRUE(damaged) << e.what();
+            EXPECT_EQ(e.diagnostics().front().file, p.string());
+            EXPECT_EQ(e.diagnostics().front().where, "images[0].bufferView");
+        }
+    }
 }

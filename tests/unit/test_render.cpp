@@ -452,7 +452,7 @@ TEST(GpuFrame, HighlightOnlyOnTheChosenSubMesh) {
     }
     if (two.hasUvs() || !preset.mesh.uvs.empty()) two.uvs.insert(two.uvs.end(), preset.mesh.uvs.begin(), preset.mesh.uvs.end());
     for (std::size_t i = 0; i < t; ++i) two.triangles.push_back(preset.mesh.triangles[i] + glm::uvec3(static_cast<unsigned>(n)));
-    two.subMeshes = {SubMesh{"left", 0, t, {}, {}, {}, glm::dvec4(1.0)}, SubMesh{"right", t, t, {}, {}, {}, glm::dvec4(1.0)}};
+    two.subMeshes = {SubMesh{"left", 0, t, {}, {}, {}, glm::dvec4(1.0), {}}, SubMesh{"right", t, t, {}, {}, {}, glm::dvec4(1.0), {}}};
     render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
     in.camera.target = boundingBox(two).centre();
     in.camera.eye = in.camera.target + glm::dvec3(0.0, 1.5, 9.0);

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,19 @@ KitShot kitShot(const std::string& name, double alphaView, const std::string& sc
     k.preset = k.dir / "kit.json";
     test::writeFileBytes(k.preset, p.dump(1));
     return k;
+}
+
+// The body's texture: 16 x 16, a red left half, a green right half.
+void writeHalvesTexture(const fs::path& file) {
+    std::vector<std::uint8_t> tex(16 * 16 * 4, 255);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            std::uint8_t* p = tex.data() + (y * 16 + x) * 4;
+            p[0] = x < 8 ? 255 : 0;
+            p[1] = x < 8 ? 0 : 255;
+            p[2] = 0;
+        }
+    writeDisplayImage(file, 16, 16, tex.data());
 }
 
 }  // namespace
@@ -138,16 +153,7 @@ TEST(RenderCharacter, HighlightOnTheHairOnlyAndMaterialColours) {
     test::TestCharacterOptions o;
     o.texture = true;
     const KitShot k = kitShot("render_character_parts", 1.0, R"({"head": "Head"})", o);
-    // body.png: a red left half, a green right half.
-    std::vector<std::uint8_t> tex(16 * 16 * 4, 255);
-    for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) {
-            std::uint8_t* p = tex.data() + (y * 16 + x) * 4;
-            p[0] = x < 8 ? 255 : 0;
-            p[1] = x < 8 ? 0 : 255;
-            p[2] = 0;
-        }
-    writeDisplayImage(k.dir / "body.png", 16, 16, tex.data());
+    writeHalvesTexture(k.dir / "body.png");
     const std::string common = " " + k.preset.string() + " --size 96x128 --samples 1 --lookup direct --frame 1 -q --camera 0,-0.35,2.4 --fov 24";
     const auto h = runGlint("render" + common + " --view highlight --out " + (k.dir / "h.png").string());
     ASSERT_EQ(h.code, 0) << h.output;
@@ -180,6 +186,93 @@ TEST(RenderCharacter, HighlightOnTheHairOnlyAndMaterialColours) {
         b += double(fi.at(x, 56, 2));
     }
     EXPECT_GT(r, 1.3 * b) << "the hair is drawn in HairMat's colour";
+}
+
+// A base colour texture stored in the GLB (an image in a bufferView, as Blender and VRoid
+// export them): its bytes come through the character's loading (Assimp's process, the
+// message), are checked and decoded from memory and drawn on the body as a file texture is.
+// Damaged ones are named by the file and the image's JSON path: refused at load when the
+// checks see it (the body keeps its material colour), or when decoding fails, in the
+// renderer's warning; glint render still draws the frame.
+TEST(RenderCharacter, EmbeddedTexturesAreDrawnAndDamagedOnesNamed) {
+    const fs::path dir = test::scratchDir("render_character_embedded");
+    writeHalvesTexture(dir / "body.png");
+    const std::string png = test::readFileBytes(dir / "body.png");
+    const auto shot = [&](const std::string& name, const std::string& bytes) {
+        test::TestCharacterOptions o;
+        o.embeddedTexture = bytes;
+        return kitShot("render_character_embedded_" + name, 1.0, R"({"head": "Head"})", o);
+    };
+    // Pixels of the body's middle that are red and green in a final render.
+    const auto render = [&](const KitShot& k, std::string& output) {
+        const auto f = runGlint("render " + k.preset.string() + " --size 96x128 --samples 1 --lookup direct --frame 1 -q " +
+                                "--camera 0,-0.35,2.4 --fov 24 --out " + (k.dir / "f.png").string());
+        EXPECT_EQ(f.code, 0) << f.output;
+        output = f.output;
+        const StoredImage fi = readStoredImage(k.dir / "f.png");
+        std::pair<int, int> rg{0, 0};
+        for (int y = 100; y < 118; ++y)
+            for (int x = 30; x < 66; ++x) {
+                if (fi.at(x, y, 0) > 2.0f * fi.at(x, y, 1) + 0.05f) ++rg.first;
+                if (fi.at(x, y, 1) > 2.0f * fi.at(x, y, 0) + 0.05f) ++rg.second;
+            }
+        return rg;
+    };
+    constexpr int kBodyPixels = 18 * 36;
+
+    const KitShot good = shot("good", png);
+    {
+        const Character c = loadCharacter(good.glb);
+        ASSERT_EQ(c.mesh.images.size(), 1u);
+        EXPECT_EQ(c.mesh.images[0].where, "images[0].bufferView");
+        EXPECT_EQ(c.mesh.images[0].file, good.glb.string());
+        EXPECT_EQ(*c.mesh.images[0].bytes, png);
+        const SubMesh& body = c.mesh.subMeshes[*findSubMesh(c.mesh, "Body")];
+        EXPECT_EQ(body.baseColorImage, std::optional<std::size_t>(0));
+        EXPECT_TRUE(body.baseColorTexture.empty());
+        EXPECT_TRUE(c.mesh.warnings.empty()) << c.mesh.warnings.front();
+    }
+    std::string output;
+    const auto [red, green] = render(good, output);
+    EXPECT_GT(red, kBodyPixels / 4) << "the embedded texture's red half";
+    EXPECT_GT(green, kBodyPixels / 4) << "the embedded texture's green half";
+    EXPECT_EQ(output.find("warning"), std::string::npos) << output;
+
+    // Damaged pixel data behind a good header: the decoder refuses it; the frame is drawn
+    // without it, and the warning names the file and the image.
+    std::string damaged = png;
+    const std::size_t idat = damaged.find("IDAT");
+    ASSERT_NE(idat, std::string::npos);
+    for (std::size_t k = idat + 6; k < idat + 14 && k < damaged.size(); ++k) damaged[k] = static_cast<char>(damaged[k] ^ 0x5A);
+    const KitShot bad = shot("damaged", damaged);
+    const auto [badRed, badGreen] = render(bad, output);
+    EXPECT_EQ(badRed + badGreen, 0) << "the body in its material's colour";
+    EXPECT_NE(output.find("glint: warning: " + bad.glb.string() +
+                          ": sub-mesh 'Body': base colour texture images[0].bufferView of kit.glb not loaded: cannot read image: "),
+              std::string::npos)
+        << output;
+
+    // Refused at load, before any decoder sees them: a chunk announcing more bytes than the
+    // image holds, and bytes that are no image Glint reads.
+    std::string longChunk = png;
+    const std::size_t ihdr = longChunk.find("IHDR");
+    ASSERT_NE(ihdr, std::string::npos);
+    longChunk[ihdr - 4] = '\x7f';
+    const KitShot refusedChunk = shot("chunk", longChunk);
+    const Character c1 = loadCharacter(refusedChunk.glb);
+    ASSERT_EQ(c1.mesh.warnings.size(), 1u);
+    EXPECT_NE(c1.mesh.warnings[0].find("sub-mesh 'Body': base colour texture images[0].bufferView of kit.glb: the PNG chunk 'IHDR' at byte 8 announces"),
+              std::string::npos)
+        << c1.mesh.warnings[0];
+    EXPECT_FALSE(c1.mesh.subMeshes[*findSubMesh(c1.mesh, "Body")].baseColorImage.has_value());
+    test::TestCharacterOptions gif;
+    gif.embeddedTexture = std::string("GIF89a\x10\x00\x10\x00", 10);
+    gif.embeddedMime = "image/gif";
+    const Character c2 = loadCharacter(test::writeTestCharacter(dir, "gif", gif));
+    ASSERT_EQ(c2.mesh.warnings.size(), 1u);
+    EXPECT_NE(c2.mesh.warnings[0].find("images[0].bufferView of gif.glb: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA image"),
+              std::string::npos)
+        << c2.mesh.warnings[0];
 }
 
 // One file as --mesh and --scene: the camera, its lens and the light come from it; chunks of

@@ -387,3 +387,52 @@ TEST_F(TextureChecks, JpegExifDirectoriesStayInsideTheirSegment) {
     EXPECT_TRUE(has(refusal(write("value.jpg", withExif(4000, 0))), "EXIF metadata (APP1 segment at byte 2)'s tag 270"));
     EXPECT_TRUE(has(refusal(write("next.jpg", withExif(26, 9000))), "names a directory at byte"));
 }
+
+// An image held in memory (one embedded in a mesh file) goes through the same checks and
+// the same decoder as a file: every image of the fuzz corpus, good or damaged, reads to the
+// same pixels or is refused with the same message, naming the mesh file and the place given.
+TEST_F(TextureChecks, ImagesInMemoryAreCheckedAndReadAsFilesAre) {
+    int files = 0, refused = 0;
+    for (const auto& e : fs::directory_iterator(corpus("checker.png").parent_path())) {
+        if (!e.is_regular_file()) continue;
+        ++files;
+        const fs::path p = e.path();
+        SCOPED_TRACE(p.filename().string());
+        const std::string data = test::readFileBytes(p);
+        const std::string format = p.extension() == ".tga" ? "tga" : "";
+        std::string fileWhy, memoryWhy;
+        StoredImage fromFile, fromMemory;
+        try {
+            fromFile = readStoredImage(p);
+        } catch (const InputError& err) {
+            fileWhy = err.diagnostics().front().message;
+        }
+        try {
+            fromMemory = readStoredImage(data, format, "kit.glb", "images[3].bufferView");
+        } catch (const InputError& err) {
+            EXPECT_EQ(err.diagnostics().front().file, "kit.glb");
+            EXPECT_EQ(err.diagnostics().front().where, "images[3].bufferView");
+            memoryWhy = err.diagnostics().front().message;
+        }
+        if (!fileWhy.empty()) ++refused;
+        EXPECT_EQ(memoryWhy.empty(), fileWhy.empty()) << "file: " << fileWhy << "\nmemory: " << memoryWhy;
+        // The checks' own refusals read alike (the decoder's messages may name the source).
+        if (fileWhy.rfind("cannot read image: ", 0) == 0 && fileWhy.find(p.string()) == std::string::npos) {
+            EXPECT_EQ(memoryWhy, fileWhy);
+        }
+        // What the checks refuse without decoding is refused from the file too.
+        if (const std::string why = imageBytesProblem(data, format); !why.empty()) {
+            EXPECT_TRUE(has(memoryWhy, why)) << memoryWhy;
+            EXPECT_FALSE(fileWhy.empty());
+        }
+        EXPECT_EQ(fromMemory.width, fromFile.width);
+        EXPECT_EQ(fromMemory.height, fromFile.height);
+        EXPECT_EQ(fromMemory.channels, fromFile.channels);
+        EXPECT_TRUE(fromMemory.pixels == fromFile.pixels);
+    }
+    EXPECT_GE(files, 15);
+    EXPECT_GE(refused, 5);
+    // What is no image at all, and an empty one.
+    EXPECT_TRUE(has(imageBytesProblem("GIF89a\x01\x00\x01\x00", "gif"), "not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA image"));
+    EXPECT_TRUE(has(imageBytesProblem("", "png"), "empty"));
+}

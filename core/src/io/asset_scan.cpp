@@ -167,6 +167,24 @@ public:
 
     json takeJson() { return std::move(root_); }
 
+    // Every image stored in the file (bufferView or data: URI), identified by its bytes.
+    std::vector<GltfStoredImage> storedImages() {
+        std::vector<GltfStoredImage> out;
+        const json& all = top("images");
+        for (std::size_t i = 0; i < all.size(); ++i) {
+            const json& img = all[i];
+            const std::string where = at("images", i);
+            if (const auto v = img.find("bufferView"); v != img.end() && v->is_number_unsigned()) {
+                const std::string_view bytes = viewBytes(v->get<std::size_t>());
+                out.push_back({dot(where, "bufferView"), bytes.size(), imageFingerprint(bytes)});
+            } else if (const auto uri = img.find("uri"); uri != img.end() && uri->is_string()) {
+                if (const auto payload = dataUri(uri->get<std::string>(), dot(where, "uri"), true))
+                    out.push_back({dot(where, "uri"), payload->size(), imageFingerprint(*payload)});
+            }
+        }
+        return out;
+    }
+
 private:
     const fs::path& file_;
     const AssetAccess& access_;
@@ -1146,10 +1164,20 @@ void checkContentMatchesExtension(const fs::path& file, const std::string& ext) 
 
 void prescanGltf(const fs::path& file, const AssetAccess& access) { Prescan(file, access).run(); }
 
-nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access) {
+nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access, std::vector<GltfStoredImage>* images) {
     Prescan scan(file, access);
     scan.run();
+    if (images != nullptr) *images = scan.storedImages();
     return scan.takeJson();
+}
+
+std::uint64_t imageFingerprint(std::string_view bytes) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const char c : bytes) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 0x100000001b3ull;
+    }
+    return h;
 }
 
 }  // namespace glint::detail

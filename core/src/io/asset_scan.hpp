@@ -4,9 +4,11 @@
 // pre-scan. Internal to core (mesh.cpp, mesh_assimp.cpp, scene_import.cpp, the fuzz
 // harnesses through loadMesh and importScene).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -39,7 +41,21 @@ void prescanGltf(const std::filesystem::path& file, const AssetAccess& access);
 // meshes are drawn from: joints in the scene, inverse bind matrices finite and invertible,
 // joint indices inside their skin, weights finite, not negative and not all 0, morph
 // target counts that agree (docs/characters.md).
-nlohmann::json prescanGltfJson(const std::filesystem::path& file, const AssetAccess& access);
+//
+// `images`, when given, receives every image stored in the file (a bufferView or a data:
+// URI) with its JSON path and what identifies its bytes: Assimp passes embedded images on
+// by an index of its own, so Glint's process names each one it gets back by its bytes.
+struct GltfStoredImage {
+    std::string where;            // "images[2].bufferView", "images[0].uri"
+    std::uint64_t size = 0;       // bytes
+    std::uint64_t fingerprint = 0;   // imageFingerprint of them
+};
+nlohmann::json prescanGltfJson(const std::filesystem::path& file, const AssetAccess& access,
+                               std::vector<GltfStoredImage>* images = nullptr);
+
+// A 64-bit FNV-1a hash of `bytes`: which of a file's stored images some bytes are (not a
+// check of anything).
+std::uint64_t imageFingerprint(std::string_view bytes);
 
 // The PMX pre-scan (pmx_scan.cpp): every count and text length against the bytes left,
 // every face, parent-bone and texture index against what it indexes, the materials' face

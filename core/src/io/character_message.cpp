@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace glint::detail {
 
@@ -16,9 +17,15 @@ struct SubMeshFields {
     std::size_t firstTriangle, triangleCount;
     std::string material, baseColorTexture, node;
     glm::dvec4 baseColor;
+    std::optional<std::size_t> baseColorImage;
 };
 static_assert(sizeof(SubMesh) == sizeof(SubMeshFields), "SubMesh changed: carry its new fields (character_message.cpp)");
-static_assert(sizeof(MeshData) == 6 * sizeof(std::vector<int>), "MeshData changed: carry its new fields (character_message.cpp)");
+struct EmbeddedImageFields {
+    std::string file, where, format;
+    std::shared_ptr<const std::string> bytes;
+};
+static_assert(sizeof(EmbeddedImage) == sizeof(EmbeddedImageFields), "EmbeddedImage changed: carry its new fields (character_message.cpp)");
+static_assert(sizeof(MeshData) == 7 * sizeof(std::vector<int>), "MeshData changed: carry its new fields (character_message.cpp)");
 struct SkinJointFields {
     std::size_t node;
     glm::dmat4 inverseBind;
@@ -108,9 +115,17 @@ void writeCharacter(MessageWriter& w, const Character& c) {
         w.str(s.baseColorTexture);
         w.str(s.node);
         w.pod(s.baseColor);
+        w.u64(s.baseColorImage ? *s.baseColorImage + 1 : 0);
     }
     w.u64(m.warnings.size());
     for (const std::string& s : m.warnings) w.str(s);
+    // The embedded images' bytes as the file holds them (`file` does not travel).
+    w.u64(m.images.size());
+    for (const EmbeddedImage& img : m.images) {
+        w.str(img.where);
+        w.str(img.format);
+        w.str(img.bytes ? *img.bytes : std::string());
+    }
 
     w.u64(c.skin.joints.size());
     for (const SkinJoint& j : c.skin.joints) {
@@ -166,7 +181,7 @@ std::string readCharacter(MessageReader& r, Character& c) {
     m.uvs = r.array<glm::vec2>();
     m.triangles = r.array<glm::uvec3>();
     // Each item's smallest encoding bounds its count: 8 bytes a length or value.
-    for (std::uint64_t i = 0, n = r.count(6 * 8 + sizeof(glm::dvec4)); r.ok() && i < n; ++i) {
+    for (std::uint64_t i = 0, n = r.count(7 * 8 + sizeof(glm::dvec4)); r.ok() && i < n; ++i) {
         SubMesh s;
         s.name = r.str();
         s.firstTriangle = r.u64();
@@ -175,9 +190,17 @@ std::string readCharacter(MessageReader& r, Character& c) {
         s.baseColorTexture = r.str();
         s.node = r.str();
         s.baseColor = r.pod<glm::dvec4>();
+        if (const std::uint64_t image = r.u64(); image != 0) s.baseColorImage = static_cast<std::size_t>(image - 1);
         m.subMeshes.push_back(std::move(s));
     }
     for (std::uint64_t i = 0, n = r.count(8); r.ok() && i < n; ++i) m.warnings.push_back(r.str());
+    for (std::uint64_t i = 0, n = r.count(3 * 8); r.ok() && i < n; ++i) {
+        EmbeddedImage img;
+        img.where = r.str();
+        img.format = r.str();
+        img.bytes = std::make_shared<const std::string>(r.str());
+        m.images.push_back(std::move(img));
+    }
 
     for (std::uint64_t i = 0, n = r.count(16 + sizeof(glm::dmat4)); r.ok() && i < n; ++i) {
         SkinJoint j;
@@ -254,7 +277,11 @@ std::string characterShapeProblem(const Character& c) {
             return "sub-mesh '" + s.name + "' runs past the last triangle";
         for (int k = 0; k < 4; ++k)
             if (!finite(s.baseColor[k])) return "sub-mesh '" + s.name + "' has a base colour that is not finite";
+        if (s.baseColorImage && *s.baseColorImage >= m.images.size())
+            return "sub-mesh '" + s.name + "' uses an embedded image past the last";
     }
+    for (const EmbeddedImage& img : m.images)
+        if (!img.bytes || img.bytes->empty()) return "an embedded image (" + img.where + ") has no bytes";
 
     const std::size_t nodes = c.nodes.size();
     if (nodes == 0) return "no nodes";

@@ -480,14 +480,11 @@ void writeDisplayImage(const std::filesystem::path& path, int width, int height,
 
 namespace {
 
-// The OpenImageIO reader for what the file's first bytes are: textures and images come
-// from artists' folders, so only these formats' readers ever see them, whatever the
-// extension says (TGA has no magic: accepted by extension when nothing else matches).
-std::string imageReaderFor(const std::filesystem::path& path, std::string& shownFormat) {
-    std::ifstream in(path, std::ios::binary);
-    std::array<unsigned char, 16> h{};
-    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
-    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+// The OpenImageIO reader for what an image's first bytes are (`n` of them at `h`): textures
+// and images come from artists' folders, so only these formats' readers ever see them,
+// whatever the name says. Empty when none: TGA has no magic (accepted by name when nothing
+// else matches).
+std::string imageReaderForBytes(const unsigned char* h, std::size_t n, std::string& shownFormat) {
     const auto found = [&](const char* shown, const char* reader) {
         shownFormat = shown;
         return std::string(reader);
@@ -505,21 +502,45 @@ std::string imageReaderFor(const std::filesystem::path& path, std::string& shown
     if (is({0x76, 0x2F, 0x31, 0x01})) return found("OpenEXR", "openexr");
     if (is({'B', 'M'})) return found("BMP", "bmp");
     if (is({'#', '?'})) return found("Radiance HDR", "hdr");
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".tga") return found("TGA", "targa");
     return {};
 }
 
+std::string imageReaderFor(const std::filesystem::path& path, std::string& shownFormat) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<unsigned char, 16> h{};
+    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    if (std::string reader = imageReaderForBytes(h.data(), n, shownFormat); !reader.empty()) return reader;
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".tga") {
+        shownFormat = "TGA";
+        return "targa";
+    }
+    return {};
+}
 
-StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::string& reader,
-                                const std::string& shownFormat, std::uintmax_t fileBytes) {
-    const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{path.string(), "", why}); };
+// The reader of an image held in memory, by its bytes; a TGA (no magic) by the format the
+// mesh file names ("tga"). Empty: not an image Glint reads.
+std::string imageReaderForMemory(std::string_view bytes, std::string_view format, std::string& shownFormat) {
+    std::string reader =
+        imageReaderForBytes(reinterpret_cast<const unsigned char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 16), shownFormat);
+    if (reader.empty() && (format == "tga" || format == "image/x-tga")) {
+        shownFormat = "TGA";
+        reader = "targa";
+    }
+    return reader;
+}
+
+// An image through OpenImageIO, opened by `open(error, noReader)`, behind the size checks
+// (`fileBytes`: how many bytes it was decoded from); `fail` throws naming where it is.
+template <class Open, class Fail>
+StoredImage readWithOpenImageIO(const Open& open, const Fail& fail, const std::string& shownFormat, std::uintmax_t fileBytes) {
     std::string error;
     bool noReader = false;
-    auto in = oiio::module().open(path.string(), reader, true, error, noReader);   // alpha left as stored
-    if (!in && noReader) fail("cannot read image: no " + shownFormat + " reader: " + error);
-    if (!in) fail("cannot read image as " + shownFormat + ": " + (error.empty() ? std::string("unknown error") : error));
+    auto in = open(error, noReader);   // alpha left as stored
+    if (!in && noReader) fail("cannot read image: no " + shownFormat + " reader: " + oneLine(error));
+    if (!in) fail("cannot read image as " + shownFormat + ": " + (error.empty() ? std::string("unknown error") : oneLine(error)));
     const oiio::Header& spec = in->header();
     // The size the header announces, before anything is allocated for it.
     if (spec.width < 1 || spec.height < 1 || spec.channels < 1 || spec.depth != 1 ||
@@ -545,10 +566,26 @@ StoredImage readWithOpenImageIO(const std::filesystem::path& path, const std::st
     img.pixels.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
                       static_cast<std::size_t>(img.channels));
     if (!in->readAll(img.pixels.data())) {
-        const std::string why = in->error();
+        const std::string why = oneLine(in->error());
         fail("cannot read image: " + (why.empty() ? std::string("the pixel data is damaged") : why));
     }
     return img;
+}
+
+// OpenImageIO's readers may throw (std::length_error, std::bad_alloc) on damaged files the
+// checks do not foresee: reported as this image's error, not a crash.
+template <class Read, class Fail>
+StoredImage guardedRead(const Read& read, const Fail& fail, const std::string& shownFormat) {
+    try {
+        return read();
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        fail("cannot read image as " + shownFormat + ": it needs more memory than there is (a damaged file?)");
+    } catch (const std::exception& e) {
+        fail("cannot read image as " + shownFormat + ": " + e.what());
+    }
+    return {};
 }
 
 }  // namespace
@@ -560,18 +597,35 @@ StoredImage readStoredImage(const std::filesystem::path& path) {
     const std::string reader = imageReaderFor(path, shownFormat);
     if (reader.empty()) fail("cannot read image: not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA file");
     if (const std::string why = detail::textureHeaderProblem(path, reader, fileBytes); !why.empty()) fail("cannot read image: " + why);
-    // OpenImageIO's readers may throw (std::length_error, std::bad_alloc) on damaged
-    // files the checks above do not foresee: reported as this file's error, not a crash.
-    try {
-        return readWithOpenImageIO(path, reader, shownFormat, fileBytes);
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::bad_alloc&) {
-        fail("cannot read image as " + shownFormat + ": it needs more memory than there is (a damaged file?)");
-    } catch (const std::exception& e) {
-        fail("cannot read image as " + shownFormat + ": " + e.what());
-    }
-    return {};
+    const auto open = [&](std::string& error, bool& noReader) {
+        return oiio::module().open(path.string(), reader, true, error, noReader);
+    };
+    return guardedRead([&] { return readWithOpenImageIO(open, fail, shownFormat, fileBytes); }, fail, shownFormat);
+}
+
+std::string imageBytesProblem(std::string_view bytes, std::string_view format) {
+    if (bytes.empty()) return "the image is empty";
+    if (bytes.size() > asset_limits::kMaxFileBytes)
+        return "the image has " + std::to_string(bytes.size()) + " bytes; Glint reads images of at most " +
+               std::to_string(asset_limits::kMaxFileBytes) + " bytes";
+    std::string shownFormat;
+    const std::string reader = imageReaderForMemory(bytes, format, shownFormat);
+    if (reader.empty())
+        return "not a PNG, JPEG, TIFF, OpenEXR, BMP, HDR or TGA image" +
+               (format.empty() ? std::string() : " (the file says " + std::string(format) + ")");
+    return detail::textureHeaderProblem(bytes, reader);
+}
+
+StoredImage readStoredImage(std::string_view bytes, std::string_view format, const std::string& file, const std::string& where) {
+    const auto fail = [&](const std::string& why) { throw InputError(Diagnostic{file, where, why}); };
+    if (const std::string why = imageBytesProblem(bytes, format); !why.empty()) fail("cannot read image: " + why);
+    std::string shownFormat;
+    const std::string reader = imageReaderForMemory(bytes, format, shownFormat);
+    const std::string name = file + (where.empty() ? std::string() : ": " + where);
+    const auto open = [&](std::string& error, bool& noReader) {
+        return oiio::module().openMemory(bytes.data(), bytes.size(), reader, name, true, error, noReader);
+    };
+    return guardedRead([&] { return readWithOpenImageIO(open, fail, shownFormat, bytes.size()); }, fail, shownFormat);
 }
 
 }  // namespace glint

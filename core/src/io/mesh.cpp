@@ -903,7 +903,7 @@ MeshData fromOpenMesh(const fs::path& file, OmPolyMesh& om, const OpenMesh::IO::
     } else {
         m.normals = computeVertexNormals(m.positions, m.triangles);
     }
-    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size(), {}, {}, {}, glm::dvec4(1.0)});
+    m.subMeshes.push_back(SubMesh{file.stem().string(), 0, m.triangles.size(), {}, {}, {}, glm::dvec4(1.0), {}});
     return m;
 }
 

@@ -48,7 +48,9 @@
 #include <functional>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <new>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -70,6 +72,7 @@
 #include "glint/error.hpp"
 #include "glint/io/asset_access.hpp"
 #include "glint/io/character.hpp"
+#include "glint/io/image.hpp"
 #include "glint/io/mesh.hpp"
 #include "node_animation.hpp"
 
@@ -106,16 +109,32 @@ std::string materialName(const aiMaterial* mat) {
 // The base colour texture (glTF's baseColorTexture, else the classic diffuse map),
 // resolved against the mesh file's folder; empty for none or an embedded texture. A
 // path that the asset rules refuse (absolute, outside the folders, not a regular file,
-// missing) is not kept: `refused` says why, and the sub-mesh has no texture.
-std::string baseColorTexture(const fs::path& file, const aiMaterial* mat, const AssetAccess& access,
-                             std::string& refused) {
+// missing) is not kept: `refused` says why, and the sub-mesh has no texture. An embedded
+// one ("*N", or for other formats than glTF a name Assimp's reader gave its embedded
+// media) is `embedded`, with its index in the scene's textures.
+std::string baseColorTexture(const fs::path& file, const aiScene& scene, const aiMaterial* mat, const AssetAccess& access,
+                             bool gltf, std::string& refused, std::optional<unsigned>& embedded) {
+    embedded.reset();
     if (mat == nullptr) return {};
     for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
         if (mat->GetTextureCount(type) == 0) continue;
         aiString path;
         if (mat->GetTexture(type, 0, &path) != aiReturn_SUCCESS) continue;
         std::string p(path.C_Str());
-        if (p.empty() || p.front() == '*') return {};   // embedded ("*N"): no file to point at
+        if (p.empty()) return {};
+        // glTF's embedded images are "*N" only: a file that shares an image's name is a file.
+        if (p.front() == '*' || !gltf) {
+            const auto [texture, index] = scene.GetEmbeddedTextureAndIndex(p.c_str());
+            if (texture != nullptr && index >= 0) {
+                embedded = static_cast<unsigned>(index);
+                return {};
+            }
+        }
+        if (p.front() == '*') {
+            refused = "base colour texture " + p + " names embedded texture " + p.substr(1) + " but the file has " +
+                      std::to_string(scene.mNumTextures);
+            return {};
+        }
         if (p.front() == '$') return {};                // Assimp's placeholder ("$texture_dummy.bmp"): the file names none
         fs::path resolved;
         if (auto why = checkAssetReference(file, p, access, resolved)) {
@@ -270,6 +289,31 @@ struct Builder {
         return static_cast<std::uint16_t>(joints.size() - 1);
     }
 
+    // The scene's embedded texture `index` as one of the mesh's images (each once): its
+    // encoded bytes as the file holds them. Glint's process names it (glTF: its JSON path)
+    // and checks it. Assimp's uncompressed texels (ARGB8888) are no file format: refused.
+    std::map<unsigned, std::size_t> imageOf;   // scene texture -> MeshData::images
+    std::optional<std::size_t> embeddedImage(unsigned index, std::string& refused) {
+        if (const auto it = imageOf.find(index); it != imageOf.end()) return it->second;
+        const aiTexture& t = *scene.mTextures[index];
+        const std::string where = "embedded texture " + std::to_string(index);
+        if (t.mHeight != 0) {
+            refused = "base colour texture (" + where + ") is stored as raw texels, not as an image file";
+            return std::nullopt;
+        }
+        if (t.pcData == nullptr || t.mWidth == 0) {
+            refused = "base colour texture (" + where + ") is empty";
+            return std::nullopt;
+        }
+        EmbeddedImage img;
+        img.where = where;
+        img.format = std::string(t.achFormatHint, strnlen(t.achFormatHint, sizeof t.achFormatHint));
+        img.bytes = std::make_shared<const std::string>(reinterpret_cast<const char*>(t.pcData), t.mWidth);
+        out.mesh.images.push_back(std::move(img));
+        imageOf.emplace(index, out.mesh.images.size() - 1);
+        return out.mesh.images.size() - 1;
+    }
+
     void addMesh(unsigned meshIndex, std::size_t nodeIndex) {
         const aiMesh& mesh = *scene.mMeshes[meshIndex];
         const aiNode& node = *aiNodes[nodeIndex];
@@ -357,7 +401,9 @@ struct Builder {
         sub.material = materialName(mat);
         sub.baseColor = baseColorOf(mat);
         std::string refused;
-        sub.baseColorTexture = baseColorTexture(file, mat, access, refused);
+        std::optional<unsigned> embedded;
+        sub.baseColorTexture = baseColorTexture(file, scene, mat, access, gltf, refused, embedded);
+        if (embedded) sub.baseColorImage = embeddedImage(*embedded, refused);
         if (!refused.empty()) out.mesh.warnings.push_back("sub-mesh '" + sub.name + "': " + refused + "; not used");
         const std::size_t subIndex = out.mesh.subMeshes.size();
         out.mesh.subMeshes.push_back(std::move(sub));
@@ -700,6 +746,32 @@ void readVrm(const fs::path& file, const json& root, Character& c) {
     c.vrm = info;
 }
 
+// The embedded images that came back from Assimp's process: each named by the file and
+// (glTF) the JSON path of the stored image whose bytes it is, and checked as a texture file
+// is (imageBytesProblem: what it is, its size, its header) before any decoder sees it. One
+// refused is left out with a warning; its sub-meshes are drawn without it.
+void checkEmbeddedImages(const fs::path& file, const std::vector<GltfStoredImage>& stored, MeshData& m) {
+    std::vector<std::string> refused(m.images.size());
+    for (std::size_t i = 0; i < m.images.size(); ++i) {
+        EmbeddedImage& img = m.images[i];
+        img.file = file.string();
+        const std::uint64_t fingerprint = imageFingerprint(*img.bytes);
+        for (const GltfStoredImage& g : stored)
+            if (g.size == img.bytes->size() && g.fingerprint == fingerprint) {
+                img.where = g.where;
+                break;
+            }
+        refused[i] = imageBytesProblem(*img.bytes, img.format);
+    }
+    for (SubMesh& sub : m.subMeshes) {
+        if (!sub.baseColorImage || refused[*sub.baseColorImage].empty()) continue;
+        const EmbeddedImage& img = m.images[*sub.baseColorImage];
+        m.warnings.push_back("sub-mesh '" + sub.name + "': base colour texture " + img.where + " of " + file.filename().string() +
+                             ": " + refused[*sub.baseColorImage] + "; not used");
+        sub.baseColorImage.reset();
+    }
+}
+
 }  // namespace
 
 Character loadCharacterWithAssimp(const std::filesystem::path& file, const AssetAccess& access) {
@@ -710,8 +782,9 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
     if (ext == ".pmx") prescanPmx(file);
     if (ext == ".fbx") prescanFbx(file);
     json gltf;
+    std::vector<GltfStoredImage> storedImages;
     const bool isGltf = ext == ".gltf" || ext == ".glb" || ext == ".vrm";
-    if (isGltf) gltf = prescanGltfJson(file, access);
+    if (isGltf) gltf = prescanGltfJson(file, access, &storedImages);
 
     // Assimp runs in a process of its own (assimp_process.hpp): its readers crash on
     // damaged files in ways no pre-scan above rules out. What comes back is checked there
@@ -750,7 +823,7 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
             if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
                 failAssimp(file, "", "the file has no complete scene (Assimp flags it incomplete)");
 
-            Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0, isGltf};
+            Builder b{file, *scene, access, {}, {}, false, {}, {}, {}, {}, {}, 0, 0, isGltf, {}};
             b.out.file = file;
             b.collectNodes(*scene->mRootNode, -1, 0);
             // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
@@ -795,6 +868,7 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
         mapGltfNodes(gltf, character);
         readVrm(file, gltf, character);
     }
+    checkEmbeddedImages(file, storedImages, character.mesh);
     return character;
 }
 

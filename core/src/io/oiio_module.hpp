@@ -12,6 +12,7 @@
 // (io/image.cpp). Both sides are built together by the same compiler, so the interface
 // is C++; kApiVersion changes with it.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,7 +21,7 @@
 
 namespace glint::oiio {
 
-inline constexpr int kApiVersion = 1;
+inline constexpr int kApiVersion = 2;
 
 enum class Sample { U8, U16, Half, Float };
 
@@ -69,6 +70,13 @@ struct Api {
     // catches.
     std::unique_ptr<Reader> (*open)(const std::string& path, const std::string& reader, bool unassociatedAlpha,
                                     std::string& error, bool& noReader) = nullptr;
+    // The same for an image held in memory, `size` bytes at `data` (alive as long as the
+    // Reader is), through OpenImageIO's IOMemReader; `reader` names the format (not empty),
+    // `name` is what OpenImageIO's messages call it. Null on failure as above, also when the
+    // reader does not read from memory.
+    std::unique_ptr<Reader> (*openMemory)(const void* data, std::size_t size, const std::string& reader,
+                                          const std::string& name, bool unassociatedAlpha, std::string& error,
+                                          bool& noReader) = nullptr;
     // Writes the image to `path`; empty when written, else why.
     std::string (*write)(const std::string& path, const WriteSpec& spec, const void* samples) = nullptr;
 };

@@ -12,9 +12,11 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "glint/io/asset_access.hpp"
@@ -23,16 +25,19 @@ namespace glint::detail {
 
 namespace {
 
-// Random access to a file's bytes through a 64 KiB window: the checks read headers
-// scattered over a file and, for TGA and Radiance files, the whole pixel stream, without
-// holding the file in memory.
+// Random access to the bytes a check reads: a file's, through a 64 KiB window (the checks
+// read headers scattered over a file and, for TGA and Radiance files, the whole pixel
+// stream, without holding the file in memory), or an image's held in memory (one embedded
+// in a mesh file). The same checks read both alike.
 class FileBytes {
 public:
     FileBytes(const std::filesystem::path& path, std::uintmax_t size) : in_(path, std::ios::binary), size_(size) {}
+    explicit FileBytes(std::string_view memory) : memory_(memory), inMemory_(true), size_(memory.size()) {}
     std::uintmax_t size() const { return size_; }
     // The byte at `i`, or -1 past the end of the file (or when it cannot be read).
     int at(std::uintmax_t i) {
         if (i >= size_) return -1;
+        if (inMemory_) return static_cast<unsigned char>(memory_[static_cast<std::size_t>(i)]);
         if (i < start_ || i >= start_ + length_) {
             start_ = i;
             buffer_.resize(kWindow);
@@ -43,6 +48,20 @@ public:
             if (length_ == 0) return -1;
         }
         return static_cast<unsigned char>(buffer_[static_cast<std::size_t>(i - start_)]);
+    }
+    // Up to `n` bytes from `from` into `out`: how many there were.
+    std::size_t read(std::uintmax_t from, void* out, std::size_t n) {
+        if (from >= size_) return 0;
+        n = static_cast<std::size_t>(std::min<std::uintmax_t>(n, size_ - from));
+        if (inMemory_) {
+            if (n > 0) std::memcpy(out, memory_.data() + from, n);
+            return n;
+        }
+        in_.clear();
+        in_.seekg(static_cast<std::streamoff>(from));
+        in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+        start_ = length_ = 0;   // the window is read again where it is needed
+        return static_cast<std::size_t>(std::max<std::streamsize>(in_.gcount(), 0));
     }
     // Little- or big-endian unsigned values; 0 past the end (callers check the range first).
     std::uint32_t u16(std::uintmax_t i, bool little) {
@@ -58,6 +77,8 @@ private:
     static constexpr std::size_t kWindow = 64 * 1024;
     std::uint32_t byte(std::uintmax_t i) { return static_cast<std::uint32_t>(std::max(at(i), 0)); }
     std::ifstream in_;
+    std::string_view memory_;
+    bool inMemory_ = false;
     std::uintmax_t size_;
     std::vector<char> buffer_;
     std::uintmax_t start_ = 0;
@@ -312,11 +333,10 @@ private:
 // part a list of attributes - name, type name (NUL-terminated, at most 255 bytes each),
 // int32 little-endian size, the value - ended by an empty name; a multi-part file (bit 12
 // of the version) ends its list of headers with an empty one. Empty: fine, else why not.
-std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
+std::string exrHeaderProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     std::vector<char> bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(fileBytes, std::uintmax_t{64} << 20)));
-    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    const std::size_t n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    const std::size_t n = f.read(0, bytes.data(), bytes.size());
     if (n < 8) return "the OpenEXR header is truncated";
     const auto u8 = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
     const bool multipart = (u8(5) & 0x10u) != 0;
@@ -379,14 +399,13 @@ std::string exrHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
 // 345-byte PNG whose tEXt chunk declared 1.7 GB took 2 GB; found by fuzz_image). Layout:
 // the 8-byte signature, then chunks of a 4-byte big-endian length, a 4-byte type, the
 // data and a 4-byte CRC, up to IEND. Empty: fine, else why not.
-std::string pngChunkProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
+std::string pngChunkProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     std::uintmax_t at = 8;
     for (int chunks = 0; at + 8 <= fileBytes; ++chunks) {
         if (chunks > 1'000'000) return "the PNG file has too many chunks";
         std::array<unsigned char, 8> h{};
-        in.seekg(static_cast<std::streamoff>(at));
-        if (!in.read(reinterpret_cast<char*>(h.data()), 8)) return {};
+        if (f.read(at, h.data(), 8) != 8) return {};
         const std::uint32_t length = (std::uint32_t{h[0]} << 24) | (std::uint32_t{h[1]} << 16) |
                                      (std::uint32_t{h[2]} << 8) | std::uint32_t{h[3]};
         const std::string type(reinterpret_cast<const char*>(h.data()) + 4, 4);
@@ -414,11 +433,10 @@ std::uint64_t sampleAllowanceFor(std::uintmax_t fileBytes) {
 // planes and bits per pixel from byte 18; the others int32 width and height (negative:
 // top-down) at bytes 18 and 22, uint16 planes and bits per pixel at 26 and 28, uint32
 // compression at 30. Empty: fine, else why not.
-std::string bmpHeaderProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
+std::string bmpHeaderProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     std::array<unsigned char, 34> h{};
-    in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
-    const auto n = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    const std::size_t n = f.read(0, h.data(), h.size());
     const auto u16 = [&](std::size_t i) { return std::uint32_t{h[i]} | (std::uint32_t{h[i + 1]} << 8); };
     const auto u32 = [&](std::size_t i) { return u16(i) | (u16(i + 2) << 16); };
     if (n < 26) return "the BMP header is truncated";
@@ -464,18 +482,9 @@ std::string bmpHeaderProblem(const std::filesystem::path& path, std::uintmax_t f
 // data and its datasets from byte 26: 1C, a record (1 or 2), a dataset number and a
 // 2-byte length, then the value. This walks those bytes as the reader does and refuses
 // the file where the reader would read outside the segment. Empty: fine, else why not.
-std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    std::ifstream in(path, std::ios::binary);
-    std::uintmax_t next = 0;   // where the stream stands: reading on from there needs no seek
-    const auto byteAt = [&](std::uintmax_t at) -> int {
-        if (at != next) {
-            in.clear();
-            in.seekg(static_cast<std::streamoff>(at));
-        }
-        const int c = in.get();
-        next = at + 1;
-        return in ? c : -1;
-    };
+std::string jpegMarkerProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
+    const auto byteAt = [&](std::uintmax_t at) -> int { return f.at(at); };
     std::uintmax_t at = 2;   // after SOI
     for (int segments = 0; at + 4 <= fileBytes; ++segments) {
         if (segments > 100'000) return "the JPEG file has too many segments before its image data";
@@ -510,10 +519,7 @@ std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t 
         const std::size_t n = static_cast<std::size_t>(length - 2);
         if (code == 0xED) {
             std::vector<unsigned char> data(n);
-            in.clear();
-            in.seekg(static_cast<std::streamoff>(dataAt));
-            in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(n));
-            next = dataAt + n;
+            (void)f.read(dataAt, data.data(), n);
             const std::string where = "the JPEG's IPTC metadata (APP13 segment at byte " + std::to_string(codeAt - 1) + ")";
             const std::string overrun = where + " runs past its segment: a damaged file";
             // The reader compares "Photoshop 3.0\0" and "8BIM" byte by byte, stopping at
@@ -537,12 +543,11 @@ std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t 
         // EXIF (APP1, "Exif\0\0" then a TIFF structure): OpenImageIO decodes it itself,
         // following its directories' offsets; every one must stay inside the segment.
         if (code == 0xE1 && n > 14) {
-            FileBytes bytes(path, fileBytes);
             static const unsigned char kExif[6] = {'E', 'x', 'i', 'f', 0, 0};
             bool exif = true;
-            for (std::size_t k = 0; k < 6; ++k) exif = exif && bytes.at(dataAt + k) == kExif[k];
+            for (std::size_t k = 0; k < 6; ++k) exif = exif && f.at(dataAt + k) == kExif[k];
             if (exif) {
-                TiffWalk walk(bytes, dataAt + 6, n - 6,
+                TiffWalk walk(f, dataAt + 6, n - 6,
                               "the JPEG's EXIF metadata (APP1 segment at byte " + std::to_string(codeAt - 1) + ")");
                 if (std::string why = walk.metadata(); !why.empty()) return why;
             }
@@ -564,8 +569,8 @@ std::string jpegMarkerProblem(const std::filesystem::path& path, std::uintmax_t 
 // ones read past the map, shown by valgrind), and trusts the data to be there. So every
 // field it uses is checked, every index of a colour-mapped image is read and compared
 // with the map, the data must hold every pixel, and so must a TGA 2.0 thumbnail.
-std::string tgaProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    FileBytes f(path, fileBytes);
+std::string tgaProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     if (fileBytes < 18) return "the TGA header is truncated (it has 18 bytes)";
     const std::uint32_t idLength = f.u16(0, true) & 0xFF, mapType = f.u16(1, true) & 0xFF, type = f.u16(2, true) & 0xFF;
     const std::uint32_t mapFirst = f.u16(3, true), mapLength = f.u16(5, true), mapBits = f.u16(7, true) & 0xFF;
@@ -665,8 +670,8 @@ std::string tgaProblem(const std::filesystem::path& path, std::uintmax_t fileByt
 // or literal longer than what is left of its row, a count of 0 or a row announcing
 // another width is what a decoder writes past its row buffer on; the data must also hold
 // every row.
-std::string hdrProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    FileBytes f(path, fileBytes);
+std::string hdrProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     std::uintmax_t at = 0;
     // One text line from `at` (without its newline), at most 4096 bytes.
     const auto line = [&](std::string& out) -> bool {
@@ -741,8 +746,8 @@ std::string hdrProblem(const std::filesystem::path& path, std::uintmax_t fileByt
 // TIFF through libtiff (OpenImageIO's reader): every directory inside the file, the first
 // one's image of a size, sample layout and compression Glint reads, every strip or tile
 // inside the file and of a sane size, and the IPTC block as OpenImageIO decodes it.
-std::string tiffProblem(const std::filesystem::path& path, std::uintmax_t fileBytes) {
-    FileBytes f(path, fileBytes);
+std::string tiffProblem(FileBytes& f) {
+    const std::uintmax_t fileBytes = f.size();
     return TiffWalk(f, 0, fileBytes, "the TIFF").image();
 }
 
@@ -750,15 +755,29 @@ std::string tiffProblem(const std::filesystem::path& path, std::uintmax_t fileBy
 
 std::uint64_t textureSampleAllowance(std::uintmax_t fileBytes) { return sampleAllowanceFor(fileBytes); }
 
-std::string textureHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes) {
-    if (reader == "openexr") return exrHeaderProblem(path, fileBytes);
-    if (reader == "png") return pngChunkProblem(path, fileBytes);
-    if (reader == "bmp") return bmpHeaderProblem(path, fileBytes);
-    if (reader == "jpeg") return jpegMarkerProblem(path, fileBytes);
-    if (reader == "targa") return tgaProblem(path, fileBytes);
-    if (reader == "hdr") return hdrProblem(path, fileBytes);
-    if (reader == "tiff") return tiffProblem(path, fileBytes);
+namespace {
+
+std::string headerProblem(FileBytes& f, const std::string& reader) {
+    if (reader == "openexr") return exrHeaderProblem(f);
+    if (reader == "png") return pngChunkProblem(f);
+    if (reader == "bmp") return bmpHeaderProblem(f);
+    if (reader == "jpeg") return jpegMarkerProblem(f);
+    if (reader == "targa") return tgaProblem(f);
+    if (reader == "hdr") return hdrProblem(f);
+    if (reader == "tiff") return tiffProblem(f);
     return {};
+}
+
+}  // namespace
+
+std::string textureHeaderProblem(const std::filesystem::path& path, const std::string& reader, std::uintmax_t fileBytes) {
+    FileBytes f(path, fileBytes);
+    return headerProblem(f, reader);
+}
+
+std::string textureHeaderProblem(std::string_view bytes, const std::string& reader) {
+    FileBytes f(bytes);
+    return headerProblem(f, reader);
 }
 
 }  // namespace glint::detail

@@ -1,6 +1,7 @@
 #include "glint/render/renderer.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -962,15 +963,22 @@ void Renderer::setMesh(const MeshData& mesh, const Skin* skin) {
     glBindVertexArray(0);
 
     std::vector<SubMesh> subs = mesh.subMeshes;
-    if (subs.empty() && !mesh.triangles.empty()) subs.push_back(SubMesh{"mesh", 0, mesh.triangles.size(), {}, {}, {}, glm::dvec4(1.0)});
+    if (subs.empty() && !mesh.triangles.empty()) subs.push_back(SubMesh{"mesh", 0, mesh.triangles.size(), {}, {}, {}, glm::dvec4(1.0), {}});
     for (const SubMesh& s : subs) {
         DrawRange r;
         r.firstIndex = s.firstTriangle * 3;
         r.count = s.triangleCount * 3;
         r.baseColor = glm::dvec3(s.baseColor);
-        if (!s.baseColorTexture.empty() && uvs) {
+        // A texture file, or an image embedded in the mesh file (its bytes checked and
+        // decoded alike: readStoredImage).
+        const EmbeddedImage* embedded =
+            s.baseColorImage && *s.baseColorImage < mesh.images.size() && mesh.images[*s.baseColorImage].bytes
+                ? &mesh.images[*s.baseColorImage]
+                : nullptr;
+        if ((!s.baseColorTexture.empty() || embedded != nullptr) && uvs) {
             try {
-                const StoredImage img = readStoredImage(s.baseColorTexture);
+                const StoredImage img = embedded != nullptr ? readStoredImage(*embedded->bytes, embedded->format, embedded->file, embedded->where)
+                                                            : readStoredImage(s.baseColorTexture);
                 const bool decode = img.colorSpace.empty() || img.colorSpace == "sRGB" || img.colorSpace == "srgb_rec709_scene";
                 std::vector<float> rgba(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4, 1.0f);
                 // Rows from the top in the file; GL's first row is v = 0 (the bottom).
@@ -999,6 +1007,14 @@ void Renderer::setMesh(const MeshData& mesh, const Skin* skin) {
                 glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
                 m.textures.push_back(t);
                 r.texture = t;
+            } catch (const InputError& e) {
+                // An embedded one is named as loading names it: its place in the mesh file.
+                if (embedded != nullptr && !e.diagnostics().empty())
+                    m.warnings.push_back("sub-mesh '" + s.name + "': base colour texture " + embedded->where + " of " +
+                                         std::filesystem::path(embedded->file).filename().string() +
+                                         " not loaded: " + e.diagnostics().front().message);
+                else
+                    m.warnings.push_back("sub-mesh '" + s.name + "': base colour texture not loaded: " + e.what());
             } catch (const std::exception& e) {
                 m.warnings.push_back("sub-mesh '" + s.name + "': base colour texture not loaded: " + e.what());
             }

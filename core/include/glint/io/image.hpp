@@ -91,6 +91,17 @@ struct StoredImage {
 };
 StoredImage readStoredImage(const std::filesystem::path& path);
 
+// The same for an image held in memory (an image embedded in a mesh file:
+// EmbeddedImage, glint/io/mesh.hpp), behind the same checks as a file: what it is from its
+// first bytes (a TGA, which has none, only when `format` says "tga"), the size limits of
+// asset_limits and the header checks of every texture (docs/security.md). Throws
+// InputError naming `file` and `where` (e.g. "images[2].bufferView").
+StoredImage readStoredImage(std::string_view bytes, std::string_view format, const std::string& file, const std::string& where);
+
+// What readStoredImage(bytes, ...) refuses before decoding (empty: nothing): not an image
+// Glint reads, too large, or a header the texture checks refuse. Cheap: no pixel is decoded.
+std::string imageBytesProblem(std::string_view bytes, std::string_view format = {});
+
 // Whether files of the format keep ImageWriteOptions::attributes (PNG text chunks, EXR
 // header attributes); OpenImageIO's TIFF writer drops them.
 bool formatStoresAttributes(ImageFormat f);

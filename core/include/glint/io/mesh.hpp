@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +48,21 @@ struct SubMesh {
     std::string node;               // the name of the node that carries it; empty when none
     glm::dvec4 baseColor{1.0};      // the material's base colour factor (linear RGBA; glTF
                                     // baseColorFactor, else the diffuse colour), 1 when none
+    std::optional<std::size_t> baseColorImage;   // an embedded base colour texture: its index
+                                                 // in MeshData::images (baseColorTexture empty)
+};
+
+// An image stored inside the mesh file rather than beside it: a glTF/GLB/VRM image in a
+// bufferView or a data: URI, an FBX's embedded media. Its encoded bytes (PNG, JPEG, ...) as
+// the file holds them; they are checked and decoded as a texture file is
+// (readStoredImage's in-memory variant, glint/io/image.hpp), named in messages by the mesh
+// file and `where`.
+struct EmbeddedImage {
+    std::string file;    // the mesh file
+    std::string where;   // its place there: "images[2].bufferView", "images[0].uri" (glTF),
+                         // "embedded texture 3" (other formats: Assimp's index)
+    std::string format;  // what the file says it is ("png", "jpg": glTF mimeType, FBX extension), may be empty
+    std::shared_ptr<const std::string> bytes;   // never null; shared by the mesh's copies
 };
 
 struct MeshData {
@@ -57,6 +73,7 @@ struct MeshData {
     std::vector<SubMesh> subMeshes;      // at least one when triangles is not empty
     std::vector<std::string> warnings;   // what was left out while loading (a texture the
                                          // asset rules refused, ...); for the user to see
+    std::vector<EmbeddedImage> images;   // the embedded textures the sub-meshes use
 
     bool hasUvs() const { return !uvs.empty() && uvs.size() == positions.size(); }
     std::size_t vertexCount() const { return positions.size(); }
@@ -82,6 +99,10 @@ const std::vector<std::string>& supportedMeshExtensions();
 // libraries, glTF buffers, files Assimp opens) that the asset rules of asset_access.hpp
 // refuse; `access` names the folders besides the mesh's own that references may use.
 // A base colour texture the rules refuse is left out, with a MeshData::warnings entry.
+// An embedded base colour texture (a glTF image in a bufferView or a data: URI, FBX
+// embedded media) comes as its encoded bytes in MeshData::images; one that is not a PNG,
+// JPEG, TIFF, OpenEXR, BMP or Radiance image, or whose header the texture checks refuse,
+// is left out with a warning naming the file and its place ("images[2].bufferView").
 // Hostile files are handled as docs/security.md describes.
 MeshData loadMesh(const std::filesystem::path& file, const AssetAccess& access = {});
 
