@@ -163,11 +163,19 @@ public:
         // The values a skinned, morphing character is drawn from (docs/characters.md).
         skinValues();
         morphCounts();
+        // While the file's bytes are held (the GLB's BIN chunk lives in `data`).
+        if (collectImages_) images_ = storedImages();
     }
+
+    // Collect the stored images in run() (takeImages gives them).
+    void collectImages() { collectImages_ = true; }
+    std::vector<GltfStoredImage> takeImages() { return std::move(images_); }
 
     json takeJson() { return std::move(root_); }
 
-    // Every image stored in the file (bufferView or data: URI), identified by its bytes.
+private:
+    // Every image stored in the file (bufferView or data: URI), identified by its bytes;
+    // only while the file's bytes are held (in run()).
     std::vector<GltfStoredImage> storedImages() {
         std::vector<GltfStoredImage> out;
         const json& all = top("images");
@@ -185,10 +193,11 @@ public:
         return out;
     }
 
-private:
     const fs::path& file_;
     const AssetAccess& access_;
     json root_;
+    bool collectImages_ = false;
+    std::vector<GltfStoredImage> images_;
     std::optional<std::string_view> bin_;   // the GLB BIN chunk
     std::vector<std::uint64_t> bufferLength_;
     std::vector<std::string> bufferData_;   // decoded data URIs / external files, loaded on demand
@@ -1166,8 +1175,9 @@ void prescanGltf(const fs::path& file, const AssetAccess& access) { Prescan(file
 
 nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access, std::vector<GltfStoredImage>* images) {
     Prescan scan(file, access);
+    if (images != nullptr) scan.collectImages();
     scan.run();
-    if (images != nullptr) *images = scan.storedImages();
+    if (images != nullptr) *images = scan.takeImages();
     return scan.takeJson();
 }
 
