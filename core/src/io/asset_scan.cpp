@@ -163,14 +163,41 @@ public:
         // The values a skinned, morphing character is drawn from (docs/characters.md).
         skinValues();
         morphCounts();
+        // While the file's bytes are held (the GLB's BIN chunk lives in `data`).
+        if (collectImages_) images_ = storedImages();
     }
+
+    // Collect the stored images in run() (takeImages gives them).
+    void collectImages() { collectImages_ = true; }
+    std::vector<GltfStoredImage> takeImages() { return std::move(images_); }
 
     json takeJson() { return std::move(root_); }
 
 private:
+    // Every image stored in the file (bufferView or data: URI), identified by its bytes;
+    // only while the file's bytes are held (in run()).
+    std::vector<GltfStoredImage> storedImages() {
+        std::vector<GltfStoredImage> out;
+        const json& all = top("images");
+        for (std::size_t i = 0; i < all.size(); ++i) {
+            const json& img = all[i];
+            const std::string where = at("images", i);
+            if (const auto v = img.find("bufferView"); v != img.end() && v->is_number_unsigned()) {
+                const std::string_view bytes = viewBytes(v->get<std::size_t>());
+                out.push_back({dot(where, "bufferView"), bytes.size(), imageFingerprint(bytes)});
+            } else if (const auto uri = img.find("uri"); uri != img.end() && uri->is_string()) {
+                if (const auto payload = dataUri(uri->get<std::string>(), dot(where, "uri"), true))
+                    out.push_back({dot(where, "uri"), payload->size(), imageFingerprint(*payload)});
+            }
+        }
+        return out;
+    }
+
     const fs::path& file_;
     const AssetAccess& access_;
     json root_;
+    bool collectImages_ = false;
+    std::vector<GltfStoredImage> images_;
     std::optional<std::string_view> bin_;   // the GLB BIN chunk
     std::vector<std::uint64_t> bufferLength_;
     std::vector<std::string> bufferData_;   // decoded data URIs / external files, loaded on demand
@@ -1146,10 +1173,21 @@ void checkContentMatchesExtension(const fs::path& file, const std::string& ext) 
 
 void prescanGltf(const fs::path& file, const AssetAccess& access) { Prescan(file, access).run(); }
 
-nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access) {
+nlohmann::json prescanGltfJson(const fs::path& file, const AssetAccess& access, std::vector<GltfStoredImage>* images) {
     Prescan scan(file, access);
+    if (images != nullptr) scan.collectImages();
     scan.run();
+    if (images != nullptr) *images = scan.takeImages();
     return scan.takeJson();
+}
+
+std::uint64_t imageFingerprint(std::string_view bytes) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const char c : bytes) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 0x100000001b3ull;
+    }
+    return h;
 }
 
 }  // namespace glint::detail
