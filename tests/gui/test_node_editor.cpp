@@ -88,7 +88,7 @@ void TestNodeEditor::addsNodesFromTheSearchPopup() {
     QVERIFY(popup != nullptr);
     QVERIFY(popup->isVisible());
     QCOMPARE(popup->visibleTypes(), (QStringList{"highlight", "guide_sphere", "toon_shading", "translate", "rotate",
-                                                 "scale", "split", "square"}));
+                                                 "scale", "split", "square", "bend"}));
 
     QTest::keyClicks(popup->searchField(), QStringLiteral("sphere"));
     QCOMPARE(popup->visibleTypes(), QStringList{"guide_sphere"});
