@@ -130,13 +130,20 @@ endif()
 # engines: Blender is a real client). Not in the sanitizer pass, like the engine tests: the
 # loader it goes through is covered there by the unit tests on the tests' own glTF.
 if(NOT GLINT_SANITIZE)
-  add_executable(glint_character_tests characters/test_characters.cpp)
+  # test_characters.cpp (Glint on the character) and test_character_<engine>.cpp (each
+  # engine's package following the head bone on it), sharing character_kit.hpp.
+  file(GLOB _character_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/characters/test_*.cpp")
+  add_executable(glint_character_tests ${_character_tests})
   target_link_libraries(glint_character_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(glint_character_tests PRIVATE
     GLINT_CLI_PATH="$<TARGET_FILE:glint>"
     GLINT_CHARACTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/characters"
+    GLINT_RESOURCE_DIR="${GLINT_RESOURCE_BUILD_DIR}"
+    GLINT_ENGINE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines/data"
+    GLINT_ENGINE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/engines"
+    GLINT_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/core/src/export/templates"
     GLINT_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
-  add_dependencies(glint_character_tests glint)
+  add_dependencies(glint_character_tests glint glint_resources)
   glint_set_warnings(glint_character_tests)
   # Blender exports the character once (BlenderCharacterKit, the fixture blender_character)
   # for the tests that read it, which CTest runs after it and never beside it.
@@ -146,9 +153,15 @@ if(NOT GLINT_SANITIZE)
     PROPERTIES LABELS engines FIXTURES_SETUP blender_character
     DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(glint_character_tests
-    TEST_FILTER "BlenderCharacter.*"
+    TEST_FILTER "BlenderCharacter.*:-*Godot*:*Eevee*"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     PROPERTIES LABELS engines FIXTURES_REQUIRED blender_character
+    DISCOVERY_TIMEOUT 60)
+  # Godot and Blender's EEVEE run under xvfb-run -a: the xvfb lock, as the engine tests.
+  gtest_discover_tests(glint_character_tests
+    TEST_FILTER "BlenderCharacter.*Godot*:BlenderCharacter.*Eevee*"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS engines FIXTURES_REQUIRED blender_character RESOURCE_LOCK xvfb
     DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -63,6 +63,7 @@ int runExport(const ExportArgs& a) {
     if (doc.mesh && (base.defaultOrigin || fs::exists(resolveMeshPath(doc, presetPath), ec)))
         options.mesh = confinedMeshPath(doc, presetPath, assets);
 
+    options.head = exportHead(base);
     const std::vector<ExportFrame> exported = exportFrames(doc, base, frames, a.fov);
     try {
         const std::vector<fs::path> files = exportEnginePackage(exported, options, a.out);

@@ -6,8 +6,8 @@
 // client); not in the sanitizer pass, where the unit tests cover the same loader on the
 // tests' own glTF (tests/unit/test_character.cpp).
 //
-// The engine packages on this character (Blender, Godot, three.js following the head bone)
-// are docs/characters.md's next step, not tested here.
+// The engine packages on this character (Blender, Godot, three.js following the head
+// bone) are tested in test_character_<engine>.cpp, with the shot of character_kit.hpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "character_kit.hpp"
 #include "../unit/character_fixture.hpp"
 #include "../unit/character_measure.hpp"
 #include "glint/graph/character_rig.hpp"
@@ -26,78 +27,7 @@
 
 namespace fs = std::filesystem;
 using namespace glint;
-
-namespace {
-
-int run(const std::string& command, std::string* output = nullptr) {
-    const std::string cmd = command + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (pipe == nullptr) return -1;
-    std::string out;
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-    const int status = pclose(pipe);
-    if (output) *output = out;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-fs::path dir() { return fs::path(GLINT_SCRATCH_DIR) / "blender_character"; }
-fs::path glb() { return dir() / "kit.glb"; }
-fs::path fbx() { return dir() / "kit.fbx"; }
-
-// make_character.py: the head's yaw at Blender frame f (linear keys 0 at 1, 60 at 12, 0 at 24).
-double headYaw(int f) { return f <= 12 ? 60.0 * (f - 1) / 11.0 : 60.0 * (24 - f) / 12.0; }
-
-// Blender exports the character into dir(), afresh. CTest runs this once, as the test
-// BlenderCharacterKit.BlenderExportsTheCharacter (the fixture blender_character,
-// tests/CMakeLists.txt), before any BlenderCharacter test, and never beside one: each test
-// is a process of its own, and one that wiped and rewrote the shared kit under another
-// that was reading it (the suite's set-up used to) made that one fail at random under -j.
-void makeKit() {
-    fs::remove_all(dir());
-    fs::create_directories(dir());
-    std::string out;
-    const int code = run("blender -b --factory-startup --python-exit-code 1 --python " +
-                             std::string(GLINT_CHARACTER_SOURCE_DIR) + "/make_character.py -- " + glb().string() + " " +
-                             fbx().string(),
-                         &out);
-    ASSERT_EQ(code, 0) << out;
-    for (const fs::path& f : {glb(), fbx()}) {
-        ASSERT_TRUE(fs::exists(f)) << f << "\n" << out;
-        ASSERT_GT(fs::file_size(f), 0u) << f;
-    }
-}
-
-class BlenderCharacter : public testing::Test {
-protected:
-    // Run by hand with a filter that leaves out BlenderCharacterKit, the program makes the
-    // kit itself; under CTest the fixture has made it and the tests only read it (each
-    // writes its own files beside it, under names no other test uses).
-    static void SetUpTestSuite() {
-        if (!fs::exists(glb()) || !fs::exists(fbx())) makeKit();
-    }
-};
-
-std::string runGlint(const std::string& args, int* code = nullptr) {
-    std::string out;
-    const int c = run(std::string(GLINT_CLI_PATH) + " " + args, &out);
-    if (code) *code = c;
-    return out;
-}
-
-// A preset for the character in `file` with a small spot at the front of the guide sphere
-// that follows the view by alpha (and beta) = `alpha`, frames 1-24 at 24 fps.
-fs::path preset(const std::string& name, const std::string& file, double alpha, const std::string& scene = {}) {
-    test::Json p = test::Json::parse(test::testCharacterPreset(file, alpha, scene));
-    p["nodes"][0]["params"]["shape"] =
-        test::Json::array({{{"points", test::Json::array({{0.46, 0.58}, {0.54, 0.58}, {0.54, 0.68}, {0.46, 0.68}})}}});
-    const fs::path out = dir() / name;
-    std::ofstream(out) << p.dump(1);
-    return out;
-}
-
-}  // namespace
+using namespace glint::character_test;
 
 // Blender 3.4 builds the tests' character and exports its GLB and FBX (the fixture the
 // other tests here read; defined first, so a whole run of the program makes it first too).

@@ -22,6 +22,7 @@
 #include "glint/bake/layer_masks.hpp"
 #include "glint/bake/layer_ops.hpp"
 #include "glint/error.hpp"
+#include "glint/graph/character_rig.hpp"
 #include "glint/graph/evaluate.hpp"
 #include "glint/graph/frame_inputs.hpp"
 #include "glint/graph/node_type.hpp"
@@ -226,6 +227,16 @@ nlohmann::json paramsJson(const export_detail::Package& pkg) {
         jf.push_back(fr);
     }
     j["frames"] = jf;
+    if (pkg.options.head) {
+        const auto mat = [](const glm::dmat4& m) {
+            nlohmann::json a = nlohmann::json::array();
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) a.push_back(m[c][r]);
+            return a;
+        };
+        j["head"] = {{"joint", pkg.options.head->joint}, {"front", mat(pkg.options.head->front)},
+                     {"bind_world", mat(pkg.options.head->bindWorld)}};
+    }
     return j;
 }
 
@@ -492,6 +503,16 @@ std::vector<ExportFrame> exportFrames(const Document& doc, const EvalContext& ba
         out.push_back(exportFrame(evaluate(doc, ctx), f, fovYDegrees));
     }
     return out;
+}
+
+std::optional<ExportHead> exportHead(const EvalContext& base) {
+    const auto* rig = dynamic_cast<const CharacterRig*>(base.modelFrame.get());
+    if (rig == nullptr || !rig->headNode()) return std::nullopt;
+    ExportHead h;
+    h.joint = rig->headName();
+    h.front = glm::dmat4(rig->frontMatrix());
+    h.bindWorld = bindWorld(rig->character(), *rig->headNode());
+    return h;
 }
 
 std::string export_detail::floatMaskAtlas(const Package& pkg) {

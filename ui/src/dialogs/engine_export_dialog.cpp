@@ -230,6 +230,7 @@ bool EngineExportDialog::exportPackage() {
                 : parseFrameRange(frames_->text().trimmed().toStdString(), "Frames");
         EvalContext base = session_->evalContext();
         base.file = file.toStdString();
+        options.head = exportHead(base);
         QApplication::setOverrideCursor(Qt::WaitCursor);
         struct Restore {
             ~Restore() { QApplication::restoreOverrideCursor(); }

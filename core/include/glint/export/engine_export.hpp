@@ -62,6 +62,20 @@ ExportFrame exportFrame(const Evaluated& evaluated, int frame, double fovYDegree
 std::vector<ExportFrame> exportFrames(const Document& doc, const EvalContext& base, const std::vector<int>& frames,
                                       double fovYDegrees = 30.0);
 
+// The head bone a character's package follows (docs/engines.md, "On a skinned character"):
+// the engine takes the joint's world transform from its own skeleton at run time and
+// makes it the model frame: model(f) = joint(f) * front. bindWorld is the joint's world
+// transform at the bind pose in the file's (glTF's) world, for engines whose importer
+// turns bones (Blender): the script measures that turn at the rest pose.
+struct ExportHead {
+    std::string joint;            // the node's name in the file
+    glm::dmat4 front{1.0};        // F: Glint's model frame (front +Z, up +Y) in the joint's frame
+    glm::dmat4 bindWorld{1.0};    // the joint's world transform at the bind pose
+};
+// The head of `base`'s character (its model frame a CharacterRig with a head); absent
+// for a rigid mesh or a character drawn without a head.
+std::optional<ExportHead> exportHead(const EvalContext& base);
+
 // direct: the engine shifts the static masks itself; baked: Glint's cube maps per frame
 // and a shader that only looks them up (for shots whose camera is fixed).
 enum class ExportMode { Direct, Baked };
@@ -74,6 +88,7 @@ struct EngineExportOptions {
     bool force = false;      // replace an existing non-empty output folder
     std::string presetName;  // for the README and the parameters file
     std::filesystem::path mesh;  // the preset's mesh file (for the targets' example scenes); empty: none
+    std::optional<ExportHead> head;   // a character's head bone (exportHead): glint_params.json "head"
 };
 
 // The mask atlas's height limit (layers x rows per layer): what GPUs (and WebGL2 on
