@@ -95,7 +95,7 @@ inline fs::path preset(const std::string& name, const std::string& file, double 
 inline constexpr int kHeadFrames[] = {1, 6, 9, 12};
 inline constexpr int kHeadWidth = 256;
 inline constexpr int kHeadHeight = 192;
-inline constexpr double kHeadFov = 12.0;
+inline constexpr double kHeadFov = 16.0;
 
 // The head shot's preset in `folder` (next to a copy of kit.glb, which it names):
 // `withHead` false writes the same shot without scene.head, whose package follows no
@@ -103,11 +103,18 @@ inline constexpr double kHeadFov = 12.0;
 inline fs::path headShotPreset(const fs::path& folder, bool withHead) {
     fs::create_directories(folder);
     fs::copy_file(glb(), folder / "kit.glb", fs::copy_options::overwrite_existing);
-    test::Json p = test::Json::parse(test::testCharacterPreset("kit.glb", 0.5, withHead ? R"({"head": "Head"})" : R"({"hair": "Hair"})"));
+    // The camera a little above the face, so that the whole hair cap is in the picture.
+    const std::string camera = R"("camera": {"eye": [0, 1.68, 1.3], "target": [0, 1.68, 0]})";
+    test::Json p = test::Json::parse(test::testCharacterPreset(
+        "kit.glb", 0.5, withHead ? "{\"head\": \"Head\", " + camera + "}" : "{\"hair\": \"Hair\", " + camera + "}"));
+    test::Json ring = test::Json::array();   // a band as wide as the pictures' rasterization allows for an IoU
+    for (int k = 0; k <= 16; ++k) ring.push_back({0.25 + 0.5 * k / 16.0, 0.56});
+    for (int k = 16; k >= 0; --k) ring.push_back({0.25 + 0.5 * k / 16.0, 0.72});
+    p["nodes"][0]["params"]["shape"] = test::Json::array({{{"points", ring}}});
     test::Json spot = p["nodes"][0];
     spot["id"] = "spot";
     spot["params"]["shape"] =
-        test::Json::array({{{"points", test::Json::array({{0.56, 0.56}, {0.66, 0.56}, {0.66, 0.7}, {0.56, 0.7}})}}});
+        test::Json::array({{{"points", test::Json::array({{0.53, 0.42}, {0.66, 0.42}, {0.66, 0.56}, {0.53, 0.56}})}}});
     for (const char* k : {"alpha_view", "alpha_light", "beta_view", "beta_light"}) spot["params"][k] = 0.0;
     spot["params"]["color"] = {0.9, 0.5, 0.3};
     p["nodes"].push_back(spot);

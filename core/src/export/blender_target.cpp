@@ -164,6 +164,8 @@ nlohmann::json scriptData(const Package& pkg) {
         frames.push_back(fr);
     }
     j["frames"] = frames;
+    // A character's head bone (docs/engines/blender.md, "On a skinned character").
+    if (pkg.params.contains("head")) j["head"] = pkg.params["head"];
     return j;
 }
 

@@ -16,6 +16,11 @@ GROUP_NAME = "Glint Highlight"
 MATERIAL_NAME = "Glint Highlight Material"
 TWO_PI = 2.0 * math.pi
 BAKED = GLINT["mode"] == "baked"   # the layers baked per frame into cubes/ (docs/engines/blender.md)
+# A character's head bone (docs/engines/blender.md, "On a skinned character"): the model
+# frame is then the head joint's world transform times the front rotation, which the group
+# takes from an empty that rides the armature's bone (follow_head), not the shaded object.
+HEAD = GLINT.get("head")
+HEAD_EMPTY_NAME = "Glint Head"
 
 # Frames. Glint's model-local frame (+Y up, the character faces +Z, +X its left) is the
 # mesh object's own space: Blender's OBJ importer (bpy.ops.wm.obj_import, default axes)
@@ -125,6 +130,18 @@ class _Nodes:
         n.convert_to = 'OBJECT'
         self.tree.links.new(v, n.inputs[0])
         self._relocate(n, self.depth.get(v.node.name, 0) + 1)
+        return n.outputs[0]
+
+    def rotate(self, v, rotation, invert):
+        """v turned by the Euler XYZ angles `rotation` (a socket), or back with `invert`."""
+        n = self.tree.nodes.new('ShaderNodeVectorRotate')
+        n.rotation_type = 'EULER_XYZ'
+        n.invert = invert
+        self.tree.links.new(v, n.inputs['Vector'])
+        self.tree.links.new(rotation, n.inputs['Rotation'])
+        n.inputs['Center'].default_value = (0.0, 0.0, 0.0)
+        d = max(self.depth.get(v.node.name, 0), self.depth.get(rotation.node.name, 0))
+        self._relocate(n, d + 1)
         return n.outputs[0]
 
     def image_node(self, image, u, v):
@@ -273,6 +290,9 @@ def group_inputs():
            ("Light Is Point", 'NodeSocketFloat'), ("Origin", 'NodeSocketVector'), ("Gamma", 'NodeSocketFloat'),
            ("Lit", 'NodeSocketColor'), ("Shadow", 'NodeSocketColor'), ("Threshold", 'NodeSocketFloat'),
            ("Softness", 'NodeSocketFloat'), ("Base", 'NodeSocketColor')]
+    if HEAD:
+        ins += [("Head Location", 'NodeSocketVector'), ("Head Rotation", 'NodeSocketVector'),
+                ("Head Scale", 'NodeSocketFloat')]
     for i, layer in enumerate(GLINT["layers"]):
         p = "L%d " % (i + 1)
         ins += [(p + "Alpha View", 'NodeSocketFloat'), (p + "Alpha Light", 'NodeSocketFloat'),
@@ -416,10 +436,25 @@ def _key_baked_images(tree):
     _interpolation(tree, 'CONSTANT')
 
 
+def _to_model(b, gin, v, kind):
+    """A world-space point ('POINT') or direction ('VECTOR') in the model frame: the shaded
+    object's space (Vector Transform world -> object), or with a head the head empty's,
+    from its world location, Euler rotation and scale (drivers, connect): rotated back and
+    divided by the scale (a head frame scaled alike on its three axes). A direction turned
+    back by the rotation is M^T d up to its length: right for normals, whose length the
+    lookup drops."""
+    if not HEAD:
+        return b.to_object(v, kind)
+    if kind == 'POINT':
+        v = b.vmath('SUBTRACT', v, gin["Head Location"])
+    r = b.rotate(v, gin["Head Rotation"], True)
+    return b.vmath('DIVIDE', r, b.combine(gin["Head Scale"], gin["Head Scale"], gin["Head Scale"])) if kind == 'POINT' else r
+
+
 def _direct_highlight(b, gin, folder, u, v, origin, light_point, light_dir, is_point):
     """Glint's direct lookup of the layers at (u, v): premultiplied RGB and A."""
-    # The eye and the light in object space (the drivers feed them in world space).
-    eye = b.vmath('SUBTRACT', b.to_object(gin["Eye"], 'POINT'), origin)
+    # The eye and the light in the model frame (the drivers feed them in world space).
+    eye = b.vmath('SUBTRACT', _to_model(b, gin, gin["Eye"], 'POINT'), origin)
     to_light_point = b.vmath('SUBTRACT', light_point, origin)
     to_light_dir = b.vmath('SCALE', light_dir, scale=-1.0)
     light_vec = b.vmath('ADD', to_light_dir,
@@ -508,6 +543,11 @@ def build_node_group():
     has = b.greater(b.vmath('LENGTH', attr.outputs['Vector']), 0.5)
     n = b.vmath('NORMALIZE', b.vmath('ADD', tc.outputs['Normal'],
                                      b.vmath('SCALE', b.vmath('SUBTRACT', stored, tc.outputs['Normal']), scale=has)))
+    if HEAD:
+        # On a skinned character: the deformed point and its shading normal (world space,
+        # turned towards the viewer on back faces) in the head's frame.
+        p = _to_model(b, gin, geo.outputs['Position'], 'POINT')
+        n = b.vmath('NORMALIZE', _to_model(b, gin, geo.outputs['Normal'], 'VECTOR'))
     origin = gin["Origin"]
 
     # The lookup direction (glintLookupDirection): the pseudonormal (+Z where p = O) blended
@@ -524,9 +564,9 @@ def build_node_group():
     u = b.add(0.5, b.div(az, TWO_PI))
     v = b.add(0.5, b.div(el, math.pi))
 
-    # The light in object space (the driver feeds it in world space).
-    light_point = b.to_object(gin["Light"], 'POINT')
-    light_dir = b.to_object(gin["Light"], 'VECTOR')
+    # The light in the model frame (the driver feeds it in world space).
+    light_point = _to_model(b, gin, gin["Light"], 'POINT')
+    light_dir = _to_model(b, gin, gin["Light"], 'VECTOR')
     is_point = gin["Light Is Point"]
 
     folder = package_dir()
@@ -593,9 +633,10 @@ def _interpolation(id_data, mode):
 
 
 def _driver(socket, index, expression, variables):
-    """A driver on socket.default_value[index]: a simple expression of transform channels
-    (evaluated without Python, so it works with auto-run scripts off)."""
-    fc = socket.driver_add("default_value", index)
+    """A driver on socket.default_value[index] (index -1: a float socket): a simple
+    expression of transform channels (evaluated without Python, so it works with auto-run
+    scripts off)."""
+    fc = socket.driver_add("default_value", index) if index >= 0 else socket.driver_add("default_value")
     drv = fc.driver
     drv.type = 'SCRIPTED'
     while drv.variables:
@@ -613,11 +654,21 @@ def _driver(socket, index, expression, variables):
     return drv
 
 
-def connect(group_node, camera, light):
+def connect(group_node, camera, light, head=None):
     """THE PER-FRAME INPUTS of the group, in one place: drives its Eye from `camera` and
     Light from `light` (world space); the group takes them into the shaded object's space
     itself (Vector Transform world -> object: the object's matrix, the model matrix
-    included), where p and n are. A baked group has no Eye (its camera is in the cubes)."""
+    included), where p and n are. A baked group has no Eye (its camera is in the cubes).
+    With a head (a package with "head"), `head` is the empty follow_head made: its world
+    location, rotation and scale drive the group's Head inputs, the model frame."""
+    if HEAD:
+        if head is None:
+            raise RuntimeError("glint: this package follows the head bone '%s': connect(group_node, camera, light, "
+                               "follow_head(armature))" % HEAD["joint"])
+        for j, axis in enumerate("XYZ"):
+            _driver(group_node.inputs["Head Location"], j, "h", [("h", head, 'LOC_' + axis)])
+            _driver(group_node.inputs["Head Rotation"], j, "h", [("h", head, 'ROT_' + axis)])
+        _driver(group_node.inputs["Head Scale"], -1, "h", [("h", head, 'SCALE_AVG')])
     if "Eye" in group_node.inputs:
         eye = group_node.inputs["Eye"]
         for j, axis in enumerate("XYZ"):
@@ -634,6 +685,65 @@ def connect(group_node, camera, light):
         _driver(lin, 0, "-(cos(rz)*sin(ry)*cos(rx) + sin(rz)*sin(rx))", rot)
         _driver(lin, 1, "-(sin(rz)*sin(ry)*cos(rx) - cos(rz)*sin(rx))", rot)
         _driver(lin, 2, "-(cos(ry)*cos(rx))", rot)
+
+
+def _matrix(values):
+    """A Blender Matrix from 16 column-major numbers (glint_params.json)."""
+    return Matrix([values[c * 4:c * 4 + 4] for c in range(4)]).transposed()
+
+
+def find_armature(objects=None):
+    """The armature with the package's head bone: the first one among `objects` (or their
+    Armature modifiers' objects), else in the scene. Raises naming the bone and the
+    armatures seen."""
+    joint = HEAD["joint"]
+    seen = []
+    candidates = []
+    for ob in objects or []:
+        if ob.type == 'ARMATURE':
+            candidates.append(ob)
+        for mod in getattr(ob, "modifiers", []):
+            if mod.type == 'ARMATURE' and mod.object is not None:
+                candidates.append(mod.object)
+    candidates += [ob for ob in bpy.context.scene.objects if ob.type == 'ARMATURE']
+    for arm in candidates:
+        if joint in arm.data.bones:
+            return arm
+        seen.append("%s (%s)" % (arm.name, ", ".join(b.name for b in arm.data.bones)))
+    raise RuntimeError("glint: no armature has the head bone '%s' this package follows (glint_params.json head.joint); "
+                       "armatures: %s" % (joint, "; ".join(seen) or "none"))
+
+
+def follow_head(armature):
+    """The empty "Glint Head" (replaced if it exists), parented to `armature`'s head bone so
+    that its world transform is the package's model frame at every frame: the bone's world
+    transform times C, where C is measured at the rest pose from the joint's bind-pose world
+    transform in the file (head.bind_world, in Blender's axes) times the front rotation
+    (head.front). C takes in the turn Blender's glTF importer gives bones (they point along
+    their Y axis), whatever its bone heuristic; the importer's default rest pose is the
+    bind pose (Guess Original Bind Pose)."""
+    joint = HEAD["joint"]
+    bone = armature.data.bones.get(joint)
+    if bone is None:
+        raise RuntimeError("glint: armature '%s' has no bone '%s' (bones: %s)" %
+                           (armature.name, joint, ", ".join(b.name for b in armature.data.bones)))
+    old = bpy.data.objects.get(HEAD_EMPTY_NAME)
+    if old is not None:
+        bpy.data.objects.remove(old, do_unlink=True)
+    empty = bpy.data.objects.new(HEAD_EMPTY_NAME, None)
+    empty.empty_display_type = 'ARROWS'
+    empty.empty_display_size = 0.1
+    bpy.context.scene.collection.objects.link(empty)
+    empty.parent = armature
+    empty.parent_type = 'BONE'
+    empty.parent_bone = joint
+    empty.matrix_parent_inverse = Matrix.Identity(4)
+    empty.rotation_mode = 'XYZ'
+    # A bone child hangs from the bone's tail: rest = armature @ bone @ (0, length, 0).
+    rest = armature.matrix_world @ bone.matrix_local @ Matrix.Translation((0.0, bone.length, 0.0))
+    model_at_rest = GLINT_TO_BLENDER @ _matrix(HEAD["bind_world"]) @ _matrix(HEAD["front"])
+    empty.matrix_basis = rest.inverted() @ model_at_rest
+    return empty
 
 
 def build_material(highlight_only=False):
@@ -761,6 +871,21 @@ def store_normals(mesh):
     attr.data.foreach_set("vector", values)
 
 
+def _key_shot(camera, light, f, w):
+    """Keys `camera` and `light` at package frame f from its shot, model-local, placed by
+    `w` (the model frame in Blender's world)."""
+    _keyed(camera, f["frame"], _camera_matrix(f["camera"], w))
+    camera.data.angle_y = math.radians(f["camera"]["fov_y_deg"])
+    camera.data.keyframe_insert("lens", frame=f["frame"])
+    lm = Matrix.Identity(4)
+    if f["light"]["type"] == "point":
+        lm.translation = w @ Vector(f["light"]["position"])
+    else:
+        travel = (w.to_3x3() @ Vector(f["light"]["direction"])).normalized()
+        lm = travel.to_track_quat('-Z', 'Y').to_matrix().to_4x4()
+    _keyed(light, f["frame"], lm)
+
+
 def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     """The example scene of the package's shot: the mesh (imported from mesh_path with the
     OBJ importer's default axes and Glint's normals, glint_normals; or `obj`), the material on it, a camera and a light placed
@@ -800,16 +925,7 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     light = bpy.data.objects.new("Glint Light", light_data)
     scene.collection.objects.link(light)
     for f, w in zip(frames, worlds):
-        _keyed(camera, f["frame"], _camera_matrix(f["camera"], w))
-        cam_data.angle_y = math.radians(f["camera"]["fov_y_deg"])
-        cam_data.keyframe_insert("lens", frame=f["frame"])
-        lm = Matrix.Identity(4)
-        if point:
-            lm.translation = w @ Vector(f["light"]["position"])
-        else:
-            travel = (w.to_3x3() @ Vector(f["light"]["direction"])).normalized()
-            lm = travel.to_track_quat('-Z', 'Y').to_matrix().to_4x4()
-        _keyed(light, f["frame"], lm)
+        _key_shot(camera, light, f, w)
     for ob in (camera, cam_data, light):
         _interpolation(ob, 'CONSTANT')
     scene.camera = camera
@@ -832,32 +948,92 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     return obj, camera, light, mat
 
 
+def setup_character(glb_path=None, hair="hair", highlight_only=False):
+    """A character's shot (a package with "head"): the GLB imported (Blender's glTF importer,
+    default options) unless it is in the scene already, the material on the meshes whose
+    object, mesh or material name contains `hair` (any case), the head empty on the
+    armature that has the head bone, a camera and a light keyed per frame from the
+    package's shot (its model frame is the head's: world = the package's model_matrix in
+    Blender's axes), the drivers connected. Returns (hair objects, camera, light, material,
+    head empty)."""
+    if not HEAD:
+        raise RuntimeError("setup_character: this package has no head (glint export of a preset with scene.head)")
+    scene = bpy.context.scene
+    if glb_path is not None:
+        import numpy
+        if not hasattr(numpy, "bool"):   # Debian's glTF importer calls numpy.bool, gone in numpy 1.24
+            numpy.bool = bool
+        bpy.ops.import_scene.gltf(filepath=glb_path)
+    key = hair.lower()
+    objs = [o for o in scene.objects if o.type == 'MESH' and
+            (key in o.name.lower() or key in o.data.name.lower() or
+             any(m is not None and key in m.name.lower() for m in o.data.materials))]
+    if not objs:
+        raise RuntimeError("setup_character: no mesh's name or material contains '%s' (meshes: %s)" %
+                           (hair, ", ".join(o.name for o in scene.objects if o.type == 'MESH')))
+    head = follow_head(find_armature(objs))
+    frames = GLINT["frames"]
+    worlds = [GLINT_TO_BLENDER @ _matrix(f["model_matrix"]) for f in frames]
+    cam_data = bpy.data.cameras.new("Glint Camera")
+    cam_data.sensor_fit = 'VERTICAL'
+    cam_data.clip_start = 0.01
+    cam_data.clip_end = 1000.0
+    camera = bpy.data.objects.new("Glint Camera", cam_data)
+    scene.collection.objects.link(camera)
+    point = GLINT["light_type"] == "point"
+    light = bpy.data.objects.new("Glint Light", bpy.data.lights.new("Glint Light", 'POINT' if point else 'SUN'))
+    scene.collection.objects.link(light)
+    for f, w in zip(frames, worlds):
+        _key_shot(camera, light, f, w)
+    for ob in (camera, cam_data, light):
+        _interpolation(ob, 'CONSTANT')
+    scene.camera = camera
+    mat = build_material(highlight_only)
+    for o in objs:
+        o.data.materials.clear()
+        o.data.materials.append(mat)
+    connect(mat.node_tree.nodes[GROUP_NAME], camera, light, head)
+    scene.frame_start = frames[0]["frame"]
+    scene.frame_end = frames[-1]["frame"]
+    scene.frame_set(scene.frame_start)
+    return objs, camera, light, mat, head
+
+
 def main(argv):
     """Run as a script: build the material; --setup MESH.obj also builds the example shot
     (--clean: in an emptied scene); --highlight-only turns the highlight-only switch on. Without --setup the material goes
     onto the selected meshes and its drivers onto the scene's camera and the first light."""
     import argparse
     ap = argparse.ArgumentParser(prog="glint_blender.py")
-    ap.add_argument("--setup", metavar="MESH", help="import MESH (OBJ) and build the package's shot")
+    ap.add_argument("--setup", metavar="MESH", help="import MESH (OBJ; or a character's GLB/VRM for a package with a head) and build the package's shot")
     ap.add_argument("--highlight-only", action="store_true")
+    ap.add_argument("--hair", default="hair", help="with --setup CHARACTER.glb: the meshes that get the material "
+                    "(object, mesh or material names containing it, any case; default: hair)")
     ap.add_argument("--clean", action="store_true", help="with --setup: remove the scene's objects first")
     args = ap.parse_args(argv)
     if args.setup:
         if args.clean:
             for ob in list(bpy.context.scene.objects):
                 bpy.data.objects.remove(ob, do_unlink=True)
-        setup_shot(mesh_path=args.setup, highlight_only=args.highlight_only)
+        if args.setup.lower().endswith((".glb", ".gltf", ".vrm")):
+            setup_character(glb_path=args.setup, hair=args.hair, highlight_only=args.highlight_only)
+        else:
+            setup_shot(mesh_path=args.setup, highlight_only=args.highlight_only)
         return
     mat = build_material(args.highlight_only)
     scene = bpy.context.scene
-    for ob in bpy.context.selected_objects:
-        if ob.type == 'MESH':
-            store_normals(ob.data)
-            ob.data.materials.clear()
-            ob.data.materials.append(mat)
+    selected = [ob for ob in bpy.context.selected_objects if ob.type == 'MESH']
+    for ob in selected:
+        store_normals(ob.data)
+        ob.data.materials.clear()
+        ob.data.materials.append(mat)
+    head = follow_head(find_armature(selected)) if HEAD else None
+    if head is not None:
+        print("glint_blender.py: the model frame follows bone '%s' of armature '%s' (empty '%s')" %
+              (HEAD["joint"], head.parent.name, head.name))
     lights = [o for o in scene.objects if o.type == 'LIGHT']
     if scene.camera is not None and lights:
-        connect(mat.node_tree.nodes[GROUP_NAME], scene.camera, lights[0])
+        connect(mat.node_tree.nodes[GROUP_NAME], scene.camera, lights[0], head)
     else:
         print("glint_blender.py: no scene camera or light: connect(group_node, camera, light) to drive Eye and Light")
 
