@@ -134,7 +134,7 @@ if(NOT GLINT_SANITIZE)
   # engine's package following the head bone on it), sharing character_kit.hpp.
   file(GLOB _character_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/characters/test_*.cpp")
   add_executable(glint_character_tests ${_character_tests})
-  target_link_libraries(glint_character_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(glint_character_tests PRIVATE Glint::core GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::EPOXY)
   target_compile_definitions(glint_character_tests PRIVATE
     GLINT_CLI_PATH="$<TARGET_FILE:glint>"
     GLINT_CHARACTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/characters"

@@ -132,14 +132,15 @@ inline std::string headFrameList() {
 
 // glint render of the head shot as the clients draw it: the highlight term alone (every
 // other sub-mesh black), one sample, no outline, a black background, 8-bit sRGB PNGs
-// folder / "glint.NNNN.png".
+// folder / "glint.NNNN.png". The masks Glint samples as tall as the package's (glint
+// export's default --mask-size 256): --cube-size 128.
 inline void renderHeadShot(const fs::path& presetFile, const fs::path& folder) {
     char size[32];
     std::snprintf(size, sizeof size, "%dx%d", kHeadWidth, kHeadHeight);
     int code = 0;
     const std::string out = runGlint("render '" + presetFile.string() + "' --frames " + headFrameList() + " --size " + size +
                                          " --fov " + std::to_string(kHeadFov) +
-                                         " --view highlight --lookup direct --samples 1 --no-outline --background 0,0,0 -q --out '" +
+                                         " --view highlight --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q --out '" +
                                          (folder / "glint.####.png").string() + "'",
                                      &code);
     ASSERT_EQ(code, 0) << out;

@@ -42,6 +42,9 @@ TEST_F(BlenderCharacter, BlenderPackageFollowsTheHead) {
         EXPECT_GT(follows[i].regionPixels, 100) << "frame " << kHeadFrames[i] << ": Glint's highlight is too small to measure";
         EXPECT_TRUE(headShotMatches(follows[i])) << "frame " << kHeadFrames[i] << ": IoU " << follows[i].iou << ", centroid "
                                                  << follows[i].centroidError;
+        // Cycles at pixel centres and Glint's rasterizer see the same triangles: the colours
+        // inside the highlight agree to the 8-bit step, as on the rigid shots.
+        EXPECT_LE(follows[i].interiorError, 2.0) << "frame " << kHeadFrames[i];
     }
     // Frozen at frame 1: the same picture there, not where the head has turned by 60 degrees.
     EXPECT_TRUE(headShotMatches(frozen.front())) << "frame 1: IoU " << frozen.front().iou;

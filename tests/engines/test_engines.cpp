@@ -162,20 +162,6 @@ std::string hlslMain(const View& v, const glm::dvec3& centre, const std::string&
     return s.str();
 }
 
-// The exported HLSL with the wrapper, compiled as an engine's HLSL would be, to GLSL 4.50.
-std::string hlslToGlsl(const std::string& hlsl, const fs::path& work, const std::string& stem) {
-    const fs::path src = work / (stem + ".hlsl"), spv = work / (stem + ".spv"), out = work / (stem + ".frag.glsl");
-    const fs::path log = work / (stem + ".log");
-    writeText(src, hlsl);
-    const int rc1 = run("glslangValidator -D -V -S frag -e main -o '" + spv.string() + "' '" + src.string() + "'", log);
-    EXPECT_EQ(rc1, 0) << "glslangValidator (HLSL) failed on " << src << ":\n" << readText(log);
-    if (rc1 != 0) return {};
-    const int rc2 = run("spirv-cross --version 450 --output '" + out.string() + "' '" + spv.string() + "'", log);
-    EXPECT_EQ(rc2, 0) << "spirv-cross failed on " << spv << ":\n" << readText(log);
-    if (rc2 != 0) return {};
-    return readText(out);
-}
-
 // A float RGBA image, rows from the bottom (as GL reads them).
 using Image = std::vector<float>;
 

@@ -165,3 +165,48 @@ RULE_FN vec3 glintShadeAngles(GLINT_INPUTS_IN vec3 p, vec3 n, vec4 angles, vec4 
 RULE_FN vec3 glintShade(GLINT_INPUTS_IN vec3 p, vec3 n, vec3 eye, vec4 light) {
     return glintShadeAngles(GLINT_INPUTS p, n, glintFrameAngles(GLINT_INPUTS eye, light), light);
 }
+
+// ---- On a skinned character: the head bone's frame (docs/engines.md, "On a skinned character") ----
+// The model frame M is the head joint's world transform, which the engine's skeleton gives
+// at run time, times the package's head.front (glint_params.json): M's columns x, y, z
+// (its linear part) and t (its origin) here. A host with world-space points, normals, eye
+// and light takes them into the model frame with these and calls the functions above.
+
+// M^-1 p: a world-space point in the model frame (the rows of the inverse of [x y z] are
+// (y cross z, z cross x, x cross y) / det).
+RULE_FN vec3 glintHeadPoint(vec3 p, vec3 mx, vec3 my, vec3 mz, vec3 mt) {
+    vec3 q = p - mt;
+    vec3 a = cross(my, mz);
+    vec3 b = cross(mz, mx);
+    vec3 c = cross(mx, my);
+    return vec3(dot(a, q), dot(b, q), dot(c, q)) / dot(mx, a);
+}
+
+// M^T n: a world-space normal in the model frame, up to its length (normals go by the
+// inverse transpose; the lookup normalizes).
+RULE_FN vec3 glintHeadNormal(vec3 n, vec3 mx, vec3 my, vec3 mz) {
+    return vec3(dot(mx, n), dot(my, n), dot(mz, n));
+}
+
+// The light (as glintLightVector takes it, world space) in the model frame: a point light's
+// position by M^-1, a directional light's direction by the inverse of the linear part.
+RULE_FN vec4 glintHeadLight(vec4 light, vec3 mx, vec3 my, vec3 mz, vec3 mt) {
+    vec3 l = vec3(light.x, light.y, light.z);
+    vec3 o = vec3(0.0f, 0.0f, 0.0f);
+    vec3 m = light.w > 0.5f ? glintHeadPoint(l, mx, my, mz, mt) : glintHeadPoint(l, mx, my, mz, o);
+    return vec4(m.x, m.y, m.z, light.w);
+}
+
+// The final colour from world-space inputs on a character whose model frame is M.
+RULE_FN vec3 glintShadeHeadFrame(GLINT_INPUTS_IN vec3 p, vec3 n, vec3 eye, vec4 light, vec3 mx, vec3 my, vec3 mz, vec3 mt) {
+    vec3 nm = normalize(glintHeadNormal(n, mx, my, mz));
+    return glintShade(GLINT_INPUTS glintHeadPoint(p, mx, my, mz, mt), nm, glintHeadPoint(eye, mx, my, mz, mt),
+                      glintHeadLight(light, mx, my, mz, mt));
+}
+
+// The highlight term alone (premultiplied RGBA), the same way.
+RULE_FN vec4 glintHighlightHeadFrame(GLINT_INPUTS_IN vec3 p, vec3 n, vec3 eye, vec4 light, vec3 mx, vec3 my, vec3 mz, vec3 mt) {
+    vec3 nm = normalize(glintHeadNormal(n, mx, my, mz));
+    return glintHighlight(GLINT_INPUTS glintHeadPoint(p, mx, my, mz, mt), nm, glintHeadPoint(eye, mx, my, mz, mt),
+                          glintHeadLight(light, mx, my, mz, mt));
+}
