@@ -193,9 +193,9 @@ int runBake(const BakeArgs& a) {
 
 void addImportSceneCommand(CLI::App& app, ImportSceneArgs& a) {
     CLI::App* c = app.add_subcommand("import-scene",
-                                     "Write a preset whose camera, light and model tracks come from a glTF/GLB shot");
+                                     "Write a preset whose camera, light and model tracks come from a glTF/GLB/VRM or FBX shot");
     c->add_option("preset", a.preset, "Preset to start from (JSON)")->required();
-    c->add_option("--scene", a.scene, "glTF 2.0 / GLB file with the shot's camera, light and head node")->required();
+    c->add_option("--scene", a.scene, "glTF 2.0 / GLB / VRM or FBX file with the shot's camera, light and head node")->required();
     c->add_option("--out", a.out, "The preset to write (may be the same file)")->required();
     c->add_option("--camera", a.camera, "Camera name (default: the first)");
     c->add_option("--light", a.light, "Light name (default: the first)");

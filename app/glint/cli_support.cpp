@@ -112,7 +112,7 @@ glm::dvec3 parseVec3(const std::string& text, const std::string& option) {
 // Set by SIGINT / SIGTERM; the bake stops before its next image.
 std::atomic<bool> gStopRequested{false};
 void addShotOptions(CLI::App* c, const std::string& group, const ShotOptionTargets& t) {
-    c->add_option("--scene", t.scene, "glTF/GLB file with the shot's camera, light and head node (overrides the preset's scene)")
+    c->add_option("--scene", t.scene, "glTF/GLB/VRM or FBX file with the shot's camera, light and head node (overrides the preset's scene)")
         ->group(group);
     c->add_option("--scene-camera", t.camera, "Camera to use from --scene (default: the first)")->group(group);
     c->add_option("--scene-light", t.light, "Light to use from --scene (default: the first)")->group(group);

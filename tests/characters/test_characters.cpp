@@ -24,6 +24,7 @@
 #include "glint/graph/character_rig.hpp"
 #include "glint/io/character.hpp"
 #include "glint/io/image.hpp"
+#include "glint/io/scene_import.hpp"
 
 namespace fs = std::filesystem;
 using namespace glint;
@@ -142,4 +143,62 @@ TEST_F(BlenderCharacter, FbxRendersLikeGlb) {
         }
     ASSERT_GT(either, 10);
     EXPECT_GE(double(both) / either, 0.9) << "highlight IoU of the FBX against the GLB";
+}
+
+// The shot from Blender's FBX export of the same scene (camera, sun, animated head): the
+// same camera pose, lens (FBX's field of view and aspect, clip planes in metres), light
+// and head transform at every frame as from the GLB, and glint render with --scene on
+// either file draws the same picture.
+TEST_F(BlenderCharacter, FbxShotMatchesGlbShot) {
+    SceneImportOptions o;
+    o.firstFrame = 1;
+    o.lastFrame = 24;
+    o.fps = 24.0;
+    o.node = "Head";
+    const ImportedScene g = importScene(glb(), o), f = importScene(fbx(), o);
+    ASSERT_EQ(g.samples.size(), f.samples.size());
+    EXPECT_EQ(f.cameraName, "Camera");
+    EXPECT_EQ(f.lightName, "Sun");
+    ASSERT_TRUE(g.lens.has_value());
+    ASSERT_TRUE(f.lens.has_value());
+    EXPECT_NEAR(f.lens->fovYDegrees, g.lens->fovYDegrees, 0.01);
+    ASSERT_TRUE(f.lens->aspect && g.lens->aspect);
+    EXPECT_NEAR(*f.lens->aspect, *g.lens->aspect, 1e-4);
+    ASSERT_TRUE(f.lens->nearPlane && f.lens->farPlane);
+    EXPECT_NEAR(*f.lens->nearPlane, 0.05, 1e-6);
+    EXPECT_NEAR(*f.lens->farPlane, 20.0, 1e-4);
+    EXPECT_EQ(f.shotFirstFrame, g.shotFirstFrame);
+    EXPECT_EQ(f.shotLastFrame, g.shotLastFrame);
+    for (std::size_t i = 0; i < g.samples.size(); ++i) {
+        const SceneSample &a = g.samples[i], &b = f.samples[i];
+        EXPECT_NEAR(glm::length(a.eye - b.eye), 0.0, 1e-4) << "frame " << a.frame;
+        EXPECT_NEAR(glm::length(glm::normalize(a.target - a.eye) - glm::normalize(b.target - b.eye)), 0.0, 1e-4) << "frame " << a.frame;
+        EXPECT_NEAR(glm::length(a.up - b.up), 0.0, 1e-4) << "frame " << a.frame;
+        ASSERT_TRUE(a.light && b.light);
+        EXPECT_EQ(a.light->kind, b.light->kind);
+        EXPECT_NEAR(glm::length(a.light->direction - b.light->direction), 0.0, 1e-4) << "frame " << a.frame;
+        for (int c = 0; c < 4; ++c) EXPECT_NEAR(glm::length(a.model[c] - b.model[c]), 0.0, 1e-4) << "frame " << a.frame;
+    }
+    // glint render from each file's own shot, its lens included (no --fov).
+    const fs::path p = preset("fbx_shot.json", "kit.glb", 1.0, R"({"head": "Head"})");
+    int code = 0;
+    for (const auto& [scene, out] : {std::pair{glb(), dir() / "shot_g.png"}, std::pair{fbx(), dir() / "shot_f.png"}}) {
+        const std::string log = runGlint("render " + p.string() + " --scene " + scene.string() +
+                                             " --size 320x240 --samples 1 --frame 10 -q --view highlight --background 0,0,0 --no-outline --out " + out.string(),
+                                         &code);
+        ASSERT_EQ(code, 0) << log;
+    }
+    const engines_test::Comparison c = engines_test::compareHighlightFiles(dir() / "shot_f.png", dir() / "shot_g.png");
+    engines_test::printComparison("FBX shot against GLB shot", c);
+    EXPECT_GT(c.regionPixels, 100);
+    EXPECT_GE(c.iou, 0.99);
+    EXPECT_LE(c.centroidError, 0.002);
+    // A camera the FBX does not have: named, with the ones it has.
+    const std::string log = runGlint("render " + p.string() + " --scene " + fbx().string() + " --scene-camera Nope --frame 1 --out " +
+                                         (dir() / "nope.png").string(),
+                                     &code);
+    EXPECT_NE(code, 0);
+    EXPECT_NE(log.find("no camera named \"Nope\"; the scene has \"Camera\""), std::string::npos) << log;
+    EXPECT_NE(log.find("kit.fbx"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(dir() / "nope.png"));
 }

@@ -327,7 +327,7 @@ std::string readmeText(const export_detail::Package& pkg) {
       << exportTargetName(pkg.options.target) << ".\n\n"
       << pkg.readme
       << "glint_masks.png\n    Every layer's static mask (as drawn, unshifted), " << pkg.maskWidth << "x" << pkg.maskHeight
-      << " each, stacked top to bottom in layer order; 8-bit\n    RGBA, the mask in R, G and B, alpha 1, linear values (no sRGB decoding). Each block is upright:\n"
+      << " each, stacked top to bottom in layer order; 16-bit\n    RGBA, the mask in R, G and B, alpha 1, linear values (no sRGB decoding). Each block is upright:\n"
       << "    its top row is v = 1 (+Y), its left column u = 0 (behind, -Z), the middle u = 0.5 (front, +Z).\n"
       << "    Load it so that texel row 0 is the file's top row.\n"
       << "masks/layer_NN.png\n    The same masks one file per layer (for people and tools).\n"
@@ -335,8 +335,14 @@ std::string readmeText(const export_detail::Package& pkg) {
       << "    sampled per frame so that keyed parameters play, and the shot (camera, light, model matrix).\n\n"
       << "Coordinates: model-local, +Y up, the character faces +Z, +X is its left; u = 0.5 is the front.\n"
       << "Pass p, n, the camera position and the light in model space: light = (position, 1) for a point\n"
-      << "light, (the direction it travels, 0) for a directional one.\n"
-      << "See docs/engines.md in Glint's documentation.\n";
+      << "light, (the direction it travels, 0) for a directional one.\n";
+    if (pkg.options.head)
+        r << "\nOn a skinned character: the model frame is the head joint '" << pkg.options.head->joint
+          << "' (glint_params.json \"head\"):\n"
+          << "its world transform from the engine's skeleton each frame, times \"head.front\". The engine skins the\n"
+          << "mesh; the package takes the skinned point, its normal, the camera and the light into that frame\n"
+          << "(GLSL/HLSL: glintShadeOnHead(glintHeadToWorld, p, n, eye, light) with world-space inputs).\n";
+    r << "See docs/engines.md in Glint's documentation.\n";
     return r.str();
 }
 

@@ -75,11 +75,29 @@ struct CharacterFields {
     std::vector<CharacterNode> nodes;
     std::vector<CharacterAnimation> animations;
     std::optional<VrmInfo> vrm;
+    std::vector<CharacterCamera> cameras;
+    std::vector<CharacterLight> lights;
 };
 static_assert(sizeof(Character) == sizeof(CharacterFields), "Character changed: carry its new fields (character_message.cpp)");
+struct CharacterCameraFields {
+    std::string name;
+    std::size_t node;
+    glm::dvec3 lookAt, up;
+    double horizontalFov, aspect, nearPlane, farPlane;
+    bool orthographic;
+};
+static_assert(sizeof(CharacterCamera) == sizeof(CharacterCameraFields), "CharacterCamera changed: carry its new fields (character_message.cpp)");
+struct CharacterLightFields {
+    std::string name;
+    std::size_t node;
+    bool directional;
+    glm::dvec3 direction;
+};
+static_assert(sizeof(CharacterLight) == sizeof(CharacterLightFields), "CharacterLight changed: carry its new fields (character_message.cpp)");
 
 bool finite(double v) { return std::isfinite(v); }
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(const glm::dmat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -171,6 +189,25 @@ void writeCharacter(MessageWriter& w, const Character& c) {
             for (const std::vector<float>& k : ch.weights) w.array(k);
         }
     }
+    w.u64(c.cameras.size());
+    for (const CharacterCamera& k : c.cameras) {
+        w.str(k.name);
+        w.u64(k.node);
+        w.pod(k.lookAt);
+        w.pod(k.up);
+        w.pod(k.horizontalFov);
+        w.pod(k.aspect);
+        w.pod(k.nearPlane);
+        w.pod(k.farPlane);
+        w.u64(k.orthographic ? 1 : 0);
+    }
+    w.u64(c.lights.size());
+    for (const CharacterLight& l : c.lights) {
+        w.str(l.name);
+        w.u64(l.node);
+        w.u64(l.directional ? 1 : 0);
+        w.pod(l.direction);
+    }
 }
 
 std::string readCharacter(MessageReader& r, Character& c) {
@@ -252,6 +289,27 @@ std::string readCharacter(MessageReader& r, Character& c) {
         }
         c.animations.push_back(std::move(a));
     }
+    for (std::uint64_t i = 0, n = r.count(4 * 8 + 2 * sizeof(glm::dvec3) + 4 * sizeof(double)); r.ok() && i < n; ++i) {
+        CharacterCamera k;
+        k.name = r.str();
+        k.node = r.u64();
+        k.lookAt = r.pod<glm::dvec3>();
+        k.up = r.pod<glm::dvec3>();
+        k.horizontalFov = r.pod<double>();
+        k.aspect = r.pod<double>();
+        k.nearPlane = r.pod<double>();
+        k.farPlane = r.pod<double>();
+        k.orthographic = r.u64() != 0;
+        c.cameras.push_back(std::move(k));
+    }
+    for (std::uint64_t i = 0, n = r.count(3 * 8 + sizeof(glm::dvec3)); r.ok() && i < n; ++i) {
+        CharacterLight l;
+        l.name = r.str();
+        l.node = r.u64();
+        l.directional = r.u64() != 0;
+        l.direction = r.pod<glm::dvec3>();
+        c.lights.push_back(std::move(l));
+    }
     if (!r.ok()) return "it ends before the character does";
     if (!r.atEnd()) return "it has bytes after the character";
     return characterShapeProblem(c);
@@ -322,6 +380,17 @@ std::string characterShapeProblem(const Character& c) {
             if (!finite(d)) return tw + " has an offset that is not finite";
         for (const glm::vec3& d : t.normalDeltas)
             if (!finite(d)) return tw + " has an offset that is not finite";
+    }
+
+    for (const CharacterCamera& k : c.cameras) {
+        if (k.node >= nodes) return "a camera's node is past the last node";
+        if (!finite(k.lookAt) || !finite(k.up) || !std::isfinite(k.horizontalFov) || !std::isfinite(k.aspect) ||
+            !std::isfinite(k.nearPlane) || !std::isfinite(k.farPlane))
+            return "a camera's lens or axes are not finite";
+    }
+    for (const CharacterLight& l : c.lights) {
+        if (l.node >= nodes) return "a light's node is past the last node";
+        if (!finite(l.direction)) return "a light's direction is not finite";
     }
 
     for (const CharacterAnimation& a : c.animations) {

@@ -556,6 +556,43 @@ struct Builder {
         return std::nullopt;
     }
 
+    // The file's cameras and lights at their nodes (Assimp names them after their nodes;
+    // one whose node is not in the tree is left out). Clip planes from the file's unit to
+    // metres by `metres`, as the nodes were.
+    void shotObjects(double metres) {
+        const auto vec = [](const aiVector3D& v) { return glm::dvec3(double(v.x), double(v.y), double(v.z)); };
+        for (unsigned i = 0; i < scene.mNumCameras; ++i) {
+            const aiCamera* c = scene.mCameras[i];
+            if (c == nullptr) continue;
+            const auto it = byName.find(c->mName.C_Str());
+            if (it == byName.end()) continue;
+            CharacterCamera k;
+            k.name = c->mName.C_Str();
+            k.node = it->second;
+            k.lookAt = vec(c->mLookAt);
+            k.up = vec(c->mUp);
+            k.horizontalFov = double(c->mHorizontalFOV);
+            k.aspect = double(c->mAspect);
+            k.nearPlane = double(c->mClipPlaneNear) * metres;
+            k.farPlane = double(c->mClipPlaneFar) * metres;
+            k.orthographic = c->mOrthographicWidth > 0.0f;
+            out.cameras.push_back(std::move(k));
+        }
+        for (unsigned i = 0; i < scene.mNumLights; ++i) {
+            const aiLight* l = scene.mLights[i];
+            if (l == nullptr) continue;
+            const auto it = byName.find(l->mName.C_Str());
+            if (it == byName.end()) continue;
+            if (l->mType != aiLightSource_DIRECTIONAL && l->mType != aiLightSource_POINT && l->mType != aiLightSource_SPOT) continue;
+            CharacterLight k;
+            k.name = l->mName.C_Str();
+            k.node = it->second;
+            k.directional = l->mType == aiLightSource_DIRECTIONAL;
+            k.direction = vec(l->mDirection);
+            out.lights.push_back(std::move(k));
+        }
+    }
+
     void animations() {
         for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
             const aiAnimation* anim = scene.mAnimations[a];
@@ -829,6 +866,7 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
             // FBX lengths are in the file's unit (UnitScaleFactor centimetres; Blender and Maya
             // write 1, centimetres): the root is scaled to metres, glTF's unit, so a character
             // from FBX and one from glTF share a scene (Assimp 5.2 does not convert them).
+            double metres = 1.0;   // the file's length unit in metres (FBX), for the cameras' clip planes
             if (ext == ".fbx" && scene->mMetaData != nullptr) {
                 double unit = 0.0;
                 float unitF = 0.0f;
@@ -838,9 +876,11 @@ Character loadCharacterWithAssimp(const std::filesystem::path& file, const Asset
                     const glm::dmat4 toMetres = glm::scale(glm::dmat4(1.0), glm::dvec3(unit / 100.0));
                     b.out.nodes[0].rest = toMetres * b.out.nodes[0].rest;
                     for (glm::dmat4& w : b.restWorld) w = toMetres * w;
+                    metres = unit / 100.0;
                 }
             }
             b.walk();
+            if (!isGltf) b.shotObjects(metres);
             if (b.out.mesh.triangles.empty()) failAssimp(file, "", "mesh has no faces");
             b.animations();
 

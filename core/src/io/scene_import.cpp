@@ -19,8 +19,10 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string_view>
 
 #include <glm/geometric.hpp>
@@ -35,6 +37,7 @@
 #include "asset_scan.hpp"
 #include "assimp_confined_io.hpp"
 #include "glint/error.hpp"
+#include "glint/io/character.hpp"
 #include "node_animation.hpp"
 
 namespace glint {
@@ -190,30 +193,152 @@ std::optional<CameraLens> gltfLens(const fs::path& file, const nlohmann::json& g
     return std::nullopt;
 }
 
-}  // namespace
+// What sampling a shot needs from its reader: the world transforms of the camera's, the
+// light's and the model's nodes at a time (the model's identity without one), the axes the
+// camera looks along in its node's frame, the light's kind and direction, and the times of
+// every key of the channels on those nodes' paths (single keys, the static values Assimp
+// fills in, left out).
+struct ShotSource {
+    std::function<glm::dmat4(double)> cameraWorld, lightWorld, modelWorld;
+    glm::dvec3 lookAt{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
+    bool hasLight = false, directional = true;
+    glm::dvec3 lightDirection{0.0, 0.0, -1.0};
+    std::vector<double> keyTimes;
+    double keySpacing = std::numeric_limits<double>::infinity();
 
-ImportedScene importScene(const std::filesystem::path& file, const SceneImportOptions& options) {
-    // ---- the options ------------------------------------------------------------------
-    if (!(std::isfinite(options.fps) && options.fps > 0.0))
-        fail(file, "", "the frame rate must be a positive number (got " + std::to_string(options.fps) + ")");
-    if (options.lastFrame < options.firstFrame)
-        fail(file, "",
-             "the last frame (" + std::to_string(options.lastFrame) + ") comes before the first (" +
-                 std::to_string(options.firstFrame) + ")");
+    // A channel's keys, in seconds (`time` of each).
+    template <class Keys>
+    void addKeys(const Keys& keys) {
+        if (keys.size() <= 1) return;
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+            keyTimes.push_back(keys[k].time);
+            if (k > 0) {
+                const double gap = keys[k].time - keys[k - 1].time;
+                if (gap > 0.0) keySpacing = std::min(keySpacing, gap);
+            }
+        }
+    }
+};
+
+// The frames of `options` sampled from `src` with the shot's timing rules
+// (docs/scene-import.md, "Frames and time") into `result`, whose names, lens and
+// animations the reader has filled.
+ImportedScene sampleShot(const fs::path& file, const SceneImportOptions& options, const ShotSource& src, ImportedScene result) {
     constexpr long long kMaxFrames = 1'000'000;
-    if (static_cast<long long>(options.lastFrame) - options.firstFrame + 1 > kMaxFrames)
-        fail(file, "", "too many frames to sample (" +
-                           std::to_string(static_cast<long long>(options.lastFrame) - options.firstFrame + 1) +
-                           ", at most " + std::to_string(kMaxFrames) + ")");
-    if (options.startTime && !std::isfinite(*options.startTime))
-        fail(file, "", "the start time must be a finite number of seconds");
-    if (!(std::isfinite(options.startFrame) && std::abs(options.startFrame) <= 1e9))
-        fail(file, "", "the start frame must be a finite number within +-1e9");
+    double firstKey = std::numeric_limits<double>::infinity();
+    double lastKey = -std::numeric_limits<double>::infinity();
+    for (const double t : src.keyTimes) {
+        firstKey = std::min(firstKey, t);
+        lastKey = std::max(lastKey, t);
+    }
+    const std::vector<double>& keyTimes = src.keyTimes;
+    if (std::isfinite(firstKey)) {
+        result.animationStart = firstKey;
+        result.animationEnd = lastKey;
+    }
+    result.startTime = options.startTime.value_or(result.animationStart);
+    if (std::isfinite(src.keySpacing)) result.keySpacing = src.keySpacing;
 
+    // ---- timing: frame f <-> t(f) = startTime + (f - startFrame) / fps -------------------
+    const auto frameAt = [&](double seconds) { return options.startFrame + (seconds - result.startTime) * options.fps; };
+    const auto secondsAt = [&](int frame) {
+        return result.startTime + (static_cast<double>(frame) - options.startFrame) / options.fps;
+    };
+    // Frames are whole: a key closer than this (in frames) to a frame is on it (key times
+    // are stored as 32-bit floats in glTF).
+    constexpr double kOnFrame = 1e-3;
+    const auto toFrame = [&](double f, bool up) {
+        const double r = up ? std::ceil(f - kOnFrame) : std::floor(f + kOnFrame);
+        if (!(std::abs(r) <= 1e9)) fail(file, "", "the shot's keys map to frames beyond +-1e9 (check the frame rate and offset)");
+        return static_cast<int>(r);
+    };
+    result.shotFirstFrame = result.shotLastFrame = toFrame(options.startFrame, false);
+    if (std::isfinite(firstKey)) {
+        result.shotFirstFrame = toFrame(frameAt(firstKey), false);
+        result.shotLastFrame = toFrame(frameAt(lastKey), true);
+    }
+    const auto fpsText = [](double fps) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", fps);
+        return std::string(buf);
+    };
+    std::size_t offFrame = 0;
+    double firstOff = 0.0;
+    for (const double t : keyTimes) {
+        const double f = frameAt(t);
+        if (std::abs(f - std::round(f)) > kOnFrame && offFrame++ == 0) firstOff = t;
+    }
+    if (offFrame > 0) {
+        std::string why = std::to_string(offFrame) + " of the " + std::to_string(keyTimes.size()) +
+                          " animation keys fall between frames at " + fpsText(options.fps) + " fps (the first at " +
+                          fpsText(firstOff) + " s, frame " + fpsText(frameAt(firstOff)) + ")";
+        if (result.keySpacing > 0.0)
+            why += "; the keys are " + fpsText(result.keySpacing) + " s apart, which is " +
+                   fpsText(1.0 / result.keySpacing) + " fps: set the preset's \"fps\" to the shot's frame rate";
+        result.warnings.push_back(Diagnostic{file.string(), "", why});
+    }
+    if (std::isfinite(firstKey) && (options.firstFrame < result.shotFirstFrame || options.lastFrame > result.shotLastFrame))
+        result.warnings.push_back(Diagnostic{
+            file.string(), "",
+            "frames " + std::to_string(options.firstFrame) + "-" + std::to_string(options.lastFrame) +
+                " reach outside the shot's keyed frames " + std::to_string(result.shotFirstFrame) + "-" +
+                std::to_string(result.shotLastFrame) + " (its first key is frame " + fpsText(frameAt(firstKey)) +
+                "); the scene holds still there"});
+
+    int first = options.firstFrame, last = options.lastFrame;
+    if (options.wholeShot) {
+        first = std::min(first, result.shotFirstFrame);
+        last = std::max(last, result.shotLastFrame);
+    }
+    const long long frameCount = static_cast<long long>(last) - first + 1;
+    if (frameCount > kMaxFrames)
+        fail(file, "", "too many frames to sample (" + std::to_string(frameCount) + " with the shot's frames " +
+                           std::to_string(result.shotFirstFrame) + "-" + std::to_string(result.shotLastFrame) +
+                           ", at most " + std::to_string(kMaxFrames) + ")");
+
+    // ---- sampling -----------------------------------------------------------------------
+    result.samples.reserve(static_cast<std::size_t>(frameCount));
+    for (long long k = 0; k < frameCount; ++k) {
+        SceneSample sample;
+        sample.frame = static_cast<int>(first + k);
+        const double seconds = secondsAt(sample.frame);   // from the frame alone: the same in every chunk
+
+        // Camera: at its node's origin, looking along the reader's axes of its node.
+        const glm::dmat4 camWorld = src.cameraWorld(seconds);
+        const glm::dmat3 camAxes(camWorld);
+        sample.eye = glm::dvec3(camWorld[3]);
+        const glm::dvec3 forward = unitOr(camAxes * unitOr(src.lookAt, {0.0, 0.0, -1.0}), {0.0, 0.0, -1.0});
+        glm::dvec3 up = camAxes * unitOr(src.up, {0.0, 1.0, 0.0});
+        up -= glm::dot(up, forward) * forward;
+        glm::dvec3 fallbackUp = std::abs(forward.y) < 0.9 ? glm::dvec3(0.0, 1.0, 0.0) : glm::dvec3(0.0, 0.0, 1.0);
+        fallbackUp = glm::normalize(fallbackUp - glm::dot(fallbackUp, forward) * forward);
+        sample.up = unitOr(up, fallbackUp);
+        sample.target = sample.eye + forward;
+
+        if (src.hasLight) {
+            const glm::dmat4 lightWorld = src.lightWorld(seconds);
+            if (src.directional) {
+                const glm::dvec3 d = glm::dmat3(lightWorld) * unitOr(src.lightDirection, {0.0, 0.0, -1.0});
+                sample.light = Light::directional(unitOr(d, {0.0, 0.0, -1.0}));
+            } else {
+                // Point and spot lights (a spot is used as a point), at the node's origin.
+                sample.light = Light::point(glm::dvec3(lightWorld[3]));
+            }
+        }
+
+        sample.model = src.modelWorld(seconds);
+
+        if (!finite(sample.eye) || !finite(sample.target) || !finite(sample.up) || !finite(sample.model) ||
+            (sample.light && (!finite(sample.light->position) || !finite(sample.light->direction))))
+            fail(file, "", "the scene's transforms are not finite at frame " + std::to_string(sample.frame));
+        result.samples.push_back(sample);
+    }
+    return result;
+}
+
+// A glTF 2.0 / GLB / VRM shot through Assimp (its JSON for the lens).
+ImportedScene importGltfShot(const fs::path& file, const SceneImportOptions& options) {
     // ---- the file ---------------------------------------------------------------------
-    const std::string ext = lowerExtension(file);
-    if (ext != ".gltf" && ext != ".glb" && ext != ".vrm")
-        fail(file, "", "expected a glTF 2.0 scene (.gltf, .glb or .vrm), got a \"" + ext + "\" file");
     Assimp::Importer importer;
     nlohmann::json gltf;
     const aiScene* scene = readCheckedShot(importer, file, options.assets, gltf);
@@ -294,10 +419,7 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
     if (modelNode != nullptr) paths.push_back(pathTo(modelNode));
 
     std::map<const aiNode*, Track> tracks;
-    double firstKey = std::numeric_limits<double>::infinity();
-    double lastKey = -std::numeric_limits<double>::infinity();
-    std::vector<double> keyTimes;   // seconds of every key of the channels used
-    double keySpacing = std::numeric_limits<double>::infinity();
+    ShotSource src;
     for (const auto& path : paths) {
         for (const aiNode* node : path) {
             if (tracks.count(node) != 0) continue;
@@ -308,24 +430,9 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
                 if (found == nullptr) continue;
                 Track track{detail::channelFromAssimp(*found, anim->mTicksPerSecond > 0.0 ? anim->mTicksPerSecond : 25.0, 0)};
                 if (!detail::channelFinite(track.channel)) fail(file, "", "an animation key is not finite");
-                // Every key's time; single keys are the static values Assimp fills in for
-                // unanimated paths and are left out.
-                const auto extend = [&](const auto& keys) {
-                    if (keys.size() <= 1) return;
-                    for (std::size_t k = 0; k < keys.size(); ++k) {
-                        const double seconds = keys[k].time;
-                        firstKey = std::min(firstKey, seconds);
-                        lastKey = std::max(lastKey, seconds);
-                        keyTimes.push_back(seconds);
-                        if (k > 0) {
-                            const double gap = seconds - keys[k - 1].time;
-                            if (gap > 0.0) keySpacing = std::min(keySpacing, gap);
-                        }
-                    }
-                };
-                extend(track.channel.position);
-                extend(track.channel.rotation);
-                extend(track.channel.scale);
+                src.addKeys(track.channel.position);
+                src.addKeys(track.channel.rotation);
+                src.addKeys(track.channel.scale);
                 tracks.emplace(node, track);
                 const std::string animName = anim->mName.C_Str();
                 if (std::find(result.animations.begin(), result.animations.end(), animName) ==
@@ -335,72 +442,10 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
             }
         }
     }
-    if (std::isfinite(firstKey)) {
-        result.animationStart = firstKey;
-        result.animationEnd = lastKey;
-    }
-    result.startTime = options.startTime.value_or(result.animationStart);
-    if (std::isfinite(keySpacing)) result.keySpacing = keySpacing;
 
-    // ---- timing: frame f <-> t(f) = startTime + (f - startFrame) / fps -------------------
-    const auto frameAt = [&](double seconds) { return options.startFrame + (seconds - result.startTime) * options.fps; };
-    const auto secondsAt = [&](int frame) {
-        return result.startTime + (static_cast<double>(frame) - options.startFrame) / options.fps;
-    };
-    // Frames are whole: a key closer than this (in frames) to a frame is on it (key times
-    // are stored as 32-bit floats in glTF).
-    constexpr double kOnFrame = 1e-3;
-    const auto toFrame = [&](double f, bool up) {
-        const double r = up ? std::ceil(f - kOnFrame) : std::floor(f + kOnFrame);
-        if (!(std::abs(r) <= 1e9)) fail(file, "", "the shot's keys map to frames beyond +-1e9 (check the frame rate and offset)");
-        return static_cast<int>(r);
-    };
-    result.shotFirstFrame = result.shotLastFrame = toFrame(options.startFrame, false);
-    if (std::isfinite(firstKey)) {
-        result.shotFirstFrame = toFrame(frameAt(firstKey), false);
-        result.shotLastFrame = toFrame(frameAt(lastKey), true);
-    }
-    const auto fpsText = [](double fps) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.6g", fps);
-        return std::string(buf);
-    };
-    std::size_t offFrame = 0;
-    double firstOff = 0.0;
-    for (const double t : keyTimes) {
-        const double f = frameAt(t);
-        if (std::abs(f - std::round(f)) > kOnFrame && offFrame++ == 0) firstOff = t;
-    }
-    if (offFrame > 0) {
-        std::string why = std::to_string(offFrame) + " of the " + std::to_string(keyTimes.size()) +
-                          " animation keys fall between frames at " + fpsText(options.fps) + " fps (the first at " +
-                          fpsText(firstOff) + " s, frame " + fpsText(frameAt(firstOff)) + ")";
-        if (result.keySpacing > 0.0)
-            why += "; the keys are " + fpsText(result.keySpacing) + " s apart, which is " +
-                   fpsText(1.0 / result.keySpacing) + " fps: set the preset's \"fps\" to the shot's frame rate";
-        result.warnings.push_back(Diagnostic{file.string(), "", why});
-    }
-    if (std::isfinite(firstKey) && (options.firstFrame < result.shotFirstFrame || options.lastFrame > result.shotLastFrame))
-        result.warnings.push_back(Diagnostic{
-            file.string(), "",
-            "frames " + std::to_string(options.firstFrame) + "-" + std::to_string(options.lastFrame) +
-                " reach outside the shot's keyed frames " + std::to_string(result.shotFirstFrame) + "-" +
-                std::to_string(result.shotLastFrame) + " (its first key is frame " + fpsText(frameAt(firstKey)) +
-                "); the scene holds still there"});
-
-    int first = options.firstFrame, last = options.lastFrame;
-    if (options.wholeShot) {
-        first = std::min(first, result.shotFirstFrame);
-        last = std::max(last, result.shotLastFrame);
-    }
-    const long long frameCount = static_cast<long long>(last) - first + 1;
-    if (frameCount > kMaxFrames)
-        fail(file, "", "too many frames to sample (" + std::to_string(frameCount) + " with the shot's frames " +
-                           std::to_string(result.shotFirstFrame) + "-" + std::to_string(result.shotLastFrame) +
-                           ", at most " + std::to_string(kMaxFrames) + ")");
-
-    // ---- sampling -----------------------------------------------------------------------
-    const auto worldTransform = [&](const aiNode* node, double seconds) {
+    // The nodes' world transforms: the product of the local transforms down the path, each
+    // animated where a channel was found for it.
+    const auto worldTransform = [tracks](const aiNode* node, double seconds) {
         glm::dmat4 world(1.0);
         if (node == nullptr) return world;
         for (const aiNode* n : pathTo(node)) {
@@ -409,45 +454,136 @@ ImportedScene importScene(const std::filesystem::path& file, const SceneImportOp
         }
         return world;
     };
-
-    result.samples.reserve(static_cast<std::size_t>(frameCount));
-    for (long long k = 0; k < frameCount; ++k) {
-        SceneSample sample;
-        sample.frame = static_cast<int>(first + k);
-        const double seconds = secondsAt(sample.frame);   // from the frame alone: the same in every chunk
-
-        // Camera: at its node's origin (see the note on mPosition above), looking along
-        // mLookAt, (0,0,-1) for glTF, of its node.
-        const glm::dmat4 camWorld = worldTransform(cameraNode, seconds);
-        const glm::dmat3 camAxes(camWorld);
-        sample.eye = glm::dvec3(camWorld[3]);
-        const glm::dvec3 forward = unitOr(camAxes * unitOr(toGlm(camera->mLookAt), {0.0, 0.0, -1.0}), {0.0, 0.0, -1.0});
-        glm::dvec3 up = camAxes * unitOr(toGlm(camera->mUp), {0.0, 1.0, 0.0});
-        up -= glm::dot(up, forward) * forward;
-        glm::dvec3 fallbackUp = std::abs(forward.y) < 0.9 ? glm::dvec3(0.0, 1.0, 0.0) : glm::dvec3(0.0, 0.0, 1.0);
-        fallbackUp = glm::normalize(fallbackUp - glm::dot(fallbackUp, forward) * forward);
-        sample.up = unitOr(up, fallbackUp);
-        sample.target = sample.eye + forward;
-
-        if (light != nullptr) {
-            const glm::dmat4 lightWorld = worldTransform(lightNode, seconds);
-            if (light->mType == aiLightSource_DIRECTIONAL) {
-                const glm::dvec3 d = glm::dmat3(lightWorld) * unitOr(toGlm(light->mDirection), {0.0, 0.0, -1.0});
-                sample.light = Light::directional(unitOr(d, {0.0, 0.0, -1.0}));
-            } else {
-                // Point and spot lights (a spot is used as a point), at the node's origin.
-                sample.light = Light::point(glm::dvec3(lightWorld[3]));
-            }
-        }
-
-        sample.model = worldTransform(modelNode, seconds);
-
-        if (!finite(sample.eye) || !finite(sample.target) || !finite(sample.up) || !finite(sample.model) ||
-            (sample.light && (!finite(sample.light->position) || !finite(sample.light->direction))))
-            fail(file, "", "the scene's transforms are not finite at frame " + std::to_string(sample.frame));
-        result.samples.push_back(sample);
+    src.cameraWorld = [=](double t) { return worldTransform(cameraNode, t); };
+    src.lightWorld = [=](double t) { return worldTransform(lightNode, t); };
+    src.modelWorld = [=](double t) { return worldTransform(modelNode, t); };
+    // Cameras and lights sit at their node's origin (see the note on mPosition above),
+    // looking along mLookAt, (0,0,-1) for glTF, of their node.
+    src.lookAt = toGlm(camera->mLookAt);
+    src.up = toGlm(camera->mUp);
+    if (light != nullptr) {
+        src.hasLight = true;
+        src.directional = light->mType == aiLightSource_DIRECTIONAL;   // a spot is used as a point
+        src.lightDirection = toGlm(light->mDirection);
     }
-    return result;
+    return sampleShot(file, options, src, std::move(result));
+}
+
+// Any other shot file the character loader reads (FBX): its nodes, cameras, lights and
+// animations through loadCharacter (Assimp in a process of its own, lengths in metres),
+// the lens from Assimp's camera (docs/scene-import.md, "FBX").
+ImportedScene importCharacterShot(const fs::path& file, const SceneImportOptions& options) {
+    const auto character = std::make_shared<const Character>(loadCharacter(file, options.assets));
+    const Character& c = *character;
+    const AnimationChoice choice{options.animation};
+    checkAnimationChoice(c, choice);
+    ImportedScene result;
+
+    std::vector<std::string> cameraNames;
+    for (const CharacterCamera& k : c.cameras) cameraNames.push_back(k.name);
+    if (cameraNames.empty()) fail(file, "", "the scene has no camera");
+    const CharacterCamera* camera = nullptr;
+    for (const CharacterCamera& k : c.cameras)
+        if (camera == nullptr && (options.camera.empty() || options.camera == k.name)) camera = &k;
+    if (camera == nullptr) fail(file, "", "no camera named " + inQuotes(options.camera) + "; the scene has " + nameList(cameraNames));
+    result.cameraName = camera->name;
+    // Assimp's FBX camera: the whole horizontal field of view (FBX FieldOfView, which
+    // Blender and Maya write from the focal length and the film width) and the aspect.
+    if (!camera->orthographic && camera->horizontalFov > 0.0 && camera->horizontalFov < kPi && camera->aspect > 0.0) {
+        CameraLens lens;
+        lens.fovYDegrees = 2.0 * std::atan(std::tan(0.5 * camera->horizontalFov) / camera->aspect) * 180.0 / kPi;
+        lens.aspect = camera->aspect;
+        if (camera->nearPlane > 0.0 && camera->farPlane > camera->nearPlane) {
+            lens.nearPlane = camera->nearPlane;
+            lens.farPlane = camera->farPlane;
+        }
+        result.lens = lens;
+    }
+
+    std::vector<std::string> lightNames;
+    for (const CharacterLight& l : c.lights) lightNames.push_back(l.name);
+    const CharacterLight* light = nullptr;
+    for (const CharacterLight& l : c.lights)
+        if (light == nullptr && (options.light.empty() || options.light == l.name)) light = &l;
+    if (!options.light.empty() && light == nullptr)
+        fail(file, "",
+             "no light named " + inQuotes(options.light) + "; " +
+                 (lightNames.empty() ? std::string("the scene has no lights") : "the scene has " + nameList(lightNames)));
+    if (light != nullptr) result.lightName = light->name;
+
+    std::optional<std::size_t> model;
+    if (!options.node.empty()) {
+        model = c.findNode(options.node);
+        if (!model) {
+            std::vector<std::string> nodeNames;
+            for (const CharacterNode& n : c.nodes) nodeNames.push_back(n.name);
+            fail(file, "", "no node named " + inQuotes(options.node) + "; the scene has " + nameList(nodeNames));
+        }
+        result.nodeName = c.nodes[*model].name;
+    }
+
+    // The keys of the channels on the three nodes' paths, each node's from the first
+    // animation that animates it (the one `choice` names), as for glTF.
+    ShotSource src;
+    std::vector<bool> onPath(c.nodes.size(), false);
+    const std::optional<std::size_t> lightNode = light ? std::optional<std::size_t>(light->node) : std::nullopt;
+    for (const std::optional<std::size_t>& n : {std::optional<std::size_t>(camera->node), lightNode, model})
+        for (int k = n ? static_cast<int>(*n) : -1; k >= 0; k = c.nodes[static_cast<std::size_t>(k)].parent)
+            onPath[static_cast<std::size_t>(k)] = true;
+    std::vector<bool> taken(c.nodes.size(), false);
+    for (const CharacterAnimation& a : c.animations) {
+        if (!choice.animation.empty() && a.name != choice.animation) continue;
+        bool used = false;
+        for (const NodeChannel& ch : a.nodes) {
+            if (ch.node >= c.nodes.size() || !onPath[ch.node] || taken[ch.node]) continue;
+            taken[ch.node] = true;
+            used = true;
+            src.addKeys(ch.position);
+            src.addKeys(ch.rotation);
+            src.addKeys(ch.scale);
+        }
+        if (used && std::find(result.animations.begin(), result.animations.end(), a.name) == result.animations.end())
+            result.animations.push_back(a.name);
+    }
+    src.cameraWorld = [character, choice, n = camera->node](double t) { return nodeWorldAt(*character, n, t, choice); };
+    src.lookAt = camera->lookAt;
+    src.up = camera->up;
+    if (light != nullptr) {
+        src.hasLight = true;
+        src.directional = light->directional;
+        src.lightDirection = light->direction;
+        src.lightWorld = [character, choice, n = light->node](double t) { return nodeWorldAt(*character, n, t, choice); };
+    }
+    src.modelWorld = [character, choice, model](double t) {
+        return model ? nodeWorldAt(*character, *model, t, choice) : glm::dmat4(1.0);
+    };
+    return sampleShot(file, options, src, std::move(result));
+}
+
+}  // namespace
+
+ImportedScene importScene(const std::filesystem::path& file, const SceneImportOptions& options) {
+    // ---- the options ------------------------------------------------------------------
+    if (!(std::isfinite(options.fps) && options.fps > 0.0))
+        fail(file, "", "the frame rate must be a positive number (got " + std::to_string(options.fps) + ")");
+    if (options.lastFrame < options.firstFrame)
+        fail(file, "",
+             "the last frame (" + std::to_string(options.lastFrame) + ") comes before the first (" +
+                 std::to_string(options.firstFrame) + ")");
+    constexpr long long kMaxFrames = 1'000'000;
+    if (static_cast<long long>(options.lastFrame) - options.firstFrame + 1 > kMaxFrames)
+        fail(file, "", "too many frames to sample (" +
+                           std::to_string(static_cast<long long>(options.lastFrame) - options.firstFrame + 1) +
+                           ", at most " + std::to_string(kMaxFrames) + ")");
+    if (options.startTime && !std::isfinite(*options.startTime))
+        fail(file, "", "the start time must be a finite number of seconds");
+    if (!(std::isfinite(options.startFrame) && std::abs(options.startFrame) <= 1e9))
+        fail(file, "", "the start frame must be a finite number within +-1e9");
+
+    const std::string ext = lowerExtension(file);
+    if (ext == ".gltf" || ext == ".glb" || ext == ".vrm") return importGltfShot(file, options);
+    if (ext == ".fbx") return importCharacterShot(file, options);
+    fail(file, "", "expected a glTF 2.0 scene (.gltf, .glb or .vrm) or an FBX file (.fbx), got a \"" + ext + "\" file");
 }
 
 }  // namespace glint

@@ -159,13 +159,13 @@ ExportDialog::ExportDialog(DocumentSession* session, QWidget* parent) : QDialog(
     form->addRow(tr("Light"), lightRow);
     scene_ = new QLineEdit(what);
     scene_->setObjectName(QStringLiteral("scene"));
-    scene_->setPlaceholderText(tr("optional glTF/GLB shot: its camera, light and head node drive the bake"));
+    scene_->setPlaceholderText(tr("optional glTF/GLB or FBX shot: its camera, light and head node drive the bake"));
     auto* sceneRow = new QHBoxLayout;
     sceneRow->addWidget(scene_, 1);
     auto* sceneBrowse = new QPushButton(tr("Browse…"), what);
     sceneRow->addWidget(sceneBrowse);
     connect(sceneBrowse, &QPushButton::clicked, this, [this] {
-        const QString f = QFileDialog::getOpenFileName(this, tr("Shot"), scene_->text(), tr("glTF (*.glb *.gltf)"));
+        const QString f = QFileDialog::getOpenFileName(this, tr("Shot"), scene_->text(), tr("Shots (*.glb *.gltf *.vrm *.fbx)"));
         if (!f.isEmpty()) scene_->setText(f);
     });
     form->addRow(tr("Scene"), sceneRow);

@@ -136,6 +136,28 @@ struct VrmInfo {
     std::string headPath;                 // JSON path of the head entry, for messages
 };
 
+// A camera the file places at one of its nodes, as Assimp reads it (FBX, Collada; a glTF
+// shot's cameras are read by importScene from the JSON): the shot's lens and the axes it
+// looks along in its node's frame. Lengths in metres, as the nodes' (FBX converted).
+struct CharacterCamera {
+    std::string name;                     // Assimp's: the node's name
+    std::size_t node = 0;                 // index into Character::nodes
+    glm::dvec3 lookAt{0.0, 0.0, -1.0};    // node frame (FBX: +X)
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double horizontalFov = 0.0;           // the whole horizontal angle, radians (FBX FieldOfView); 0: none
+    double aspect = 0.0;                  // width / height; 0: unknown
+    double nearPlane = 0.0, farPlane = 0.0;   // 0: unknown
+    bool orthographic = false;
+};
+
+// A light the file places at one of its nodes (as CharacterCamera).
+struct CharacterLight {
+    std::string name;
+    std::size_t node = 0;
+    bool directional = true;              // else a point light (spots are used as points)
+    glm::dvec3 direction{0.0, 0.0, -1.0}; // node frame, the way the light travels
+};
+
 struct Character {
     std::filesystem::path file;
     MeshData mesh;                        // every sub-mesh, vertices at their bind pose
@@ -144,6 +166,8 @@ struct Character {
     std::vector<CharacterNode> nodes;     // parents before children; empty for OpenMesh files
     std::vector<CharacterAnimation> animations;
     std::optional<VrmInfo> vrm;           // what was left out while loading: mesh.warnings
+    std::vector<CharacterCamera> cameras; // Assimp's (every format but glTF, whose shot importScene reads)
+    std::vector<CharacterLight> lights;
 
     std::optional<std::size_t> findNode(std::string_view name) const;
     // The names of the nodes that are joints of a skin, in node order (every node's name
