@@ -178,12 +178,13 @@ TEST(EngineTemplates, ExportedPackagesPassTheirTools) {
 std::vector<std::string> pageCommands(const std::string& page) {
     std::vector<std::string> out;
     std::istringstream in(page);
-    bool block = false;
+    bool fence = false, block = false;   // inside a fence; inside one of shell commands
     std::string pending;
     for (std::string line; std::getline(in, line);) {
         if (line.rfind("```", 0) == 0) {
             const std::string lang = line.substr(3);
-            block = !block && (lang.empty() || lang == "sh");
+            fence = !fence;
+            block = fence && (lang.empty() || lang == "sh");
             continue;
         }
         if (!block) continue;

@@ -886,6 +886,27 @@ def _key_shot(camera, light, f, w):
     _keyed(light, f["frame"], lm)
 
 
+def _shot_camera_and_light(scene, worlds):
+    """The package's camera and light ("Glint Camera", "Glint Light"), keyed at every
+    frame from its shot placed by that frame's model frame in Blender's world (`worlds`);
+    the camera made the scene's. Returns (camera, light)."""
+    cam_data = bpy.data.cameras.new("Glint Camera")
+    cam_data.sensor_fit = 'VERTICAL'
+    cam_data.clip_start = 0.01
+    cam_data.clip_end = 1000.0
+    camera = bpy.data.objects.new("Glint Camera", cam_data)
+    scene.collection.objects.link(camera)
+    point = GLINT["light_type"] == "point"
+    light = bpy.data.objects.new("Glint Light", bpy.data.lights.new("Glint Light", 'POINT' if point else 'SUN'))
+    scene.collection.objects.link(light)
+    for f, w in zip(GLINT["frames"], worlds):
+        _key_shot(camera, light, f, w)
+    for ob in (camera, cam_data, light):
+        _interpolation(ob, 'CONSTANT')
+    scene.camera = camera
+    return camera, light
+
+
 def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     """The example scene of the package's shot: the mesh (imported from mesh_path with the
     OBJ importer's default axes and Glint's normals, glint_normals; or `obj`), the material on it, a camera and a light placed
@@ -905,30 +926,14 @@ def setup_shot(mesh_path=None, obj=None, highlight_only=False):
     else:
         store_normals(obj.data)
     frames = GLINT["frames"]
-    worlds = [GLINT_TO_BLENDER @ Matrix([f["model_matrix"][c * 4:c * 4 + 4] for c in range(4)]).transposed()
-              for f in frames]
+    worlds = [GLINT_TO_BLENDER @ _matrix(f["model_matrix"]) for f in frames]
     if any(w != worlds[0] for w in worlds):
         for f, w in zip(frames, worlds):
             _keyed(obj, f["frame"], w)
         _interpolation(obj, 'CONSTANT')
     else:
         obj.matrix_world = worlds[0]
-
-    cam_data = bpy.data.cameras.new("Glint Camera")
-    cam_data.sensor_fit = 'VERTICAL'
-    cam_data.clip_start = 0.01
-    cam_data.clip_end = 1000.0
-    camera = bpy.data.objects.new("Glint Camera", cam_data)
-    scene.collection.objects.link(camera)
-    point = GLINT["light_type"] == "point"
-    light_data = bpy.data.lights.new("Glint Light", 'POINT' if point else 'SUN')
-    light = bpy.data.objects.new("Glint Light", light_data)
-    scene.collection.objects.link(light)
-    for f, w in zip(frames, worlds):
-        _key_shot(camera, light, f, w)
-    for ob in (camera, cam_data, light):
-        _interpolation(ob, 'CONSTANT')
-    scene.camera = camera
+    camera, light = _shot_camera_and_light(scene, worlds)
     # Glint's look: plain sRGB (Filmic would change the colours), glint render's default
     # size; no denoising (the material is an emission; Debian's Blender has no OIDN).
     scene.view_settings.view_transform = 'Standard'
@@ -973,21 +978,7 @@ def setup_character(glb_path=None, hair="hair", highlight_only=False):
                            (hair, ", ".join(o.name for o in scene.objects if o.type == 'MESH')))
     head = follow_head(find_armature(objs))
     frames = GLINT["frames"]
-    worlds = [GLINT_TO_BLENDER @ _matrix(f["model_matrix"]) for f in frames]
-    cam_data = bpy.data.cameras.new("Glint Camera")
-    cam_data.sensor_fit = 'VERTICAL'
-    cam_data.clip_start = 0.01
-    cam_data.clip_end = 1000.0
-    camera = bpy.data.objects.new("Glint Camera", cam_data)
-    scene.collection.objects.link(camera)
-    point = GLINT["light_type"] == "point"
-    light = bpy.data.objects.new("Glint Light", bpy.data.lights.new("Glint Light", 'POINT' if point else 'SUN'))
-    scene.collection.objects.link(light)
-    for f, w in zip(frames, worlds):
-        _key_shot(camera, light, f, w)
-    for ob in (camera, cam_data, light):
-        _interpolation(ob, 'CONSTANT')
-    scene.camera = camera
+    camera, light = _shot_camera_and_light(scene, [GLINT_TO_BLENDER @ _matrix(f["model_matrix"]) for f in frames])
     mat = build_material(highlight_only)
     for o in objs:
         o.data.materials.clear()
