@@ -16,6 +16,7 @@
 #include "glint/error.hpp"
 #include "glint/io/character.hpp"
 #include "glint/io/mesh.hpp"
+#include "glint/io/scene_import.hpp"
 #include "mesh_test_support.hpp"
 #include "test_support.hpp"
 
@@ -429,4 +430,62 @@ TEST(MeshAssimpBroken, TruncatedRealFiles) {
         }
     }
     if (tried == 0) GTEST_SKIP() << "no assimp-testmodels samples installed";
+}
+
+namespace {
+// The InputError message of `f` (a failure when it throws none).
+template <class F>
+std::string sceneError(F f) {
+    try {
+        f();
+    } catch (const glint::InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no InputError";
+    return {};
+}
+}  // namespace
+
+// An FBX shot (docs/scene-import.md, "FBX"): Assimp's sample with a camera, an animated
+// skeleton and a unit of centimetres. The camera and its lens come through the character
+// loader (the horizontal field of view and aspect as the vertical one, the clip planes in
+// metres), every frame samples finite transforms; a file without a camera, a camera or
+// node name the file lacks and a format the shot reader does not take are named errors.
+TEST(SceneImportFbx, CameraLensAndNodesFromAssimpsSample) {
+    GLINT_REQUIRE_MODEL(file, "FBX/animation_with_skeleton.fbx");
+    glint::SceneImportOptions o;
+    o.firstFrame = 1;
+    o.lastFrame = 12;
+    const glint::ImportedScene s = glint::importScene(file, o);
+    EXPECT_EQ(s.cameraName, "Camera");
+    ASSERT_TRUE(s.lens.has_value());
+    ASSERT_TRUE(s.lens->aspect.has_value());
+    EXPECT_NEAR(*s.lens->aspect, 16.0 / 9.0, 1e-4);
+    // Assimp's horizontal field of view, 0.6911 rad (39.6 degrees, a 50 mm lens on 36 mm film).
+    EXPECT_NEAR(s.lens->fovYDegrees, 2.0 * std::atan(std::tan(0.5 * 0.691111) / (16.0 / 9.0)) * 180.0 / 3.14159265358979323846, 1e-3);
+    ASSERT_TRUE(s.lens->nearPlane && s.lens->farPlane);
+    EXPECT_NEAR(*s.lens->nearPlane, 0.1, 1e-6);   // 10 cm
+    EXPECT_NEAR(*s.lens->farPlane, 100.0, 1e-3);
+    ASSERT_EQ(s.samples.size(), 12u);
+    for (const glint::SceneSample& f : s.samples) {
+        EXPECT_TRUE(std::isfinite(f.eye.x) && std::isfinite(f.eye.y) && std::isfinite(f.eye.z)) << "frame " << f.frame;
+        EXPECT_NEAR(glm::length(f.target - f.eye), 1.0, 1e-9);
+        EXPECT_NEAR(glm::dot(f.up, f.target - f.eye), 0.0, 1e-9);
+    }
+
+    glint::SceneImportOptions named = o;
+    named.camera = "Nope";
+    EXPECT_NE(sceneError([&] { glint::importScene(file, named); }).find("no camera named \"Nope\"; the scene has \"Camera\""),
+              std::string::npos);
+    named = o;
+    named.node = "Nope";
+    EXPECT_NE(sceneError([&] { glint::importScene(file, named); }).find("no node named \"Nope\""), std::string::npos);
+    GLINT_REQUIRE_MODEL(box, "FBX/box.fbx");
+    const std::string none = sceneError([&] { glint::importScene(box, o); });
+    EXPECT_NE(none.find("box.fbx"), std::string::npos) << none;
+    EXPECT_NE(none.find("the scene has no camera"), std::string::npos) << none;
+    const fs::path obj = glint::test::scratchDir("scene_fbx") / "shot.obj";
+    std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    const std::string other = sceneError([&] { glint::importScene(obj, o); });
+    EXPECT_NE(other.find("or an FBX file (.fbx), got a \".obj\" file"), std::string::npos) << other;
 }
