@@ -100,7 +100,9 @@ inline constexpr double kHeadFov = 16.0;
 // The head shot's preset in `folder` (next to a copy of kit.glb, which it names):
 // `withHead` false writes the same shot without scene.head, whose package follows no
 // bone (its model frame is the world), the package every engine test shows failing.
-inline fs::path headShotPreset(const fs::path& folder, bool withHead) {
+// `front` ("-Z", "+X", ...) sets scene.front (a front rotation F other than the identity;
+// the file then has another name).
+inline fs::path headShotPreset(const fs::path& folder, bool withHead, const std::string& front = {}) {
     fs::create_directories(folder);
     fs::copy_file(glb(), folder / "kit.glb", fs::copy_options::overwrite_existing);
     // The camera a little above the face, so that the whole hair cap is in the picture.
@@ -119,7 +121,8 @@ inline fs::path headShotPreset(const fs::path& folder, bool withHead) {
     spot["params"]["color"] = {0.9, 0.5, 0.3};
     p["nodes"].push_back(spot);
     p["nodes"][1]["inputs"]["layers"] = test::Json::array({"ring", "spot"});
-    const fs::path out = folder / (withHead ? "head_shot.json" : "no_head_shot.json");
+    if (!front.empty()) p["scene"]["front"] = front;
+    const fs::path out = folder / ((withHead ? "head_shot" : "no_head_shot") + (front.empty() ? std::string() : "_front" + front) + ".json");
     std::ofstream(out) << p.dump(1);
     return out;
 }

@@ -22,6 +22,11 @@ TEST_F(BlenderCharacter, BlenderPackageFollowsTheHead) {
     renderHeadShot(presetFile, folder);
     const fs::path package = exportHeadShot(presetFile, "blender", folder);
     ASSERT_TRUE(fs::exists(package / "glint_blender.py"));
+    // The head with its front turned to +X (a front rotation F other than the identity).
+    const fs::path turned = headShotPreset(folder, true, "+X"), turnedFolder = folder / "front_x";
+    fs::create_directories(turnedFolder);
+    renderHeadShot(turned, turnedFolder);
+    const fs::path turnedPackage = exportHeadShot(turned, "blender", turnedFolder);
     char size[32];
     std::snprintf(size, sizeof size, "%d %d", kHeadWidth, kHeadHeight);
     const fs::path log = folder / "blender.log";
@@ -29,7 +34,8 @@ TEST_F(BlenderCharacter, BlenderPackageFollowsTheHead) {
         "blender -b --factory-startup --python-exit-code 1 -P '" + std::string(GLINT_ENGINE_SOURCE_DIR) +
             "/blender/render_character.py' -- --glb '" + (folder / "kit.glb").string() + "' --frames " + headFrameList() +
             " --size " + size + " --job '" + package.string() + "' '" + (folder / "blender.####.png").string() +
-            "' --frozen-job '" + package.string() + "' '" + (folder / "frozen.####.png").string() + "'",
+            "' --job '" + turnedPackage.string() + "' '" + (turnedFolder / "blender.####.png").string() + "' --frozen-job '" +
+            package.string() + "' '" + (folder / "frozen.####.png").string() + "'",
         log);
     ASSERT_EQ(code, 0) << engines_test::readText(log);
     const std::string out = engines_test::readText(log);
@@ -37,6 +43,11 @@ TEST_F(BlenderCharacter, BlenderPackageFollowsTheHead) {
 
     const std::vector<engines_test::Comparison> follows = compareHeadShot(folder, "blender", "blender (head bone)");
     const std::vector<engines_test::Comparison> frozen = compareHeadShot(folder, "frozen", "blender (head frozen)");
+    const std::vector<engines_test::Comparison> front = compareHeadShot(turnedFolder, "blender", "blender (head, front +X)");
+    for (std::size_t i = 0; i < front.size(); ++i) {
+        EXPECT_TRUE(headShotMatches(front[i])) << "front +X, frame " << kHeadFrames[i] << ": IoU " << front[i].iou;
+        EXPECT_LE(front[i].interiorError, 2.0) << "front +X, frame " << kHeadFrames[i];
+    }
     ASSERT_EQ(follows.size(), std::size(kHeadFrames));
     for (std::size_t i = 0; i < follows.size(); ++i) {
         EXPECT_GT(follows[i].regionPixels, 100) << "frame " << kHeadFrames[i] << ": Glint's highlight is too small to measure";

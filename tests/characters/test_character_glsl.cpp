@@ -103,6 +103,13 @@ TEST_F(BlenderCharacter, GlslAndHlslPackagesFollowTheHead) {
     fs::remove_all(folder);
     const fs::path withHead = headShotPreset(folder, true), withoutHead = headShotPreset(folder, false);
     renderHeadShot(withHead, folder);
+    // The same head with its front turned to +X (F a quarter turn): Glint's pictures of it.
+    const fs::path turned = headShotPreset(folder, true, "+X");
+    const fs::path turnedFolder = folder / "front_x";
+    fs::create_directories(turnedFolder);
+    renderHeadShot(turned, turnedFolder);
+    EXPECT_FALSE(headShotMatches(engines_test::compareHighlightFiles(headFrameFile(turnedFolder, "glint", 1), headFrameFile(folder, "glint", 1))))
+        << "the front +X must move the highlight (F is not tested otherwise)";
 
     // The engine's own character: its skeleton and skin, posed at each frame's time.
     const Character character = loadCharacter(folder / "kit.glb");
@@ -121,9 +128,11 @@ TEST_F(BlenderCharacter, GlslAndHlslPackagesFollowTheHead) {
     gl.makeCurrent();
     for (const bool hlsl : {false, true}) {
         const std::string target = hlsl ? "hlsl" : "glsl";
-        for (const bool follows : {true, false}) {
-            const fs::path work = folder / (target + (follows ? "_head" : "_world"));
-            const fs::path pkg = exportHeadShot(follows ? withHead : withoutHead, target, work);
+        for (const int variant : {0, 1, 2}) {   // the head, the world frame, the head with front +X
+            const bool follows = variant != 1;
+            const fs::path reference = variant == 2 ? turnedFolder : folder;
+            const fs::path work = folder / (target + (variant == 0 ? "_head" : variant == 1 ? "_world" : "_head_front_x"));
+            const fs::path pkg = exportHeadShot(variant == 0 ? withHead : variant == 1 ? withoutHead : turned, target, work);
             const nlohmann::json params = nlohmann::json::parse(engines_test::readText(pkg / "glint_params.json"));
             ASSERT_EQ(params.contains("head"), follows) << pkg;
             const std::string shader = engines_test::readText(pkg / ("glint_highlight." + target));
@@ -178,13 +187,14 @@ TEST_F(BlenderCharacter, GlslAndHlslPackagesFollowTheHead) {
                 const std::vector<float> rgb = gpu.draw(program, viewProj, (*frame)["data"].get<std::vector<float>>(), hlsl);
                 glDeleteProgram(program);
                 writePng(headFrameFile(work, "gpu", f), rgb, kHeadWidth, kHeadHeight);
-                const StoredImage want = readStoredImage(headFrameFile(folder, "glint", f));
+                const StoredImage want = readStoredImage(headFrameFile(reference, "glint", f));
                 std::vector<float> wantRgb;
                 for (int y = 0; y < want.height; ++y)
                     for (int x = 0; x < want.width; ++x)
                         for (int c = 0; c < 3; ++c) wantRgb.push_back(want.at(x, y, c));
                 results.push_back(engines_test::compareHighlight(rgb.data(), wantRgb.data(), kHeadWidth, kHeadHeight, 3));
-                engines_test::printComparison(target + (follows ? " (head bone)" : " (world frame)") + " frame " + std::to_string(f),
+                engines_test::printComparison(target + (variant == 0 ? " (head bone)" : variant == 1 ? " (world frame)" : " (head, front +X)") +
+                                                  " frame " + std::to_string(f),
                                               results.back());
             }
             if (follows) {
