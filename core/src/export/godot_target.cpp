@@ -180,6 +180,12 @@ std::string framesResource(const Package& pkg, const std::string& shaderFile, co
     godotValue(s, pkg.params.contains("cube") ? pkg.params.at("cube") : nlohmann::json::object());
     s << "\nframes = ";
     godotValue(s, frames);
+    // A skinned character's head (the joint, F, its bind-pose world): glint_highlight.gd
+    // takes the model frame from that bone of the engine's skeleton every frame.
+    if (pkg.params.contains("head")) {
+        s << "\nhead = ";
+        godotValue(s, pkg.params.at("head"));
+    }
     s << "\n";
     return s.str();
 }
@@ -297,6 +303,11 @@ void writeGodotFiles(Package& pkg) {
       << dataDir << "\n    This preset's highlight (the node's package_dir):\n"
       << dataDir << "glint_frames.tres\n    Its frame table: per frame the data block (" << vec4s << " RGBA float texels: glint_data),\n"
       << "    the shot (camera, light, model matrix) and, baked, the cube faces; the sizes.\n";
+    if (pkg.params.contains("head"))
+        r << "    Its head: the joint \"" << pkg.params.at("head").at("joint").get<std::string>()
+          << "\", whose bone in the mesh's Skeleton (found by name) is the model frame every frame:\n"
+          << "    put glint_highlight.gd on the character's imported hair mesh (docs/engines/godot.md, On a skinned\n"
+          << "    character); the demo's mesh is the bind pose, carried rigidly by the table's head transform.\n";
     if (baked) {
         r << dataDir << "glint_baked.shader\n    The baked spatial shader (unshaded, two-sided): the frame's cube map (glint_cube, linear\n"
           << "    half floats, bilinear) looked up at the gamma-blended pseudonormal (glintBakedHighlight), on the\n"

@@ -70,21 +70,8 @@ func _idle(_delta):
 	wait += 1
 	if wait < SETTLE:
 		return false
-	var image = viewport.get_texture().get_data()
-	image.flip_y()   # GL's rows start at the bottom
-	image.lock()
-	var out = Image.new()
-	out.create(WIDTH, HEIGHT, false, Image.FORMAT_RGBA8)
-	out.lock()
-	for y in range(HEIGHT):
-		for x in range(WIDTH):
-			var c = image.get_pixel(x, y)
-			# set_pixel truncates c * 255: put each value half a step up so that it rounds.
-			out.set_pixel(x, y, Color(_byte(c.r), _byte(c.g), _byte(c.b), 1.0))
-	out.unlock()
-	image.unlock()
 	var path = "%s/shot.%04d.png" % [out_dir, rows[row]]
-	if out.save_png(path) != OK:
+	if ShotViewport.save_png(viewport, path) != OK:
 		printerr("render_shots: cannot write ", path)
 		quit(1)
 		return false
@@ -92,6 +79,3 @@ func _idle(_delta):
 	row += 1
 	wait = 0
 	return false
-
-func _byte(v):
-	return (clamp(round(v * 255.0), 0.0, 255.0) + 0.5) / 255.0

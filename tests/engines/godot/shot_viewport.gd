@@ -1,6 +1,7 @@
 # The viewport the Godot side of the engines tests renders into (render_shots.gd,
-# render_matrix.gd; copied next to them): WIDTH x HEIGHT, no MSAA, HDR (the texture reads
-# back as half floats, sRGB-encoded by Godot's own pass), redrawn every frame, on black.
+# render_matrix.gd, render_character.gd; copied next to them): WIDTH x HEIGHT, no MSAA, HDR
+# (the texture reads back as half floats, sRGB-encoded by Godot's own pass), redrawn every
+# frame, on black; save_png writes what it shows.
 extends Reference
 
 static func make(root, width, height):
@@ -17,3 +18,23 @@ static func make(root, width, height):
 	viewport.world.environment = env
 	root.add_child(viewport)
 	return viewport
+
+# The viewport's picture as an 8-bit PNG at `path`: rows from the top, each value rounded.
+static func save_png(viewport, path):
+	var image = viewport.get_texture().get_data()
+	image.flip_y()   # GL's rows start at the bottom
+	image.lock()
+	var out = Image.new()
+	out.create(image.get_width(), image.get_height(), false, Image.FORMAT_RGBA8)
+	out.lock()
+	for y in range(image.get_height()):
+		for x in range(image.get_width()):
+			var c = image.get_pixel(x, y)
+			# set_pixel truncates c * 255: put each value half a step up so that it rounds.
+			out.set_pixel(x, y, Color(_byte(c.r), _byte(c.g), _byte(c.b), 1.0))
+	out.unlock()
+	image.unlock()
+	return out.save_png(path)
+
+static func _byte(v):
+	return (clamp(round(v * 255.0), 0.0, 255.0) + 0.5) / 255.0

@@ -2,9 +2,12 @@
 # Godot add-on addons/glint/, docs/engines/godot.md). Add it to a scene as the node type
 # GlintHighlight (with the plugin enabled) or put this script on a MeshInstance, and point
 # `package_dir` at an exported highlight (addons/glint/highlights/NAME/).
-# Every frame: the camera and the light in the mesh's local frame, the frame's row of the
-# frame table (glint_frames.tres: GlintFrames) into the shader's data texture; in a baked
-# package also the frame's six cube faces into glint_cube.
+# Every frame: the camera and the light in the model frame, the frame's row of the frame
+# table (glint_frames.tres: GlintFrames) into the shader's data texture; in a baked package
+# also the frame's six cube faces into glint_cube. The model frame is the mesh's local frame,
+# or, when the package has a head (glint_params.json "head"), the head bone's frame taken
+# from the mesh's Skeleton every frame: M = Skeleton.global_transform *
+# get_bone_global_pose(head) * F (docs/engines/godot.md, "On a skinned character").
 extends MeshInstance
 
 const GlintObj = preload("glint_obj.gd")
@@ -30,6 +33,12 @@ var glint_material = null
 var baked = false            # a baked package: the frame's cube map instead of the direct lookup
 var cube = CubeMap.new()     # baked: the shown frame's six faces
 var cube_error = ""          # baked: the face file that could not be read, if any
+var head = {}                # the table's head (joint, front F, bind_world); empty: the model frame is the mesh's
+var front = Transform()      # F: the head bone's frame -> the model frame
+var bind_front = Transform() # bind_world * F: the model frame at the bind pose, in the file's world
+var head_skeleton = null     # the Skeleton the head bone is read from (the mesh's `skeleton`); null: none
+var head_bone = -1           # the head's bone index in it
+var head_error = ""          # why the head could not be followed, if it could not
 
 # Glint's face tokens (glTexImage2D's +X -X +Y -Y +Z -Z) as Godot's CubeMap sides
 # (Godot 3 uploads SIDE_LEFT .. SIDE_BACK to GL's -X +X -Y +Y -Z +Z, rows as they are).
@@ -47,6 +56,7 @@ func _ready():
 	baked = table.mode == "baked"
 	if mesh == null and mesh_obj != "":
 		mesh = GlintObj.load_mesh(mesh_obj)
+	_find_head()
 	glint_material = ShaderMaterial.new()
 	glint_material.shader = load(package_dir + table.shader)
 	material_override = glint_material
@@ -89,14 +99,78 @@ func row_of(f):
 			best = i
 	return best
 
+# A column-major 4x4 (glint_params.json) as a Transform (its last row is 0 0 0 1).
+static func matrix_transform(m):
+	return Transform(Vector3(m[0], m[1], m[2]), Vector3(m[4], m[5], m[6]), Vector3(m[8], m[9], m[10]), Vector3(m[12], m[13], m[14]))
+
+# A bone name as a key that survives importers' renaming (Godot 3.2's glTF importer writes
+# "HairBack" as "hair_back"): lower case, letters and digits only.
+static func bone_key(name):
+	var key = ""
+	for c in name.to_lower():
+		if (c >= "a" and c <= "z") or (c >= "0" and c <= "9"):
+			key += c
+	return key
+
+# The bone of `skeleton` that is the joint `joint`: the bone of that name, else the one bone
+# whose bone_key is the joint's; -1 when there is none (or several).
+static func find_head_bone(skeleton, joint):
+	var exact = skeleton.find_bone(joint)
+	if exact >= 0:
+		return exact
+	var found = -1
+	for b in range(skeleton.get_bone_count()):
+		if bone_key(skeleton.get_bone_name(b)) == bone_key(joint):
+			if found >= 0:
+				return -1
+			found = b
+	return found
+
+# The package's head (glint_frames.tres "head"), when it has one: the Skeleton of this mesh
+# (its `skeleton` path) and the head bone in it. A mesh with no Skeleton (the demo's OBJ,
+# the bind pose) is carried rigidly by the table's head transform instead (apply_shot).
+func _find_head():
+	head = table.head if "head" in table and table.head != null else {}
+	if head.empty():
+		return
+	front = matrix_transform(head["front"])
+	bind_front = matrix_transform(head["bind_world"]) * front
+	var s = get_node_or_null(skeleton) if skeleton != NodePath("") else null
+	if not (s is Skeleton):
+		if skin != null:   # skinned, but to nothing this node can find
+			head_error = "glint: " + str(get_path()) + " is skinned but its skeleton " + str(skeleton) + " is not a Skeleton: the highlight cannot follow the head joint \"" + head["joint"] + "\""
+			push_error(head_error)
+		return
+	head_skeleton = s
+	head_bone = find_head_bone(s, head["joint"])
+	if head_bone < 0:
+		var names = []
+		for b in range(s.get_bone_count()):
+			names.append(s.get_bone_name(b))
+		head_error = "glint: the package's head joint \"" + head["joint"] + "\" (" + package_dir + "glint_frames.tres) is not a bone of " + str(s.get_path()) + " (its bones: " + PoolStringArray(names).join(", ") + ")"
+		push_error(head_error)
+
+# The model frame in the world: the mesh's global transform without a head; with one, the
+# head bone's world transform now (the engine's skeleton, as the animation has posed it)
+# times F, or, on a mesh with no Skeleton, this node's transform times bind_world * F.
+func model_frame():
+	if head.empty():
+		return global_transform
+	if head_skeleton != null and head_bone >= 0:
+		return head_skeleton.global_transform * head_skeleton.get_bone_global_pose(head_bone) * front
+	return global_transform * bind_front
+
 # THE PER-FRAME INPUTS of the shader, in one place: the camera position and the light in
-# this mesh's local frame (the inverse of its global transform: the model matrix and any
-# transform above it; docs/conventions.md, "The model transform"). The light is
-# (position, 1) for an OmniLight or SpotLight, (the direction it travels, its -Z, 0) for a
-# DirectionalLight, or the table's light of the frame (model-local) when none is given.
-# Returns [eye (Vector3), light (Quat as a vec4)].
+# the model frame (the inverse of model_frame(): without a head this mesh's global
+# transform, the model matrix and any transform above it; docs/conventions.md, "The model
+# transform"). The light is (position, 1) for an OmniLight or SpotLight, (the direction it
+# travels, its -Z, 0) for a DirectionalLight, or the table's light of the frame
+# (model-local) when none is given.
+# Returns [eye (Vector3), light (Quat as a vec4), the world -> the model frame (Transform;
+# used by the shader only with a head: glint_from_world)].
 func frame_inputs(row):
-	var to_local = global_transform.affine_inverse()
+	var model = model_frame()
+	var to_local = model.affine_inverse()
 	var camera = get_node(camera_path) if camera_path != NodePath("") else get_viewport().get_camera()
 	var eye = Vector3(0, 0, 5)
 	if camera != null:
@@ -115,7 +189,7 @@ func frame_inputs(row):
 			l = Quat(pl["position"][0], pl["position"][1], pl["position"][2], 1.0)
 		else:
 			l = Quat(pl["direction"][0], pl["direction"][1], pl["direction"][2], 0.0)
-	return [eye, l]
+	return [eye, l, to_local]
 
 func update_uniforms():
 	if glint_material == null:
@@ -127,6 +201,9 @@ func update_uniforms():
 	var inputs = frame_inputs(row)
 	glint_material.set_shader_param("glint_eye", inputs[0])
 	glint_material.set_shader_param("glint_light", inputs[1])
+	glint_material.set_shader_param("glint_from_world", not head.empty())
+	glint_material.set_shader_param("glint_world_to_model", inputs[2])
+	glint_material.set_shader_param("glint_normal_to_model", inputs[2].basis.inverse().transposed())
 	glint_material.set_shader_param("glint_highlight_only", highlight_only)
 
 # A light of the kind the package's shot has (an OmniLight for a point light, else a
@@ -136,19 +213,23 @@ func make_light():
 		return OmniLight.new()
 	return DirectionalLight.new()
 
-# The exported shot of the shown frame on this mesh, `camera` and `light`: this node's
-# transform becomes the frame's model matrix (model-local -> world; a non-uniform scale
-# stretches the mesh), the camera and the light are put there from their model-local
-# places. The light must be of the shot's kind (make_light). Near and far are left as
-# they are.
+# The exported shot of the shown frame on this mesh, `camera` and `light`: the camera and
+# the light are put at their model-local places in the frame's model matrix (model-local ->
+# world). Without a head this node's transform becomes that matrix (a non-uniform scale
+# stretches the mesh). With a head and a Skeleton the mesh is left where the skeleton puts it
+# (the matrix is in the file's world: the character's scene placed as imported, its
+# animation at the frame's time); with a head and no Skeleton (the demo's bind-pose OBJ) the
+# mesh is carried rigidly to the matrix (model * (bind_world * F)^-1). The light must be of
+# the shot's kind (make_light). Near and far are left as they are.
 func apply_shot(camera, light):
 	if frames.size() == 0:
 		return
 	var f = frames[row_of(current_frame())]
-	var m = f["model_matrix"]
-	var model = Transform(Vector3(m[0], m[1], m[2]), Vector3(m[4], m[5], m[6]), Vector3(m[8], m[9], m[10]), Vector3(m[12], m[13], m[14]))
-	var parent = get_parent() as Spatial
-	transform = parent.global_transform.affine_inverse() * model if parent != null else model
+	var model = matrix_transform(f["model_matrix"])
+	if head.empty() or head_skeleton == null:
+		var place = model if head.empty() else model * bind_front.affine_inverse()
+		var parent = get_parent() as Spatial
+		transform = parent.global_transform.affine_inverse() * place if parent != null else place
 	var c = f["camera"]
 	var eye = model.xform(Vector3(c["eye"][0], c["eye"][1], c["eye"][2]))
 	var target = model.xform(Vector3(c["target"][0], c["target"][1], c["target"][2]))
