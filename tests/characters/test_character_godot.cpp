@@ -43,23 +43,6 @@ double largestAfter(const std::string& log, const std::string& key, int* count) 
     return most;
 }
 
-// renderHeadShot (character_kit.hpp) with the masks sampled at the package's height:
-// glint render samples masks 2 x --cube-size tall (2048 rows by default), the package has
-// exportHeadShot's default --mask-size 256, and on this shot's thin ring a 256-row edge
-// lies a pixel row below a 2048-row one (IoU 0.92 at every frame, yaw 0 included).
-// --cube-size 128 makes them the same masks (IoU 1.0), as tests/engines/test_godot.cpp
-// does; a kit-wide option would make this helper go.
-void renderHeadShotAtPackageMasks(const fs::path& presetFile, const fs::path& folder) {
-    int code = 0;
-    const std::string out = runGlint("render '" + presetFile.string() + "' --frames " + headFrameList() + " --size " +
-                                         std::to_string(kHeadWidth) + "x" + std::to_string(kHeadHeight) + " --fov " +
-                                         std::to_string(kHeadFov) +
-                                         " --view highlight --lookup direct --cube-size 128 --samples 1 --no-outline --background 0,0,0 -q"
-                                         " --out '" + (folder / "glint.####.png").string() + "'",
-                                     &code);
-    ASSERT_EQ(code, 0) << out;
-}
-
 }  // namespace
 
 TEST_F(BlenderCharacter, GodotPackageFollowsTheHead) {
@@ -68,7 +51,7 @@ TEST_F(BlenderCharacter, GodotPackageFollowsTheHead) {
     const fs::path head = dir() / "godot_head", noHead = dir() / "godot_no_head", project = dir() / "godot_head_project";
     for (const fs::path& d : {head, noHead, project}) fs::remove_all(d);
     const fs::path headPreset = headShotPreset(head, true), noHeadPreset = headShotPreset(noHead, false);
-    renderHeadShotAtPackageMasks(headPreset, head);   // what both packages are measured against
+    renderHeadShot(headPreset, head);   // what both packages are measured against
     const fs::path headPackage = exportHeadShot(headPreset, "godot", head);
     const fs::path noHeadPackage = exportHeadShot(noHeadPreset, "godot", noHead);
 

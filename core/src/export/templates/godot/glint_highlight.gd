@@ -166,8 +166,9 @@ func model_frame():
 # transform"). The light is (position, 1) for an OmniLight or SpotLight, (the direction it
 # travels, its -Z, 0) for a DirectionalLight, or the table's light of the frame
 # (model-local) when none is given.
-# Returns [eye (Vector3), light (Quat as a vec4), the world -> the model frame (Transform;
-# used by the shader only with a head: glint_from_world)].
+# Returns [eye (Vector3), light (Quat as a vec4), the model frame in the world (Transform;
+# the shader takes the skinned positions and normals into it only with a head:
+# glint_from_world)].
 func frame_inputs(row):
 	var model = model_frame()
 	var to_local = model.affine_inverse()
@@ -189,7 +190,7 @@ func frame_inputs(row):
 			l = Quat(pl["position"][0], pl["position"][1], pl["position"][2], 1.0)
 		else:
 			l = Quat(pl["direction"][0], pl["direction"][1], pl["direction"][2], 0.0)
-	return [eye, l, to_local]
+	return [eye, l, model]
 
 func update_uniforms():
 	if glint_material == null:
@@ -202,8 +203,10 @@ func update_uniforms():
 	glint_material.set_shader_param("glint_eye", inputs[0])
 	glint_material.set_shader_param("glint_light", inputs[1])
 	glint_material.set_shader_param("glint_from_world", not head.empty())
-	glint_material.set_shader_param("glint_world_to_model", inputs[2])
-	glint_material.set_shader_param("glint_normal_to_model", inputs[2].basis.inverse().transposed())
+	glint_material.set_shader_param("glint_head_x", inputs[2].basis.x)
+	glint_material.set_shader_param("glint_head_y", inputs[2].basis.y)
+	glint_material.set_shader_param("glint_head_z", inputs[2].basis.z)
+	glint_material.set_shader_param("glint_head_t", inputs[2].origin)
 	glint_material.set_shader_param("glint_highlight_only", highlight_only)
 
 # A light of the kind the package's shot has (an OmniLight for a point light, else a

@@ -17,15 +17,17 @@ uniform sampler2D glint_data;      // one row of GLINT_TEMPLATE_DATA_VEC4S RGBA 
 uniform vec3 glint_eye = vec3(0.0, 1.55, 4.6);     // camera position, model-local
 uniform vec4 glint_light = vec4(-0.4, -0.6, -0.7, 0.0);  // (position, 1) point, (direction it travels, 0) directional
 uniform bool glint_highlight_only = false;   // true: the highlight term alone (on black); false: toon + highlight
-// On a skinned character (glint_from_world): the model frame M (the head bone's world * F)
-// from the world, M^-1, and what takes a world normal there, the transpose of M's linear
-// part (right under a non-uniform scale too). Godot 3's GLES3 skins by WORLD_MATRIX (VERTEX
-// and NORMAL are the bind pose, WORLD_MATRIX the instance's transform times the blended
-// bone matrix), so the world position is WORLD_MATRIX * VERTEX. Off: the mesh's local frame
-// is the model frame (VERTEX and NORMAL as they are).
+// On a skinned character (glint_from_world): the model frame M = the head bone's world * F,
+// as its columns (linear part x, y, z; origin t), every frame. Godot 3's GLES3 skins by
+// WORLD_MATRIX (VERTEX and NORMAL are the bind pose, WORLD_MATRIX the instance's transform
+// times the blended bone matrices), so the skinned world position is WORLD_MATRIX * VERTEX;
+// the lookup's glintHeadPoint / glintHeadNormal take it and the normal into M's frame. Off:
+// the mesh's local frame is the model frame (VERTEX and NORMAL as they are).
 uniform bool glint_from_world = false;
-uniform mat4 glint_world_to_model = mat4(1.0);
-uniform mat3 glint_normal_to_model = mat3(1.0);
+uniform vec3 glint_head_x = vec3(1.0, 0.0, 0.0);
+uniform vec3 glint_head_y = vec3(0.0, 1.0, 0.0);
+uniform vec3 glint_head_z = vec3(0.0, 0.0, 1.0);
+uniform vec3 glint_head_t = vec3(0.0, 0.0, 0.0);
 
 varying vec3 glint_p;
 varying vec3 glint_n;
@@ -64,8 +66,10 @@ void vertex() {
     glint_p = VERTEX;   // model-local (no world_vertex_coords)
     glint_n = NORMAL;
     if (glint_from_world) {   // the skinned world position and normal, into the model frame
-        glint_p = (glint_world_to_model * (WORLD_MATRIX * vec4(VERTEX, 1.0))).xyz;
-        glint_n = glint_normal_to_model * (transpose(inverse(mat3(WORLD_MATRIX))) * NORMAL);
+        vec3 p = (WORLD_MATRIX * vec4(VERTEX, 1.0)).xyz;
+        vec3 n = transpose(inverse(mat3(WORLD_MATRIX))) * NORMAL;   // a scaled node too
+        glint_p = glintHeadPoint(p, glint_head_x, glint_head_y, glint_head_z, glint_head_t);
+        glint_n = glintHeadNormal(n, glint_head_x, glint_head_y, glint_head_z);
     }
 // GLINT_TEMPLATE_BEGIN_DIRECT
     glint_angles = glintFrameAngles(glint_eye, glint_light);   // per vertex, not per fragment
