@@ -52,12 +52,45 @@ void expectModuleParses(const fs::path& file, const fs::path& work) {
     EXPECT_EQ(run("node --check '" + mjs.string() + "'", log), 0) << file << " does not parse as an ES module:\n" << readText(log);
 }
 
+// three.js 0.170's shader chunk `name` (src/renderers/shaders/ShaderChunk/NAME.glsl.js,
+// tests/engines/web): the GLSL in its template literal.
+std::string threeChunk(const std::string& name) {
+    const fs::path file = fs::path(GLINT_ENGINE_SOURCE_DIR) / "web" / "node_modules" / "three" / "src" / "renderers" / "shaders" /
+                          "ShaderChunk" / (name + ".glsl.js");
+    const std::string js = readText(file);
+    const std::size_t a = js.find('`'), b = js.rfind('`');
+    EXPECT_TRUE(a != std::string::npos && b > a) << file << ": no shader chunk there (npm ci in tests/engines/web)";
+    return a != std::string::npos && b > a ? js.substr(a + 1, b - a - 1) : std::string();
+}
+
+// `#include <chunk>` lines replaced by three.js's chunks, as three.js resolves them.
+std::string resolveThreeIncludes(const std::string& text) {
+    std::istringstream in(text);
+    std::ostringstream out;
+    std::string line;
+    const std::string tag = "#include <";
+    while (std::getline(in, line)) {
+        const std::size_t at = line.find(tag), end = line.find('>', at == std::string::npos ? 0 : at);
+        if (at != std::string::npos && end != std::string::npos && line.find_first_not_of(" \t") == at)
+            out << threeChunk(line.substr(at + tag.size(), end - at - tag.size())) << '\n';
+        else
+            out << line << '\n';
+    }
+    return out.str();
+}
+
 // The module's shaders (its template literals) as GLSL ES 3.00 through glslang, with the
-// declarations three.js puts in front of a ShaderMaterial's shaders stood in for.
+// declarations three.js puts in front of a ShaderMaterial's shaders stood in for and its
+// chunks (#include <...>) resolved; the vertex stage also as three.js compiles it for a
+// SkinnedMesh with morph targets (USE_SKINNING, USE_MORPHTARGETS, USE_MORPHNORMALS).
 void expectThreeShadersCompile(const fs::path& module, const fs::path& work) {
     const std::string js = readText(module);
     const std::string vertexPrefix = "#version 300 es\nuniform mat4 projectionMatrix;\nuniform mat4 modelViewMatrix;\n"
                                      "in vec3 position;\nin vec3 normal;\n";
+    const std::string skinnedPrefix = vertexPrefix +
+                                      "precision highp sampler2DArray;\n#define USE_SKINNING\n#define USE_MORPHTARGETS\n#define USE_MORPHNORMALS\n"
+                                      "#define MORPHTARGETS_COUNT 2\n#define MORPHTARGETS_TEXTURE_STRIDE 2\n"
+                                      "in vec4 skinIndex;\nin vec4 skinWeight;\n";
     const std::string fragmentPrefix = "#version 300 es\nprecision highp float;\nvec4 linearToOutputTexel(vec4 c) { return c; }\n";
     int stages = 0;
     for (std::size_t at = js.find("export const glint"); at != std::string::npos; at = js.find("export const glint", at + 1)) {
@@ -71,11 +104,15 @@ void expectThreeShadersCompile(const fs::path& module, const fs::path& work) {
             text += js[i];
         }
         const bool vertex = shader.find("Vertex") != std::string::npos;
-        const fs::path file = work / (module.stem().string() + "_" + shader + (vertex ? ".vert" : ".frag"));
-        writeText(file, (vertex ? vertexPrefix : fragmentPrefix) + text);
-        const fs::path log = work / (file.filename().string() + ".log");
-        EXPECT_EQ(run("glslangValidator '" + file.string() + "'", log), 0) << shader << " of " << module << " does not compile:\n"
-                                                                          << readText(log);
+        std::vector<std::pair<std::string, std::string>> variants = {{"", vertex ? vertexPrefix : fragmentPrefix}};
+        if (vertex) variants.emplace_back("_skinned", skinnedPrefix);
+        for (const auto& [suffix, prefix] : variants) {
+            const fs::path file = work / (module.stem().string() + "_" + shader + suffix + (vertex ? ".vert" : ".frag"));
+            writeText(file, prefix + resolveThreeIncludes(text));
+            const fs::path log = work / (file.filename().string() + ".log");
+            EXPECT_EQ(run("glslangValidator '" + file.string() + "'", log), 0) << shader << suffix << " of " << module
+                                                                              << " does not compile:\n" << readText(log);
+        }
         ++stages;
     }
     EXPECT_GE(stages, 2) << module << ": no vertex and fragment shader found";

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Serves a folder on localhost, opens tests/engines/three/shots.html in headless Chromium
 (WebGL2 through ANGLE: Mesa llvmpipe by default, or SwiftShader) once and writes the frames
-the page puts into its DOM as PNG files.
+the page puts into its DOM as PNG files. The page runs shots.js, or with --script another
+module of this folder (character.js: a package on a skinned character).
 
   run_page.py --root DIR --three DIR --query 'pkg=/package/&obj=/hair.obj&view=highlight'
               --out DIR [--angle gl-egl|swiftshader] [--chromium chromium] [--importmap FILE]
+              [--script shots.js]
 
 URL paths: /harness/ = this folder, /three/ = the three.js package folder, /node_modules/ =
 the folder that holds it (the other npm packages, MToon among them), everything else =
@@ -29,10 +31,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 class Handler(http.server.SimpleHTTPRequestHandler):
-    def __init__(self, *args, root=None, three=None, page=None, **kwargs):
+    def __init__(self, *args, root=None, three=None, page=None, app=False, **kwargs):
         self.glint_root = root
         self.glint_three = three
         self.glint_page = page
+        self.glint_app = app
         super().__init__(*args, directory=root, **kwargs)
 
     def translate_path(self, path):
@@ -40,7 +43,7 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         if path == '/harness/shots.html' and self.glint_page:
             return self.glint_page
         prefixes = [('/harness/', HERE), ('/three/', self.glint_three)]
-        if not self.glint_page:   # an app's page (--importmap) has its own node_modules under --root
+        if not self.glint_app:   # an app's page (--importmap) has its own node_modules under --root
             prefixes.append(('/node_modules/', os.path.dirname(self.glint_three)))
         for prefix, folder in prefixes:
             if path.startswith(prefix):
@@ -64,24 +67,29 @@ def main():
     ap.add_argument('--budget-ms', default='60000')
     ap.add_argument('--angle', default='gl-egl', help='gl-egl (Mesa llvmpipe through EGL, default) or swiftshader')
     ap.add_argument('--importmap', help='a JSON import map to use instead of the page\'s own')
+    ap.add_argument('--script', default='shots.js', help='the module of this folder the page runs (shots.js, character.js)')
     a = ap.parse_args()
 
     page = None
+    if os.path.basename(a.script) != a.script or not os.path.isfile(os.path.join(HERE, a.script)):
+        ap.error('--script: no module %r in %s' % (a.script, HERE))
     os.makedirs(a.out, exist_ok=True)
-    if a.importmap:
+    if a.importmap or a.script != 'shots.js':
         with open(os.path.join(HERE, 'shots.html')) as f:
             text = f.read()
-        with open(a.importmap) as f:
-            imports = f.read()
-        text = re.sub(r'<script type="importmap">.*?</script>', lambda m: '<script type="importmap">\n' + imports + '\n</script>',
-                      text, flags=re.S)
-        text = text.replace('src="shots.js"', 'src="/harness/shots.js"')
+        if a.importmap:
+            with open(a.importmap) as f:
+                imports = f.read()
+            text = re.sub(r'<script type="importmap">.*?</script>', lambda m: '<script type="importmap">\n' + imports + '\n</script>',
+                          text, flags=re.S)
+        text = text.replace('src="shots.js"', 'src="/harness/%s"' % a.script)
         page = os.path.join(os.path.abspath(a.out), 'shots.html')
         with open(page, 'w') as f:
             f.write(text)
 
     Handler.extensions_map = dict(Handler.extensions_map, **{'.js': 'text/javascript', '.mjs': 'text/javascript'})
-    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three), page=page)
+    handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three), page=page,
+                                app=bool(a.importmap))
     server = http.server.ThreadingHTTPServer(('127.0.0.1', 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     url = 'http://127.0.0.1:%d/harness/shots.html?%s' % (server.server_address[1], a.query)

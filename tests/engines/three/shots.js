@@ -5,16 +5,10 @@
 // through the page's import map as an app imports an installed package, each on its mesh.
 import * as THREE from 'three';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+import { makeRenderer, put } from './page.js';
 
 const status = document.getElementById('glint-status');
 const q = new URLSearchParams(location.search);
-
-function put(id, text) {
-    const pre = document.createElement('pre');
-    pre.id = id;
-    pre.textContent = text;
-    document.getElementById('glint-frames').appendChild(pre);
-}
 
 async function main() {
     const width = Number(q.get('w') || 160), height = Number(q.get('h') || 120);
@@ -138,25 +132,3 @@ async function renderMatrix(width, height) {
 }
 
 main().catch((e) => { status.textContent = `error: ${e && e.stack ? e.stack : e}`; });
-
-// The canvas and renderer every picture is drawn with: an opaque drawing buffer (alpha:
-// false: the picture as shown, whatever alpha the material writes; three.js's background
-// writes the cube's alpha), no antialiasing, black; the GL's name into the DOM.
-function makeRenderer(width, height) {
-    const canvas = document.createElement('canvas');
-    canvas.width = width;
-    canvas.height = height;
-    const context = canvas.getContext('webgl2', { alpha: false, antialias: false, preserveDrawingBuffer: true });
-    if (!context) throw new Error('no WebGL2 context');
-    const renderer = new THREE.WebGLRenderer({ canvas, context, antialias: false, preserveDrawingBuffer: true });
-    renderer.setPixelRatio(1);
-    renderer.setSize(width, height, false);
-    renderer.setClearColor(0x000000, 1);
-    put('glint-renderer', `${renderer.outputColorSpace} ${glRenderer(renderer.getContext())}`);
-    return { canvas, renderer };
-}
-
-function glRenderer(gl) {
-    const info = gl.getExtension('WEBGL_debug_renderer_info');
-    return gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER);
-}

@@ -22,34 +22,60 @@ export interface GlintFrame {
     data: number[];
     camera: { eye: [number, number, number]; target: [number, number, number]; up: [number, number, number]; fov_y_deg: number };
     light: GlintLight;
-    /** Model-local -> world, 16 numbers, column-major (Matrix4.fromArray). */
+    /** Model-local -> world, 16 numbers, column-major (Matrix4.fromArray); with a head, the head's frame at this frame. */
     model_matrix: number[];
     /** Baked packages: the six face files, +X -X +Y -Y +Z -Z. */
     cube?: string[];
 }
 
+/** glint_params.json's "head" (a preset with scene.head): the model frame is the joint's world transform times `front`. */
+export interface GlintHeadParams {
+    joint: string;
+    /** The front rotation F, 16 numbers, column-major. */
+    front: number[];
+    /** The joint's world transform at the bind pose in the exported file's world, 16 numbers, column-major. */
+    bind_world: number[];
+}
+
+/** A head package's head, read from glint_params.json. */
+export interface GlintHead {
+    joint: string;
+    front: THREE.Matrix4;
+    bindWorld: THREE.Matrix4;
+}
+
 export interface GlintPackage {
     url: string;
-    params: Record<string, unknown> & { frames: GlintFrame[] };
+    params: Record<string, unknown> & { frames: GlintFrame[]; head?: GlintHeadParams };
     frames: GlintFrame[];
     masks: THREE.Texture;
+    /** The head the package follows (the model frame is its bone's matrixWorld times front), or null. */
+    head: GlintHead | null;
     /** Baked packages: one CubeTexture per frame. */
     cubes?: THREE.CubeTexture[];
 }
 
 export interface GlintFrameInputs {
+    /** The mesh the material is on (a head package: the SkinnedMesh, or an object whose skeleton has the head bone). */
     object: THREE.Object3D;
     camera: THREE.Camera;
     light: THREE.PointLight | THREE.DirectionalLight | GlintLight;
     frame: number;
+    /** A head package: the bone to follow instead of the skeleton's bone named as the package's head joint. */
+    head?: THREE.Object3D;
 }
 
 /** Reads glint_params.json and the masks; `url` defaults to the folder of this module. */
 export declare function loadGlintPackage(url?: string | URL): Promise<GlintPackage>;
 /** The exported frame nearest to `frame`. */
 export declare function glintFrame(pkg: GlintPackage, frame: number): GlintFrame;
-/** The camera position and the light in `object`'s local frame (the shader's per-frame inputs). */
-export declare function glintLocalEyeAndLight(object: THREE.Object3D, camera: THREE.Camera,
+/** A head package's bone on `object`: `head` if given, else the skeleton's bone named as the package's head joint; throws naming the bones if none. */
+export declare function glintHeadBone(pkg: GlintPackage, object: THREE.Object3D, head?: THREE.Object3D): THREE.Object3D;
+/** The model frame now (model-local -> world): the head bone's matrixWorld times front, or (no head) object.matrixWorld. */
+export declare function glintModelMatrix(pkg: GlintPackage, object: THREE.Object3D, target?: THREE.Matrix4,
+                                         head?: THREE.Object3D): THREE.Matrix4;
+/** The camera position and the light in the model frame: a model-local -> world matrix, or an object's local frame (the shader's per-frame inputs). */
+export declare function glintLocalEyeAndLight(model: THREE.Object3D | THREE.Matrix4, camera: THREE.Camera,
                                               light: THREE.PointLight | THREE.DirectionalLight | GlintLight,
                                               eye: THREE.Vector3, light4: THREE.Vector4): void;
 /** A PointLight or a DirectionalLight, the kind of the package's light. */
@@ -57,9 +83,10 @@ export declare function createGlintLight(pkg: GlintPackage, frame?: number): THR
 /** Per frame before rendering: the eye, the light and the frame's data block (and a baked package's cube). */
 export declare function updateGlintMaterial(material: THREE.ShaderMaterial & { readonly glintPackage: GlintPackage },
                                             inputs: GlintFrameInputs): GlintFrame;
-/** The exported shot on three.js objects: the model matrix on the mesh, the camera, the light (of the shot's kind). */
+/** The exported shot on three.js objects: the model matrix on the mesh (`place`, default: no head), the camera, the light (of the shot's kind). */
 export declare function applyGlintShot(pkg: GlintPackage, frame: number,
-                                       objects: { camera?: THREE.PerspectiveCamera; light?: THREE.PointLight | THREE.DirectionalLight; object?: THREE.Mesh }): GlintFrame;
+                                       objects: { camera?: THREE.PerspectiveCamera; light?: THREE.PointLight | THREE.DirectionalLight;
+                                                  object?: THREE.Object3D; place?: boolean }): GlintFrame;
 
 /** Toon diffuse + highlight (highlightOnly: the highlight term alone). */
 export declare class GlintHighlightMaterial extends THREE.ShaderMaterial {

@@ -17,7 +17,7 @@ export async function loadGlintPackage(url = new URL('./', import.meta.url)) {
     }
     checkParams(params, paramsUrl.href);
     const masks = await loadMasks(params, paramsUrl);
-    const pkg = { url: paramsUrl.href, params, frames: params.frames, masks };
+    const pkg = { url: paramsUrl.href, params, frames: params.frames, masks, head: readHead(params) };
     await loadBakedCubes(pkg, paramsUrl);
     return pkg;
 }
@@ -68,6 +68,15 @@ function checkParams(p, file) {
         fail('mask', `expected ${GLINT_MASK_WIDTH}x${GLINT_MASK_HEIGHT}, rows ${GLINT_MASK_ROW0} + ${GLINT_MASK_ROWS} and an atlas file name`);
     if (!Array.isArray(p.layers) || p.layers.length !== GLINT_LAYERS) fail('layers', `expected ${GLINT_LAYERS} layers`);
     if (!Array.isArray(p.frames) || p.frames.length === 0) fail('frames', 'expected a non-empty array');
+    if (p.head !== undefined) {
+        const h = p.head;
+        if (h === null || typeof h !== 'object') fail('head', 'expected an object {joint, front, bind_world}');
+        if (typeof h.joint !== 'string' || h.joint === '') fail('head.joint', `expected the head joint's name, found ${JSON.stringify(h.joint)}`);
+        for (const k of ['front', 'bind_world'])
+            if (!Array.isArray(h[k]) || h[k].length !== 16 || h[k].some((x) => typeof x !== 'number' || !Number.isFinite(x)))
+                fail(`head.${k}`, 'expected 16 finite numbers (a column-major 4x4 matrix)');
+        if (Math.abs(new THREE.Matrix4().fromArray(h.front).determinant()) < 1e-9) fail('head.front', 'is singular');
+    }
     p.frames.forEach((f, i) => {
         if (!Number.isInteger(f.frame)) fail(`frames[${i}].frame`, 'expected an integer');
         if (!Array.isArray(f.data) || f.data.length !== 4 * GLINT_DATA_VEC4S || f.data.some((x) => typeof x !== 'number'))
@@ -85,19 +94,78 @@ export function glintFrame(pkg, frame) {
     return best;
 }
 
-const scratch = { inverse: new THREE.Matrix4(), a: new THREE.Vector3(), b: new THREE.Vector3() };
+const scratch = { inverse: new THREE.Matrix4(), model: new THREE.Matrix4(), a: new THREE.Vector3(), b: new THREE.Vector3() };
+
+// The package's head (glint_params.json "head", written by glint export for a preset with
+// scene.head; docs/characters.md, "The head frame"): the joint's name, the front rotation F
+// (the model frame is the joint's world transform times F) and the joint's world transform
+// at the bind pose, in the exported file's world. null without one.
+function readHead(params) {
+    const h = params.head;
+    if (h === undefined) return null;
+    return { joint: h.joint, front: new THREE.Matrix4().fromArray(h.front), bindWorld: new THREE.Matrix4().fromArray(h.bind_world) };
+}
+
+function describe(object) {
+    return `${object.type} '${object.name}'`;
+}
+
+// The bone a head package follows on `object`: `head` when given (a THREE.Bone, or any
+// Object3D the head moves), else the bone named as the package's head joint on the skeleton
+// of `object` (a SkinnedMesh, or the first one below it). GLTFLoader names a bone after its
+// glTF node through PropertyBinding.sanitizeNodeName (spaces become underscores, [ ] . : /
+// are dropped: Mixamo's 'mixamorig:Head' is 'mixamorigHead'): both spellings are tried.
+export function glintHeadBone(pkg, object, head = undefined) {
+    if (!pkg.head) throw new Error(`glint: ${pkg.url}: has no "head" (exported without scene.head): its model frame is the mesh's own`);
+    if (head !== undefined && head !== null) {
+        if (!head.isObject3D) throw new Error(`glint: head: expected a THREE.Bone (or another THREE.Object3D), found ${String(head)}`);
+        return head;
+    }
+    if (!object || !object.isObject3D) throw new Error('glint: object: expected the THREE.SkinnedMesh the material is on');
+    let skinned = null;
+    object.traverse((o) => { if (!skinned && o.isSkinnedMesh) skinned = o; });
+    if (!skinned)
+        throw new Error(`glint: ${pkg.url}: head.joint: the package follows the joint '${pkg.head.joint}', but ${describe(object)} ` +
+                        'is not a THREE.SkinnedMesh and has none below it: pass the head bone as { head }');
+    const sanitized = THREE.PropertyBinding.sanitizeNodeName(pkg.head.joint);
+    const bone = skinned.skeleton.getBoneByName(pkg.head.joint) || skinned.skeleton.getBoneByName(sanitized);
+    if (bone) return bone;
+    const names = skinned.skeleton.bones.map((b) => `'${b.name}'`).join(', ');
+    throw new Error(`glint: ${pkg.url}: head.joint: no bone named '${pkg.head.joint}'` +
+                    (sanitized !== pkg.head.joint ? ` (or '${sanitized}')` : '') +
+                    ` on the skeleton of ${describe(skinned)}; its bones are ${names || '(none)'}`);
+}
+
+// The model frame (model-local -> world) of the package on `object` now: a head package's is
+// the head bone's matrixWorld times the front F (M = head · F, as glint render takes it;
+// three.js's skeleton, posed by an AnimationMixer or by hand), any other's the object's
+// matrixWorld (the mesh's local frame is the model frame).
+export function glintModelMatrix(pkg, object, target = new THREE.Matrix4(), head = undefined) {
+    if (!pkg.head) {
+        object.updateWorldMatrix(true, false);
+        return target.copy(object.matrixWorld);
+    }
+    const bone = glintHeadBone(pkg, object, head);
+    bone.updateWorldMatrix(true, false);
+    return target.multiplyMatrices(bone.matrixWorld, pkg.head.front);
+}
 
 // THE PER-FRAME INPUTS of the shader, in one place: the camera position and the light in
-// `object`'s local frame (the mesh's model space: the inverse of object.matrixWorld, the
+// the model frame `model`: a THREE.Matrix4 (model-local -> world, glintModelMatrix), or an
+// Object3D whose local frame is the model frame (the inverse of object.matrixWorld, the
 // model matrix and any transform above it; docs/conventions.md, "The model transform"):
 // eye (Vector3) and the light as (position, 1) for a PointLight, (direction it travels, 0)
 // for a DirectionalLight (position towards target). `light` may also be a model-space
 // light as glint_params.json writes it ({type: 'directional', direction} or
 // {type: 'point', position}).
-export function glintLocalEyeAndLight(object, camera, light, eye, lightVec) {
-    object.updateWorldMatrix(true, false);
+export function glintLocalEyeAndLight(model, camera, light, eye, lightVec) {
+    let toWorld = model;
+    if (!model.isMatrix4) {
+        model.updateWorldMatrix(true, false);
+        toWorld = model.matrixWorld;
+    }
     camera.updateWorldMatrix(true, false);
-    const inv = scratch.inverse.copy(object.matrixWorld).invert();
+    const inv = scratch.inverse.copy(toWorld).invert();
     eye.setFromMatrixPosition(camera.matrixWorld).applyMatrix4(inv);
     if (light.isPointLight) {
         light.updateWorldMatrix(true, false);
@@ -127,25 +195,43 @@ export function createGlintLight(pkg, frame = pkg.frames[0].frame) {
     return l.type === 'point' ? new THREE.PointLight(0xffffff, 1) : new THREE.DirectionalLight(0xffffff, 1);
 }
 
-// Per frame, before rendering: the camera and light in the mesh's local frame and that
-// frame's data block (keyed parameters play, sampled per frame).
-export function updateGlintMaterial(material, { object, camera, light, frame }) {
-    const u = material.uniforms;
-    glintLocalEyeAndLight(object, camera, light, u.glintEye.value, u.glintLight.value);
-    const f = glintFrame(material.glintPackage, frame);
+// Per frame, before rendering (after the animation has posed the skeleton): the camera and
+// the light in the model frame, that frame's data block (keyed parameters play, sampled per
+// frame) and, for a head package, the mesh's local frame -> the model frame for the vertex
+// stage (the skinned position and normal go there: p_model = M^-1 · p_world). `object` is
+// the mesh the material is on; `head` optionally the bone to follow (glintHeadBone).
+export function updateGlintMaterial(material, { object, camera, light, frame, head }) {
+    const u = material.uniforms, pkg = material.glintPackage;
+    if (pkg.head) {
+        const m = glintModelMatrix(pkg, object, scratch.model, head);
+        object.updateWorldMatrix(true, false);
+        u.glintObjectToModel.value.copy(m).invert().multiply(object.matrixWorld);
+        u.glintObjectToModelNormal.value.getNormalMatrix(u.glintObjectToModel.value);
+        glintLocalEyeAndLight(m, camera, light, u.glintEye.value, u.glintLight.value);
+    } else {
+        // The mesh's local frame is the model frame: glintObjectToModel stays the identity.
+        glintLocalEyeAndLight(object, camera, light, u.glintEye.value, u.glintLight.value);
+    }
+    const f = glintFrame(pkg, frame);
     u.glintData.value.set(f.data);
-    if (u.glintCube) u.glintCube.value = material.glintPackage.cubes[material.glintPackage.frames.indexOf(f)];
+    if (u.glintCube) u.glintCube.value = pkg.cubes[pkg.frames.indexOf(f)];
     return f;
 }
 
 // The exported shot of `frame` on a three.js camera, light and mesh: the model matrix
 // (model-local -> world: a non-uniform scale stretches the mesh, as Glint draws it), and
 // the camera and light (model-local in the file) put in world. The light must be of the
-// shot's kind (createGlintLight).
-export function applyGlintShot(pkg, frame, { camera, light, object }) {
+// shot's kind (createGlintLight). `place` (default: true without a head) puts the model
+// matrix on `object`; a head package's model matrix is the head's frame at that frame, not
+// a transform for the mesh: its character stays where its file and animation put it, and
+// `object` (the character, or its mesh) only fits the camera's near and far to its bounds.
+export function applyGlintShot(pkg, frame, { camera, light, object, place = !pkg.head }) {
     const f = glintFrame(pkg, frame);
     const m = new THREE.Matrix4().fromArray(f.model_matrix);   // column-major, like three.js
-    if (object) {
+    if (object && place) {
+        if (pkg.head)
+            throw new Error(`glint: ${pkg.url}: place: the package follows the head joint '${pkg.head.joint}': its model_matrix ` +
+                            'is the head\'s frame, not a transform for the mesh');
         object.matrixAutoUpdate = false;
         object.matrix.copy(m);
         object.matrixWorldNeedsUpdate = true;
@@ -160,10 +246,17 @@ export function applyGlintShot(pkg, frame, { camera, light, object }) {
         camera.lookAt(new THREE.Vector3().fromArray(c.target).applyMatrix4(m));
         // Near and far fitted to the mesh's bounds as glint render fits them (the same
         // depth precision, so the same hair card wins where cards lie close together).
-        const geometry = object && object.geometry;
-        if (geometry) {
+        // The object's own box, in the world where the shot put it, or where it is.
+        let box = null;
+        if (object && place && object.geometry) {
+            const geometry = object.geometry;
             if (!geometry.boundingBox) geometry.computeBoundingBox();
-            const box = geometry.boundingBox.clone().applyMatrix4(m);
+            box = geometry.boundingBox.clone().applyMatrix4(m);
+        } else if (object && !place) {
+            box = new THREE.Box3().setFromObject(object);
+            if (box.isEmpty()) box = null;
+        }
+        if (box) {
             const radius = Math.max(0.5 * box.getSize(new THREE.Vector3()).length(), 1e-6);
             const d = box.getCenter(new THREE.Vector3()).distanceTo(camera.position);
             camera.far = d + 2 * radius;
@@ -208,6 +301,8 @@ class GlintMaterialBase extends THREE.ShaderMaterial {
                 glintData: { value: new Float32Array(pkg.frames[0].data) },
                 glintEye: { value: new THREE.Vector3(0, 0, 5) },
                 glintLight: { value: new THREE.Vector4(0, -1, -1, 0) },
+                glintObjectToModel: { value: new THREE.Matrix4() },         // the identity until a head package's update
+                glintObjectToModelNormal: { value: new THREE.Matrix3() },
                 glintHighlightOnly: { value: highlightOnly },
             },
         });
