@@ -6,9 +6,10 @@
 // 24, and the package takes the skinned hair, the camera and the light into the frame of
 // the head bone of three.js's skeleton (Bone.matrixWorld times the package's front).
 // tests/engines/three/character.js renders the packages in one Chromium launch: the head
-// shot's (which must match glint render at every frame), the same baked (against glint
-// render's cube lookup) and the same shot exported without a head (its model frame the
-// mesh's own: it must fail where the head has turned).
+// shot's (which must match glint render at every frame, also with the whole shot under a
+// parent moved, turned and scaled non-uniformly), the same baked (against glint render's
+// cube lookup) and the same shot exported without a head (its model frame the mesh's own:
+// it must fail where the head has turned).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -103,7 +104,7 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     char size[64];
     std::snprintf(size, sizeof size, "&w=%d&h=%d", kHeadWidth, kHeadHeight);
     const std::string query = "glb=/head/kit.glb&pkgs=/head/package/,/no_head/package/,/baked/package/&names=head,no_head,baked&frames=" +
-                              headFrameList() + "&fps=24&hair=Hair&bad=/bad/" + size;
+                              headFrameList() + "&fps=24&hair=Hair&world=head&bad=/bad/" + size;
     const fs::path out = root / "three";
     const fs::path log = root / "run_page.log";
     const int rc = engines_test::run("python3 '" + (kHarness / "run_page.py").string() + "' --script character.js --root '" +
@@ -151,6 +152,11 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
             fs::copy_file(from, headFrameFile(root / name, "three", f), fs::copy_options::overwrite_existing);
             if (name == "no_head")
                 fs::copy_file(from, headFrameFile(root / "head", "three_no_head", f), fs::copy_options::overwrite_existing);
+            if (name == "head") {
+                const fs::path moved = headFrameFile(out, "three.head-world", f);
+                ASSERT_TRUE(fs::exists(moved)) << moved << " was not written";
+                fs::copy_file(moved, headFrameFile(root / "head", "three_world", f), fs::copy_options::overwrite_existing);
+            }
         }
 
     const std::vector<engines_test::Comparison> head = compareHeadShot(root / "head", "three", "three.js, head package");
@@ -158,6 +164,16 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     for (std::size_t i = 0; i < head.size(); ++i)
         EXPECT_TRUE(headShotMatches(head[i])) << "frame " << kHeadFrames[i] << ": IoU " << head[i].iou << ", centroid "
                                               << head[i].centroidError << " W";
+
+    // The same shot with the character, camera and light under one parent that moves, turns
+    // and scales them non-uniformly (1.5, 0.8, 1.2): the head bone's matrixWorld carries the
+    // parent, so the model frame, and the picture, are the same.
+    const std::vector<engines_test::Comparison> world =
+        compareHeadShot(root / "head", "three_world", "three.js, head package, the shot moved in the world");
+    ASSERT_EQ(world.size(), std::size(kHeadFrames));
+    for (std::size_t i = 0; i < world.size(); ++i)
+        EXPECT_TRUE(headShotMatches(world[i])) << "frame " << kHeadFrames[i] << ": IoU " << world[i].iou << ", centroid "
+                                               << world[i].centroidError << " W";
 
     // The baked package (GlintBakedMaterial: the cube's lookup direction from the skinned p
     // and n in the head frame) against glint render's lookup into the same cubes.

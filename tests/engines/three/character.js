@@ -7,7 +7,8 @@
 // run_page.py --script character.js opens it in shots.html. Query: glb (the character),
 // pkgs (package folders, comma-separated), names (one per package: the pictures' stems),
 // frames (Glint's frames, comma-separated; the animation at frame / fps), fps (24), hair
-// (the hair node's name, Hair), w, h, bad (packages whose loading must fail). Pictures:
+// (the hair node's name, Hair), w, h, world (names whose shot is drawn again moved, turned
+// and scaled in the world: NAME-world), bad (packages whose loading must fail). Pictures:
 // <pre id="glint-frame-NAME.NNNN">, notes <pre id="glint-note-NAME">; <pre
 // id="glint-status"> says done or the error.
 import * as THREE from 'three';
@@ -62,15 +63,43 @@ async function main() {
         for (const clip of gltf.animations) mixer.clipAction(clip).play();
         if (gltf.animations.length === 0) throw new Error(`${q.get('glb')}: no animations`);
 
+        const clip = {};
         for (const frame of frames) {
             mixer.setTime(frame / fps);
             character.updateMatrixWorld(true);
             // The shot's camera and light; the character is not moved (place: false), only
             // the camera's near and far fitted to it.
             glint.applyGlintShot(pkg, frame, { camera, light, object: character, place: false });
+            clip[frame] = [camera.near, camera.far];
             for (const mesh of hair) glint.updateGlintMaterial(material, { object: mesh, camera, light, frame });
             renderer.render(scene, camera);
             put(`glint-frame-${names[i]}.${String(frame).padStart(4, '0')}`, canvas.toDataURL('image/png'));
+        }
+        // world: the whole shot (character, camera, light) again under one parent that moves,
+        // turns and scales it non-uniformly (a shear, seen from the camera's frame). The head
+        // frame is three.js's skeleton's, so M carries the parent too and the pictures stay.
+        if (q.get('world') && q.get('world').split(',').includes(names[i])) {
+            const world = new THREE.Group();
+            world.matrixAutoUpdate = false;
+            world.matrix.compose(new THREE.Vector3(0.7, -0.3, 2.0), new THREE.Quaternion().setFromEuler(new THREE.Euler(0.3, 1.2, -0.2)),
+                                 new THREE.Vector3(1.5, 0.8, 1.2));
+            scene.add(world);
+            world.add(character, light);
+            if (light.target) world.add(light.target);
+            for (const frame of frames) {
+                mixer.setTime(frame / fps);
+                // applyGlintShot places a camera at the scene's top level: there, then under the
+                // parent with the same local transform; near and far as the unmoved shot's.
+                scene.add(camera);
+                glint.applyGlintShot(pkg, frame, { camera, light });
+                world.add(camera);
+                [camera.near, camera.far] = clip[frame];
+                camera.updateProjectionMatrix();
+                scene.updateMatrixWorld(true);
+                for (const mesh of hair) glint.updateGlintMaterial(material, { object: mesh, camera, light, frame });
+                renderer.render(scene, camera);
+                put(`glint-frame-${names[i]}-world.${String(frame).padStart(4, '0')}`, canvas.toDataURL('image/png'));
+            }
         }
         put(`glint-note-${names[i]}`, `clips ${gltf.animations.map((c) => c.name).join(' ')}; hair ${hair.map((m) => m.type).join(' ')}` +
                                       (pkg.head ? `; ${headBindCheck(glint, pkg, hair[0])}` : '; no head'));
