@@ -29,22 +29,6 @@ namespace {
 const fs::path kHarness = fs::path(GLINT_ENGINE_SOURCE_DIR) / "three";
 const fs::path kThree = fs::path(GLINT_ENGINE_SOURCE_DIR) / "web" / "node_modules" / "three";
 
-// Glint's pictures of the head shot as renderHeadShot draws them (character_kit.hpp), with
-// the masks sampled at the package's height: glint render's direct lookup samples masks of
-// 2 x --cube-size rows (default 512: 1024 rows), the export writes 256 (--mask-size), and
-// masks of different heights move a soft edge by a pixel and the colour by up to 16/255
-// (IoU 0.92-0.93 on this shot; test_three.cpp's shots had the same, issue 27).
-void renderHeadShotAtPackageMasks(const fs::path& presetFile, const fs::path& folder) {
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", kHeadWidth, kHeadHeight);
-    int code = 0;
-    const std::string out = runGlint("render '" + presetFile.string() + "' --frames " + headFrameList() + " --size " + size + " --fov " +
-                                         std::to_string(kHeadFov) + " --view highlight --lookup direct --cube-size 128 --samples 1 " +
-                                         "--no-outline --background 0,0,0 -q --out '" + (folder / "glint.####.png").string() + "'",
-                                     &code);
-    ASSERT_EQ(code, 0) << out;
-}
-
 // The head shot baked (the package's --mode baked, cubes of 128 for the exported camera and
 // head motion) into folder / "package", and glint render's cube lookup of the same cubes'
 // size as folder / "glint.NNNN.png" (the reference of GlintBakedMaterial).
@@ -81,7 +65,7 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     for (const std::string name : {"head", "no_head"}) {
         const fs::path folder = root / name;
         const fs::path preset = headShotPreset(folder, name == "head");
-        renderHeadShotAtPackageMasks(preset, folder);
+        renderHeadShot(preset, folder);
         if (HasFatalFailure()) return;
         const fs::path package = exportHeadShot(preset, "three", folder);
         ASSERT_TRUE(fs::exists(package / "glint_highlight.js")) << package;
