@@ -124,6 +124,12 @@ void writeThreeFiles(Package& pkg) {
       << "    shows the highlight term alone; createGlintLight(pkg) makes a light of the shot's kind (PointLight\n"
       << "    or DirectionalLight) and applyGlintShot(pkg, frame, {camera, light, object}) sets up the exported\n"
       << "    shot. Output is sRGB-encoded (linearToOutputTexel), like Glint's PNGs.\n";
+    if (pkg.options.head)
+        r << "    This package follows the head joint '" << pkg.options.head->joint << "' (glint_params.json \"head\"): on the\n"
+          << "    character's THREE.SkinnedMesh (GLTFLoader), three.js skins and morphs it, and updateGlintMaterial takes\n"
+          << "    the skinned hair, the camera and the light into the frame of that bone of three.js's skeleton\n"
+          << "    (bone.matrixWorld times head.front; glintHeadBone finds the bone by name, or pass {head: bone}).\n"
+          << "    applyGlintShot moves no mesh of such a package.\n";
     if (!baked)
         r << "glint_masks.f32\n"
           << "    The masks as Glint samples them: raw little-endian float32, the layout of glint_masks.png\n"
