@@ -112,11 +112,15 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     EXPECT_NE(note.find("ArmatureAction"), std::string::npos) << note;
     EXPECT_NE(note.find("KeyAction"), std::string::npos) << note;
     // A mesh without the head bone, a skeleton whose head is named otherwise (listing its
-    // bones), the model matrix put on the character: clear errors; the bone passed by hand works.
+    // bones), the model matrix put on the character: clear errors; the bone passed by hand
+    // works, and a rigid mesh under the head bone finds it.
     const std::string errors = engines_test::readText(out / "note.head-errors.txt");
     std::printf("errors:\n%s", errors.c_str());
-    EXPECT_NE(errors.find("head.joint: the package follows the joint 'Head', but Mesh '' is not a THREE.SkinnedMesh"), std::string::npos)
+    EXPECT_NE(errors.find("head.joint: the package follows the joint 'Head', but Mesh '' is not a THREE.SkinnedMesh, has none below "
+                          "it and no ancestor of that name: pass the head bone as { head }"),
+              std::string::npos)
         << errors;
+    EXPECT_NE(errors.find("a mesh under the bone follows 'Head'"), std::string::npos) << errors;
     EXPECT_NE(errors.find("head.joint: no bone named 'Head' on the skeleton of SkinnedMesh 'Hair'; its bones are 'Hips', 'Spine', "
                           "'Neck', 'NotTheHead', 'HairBack'"),
               std::string::npos)

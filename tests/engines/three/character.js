@@ -150,6 +150,11 @@ function headErrors(glint, pkg, mesh, camera, light, material) {
     // The bone passed by hand is followed whatever its name.
     attempt(() => glint.updateGlintMaterial(material, { object: mesh, camera, light, frame: 1, head: bone }));
     bone.name = name;
+    // A rigid mesh parented to the head bone (a hat, hair not skinned) finds it among its ancestors.
+    const hat = new THREE.Mesh(mesh.geometry);
+    bone.add(hat);
+    said.push(glint.glintHeadBone(pkg, hat) === bone ? `a mesh under the bone follows '${name}'` : 'a mesh under the bone: wrong bone');
+    bone.remove(hat);
     return said.join('\n');
 }
 

@@ -112,9 +112,10 @@ function describe(object) {
 
 // The bone a head package follows on `object`: `head` when given (a THREE.Bone, or any
 // Object3D the head moves), else the bone named as the package's head joint on the skeleton
-// of `object` (a SkinnedMesh, or the first one below it). GLTFLoader names a bone after its
-// glTF node through PropertyBinding.sanitizeNodeName (spaces become underscores, [ ] . : /
-// are dropped: Mixamo's 'mixamorig:Head' is 'mixamorigHead'): both spellings are tried.
+// of `object` (a SkinnedMesh, or the first one below it), else the ancestor of that name
+// (a rigid mesh parented to the head bone). GLTFLoader names a bone after its glTF node
+// through PropertyBinding.sanitizeNodeName (spaces become underscores, [ ] . : / are
+// dropped: Mixamo's 'mixamorig:Head' is 'mixamorigHead'): both spellings are tried.
 export function glintHeadBone(pkg, object, head = undefined) {
     if (!pkg.head) throw new Error(`glint: ${pkg.url}: has no "head" (exported without scene.head): its model frame is the mesh's own`);
     if (head !== undefined && head !== null) {
@@ -122,12 +123,15 @@ export function glintHeadBone(pkg, object, head = undefined) {
         return head;
     }
     if (!object || !object.isObject3D) throw new Error('glint: object: expected the THREE.SkinnedMesh the material is on');
+    const sanitized = THREE.PropertyBinding.sanitizeNodeName(pkg.head.joint);
     let skinned = null;
     object.traverse((o) => { if (!skinned && o.isSkinnedMesh) skinned = o; });
-    if (!skinned)
+    if (!skinned) {
+        for (let o = object.parent; o; o = o.parent)
+            if (o.name === pkg.head.joint || o.name === sanitized) return o;
         throw new Error(`glint: ${pkg.url}: head.joint: the package follows the joint '${pkg.head.joint}', but ${describe(object)} ` +
-                        'is not a THREE.SkinnedMesh and has none below it: pass the head bone as { head }');
-    const sanitized = THREE.PropertyBinding.sanitizeNodeName(pkg.head.joint);
+                        'is not a THREE.SkinnedMesh, has none below it and no ancestor of that name: pass the head bone as { head }');
+    }
     const bone = skinned.skeleton.getBoneByName(pkg.head.joint) || skinned.skeleton.getBoneByName(sanitized);
     if (bone) return bone;
     const names = skinned.skeleton.bones.map((b) => `'${b.name}'`).join(', ');
