@@ -58,7 +58,8 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
         << kThree << ": three.js is not installed: run scripts/setup-deps.sh (npm ci in tests/engines/web)";
     if (HasFatalFailure()) return;
 
-    // Two shots side by side under one served root: head/ (scene.head) and no_head/.
+    // The shots side by side under one served root: head/ (scene.head), no_head/ (the same
+    // without it), baked/ (the head shot baked) and bad/ (a broken copy of head/'s package).
     const fs::path root = dir() / "three_follows_head";
     fs::remove_all(root);
     const std::vector<std::string> names = {"head", "no_head", "baked"};
@@ -84,7 +85,7 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
         engines_test::writeText(root / "bad" / "glint_params.json", p.dump());
     }
 
-    // One Chromium launch for both packages, every head frame.
+    // One Chromium launch for the three packages, every head frame (and head/ moved: world).
     char size[64];
     std::snprintf(size, sizeof size, "&w=%d&h=%d", kHeadWidth, kHeadHeight);
     const std::string query = "glb=/head/kit.glb&pkgs=/head/package/,/no_head/package/,/baked/package/&names=head,no_head,baked&frames=" +
