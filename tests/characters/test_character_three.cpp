@@ -59,13 +59,15 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     if (HasFatalFailure()) return;
 
     // The shots side by side under one served root: head/ (scene.head), no_head/ (the same
-    // without it), baked/ (the head shot baked) and bad/ (a broken copy of head/'s package).
+    // without it), front_x/ (the head's front +X), baked/ (the head shot baked) and bad/ (a
+    // broken copy of head/'s package).
     const fs::path root = dir() / "three_follows_head";
     fs::remove_all(root);
-    const std::vector<std::string> names = {"head", "no_head", "baked"};
-    for (const std::string name : {"head", "no_head"}) {
+    const std::vector<std::string> names = {"head", "no_head", "baked", "front_x"};
+    for (const std::string name : {"head", "no_head", "front_x"}) {
         const fs::path folder = root / name;
-        const fs::path preset = headShotPreset(folder, name == "head");
+        // front_x: the head with its front turned to +X (head.front a quarter turn, not the identity).
+        const fs::path preset = headShotPreset(folder, name != "no_head", name == "front_x" ? "+X" : "");
         renderHeadShot(preset, folder);
         if (HasFatalFailure()) return;
         const fs::path package = exportHeadShot(preset, "three", folder);
@@ -85,10 +87,10 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
         engines_test::writeText(root / "bad" / "glint_params.json", p.dump());
     }
 
-    // One Chromium launch for the three packages, every head frame (and head/ moved: world).
+    // One Chromium launch for the four packages, every head frame (and head/ moved: world).
     char size[64];
     std::snprintf(size, sizeof size, "&w=%d&h=%d", kHeadWidth, kHeadHeight);
-    const std::string query = "glb=/head/kit.glb&pkgs=/head/package/,/no_head/package/,/baked/package/&names=head,no_head,baked&frames=" +
+    const std::string query = "glb=/head/kit.glb&pkgs=/head/package/,/no_head/package/,/baked/package/,/front_x/package/&names=head,no_head,baked,front_x&frames=" +
                               headFrameList() + "&fps=24&hair=Hair&world=head&bad=/bad/" + size;
     const fs::path out = root / "three";
     const fs::path log = root / "run_page.log";
@@ -153,6 +155,13 @@ TEST_F(BlenderCharacter, ThreePackageFollowsTheHead) {
     for (std::size_t i = 0; i < head.size(); ++i)
         EXPECT_TRUE(headShotMatches(head[i])) << "frame " << kHeadFrames[i] << ": IoU " << head[i].iou << ", centroid "
                                               << head[i].centroidError << " W";
+
+    // The head's front turned to +X: M = bone.matrixWorld · F with F a quarter turn.
+    const std::vector<engines_test::Comparison> front = compareHeadShot(root / "front_x", "three", "three.js, head package, front +X");
+    ASSERT_EQ(front.size(), std::size(kHeadFrames));
+    for (std::size_t i = 0; i < front.size(); ++i)
+        EXPECT_TRUE(headShotMatches(front[i])) << "front +X, frame " << kHeadFrames[i] << ": IoU " << front[i].iou << ", centroid "
+                                               << front[i].centroidError << " W";
 
     // The same shot with the character, camera and light under one parent that moves, turns
     // and scales them non-uniformly (1.5, 0.8, 1.2): the head bone's matrixWorld carries the
