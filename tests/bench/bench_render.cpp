@@ -10,6 +10,8 @@
 //
 // Each iteration waits for the GL to finish (glFinish). Run:
 //   build/tests/bench/glint_bench --benchmark_filter='Frame|Cube' --benchmark_min_time=1
+#include <algorithm>
+#include <ctime>
 #include <memory>
 
 #include <benchmark/benchmark.h>
@@ -55,6 +57,13 @@ struct Scene {
     }
 };
 
+// CPU seconds of every thread of this process so far.
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 Scene& scene() {
     static Scene s;
     return s;
@@ -89,10 +98,15 @@ void BM_Frame(benchmark::State& state) {
     const render::RenderSettings s = settingsFor(static_cast<int>(state.range(0)));
     sc.renderer->render(sc.inputs, s, sc.target->target());   // masks and cube map made once
     render::finishGpuWork();
+    const double cpu0 = processCpuSeconds();
     for (auto _ : state) {
         sc.renderer->render(sc.inputs, s, sc.target->target());
         render::finishGpuWork();
     }
+    // The CPU time of the whole process (llvmpipe's rasterizer threads too) a frame: on a
+    // shared machine the work, less moved by the other processes than the wall clock.
+    state.counters["process_cpu_ms"] = benchmark::Counter(
+        1000.0 * (processCpuSeconds() - cpu0) / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1)));
     static const char* names[] = {"plain_toon", "matcap", "glint_direct", "glint_cube"};
     state.SetLabel(names[state.range(0)]);
 }

@@ -397,6 +397,46 @@ TEST(GpuFrame, DirectLookupEqualsCubeMapWithinFiltering) {
     EXPECT_LT(d.over, static_cast<int>(d.channels / 4 / 200));
 }
 
+// The model pass is a program per shading model and lookup (core/src/render/shaders/model.frag):
+// each compiles and draws its own model, one renderer switches between them, and the
+// baselines share the Glint frame's toon exactly.
+TEST(GpuFrame, EveryShadingModelAndLookupDrawsItsOwnProgram) {
+    glContext();
+    const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");
+    const render::FrameInputs in = render::frameInputs(evaluate(preset.doc, preset.ctx));
+    render::Renderer renderer;
+    renderer.setMesh(preset.mesh);
+    render::OffscreenTarget target(160, 120);
+    const auto frame = [&](render::ShadingModel model, render::HighlightLookup lookup, render::DebugView view) {
+        render::RenderSettings s;
+        s.samples = 1;
+        s.outline = false;
+        s.cubeSize = 128;
+        s.shading = model;
+        s.lookup = lookup;
+        s.view = view;
+        renderer.render(in, s, target.target());
+        return target.read().rgba;
+    };
+    using render::DebugView;
+    using render::HighlightLookup;
+    using render::ShadingModel;
+    const auto direct = frame(ShadingModel::Glint, HighlightLookup::Direct, DebugView::Final);
+    const auto cube = frame(ShadingModel::Glint, HighlightLookup::CubeMap, DebugView::Final);
+    const auto toonView = frame(ShadingModel::Glint, HighlightLookup::Direct, DebugView::DiffuseOnly);
+    const auto plain = frame(ShadingModel::PlainToon, HighlightLookup::Direct, DebugView::Final);
+    const auto matcap = frame(ShadingModel::Matcap, HighlightLookup::CubeMap, DebugView::Final);
+    EXPECT_EQ(differing(plain, toonView), 0u) << "the plain toon is the Glint frame's toon";
+    EXPECT_GT(differing(direct, plain), 100u) << "the direct frame shows its highlight";
+    EXPECT_GT(differing(cube, plain), 100u) << "the cube-map frame shows its highlight";
+    EXPECT_GT(differing(matcap, plain), 100u) << "the matcap frame shows its matcap";
+    std::size_t darker = 0;
+    for (std::size_t i = 0; i < matcap.size(); ++i) darker += matcap[i] < plain[i] ? 1u : 0u;
+    EXPECT_EQ(darker, 0u) << "the matcap adds to the toon";
+    // Back to the first program: the same frame.
+    EXPECT_EQ(differing(frame(ShadingModel::Glint, HighlightLookup::Direct, DebugView::Final), direct), 0u);
+}
+
 TEST(GpuFrame, DebugViewsShowTheirVectors) {
     glContext();
     const auto preset = test::loadPresetWithMesh(test::resourceDir() / "angel_ring.json");

@@ -1,8 +1,11 @@
 #include "glint/render/renderer.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <tuple>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -309,12 +312,13 @@ GLint uniform(GLuint program, const std::string& name) { return glGetUniformLoca
 constexpr GLuint kFrameBinding = 0;
 
 struct LayerUniforms {
-    GLint masks = -1, layerCount = -1, maxOps = -1, maskWidth = -1, maskHeight = -1, angles = -1;
+    GLint masks = -1, layerCount = -1, maxOps = -1, maskWidth = -1, maskHeight = -1, angles = -1, atlasRowScale = -1;
     std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{};
 
     explicit LayerUniforms(GLuint p)
         : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maxOps(uniform(p, "uMaxOps")),
-          maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")) {
+          maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")),
+          atlasRowScale(uniform(p, "uAtlasRowScale")) {
         for (int i = 0; i < detail::kMaxLayers; ++i) {
             const std::string idx = "[" + std::to_string(i) + "]";
             const auto at = static_cast<std::size_t>(i);
@@ -336,15 +340,15 @@ struct CubeUniforms {
 
 struct ModelUniforms {
     LayerUniforms layers;
-    GLint mvp, inflate, flat, flatColor, light, baseFactor, hasTexture, baseTexture, highlight, lookup, environment, view, shading,
-        matcap, viewRotation, matcapColor;
+    GLint mvp, inflate, flat, flatColor, light, baseFactor, hasTexture, baseTexture, highlight, environment, view, matcap,
+        viewRotation, matcapColor;
 
     explicit ModelUniforms(GLuint p)
         : layers(p), mvp(uniform(p, "uMvp")), inflate(uniform(p, "uInflate")), flat(uniform(p, "uFlat")),
           flatColor(uniform(p, "uFlatColor")), light(uniform(p, "uLight")), baseFactor(uniform(p, "uBaseFactor")),
           hasTexture(uniform(p, "uHasTexture")),
-          baseTexture(uniform(p, "uBaseTexture")), highlight(uniform(p, "uHighlight")), lookup(uniform(p, "uLookup")),
-          environment(uniform(p, "uEnvironment")), view(uniform(p, "uView")), shading(uniform(p, "uShading")),
+          baseTexture(uniform(p, "uBaseTexture")), highlight(uniform(p, "uHighlight")),
+          environment(uniform(p, "uEnvironment")), view(uniform(p, "uView")),
           matcap(uniform(p, "uMatcap")), viewRotation(uniform(p, "uViewRotation")), matcapColor(uniform(p, "uMatcapColor")) {}
 };
 
@@ -368,10 +372,12 @@ struct EncodeUniforms {
 
 // [SECTION] mask atlas
 // Every layer's stored mask rows in one R32F texture, W = 2H texels wide: layer i owns
-// the rows [offset, offset + capacity) and holds its rowCount rows at the start of them.
-// The shaders read a layer's row r (0 <= r < rowCount) at uRowOffset + r and never look
-// past rowCount (glintMaskRow, core/src/rule/texture_space.glsl), so what the spare rows
-// hold is never sampled.
+// the rows [offset - 1, offset + capacity): a zero row, its rowCount rows, a zero row
+// after them, spare rows. The shaders take a layer's mask in one linearly filtered tap
+// (glintMaskFiltered, core/src/render/shaders/lookup_inputs.glsl), repeating in u, at
+// stored row y clamped to [-1, rowCount]: the zero rows on either side are what the rule's
+// taps read beyond the stored rows (glintSampleMask, core/src/rule/texture_space.glsl),
+// and the filter never reaches the spare rows or another layer's.
 // The spare rows let a layer whose mask was re-rasterized a little taller (a dragged
 // control point) be uploaded alone with glTexSubImage2D: a 2048-wide row is 8 KiB, so
 // the edited layer's ~100 rows instead of all layers' rows per drag step.
@@ -426,7 +432,7 @@ FrameBlock frameBlock(const SphereSpec& sphere, const ShadingSpec& shading, cons
 
 struct MaskSlot {
     int offset = 0;     // first atlas row
-    int capacity = 0;   // rows reserved
+    int capacity = 0;   // rows reserved from offset: the mask's and the zero row after them
     std::optional<std::uint64_t> revision;   // of the mask the rows hold; none: not uploaded yet
 };
 
@@ -435,13 +441,14 @@ struct MaskSlot {
 // [SECTION] renderer
 
 struct Renderer::Impl {
-    GLuint cubeProgram = 0, modelProgram = 0, lineProgram = 0, encodeProgram = 0, skinProgram = 0;
+    GLuint lineProgram = 0, encodeProgram = 0, skinProgram = 0;
     GLuint emptyVao = 0;
     GLuint meshVao = 0, meshVbo = 0, meshEbo = 0;
     GLuint sphereVao = 0, sphereVbo = 0;
     GLsizei sphereVertices = 0;
     GLuint maskTexture = 0;
     int maskTextureWidth = 0, maskTextureRows = 0;
+    std::vector<float> zeroRow;   // one atlas row of zeros (the rows between the layers)
     GLuint dataBuffer = 0;
     std::vector<float> dataUploaded;   // the block the buffer holds
     GLuint cubeTexture = 0, cubeFbo = 0;
@@ -471,8 +478,46 @@ struct Renderer::Impl {
     std::vector<std::string> warnings;
 
     // The programs' uniform locations (set right after each program is linked).
-    std::optional<CubeUniforms> cubeLoc;
-    std::optional<ModelUniforms> modelLoc;
+    // The cube and model programs, each variant compiled on its first frame: the lookup
+    // with or without its operations loop (rule::lookupGlsl), the model pass once per
+    // shading model and lookup (shaders/model.frag). A software GL runs every branch of a
+    // program, so a frame runs only the code of its own variant.
+    struct CubeProgram {
+        GLuint program = 0;
+        std::optional<CubeUniforms> loc;
+    };
+    struct ModelProgram {
+        GLuint program = 0;
+        std::optional<ModelUniforms> loc;
+    };
+    std::array<CubeProgram, 2> cubePrograms;                    // [operations]
+    std::map<std::tuple<int, bool, bool>, ModelProgram> modelPrograms;   // (shading, direct, operations)
+
+    CubeProgram& cubeProgramFor(bool operations) {
+        CubeProgram& c = cubePrograms[operations ? 1 : 0];
+        if (c.program == 0) {
+            c.program = detail::buildProgram(operations ? "cube" : "cube (no operations)", std::string(shaders::kTileVert),
+                                             detail::lookupSource(operations) + std::string(shaders::kCubeFrag));
+            c.loc.emplace(c.program);
+        }
+        return c;
+    }
+
+    ModelProgram& modelProgramFor(ShadingModel shading, bool direct, bool operations) {
+        const int model = static_cast<int>(shading);
+        const bool glint = shading == ShadingModel::Glint;
+        direct = glint && direct;              // the other models read no highlight
+        operations = !direct || operations;    // only the direct lookup runs the operations here
+        ModelProgram& p = modelPrograms[{model, direct, operations}];
+        if (p.program == 0) {
+            const std::string defines = "#define GLINT_SHADING " + std::to_string(model) + "\n#define GLINT_LOOKUP " +
+                                        std::string(direct ? "1" : "0") + "\n";
+            p.program = detail::buildProgram("model", std::string(shaders::kModelVert),
+                                             defines + detail::lookupSource(operations) + std::string(shaders::kModelFrag));
+            p.loc.emplace(p.program);
+        }
+        return p;
+    }
     std::optional<SkinUniforms> skinLoc;
     std::optional<LineUniforms> lineLoc;
     std::optional<EncodeUniforms> encodeLoc;
@@ -488,8 +533,8 @@ struct Renderer::Impl {
     void layOutAtlas(const std::vector<PreparedLayer>& layers, int width) {
         long long exact = 0, spare = 0;
         for (const PreparedLayer& l : layers) {
-            exact += l.mask->rowCount;
-            spare += slotCapacity(l.mask->rowCount);
+            exact += l.mask->rowCount + 2;
+            spare += 1 + slotCapacity(l.mask->rowCount + 1);
         }
         if (exact > maxTextureSize || width > maxTextureSize)
             throw RuntimeFailure("renderer: the layers' masks need a " + std::to_string(width) + "x" + std::to_string(exact) +
@@ -499,15 +544,20 @@ struct Renderer::Impl {
         maskSlots.assign(layers.size(), MaskSlot{});
         int at = 0;
         for (std::size_t i = 0; i < layers.size(); ++i) {
-            const int rows = layers[i].mask->rowCount;
-            maskSlots[i].offset = at;
+            const int rows = layers[i].mask->rowCount + 1;   // and the zero row after them
+            maskSlots[i].offset = at + 1;                    // after a zero row
             maskSlots[i].capacity = withSpare ? static_cast<int>(slotCapacity(rows)) : rows;
-            at += maskSlots[i].capacity;
+            at += 1 + maskSlots[i].capacity;
         }
+        // A power of two tall where the GL takes it (the filtered tap's coordinate exact,
+        // lookup_inputs.glsl), the rows past `at` never read.
+        int height = 1;
+        while (height < at && height < maxTextureSize / 2 + 1) height *= 2;
+        if (height < at) height = at;
         glBindTexture(GL_TEXTURE_2D, maskTexture);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, std::max(at, 1), 0, GL_RED, GL_FLOAT, nullptr);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
         maskTextureWidth = width;
-        maskTextureRows = at;
+        maskTextureRows = height;
     }
 
     // Uploads the prepared layers' masks that changed, each into its own rows of the
@@ -521,7 +571,7 @@ struct Renderer::Impl {
                                  std::to_string(detail::kMaxLayers));
         const int width = 2 * maskHeight;
         bool layOut = layers.size() != maskSlots.size() || width != maskTextureWidth;
-        for (std::size_t i = 0; i < layers.size() && !layOut; ++i) layOut = layers[i].mask->rowCount > maskSlots[i].capacity;
+        for (std::size_t i = 0; i < layers.size() && !layOut; ++i) layOut = layers[i].mask->rowCount + 1 > maskSlots[i].capacity;
         if (layOut) layOutAtlas(layers, width);
         glBindTexture(GL_TEXTURE_2D, maskTexture);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -529,8 +579,12 @@ struct Renderer::Impl {
             const MaskRaster& mask = *layers[i].mask;
             MaskSlot& slot = maskSlots[i];
             if (slot.revision == layers[i].revision) continue;
+            if (zeroRow.size() != static_cast<std::size_t>(width)) zeroRow.assign(static_cast<std::size_t>(width), 0.0f);
+            if (!slot.revision)   // the slot's first upload: the zero row before it
+                glTexSubImage2D(GL_TEXTURE_2D, 0, 0, slot.offset - 1, width, 1, GL_RED, GL_FLOAT, zeroRow.data());
             if (mask.rowCount > 0)
                 glTexSubImage2D(GL_TEXTURE_2D, 0, 0, slot.offset, width, mask.rowCount, GL_RED, GL_FLOAT, mask.values.data());
+            glTexSubImage2D(GL_TEXTURE_2D, 0, 0, slot.offset + mask.rowCount, width, 1, GL_RED, GL_FLOAT, zeroRow.data());
             slot.revision = layers[i].revision;
             ++stats.masksUploaded;
             stats.maskRowsUploaded += mask.rowCount;
@@ -550,6 +604,7 @@ struct Renderer::Impl {
         glUniform1i(u.maskWidth, width);
         glUniform1i(u.maskHeight, maskHeight);
         glUniform4f(u.angles, block.angles.x, block.angles.y, block.angles.z, block.angles.w);
+        glUniform1f(u.atlasRowScale, 1.0f / static_cast<float>(std::max(maskTextureRows, 1)));
         for (std::size_t i = 0; i < layers.size(); ++i) {
             glUniform1i(u.rowOffset[i], maskSlots[i].offset);
             glUniform1i(u.rowBegin[i], layers[i].mask->rowBegin);
@@ -731,8 +786,9 @@ struct Renderer::Impl {
             tiles = faceTiles(faceSize);
             tileSize = faceSize;
         }
-        bindLayers(cubeProgram, cubeLoc->layers, layers, maskHeight, block);
-        glUniform1i(cubeLoc->faceSize, faceSize);
+        const CubeProgram& cube = cubeProgramFor(block.maxOps > 0);
+        bindLayers(cube.program, cube.loc->layers, layers, maskHeight, block);
+        glUniform1i(cube.loc->faceSize, faceSize);
         glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
         glViewport(0, 0, faceSize, faceSize);
         glDisable(GL_DEPTH_TEST);
@@ -758,7 +814,7 @@ struct Renderer::Impl {
             }
             if (quads.empty()) continue;
             glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
-            glUniform1i(cubeLoc->face, f);
+            glUniform1i(cube.loc->face, f);
             glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 2));
         }
         glBindVertexArray(0);
@@ -773,9 +829,6 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         throw RuntimeFailure("renderer: needs desktop OpenGL 4.1 core; the current context is " + contextDescription());
     Impl& m = *impl_;
     using detail::buildProgram;
-    const std::string lookup = detail::lookupSource();
-    m.cubeProgram = buildProgram("cube", std::string(shaders::kTileVert), lookup + std::string(shaders::kCubeFrag));
-    m.cubeLoc.emplace(m.cubeProgram);
     glGenVertexArrays(1, &m.tileVao);
     glGenBuffers(1, &m.tileVbo);
     glBindVertexArray(m.tileVao);
@@ -783,10 +836,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
-    m.modelProgram = buildProgram("model", std::string(shaders::kModelVert), lookup + std::string(shaders::kModelFrag));
     m.skinProgram = buildProgram("skinning", std::string(shaders::kSkinningVert), "", {"tfPosition", "tfNormal"});
     m.skinLoc.emplace(m.skinProgram);
-    m.modelLoc.emplace(m.modelProgram);
     m.lineProgram = buildProgram("lines", std::string(shaders::kLineVert), std::string(shaders::kLineFrag));
     m.lineLoc.emplace(m.lineProgram);
     m.encodeProgram = buildProgram("encode", std::string(shaders::kFullscreenVert), std::string(shaders::kEncodeFrag));
@@ -794,12 +845,14 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     glGenVertexArrays(1, &m.emptyVao);
     glGenTextures(1, &m.maskTexture);
     glBindTexture(GL_TEXTURE_2D, m.maskTexture);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     const float zero = 0.0f;
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT, &zero);
-    // Nearest, no mipmaps: complete for texelFetch. The data block's buffer, room for the
-    // most layers and operations.
+    // Linear, no mipmaps: the one filtered tap (GL 4.5 filters R32F), repeating round the
+    // sphere in u. The data block's buffer, room for the most layers and operations.
     glGenBuffers(1, &m.dataBuffer);
     glBindBuffer(GL_UNIFORM_BUFFER, m.dataBuffer);
     glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(detail::dataCapacity()) * 4 * static_cast<GLsizeiptr>(sizeof(float)),
@@ -880,8 +933,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() {
     Impl& m = *impl_;
-    glDeleteProgram(m.cubeProgram);
-    glDeleteProgram(m.modelProgram);
+    for (const Impl::CubeProgram& c : m.cubePrograms) glDeleteProgram(c.program);
+    for (const auto& [key, p] : m.modelPrograms) glDeleteProgram(p.program);
     glDeleteProgram(m.lineProgram);
     glDeleteProgram(m.encodeProgram);
     glDeleteProgram(m.skinProgram);
@@ -1154,8 +1207,9 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
 
     if (m.hasMesh && deform) m.skin(&frame.deformation);   // before the model program's uniforms
     if (m.hasMesh) {
-        const GLuint p = m.modelProgram;
-        const ModelUniforms& u = *m.modelLoc;
+        const Impl::ModelProgram& program = m.modelProgramFor(settings.shading, !cube, block.maxOps > 0);
+        const GLuint p = program.program;
+        const ModelUniforms& u = *program.loc;
         // The data block always (O, gamma, the toon's colours); the direct lookup samples
         // the masks too.
         m.bindLayers(p, u.layers, layers, mh, block);
@@ -1165,9 +1219,7 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
         const bool point = light.kind == Light::Kind::Point;
         const glm::dvec3 lv = point ? light.position : light.direction;
         glUniform4f(u.light, static_cast<float>(lv.x), static_cast<float>(lv.y), static_cast<float>(lv.z), point ? 1.0f : 0.0f);
-        glUniform1i(u.lookup, cube ? 0 : 1);
         glUniform1i(u.view, static_cast<int>(settings.view));
-        glUniform1i(u.shading, static_cast<int>(settings.shading));
         // The view-space normal for the matcap: the view's linear part, through its inverse
         // transpose when the model matrix stretches (a rigid view is its own).
         const glm::dmat3 viewLinear(view);

@@ -20,10 +20,10 @@ inline constexpr int kMaxOpsPerLayer = 16;    // operations on one layer (graph 
 inline int dataCapacity() { return rule::glintLayerBase(kMaxLayers, kMaxOpsPerLayer); }
 
 // What the cube and model fragments need before their own text: the inputs, the rule and
-// the lookup.
-inline std::string lookupSource() {
+// the lookup (without its operations loop for layers that have none: rule::lookupGlsl).
+inline std::string lookupSource(bool operations) {
     return "const int GLINT_DATA_CAPACITY = " + std::to_string(dataCapacity()) + ";\n" + std::string(shaders::kLookupInputsGlsl) +
-           rule::highlightRuleGlsl() + rule::lookupGlsl();
+           rule::highlightRuleGlsl() + rule::lookupGlsl(operations);
 }
 
 }  // namespace glint::render::detail

@@ -6,6 +6,7 @@
 // macros texture_space.glsl and lookup.glsl name (GLINT_DATA, GLINT_MASK_TEXEL, ..., and
 // `real` as float).
 
+#include <stdexcept>
 #include <string>
 
 #include "rule/frame_data.hpp"
@@ -17,8 +18,19 @@ namespace glint::rule {
 inline std::string highlightRuleGlsl() { return "#define RULE_FN\n" + std::string(text::kHighlightRuleGlsl); }
 
 // Glint's lookup after the rule: the data block's layout, texture_space.glsl, lookup.glsl.
-inline std::string lookupGlsl() {
-    return frameDataGlsl() + std::string(text::kTextureSpaceGlsl) + std::string(text::kLookupGlsl);
+// Without `operations`, the lines between lookup.glsl's GLINT_OPERATIONS markers are left
+// out, for a program whose layers have none: software rasterizers run a loop's body at
+// least once, masked, even when no pixel iterates (the renderer's no-operations programs
+// and every package without operations).
+inline std::string lookupGlsl(bool operations = true) {
+    std::string body = frameDataGlsl() + std::string(text::kTextureSpaceGlsl) + std::string(text::kLookupGlsl);
+    if (!operations) {
+        const std::string begin = "    // GLINT_OPERATIONS_BEGIN\n", end = "    // GLINT_OPERATIONS_END\n";
+        const std::size_t a = body.find(begin), b = body.find(end);
+        if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup.glsl: no operations markers");
+        body.erase(a, b + end.size() - a);
+    }
+    return body;
 }
 
 }  // namespace glint::rule

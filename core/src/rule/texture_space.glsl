@@ -18,6 +18,12 @@
 //   GLINT_MASK_ROW_BEGIN(layer)            the first stored row of a layer's mask (row 0 is
 //   GLINT_MASK_ROW_COUNT(layer)            v = 0; rows may start below 0) and how many
 //   GLINT_MASK_TEXEL(layer, column, r)     the texel of stored row r (0 <= r < count)
+// and may define
+//   GLINT_MASK_FILTERED(layer, u, y)       the mask bilinear at u (texel centres at
+//                                          (i + 0.5) / W, repeating) and stored row y
+//                                          (0 at row 0's centre; 0 beyond the stored rows),
+//                                          by one filtered tap: the renderer's shaders do
+//                                          (core/src/render/shaders/lookup_inputs.glsl)
 
 const real GLINT_PI = real(3.14159265358979323846);
 
@@ -76,6 +82,13 @@ RULE_FN float glintSampleMask(GLINT_INPUTS_IN int layer, real2 uv) {
     real x = uv.x * w - real(0.5);
     real y = uv.y * real(GLINT_MASK_HEIGHT) - real(0.5);
     if (!(y > real(-1.0e9) && y < real(1.0e9))) return 0.0f;
+#ifdef GLINT_MASK_FILTERED
+    // The host's one filtered tap (a GPU's bilinear filter between the same texel centres,
+    // repeating in u, its rows fenced by zero rows): y in stored rows, 0 at the first one's
+    // centre. Its weights are the GPU's (8 bits of a texel on most), so it is within the
+    // parity tests' tolerances of the taps below, not bit-equal to them.
+    return GLINT_MASK_FILTERED(layer, uv.x, y - real(GLINT_MASK_ROW_BEGIN(layer)));
+#else
     if (!(x > real(-1.0e15) && x < real(1.0e15))) {
         // Far round the sphere: u reduced to [0, 1) first (rare, and only in double).
         if (isnan(uv.x) || isinf(uv.x)) return 0.0f;
@@ -99,4 +112,5 @@ RULE_FN float glintSampleMask(GLINT_INPUTS_IN int layer, real2 uv) {
     float lower = glintMaskRow(GLINT_INPUTS layer, r0, c0, c1, fx);
     float upper = glintMaskRow(GLINT_INPUTS layer, r0 + 1, c0, c1, fx);
     return lower + fy * (upper - lower);
+#endif
 }

@@ -2,6 +2,10 @@
 // the cube map or from Glint's lookup directly (glintComposeLayersAngles), both at the lookup
 // direction (glintLookupDirection); the rule's functions after lookup_inputs.glsl. Also the
 // baselines the benchmarks measure against (a plain toon, a matcap) and the debug views.
+// The renderer compiles it once per shading model and lookup (GLINT_SHADING: 0 Glint,
+// 1 plain toon, 2 matcap; GLINT_LOOKUP: 0 cube map, 1 direct; #defined ahead of the text):
+// a software GL runs both sides of a branch on a uniform, so one program for all of them
+// made every frame pay for every model (docs/PERFORMANCE.md).
 in vec3 vPos;
 in vec3 vNormal;
 in vec2 vUv;
@@ -14,10 +18,8 @@ uniform vec3 uBaseFactor;         // the sub-mesh's material colour, times the b
 uniform bool uHasTexture;
 uniform sampler2D uBaseTexture;   // linear RGB
 uniform bool uHighlight;          // this sub-mesh gets the highlight
-uniform int uLookup;              // 0 cube map, 1 direct
 uniform samplerCube uEnvironment;
 uniform int uView;                // DebugView
-uniform int uShading;             // 0 Glint, 1 plain toon, 2 matcap
 uniform sampler2D uMatcap;
 uniform mat3 uViewRotation;
 uniform vec3 uMatcapColor;
@@ -41,14 +43,22 @@ void main() {
 
     vec3 color = toon;
     vec4 map = vec4(0.0);
-    if (uShading == 0 && uHighlight) {
-        map = uLookup == 0 ? texture(uEnvironment, b) : glintComposeLayersAngles(glintUv(b), uAngles);
+#if GLINT_SHADING == 0
+    if (uHighlight) {
+#if GLINT_LOOKUP == 0
+        map = texture(uEnvironment, b);
+#else
+        map = glintComposeLayersAngles(glintUv(b), uAngles);
+#endif
         color = glintApplyMap(toon, map, int(base.w + 0.5));
-    } else if (uShading == 2 && uHighlight) {
+    }
+#elif GLINT_SHADING == 2
+    if (uHighlight) {
         vec3 vn = normalize(uViewRotation * n);
         float h = texture(uMatcap, vn.xy * 0.5 + 0.5).r;
         color = toon + uMatcapColor * h;
     }
+#endif
 
     if (uView == 1) color = map.rgb;
     else if (uView == 2) color = toon;
