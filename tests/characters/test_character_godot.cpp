@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -74,8 +75,18 @@ TEST_F(BlenderCharacter, GodotPackageFollowsTheHead) {
     // at the shot's 24 its samples are Glint's frames (docs/engines/godot.md).
     engines_test::writeText(project / "kit.glb.import", "[remap]\n\nimporter=\"scene\"\n\n[params]\n\nanimation/fps=24\n");
 
+    // The editor imports the character. Godot 3.2's editor now and then crashes in a thread
+    // as it quits (signal 11, "handle_crash" in its log; seen twice on this machine, both
+    // while other tests ran beside it): then the import is tried again, at most twice
+    // more, and the crash is reported on stderr. Any other failure, and a third crash,
+    // fail the test.
     std::string log;
-    int rc = run(godot(project) + " --path '" + project.string() + "' --editor --quit", &log);
+    int rc = 0;
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+        rc = run(godot(project) + " --path '" + project.string() + "' --editor --quit", &log);
+        if (rc == 0 || log.find("handle_crash: Program crashed") == std::string::npos) break;
+        std::cerr << "Godot's editor crashed importing the character (attempt " << attempt << ", exit " << rc << ")\n";
+    }
     ASSERT_EQ(rc, 0) << log;
     ASSERT_TRUE(fs::exists(project / ".import")) << "the editor imported nothing:\n" << log;
 
