@@ -87,7 +87,7 @@ std::string export_detail::packageSlug(const std::string& presetName, char separ
 }
 
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers) {
-    std::string body = rule::lookupGlsl(maxOps > 0);
+    std::string body = rule::lookupGlsl(maxOps > 0, false);   // the rule's four mask taps
     if (layers >= 0) {
         const std::string marker = "   // GLINT_LAYER_LOOP\n";
         const std::size_t m = body.find(marker);
@@ -97,15 +97,6 @@ std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int lay
         for (int i = 0; i < layers; ++i) calls += "    o = glintComposeLayer(GLINT_INPUTS o, uv, angles, " + std::to_string(i) + ");\n";
         body.replace(line + 1, m + marker.size() - line - 1, calls);
     }
-    // The packages sample their masks with the rule's four taps (their mask PNGs have no
-    // zero rows between layers): the renderer's filtered-tap branch is left out.
-    const std::string ifdef = "#ifdef GLINT_MASK_FILTERED\n", other = "#else\n", endif = "#endif\n";
-    const std::size_t a = body.find(ifdef);
-    const std::size_t e = a == std::string::npos ? a : body.find(other, a);
-    const std::size_t z = e == std::string::npos ? e : body.find(endif, e);
-    if (z == std::string::npos) throw std::logic_error("lookup body: no GLINT_MASK_FILTERED branch");
-    body.erase(z, endif.size());
-    body.erase(a, e + other.size() - a);
     return withInputs(body, masksAsParameter);
 }
 

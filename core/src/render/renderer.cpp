@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <array>
-#include <filesystem>
-#include <map>
-#include <optional>
-#include <tuple>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -477,7 +478,6 @@ struct Renderer::Impl {
     bool hasMesh = false;
     std::vector<std::string> warnings;
 
-    // The programs' uniform locations (set right after each program is linked).
     // The cube and model programs, each variant compiled on its first frame: the lookup
     // with or without its operations loop (rule::lookupGlsl), the model pass once per
     // shading model and lookup (shaders/model.frag). A software GL runs every branch of a
@@ -518,6 +518,7 @@ struct Renderer::Impl {
         }
         return p;
     }
+    // The other programs' uniform locations (set right after each program is linked).
     std::optional<SkinUniforms> skinLoc;
     std::optional<LineUniforms> lineLoc;
     std::optional<EncodeUniforms> encodeLoc;
@@ -551,9 +552,8 @@ struct Renderer::Impl {
         }
         // A power of two tall where the GL takes it (the filtered tap's coordinate exact,
         // lookup_inputs.glsl), the rows past `at` never read.
-        int height = 1;
-        while (height < at && height < maxTextureSize / 2 + 1) height *= 2;
-        if (height < at) height = at;
+        const int pow2 = static_cast<int>(std::bit_ceil(static_cast<unsigned>(std::max(at, 1))));
+        const int height = pow2 <= maxTextureSize ? pow2 : at;
         glBindTexture(GL_TEXTURE_2D, maskTexture);
         glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, nullptr);
         maskTextureWidth = width;

@@ -17,18 +17,31 @@ namespace glint::rule {
 // highlight_rule.glsl as GLSL: RULE_FN defined empty first (C++ defines it inline).
 inline std::string highlightRuleGlsl() { return "#define RULE_FN\n" + std::string(text::kHighlightRuleGlsl); }
 
-// Glint's lookup after the rule: the data block's layout, texture_space.glsl, lookup.glsl.
-// Without `operations`, the lines between lookup.glsl's GLINT_OPERATIONS markers are left
-// out, for a program whose layers have none: software rasterizers run a loop's body at
-// least once, masked, even when no pixel iterates (the renderer's no-operations programs
-// and every package without operations).
-inline std::string lookupGlsl(bool operations = true) {
+// Glint's lookup after the rule: the data block's layout, texture_space.glsl, lookup.glsl,
+// cut for its host:
+// - without `operations`, the lines between lookup.glsl's GLINT_OPERATIONS markers are left
+//   out, for a program whose layers have none: software rasterizers run a loop's body at
+//   least once, masked, even when no pixel iterates (the renderer's no-operations programs
+//   and every package without operations);
+// - without `filteredTap`, texture_space.glsl's GLINT_MASK_FILTERED branch is left out, for
+//   the packages: their masks have no zero rows between layers, and Godot 3 has no
+//   preprocessor (the renderer keeps it and defines the macro).
+inline std::string lookupGlsl(bool operations = true, bool filteredTap = true) {
     std::string body = frameDataGlsl() + std::string(text::kTextureSpaceGlsl) + std::string(text::kLookupGlsl);
     if (!operations) {
         const std::string begin = "    // GLINT_OPERATIONS_BEGIN\n", end = "    // GLINT_OPERATIONS_END\n";
         const std::size_t a = body.find(begin), b = body.find(end);
         if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup.glsl: no operations markers");
         body.erase(a, b + end.size() - a);
+    }
+    if (!filteredTap) {
+        const std::string ifdef = "#ifdef GLINT_MASK_FILTERED\n", other = "#else\n", endif = "#endif\n";
+        const std::size_t a = body.find(ifdef);
+        const std::size_t e = a == std::string::npos ? a : body.find(other, a);
+        const std::size_t z = e == std::string::npos ? e : body.find(endif, e);
+        if (z == std::string::npos) throw std::logic_error("texture_space.glsl: no GLINT_MASK_FILTERED branch");
+        body.erase(z, endif.size());
+        body.erase(a, e + other.size() - a);
     }
     return body;
 }
