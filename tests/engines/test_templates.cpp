@@ -159,11 +159,14 @@ TEST(EngineTemplates, GodotScriptsParseInGodot) {
     ASSERT_EQ(scripts.size(), 5u);
     writeText(project / "broken.gd", "extends Reference\nfunc f():\n\tvar x = = 1\n");
     const fs::path log = project / "check.log";
-    const int rc = run("xvfb-run -a godot3 --no-window --path '" + project.string() + "' -s res://check_scripts.gd --" + args +
-                           " res://broken.gd",
+    // Godot's own exit status, written into the log: xvfb-run's is sometimes 5 after Godot
+    // finished ("problem while cleaning up temporary directory", seen once in CI).
+    const int rc = run("xvfb-run -a sh -c \"godot3 --no-window --path '" + project.string() + "' -s res://check_scripts.gd --" +
+                           args + " res://broken.gd; echo GODOT_EXIT=\\$?\"",
                        log);
     const std::string out = readText(log);
-    EXPECT_EQ(rc, 1) << out;   // broken.gd
+    EXPECT_TRUE(rc == 0 || rc == 5) << "xvfb-run: " << rc << "\n" << out;
+    EXPECT_NE(out.find("GODOT_EXIT=1\n"), std::string::npos) << out;   // broken.gd
     for (const std::string& s : scripts) EXPECT_NE(out.find("PARSED " + s + "\n"), std::string::npos) << s << ":\n" << out;
     EXPECT_NE(out.find("FAILED res://broken.gd"), std::string::npos) << out;
 }
