@@ -87,17 +87,8 @@ std::string export_detail::packageSlug(const std::string& presetName, char separ
 }
 
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers) {
-    std::string body = rule::lookupGlsl(maxOps > 0, false);   // the rule's four mask taps
-    if (layers >= 0) {
-        const std::string marker = "   // GLINT_LAYER_LOOP\n";
-        const std::size_t m = body.find(marker);
-        const std::size_t line = m == std::string::npos ? m : body.rfind('\n', m);
-        if (line == std::string::npos) throw std::logic_error("lookup body: no layer loop marker");
-        std::string calls;
-        for (int i = 0; i < layers; ++i) calls += "    o = glintComposeLayer(GLINT_INPUTS o, uv, angles, " + std::to_string(i) + ");\n";
-        body.replace(line + 1, m + marker.size() - line - 1, calls);
-    }
-    return withInputs(body, masksAsParameter);
+    // The rule's four mask taps; the layers unrolled where their count is a constant.
+    return withInputs(rule::lookupGlsl(maxOps > 0, false, layers), masksAsParameter);
 }
 
 

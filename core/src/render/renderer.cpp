@@ -313,12 +313,11 @@ GLint uniform(GLuint program, const std::string& name) { return glGetUniformLoca
 constexpr GLuint kFrameBinding = 0;
 
 struct LayerUniforms {
-    GLint masks = -1, layerCount = -1, maxOps = -1, maskWidth = -1, maskHeight = -1, angles = -1, atlasRowScale = -1;
+    GLint masks = -1, maskWidth = -1, maskHeight = -1, angles = -1, atlasRowScale = -1;
     std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{};
 
     explicit LayerUniforms(GLuint p)
-        : masks(uniform(p, "uMasks")), layerCount(uniform(p, "uLayerCount")), maxOps(uniform(p, "uMaxOps")),
-          maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")),
+        : masks(uniform(p, "uMasks")), maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")),
           atlasRowScale(uniform(p, "uAtlasRowScale")) {
         for (int i = 0; i < detail::kMaxLayers; ++i) {
             const std::string idx = "[" + std::to_string(i) + "]";
@@ -478,10 +477,15 @@ struct Renderer::Impl {
     bool hasMesh = false;
     std::vector<std::string> warnings;
 
-    // The cube and model programs, each variant compiled on its first frame: the lookup
-    // with or without its operations loop (rule::lookupGlsl), the model pass once per
-    // shading model and lookup (shaders/model.frag). A software GL runs every branch of a
-    // program, so a frame runs only the code of its own variant.
+    // The cube and model programs, each variant compiled on its first frame. The lookup's
+    // are compiled for the frame's layer count and operations room (constants of the
+    // program: the layers unrolled, without the operations loop when no layer has one;
+    // rule::lookupGlsl), the model pass once per shading model and lookup too
+    // (shaders/model.frag). A software GL runs every branch of a program, and reads the
+    // data block at an index it cannot prove the same for every pixel lane by lane, so a
+    // frame runs only the code of its own variant, at constant indices
+    // (docs/PERFORMANCE.md). The variants are bounded: kMaxLayers x (kMaxOpsPerLayer + 1)
+    // lookups at most, and a session meets a handful.
     struct CubeProgram {
         GLuint program = 0;
         std::optional<CubeUniforms> loc;
@@ -490,30 +494,30 @@ struct Renderer::Impl {
         GLuint program = 0;
         std::optional<ModelUniforms> loc;
     };
-    std::array<CubeProgram, 2> cubePrograms;                    // [operations]
-    std::map<std::tuple<int, bool, bool>, ModelProgram> modelPrograms;   // (shading, direct, operations)
+    std::map<std::pair<int, int>, CubeProgram> cubePrograms;               // (layers, maxOps)
+    std::map<std::tuple<int, bool, int, int>, ModelProgram> modelPrograms;   // (shading, direct, layers, maxOps)
 
-    CubeProgram& cubeProgramFor(bool operations) {
-        CubeProgram& c = cubePrograms[operations ? 1 : 0];
+    CubeProgram& cubeProgramFor(int layerCount, int maxOps) {
+        CubeProgram& c = cubePrograms[{layerCount, maxOps}];
         if (c.program == 0) {
-            c.program = detail::buildProgram(operations ? "cube" : "cube (no operations)", std::string(shaders::kTileVert),
-                                             detail::lookupSource(operations) + std::string(shaders::kCubeFrag));
+            c.program = detail::buildProgram("cube", std::string(shaders::kTileVert),
+                                             detail::lookupSource(layerCount, maxOps) + std::string(shaders::kCubeFrag));
             c.loc.emplace(c.program);
         }
         return c;
     }
 
-    ModelProgram& modelProgramFor(ShadingModel shading, bool direct, bool operations) {
+    ModelProgram& modelProgramFor(ShadingModel shading, bool direct, int layerCount, int maxOps) {
         const int model = static_cast<int>(shading);
         const bool glint = shading == ShadingModel::Glint;
-        direct = glint && direct;              // the other models read no highlight
-        operations = !direct || operations;    // only the direct lookup runs the operations here
-        ModelProgram& p = modelPrograms[{model, direct, operations}];
+        direct = glint && direct;   // the other models read no highlight
+        if (!direct) layerCount = maxOps = 0;   // nor the layers: one program whatever they are
+        ModelProgram& p = modelPrograms[{model, direct, layerCount, maxOps}];
         if (p.program == 0) {
             const std::string defines = "#define GLINT_SHADING " + std::to_string(model) + "\n#define GLINT_LOOKUP " +
                                         std::string(direct ? "1" : "0") + "\n";
             p.program = detail::buildProgram("model", std::string(shaders::kModelVert),
-                                             defines + detail::lookupSource(operations) + std::string(shaders::kModelFrag));
+                                             defines + detail::lookupSource(layerCount, maxOps) + std::string(shaders::kModelFrag));
             p.loc.emplace(p.program);
         }
         return p;
@@ -599,8 +603,6 @@ struct Renderer::Impl {
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, maskTexture);
         glUniform1i(u.masks, 0);
-        glUniform1i(u.layerCount, static_cast<GLint>(layers.size()));
-        glUniform1i(u.maxOps, block.maxOps);
         glUniform1i(u.maskWidth, width);
         glUniform1i(u.maskHeight, maskHeight);
         glUniform4f(u.angles, block.angles.x, block.angles.y, block.angles.z, block.angles.w);
@@ -786,7 +788,7 @@ struct Renderer::Impl {
             tiles = faceTiles(faceSize);
             tileSize = faceSize;
         }
-        const CubeProgram& cube = cubeProgramFor(block.maxOps > 0);
+        const CubeProgram& cube = cubeProgramFor(static_cast<int>(layers.size()), block.maxOps);
         bindLayers(cube.program, cube.loc->layers, layers, maskHeight, block);
         glUniform1i(cube.loc->faceSize, faceSize);
         glBindFramebuffer(GL_FRAMEBUFFER, cubeFbo);
@@ -933,7 +935,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() {
     Impl& m = *impl_;
-    for (const Impl::CubeProgram& c : m.cubePrograms) glDeleteProgram(c.program);
+    for (const auto& [key, c] : m.cubePrograms) glDeleteProgram(c.program);
     for (const auto& [key, p] : m.modelPrograms) glDeleteProgram(p.program);
     glDeleteProgram(m.lineProgram);
     glDeleteProgram(m.encodeProgram);
@@ -1207,7 +1209,7 @@ void Renderer::render(const FrameInputs& frame, const RenderSettings& settings, 
 
     if (m.hasMesh && deform) m.skin(&frame.deformation);   // before the model program's uniforms
     if (m.hasMesh) {
-        const Impl::ModelProgram& program = m.modelProgramFor(settings.shading, !cube, block.maxOps > 0);
+        const Impl::ModelProgram& program = m.modelProgramFor(settings.shading, !cube, static_cast<int>(layers.size()), block.maxOps);
         const GLuint p = program.program;
         const ModelUniforms& u = *program.loc;
         // The data block always (O, gamma, the toon's colours); the direct lookup samples

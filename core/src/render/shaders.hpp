@@ -20,10 +20,13 @@ inline constexpr int kMaxOpsPerLayer = 16;    // operations on one layer (graph 
 inline int dataCapacity() { return rule::glintLayerBase(kMaxLayers, kMaxOpsPerLayer); }
 
 // What the cube and model fragments need before their own text: the inputs, the rule and
-// the lookup (without its operations loop for layers that have none: rule::lookupGlsl).
-inline std::string lookupSource(bool operations) {
-    return "const int GLINT_DATA_CAPACITY = " + std::to_string(dataCapacity()) + ";\n" + std::string(shaders::kLookupInputsGlsl) +
-           rule::highlightRuleGlsl() + rule::lookupGlsl(operations);
+// the lookup, for a frame of `layers` layers with room for `maxOps` operations each in
+// the data block, both constants of the program: the layers unrolled, and without the
+// operations loop when maxOps is 0 (rule::lookupGlsl).
+inline std::string lookupSource(int layers, int maxOps) {
+    return "#define GLINT_LAYERS " + std::to_string(layers) + "\n#define GLINT_MAX_OPS " + std::to_string(maxOps) +
+           "\nconst int GLINT_DATA_CAPACITY = " + std::to_string(dataCapacity()) + ";\n" + std::string(shaders::kLookupInputsGlsl) +
+           rule::highlightRuleGlsl() + rule::lookupGlsl(maxOps > 0, true, layers);
 }
 
 }  // namespace glint::render::detail

@@ -25,8 +25,14 @@ inline std::string highlightRuleGlsl() { return "#define RULE_FN\n" + std::strin
 //   and every package without operations);
 // - without `filteredTap`, texture_space.glsl's GLINT_MASK_FILTERED branch is left out, for
 //   the packages: their masks have no zero rows between layers, and Godot 3 has no
-//   preprocessor (the renderer keeps it and defines the macro).
-inline std::string lookupGlsl(bool operations = true, bool filteredTap = true) {
+//   preprocessor (the renderer keeps it and defines the macro);
+// - with `layers` >= 0 (the program's GLINT_LAYERS, a constant), the layer loop (lookup.glsl's
+//   GLINT_LAYER_LOOP line) becomes one glintComposeLayer call a layer with constant indices:
+//   software rasterizers read the data block and the per-layer arrays at an index that
+//   varies per pixel as a gather, lane by lane, and at a constant index once
+//   (docs/PERFORMANCE.md); SwiftShader runs a loop over the block, even of one trip, at
+//   about twice the cost.
+inline std::string lookupGlsl(bool operations = true, bool filteredTap = true, int layers = -1) {
     std::string body = frameDataGlsl() + std::string(text::kTextureSpaceGlsl) + std::string(text::kLookupGlsl);
     if (!operations) {
         const std::string begin = "    // GLINT_OPERATIONS_BEGIN\n", end = "    // GLINT_OPERATIONS_END\n";
@@ -42,6 +48,15 @@ inline std::string lookupGlsl(bool operations = true, bool filteredTap = true) {
         if (z == std::string::npos) throw std::logic_error("texture_space.glsl: no GLINT_MASK_FILTERED branch");
         body.erase(z, endif.size());
         body.erase(a, e + other.size() - a);
+    }
+    if (layers >= 0) {
+        const std::string marker = "   // GLINT_LAYER_LOOP\n";
+        const std::size_t m = body.find(marker);
+        const std::size_t line = m == std::string::npos ? m : body.rfind('\n', m);
+        if (line == std::string::npos) throw std::logic_error("lookup.glsl: no layer loop marker");
+        std::string calls;
+        for (int i = 0; i < layers; ++i) calls += "    o = glintComposeLayer(GLINT_INPUTS o, uv, angles, " + std::to_string(i) + ");\n";
+        body.replace(line + 1, m + marker.size() - line - 1, calls);
     }
     return body;
 }

@@ -2,12 +2,11 @@
 // ahead of the rule in the cube pass and the model pass: every layer's stored mask rows in
 // one R32F atlas (layer i's at row uRowOffset[i]), the frame's data block
 // (core/src/rule/frame_data.hpp) in a uniform block, and the frame's view and light angles
-// from the host. GLINT_DATA_CAPACITY (the block's float4s for the most layers and
-// operations the renderer takes) is defined before this.
+// from the host. Defined before this: GLINT_DATA_CAPACITY (the block's float4s for the most
+// layers and operations the renderer takes), and the frame's GLINT_LAYERS and GLINT_MAX_OPS
+// as constants (the renderer compiles a program for each; core/src/render/shaders.hpp).
 const int MAX_LAYERS = 16;
 uniform sampler2D uMasks;             // R32F: every layer's stored mask rows, stacked
-uniform int uLayerCount;              // layers in the block
-uniform int uMaxOps;                  // operations each layer has room for in the block
 uniform int uMaskWidth;               // W
 uniform int uMaskHeight;              // H
 uniform int uRowOffset[MAX_LAYERS];   // first atlas row of the layer
@@ -27,8 +26,6 @@ layout(std140) uniform GlintFrame {
 #define GLINT_INPUTS_IN
 #define GLINT_INPUTS
 #define GLINT_DATA(i) uData[i]
-#define GLINT_LAYERS uLayerCount
-#define GLINT_MAX_OPS uMaxOps
 #define GLINT_MASK_WIDTH uMaskWidth
 #define GLINT_MASK_HEIGHT uMaskHeight
 #define GLINT_MASK_ROW_BEGIN(layer) uRowBegin[layer]
