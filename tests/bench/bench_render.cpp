@@ -7,6 +7,8 @@
 //   BM_Frame/glint_cube        toon + Glint's highlight from the cube map (map unchanged)
 //   BM_FrameMovingCamera       cube map rebuilt every frame (the camera moves) + model pass
 //   BM_CubeRebuild/N/layers    step II alone at N x N faces
+//   BM_FirstDirectFrame/layers a direct frame of a layer count the renderer has not drawn
+//                              yet: its programs compiled (once a count), then the frame
 //
 // Each iteration waits for the GL to finish (glFinish). Run:
 //   build/tests/bench/glint_bench --benchmark_filter='Frame|Cube' --benchmark_min_time=1
@@ -125,6 +127,27 @@ void BM_FrameMovingCamera(benchmark::State& state) {
     }
 }
 
+// The direct lookup's program is compiled for the frame's layer count (the layers
+// unrolled: renderer.cpp, modelProgramFor), so the first frame after an edit that adds or
+// removes a layer compiles one; a fresh renderer each iteration measures that frame.
+void BM_FirstDirectFrame(benchmark::State& state) {
+    Scene& sc = scene();
+    render::FrameInputs in = sc.inputs;
+    in.sphere = withLayers(sc.inputs.sphere, static_cast<int>(state.range(0)));
+    const render::RenderSettings s = settingsFor(2);
+    MeshData mesh = loadMesh(resolveMeshPath(loadPreset(std::filesystem::path(GLINT_RESOURCE_DIR) / "angel_ring.json"),
+                                             std::filesystem::path(GLINT_RESOURCE_DIR) / "angel_ring.json"));
+    for (auto _ : state) {
+        state.PauseTiming();
+        auto renderer = std::make_unique<render::Renderer>();
+        renderer->setMesh(mesh);
+        render::finishGpuWork();
+        state.ResumeTiming();
+        renderer->render(in, s, sc.target->target());
+        render::finishGpuWork();
+    }
+}
+
 void BM_CubeRebuild(benchmark::State& state) {
     Scene& sc = scene();
     const SphereSpec sphere = withLayers(sc.inputs.sphere, static_cast<int>(state.range(1)));
@@ -140,4 +163,5 @@ void BM_CubeRebuild(benchmark::State& state) {
 
 BENCHMARK(BM_Frame)->DenseRange(0, 3)->ArgName("shading")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameMovingCamera)->Arg(1)->Arg(4)->ArgName("layers")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FirstDirectFrame)->Arg(1)->Arg(4)->ArgName("layers")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_CubeRebuild)->Args({512, 1})->Args({512, 4})->ArgNames({"face", "layers"})->Unit(benchmark::kMillisecond)->UseRealTime();
