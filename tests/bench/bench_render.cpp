@@ -7,12 +7,16 @@
 //   BM_Frame/glint_cube        toon + Glint's highlight from the cube map (map unchanged)
 //   BM_FrameMovingCamera       cube map rebuilt every frame (the camera moves) + model pass
 //   BM_CubeRebuild/N/layers    step II alone at N x N faces
+//   BM_DirectOverMatcap        matcap and direct frames in turns, frame by frame: the
+//                              direct lookup's cost against the matcap's, both timed
+//                              under the same load (counter direct_over_matcap)
 //   BM_FirstDirectFrame/layers a direct frame of a layer count the renderer has not drawn
 //                              yet: its programs compiled (once a count), then the frame
 //
 // Each iteration waits for the GL to finish (glFinish). Run:
 //   build/tests/bench/glint_bench --benchmark_filter='Frame|Cube' --benchmark_min_time=1
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <memory>
 
@@ -127,6 +131,35 @@ void BM_FrameMovingCamera(benchmark::State& state) {
     }
 }
 
+// The measure (docs/PERFORMANCE.md, "The lookup compiled for the frame"): the direct
+// frame's time over the matcap frame's. On a shared machine whole benchmarks a second apart
+// see different loads (±30 %); frames in turns share it.
+void BM_DirectOverMatcap(benchmark::State& state) {
+    Scene& sc = scene();
+    const render::RenderSettings matcap = settingsFor(1), direct = settingsFor(2);
+    for (const render::RenderSettings& s : {matcap, direct}) {   // programs, masks and cube map made once
+        sc.renderer->render(sc.inputs, s, sc.target->target());
+        render::finishGpuWork();
+    }
+    using clock = std::chrono::steady_clock;
+    double matcapSeconds = 0.0, directSeconds = 0.0;
+    for (auto _ : state) {
+        const auto t0 = clock::now();
+        sc.renderer->render(sc.inputs, matcap, sc.target->target());
+        render::finishGpuWork();
+        const auto t1 = clock::now();
+        sc.renderer->render(sc.inputs, direct, sc.target->target());
+        render::finishGpuWork();
+        const auto t2 = clock::now();
+        matcapSeconds += std::chrono::duration<double>(t1 - t0).count();
+        directSeconds += std::chrono::duration<double>(t2 - t1).count();
+    }
+    const double n = static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["matcap_ms"] = 1000.0 * matcapSeconds / n;
+    state.counters["direct_ms"] = 1000.0 * directSeconds / n;
+    state.counters["direct_over_matcap"] = matcapSeconds > 0.0 ? directSeconds / matcapSeconds : 0.0;
+}
+
 // The direct lookup's program is compiled for the frame's layer count (the layers
 // unrolled: renderer.cpp, modelProgramFor), so the first frame after an edit that adds or
 // removes a layer compiles one; a fresh renderer each iteration measures that frame.
@@ -163,5 +196,6 @@ void BM_CubeRebuild(benchmark::State& state) {
 
 BENCHMARK(BM_Frame)->DenseRange(0, 3)->ArgName("shading")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FrameMovingCamera)->Arg(1)->Arg(4)->ArgName("layers")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DirectOverMatcap)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FirstDirectFrame)->Arg(1)->Arg(4)->ArgName("layers")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_CubeRebuild)->Args({512, 1})->Args({512, 4})->ArgNames({"face", "layers"})->Unit(benchmark::kMillisecond)->UseRealTime();

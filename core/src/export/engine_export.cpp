@@ -87,7 +87,8 @@ std::string export_detail::packageSlug(const std::string& presetName, char separ
 }
 
 std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers) {
-    // The rule's four mask taps; the layers unrolled where their count is a constant.
+    // The rule's four mask taps and its shift (no renderer hooks); the layers unrolled
+    // where their count is a constant.
     return withInputs(rule::lookupGlsl(maxOps > 0, false, layers), masksAsParameter);
 }
 

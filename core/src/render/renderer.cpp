@@ -314,7 +314,7 @@ constexpr GLuint kFrameBinding = 0;
 
 struct LayerUniforms {
     GLint masks = -1, maskWidth = -1, maskHeight = -1, angles = -1, atlasRowScale = -1;
-    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{};
+    std::array<GLint, detail::kMaxLayers> rowOffset{}, rowBegin{}, rowCount{}, shift{};
 
     explicit LayerUniforms(GLuint p)
         : masks(uniform(p, "uMasks")), maskWidth(uniform(p, "uMaskWidth")), maskHeight(uniform(p, "uMaskHeight")), angles(uniform(p, "uAngles")),
@@ -325,6 +325,7 @@ struct LayerUniforms {
             rowOffset[at] = uniform(p, "uRowOffset" + idx);
             rowBegin[at] = uniform(p, "uRowBegin" + idx);
             rowCount[at] = uniform(p, "uRowCount" + idx);
+            shift[at] = uniform(p, "uShift" + idx);
         }
         const GLuint block = glGetUniformBlockIndex(p, "GlintFrame");
         if (block != GL_INVALID_INDEX) glUniformBlockBinding(p, block, kFrameBinding);
@@ -405,6 +406,7 @@ struct FrameBlock {
     int maxOps = 0;                // operations each layer has room for in it
     glm::vec4 angles{0.0f};        // the frame's view and light angles (glintFrameAngles)
     glm::vec4 usedAngles{0.0f};    // those some layer's weights use, the others 0: what step II depends on
+    std::vector<glm::vec2> shifts;   // each layer's shift (the lookup's GLINT_LAYER_SHIFT)
 };
 
 FrameBlock frameBlock(const SphereSpec& sphere, const ShadingSpec& shading, const SceneSpec& scene,
@@ -427,6 +429,19 @@ FrameBlock frameBlock(const SphereSpec& sphere, const ShadingSpec& shading, cons
         used[3] = used[3] || m.betaLight != 0.0;
     }
     for (int i = 0; i < 4; ++i) b.usedAngles[i] = used[i] ? b.angles[i] : 0.0f;
+    // The shift the lookup would compute at every pixel, once: the rule's glintShift
+    // (texture_space.glsl compiled as C++ in float, as the shaders run it) of the weights
+    // and limits the block holds.
+    const auto vec4At = [&](int i) {
+        const auto k = static_cast<std::size_t>(4 * i);
+        return glm::vec4(b.data[k], b.data[k + 1], b.data[k + 2], b.data[k + 3]);
+    };
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const int base = rule::glintLayerBase(static_cast<int>(i), b.maxOps);
+        const glm::vec4 limits = vec4At(base + rule::GLINT_LAYER_LIMITS);
+        b.shifts.push_back(rule::glintShift(vec4At(base + rule::GLINT_LAYER_MOTION), glm::vec2(limits.x, limits.y),
+                                            glm::vec2(b.angles.x, b.angles.y), glm::vec2(b.angles.z, b.angles.w)));
+    }
     return b;
 }
 
@@ -611,6 +626,7 @@ struct Renderer::Impl {
             glUniform1i(u.rowOffset[i], maskSlots[i].offset);
             glUniform1i(u.rowBegin[i], layers[i].mask->rowBegin);
             glUniform1i(u.rowCount[i], layers[i].mask->rowCount);
+            glUniform2f(u.shift[i], block.shifts[i].x, block.shifts[i].y);
         }
     }
 

@@ -9,6 +9,11 @@
 //   GLINT_DATA(i)      vec4 i of the frame's data block (frame_data.hpp)
 //   GLINT_LAYERS       how many layers the block holds
 //   GLINT_MAX_OPS      how many operations each layer's part of it has room for
+// and may define
+//   GLINT_LAYER_SHIFT(i)   layer i's shift this frame: glintShift of its weights and the
+//                          frame's angles, computed once by the host. The renderer does
+//                          (core/src/render/shaders/lookup_inputs.glsl); the packages and
+//                          the C++ reference compute it here.
 // A package whose layers have no operations is written without the operations loop (the
 // lines between the GLINT_OPERATIONS markers, glint export): software rasterizers run a
 // loop's body at least once, masked, even when no pixel iterates.
@@ -42,7 +47,13 @@ RULE_FN vec4 glintComposeLayer(GLINT_INPUTS_IN vec4 o, vec2 uv, vec4 angles, int
     vec2 li = vec2(angles.z, angles.w);
     int base = glintLayerBase(i, GLINT_MAX_OPS);
     vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
+#ifdef GLINT_LAYER_SHIFT
+    // The host's (the same for every pixel of the frame): a software rasterizer computes
+    // even an expression of uniforms alone lane by lane, at every pixel.
+    vec2 shift = GLINT_LAYER_SHIFT(i);
+#else
     vec2 shift = glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), ve, li);
+#endif
     vec4 reach = GLINT_DATA(base + GLINT_LAYER_REACH);
     float ru = uv.x - shift.x - reach.x;
     ru = ru - floor(ru + 0.5f);
@@ -70,9 +81,11 @@ RULE_FN vec4 glintComposeLayer(GLINT_INPUTS_IN vec4 o, vec2 uv, vec4 angles, int
 }
 
 // The layers composed onto transparent black at canvas point uv (premultiplied RGBA), first
-// to last. A package whose layer count is a constant calls glintComposeLayer once a layer
-// with constant indices instead of this loop (the GLINT_LAYER_LOOP line, glint export):
-// SwiftShader runs a loop over the data block, even of one trip, at about twice the cost.
+// to last. The renderer's programs and the packages, whose layer count is a constant, call
+// glintComposeLayer once a layer with constant indices instead of this loop (the
+// GLINT_LAYER_LOOP line, rule::lookupGlsl): software rasterizers read the data block at a
+// loop's index lane by lane, and SwiftShader runs a loop over it, even of one trip, at
+// about twice the cost.
 RULE_FN vec4 glintComposeLayersAngles(GLINT_INPUTS_IN vec2 uv, vec4 angles) {
     vec4 o = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     for (int i = 0; i < GLINT_LAYERS; ++i) o = glintComposeLayer(GLINT_INPUTS o, uv, angles, i);   // GLINT_LAYER_LOOP

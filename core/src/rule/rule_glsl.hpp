@@ -23,16 +23,17 @@ inline std::string highlightRuleGlsl() { return "#define RULE_FN\n" + std::strin
 //   out, for a program whose layers have none: software rasterizers run a loop's body at
 //   least once, masked, even when no pixel iterates (the renderer's no-operations programs
 //   and every package without operations);
-// - without `filteredTap`, texture_space.glsl's GLINT_MASK_FILTERED branch is left out, for
-//   the packages: their masks have no zero rows between layers, and Godot 3 has no
-//   preprocessor (the renderer keeps it and defines the macro);
+// - without `rendererHooks`, the branches on the two hooks only the renderer defines are
+//   left out, for the packages: texture_space.glsl's GLINT_MASK_FILTERED (their masks have
+//   no zero rows between layers) and lookup.glsl's GLINT_LAYER_SHIFT (their shaders compute
+//   the shift from the engine's camera); Godot 3 has no preprocessor;
 // - with `layers` >= 0 (the program's GLINT_LAYERS, a constant), the layer loop (lookup.glsl's
 //   GLINT_LAYER_LOOP line) becomes one glintComposeLayer call a layer with constant indices:
 //   software rasterizers read the data block and the per-layer arrays at an index that
 //   varies per pixel as a gather, lane by lane, and at a constant index once
 //   (docs/PERFORMANCE.md); SwiftShader runs a loop over the block, even of one trip, at
 //   about twice the cost.
-inline std::string lookupGlsl(bool operations = true, bool filteredTap = true, int layers = -1) {
+inline std::string lookupGlsl(bool operations = true, bool rendererHooks = true, int layers = -1) {
     std::string body = frameDataGlsl() + std::string(text::kTextureSpaceGlsl) + std::string(text::kLookupGlsl);
     if (!operations) {
         const std::string begin = "    // GLINT_OPERATIONS_BEGIN\n", end = "    // GLINT_OPERATIONS_END\n";
@@ -40,14 +41,17 @@ inline std::string lookupGlsl(bool operations = true, bool filteredTap = true, i
         if (a == std::string::npos || b == std::string::npos || b < a) throw std::logic_error("lookup.glsl: no operations markers");
         body.erase(a, b + end.size() - a);
     }
-    if (!filteredTap) {
-        const std::string ifdef = "#ifdef GLINT_MASK_FILTERED\n", other = "#else\n", endif = "#endif\n";
-        const std::size_t a = body.find(ifdef);
-        const std::size_t e = a == std::string::npos ? a : body.find(other, a);
-        const std::size_t z = e == std::string::npos ? e : body.find(endif, e);
-        if (z == std::string::npos) throw std::logic_error("texture_space.glsl: no GLINT_MASK_FILTERED branch");
-        body.erase(z, endif.size());
-        body.erase(a, e + other.size() - a);
+    if (!rendererHooks) {
+        for (const char* hook : {"GLINT_MASK_FILTERED", "GLINT_LAYER_SHIFT"}) {
+            // "#ifdef HOOK\n ... #else\n" and "#endif\n" out, the #else branch kept.
+            const std::string ifdef = "#ifdef " + std::string(hook) + "\n", other = "#else\n", endif = "#endif\n";
+            const std::size_t a = body.find(ifdef);
+            const std::size_t e = a == std::string::npos ? a : body.find(other, a);
+            const std::size_t z = e == std::string::npos ? e : body.find(endif, e);
+            if (z == std::string::npos) throw std::logic_error(std::string("the lookup's text: no ") + hook + " branch");
+            body.erase(z, endif.size());
+            body.erase(a, e + other.size() - a);
+        }
     }
     if (layers >= 0) {
         const std::string marker = "   // GLINT_LAYER_LOOP\n";

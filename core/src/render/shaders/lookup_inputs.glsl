@@ -14,6 +14,7 @@ uniform int uRowBegin[MAX_LAYERS];    // MaskRaster::rowBegin
 uniform int uRowCount[MAX_LAYERS];    // MaskRaster::rowCount
 uniform float uAtlasRowScale;         // 1 / the atlas's rows
 uniform vec4 uAngles;                 // glintFrameAngles: (view azimuth, elevation, light azimuth, elevation)
+uniform vec2 uShift[MAX_LAYERS];      // each layer's glintShift for uAngles, computed by the host
 layout(std140) uniform GlintFrame {
     vec4 uData[GLINT_DATA_CAPACITY];
 };
@@ -45,3 +46,8 @@ float glintMaskFiltered(int layer, float u, float y) {
     return textureLod(uMasks, vec2(u, (float(uRowOffset[layer]) + r + 0.5) * uAtlasRowScale), 0.0).r;
 }
 #define GLINT_MASK_FILTERED(layer, u, y) glintMaskFiltered(layer, u, y)
+
+// Each layer's shift (lookup.glsl's GLINT_LAYER_SHIFT): the rule's glintShift of the layer's
+// weights and the frame's angles, computed once a frame on the host by the same text
+// compiled as C++ (core/src/render/renderer.cpp, frameBlock), not at every pixel.
+#define GLINT_LAYER_SHIFT(layer) uShift[layer]
