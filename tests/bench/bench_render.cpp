@@ -49,11 +49,12 @@ struct Scene {
     std::unique_ptr<render::Renderer> renderer;
     std::unique_ptr<render::OffscreenTarget> target;
     render::FrameInputs inputs;
+    MeshData mesh;   // the bundled hair, for benchmarks that need a renderer of their own
 
     Scene() {
         const std::filesystem::path preset = std::filesystem::path(GLINT_RESOURCE_DIR) / "angel_ring.json";
         const Document doc = loadPreset(preset);
-        const MeshData mesh = loadMesh(resolveMeshPath(doc, preset));
+        mesh = loadMesh(resolveMeshPath(doc, preset));
         EvalContext ctx;
         ctx.defaultOrigin = boundingBox(mesh).centre();
         inputs = render::frameInputs(evaluate(doc, ctx));
@@ -168,12 +169,10 @@ void BM_FirstDirectFrame(benchmark::State& state) {
     render::FrameInputs in = sc.inputs;
     in.sphere = withLayers(sc.inputs.sphere, static_cast<int>(state.range(0)));
     const render::RenderSettings s = settingsFor(2);
-    MeshData mesh = loadMesh(resolveMeshPath(loadPreset(std::filesystem::path(GLINT_RESOURCE_DIR) / "angel_ring.json"),
-                                             std::filesystem::path(GLINT_RESOURCE_DIR) / "angel_ring.json"));
     for (auto _ : state) {
         state.PauseTiming();
         auto renderer = std::make_unique<render::Renderer>();
-        renderer->setMesh(mesh);
+        renderer->setMesh(sc.mesh);
         render::finishGpuWork();
         state.ResumeTiming();
         renderer->render(in, s, sc.target->target());
