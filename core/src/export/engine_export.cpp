@@ -86,10 +86,10 @@ std::string export_detail::packageSlug(const std::string& presetName, char separ
     return out.empty() ? "highlight" : out;
 }
 
-std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers) {
-    // The rule's four mask taps and its shift (no renderer hooks); the layers unrolled
+std::string export_detail::lookupBody(int maxOps, bool masksAsParameter, int layers, unsigned hooks) {
+    // By default the rule's four mask taps and its shift (no hooks); the layers unrolled
     // where their count is a constant.
-    return withInputs(rule::lookupGlsl(maxOps > 0, false, layers), masksAsParameter);
+    return withInputs(rule::lookupGlsl(maxOps > 0, hooks, layers), masksAsParameter);
 }
 
 

@@ -21,8 +21,10 @@ namespace glint::export_detail {
 // `masksAsParameter` (HLSL for Unreal, whose material functions cannot see a global
 // texture): the functions that reach the masks take `Texture2D<float4> glintMasks` first.
 // With `layers` >= 0 (the package's GLINT_LAYERS), the layer loop (its GLINT_LAYER_LOOP
-// line) becomes one glintComposeLayer call a layer with constant indices.
-std::string lookupBody(int maxOps, bool masksAsParameter = false, int layers = -1);
+// line) becomes one glintComposeLayer call a layer with constant indices. `hooks`: the
+// rule's hooks whose branches stay in the text (rule::LookupHooks; the three.js package
+// keeps both, defined in its direct material's fragment stage).
+std::string lookupBody(int maxOps, bool masksAsParameter = false, int layers = -1, unsigned hooks = 0);
 
 // Baked mode's lookup (templates/shared/baked_lookup.glsl: glintBakedHighlight,
 // glintBakedShade), after lookupBody: the frame's cube map read through

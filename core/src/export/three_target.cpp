@@ -42,14 +42,18 @@ std::string defines(const Package& pkg) {
     return shaderDefines(pkg.layerCount(), pkg.maxOps, pkg.maskWidth, pkg.maskHeight, pkg.maskRow0, pkg.maskRows);
 }
 
-// A shader stage: the one source (rule + lookup) after the WebGL2 and GLSL preludes, then
-// the stage's `main` (the vertex stage computes the frame's angles, glintFrameAngles).
-std::string stage(const Package& pkg, const char* what, std::string_view main) {
+// A shader stage: the one source (rule + lookup) after the WebGL2 and GLSL preludes and the
+// stage's own `inputs`, then the stage's `main` (the vertex stage computes the frame's angles,
+// glintFrameAngles, and each layer's shift, glintLayerShift). The lookup keeps the branches on
+// both of the rule's hooks: the direct material's fragment stage defines them
+// (templates/three/direct_inputs.glsl), the other stages take the rule's own path.
+std::string stage(const Package& pkg, const char* what, std::string_view inputs, std::string_view main) {
     std::ostringstream s;
     s << "// Glint highlight, " << what << " (glint export --target three). Generated: do not edit.\n"
-      << defines(pkg) << templates::kThreeWebgl2PreludeGlsl << templates::kGlslPreludeGlsl
+      << defines(pkg) << templates::kThreeWebgl2PreludeGlsl << templates::kGlslPreludeGlsl << inputs
       << "\n// ---- the per-texel rule, core/src/rule/highlight_rule.glsl ----\n"
-      << rule::highlightRuleGlsl() << "\n// ---- Glint's lookup ----\n" << lookupBody(pkg.maxOps, false, pkg.layerCount()) << main;
+      << rule::highlightRuleGlsl() << "\n// ---- Glint's lookup ----\n"
+      << lookupBody(pkg.maxOps, false, pkg.layerCount(), rule::kAllHooks) << main;
     return s.str();
 }
 
@@ -73,12 +77,12 @@ void writeThreeFiles(Package& pkg) {
        << "export const GLINT_MASK_ROW0 = " << pkg.maskRow0 << ";\n"
        << "export const GLINT_MASK_ROWS = " << pkg.maskRows << ";\n\n"
        << "// Model-space position and normal for the fragment shader, and the frame's view and light angles.\n"
-       << "export const glintVertexShader = `" << jsTemplate(stage(pkg, "vertex stage", templates::kThreeVertexGlsl)) << "`;\n\n"
+       << "export const glintVertexShader = `" << jsTemplate(stage(pkg, "vertex stage", "", templates::kThreeVertexGlsl)) << "`;\n\n"
        << "// Glint's rule and lookup (the one source) in GLSL ES 3.00.\n"
-       << "export const glintFragmentShader = `" << jsTemplate(stage(pkg, "direct lookup", templates::kThreeDirectMainGlsl)) << "`;\n";
+       << "export const glintFragmentShader = `" << jsTemplate(stage(pkg, "direct lookup", templates::kThreeDirectInputsGlsl, templates::kThreeDirectMainGlsl)) << "`;\n";
     if (baked)
         js << "\n// The baked lookup into the frame's cube (GlintBakedMaterial).\n"
-           << "export const glintBakedFragmentShader = `" << jsTemplate(stage(pkg, "baked cube lookup", templates::kThreeBakedMainGlsl)) << "`;\n";
+           << "export const glintBakedFragmentShader = `" << jsTemplate(stage(pkg, "baked cube lookup", "", templates::kThreeBakedMainGlsl)) << "`;\n";
     js << templates::kThreeModuleMjs << (baked ? templates::kThreeBakedMjs : templates::kThreeNoCubesMjs);
     pkg.writeText("glint_highlight.js", js.str());
     if (!baked) pkg.writeText("glint_masks.f32", floatMaskAtlas(pkg));

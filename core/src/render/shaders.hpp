@@ -26,7 +26,7 @@ inline int dataCapacity() { return rule::glintLayerBase(kMaxLayers, kMaxOpsPerLa
 inline std::string lookupSource(int layers, int maxOps) {
     return "#define GLINT_LAYERS " + std::to_string(layers) + "\n#define GLINT_MAX_OPS " + std::to_string(maxOps) +
            "\nconst int GLINT_DATA_CAPACITY = " + std::to_string(dataCapacity()) + ";\n" + std::string(shaders::kLookupInputsGlsl) +
-           rule::highlightRuleGlsl() + rule::lookupGlsl(maxOps > 0, true, layers);
+           rule::highlightRuleGlsl() + rule::lookupGlsl(maxOps > 0, rule::kAllHooks, layers);
 }
 
 }  // namespace glint::render::detail

@@ -12,8 +12,10 @@
 // and may define
 //   GLINT_LAYER_SHIFT(i)   layer i's shift this frame: glintShift of its weights and the
 //                          frame's angles, computed once by the host. The renderer does
-//                          (core/src/render/shaders/lookup_inputs.glsl); the packages and
-//                          the C++ reference compute it here.
+//                          (core/src/render/shaders/lookup_inputs.glsl), and so does the
+//                          three.js package's direct material, from its vertex stage
+//                          (glintLayerShift there); the other packages and the C++
+//                          reference compute it here.
 // A package whose layers have no operations is written without the operations loop (the
 // lines between the GLINT_OPERATIONS markers, glint export): software rasterizers run a
 // loop's body at least once, masked, even when no pixel iterates.
@@ -35,6 +37,15 @@ RULE_FN vec4 glintFrameAngles(GLINT_INPUTS_IN vec3 eye, vec4 light) {
     return vec4(ve.x, ve.y, li.x, li.y);
 }
 
+// Layer i's shift (du, dv) for the frame's angles (glintFrameAngles): glintShift of its
+// weights and limits in the block.
+RULE_FN vec2 glintLayerShift(GLINT_INPUTS_IN vec4 angles, int i) {
+    int base = glintLayerBase(i, GLINT_MAX_OPS);
+    vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
+    return glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), vec2(angles.x, angles.y),
+                      vec2(angles.z, angles.w));
+}
+
 // Layer i composed onto o (premultiplied RGBA) at canvas point uv for the frame's angles:
 // shifted by its (du, dv), taken back through its operations last to first (pivots travel
 // with the shift; docs/operations.md), its mask sampled where it lands, shifted, and
@@ -43,8 +54,6 @@ RULE_FN vec4 glintFrameAngles(GLINT_INPUTS_IN vec3 eye, vec4 light) {
 // A function that returns rather than a loop body that continues: software rasterizers
 // (llvmpipe, SwiftShader) run masked SIMD code, and returns cost them less than continues.
 RULE_FN vec4 glintComposeLayer(GLINT_INPUTS_IN vec4 o, vec2 uv, vec4 angles, int i) {
-    vec2 ve = vec2(angles.x, angles.y);
-    vec2 li = vec2(angles.z, angles.w);
     int base = glintLayerBase(i, GLINT_MAX_OPS);
     vec4 limits = GLINT_DATA(base + GLINT_LAYER_LIMITS);
 #ifdef GLINT_LAYER_SHIFT
@@ -52,7 +61,7 @@ RULE_FN vec4 glintComposeLayer(GLINT_INPUTS_IN vec4 o, vec2 uv, vec4 angles, int
     // even an expression of uniforms alone lane by lane, at every pixel.
     vec2 shift = GLINT_LAYER_SHIFT(i);
 #else
-    vec2 shift = glintShift(GLINT_DATA(base + GLINT_LAYER_MOTION), vec2(limits.x, limits.y), ve, li);
+    vec2 shift = glintLayerShift(GLINT_INPUTS angles, i);
 #endif
     vec4 reach = GLINT_DATA(base + GLINT_LAYER_REACH);
     float ru = uv.x - shift.x - reach.x;

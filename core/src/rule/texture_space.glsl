@@ -21,9 +21,13 @@
 // and may define
 //   GLINT_MASK_FILTERED(layer, u, y)       the mask bilinear at u (texel centres at
 //                                          (i + 0.5) / W, repeating) and stored row y
-//                                          (0 at row 0's centre; 0 beyond the stored rows),
-//                                          by one filtered tap: the renderer's shaders do
-//                                          (core/src/render/shaders/lookup_inputs.glsl)
+//                                          (0 at row 0's centre, within [-1, count], a
+//                                          multiple of 1/256), by one filtered tap of a
+//                                          texture with a zero row on either side of the
+//                                          layer's rows: the renderer's shaders do
+//                                          (core/src/render/shaders/lookup_inputs.glsl),
+//                                          and so does the three.js package's direct
+//                                          material (core/src/export/templates/three/)
 
 const real GLINT_PI = real(3.14159265358979323846);
 
@@ -86,8 +90,11 @@ RULE_FN float glintSampleMask(GLINT_INPUTS_IN int layer, real2 uv) {
     // The host's one filtered tap (a GPU's bilinear filter between the same texel centres,
     // repeating in u, its rows fenced by zero rows): y in stored rows, 0 at the first one's
     // centre. Its weights are the GPU's (8 bits of a texel on most), so it is within the
-    // parity tests' tolerances of the taps below, not bit-equal to them.
-    return GLINT_MASK_FILTERED(layer, uv.x, y - real(GLINT_MASK_ROW_BEGIN(layer)));
+    // parity tests' tolerances of the taps below, not bit-equal to them. The row is clamped
+    // to the zero rows' centres and taken to 1/256 of a texel (what GPUs' filters resolve),
+    // so the tap is the same wherever the host stores the layer's rows.
+    real r = clamp(y - real(GLINT_MASK_ROW_BEGIN(layer)), real(-1.0), real(GLINT_MASK_ROW_COUNT(layer)));
+    return GLINT_MASK_FILTERED(layer, uv.x, floor(r * real(256.0) + real(0.5)) * real(0.00390625));
 #else
     if (!(x > real(-1.0e15) && x < real(1.0e15))) {
         // Far round the sphere: u reduced to [0, 1) first (rare, and only in double).

@@ -6,8 +6,10 @@
 // interleaved in rounds; posts the result as JSON to /result. `more` (name=/url/,...) adds
 // other packages to the same rounds: a baked one's GlintBakedMaterial, a direct one's
 // GlintHighlightMaterial, under `name` (a direct and a baked package measured together).
+// `indexed=1` draws the mesh indexed (mergeVertices), as glTF and VRM meshes are.
 import * as THREE from 'three';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
+import { mergeVertices } from 'three/addons/utils/BufferGeometryUtils.js';
 import { MToonMaterial } from '@pixiv/three-vrm-materials-mtoon';
 
 const q = new URLSearchParams(location.search);
@@ -33,6 +35,7 @@ async function main() {
     const obj = await new OBJLoader().loadAsync(q.get('obj'));
     let geometry = null;
     obj.traverse((o) => { if (o.isMesh) geometry = o.geometry; });
+    if (q.get('indexed') === '1') geometry = mergeVertices(geometry);
     const mesh = new THREE.Mesh(geometry);
     scene.add(mesh);
     const frame = pkg.frames[0].frame;
@@ -76,7 +79,7 @@ async function main() {
     const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
     return {
         renderer: gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER),
-        size: [width, height], frames, rounds,
+        size: [width, height], frames, rounds, vertices: geometry.attributes.position.count,
         ms: Object.fromEntries(Object.entries(times).map(([k, t]) => [k, median(t)])),
         all: times,
     };

@@ -6,10 +6,12 @@ on the same mesh and view, in headless Chromium (not a test: no timing is assert
 anywhere). Prints the milliseconds per frame (median of the rounds) and the ratios.
 
   perf.py --root DIR --three DIR --pkg /package/ --obj /hair_sample.obj [--angle gl-egl]
-          [--size 640x480] [--frames 60] [--rounds 7] [--more baked=/baked_package/,...]
+          [--size 640x480] [--frames 60] [--rounds 7] [--more baked=/baked_package/,...] [--indexed]
 
 --more adds other packages (served from --root) to the same interleaved rounds under their
 names: a baked package's GlintBakedMaterial, a direct one's GlintHighlightMaterial.
+--indexed draws the mesh indexed (three.js's mergeVertices), as a glTF/VRM character's
+meshes are, instead of OBJLoader's three vertices a triangle.
 
 Real time, not virtual: Chromium runs until the page posts its result (at most --wait
 seconds), then it is ended.
@@ -52,6 +54,7 @@ def main():
     ap.add_argument('--frames', default='60')
     ap.add_argument('--rounds', default='7')
     ap.add_argument('--more', default='')
+    ap.add_argument('--indexed', action='store_true')
     ap.add_argument('--wait', type=float, default=300)
     ap.add_argument('--chromium', default='chromium')
     a = ap.parse_args()
@@ -60,8 +63,8 @@ def main():
     handler = functools.partial(Handler, root=os.path.abspath(a.root), three=os.path.abspath(a.three))
     server = http.server.ThreadingHTTPServer(('127.0.0.1', 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
-    url = 'http://127.0.0.1:%d/harness/perf.html?pkg=%s&obj=%s&w=%s&h=%s&frames=%s&rounds=%s&more=%s' % (
-        server.server_address[1], a.pkg, a.obj, w, h, a.frames, a.rounds, a.more)
+    url = 'http://127.0.0.1:%d/harness/perf.html?pkg=%s&obj=%s&w=%s&h=%s&frames=%s&rounds=%s&more=%s&indexed=%d' % (
+        server.server_address[1], a.pkg, a.obj, w, h, a.frames, a.rounds, a.more, a.indexed)
     with tempfile.TemporaryDirectory() as profile:
         cmd = [a.chromium, '--headless', '--no-sandbox', '--disable-gpu-sandbox', '--use-angle=' + a.angle,
                '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-first-run', '--disable-extensions',
@@ -83,7 +86,8 @@ def main():
         print('page error:', r['error'])
         return 1
     ms = r['ms']
-    print('renderer: %s, %dx%d, %d frames x %d rounds' % (r['renderer'], r['size'][0], r['size'][1], r['frames'], r['rounds']))
+    print('renderer: %s, %dx%d, %d frames x %d rounds, %d vertices%s' % (r['renderer'], r['size'][0], r['size'][1], r['frames'],
+                                                                       r['rounds'], r['vertices'], ' (indexed)' if a.indexed else ''))
     for k in ms:
         print('  %-6s %.3f ms/frame  (rounds: %s)' % (k, ms[k], ', '.join('%.2f' % t for t in r['all'][k])))
     for k in ms:

@@ -34,16 +34,14 @@ layout(std140) uniform GlintFrame {
 #define GLINT_MASK_TEXEL(layer, column, r) texelFetch(uMasks, ivec2(column, uRowOffset[layer] + (r)), 0).r
 
 // A layer's mask in one linearly filtered tap of the atlas (texture_space.glsl's
-// GLINT_MASK_FILTERED): repeating in u; a layer's rows have a zero row on either side in the
-// atlas (core/src/render/renderer.cpp, "mask atlas"), so with y clamped to [-1, rowCount]
-// the tap reads 0 beyond the stored rows, as the rule's four taps do. The row is taken to
-// 1/256 of a texel (what GPUs' filters resolve) and the atlas's height is a power of two,
-// so the coordinate is exact and the tap the same wherever the layer's rows lie in the
-// atlas (an edit that moves them changes no pixel). textureLod: no derivatives in the
-// lookup's non-uniform control flow.
+// GLINT_MASK_FILTERED, which clamps the stored row y to [-1, rowCount] and takes it to 1/256
+// of a texel): repeating in u; a layer's rows have a zero row on either side in the atlas
+// (core/src/render/renderer.cpp, "mask atlas"), so the tap reads 0 beyond the stored rows, as
+// the rule's four taps do. The atlas's height is a power of two, so the coordinate is exact
+// and the tap the same wherever the layer's rows lie in the atlas (an edit that moves them
+// changes no pixel). textureLod: no derivatives in the lookup's non-uniform control flow.
 float glintMaskFiltered(int layer, float u, float y) {
-    float r = floor(clamp(y, -1.0, float(uRowCount[layer])) * 256.0 + 0.5) * (1.0 / 256.0);
-    return textureLod(uMasks, vec2(u, (float(uRowOffset[layer]) + r + 0.5) * uAtlasRowScale), 0.0).r;
+    return textureLod(uMasks, vec2(u, (float(uRowOffset[layer]) + y + 0.5) * uAtlasRowScale), 0.0).r;
 }
 #define GLINT_MASK_FILTERED(layer, u, y) glintMaskFiltered(layer, u, y)
 

@@ -1,6 +1,6 @@
 // The package's inputs to Glint's lookup (GLSL 4.10, or GLSL ES 3.00 for three.js): the
 // mask atlas and one frame's data block as uniforms, and the names the lookup reads them by.
-uniform sampler2D glintMasks;                 // glint_masks.png, no filtering needed (texelFetch)
+uniform sampler2D glintMasks;                 // glint_masks.png, no filtering needed (texelFetch); three.js: its own layout (direct_inputs.glsl)
 uniform vec4 glintData[GLINT_DATA_VEC4S];     // one frame of glint_params.json "data"
 #define real float
 #define real2 vec2

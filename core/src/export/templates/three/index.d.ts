@@ -48,6 +48,7 @@ export interface GlintPackage {
     url: string;
     params: Record<string, unknown> & { frames: GlintFrame[]; head?: GlintHeadParams };
     frames: GlintFrame[];
+    /** Direct packages: the masks as the direct material samples them (half floats, each layer's rows between two zero rows); baked: the PNG atlas. */
     masks: THREE.Texture;
     /** The head the package follows (the model frame is its bone's matrixWorld times front), or null. */
     head: GlintHead | null;

@@ -22,21 +22,39 @@ export async function loadGlintPackage(url = new URL('./', import.meta.url)) {
     return pkg;
 }
 
-// The masks as Glint samples them: glint_masks.f32 (raw little-endian float32, the atlas's
-// layout, row 0 = its top row) as a one-channel float texture read with texelFetch
-// (browsers decode PNGs to 8 bits, which moves a soft edge by several /255). Baked
-// packages, whose shader reads no masks, take the 16-bit PNG atlas instead.
+// The masks as Glint samples them, from glint_masks.f32 (raw little-endian float32, the
+// atlas's layout: the layers top to bottom, each upright, row 0 = its top row): a
+// one-channel half-float texture that the direct material reads in one linearly filtered
+// tap a layer (browsers decode PNGs to 8 bits, which moves a soft edge by several /255;
+// half floats filter linearly on every WebGL2 device, float32 only with an extension).
+// Its layout is the one templates/three/direct_inputs.glsl reads: each layer's stored rows
+// from the bottom up (v rising with the texture's t), a zero row on either side of them,
+// repeating in u. Baked packages, whose shader reads no masks, take the 16-bit PNG atlas.
 async function loadMasks(params, paramsUrl) {
-    const rows = params.mask.rows * params.layers.length;
+    const width = params.mask.width, layerRows = params.mask.rows, layers = params.layers.length;
+    const rows = layerRows * layers;
     if (params.mask.floats) {
         const url = new URL(params.mask.floats, paramsUrl);
         const response = await fetch(url);
         if (!response.ok) throw new Error(`${url.href}: cannot read the masks (HTTP ${response.status})`);
         const bytes = await response.arrayBuffer();
-        if (bytes.byteLength !== 4 * params.mask.width * rows)
-            throw new Error(`${url.href}: expected ${params.mask.width} x ${rows} float32 texels, found ${bytes.byteLength} bytes`);
-        const masks = new THREE.DataTexture(new Float32Array(bytes), params.mask.width, rows, THREE.RedFormat, THREE.FloatType);
-        return setupMaskTexture(masks);
+        if (bytes.byteLength !== 4 * width * rows)
+            throw new Error(`${url.href}: expected ${width} x ${rows} float32 texels, found ${bytes.byteLength} bytes`);
+        const atlas = new Float32Array(bytes);
+        const padded = layerRows + 2;
+        const texels = new Uint16Array(width * Math.max(1, padded * layers));   // 0 is half-float +0
+        for (let layer = 0; layer < layers; ++layer)
+            for (let r = 0; r < layerRows; ++r) {
+                const from = (layer * layerRows + layerRows - 1 - r) * width;   // the file's row of stored row r
+                const to = (layer * padded + 1 + r) * width;
+                for (let c = 0; c < width; ++c) texels[to + c] = halfFloatNearest(atlas[from + c]);
+            }
+        const masks = new THREE.DataTexture(texels, width, Math.max(1, padded * layers), THREE.RedFormat, THREE.HalfFloatType);
+        setupMaskTexture(masks);
+        masks.magFilter = THREE.LinearFilter;
+        masks.minFilter = THREE.LinearFilter;
+        masks.wrapS = THREE.RepeatWrapping;
+        return masks;
     }
     const atlasUrl = new URL(params.mask.atlas, paramsUrl);
     const masks = await new THREE.TextureLoader().loadAsync(atlasUrl.href).catch(() => {
@@ -45,7 +63,15 @@ async function loadMasks(params, paramsUrl) {
     return setupMaskTexture(masks);
 }
 
-// Texel row 0 = the file's top row; values as stored (linear); texelFetch reads it.
+// The half float nearest to v (THREE.DataUtils.toHalfFloat truncates its mantissa, up to a
+// 1/1024 step off; this is half of that at most).
+function halfFloatNearest(v) {
+    const h = THREE.DataUtils.toHalfFloat(v);
+    const below = THREE.DataUtils.fromHalfFloat(h), above = THREE.DataUtils.fromHalfFloat(h + 1);
+    return Math.abs(above - v) < Math.abs(below - v) ? h + 1 : h;
+}
+
+// Texel row 0 = the data's first row; values as stored (linear), no mipmaps.
 function setupMaskTexture(masks) {
     masks.flipY = false;
     masks.colorSpace = THREE.NoColorSpace;
