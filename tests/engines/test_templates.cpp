@@ -82,7 +82,8 @@ std::string resolveThreeIncludes(const std::string& text) {
 // The module's shaders (its template literals) as GLSL ES 3.00 through glslang, with the
 // declarations three.js puts in front of a ShaderMaterial's shaders stood in for and its
 // chunks (#include <...>) resolved; the vertex stage also as three.js compiles it for a
-// SkinnedMesh with morph targets (USE_SKINNING, USE_MORPHTARGETS, USE_MORPHNORMALS).
+// SkinnedMesh with morph targets (USE_SKINNING, USE_MORPHTARGETS, USE_MORPHNORMALS), and
+// as GlintHighlightMaterial's defines make it (GLINT_DIRECT: it hands on the layers' shifts).
 void expectThreeShadersCompile(const fs::path& module, const fs::path& work) {
     const std::string js = readText(module);
     const std::string vertexPrefix = "#version 300 es\nuniform mat4 projectionMatrix;\nuniform mat4 modelViewMatrix;\n"
@@ -105,7 +106,10 @@ void expectThreeShadersCompile(const fs::path& module, const fs::path& work) {
         }
         const bool vertex = shader.find("Vertex") != std::string::npos;
         std::vector<std::pair<std::string, std::string>> variants = {{"", vertex ? vertexPrefix : fragmentPrefix}};
-        if (vertex) variants.emplace_back("_skinned", skinnedPrefix);
+        if (vertex) {
+            variants.emplace_back("_skinned", skinnedPrefix);
+            variants.emplace_back("_direct", vertexPrefix + "#define GLINT_DIRECT 1\n");
+        }
         for (const auto& [suffix, prefix] : variants) {
             const fs::path file = work / (module.stem().string() + "_" + shader + suffix + (vertex ? ".vert" : ".frag"));
             writeText(file, prefix + resolveThreeIncludes(text));

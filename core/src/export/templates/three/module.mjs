@@ -317,13 +317,16 @@ export function applyGlintShot(pkg, frame, { camera, light, object, place = !pkg
 }
 
 // What both materials share: the package's shaders, two-sided, its uniforms (the masks,
-// frame 0's data block, the eye, the light, the highlight-only switch) and `extra` ones.
+// frame 0's data block, the eye, the light, the highlight-only switch) and `extra` ones,
+// and `defines` (the direct material's GLINT_DIRECT: its vertex stage hands on the layers'
+// shifts, which the baked one does not read).
 class GlintMaterialBase extends THREE.ShaderMaterial {
-    constructor(pkg, fragmentShader, highlightOnly, extra) {
+    constructor(pkg, fragmentShader, highlightOnly, extra, defines = {}) {
         super({
             glslVersion: THREE.GLSL3,
             vertexShader: glintVertexShader,
             fragmentShader,
+            defines,
             side: THREE.DoubleSide,
             uniforms: {
                 ...extra,
@@ -347,7 +350,7 @@ class GlintMaterialBase extends THREE.ShaderMaterial {
 // highlight term alone with `highlightOnly = true`. Call updateGlintMaterial every frame.
 export class GlintHighlightMaterial extends GlintMaterialBase {
     constructor(pkg, { highlightOnly = false } = {}) {
-        super(pkg, glintFragmentShader, highlightOnly, {});
+        super(pkg, glintFragmentShader, highlightOnly, {}, { GLINT_DIRECT: 1 });
     }
 }
 

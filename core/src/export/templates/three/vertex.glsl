@@ -9,8 +9,8 @@ uniform mat3 glintObjectToModelNormal;   // its normal matrix (inverse transpose
 out vec3 glintPosition;
 out vec3 glintNormal;
 flat out vec4 glintViewLight;   // the frame's view and light angles: the same at every vertex
-#if GLINT_LAYERS > 0
-flat out vec2 glintLayerShifts[GLINT_LAYERS];   // each layer's shift for them (the direct material's GLINT_LAYER_SHIFT)
+#if defined(GLINT_DIRECT) && GLINT_LAYERS > 0
+flat out vec2 glintLayerShifts[GLINT_LAYERS];   // each layer's shift for them (GlintHighlightMaterial's GLINT_LAYER_SHIFT)
 #endif
 #include <morphtarget_pars_vertex>
 #include <skinning_pars_vertex>
@@ -29,7 +29,7 @@ void main() {
     glintPosition = (glintObjectToModel * vec4(transformed, 1.0)).xyz;   // model space
     glintNormal = glintObjectToModelNormal * objectNormal;
     glintViewLight = glintFrameAngles(glintEye, glintLight);   // once a vertex, not a pixel
-#if GLINT_LAYERS > 0
+#if defined(GLINT_DIRECT) && GLINT_LAYERS > 0
     for (int i = 0; i < GLINT_LAYERS; ++i) glintLayerShifts[i] = glintLayerShift(glintViewLight, i);
 #endif
     gl_Position = projectionMatrix * modelViewMatrix * vec4(transformed, 1.0);
