@@ -65,7 +65,7 @@ def main():
     threading.Thread(target=server.serve_forever, daemon=True).start()
     url = 'http://127.0.0.1:%d/harness/perf.html?pkg=%s&obj=%s&w=%s&h=%s&frames=%s&rounds=%s&more=%s&indexed=%d' % (
         server.server_address[1], a.pkg, a.obj, w, h, a.frames, a.rounds, a.more, a.indexed)
-    with tempfile.TemporaryDirectory() as profile:
+    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as profile:   # Chromium may still be writing
         cmd = [a.chromium, '--headless', '--no-sandbox', '--disable-gpu-sandbox', '--use-angle=' + a.angle,
                '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--no-first-run', '--disable-extensions',
                '--user-data-dir=' + profile, url]
@@ -94,6 +94,12 @@ def main():
         if k not in ('basic', 'toon', 'mtoon'):
             print('  %s / mtoon = %.3f, %s / toon = %.3f, %s / basic = %.3f' %
                   (k, ms[k] / ms['mtoon'], k, ms[k] / ms['toon'], k, ms[k] / ms['basic']))
+    # The same ratio round by round (a round's materials run seconds apart, so they share the
+    # shared machine's load more closely than the medians of whole runs do): its median and range.
+    for k in ms:
+        if k not in ('basic', 'toon', 'mtoon'):
+            per = sorted(t / m for t, m in zip(r['all'][k], r['all']['mtoon']))
+            print('  %s / mtoon round by round: median %.3f (%.3f-%.3f)' % (k, per[len(per) // 2], per[0], per[-1]))
     return 0
 
 
