@@ -50,11 +50,8 @@ async function loadMasks(params, paramsUrl) {
                 for (let c = 0; c < width; ++c) texels[to + c] = halfFloatNearest(atlas[from + c]);
             }
         const masks = new THREE.DataTexture(texels, width, Math.max(1, padded * layers), THREE.RedFormat, THREE.HalfFloatType);
-        setupMaskTexture(masks);
-        masks.magFilter = THREE.LinearFilter;
-        masks.minFilter = THREE.LinearFilter;
         masks.wrapS = THREE.RepeatWrapping;
-        return masks;
+        return setupMaskTexture(masks, THREE.LinearFilter);
     }
     const atlasUrl = new URL(params.mask.atlas, paramsUrl);
     const masks = await new THREE.TextureLoader().loadAsync(atlasUrl.href).catch(() => {
@@ -71,12 +68,12 @@ function halfFloatNearest(v) {
     return Math.abs(above - v) < Math.abs(below - v) ? h + 1 : h;
 }
 
-// Texel row 0 = the data's first row; values as stored (linear), no mipmaps.
-function setupMaskTexture(masks) {
+// Texel row 0 = the data's first row; values as stored (linear), no mipmaps; `filter` both ways.
+function setupMaskTexture(masks, filter = THREE.NearestFilter) {
     masks.flipY = false;
     masks.colorSpace = THREE.NoColorSpace;
-    masks.magFilter = THREE.NearestFilter;
-    masks.minFilter = THREE.NearestFilter;
+    masks.magFilter = filter;
+    masks.minFilter = filter;
     masks.generateMipmaps = false;
     masks.needsUpdate = true;
     return masks;
